@@ -1,0 +1,111 @@
+"""``nwn analyze`` subcommand: argument definition and execution.
+
+The lead's top-level CLI owns the parser; this module only adds the
+subcommand's arguments and runs it, returning a process exit code.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from typing import Any, TextIO
+
+from .run_dir import RunDirectoryError
+from .summary import analyze
+from .window import AnalysisWindowError
+
+#: Exit code for an unusable run directory or window (usage-type error).
+EXIT_BAD_INPUT = 2
+#: Exit code when results cannot be written into the run directory.
+EXIT_WRITE_FAILED = 1
+
+
+def add_analyze_arguments(parser: argparse.ArgumentParser) -> None:
+    """Add ``DIR [--t-start S] [--quiet] [--json]`` to ``parser``."""
+    parser.add_argument("dir", metavar="DIR", help="run directory (contains trace.npz)")
+    parser.add_argument(
+        "--t-start",
+        type=float,
+        default=None,
+        metavar="S",
+        help="start of the analysed window in s (default: skip min(25%% of run, 10 s))",
+    )
+    parser.add_argument("--quiet", action="store_true", help="print nothing on success")
+    parser.add_argument("--json", action="store_true", help="print the summary as JSON")
+
+
+def _num(value: Any, fmt: str = ".3f") -> str:
+    return "-" if value is None else format(value, fmt)
+
+
+def format_table(summary: dict[str, Any]) -> str:
+    """Short human-readable rendering of a summary."""
+    win = summary["window"]
+    lines = [
+        (
+            f"run {summary['run']['path']}  kind {summary['kind']}  "
+            f"window {win['t_start']:.2f}-{win['t_end']:.2f} s"
+        )
+    ]
+    body = summary.get("body")
+    if body:
+        fell = f"yes at {body['fall_time']:.2f} s" if body["fell"] else "no"
+        lines.append(
+            f"speed {_num(body['mean_speed'])} m/s  distance {_num(body['distance'])} m  "
+            f"heading change {_num(body['heading_change'], '+.3f')} rad  "
+            f"fell {fell}"
+        )
+    gait = summary.get("gait")
+    if gait:
+        lines.append(
+            f"gait {gait['gait_class']}  3L1 {_num(gait['lag_3L1'].get('mean'))} s  "
+            f"phase rel. {gait['reference_leg']}"
+        )
+        lines.append(f"{'leg':<4}{'steps':>6}{'period s':>10}{'duty':>7}{'phase':>7}")
+        for leg, st in gait["legs"].items():
+            lines.append(
+                f"{leg:<4}{st['n_steps']:>6}{_num(st['period_mean']):>10}"
+                f"{_num(st['duty_factor'], '.2f'):>7}{_num(gait['phase'].get(leg), '.2f'):>7}"
+            )
+    deaff = summary.get("deafferented")
+    if deaff:
+        ch = deaff["phase_channel"]
+        lines.append(
+            f"{ch} bursts (> {deaff['threshold_mV']:g} mV), phase rel. {deaff['reference_leg']}; "
+            f"all in phase: {'yes' if deaff['all_in_phase'] else 'no'}"
+        )
+        lines.append(
+            f"{'leg':<4}{'bursts':>7}{'period s':>10}{'duty':>7}{'phase':>7}{'lev:dep':>9}"
+        )
+        for leg, st in deaff["legs"].items():
+            b = st[ch]
+            lines.append(
+                f"{leg:<4}{b['n_bursts']:>7}{_num(b['period_mean']):>10}{_num(b['duty'], '.2f'):>7}"
+                f"{_num(st['phase'], '.2f'):>7}{_num(st['levator_depressor_ratio'], '.2f'):>9}"
+            )
+    return "\n".join(lines)
+
+
+def run_analyze(
+    ns: argparse.Namespace, out: TextIO | None = None, err: TextIO | None = None
+) -> int:
+    """Run ``nwn analyze``; on bad input exit 2 with a one-line message, no traceback.
+
+    Exit 1 (one line) when the results cannot be written, 0 on success.
+    """
+    out = sys.stdout if out is None else out
+    err = sys.stderr if err is None else err
+    try:
+        summary = analyze(ns.dir, t_start=ns.t_start, quiet=ns.quiet or ns.json)
+    except (RunDirectoryError, AnalysisWindowError) as exc:
+        print(f"nwn analyze: error: {exc}", file=err)
+        return EXIT_BAD_INPUT
+    except OSError as exc:
+        print(f"nwn analyze: error: cannot write results: {exc}", file=err)
+        return EXIT_WRITE_FAILED
+    if ns.json:
+        print(json.dumps(summary, indent=2, allow_nan=False), file=out)
+    elif not ns.quiet:
+        print(format_table(summary), file=out)
+    return 0

@@ -1,0 +1,203 @@
+"""Motor-neuron burst analysis of deafferented (frozen-body) preparations.
+
+Without sensory feedback the leg CPGs' output is read directly from the motor
+neurons ``mn`` [T, n_legs, n_channels] (mV).  A channel is *active* while its
+value exceeds a threshold; active stretches are bursts.  This yields, per leg,
+burst period and duty, the levator:depressor duration ratio and the phase of
+each leg's bursts relative to a reference leg — the quantities of a
+footfall-style motor-burst diagram (cf. Schilling & Cruse 2020, Fig. 8).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import asdict, dataclass, field
+
+import numpy as np
+
+from .events import (
+    PhaseStat,
+    circular_distance,
+    clean_activity,
+    complete_intervals,
+    nan_stats,
+    relative_phase,
+    rising_edges,
+)
+from .gait import CONTRALATERAL_PAIRS
+
+#: Default activity threshold (mV): a motor neuron is active when its value is > 0.
+DEFAULT_THRESHOLD = 0.0
+#: Default circular tolerance (fraction of a cycle) of :meth:`DeafferentedReport.all_in_phase`.
+DEFAULT_IN_PHASE_TOLERANCE = 0.1
+#: Channels analysed by default.
+DEFAULT_CHANNELS: tuple[str, ...] = ("depressor", "retractor", "levator")
+
+
+@dataclass(frozen=True)
+class BurstStats:
+    """Bursts of one channel of one leg (times in s, NaN where not measurable)."""
+
+    n_bursts: int
+    period_mean: float
+    period_std: float
+    duration_mean: float
+    duty: float
+
+    @property
+    def has_bursts(self) -> bool:
+        return self.n_bursts > 0
+
+
+@dataclass(frozen=True)
+class LegBursts:
+    """Per-leg result: burst statistics per channel and phase relative to the reference.
+
+    levator_depressor_ratio is levator duty / depressor duty, which equals the
+    burst-duration ratio when both channels burst once per cycle and stays
+    defined when bursts are cut at the window edges.
+    """
+
+    leg: str
+    channels: dict[str, BurstStats]
+    levator_depressor_ratio: float
+    phase: PhaseStat
+
+    @property
+    def has_bursts(self) -> bool:
+        """Whether the phase channel burst at all (phase is NaN otherwise)."""
+        return bool(self.channels) and next(iter(self.channels.values())).has_bursts
+
+
+@dataclass(frozen=True)
+class DeafferentedReport:
+    """Burst analysis of all legs for one window."""
+
+    legs: dict[str, LegBursts]
+    reference: str
+    phase_channel: str
+    threshold: float
+    contralateral_phase: dict[str, PhaseStat] = field(default_factory=dict)
+
+    def legs_without_bursts(self) -> list[str]:
+        return [name for name, leg in self.legs.items() if not leg.has_bursts]
+
+    def all_in_phase(self, tolerance: float = DEFAULT_IN_PHASE_TOLERANCE) -> bool:
+        """True when every leg bursts and its phase is within ``tolerance`` cycles of 0."""
+        phases = np.array([leg.phase.mean for leg in self.legs.values()])
+        if phases.size == 0 or self.legs_without_bursts() or not np.all(np.isfinite(phases)):
+            return False
+        return bool(np.all(circular_distance(phases, 0.0) <= tolerance))
+
+    def to_dict(self, tolerance: float = DEFAULT_IN_PHASE_TOLERANCE) -> dict[str, object]:
+        legs: dict[str, object] = {}
+        for name, leg in self.legs.items():
+            legs[name] = {
+                "has_bursts": leg.has_bursts,
+                **{ch: asdict(stats) for ch, stats in leg.channels.items()},
+                "levator_depressor_ratio": leg.levator_depressor_ratio,
+                "phase": leg.phase.mean,
+                "phase_concentration": leg.phase.concentration,
+            }
+        return {
+            "threshold_mV": self.threshold,
+            "reference_leg": self.reference,
+            "phase_channel": self.phase_channel,
+            "legs": legs,
+            "contralateral_phase": {k: v.mean for k, v in self.contralateral_phase.items()},
+            "legs_without_bursts": self.legs_without_bursts(),
+            "in_phase_tolerance": tolerance,
+            "all_in_phase": self.all_in_phase(tolerance),
+        }
+
+
+def burst_stats(active: np.ndarray, t: np.ndarray) -> BurstStats:
+    """Onset-to-onset period, mean complete-burst duration and duty.
+
+    Duty is the active fraction averaged over complete cycles (onset to next
+    onset), so a window covering a fractional number of cycles does not bias
+    it; with fewer than two onsets (tonic or silent output) it is the active
+    fraction of the whole window.
+    """
+    a = np.asarray(active, dtype=bool)
+    onsets = rising_edges(a)
+    period_mean, period_std = nan_stats(np.diff(t[onsets]))
+    starts, ends = complete_intervals(a)
+    if onsets.size >= 2:
+        active_cum = np.concatenate(([0], np.cumsum(a)))
+        duty = float(np.mean((active_cum[onsets[1:]] - active_cum[onsets[:-1]]) / np.diff(onsets)))
+    else:
+        duty = float(a.mean()) if a.size else float("nan")
+    return BurstStats(
+        n_bursts=int(onsets.size),
+        period_mean=period_mean,
+        period_std=period_std,
+        duration_mean=nan_stats(t[ends] - t[starts])[0],
+        duty=duty,
+    )
+
+
+def activity(
+    mn: np.ndarray,
+    threshold: float = DEFAULT_THRESHOLD,
+    min_gap: int = 0,
+    min_duration: int = 0,
+) -> np.ndarray:
+    """Boolean activity [T, legs, channels]: value > threshold, optionally de-chattered."""
+    act = np.asarray(mn, dtype=float) > threshold
+    if min_gap or min_duration:
+        for li in range(act.shape[1]):
+            for ci in range(act.shape[2]):
+                act[:, li, ci] = clean_activity(act[:, li, ci], min_gap, min_duration)
+    return act
+
+
+def deafferented_metrics(
+    mn: np.ndarray,
+    t: np.ndarray,
+    legs: Sequence[str],
+    mn_channels: Sequence[str],
+    *,
+    threshold: float = DEFAULT_THRESHOLD,
+    reference: str = "FL",
+    phase_channel: str = "depressor",
+    channels: Sequence[str] = DEFAULT_CHANNELS,
+    min_gap: int = 0,
+    min_duration: int = 0,
+) -> DeafferentedReport:
+    """Burst statistics and inter-leg phases of the windowed motor-neuron trace.
+
+    ``phase_channel`` is analysed first and defines ``has_bursts`` and the
+    phases; ``min_gap``/``min_duration`` (samples) suppress threshold chatter.
+    """
+    names = list(legs)
+    chan = list(mn_channels)
+    wanted = [phase_channel] + [c for c in channels if c != phase_channel and c in chan]
+    act = activity(mn, threshold, min_gap, min_duration)
+    pidx = chan.index(phase_channel)
+    onsets = [t[rising_edges(act[:, li, pidx])] for li in range(len(names))]
+    ref_onsets = onsets[names.index(reference)] if reference in names else np.empty(0)
+    out: dict[str, LegBursts] = {}
+    for li, leg in enumerate(names):
+        stats = {c: burst_stats(act[:, li, chan.index(c)], t) for c in wanted}
+        ratio = float("nan")
+        if "levator" in stats and "depressor" in stats and stats["depressor"].duty > 0:
+            ratio = stats["levator"].duty / stats["depressor"].duty
+        out[leg] = LegBursts(
+            leg=leg,
+            channels=stats,
+            levator_depressor_ratio=ratio,
+            phase=relative_phase(ref_onsets, onsets[li]),
+        )
+    contra = {
+        f"{leg}/{ref}": relative_phase(onsets[names.index(ref)], onsets[names.index(leg)])
+        for leg, ref in CONTRALATERAL_PAIRS
+        if leg in names and ref in names
+    }
+    return DeafferentedReport(
+        legs=out,
+        reference=reference,
+        phase_channel=phase_channel,
+        threshold=threshold,
+        contralateral_phase=contra,
+    )

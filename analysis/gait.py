@@ -1,0 +1,321 @@
+"""Walking metrics from the per-leg swing state.
+
+Inputs are the windowed ``swing`` array ``[T, n_legs]`` (True = leg in swing),
+the matching time axis and the leg names.  Everything is derived from swing
+onsets and offsets, which is how step patterns are read off footfall diagrams.
+
+Gait classes follow the number of legs on the ground:
+
+* ``tripod`` — never more than three legs in swing and the diagonal triplets
+  {FL, MR, HL} / {FR, ML, HR} swing as groups that alternate;
+* ``tetrapod`` — at most two legs in swing (four on the ground) and diagonal
+  pairs swing together;
+* ``pentapod`` — mostly at most one leg in swing (wave gait);
+* ``other`` — anything else, including legs that hardly step.
+
+"Never" and "mostly" are made precise by :class:`GaitTolerances`.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import asdict, dataclass
+
+import numpy as np
+
+from .events import (
+    PhaseStat,
+    complete_intervals,
+    lags_to_next,
+    nan_stats,
+    relative_phase,
+    rising_edges,
+)
+
+LegGroup = tuple[str, ...]
+
+#: Diagonal triplets of the tripod gait.
+TRIPOD_TRIPLETS: tuple[LegGroup, LegGroup] = (("FL", "MR", "HL"), ("FR", "ML", "HR"))
+#: The two mirror-image sets of diagonal pairs of a tetrapod gait.
+TETRAPOD_PAIRINGS: tuple[tuple[LegGroup, ...], ...] = (
+    (("HL", "MR"), ("ML", "FR"), ("FL", "HR")),
+    (("HR", "ML"), ("MR", "FL"), ("FR", "HL")),
+)
+#: (leg, reference) pairs for contralateral phases, one per segment.
+CONTRALATERAL_PAIRS: tuple[tuple[str, str], ...] = (("FR", "FL"), ("MR", "ML"), ("HR", "HL"))
+#: (leg, reference) pairs for ipsilateral phases, rear leg relative to its front neighbour.
+IPSILATERAL_PAIRS: tuple[tuple[str, str], ...] = (
+    ("ML", "FL"),
+    ("HL", "ML"),
+    ("MR", "FR"),
+    ("HR", "MR"),
+)
+#: (hind, front) leg per side for the 3L1 lag.
+HIND_FRONT: dict[str, tuple[str, str]] = {"left": ("HL", "FL"), "right": ("HR", "FR")}
+
+
+@dataclass(frozen=True)
+class GaitTolerances:
+    """Tolerances of :func:`classify_gait`.
+
+    max_outside_fraction: fraction of window time allowed to exceed the class's
+        limit on legs in swing (3 tripod, 2 tetrapod, 1 pentapod).
+    min_group_synchrony: fraction of a group's swings that must overlap in time
+        with the swings of every other member of the group.
+    max_cross_co_swing: tripod alternation — largest allowed fraction of swing
+        time during which both triplets have a leg in swing.
+    min_steps: swing onsets every leg needs before any class but ``other``.
+    """
+
+    max_outside_fraction: float = 0.1
+    min_group_synchrony: float = 0.7
+    max_cross_co_swing: float = 0.25
+    min_steps: int = 2
+
+
+DEFAULT_GAIT_TOLERANCES = GaitTolerances()
+
+
+@dataclass(frozen=True)
+class LegSteps:
+    """Step statistics of one leg (durations in s; NaN where not measurable)."""
+
+    leg: str
+    n_steps: int
+    period_mean: float
+    period_std: float
+    swing_mean: float
+    swing_std: float
+    stance_mean: float
+    stance_std: float
+    duty_factor: float
+
+    def to_dict(self) -> dict[str, float | int]:
+        """Statistics without the leg name (summaries key them by leg)."""
+        out = asdict(self)
+        del out["leg"]
+        return out
+
+
+@dataclass(frozen=True)
+class GaitClass:
+    """Classified gait and the evidence the decision was based on."""
+
+    name: str
+    evidence: dict[str, float]
+
+
+def swing_onsets(swing: np.ndarray, t: np.ndarray) -> list[np.ndarray]:
+    """Swing-onset times per leg (column)."""
+    return [t[rising_edges(swing[:, i])] for i in range(swing.shape[1])]
+
+
+def leg_steps(swing_leg: np.ndarray, t: np.ndarray, leg: str = "") -> LegSteps:
+    """Period, swing/stance durations and duty factor of one leg.
+
+    The duty factor is averaged over complete cycles (swing onset to the next
+    swing onset) as stance samples / cycle samples, so it stays exact even when
+    stance and swing intervals are cut at the window edges.
+    """
+    s = np.asarray(swing_leg, dtype=bool)
+    on = rising_edges(s)
+    period_mean, period_std = nan_stats(np.diff(t[on]))
+    sw0, sw1 = complete_intervals(s)
+    st0, st1 = complete_intervals(~s)
+    swing_mean, swing_std = nan_stats(t[sw1] - t[sw0])
+    stance_mean, stance_std = nan_stats(t[st1] - t[st0])
+    if on.size >= 2:
+        stance_cum = np.concatenate(([0], np.cumsum(~s)))
+        duty = float(np.mean((stance_cum[on[1:]] - stance_cum[on[:-1]]) / np.diff(on)))
+    else:
+        duty = float("nan")
+    return LegSteps(
+        leg=leg,
+        n_steps=int(on.size),
+        period_mean=period_mean,
+        period_std=period_std,
+        swing_mean=swing_mean,
+        swing_std=swing_std,
+        stance_mean=stance_mean,
+        stance_std=stance_std,
+        duty_factor=duty,
+    )
+
+
+def swing_count_fractions(swing: np.ndarray) -> np.ndarray:
+    """Fraction of samples with exactly 0, 1, …, n_legs legs in swing."""
+    counts = np.asarray(swing, dtype=bool).sum(axis=1)
+    return np.bincount(counts, minlength=swing.shape[1] + 1) / max(counts.size, 1)
+
+
+def co_swing(a: np.ndarray, b: np.ndarray) -> float:
+    """Shared swing time of two signals relative to the shorter one's swing time (0…1)."""
+    a = np.asarray(a, dtype=bool)
+    b = np.asarray(b, dtype=bool)
+    denom = min(int(a.sum()), int(b.sum()))
+    return float((a & b).sum() / denom) if denom else float("nan")
+
+
+def overlap_fraction(leg: np.ndarray, others: Sequence[np.ndarray]) -> float:
+    """Fraction of the leg's swings that overlap, for at least a sample, each other signal."""
+    starts, ends = complete_intervals(leg)
+    if starts.size == 0:
+        return float("nan")
+    hit = np.ones(starts.size, dtype=bool)
+    for other in others:
+        cum = np.concatenate(([0], np.cumsum(np.asarray(other, dtype=bool))))
+        hit &= (cum[ends] - cum[starts]) > 0
+    return float(hit.mean())
+
+
+def group_synchrony(swing: np.ndarray, members: Sequence[int]) -> float:
+    """Fraction of all members' swings that overlap the swings of every other member."""
+    scores = []
+    for m in members:
+        others = [swing[:, o] for o in members if o != m]
+        starts, _ = complete_intervals(swing[:, m])
+        if starts.size:
+            scores.append((overlap_fraction(swing[:, m], others), starts.size))
+    if not scores:
+        return float("nan")
+    values, weights = zip(*scores, strict=True)
+    return float(np.average(values, weights=weights))
+
+
+def _indices(legs: Sequence[str], group: Sequence[str]) -> list[int] | None:
+    try:
+        return [list(legs).index(g) for g in group]
+    except ValueError:
+        return None
+
+
+def _worst(values: Sequence[float]) -> float:
+    """Smallest score; NaN if any group could not be scored (a silent leg is no sync)."""
+    arr = np.asarray(values, dtype=float)
+    return float(arr.min()) if arr.size and np.all(np.isfinite(arr)) else float("nan")
+
+
+def _best(values: Sequence[float]) -> float:
+    arr = np.asarray(values, dtype=float)
+    arr = arr[np.isfinite(arr)]
+    return float(arr.max()) if arr.size else float("nan")
+
+
+def _ge(value: float, bound: float) -> bool:
+    return bool(np.isfinite(value) and value >= bound)
+
+
+def classify_gait(
+    swing: np.ndarray,
+    legs: Sequence[str],
+    tolerances: GaitTolerances = DEFAULT_GAIT_TOLERANCES,
+    triplets: tuple[LegGroup, LegGroup] = TRIPOD_TRIPLETS,
+    pairings: tuple[tuple[LegGroup, ...], ...] = TETRAPOD_PAIRINGS,
+) -> GaitClass:
+    """Classify the windowed swing pattern as tripod, tetrapod, pentapod or other."""
+    swing = np.asarray(swing, dtype=bool)
+    tol = tolerances
+    counts = swing.sum(axis=1)
+    steps = np.array([rising_edges(swing[:, i]).size for i in range(swing.shape[1])])
+    evidence: dict[str, float] = {
+        "frac_gt3_swing": float(np.mean(counts > 3)),
+        "frac_gt2_swing": float(np.mean(counts > 2)),
+        "frac_gt1_swing": float(np.mean(counts > 1)),
+        "min_steps": int(steps.min()) if steps.size else 0,
+    }
+    tri = [_indices(legs, g) for g in triplets]
+    if all(i is not None for i in tri):
+        a, b = (swing[:, i].any(axis=1) for i in tri)
+        evidence["triplet_synchrony"] = _worst([group_synchrony(swing, i) for i in tri])
+        evidence["triplet_co_swing"] = co_swing(a, b)
+    pair_scores = []
+    for pairing in pairings:
+        idx = [_indices(legs, p) for p in pairing]
+        if all(i is not None for i in idx):
+            pair_scores.append(_worst([group_synchrony(swing, i) for i in idx]))
+    if pair_scores:
+        evidence["pair_synchrony"] = _best(pair_scores)
+
+    if evidence["min_steps"] < tol.min_steps:
+        return GaitClass("other", evidence)
+    if (
+        evidence["frac_gt3_swing"] <= tol.max_outside_fraction
+        and _ge(evidence.get("triplet_synchrony", float("nan")), tol.min_group_synchrony)
+        and evidence.get("triplet_co_swing", float("nan")) <= tol.max_cross_co_swing
+    ):
+        return GaitClass("tripod", evidence)
+    if evidence["frac_gt2_swing"] <= tol.max_outside_fraction and _ge(
+        evidence.get("pair_synchrony", float("nan")), tol.min_group_synchrony
+    ):
+        return GaitClass("tetrapod", evidence)
+    if evidence["frac_gt1_swing"] <= tol.max_outside_fraction:
+        return GaitClass("pentapod", evidence)
+    return GaitClass("other", evidence)
+
+
+def pair_phases(
+    onsets: Sequence[np.ndarray],
+    legs: Sequence[str],
+    pairs: Sequence[tuple[str, str]],
+) -> dict[str, PhaseStat]:
+    """Phase of each ``leg`` relative to its ``reference`` keyed ``"leg/reference"``."""
+    out: dict[str, PhaseStat] = {}
+    names = list(legs)
+    for leg, ref in pairs:
+        if leg in names and ref in names:
+            out[f"{leg}/{ref}"] = relative_phase(onsets[names.index(ref)], onsets[names.index(leg)])
+    return out
+
+
+def lag_3l1(
+    onsets: Sequence[np.ndarray],
+    legs: Sequence[str],
+    sides: dict[str, tuple[str, str]] = HIND_FRONT,
+) -> dict[str, float]:
+    """Mean time (s) from each hind-leg swing onset to the next ipsilateral front-leg onset.
+
+    Keys are the side names plus ``mean`` (mean over the sides that stepped).
+
+    "Next" includes a simultaneous onset (lag 0), as in an ideal tripod.
+    """
+    names = list(legs)
+    out: dict[str, float] = {}
+    for side, (hind, front) in sides.items():
+        if hind in names and front in names:
+            lags = lags_to_next(onsets[names.index(hind)], onsets[names.index(front)])
+            out[side] = nan_stats(lags)[0]
+    finite = [v for v in out.values() if np.isfinite(v)]
+    out["mean"] = float(np.mean(finite)) if finite else float("nan")
+    return out
+
+
+def gait_metrics(
+    swing: np.ndarray,
+    t: np.ndarray,
+    legs: Sequence[str],
+    tolerances: GaitTolerances = DEFAULT_GAIT_TOLERANCES,
+    reference: str = "FL",
+) -> dict[str, object]:
+    """All swing-derived metrics of one window as plain, JSON-friendly values.
+
+    ``phase`` holds every leg's swing-onset phase relative to ``reference``.
+    """
+    swing = np.asarray(swing, dtype=bool)
+    onsets = swing_onsets(swing, t)
+    gait = classify_gait(swing, legs, tolerances)
+    contra = pair_phases(onsets, legs, CONTRALATERAL_PAIRS)
+    ipsi = pair_phases(onsets, legs, IPSILATERAL_PAIRS)
+    per_leg = pair_phases(onsets, legs, [(leg, reference) for leg in legs])
+    return {
+        "legs": {leg: leg_steps(swing[:, i], t, leg).to_dict() for i, leg in enumerate(legs)},
+        "swing_count_fractions": swing_count_fractions(swing).tolist(),
+        "gait_class": gait.name,
+        "gait_evidence": gait.evidence,
+        "tolerances": asdict(tolerances),
+        "reference_leg": reference,
+        "phase": {k.split("/")[0]: v.mean for k, v in per_leg.items()},
+        "contralateral_phase": {k: v.mean for k, v in contra.items()},
+        "ipsilateral_phase": {k: v.mean for k, v in ipsi.items()},
+        "phase_concentration": {k: v.concentration for k, v in {**contra, **ipsi}.items()},
+        "lag_3L1": lag_3l1(onsets, legs),
+    }

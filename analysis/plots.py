@@ -1,0 +1,108 @@
+"""Footfall-style plots: one row per leg, black bars where a leg is "active".
+
+Rows follow the usual insect footfall layout (top to bottom FR, MR, HR, FL,
+ML, HL).  Figures are built on :class:`matplotlib.figure.Figure` directly, so
+no pyplot state or interactive backend is involved (Agg/SVG renderers only).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from pathlib import Path
+
+import numpy as np
+from matplotlib.figure import Figure
+
+from .atomic import atomic_write
+from .deafferented import DEFAULT_THRESHOLD
+from .events import all_intervals
+from .run_dir import Run
+
+#: Row order from top to bottom.
+FOOTFALL_ORDER: tuple[str, ...] = ("FR", "MR", "HR", "FL", "ML", "HL")
+#: File formats written for every plot.
+FORMATS: tuple[str, ...] = ("png", "svg")
+
+
+def _row_order(legs: Sequence[str]) -> list[int]:
+    known = [list(legs).index(leg) for leg in FOOTFALL_ORDER if leg in legs]
+    return known + [i for i, leg in enumerate(legs) if leg not in FOOTFALL_ORDER]
+
+
+def bar_figure(
+    t: np.ndarray,
+    active: np.ndarray,
+    legs: Sequence[str],
+    title: str = "",
+    t_range: tuple[float, float] | None = None,
+    t_mark: float | None = None,
+) -> Figure:
+    """Figure with one row of black bars per leg for ``active`` [T, n_legs].
+
+    ``t_mark`` draws a dashed grey line, e.g. where the analysis window starts.
+    """
+    dt = float(np.median(np.diff(t))) if t.size > 1 else 1.0
+    order = _row_order(legs)
+    fig = Figure(figsize=(10.0, 0.35 * len(order) + 1.0), dpi=120)
+    ax = fig.add_subplot()
+    for row, li in enumerate(order):
+        starts, ends = all_intervals(active[:, li])
+        bars = [
+            (float(t[s]), float(t[e - 1] - t[s] + dt)) for s, e in zip(starts, ends, strict=True)
+        ]
+        ax.broken_barh(bars, (row - 0.4, 0.8), facecolors="black", edgecolors="none")
+    if t_mark is not None:
+        ax.axvline(t_mark, color="0.5", linestyle="--", linewidth=0.8)
+    ax.set_yticks(range(len(order)), [legs[i] for i in order])
+    ax.set_ylim(len(order) - 0.5, -0.5)
+    ax.set_xlim(*(t_range or (float(t[0]), float(t[-1] + dt))))
+    ax.set_xlabel("time (s)")
+    for side in ("top", "right"):
+        ax.spines[side].set_visible(False)
+    if title:
+        ax.set_title(title)
+    fig.tight_layout()
+    return fig
+
+
+def save_figure(fig: Figure, path_stem: str | Path) -> list[Path]:
+    """Write ``<stem>.png`` and ``<stem>.svg`` atomically; return the paths."""
+    stem = Path(path_stem)
+    written = []
+    for fmt in FORMATS:
+        target = stem.with_name(f"{stem.name}.{fmt}")
+        written.append(atomic_write(target, lambda fh, fmt=fmt: fig.savefig(fh, format=fmt)))
+    return written
+
+
+def footfall(
+    run: Run,
+    path_stem: str | Path,
+    t_range: tuple[float, float] | None = None,
+    t_mark: float | None = None,
+) -> list[Path]:
+    """Footfall diagram of the run's swing phases (black = swing)."""
+    swing = run.get("swing")
+    if swing is None:
+        raise ValueError(f"{run.path}: run has no 'swing' array to plot")
+    fig = bar_figure(run.t, swing, run.legs, "swing (black)", t_range, t_mark)
+    return save_figure(fig, path_stem)
+
+
+def motor_bursts(
+    run: Run,
+    path_stem: str | Path,
+    channel: str = "depressor",
+    threshold: float = DEFAULT_THRESHOLD,
+    t_range: tuple[float, float] | None = None,
+    t_mark: float | None = None,
+) -> list[Path]:
+    """Footfall-style diagram of one motor-neuron channel (black = value > threshold)."""
+    mn = run.get("mn")
+    if mn is None:
+        raise ValueError(f"{run.path}: run has no 'mn' array to plot")
+    active = mn[:, :, run.channel_index(channel)] > threshold
+    fig = bar_figure(
+        run.t, active, run.legs, f"{channel} motor neurons active (black)", t_range, t_mark
+    )
+    return save_figure(fig, path_stem)

@@ -1,0 +1,139 @@
+"""Run summary: choose the applicable metrics, write summary.json and plots.
+
+Sections are included by what the trace actually contains, so the same entry
+point serves walking and deafferented runs:
+
+* ``gait`` whenever ``swing`` has any swing sample,
+* ``body`` when the body moved or touched the ground (not a frozen run),
+* ``deafferented`` whenever ``mn`` is recorded.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import sys
+from dataclasses import asdict
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from .atomic import atomic_write_text
+from .body import DEFAULT_FALL_CRITERIA, FallCriteria, body_metrics
+from .deafferented import (
+    DEFAULT_IN_PHASE_TOLERANCE,
+    DEFAULT_THRESHOLD,
+    deafferented_metrics,
+)
+from .gait import DEFAULT_GAIT_TOLERANCES, GaitTolerances, gait_metrics
+from .plots import footfall, motor_bursts
+from .run_dir import SUMMARY_NAME, Run, load_run
+from .window import analysis_window
+
+#: Version tag of the summary.json layout.
+SCHEMA = "nwn.analysis.summary/1"
+#: Stems of the plots written by :func:`analyze`.
+FOOTFALL_STEM = "footfall"
+MOTOR_BURSTS_STEM = "motor_bursts"
+
+
+def jsonable(obj: Any) -> Any:
+    """Plain-JSON copy of ``obj``: numpy → Python, NaN/inf → None, tuples → lists."""
+    if isinstance(obj, dict):
+        return {str(k): jsonable(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [jsonable(v) for v in obj]
+    if isinstance(obj, np.ndarray):
+        return jsonable(obj.tolist())
+    if isinstance(obj, (bool, np.bool_)):
+        return bool(obj)
+    if isinstance(obj, (int, np.integer)):
+        return int(obj)
+    if isinstance(obj, (float, np.floating)):
+        return float(obj) if math.isfinite(obj) else None
+    if isinstance(obj, Path):
+        return str(obj)
+    return obj
+
+
+def _run_info(run: Run) -> dict[str, Any]:
+    info: dict[str, Any] = {
+        "path": str(run.path),
+        "n_samples": run.n_samples,
+        "dt": run.dt,
+        "duration": run.duration,
+        "legs": list(run.legs),
+    }
+    for key in ("seed", "circuit_hash", "hash"):
+        if key in run.manifest:
+            info[key] = run.manifest[key]
+    return info
+
+
+def summarize(
+    run: Run,
+    *,
+    t_start: float | None = None,
+    gait_tolerances: GaitTolerances = DEFAULT_GAIT_TOLERANCES,
+    fall_criteria: FallCriteria = DEFAULT_FALL_CRITERIA,
+    mn_threshold: float = DEFAULT_THRESHOLD,
+    in_phase_tolerance: float = DEFAULT_IN_PHASE_TOLERANCE,
+) -> dict[str, Any]:
+    """JSON-serialisable summary of one run over the analysis window.
+
+    ``t_start`` is an absolute time in s (default: :func:`analysis.window.default_t_start`).
+    """
+    win = analysis_window(run.t, t_start)
+    sl = win.slice
+    t = run.t[sl]
+    swing = run.get("swing")
+    mn = run.get("mn")
+    pos = run.get("body_pos")
+    walking = run.has_body_motion and pos is not None
+    out: dict[str, Any] = {
+        "schema": SCHEMA,
+        "kind": "walking" if walking else ("deafferented" if mn is not None else "unknown"),
+        "run": _run_info(run),
+        "window": {"t_start": win.t_start, "t_end": win.t_end, "n_samples": win.stop - win.start},
+    }
+    if swing is not None and swing.any():
+        out["gait"] = gait_metrics(swing[sl], t, run.legs, gait_tolerances)
+    if walking:
+        rpy = run.get("body_rpy")
+        body = body_metrics(t, pos[sl], None if rpy is None else rpy[sl], fall_criteria)
+        out["body"] = {**body.to_dict(), "fall_criteria": asdict(fall_criteria)}
+    if mn is not None:
+        report = deafferented_metrics(mn[sl], t, run.legs, run.mn_channels, threshold=mn_threshold)
+        out["deafferented"] = report.to_dict(in_phase_tolerance)
+    return jsonable(out)
+
+
+def write_summary(summary: dict[str, Any], run_dir: str | Path) -> Path:
+    """Write ``summary.json`` atomically (strict JSON: no NaN tokens)."""
+    text = json.dumps(jsonable(summary), indent=2, allow_nan=False) + "\n"
+    return atomic_write_text(Path(run_dir) / SUMMARY_NAME, text)
+
+
+def analyze(
+    path: str | Path, *, t_start: float | None = None, quiet: bool = False
+) -> dict[str, Any]:
+    """Summarise the run in ``path``, write plots and summary.json there, return the summary.
+
+    summary.json is written last, so its presence means the plots are complete.
+    Plots show the whole run with a dashed line at the analysis-window start.
+    Unless ``quiet``, the written files are listed on stderr.
+    """
+    run = load_run(path)
+    summary = summarize(run, t_start=t_start)
+    written: list[Path] = []
+    mark = summary["window"]["t_start"]
+    if run.get("swing") is not None:
+        written += footfall(run, run.path / FOOTFALL_STEM, t_mark=mark)
+    if run.get("mn") is not None:
+        written += motor_bursts(run, run.path / MOTOR_BURSTS_STEM, t_mark=mark)
+    summary["files"] = [p.name for p in written] + [SUMMARY_NAME]
+    written.append(write_summary(summary, run.path))
+    if not quiet:
+        print(f"analysis: wrote {', '.join(str(p) for p in written)}", file=sys.stderr)
+    return summary

@@ -1,0 +1,571 @@
+"""Diagrams of the flattened circuit graph: DOT, GraphML, SVG and PNG.
+
+Everything here reads the graph of :func:`nwn_dsl.circuit_graph` (see :mod:`nwn_dsl.graph`),
+so a diagram always shows exactly what the compiler runs. Colours follow Fig. 2 of the
+neuroWalknet paper: swing/sensory green, stance blue, output red, rules brown, rule 5 ochre,
+motivation grey, central units white, rule P light yellow, SRP pink. A unit's own ``colour``
+wins; otherwise the colour is inferred from its ``group`` name.
+
+SVG/PNG use Graphviz ``dot`` when it is installed and a built-in matplotlib layout (units
+boxed by group, boxes shelf-packed in declaration order) when it is not, so diagrams work on
+machines without Graphviz.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import re
+import shutil
+import subprocess
+from pathlib import Path
+from typing import Any, Iterable, NamedTuple
+
+import networkx as nx
+
+from . import expr as ex
+from .errors import suggest
+
+FORMATS = ("dot", "graphml", "svg", "png")
+RENDERERS = ("auto", "graphviz", "matplotlib")
+DOT_TIMEOUT = 300.0
+
+PALETTE = {
+    "green": "#7ccf7c",
+    "blue": "#7fb2e5",
+    "red": "#e57373",
+    "brown": "#b5835a",
+    "ochre": "#d8a531",
+    "grey": "#b0b0b0",
+    "gray": "#b0b0b0",
+    "white": "#ffffff",
+    "lightyellow": "#fff5b0",
+    "yellow": "#fff5b0",
+    "pink": "#f4b6c8",
+    "black": "#404040",
+}
+INJECTION_COLOUR = "#8b4513"
+SHAPES = {"leaky": "ellipse", "bandpass": "doublecircle", "input": "box", "population": "box",
+          "constant": "diamond"}
+_HEX = re.compile(r"^#[0-9a-fA-F]{6}$")
+
+
+class Exported(NamedTuple):
+    """Where :func:`export` wrote the diagram and what produced it."""
+
+    path: Path
+    renderer: str  # "dot", "graphml", "graphviz" or "matplotlib"
+
+
+# ---------------------------------------------------------------- selection
+
+
+def select(G: nx.MultiDiGraph, module: str | None = None, instance: str | None = None) -> nx.MultiDiGraph:
+    """The subgraph of one instance (with the global units it touches), of a module's first
+    instance, or the whole graph; a diagram of one leg is what people usually want to read."""
+    if module is not None and instance is not None:
+        raise ValueError("select either a module or an instance, not both")
+    instances: dict[str, str] = G.graph.get("instances", {})
+    if module is not None:
+        instance = _first_instance(G, module)
+    if instance is None:
+        return G
+    if instance not in instances:
+        raise ValueError(f"no instance '{instance}'{suggest(instance, instances)}; "
+                         f"instances: {', '.join(instances) or '(none)'}")
+    own = {n for n, d in G.nodes(data=True) if d.get("instance") == instance}
+    touched = {m for n in own for m in nx.all_neighbors(G, n) if G.nodes[m].get("instance") == ""}
+    sub = G.subgraph(own | touched).copy()
+    sub.graph["selection"] = f"instance {instance} (module {instances[instance]})"
+    return sub
+
+
+def _first_instance(G: nx.MultiDiGraph, module: str) -> str:
+    instances: dict[str, str] = G.graph.get("instances", {})
+    modules = list(G.graph.get("modules", {})) or sorted(set(instances.values()))
+    if module not in modules:
+        raise ValueError(f"no module '{module}'{suggest(module, modules)}; modules: {', '.join(modules)}")
+    for name, mod in instances.items():
+        if mod == module:
+            return name
+    raise ValueError(f"module '{module}' has no instances, so it has no units to draw")
+
+
+# ---------------------------------------------------------------- colours and labels
+
+
+def node_colour(attrs: dict) -> str:
+    """The fill colour ("#rrggbb") of a unit: its ``colour`` attribute, else a guess from its group."""
+    colour = _resolve_colour(attrs.get("colour") or "")
+    return colour or group_colour(attrs.get("group") or "")
+
+
+def group_colour(group: str) -> str:
+    """Fig. 2 colour for a functional group name, white (a central unit) when nothing matches."""
+    low = group.lower()
+    tokens = [t for t in re.split(r"[^a-z0-9]+", low) if t]
+    joined = "".join(tokens)
+    if "rule5" in joined:
+        return PALETTE["ochre"]
+    if "rulep" in joined:
+        return PALETTE["lightyellow"]
+    if any(t.startswith("srp") for t in tokens):
+        return PALETTE["pink"]
+    if any(t.startswith("rule") for t in tokens):
+        return PALETTE["brown"]
+    if "swing" in joined or any(t.startswith("sens") for t in tokens):
+        return PALETTE["green"]
+    if "stance" in joined:
+        return PALETTE["blue"]
+    if any(t in ("mn", "mns", "output", "outputs", "motoneuron", "motoneurons") for t in tokens):
+        return PALETTE["red"]
+    if any(t.startswith("motiv") for t in tokens):
+        return PALETTE["grey"]
+    return PALETTE["white"]
+
+
+def _resolve_colour(colour: str) -> str:
+    """A "#rrggbb" for a colour name or hex string, "" when it is not a colour (then we guess)."""
+    key = colour.strip().lower().replace(" ", "").replace("_", "")
+    if not key:
+        return ""
+    if key in PALETTE:
+        return PALETTE[key]
+    if _HEX.match(key):
+        return key
+    from matplotlib import colors
+
+    return colors.to_hex(key) if colors.is_color_like(key) else ""
+
+
+def node_label(attrs: dict, name: str) -> str:
+    """The unit's label, with its reference number (the paper's numbering) when it has one."""
+    label = str(attrs.get("label") or attrs.get("local") or name)
+    ref = attrs.get("ref")
+    return f"{label}\n({ref})" if ref is not None else label
+
+
+def edge_label(attrs: dict) -> str:
+    """Weight to 4 significant digits, the expression of a modulated weight, or the injection gain."""
+    if attrs.get("kind") == "injection":
+        return f"{attrs.get('rule', '')} ×{_number(attrs.get('gain'))}"
+    if attrs.get("modulated"):
+        return str(attrs.get("weight_text") or "")
+    return _number(attrs.get("weight"))
+
+
+def _number(value: Any) -> str:
+    return f"{value:.4g}" if isinstance(value, (int, float)) else ""
+
+
+def _group_title(instance: str, group: str) -> str:
+    return " · ".join(p for p in (instance or "global", group or "ungrouped") if p)
+
+
+# ---------------------------------------------------------------- DOT
+
+
+def dot_quote(text: Any) -> str:
+    """A DOT double-quoted string; backslashes and quotes escaped, newlines as centred line breaks."""
+    s = str(text).replace("\\", "\\\\").replace('"', '\\"')
+    return '"' + s.replace("\r\n", "\n").replace("\n", "\\n") + '"'
+
+
+def _dot_attrs(attrs: dict[str, Any]) -> str:
+    return "[" + ", ".join(f"{k}={dot_quote(v)}" for k, v in attrs.items()) + "]"
+
+
+def _clusters(G: nx.MultiDiGraph) -> dict[str, dict[str, list[str]]]:
+    """instance → group → node names, in declaration order."""
+    result: dict[str, dict[str, list[str]]] = {}
+    for name, d in G.nodes(data=True):
+        result.setdefault(d.get("instance") or "", {}).setdefault(d.get("group") or "", []).append(name)
+    return result
+
+
+def _dot_node(name: str, d: dict) -> str:
+    kind = d.get("kind", "leaky")
+    attrs: dict[str, Any] = {"label": node_label(d, name), "shape": SHAPES.get(kind, "ellipse"),
+                             "fillcolor": node_colour(d),
+                             "tooltip": "\n".join(p for p in (name, d.get("doc") or "", d.get("loc") or "") if p)}
+    if kind == "population":
+        attrs.update(fontsize="7", width="0.3", height="0.2", margin="0.02")
+    return f"{dot_quote(name)} {_dot_attrs(attrs)};"
+
+
+def _dot_edge(u: str, v: str, d: dict) -> str:
+    attrs: dict[str, Any] = {"label": edge_label(d)}
+    if d.get("kind") == "injection":
+        attrs.update(style="dashed", color=INJECTION_COLOUR, fontcolor=INJECTION_COLOUR, arrowhead="vee")
+    elif d.get("sign") == "inhibitory":
+        attrs.update(arrowhead="dot")
+    else:
+        attrs.update(arrowhead="onormal")
+    if d.get("modulated"):
+        attrs["style"] = "bold"
+    if d.get("twin_copy"):
+        attrs.update(color="gray55", fontcolor="gray55")
+    return f"{dot_quote(u)} -> {dot_quote(v)} {_dot_attrs(attrs)};"
+
+
+def to_dot(G: nx.MultiDiGraph) -> str:
+    """Graphviz DOT text: clusters per group (inside clusters per instance when several instances
+    are drawn), inhibitory edges ending in dots, excitatory in open triangles, injections dashed."""
+    title = G.graph.get("name") or "circuit"
+    if G.graph.get("selection"):
+        title += f" — {G.graph['selection']}"
+    lines = [f"digraph {dot_quote(G.graph.get('name') or 'circuit')} {{",
+             f"  graph {_dot_attrs({'label': title, 'labelloc': 't', 'rankdir': 'LR', 'fontname': 'Helvetica', 'compound': 'true'})};",
+             f"  node {_dot_attrs({'style': 'filled', 'fontname': 'Helvetica', 'fontsize': '9'})};",
+             f"  edge {_dot_attrs({'fontname': 'Helvetica', 'fontsize': '7', 'arrowsize': '0.6'})};"]
+    clusters = _clusters(G)
+    per_instance = sum(1 for inst in clusters if inst) > 1
+    counter = 0
+    for instance, groups in clusters.items():
+        indent = "  "
+        if per_instance and instance:
+            lines.append(f"  subgraph {dot_quote(f'cluster_{counter}')} {{")
+            lines.append(f"    label={dot_quote(instance)}; style=rounded; color=gray40;")
+            counter += 1
+            indent = "    "
+        for group, names in groups.items():
+            if group:
+                lines.append(f"{indent}subgraph {dot_quote(f'cluster_{counter}')} {{")
+                lines.append(f"{indent}  label={dot_quote(group)}; style=\"rounded,filled\"; fillcolor=gray97; "
+                             "color=gray70;")
+                counter += 1
+            inner = indent + ("  " if group else "")
+            lines.extend(inner + _dot_node(n, G.nodes[n]) for n in names)
+            if group:
+                lines.append(f"{indent}}}")
+        if indent != "  ":
+            lines.append("  }")
+    lines.extend("  " + _dot_edge(u, v, d) for u, v, d in G.edges(data=True))
+    lines.append("}")
+    return "\n".join(lines) + "\n"
+
+
+# ---------------------------------------------------------------- GraphML
+
+
+def _plain(value: Any) -> Any:
+    """A JSON-compatible form of graph data (expressions become their text)."""
+    if isinstance(value, ex.Node):
+        return ex.to_text(value)
+    if isinstance(value, dict):
+        return {str(k): _plain(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple, set)):
+        return [_plain(v) for v in value]
+    if value is None or isinstance(value, (bool, int, float, str)):
+        return value
+    return str(value)
+
+
+def _scalar(value: Any) -> Any:
+    if isinstance(value, (bool, int, float, str)):
+        return value
+    if isinstance(value, ex.Node):
+        return ex.to_text(value)
+    return json.dumps(_plain(value))
+
+
+def _column_types(rows: Iterable[dict]) -> dict[str, type]:
+    """One GraphML type per attribute name, so that every tool sees a single key per name."""
+    seen: dict[str, set[type]] = {}
+    for row in rows:
+        for k, v in row.items():
+            if v is not None:
+                seen.setdefault(k, set()).add(type(_scalar(v)))
+    types: dict[str, type] = {}
+    for k, ts in seen.items():
+        if ts == {bool}:
+            types[k] = bool
+        elif ts <= {int}:
+            types[k] = int
+        elif ts <= {int, float}:
+            types[k] = float
+        else:
+            types[k] = str
+    return types
+
+
+def _convert_row(row: dict, types: dict[str, type]) -> dict:
+    """Typed values; None is "" in text columns and left out (GraphML's missing value) otherwise."""
+    out: dict[str, Any] = {}
+    for k, t in types.items():
+        v = row.get(k)
+        if v is None:
+            if t is str and k in row:
+                out[k] = ""
+            continue
+        v = _scalar(v)
+        out[k] = v if t is not str else (v if isinstance(v, str) else str(v))
+        if t is float:
+            out[k] = float(v)
+    return out
+
+
+def graphml_graph(G: nx.MultiDiGraph) -> nx.MultiDiGraph:
+    """A copy of ``G`` whose every attribute is a GraphML scalar; compound graph data become
+    JSON strings and ``statements`` (Python objects of the compiler) are dropped."""
+    H = nx.MultiDiGraph()
+    node_types = _column_types(d for _, d in G.nodes(data=True))
+    for n, d in G.nodes(data=True):
+        H.add_node(n, **_convert_row(d, node_types))
+    edge_types = _column_types(d for _, _, d in G.edges(data=True))
+    for u, v, k, d in G.edges(keys=True, data=True):
+        H.add_edge(u, v, key=k, **_convert_row(d, edge_types))
+    for k, v in G.graph.items():
+        if k != "statements" and v is not None:
+            H.graph[k] = _scalar(v)
+    return H
+
+
+def to_graphml(G: nx.MultiDiGraph, path: str | Path) -> Path:
+    """Write GraphML (for yEd, Gephi, Cytoscape) via :func:`networkx.write_graphml`."""
+    path = Path(path)
+    nx.write_graphml(graphml_graph(G), path)
+    return path
+
+
+# ---------------------------------------------------------------- rendering
+
+
+def render(G: nx.MultiDiGraph, path: str | Path, fmt: str = "svg", renderer: str = "auto") -> str:
+    """Draw ``G`` as SVG or PNG; returns "graphviz" or "matplotlib" (whichever drew it).
+
+    ``auto`` uses Graphviz when ``dot`` is on PATH and falls back to matplotlib if it fails.
+    """
+    if fmt not in ("svg", "png"):
+        raise ValueError(f"render format must be svg or png, got '{fmt}'{suggest(fmt, ('svg', 'png'))}")
+    if renderer not in RENDERERS:
+        raise ValueError(f"unknown renderer '{renderer}'{suggest(renderer, RENDERERS)}; use {', '.join(RENDERERS)}")
+    path = Path(path)
+    if renderer in ("auto", "graphviz"):
+        dot = shutil.which("dot")
+        if dot is None and renderer == "graphviz":
+            raise RuntimeError("the Graphviz renderer needs the 'dot' program (e.g. apt-get install graphviz)")
+        if dot is not None:
+            try:
+                render_graphviz(G, path, fmt, dot)
+                return "graphviz"
+            except (subprocess.SubprocessError, OSError):
+                if renderer == "graphviz":
+                    raise
+    render_matplotlib(G, path, fmt)
+    return "matplotlib"
+
+
+def render_graphviz(G: nx.MultiDiGraph, path: Path, fmt: str, dot: str = "dot") -> None:
+    """Run ``dot`` on :func:`to_dot` text; a timeout keeps a huge graph from hanging the CLI."""
+    subprocess.run([dot, f"-T{fmt}", "-o", str(path)], input=to_dot(G).encode(), check=True,
+                   capture_output=True, timeout=DOT_TIMEOUT)
+
+
+class _Box(NamedTuple):
+    key: tuple[str, str]
+    names: list[str]
+    cols: int
+    rows: int
+    x: float
+    y: float  # top edge; y grows downwards in layout units, flipped when drawn
+
+
+_PAD = 0.5
+_TITLE = 0.7
+
+
+def _box_shape(n: int) -> tuple[int, int]:
+    cols = max(1, math.ceil(math.sqrt(n * 1.6)))
+    return cols, math.ceil(n / cols)
+
+
+def layout_boxes(G: nx.MultiDiGraph) -> tuple[list[_Box], float, float]:
+    """Group boxes shelf-packed in declaration order into a roughly 4:3 area (layout units are
+    node cells); returns the boxes and the total width and height."""
+    groups: dict[tuple[str, str], list[str]] = {}
+    for name, d in G.nodes(data=True):
+        groups.setdefault((d.get("instance") or "", d.get("group") or ""), []).append(name)
+    shapes = {key: _box_shape(len(names)) for key, names in groups.items()}
+    area = sum((c + 2 * _PAD) * (r + 2 * _PAD + _TITLE) for c, r in shapes.values())
+    widest = max((c + 2 * _PAD for c, _ in shapes.values()), default=1.0)
+    target = max(widest, math.sqrt(area * 4 / 3) * 1.05)
+    boxes, x, y, shelf, width = [], 0.0, 0.0, 0.0, 0.0
+    for key, names in groups.items():
+        cols, rows = shapes[key]
+        w, h = cols + 2 * _PAD, rows + 2 * _PAD + _TITLE
+        if x > 0 and x + w > target:
+            x, y, shelf = 0.0, y + shelf + _PAD, 0.0
+        boxes.append(_Box(key, names, cols, rows, x, y))
+        x, shelf, width = x + w + _PAD, max(shelf, h), max(width, x + w)
+    return boxes, max(width, 1.0), max(y + shelf, 1.0)
+
+
+def node_positions(boxes: list[_Box]) -> dict[str, tuple[float, float]]:
+    """Cell centres of every node (y downwards), row by row inside its group box."""
+    pos = {}
+    for b in boxes:
+        for i, name in enumerate(b.names):
+            r, c = divmod(i, b.cols)
+            pos[name] = (b.x + _PAD + c + 0.5, b.y + _PAD + _TITLE + r + 0.5)
+    return pos
+
+
+def render_matplotlib(G: nx.MultiDiGraph, path: str | Path, fmt: str = "svg") -> None:
+    """The Graphviz-free diagram: boxes per group, Fig. 2 colours, triangle/dot arrowheads."""
+    import matplotlib
+
+    matplotlib.use("Agg", force=False)
+    import matplotlib.pyplot as plt
+
+    boxes, width, height = layout_boxes(G)
+    pos = {n: (x, height - y) for n, (x, y) in node_positions(boxes).items()}
+    scale = max(1.0, min(2.5, math.sqrt(G.number_of_nodes() / 300)))
+    fig_w, fig_h = 24 * scale, 18 * scale
+    fig = plt.figure(figsize=(fig_w, fig_h))
+    ax = fig.add_axes((0.01, 0.01, 0.98, 0.95))
+    ax.set_xlim(-_PAD, width + _PAD)
+    ax.set_ylim(-_PAD, height + _PAD)
+    ax.set_aspect("equal", adjustable="box")
+    ax.axis("off")
+    unit_pts = min(fig_w * 0.98 / (width + 2 * _PAD), fig_h * 0.95 / (height + 2 * _PAD)) * 72
+    font = max(1.5, min(7.0, 0.075 * unit_pts))
+    _draw_boxes(ax, boxes, height, font)
+    _draw_edges(ax, G, pos, radius=0.2, unit_pts=unit_pts)
+    _draw_nodes(ax, G, pos, unit_pts, font)
+    _draw_legend(fig, font)
+    title = G.graph.get("name") or "circuit"
+    if G.graph.get("selection"):
+        title += f" — {G.graph['selection']}"
+    fig.suptitle(f"{title}  ({G.number_of_nodes()} units, {G.number_of_edges()} connections)",
+                 fontsize=font * 2, y=0.99)
+    fig.savefig(path, format=fmt, dpi=150 if scale == 1.0 else 100)
+    plt.close(fig)
+
+
+def _draw_boxes(ax, boxes: list[_Box], height: float, font: float) -> None:
+    from matplotlib.patches import FancyBboxPatch
+
+    for b in boxes:
+        w, h = b.cols + 2 * _PAD, b.rows + 2 * _PAD + _TITLE
+        top = height - b.y
+        ax.add_patch(FancyBboxPatch((b.x + 0.1, top - h + 0.1), w - 0.2, h - 0.2, boxstyle="round,pad=0.05",
+                                    facecolor="#f6f6f6", edgecolor="#9a9a9a", linewidth=0.6, zorder=0))
+        ax.text(b.x + w / 2, top - _PAD * 0.6, _group_title(*b.key), ha="center", va="center",
+                fontsize=font * 1.15, fontweight="bold", zorder=1)
+
+
+def _edge_geometry(p: tuple[float, float], q: tuple[float, float], radius: float):
+    """Start, end and unit direction of an edge trimmed to the node rims and shifted a little to
+    the right of its direction, so that a -> b and b -> a stay apart."""
+    dx, dy = q[0] - p[0], q[1] - p[1]
+    length = math.hypot(dx, dy) or 1.0
+    ux, uy = dx / length, dy / length
+    ox, oy = uy * 0.05, -ux * 0.05
+    start = (p[0] + ux * radius + ox, p[1] + uy * radius + oy)
+    end = (q[0] - ux * radius + ox, q[1] - uy * radius + oy)
+    return start, end, (ux, uy)
+
+
+def _draw_edges(ax, G: nx.MultiDiGraph, pos: dict, radius: float, unit_pts: float) -> None:
+    from matplotlib.collections import LineCollection, PolyCollection
+
+    styles = {"excitatory": ([], "#303030", "solid"), "inhibitory": ([], "black", "solid"),
+              "injection": ([], INJECTION_COLOUR, "dashed")}
+    triangles, dots, loops = [], [], []
+    for u, v, d in G.edges(data=True):
+        if u == v:
+            loops.append(pos[u])
+            continue
+        start, end, (ux, uy) = _edge_geometry(pos[u], pos[v], radius)
+        kind = "injection" if d.get("kind") == "injection" else ("inhibitory" if d.get("sign") == "inhibitory"
+                                                                  else "excitatory")
+        styles[kind][0].append((start, end))
+        if kind == "inhibitory":
+            dots.append(end)
+        else:
+            base = (end[0] - ux * 0.16, end[1] - uy * 0.16)
+            px, py = -uy * 0.07, ux * 0.07
+            triangles.append((end, (base[0] + px, base[1] + py), (base[0] - px, base[1] - py)))
+    line_width = max(0.15, min(0.6, unit_pts / 250))
+    for segments, colour, style in styles.values():
+        if segments:
+            ax.add_collection(LineCollection(segments, colors=colour, linewidths=line_width, linestyles=style,
+                                             alpha=0.55, zorder=2))
+    if triangles:
+        ax.add_collection(PolyCollection(triangles, facecolors="white", edgecolors="#202020",
+                                         linewidths=line_width, zorder=3))
+    if dots:
+        xs, ys = zip(*dots)
+        ax.scatter(xs, ys, s=(0.09 * unit_pts) ** 2, c="black", linewidths=0, zorder=3)
+    if loops:
+        xs, ys = zip(*loops)
+        ax.scatter(xs, [y + radius for y in ys], s=(0.18 * unit_pts) ** 2, facecolors="none",
+                   edgecolors="#303030", linewidths=line_width, zorder=3)
+
+
+_MARKERS = {"leaky": ("o", 0.4), "bandpass": ("o", 0.4), "input": ("s", 0.36), "population": ("s", 0.22),
+            "constant": ("D", 0.3)}
+
+
+def _draw_nodes(ax, G: nx.MultiDiGraph, pos: dict, unit_pts: float, font: float) -> None:
+    by_marker: dict[tuple[str, float], tuple[list, list, list]] = {}
+    for name, d in G.nodes(data=True):
+        marker = _MARKERS.get(d.get("kind", "leaky"), ("o", 0.4))
+        xs, ys, colours = by_marker.setdefault(marker, ([], [], []))
+        x, y = pos[name]
+        xs.append(x)
+        ys.append(y)
+        colours.append(node_colour(d))
+        if d.get("kind") == "bandpass":
+            ax.scatter([x], [y], s=(0.5 * unit_pts) ** 2, facecolors="none", edgecolors="black",
+                       linewidths=0.5, zorder=4)
+        ref = d.get("ref")
+        if ref is not None:
+            ax.text(x, y, str(ref), ha="center", va="center", fontsize=font * 0.8, zorder=6)
+        label = str(d.get("label") or d.get("local") or name)
+        ax.text(x, y - 0.27, label, ha="center", va="top", fontsize=font, zorder=6, wrap=False,
+                clip_on=True)
+    for (marker, size), (xs, ys, colours) in by_marker.items():
+        ax.scatter(xs, ys, s=(size * unit_pts) ** 2, marker=marker, c=colours, edgecolors="black",
+                   linewidths=0.5, zorder=5)
+
+
+def _draw_legend(fig, font: float) -> None:
+    from matplotlib.lines import Line2D
+    from matplotlib.patches import Patch
+
+    meaning = [("swing / sensory", "green"), ("stance", "blue"), ("output", "red"), ("rules", "brown"),
+               ("rule 5", "ochre"), ("rule P", "lightyellow"), ("SRP", "pink"), ("motivation", "grey"),
+               ("central", "white")]
+    handles: list = [Patch(facecolor=PALETTE[c], edgecolor="black", label=t) for t, c in meaning]
+    handles += [Line2D([], [], color="#303030", marker=">", markerfacecolor="white", label="excitatory"),
+                Line2D([], [], color="black", marker="o", markersize=3, label="inhibitory"),
+                Line2D([], [], color=INJECTION_COLOUR, linestyle="--", label="injection")]
+    fig.legend(handles=handles, loc="lower right", fontsize=font * 1.2, frameon=True, ncol=2)
+
+
+# ---------------------------------------------------------------- convenience
+
+
+def export(path_or_graph: str | Path | nx.MultiDiGraph, out: str | Path, fmt: str, module: str | None = None,
+           instance: str | None = None, overlays: Iterable[str | Path] = (), renderer: str = "auto") -> Exported:
+    """``nwn diagram``: load (or take) a circuit graph, select a part, write it in ``fmt``."""
+    if fmt not in FORMATS:
+        raise ValueError(f"unknown diagram format '{fmt}'{suggest(fmt, FORMATS)}; use {', '.join(FORMATS)}")
+    if isinstance(path_or_graph, nx.Graph):
+        if tuple(overlays):
+            raise ValueError("overlays apply to a circuit file, not to an already built graph")
+        G = path_or_graph
+    else:
+        from .api import circuit_graph
+
+        G = circuit_graph(path_or_graph, overlays)
+    G = select(G, module=module, instance=instance)
+    out = Path(out)
+    if fmt == "dot":
+        out.write_text(to_dot(G), encoding="utf-8")
+        return Exported(out, "dot")
+    if fmt == "graphml":
+        return Exported(to_graphml(G, out), "graphml")
+    return Exported(out, render(G, out, fmt, renderer))

@@ -1,0 +1,80 @@
+"""Errors of the circuit language: every one names a file, line and column."""
+
+from __future__ import annotations
+
+import difflib
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Iterable
+
+
+@dataclass(frozen=True)
+class Location:
+    """A place in a source file (1-based line and column)."""
+
+    file: str
+    line: int = 0
+    column: int = 0
+
+    def __str__(self) -> str:
+        if self.line:
+            return f"{self.file}:{self.line}:{self.column}"
+        return self.file
+
+
+UNKNOWN = Location("<unknown>")
+
+
+def display_path(path: str | Path) -> str:
+    """A path relative to the working directory when possible, for readable messages."""
+    p = Path(path)
+    try:
+        return str(p.resolve().relative_to(Path.cwd().resolve()))
+    except ValueError:
+        return str(p)
+
+
+@dataclass(frozen=True)
+class Problem:
+    """One validation problem at one place."""
+
+    location: Location
+    message: str
+
+    def __str__(self) -> str:
+        return f"{self.location}: {self.message}"
+
+
+class CircuitError(Exception):
+    """One or more problems in circuit input; ``str()`` lists them, one per line."""
+
+    def __init__(self, problems: Iterable[Problem] | Problem | str, location: Location | None = None):
+        if isinstance(problems, str):
+            problems = [Problem(location or UNKNOWN, problems)]
+        elif isinstance(problems, Problem):
+            problems = [problems]
+        self.problems: list[Problem] = list(problems)
+        super().__init__("\n".join(str(p) for p in self.problems))
+
+
+def suggest(name: str, candidates: Iterable[str]) -> str:
+    """A ``" (did you mean 'x'?)"`` suffix for a misspelt name, or an empty string."""
+    matches = difflib.get_close_matches(name, list(candidates), n=1, cutoff=0.6)
+    return f" (did you mean '{matches[0]}'?)" if matches else ""
+
+
+class ProblemList:
+    """Collects problems so that one run reports all of them, not just the first."""
+
+    def __init__(self) -> None:
+        self.problems: list[Problem] = []
+
+    def add(self, location: Location | None, message: str) -> None:
+        self.problems.append(Problem(location or UNKNOWN, message))
+
+    def raise_if_any(self) -> None:
+        if self.problems:
+            raise CircuitError(self.problems)
+
+    def __bool__(self) -> bool:
+        return bool(self.problems)

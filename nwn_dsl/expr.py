@@ -1,0 +1,506 @@
+"""The small, safe expression grammar of circuits.
+
+Expressions are parsed once into a tiny AST (numbers, names, operators, a fixed set of
+functions). Nothing is ever passed to ``eval``. The AST is folded to constants where it
+depends only on parameters, compiled to engine bytecode elsewhere, and can be evaluated
+with numpy for analysis and for the naive reference engine.
+
+Operators associate to the left and are evaluated in the order written, so the floating
+point result of ``a * b * c`` is ``(a * b) * c`` everywhere.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from dataclasses import dataclass
+from typing import Callable, Mapping, Union
+
+import numpy as np
+
+
+class ExpressionError(ValueError):
+    """A syntax or name error inside one expression; ``offset`` is the character position."""
+
+    def __init__(self, message: str, offset: int = 0):
+        super().__init__(message)
+        self.offset = offset
+
+
+# ----------------------------------------------------------------------------- AST
+
+
+@dataclass(frozen=True)
+class Num:
+    value: float
+    pos: int = 0
+
+
+@dataclass(frozen=True)
+class Name:
+    id: str
+    pos: int = 0
+
+
+@dataclass(frozen=True)
+class Unary:
+    op: str  # "neg" | "not"
+    operand: "Node"
+    pos: int = 0
+
+
+@dataclass(frozen=True)
+class Binary:
+    op: str  # "+", "-", "*", "/", "<", "<=", ">", ">=", "==", "!=", "and", "or"
+    left: "Node"
+    right: "Node"
+    pos: int = 0
+
+
+@dataclass(frozen=True)
+class Call:
+    func: str
+    args: tuple["Node", ...]
+    pos: int = 0
+
+
+Node = Union[Num, Name, Unary, Binary, Call]
+
+#: function name -> (minimum, maximum) number of arguments
+FUNCTIONS: dict[str, tuple[int, int]] = {
+    "min": (2, 64),
+    "max": (2, 64),
+    "abs": (1, 1),
+    "clip": (3, 3),
+    "sin": (1, 1),
+    "cos": (1, 1),
+    "where": (3, 3),
+    "iapp": (1, 1),
+}
+
+COMPARISONS = ("<=", ">=", "==", "!=", "<", ">")
+
+# ----------------------------------------------------------------------------- tokens
+
+_TOKEN = re.compile(
+    r"""
+    (?P<ws>\s+)
+  | (?P<num>(?:\d+\.\d*|\.\d+|\d+)(?:[eE][+-]?\d+)?)
+  | (?P<name>[A-Za-z_][A-Za-z0-9_]*(?:\.[A-Za-z0-9_]+)*)
+  | (?P<op><=|>=|==|!=|[-+*/(),<>])
+  """,
+    re.VERBOSE,
+)
+
+_KEYWORDS = {"and", "or", "not"}
+
+
+@dataclass(frozen=True)
+class _Tok:
+    kind: str  # num, name, op, kw, end
+    text: str
+    pos: int
+
+
+def _tokenize(text: str) -> list[_Tok]:
+    tokens: list[_Tok] = []
+    pos = 0
+    while pos < len(text):
+        m = _TOKEN.match(text, pos)
+        if not m:
+            ch = text[pos]
+            hint = " ('**' is not supported; write x * x)" if text.startswith("**", pos) else ""
+            raise ExpressionError(f"unexpected character '{ch}'{hint}", pos)
+        kind = m.lastgroup
+        if kind != "ws":
+            value = m.group()
+            if kind == "name" and value in _KEYWORDS:
+                kind = "kw"
+            if kind == "op" and value == "*" and text.startswith("**", pos):
+                raise ExpressionError("'**' is not supported; write x * x", pos)
+            tokens.append(_Tok(kind, value, pos))
+        pos = m.end()
+    tokens.append(_Tok("end", "", len(text)))
+    return tokens
+
+
+# ----------------------------------------------------------------------------- parser
+
+
+class _Parser:
+    def __init__(self, text: str):
+        self.text = text
+        self.tokens = _tokenize(text)
+        self.i = 0
+
+    def peek(self) -> _Tok:
+        return self.tokens[self.i]
+
+    def take(self) -> _Tok:
+        tok = self.tokens[self.i]
+        self.i += 1
+        return tok
+
+    def expect(self, text: str) -> _Tok:
+        tok = self.take()
+        if tok.text != text:
+            found = f"'{tok.text}'" if tok.kind != "end" else "the end of the expression"
+            raise ExpressionError(f"expected '{text}' but found {found}", tok.pos)
+        return tok
+
+    def parse(self) -> Node:
+        if self.peek().kind == "end":
+            raise ExpressionError("empty expression", 0)
+        node = self.parse_or()
+        tok = self.peek()
+        if tok.kind != "end":
+            raise ExpressionError(f"unexpected '{tok.text}'", tok.pos)
+        return node
+
+    def parse_or(self) -> Node:
+        node = self.parse_and()
+        while self.peek().text == "or" and self.peek().kind == "kw":
+            tok = self.take()
+            node = Binary("or", node, self.parse_and(), tok.pos)
+        return node
+
+    def parse_and(self) -> Node:
+        node = self.parse_not()
+        while self.peek().text == "and" and self.peek().kind == "kw":
+            tok = self.take()
+            node = Binary("and", node, self.parse_not(), tok.pos)
+        return node
+
+    def parse_not(self) -> Node:
+        tok = self.peek()
+        if tok.kind == "kw" and tok.text == "not":
+            self.take()
+            return Unary("not", self.parse_not(), tok.pos)
+        return self.parse_comparison()
+
+    def parse_comparison(self) -> Node:
+        node = self.parse_sum()
+        tok = self.peek()
+        if tok.kind == "op" and tok.text in COMPARISONS:
+            self.take()
+            node = Binary(tok.text, node, self.parse_sum(), tok.pos)
+            nxt = self.peek()
+            if nxt.kind == "op" and nxt.text in COMPARISONS:
+                raise ExpressionError("chained comparisons are not supported; combine them with 'and'", nxt.pos)
+        return node
+
+    def parse_sum(self) -> Node:
+        node = self.parse_product()
+        while self.peek().kind == "op" and self.peek().text in "+-" and self.peek().text:
+            tok = self.take()
+            node = Binary(tok.text, node, self.parse_product(), tok.pos)
+        return node
+
+    def parse_product(self) -> Node:
+        node = self.parse_unary()
+        while self.peek().kind == "op" and self.peek().text in ("*", "/"):
+            tok = self.take()
+            node = Binary(tok.text, node, self.parse_unary(), tok.pos)
+        return node
+
+    def parse_unary(self) -> Node:
+        tok = self.peek()
+        if tok.kind == "op" and tok.text in "+-" and tok.text:
+            self.take()
+            operand = self.parse_unary()
+            if tok.text == "+":
+                return operand
+            if isinstance(operand, Num):
+                return Num(-operand.value, tok.pos)
+            return Unary("neg", operand, tok.pos)
+        return self.parse_atom()
+
+    def parse_atom(self) -> Node:
+        tok = self.take()
+        if tok.kind == "num":
+            return Num(float(tok.text), tok.pos)
+        if tok.kind == "name":
+            if self.peek().text == "(":
+                return self.parse_call(tok)
+            return Name(tok.text, tok.pos)
+        if tok.text == "(":
+            node = self.parse_or()
+            self.expect(")")
+            return node
+        if tok.kind == "end":
+            raise ExpressionError("the expression ends too early", tok.pos)
+        raise ExpressionError(f"unexpected '{tok.text}'", tok.pos)
+
+    def parse_call(self, name_tok: _Tok) -> Node:
+        func = name_tok.text
+        if func not in FUNCTIONS:
+            known = ", ".join(sorted(FUNCTIONS))
+            raise ExpressionError(f"unknown function '{func}' (known: {known})", name_tok.pos)
+        self.expect("(")
+        args: list[Node] = []
+        if self.peek().text != ")":
+            args.append(self.parse_or())
+            while self.peek().text == ",":
+                self.take()
+                args.append(self.parse_or())
+        self.expect(")")
+        lo, hi = FUNCTIONS[func]
+        if not lo <= len(args) <= hi:
+            want = str(lo) if lo == hi else f"at least {lo}"
+            raise ExpressionError(f"{func}() takes {want} argument(s), got {len(args)}", name_tok.pos)
+        if func == "iapp" and not isinstance(args[0], Name):
+            raise ExpressionError("iapp() takes a unit name", name_tok.pos)
+        if func in ("min", "max") and len(args) > 2:
+            node: Node = Call(func, (args[0], args[1]), name_tok.pos)
+            for arg in args[2:]:
+                node = Call(func, (node, arg), name_tok.pos)
+            return node
+        return Call(func, tuple(args), name_tok.pos)
+
+
+_CACHE: dict[str, Node] = {}
+
+
+def parse(text: str | float | int) -> Node:
+    """Parse an expression (a number is accepted as a constant)."""
+    if isinstance(text, bool):
+        raise ExpressionError("booleans are not expressions; write 1 or 0", 0)
+    if isinstance(text, (int, float)):
+        return Num(float(text))
+    if not isinstance(text, str):
+        raise ExpressionError(f"expected an expression, got {type(text).__name__}", 0)
+    node = _CACHE.get(text)
+    if node is None:
+        node = _Parser(text).parse()
+        _CACHE[text] = node
+    return node
+
+
+# ----------------------------------------------------------------------------- utilities
+
+
+def names(node: Node) -> list[Name]:
+    """All name references in the expression (including ``iapp`` arguments), in order."""
+    found: list[Name] = []
+
+    def walk(n: Node) -> None:
+        if isinstance(n, Name):
+            found.append(n)
+        elif isinstance(n, Unary):
+            walk(n.operand)
+        elif isinstance(n, Binary):
+            walk(n.left)
+            walk(n.right)
+        elif isinstance(n, Call):
+            for a in n.args:
+                walk(a)
+
+    walk(node)
+    return found
+
+
+def substitute(node: Node, replace: Callable[[Name, bool], Node | None]) -> Node:
+    """Rebuild the tree, replacing names; ``replace(name, inside_iapp)`` returns a node or None."""
+
+    def walk(n: Node, in_iapp: bool = False) -> Node:
+        if isinstance(n, Name):
+            r = replace(n, in_iapp)
+            return n if r is None else r
+        if isinstance(n, Unary):
+            return Unary(n.op, walk(n.operand), n.pos)
+        if isinstance(n, Binary):
+            return Binary(n.op, walk(n.left), walk(n.right), n.pos)
+        if isinstance(n, Call):
+            return Call(n.func, tuple(walk(a, n.func == "iapp") for a in n.args), n.pos)
+        return n
+
+    return walk(node)
+
+
+def to_text(node: Node) -> str:
+    """A fully parenthesised rendering (for diagrams, hashes and messages)."""
+    if isinstance(node, Num):
+        return repr(node.value)
+    if isinstance(node, Name):
+        return node.id
+    if isinstance(node, Unary):
+        return f"(-{to_text(node.operand)})" if node.op == "neg" else f"(not {to_text(node.operand)})"
+    if isinstance(node, Binary):
+        return f"({to_text(node.left)} {node.op} {to_text(node.right)})"
+    return f"{node.func}({', '.join(to_text(a) for a in node.args)})"
+
+
+# ----------------------------------------------------------------------------- scalar semantics
+
+
+def _truth(x: float) -> bool:
+    return x != 0.0
+
+
+def scalar_binary(op: str, a: float, b: float) -> float:
+    """The scalar meaning of a binary operator (shared by folding and the engines)."""
+    if op == "+":
+        return a + b
+    if op == "-":
+        return a - b
+    if op == "*":
+        return a * b
+    if op == "/":
+        if b == 0.0:
+            raise ZeroDivisionError
+        return a / b
+    if op == "<":
+        return float(a < b)
+    if op == "<=":
+        return float(a <= b)
+    if op == ">":
+        return float(a > b)
+    if op == ">=":
+        return float(a >= b)
+    if op == "==":
+        return float(a == b)
+    if op == "!=":
+        return float(a != b)
+    if op == "and":
+        return float(_truth(a) and _truth(b))
+    if op == "or":
+        return float(_truth(a) or _truth(b))
+    raise ExpressionError(f"unknown operator {op}")
+
+
+def scalar_call(func: str, args: list[float]) -> float:
+    if func == "min":
+        return args[1] if args[1] < args[0] else args[0]
+    if func == "max":
+        return args[1] if args[1] > args[0] else args[0]
+    if func == "abs":
+        return abs(args[0])
+    if func == "clip":
+        x = args[1] if args[1] > args[0] else args[0]
+        return args[2] if args[2] < x else x
+    if func == "sin":
+        return math.sin(args[0])
+    if func == "cos":
+        return math.cos(args[0])
+    if func == "where":
+        return args[1] if _truth(args[0]) else args[2]
+    raise ExpressionError(f"{func}() cannot be folded")
+
+
+def fold(node: Node, lookup: Callable[[Name], float | None]) -> Node:
+    """Fold every sub-tree whose names all have constant values (``lookup`` returns a float).
+
+    ``iapp(...)`` is never folded. Division of a constant by a constant zero raises
+    :class:`ExpressionError`.
+    """
+
+    def walk(n: Node) -> Node:
+        if isinstance(n, Num):
+            return n
+        if isinstance(n, Name):
+            value = lookup(n)
+            return n if value is None else Num(float(value), n.pos)
+        if isinstance(n, Unary):
+            x = walk(n.operand)
+            if isinstance(x, Num):
+                return Num(-x.value if n.op == "neg" else float(not _truth(x.value)), n.pos)
+            return Unary(n.op, x, n.pos)
+        if isinstance(n, Binary):
+            a, b = walk(n.left), walk(n.right)
+            if isinstance(a, Num) and isinstance(b, Num):
+                try:
+                    return Num(scalar_binary(n.op, a.value, b.value), n.pos)
+                except ZeroDivisionError:
+                    raise ExpressionError("division by zero", n.pos) from None
+            if n.op == "/" and isinstance(b, Num) and b.value == 0.0:
+                raise ExpressionError("division by zero", n.pos)
+            return Binary(n.op, a, b, n.pos)
+        if isinstance(n, Call):
+            if n.func == "iapp":
+                return n
+            args = [walk(a) for a in n.args]
+            if n.func == "where" and isinstance(args[0], Num):
+                return args[1] if _truth(args[0].value) else args[2]
+            if all(isinstance(a, Num) for a in args):
+                return Num(scalar_call(n.func, [a.value for a in args]), n.pos)
+            return Call(n.func, tuple(args), n.pos)
+        raise TypeError(n)
+
+    return walk(node)
+
+
+def constant_value(text: str | float | int, values: Mapping[str, float]) -> float:
+    """Evaluate an expression that may only use the given named constants."""
+    node = fold(parse(text), lambda n: values.get(n.id))
+    if not isinstance(node, Num):
+        missing = [n.id for n in names(node) if n.id not in values]
+        raise ExpressionError(f"unknown name '{missing[0]}'" if missing else "not a constant expression", 0)
+    return node.value
+
+
+# ----------------------------------------------------------------------------- numpy evaluation
+
+
+def evaluate(node: Node, value_of: Callable[[Name], np.ndarray | float], iapp_of: Callable[[Name], np.ndarray] | None = None):
+    """Evaluate with numpy arrays (element-wise, same semantics as the engine)."""
+
+    def walk(n: Node):
+        if isinstance(n, Num):
+            return n.value
+        if isinstance(n, Name):
+            return value_of(n)
+        if isinstance(n, Unary):
+            x = walk(n.operand)
+            return np.negative(x) if n.op == "neg" else np.where(np.asarray(x) != 0.0, 0.0, 1.0)
+        if isinstance(n, Binary):
+            a, b = walk(n.left), walk(n.right)
+            return _NP_BINARY[n.op](a, b)
+        if isinstance(n, Call):
+            if n.func == "iapp":
+                if iapp_of is None:
+                    raise ExpressionError("iapp() is not available here", n.pos)
+                return iapp_of(n.args[0])
+            args = [walk(a) for a in n.args]
+            return _NP_CALL[n.func](*args)
+        raise TypeError(n)
+
+    return walk(node)
+
+
+def _np_min(a, b):
+    return np.where(np.asarray(b) < np.asarray(a), b, a)
+
+
+def _np_max(a, b):
+    return np.where(np.asarray(b) > np.asarray(a), b, a)
+
+
+def _np_div(a, b):
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return np.divide(a, b)
+
+
+_NP_BINARY = {
+    "+": np.add,
+    "-": np.subtract,
+    "*": np.multiply,
+    "/": _np_div,
+    "<": lambda a, b: np.less(a, b).astype(float),
+    "<=": lambda a, b: np.less_equal(a, b).astype(float),
+    ">": lambda a, b: np.greater(a, b).astype(float),
+    ">=": lambda a, b: np.greater_equal(a, b).astype(float),
+    "==": lambda a, b: np.equal(a, b).astype(float),
+    "!=": lambda a, b: np.not_equal(a, b).astype(float),
+    "and": lambda a, b: np.logical_and(np.asarray(a) != 0, np.asarray(b) != 0).astype(float),
+    "or": lambda a, b: np.logical_or(np.asarray(a) != 0, np.asarray(b) != 0).astype(float),
+}
+
+_NP_CALL = {
+    "min": _np_min,
+    "max": _np_max,
+    "abs": np.abs,
+    "clip": lambda x, lo, hi: _np_min(_np_max(x, lo), hi),
+    "sin": np.sin,
+    "cos": np.cos,
+    "where": lambda c, a, b: np.where(np.asarray(c) != 0.0, a, b),
+}

@@ -1,0 +1,276 @@
+"""Overlays: small YAML files that patch a circuit by name.
+
+A hypothesis is an overlay applied on top of the base circuit. Every section offers
+``add``, ``remove`` and ``override``; removing or overriding a name that does not exist,
+or adding one that does, is an error that names it. Overlays apply in the order given.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+from .errors import CircuitError, ProblemList, display_path, suggest
+from .loader import add_items, add_synapses, add_values, read_document
+from .raw import Item, RawCircuit, RawModule, RawSynapse, Source, Value, parse_synapse_key
+
+_PATCH_KEYS = {"add", "remove", "override"}
+
+
+def _patch_section(section: Any, src: Source, what: str, problems: ProblemList) -> dict:
+    if section is None:
+        return {}
+    if not isinstance(section, dict):
+        problems.add(src.locate(), f"'{what}' in an overlay takes add / remove / override")
+        return {}
+    for key in section:
+        if key not in _PATCH_KEYS:
+            problems.add(src.locate(key, "<key>"),
+                         f"unknown key '{key}' in overlay section '{what}'{suggest(str(key), _PATCH_KEYS)}; "
+                         "use add, remove or override")
+    return section
+
+
+def _missing(kind: str, name: str, existing, loc, problems: ProblemList) -> None:
+    problems.add(loc, f"cannot patch {kind} '{name}': it does not exist{suggest(name, existing)}")
+
+
+def _patch_items(items: dict[str, Item], section: Any, src: Source, kind: str, problems: ProblemList) -> None:
+    section = _patch_section(section, src, kind + "s", problems)
+    for i, name in enumerate(section.get("remove") or []):
+        if name not in items:
+            _missing(kind, str(name), items, src.locate("remove", i), problems)
+        else:
+            del items[name]
+    override = section.get("override") or {}
+    if not isinstance(override, dict):
+        problems.add(src.locate("override"), f"'override' maps {kind} names to the fields to change")
+        override = {}
+    for name, fields in override.items():
+        loc = src.locate("override", name, "<key>")
+        if name not in items:
+            _missing(kind, str(name), items, loc, problems)
+            continue
+        if not isinstance(fields, dict):
+            problems.add(loc, f"override of {kind} '{name}' is a mapping of fields to new values")
+            continue
+        if "name" in fields:
+            problems.add(src.locate("override", name, "name"), "an override cannot rename; remove and add instead")
+            continue
+        item = items[name]
+        for key, value in fields.items():
+            if value is None:
+                item.data.pop(key, None)
+            else:
+                item.data[key] = value
+            item.field_sources[key] = src.child("override", name, key)
+    added: dict[str, Item] = {}
+    add_items(added, section.get("add"), src.child("add"), kind, problems)
+    for name, item in added.items():
+        if name in items:
+            problems.add(item.locate("name"), f"cannot add {kind} '{name}': it already exists "
+                                              f"(at {items[name].locate('name')}); use override")
+        else:
+            items[name] = item
+
+
+def _patch_values(values: dict[str, Value], section: Any, src: Source, kind: str, problems: ProblemList) -> None:
+    section = _patch_section(section, src, kind + "s", problems)
+    for i, name in enumerate(section.get("remove") or []):
+        if name not in values:
+            _missing(kind, str(name), values, src.locate("remove", i), problems)
+        else:
+            del values[name]
+    for name, value in (section.get("override") or {}).items():
+        if name not in values:
+            _missing(kind, str(name), values, src.locate("override", name, "<key>"), problems)
+        else:
+            values[name] = Value(value, src.child("override", name))
+    added: dict[str, Value] = {}
+    add_values(added, section.get("add"), src.child("add"), kind + "s", problems)
+    for name, value in added.items():
+        if name in values:
+            problems.add(value.locate(), f"cannot add {kind} '{name}': it already exists; use override")
+        else:
+            values[name] = value
+
+
+def _patch_synapses(synapses: dict[str, RawSynapse], section: Any, src: Source, problems: ProblemList) -> None:
+    section = _patch_section(section, src, "synapses", problems)
+
+    def normal(key: Any, loc) -> str | None:
+        try:
+            pre, post, sign = parse_synapse_key(key, loc)
+        except CircuitError as exc:
+            problems.problems.extend(exc.problems)
+            return None
+        return f"{pre} {'->' if sign == 'excitatory' else '-|'} {post}"
+
+    for i, key in enumerate(section.get("remove") or []):
+        k = normal(key, src.locate("remove", i))
+        if k is not None and k not in synapses:
+            _missing("synapse", k, synapses, src.locate("remove", i), problems)
+        elif k is not None:
+            del synapses[k]
+    for key, weight in (section.get("override") or {}).items():
+        loc = src.locate("override", key, "<key>")
+        k = normal(key, loc)
+        if k is None:
+            continue
+        if k not in synapses:
+            _missing("synapse", k, synapses, loc, problems)
+            continue
+        old = synapses[k]
+        synapses[k] = RawSynapse(old.pre, old.post, old.sign, weight, src.child("override", key))
+    added: dict[str, RawSynapse] = {}
+    add_synapses(added, section.get("add"), src.child("add"), problems)
+    for key, syn in added.items():
+        if key in synapses:
+            problems.add(syn.locate(), f"cannot add synapse '{key}': it already exists; use override")
+        else:
+            synapses[key] = syn
+
+
+def _set_params(values: dict[str, Value], entries: Any, src: Source, scope: str, problems: ProblemList) -> None:
+    if entries is None:
+        return
+    if not isinstance(entries, dict):
+        problems.add(src.locate(), "'params' maps parameter names to new values")
+        return
+    for name, value in entries.items():
+        if name not in values:
+            problems.add(src.locate(name, "<key>"),
+                         f"cannot set {scope} param '{name}': it does not exist{suggest(str(name), values)} "
+                         "(declare new ones under add_params)")
+            continue
+        values[name] = Value(value, src.child(name))
+
+
+def _patch_module(module: RawModule, patch: Any, src: Source, problems: ProblemList) -> None:
+    if not isinstance(patch, dict):
+        problems.add(src.locate(), "a module patch is a mapping of sections")
+        return
+    allowed = {"params", "add_params", "ports", "units", "synapses", "aliases", "conditions", "injections", "outputs"}
+    for key in patch:
+        if key not in allowed:
+            problems.add(src.locate(key, "<key>"), f"unknown module patch section '{key}'{suggest(str(key), allowed)}")
+    _set_params(module.params, patch.get("params"), src.child("params"), f"module '{module.name}'", problems)
+    if patch.get("add_params") is not None:
+        _patch_values(module.params, {"add": patch["add_params"]}, src.child("add_params"), "param", problems)
+    if patch.get("ports") is not None:
+        ports = patch["ports"]
+        section = _patch_section(ports, src.child("ports"), "ports", problems)
+        for i, name in enumerate(section.get("remove") or []):
+            if name in module.ports:
+                del module.ports[name]
+            else:
+                _missing("port", str(name), module.ports, src.locate("ports", "remove", i), problems)
+        for i, name in enumerate(section.get("add") or []):
+            module.ports[name] = Value(name, src.child("ports", "add", i))
+    _patch_items(module.units, patch.get("units"), src.child("units"), "unit", problems)
+    _patch_synapses(module.synapses, patch.get("synapses"), src.child("synapses"), problems)
+    _patch_values(module.aliases, patch.get("aliases"), src.child("aliases"), "alias", problems)
+    _patch_items(module.conditions, patch.get("conditions"), src.child("conditions"), "condition", problems)
+    _patch_items(module.injections, patch.get("injections"), src.child("injections"), "injection", problems)
+    _patch_items(module.outputs, patch.get("outputs"), src.child("outputs"), "output", problems)
+
+
+def apply_overlay(circuit: RawCircuit, path: str | Path) -> None:
+    """Patch ``circuit`` in place with the overlay file at ``path``."""
+    doc, kind = read_document(Path(path))
+    if kind != "overlay":
+        raise CircuitError(f"{display_path(path)} is a {kind} document, not an overlay "
+                           "(an overlay starts with 'overlay: NAME')", doc.locate((kind,)))
+    data = doc.data
+    src = Source(doc, ())
+    problems = ProblemList()
+    scope = circuit.scope
+    _set_params(scope.params, data.get("params"), src.child("params"), "global", problems)
+    if data.get("add_params") is not None:
+        _patch_values(scope.params, {"add": data["add_params"]}, src.child("add_params"), "param", problems)
+    if data.get("dynamics") is not None:
+        if not isinstance(data["dynamics"], dict):
+            problems.add(src.locate("dynamics"), "'dynamics' is a mapping")
+        else:
+            if circuit.dynamics is None:
+                circuit.dynamics = Item({}, src.child("dynamics"))
+            for key, value in data["dynamics"].items():
+                circuit.dynamics.data[key] = value
+                circuit.dynamics.field_sources[key] = src.child("dynamics", key)
+    if data.get("instances") is not None:
+        _patch_instances(circuit, data["instances"], src.child("instances"), problems)
+    _patch_items(scope.units, data.get("units"), src.child("units"), "unit", problems)
+    _patch_values(scope.aliases, data.get("aliases"), src.child("aliases"), "alias", problems)
+    _patch_items(scope.conditions, data.get("conditions"), src.child("conditions"), "condition", problems)
+    _patch_items(scope.outputs, data.get("outputs"), src.child("outputs"), "output", problems)
+    modules = data.get("modules") or {}
+    if not isinstance(modules, dict):
+        problems.add(src.locate("modules"), "'modules' maps module names to patches")
+        modules = {}
+    for name, patch in modules.items():
+        if name not in circuit.modules:
+            _missing("module", str(name), circuit.modules, src.locate("modules", name, "<key>"), problems)
+            continue
+        _patch_module(circuit.modules[name], patch, src.child("modules", name), problems)
+    _patch_items(circuit.couplings, data.get("couplings"), src.child("couplings"), "coupling", problems)
+    if data.get("relations") is not None:
+        _patch_relations(circuit, data["relations"], src.child("relations"), problems)
+    if data.get("recordings") is not None:
+        if not isinstance(data["recordings"], dict):
+            problems.add(src.locate("recordings"), "'recordings' is a mapping")
+        elif circuit.recordings is None:
+            circuit.recordings = Item(dict(data["recordings"]), src.child("recordings"))
+        else:
+            for key, value in data["recordings"].items():
+                circuit.recordings.data[key] = value
+                circuit.recordings.field_sources[key] = src.child("recordings", key)
+    problems.raise_if_any()
+    circuit.overlays.append(str(Path(path).resolve()))
+    circuit.files.append(str(Path(path).resolve()))
+
+
+def _patch_instances(circuit: RawCircuit, patch: Any, src: Source, problems: ProblemList) -> None:
+    if not isinstance(patch, dict) or set(patch) - {"params"}:
+        problems.add(src.locate(), "'instances' in an overlay takes {params: {NAME: value or [one per instance]}}")
+        return
+    for name, value in (patch.get("params") or {}).items():
+        blocks = [b for b in circuit.instances if isinstance(b.data.get("params"), dict) and name in b.data["params"]]
+        if not blocks:
+            module_blocks = [b for b in circuit.instances
+                             if name in circuit.modules.get(b.data.get("module", ""), RawModule("")).params]
+            if not module_blocks:
+                known = {p for b in circuit.instances for p in (b.data.get("params") or {})}
+                problems.add(src.locate("params", name, "<key>"),
+                             f"cannot set instance param '{name}': no instantiated module has it{suggest(str(name), known)}")
+                continue
+            blocks = module_blocks
+        for block in blocks:
+            params = dict(block.data.get("params") or {})
+            params[name] = value
+            block.data["params"] = params
+            block.field_sources[f"params.{name}"] = src.child("params", name)
+
+
+def _patch_relations(circuit: RawCircuit, patch: Any, src: Source, problems: ProblemList) -> None:
+    section = _patch_section(patch, src, "relations", problems)
+    for i, name in enumerate(section.get("remove") or []):
+        if name not in circuit.relations:
+            _missing("relation", str(name), circuit.relations, src.locate("remove", i), problems)
+        else:
+            del circuit.relations[name]
+    for name, fields in (section.get("override") or {}).items():
+        if name not in circuit.relations:
+            _missing("relation", str(name), circuit.relations, src.locate("override", name, "<key>"), problems)
+        elif not isinstance(fields, dict):
+            problems.add(src.locate("override", name), "a relation override is a mapping (roles, pairs)")
+        else:
+            for key, value in fields.items():
+                circuit.relations[name].data[key] = value
+                circuit.relations[name].field_sources[key] = src.child("override", name, key)
+    for name, rel in (section.get("add") or {}).items():
+        if name in circuit.relations:
+            problems.add(src.locate("add", name, "<key>"), f"cannot add relation '{name}': it already exists")
+        elif not isinstance(rel, dict):
+            problems.add(src.locate("add", name), "a relation is a mapping (roles, pairs)")
+        else:
+            circuit.relations[name] = Item(dict(rel), src.child("add", name))

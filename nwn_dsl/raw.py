@@ -1,0 +1,202 @@
+"""Raw circuit items as read from YAML, before validation.
+
+Reading happens in three steps that all work on plain dictionaries: documents are read
+and their includes merged (:mod:`nwn_dsl.loader`), ``for`` templates are expanded, and
+overlays patch items by name (:mod:`nwn_dsl.overlay`). Every item remembers where each
+of its fields was written, so that validation errors can point at the right line.
+"""
+
+from __future__ import annotations
+
+import itertools
+import re
+from dataclasses import dataclass, field
+from typing import Any
+
+from .errors import CircuitError, Location
+from .expr import ExpressionError, constant_value
+from .yamlio import LocatedDocument
+
+
+@dataclass
+class Source:
+    """A place in a document: the document and the path of a value in it."""
+
+    doc: LocatedDocument
+    path: tuple
+
+    def locate(self, *sub) -> Location:
+        return self.doc.locate(self.path + tuple(sub))
+
+    def child(self, *sub) -> "Source":
+        return Source(self.doc, self.path + tuple(sub))
+
+
+@dataclass
+class Item:
+    """One named entry (unit, condition, ...) with per-field sources."""
+
+    data: dict
+    source: Source
+    field_sources: dict[str, Source] = field(default_factory=dict)
+
+    @property
+    def name(self) -> str:
+        return self.data.get("name", "")
+
+    def locate(self, *path) -> Location:
+        if path and path[0] in self.field_sources:
+            return self.field_sources[path[0]].locate(*path[1:])
+        return self.source.locate(*path)
+
+
+@dataclass
+class Value:
+    """A single value (a parameter, an alias, a synapse weight) and where it was written."""
+
+    value: Any
+    source: Source
+
+    def locate(self, *sub) -> Location:
+        return self.source.locate(*sub)
+
+
+@dataclass
+class RawSynapse:
+    pre: str
+    post: str
+    sign: str
+    weight: Any
+    source: Source
+
+    @property
+    def key(self) -> str:
+        return f"{self.pre} {'->' if self.sign == 'excitatory' else '-|'} {self.post}"
+
+    def locate(self) -> Location:
+        return self.source.locate()
+
+
+@dataclass
+class RawModule:
+    """All parts of one module (or of the circuit's global scope) merged together."""
+
+    name: str
+    source: Source | None = None
+    params: dict[str, Value] = field(default_factory=dict)
+    ports: dict[str, Value] = field(default_factory=dict)
+    units: dict[str, Item] = field(default_factory=dict)
+    synapses: dict[str, RawSynapse] = field(default_factory=dict)
+    aliases: dict[str, Value] = field(default_factory=dict)
+    conditions: dict[str, Item] = field(default_factory=dict)
+    injections: dict[str, Item] = field(default_factory=dict)
+    outputs: dict[str, Item] = field(default_factory=dict)
+    description: str = ""
+
+
+@dataclass
+class RawCircuit:
+    name: str
+    source: Source
+    root: Any
+    files: list[str] = field(default_factory=list)
+    description: str = ""
+    dynamics: Item | None = None
+    scope: RawModule = field(default_factory=lambda: RawModule(""))
+    modules: dict[str, RawModule] = field(default_factory=dict)
+    instances: list[Item] = field(default_factory=list)
+    relations: dict[str, Item] = field(default_factory=dict)
+    couplings: dict[str, Item] = field(default_factory=dict)
+    recordings: Item | None = None
+    overlays: list[str] = field(default_factory=list)
+
+
+# ----------------------------------------------------------------------------- synapse keys
+
+_SYNAPSE_KEY = re.compile(r"^\s*(?P<pre>\S+)\s*(?P<arrow>->|-\|)\s*(?P<post>\S+)\s*$")
+
+
+def parse_synapse_key(key: Any, location: Location) -> tuple[str, str, str]:
+    """Split ``'a -> b'`` / ``'a -| b'`` into (pre, post, sign)."""
+    if not isinstance(key, str):
+        raise CircuitError(f"synapse key must be 'PRE -> POST' or 'PRE -| POST', got {key!r}", location)
+    m = _SYNAPSE_KEY.match(key)
+    if not m:
+        raise CircuitError(
+            f"synapse '{key}': write 'PRE -> POST' for excitation or 'PRE -| POST' for inhibition", location
+        )
+    sign = "excitatory" if m.group("arrow") == "->" else "inhibitory"
+    return m.group("pre"), m.group("post"), sign
+
+
+# ----------------------------------------------------------------------------- templates
+
+_PLACEHOLDER = re.compile(r"\{([^{}]+)\}")
+_NAME_FIELDS = {"name", "twin_of", "sensor", "source", "target", "command", "group", "label", "colour", "doc", "kind",
+                "sign", "phase", "relation", "from", "to"}
+
+
+def _parse_range(spec: Any, location: Location) -> list[int]:
+    if isinstance(spec, list) and len(spec) == 2 and all(isinstance(x, int) and not isinstance(x, bool) for x in spec):
+        lo, hi = spec
+    elif isinstance(spec, str) and re.fullmatch(r"\s*-?\d+\s*\.\.\s*-?\d+\s*", spec):
+        lo, hi = (int(x) for x in spec.split(".."))
+    else:
+        raise CircuitError(f"a 'for' range is 'LO..HI' or [LO, HI] with integers, got {spec!r}", location)
+    if hi < lo:
+        raise CircuitError(f"empty 'for' range {spec!r}", location)
+    return list(range(lo, hi + 1))
+
+
+def _fill(text: str, env: dict[str, int], location: Location, is_expression: bool) -> str:
+    def repl(m: re.Match) -> str:
+        try:
+            value = constant_value(m.group(1), {k: float(v) for k, v in env.items()})
+        except ExpressionError as exc:
+            raise CircuitError(f"template placeholder '{{{m.group(1)}}}': {exc}", location) from None
+        if value != int(value):
+            raise CircuitError(f"template placeholder '{{{m.group(1)}}}' is not an integer ({value})", location)
+        return str(int(value))
+
+    text = _PLACEHOLDER.sub(repl, text)
+    if is_expression:
+        for var, value in env.items():
+            text = re.sub(rf"(?<![\w.]){re.escape(var)}(?![\w.(])", f"({value})", text)
+    return text
+
+
+def _fill_value(value: Any, env: dict[str, int], location: Location, key: str | None) -> Any:
+    if isinstance(value, str):
+        return _fill(value, env, location, is_expression=key not in _NAME_FIELDS)
+    if isinstance(value, dict):
+        return {
+            (_fill(k, env, location, False) if isinstance(k, str) else k): _fill_value(v, env, location, key)
+            for k, v in value.items()
+        }
+    if isinstance(value, list):
+        return [_fill_value(v, env, location, key) for v in value]
+    return value
+
+
+def expand_templates(entries: list, source: Source) -> list[tuple[Any, Source]]:
+    """Expand list entries that carry ``for: {i: LO..HI}``; returns (entry, source) pairs."""
+    result: list[tuple[Any, Source]] = []
+    for i, entry in enumerate(entries):
+        src = source.child(i)
+        if not isinstance(entry, dict) or "for" not in entry:
+            result.append((entry, src))
+            continue
+        spec = entry["for"]
+        loc = src.locate("for")
+        if not isinstance(spec, dict) or not spec:
+            raise CircuitError("'for' takes a mapping of index names to ranges, e.g. {i: 0..12}", loc)
+        for var in spec:
+            if not isinstance(var, str) or not re.fullmatch(r"[A-Za-z_][A-Za-z0-9_]*", var):
+                raise CircuitError(f"template index name {var!r} must be a simple identifier", loc)
+        ranges = [_parse_range(spec[var], loc) for var in spec]
+        body = {k: v for k, v in entry.items() if k != "for"}
+        for combo in itertools.product(*ranges):
+            env = dict(zip(spec, combo))
+            result.append(({k if not isinstance(k, str) else _fill(k, env, loc, False): _fill_value(v, env, loc, k)
+                            for k, v in body.items()}, src))
+    return result

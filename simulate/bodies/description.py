@@ -1,0 +1,225 @@
+"""Typed body descriptions: a rigid multibody kept as data (YAML), validated on load.
+
+The schema is generic: parts made of boxes, cylinders and capsules, revolute joints given in
+world coordinates per posture, and one series-elastic drive law for all joints. Robot numbers
+live in the YAML file (``circuits/bodies/hector.yaml``), never in Python.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Annotated, Literal
+
+import numpy as np
+import yaml
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
+
+Vec3 = tuple[float, float, float]
+Mat3 = tuple[Vec3, Vec3, Vec3]
+
+IDENTITY: Mat3 = ((1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0))
+MAIN_BODY = "main_body"
+DEFAULT_PATH = Path(__file__).resolve().parents[2] / "circuits" / "bodies" / "hector.yaml"
+
+# Tolerance for consistency checks between redundant numbers (the sources round to ~5 digits).
+_GEOMETRY_TOL = 1e-3
+
+
+class BodyDescriptionError(ValueError):
+    """A body description file is missing, malformed or inconsistent."""
+
+
+class _Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+
+class _ShapeBase(_Strict):
+    position: Vec3 = (0.0, 0.0, 0.0)
+    rotation: Mat3 = IDENTITY
+
+
+class Box(_ShapeBase):
+    """Box with full edge lengths ``size`` centred at ``position``."""
+
+    type: Literal["box"]
+    size: Vec3
+
+
+class Cylinder(_ShapeBase):
+    """Cylinder along local z; ``length`` is the full length."""
+
+    type: Literal["cylinder"]
+    radius: float = Field(gt=0)
+    length: float = Field(gt=0)
+
+
+class Capsule(_ShapeBase):
+    """Capsule along local z; ``length`` is the cylindrical part, caps excluded."""
+
+    type: Literal["capsule"]
+    radius: float = Field(gt=0)
+    length: float = Field(gt=0)
+
+
+Shape = Annotated[Box | Cylinder | Capsule, Field(discriminator="type")]
+
+
+class Pose(_Strict):
+    """Frame of a part in world coordinates: ``p_world = position + rotation @ p_part``."""
+
+    position: Vec3
+    rotation: Mat3
+
+
+class _PartBase(_Strict):
+    mass: float = Field(gt=0)
+    com: Vec3
+    inertia_diag: Vec3
+    friction_anchor: bool = False
+    shapes: list[Shape]
+
+
+class MainBody(_PartBase):
+    """The free-floating root part; its frame is the same in every posture."""
+
+    source: str
+    frame: Pose
+
+
+class Segment(_PartBase):
+    """A leg segment; its frame sits on the joint that carries it, per posture."""
+
+    frame: dict[str, Pose]
+
+
+class Joint(_Strict):
+    """Revolute joint between two parts, in world coordinates per posture."""
+
+    parent: str
+    child: str
+    output: Literal["child", "parent"]
+    anchor: dict[str, Vec3]
+    axis: dict[str, Vec3]
+    angle: dict[str, float]
+
+
+class Leg(_Strict):
+    """A chain of segments hanging off the main body."""
+
+    name: str
+    source: str
+    segments: dict[str, Segment]
+    joints: dict[str, Joint]
+
+
+class GroundContact(_Strict):
+    friction: float = Field(ge=0)
+    restitution: float = Field(ge=0, le=1)
+
+
+class PartContact(GroundContact):
+    linear_damping: float = Field(ge=0)
+    angular_damping: float = Field(ge=0)
+
+
+class Physics(_Strict):
+    """Simulator settings; ``control_dt`` must be a whole number of ``physics_dt``."""
+
+    source: str
+    gravity: Vec3
+    physics_dt: float = Field(gt=0)
+    control_dt: float = Field(gt=0)
+    ground: GroundContact
+    parts: PartContact
+    self_collision: bool
+
+
+class Actuator(_Strict):
+    """Series-elastic drive: torque = k*t*|t| + d*(u - joint speed), clipped."""
+
+    source: str
+    model: Literal["series_elastic"]
+    spring_coefficient: float = Field(gt=0)
+    damping: float = Field(ge=0)
+    max_torque: float = Field(gt=0)
+    command_limit: float = Field(gt=0)
+
+
+class BodyDescription(_Strict):
+    """A whole robot: main body, legs, drives and the physics it was tuned for."""
+
+    name: str
+    source: str
+    postures: list[str] = Field(min_length=1)
+    physics: Physics
+    actuator: Actuator
+    main_body: MainBody
+    legs: dict[str, Leg] = Field(min_length=1)
+
+    @model_validator(mode="after")
+    def _check_consistency(self) -> BodyDescription:
+        postures = set(self.postures)
+        for leg_id, leg in self.legs.items():
+            where = f"legs.{leg_id}"
+            for seg_name, seg in leg.segments.items():
+                _require_postures(seg.frame, postures, f"{where}.segments.{seg_name}.frame")
+            children: set[str] = set()
+            for joint_name, joint in leg.joints.items():
+                jw = f"{where}.joints.{joint_name}"
+                for field in ("anchor", "axis", "angle"):
+                    _require_postures(getattr(joint, field), postures, f"{jw}.{field}")
+                if joint.child not in leg.segments:
+                    raise ValueError(f"{jw}.child: unknown segment {joint.child!r}")
+                if joint.parent != MAIN_BODY and joint.parent not in leg.segments:
+                    raise ValueError(f"{jw}.parent: unknown part {joint.parent!r}")
+                if joint.child in children:
+                    raise ValueError(f"{jw}.child: segment {joint.child!r} has two joints")
+                children.add(joint.child)
+                for posture in self.postures:
+                    _check_joint_geometry(leg.segments[joint.child], joint, posture, jw)
+            missing = set(leg.segments) - children
+            if missing:
+                raise ValueError(f"{where}: segments without a joint: {sorted(missing)}")
+        ratio = self.physics.control_dt / self.physics.physics_dt
+        if abs(ratio - round(ratio)) > 1e-6:
+            raise ValueError("physics.control_dt must be a whole number of physics.physics_dt")
+        return self
+
+    @property
+    def total_mass(self) -> float:
+        """Sum of all part masses."""
+        legs = sum(seg.mass for leg in self.legs.values() for seg in leg.segments.values())
+        return self.main_body.mass + legs
+
+
+def _require_postures(values: dict, postures: set[str], where: str) -> None:
+    if set(values) != postures:
+        raise ValueError(f"{where}: needs exactly the postures {sorted(postures)}, got {sorted(values)}")
+
+
+def _check_joint_geometry(child: Segment, joint: Joint, posture: str, where: str) -> None:
+    """The child's frame must sit on the joint anchor, and the axis must be a unit vector."""
+    anchor = np.asarray(joint.anchor[posture])
+    origin = np.asarray(child.frame[posture].position)
+    if np.linalg.norm(anchor - origin) > _GEOMETRY_TOL:
+        raise ValueError(f"{where}.anchor[{posture}] {anchor.tolist()} is not the child frame origin {origin.tolist()}")
+    norm = float(np.linalg.norm(joint.axis[posture]))
+    if abs(norm - 1.0) > _GEOMETRY_TOL:
+        raise ValueError(f"{where}.axis[{posture}] has length {norm:.4f}, expected a unit vector")
+
+
+def load_body_description(path: str | Path | None = None) -> BodyDescription:
+    """Read and validate a body description YAML (default: Hector)."""
+    path = Path(path) if path is not None else DEFAULT_PATH
+    try:
+        raw = yaml.safe_load(path.read_text())
+    except OSError as exc:
+        raise BodyDescriptionError(f"cannot read body description {path}: {exc}") from exc
+    except yaml.YAMLError as exc:
+        raise BodyDescriptionError(f"{path} is not valid YAML: {exc}") from exc
+    if not isinstance(raw, dict):
+        raise BodyDescriptionError(f"{path}: expected a mapping at the top level")
+    try:
+        return BodyDescription.model_validate(raw)
+    except ValidationError as exc:
+        raise BodyDescriptionError(f"{path}: invalid body description\n{exc}") from exc

@@ -1,0 +1,169 @@
+"""Hector in PyBullet: the multibody of a body description driven by series-elastic drives.
+
+The class is generic over the description (any legged body of parts, revolute joints and one
+drive law); its defaults point at Hector's data file. Angles are in the authors' convention:
+posture angle + PyBullet joint position.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from types import TracebackType
+from typing import Self
+
+import numpy as np
+import pybullet as p
+
+from simulate.bodies.actuator import SeriesElasticDrives
+from simulate.bodies.description import BodyDescription, load_body_description
+from simulate.bodies.urdf import BuiltBody, build_ground, build_multibody
+
+SENSOR_KINDS = ("motor_angle", "joint_angle", "speed")
+COMMAND_KIND = "velocity"
+
+
+class PyBulletHector:
+    """A :class:`~simulate.bodies.protocol.Body` simulated with PyBullet.
+
+    Sensors, per leg and joint in description order: ``"{leg}.{joint}.motor_angle"``
+    (motor side, the controller's inputPosition), ``"{leg}.{joint}.joint_angle"`` (joint side
+    after the spring, outputPosition) and ``"{leg}.{joint}.speed"`` (joint speed, rad/s).
+    Commands: ``"{leg}.{joint}.velocity"``, motor velocity in rad/s, clipped to the drive's
+    command limit and held for one control tick.
+    """
+
+    def __init__(
+        self,
+        description_path: str | Path | None = None,
+        posture: str = "default",
+        physics_dt: float | None = None,
+        gui: bool = False,
+        seed: int | None = None,
+    ) -> None:
+        self.description: BodyDescription = load_body_description(description_path)
+        if posture not in self.description.postures:
+            raise ValueError(f"unknown posture {posture!r}; choose one of {self.description.postures}")
+        self.posture = posture
+        physics = self.description.physics
+        self.control_dt = physics.control_dt
+        self.physics_dt = float(physics_dt) if physics_dt is not None else physics.physics_dt
+        steps = self.control_dt / self.physics_dt if self.physics_dt > 0 else 0.5
+        if abs(steps - round(steps)) > 1e-6 or round(steps) < 1:
+            raise ValueError(f"physics_dt {self.physics_dt} must divide control_dt {self.control_dt}")
+        self.steps_per_tick = round(steps)
+
+        legs = self.description.legs
+        self.leg_names = tuple(legs)
+        self.joints_per_leg = tuple(tuple(leg.joints) for leg in legs.values())
+        channels = [(leg, joint) for leg, joints in zip(self.leg_names, self.joints_per_leg) for joint in joints]
+        self.sensor_names = tuple(f"{leg}.{joint}.{kind}" for leg, joint in channels for kind in SENSOR_KINDS)
+        self.command_names = tuple(f"{leg}.{joint}.{COMMAND_KIND}" for leg, joint in channels)
+        self.n_joints = len(channels)
+
+        self.drives = SeriesElasticDrives.from_description(self.n_joints, self.description.actuator)
+        self._client = p.connect(p.GUI if gui else p.DIRECT)
+        self._body: BuiltBody | None = None
+        self._ground = -1
+        self.time = 0.0
+        self.reset(seed)
+
+    # -- protocol -------------------------------------------------------------------------
+
+    def reset(self, seed: int | None = None) -> np.ndarray:
+        """Rebuild the world in the chosen posture, drives at zero torsion; ``seed`` is unused
+        because the body is deterministic."""
+        self.seed = seed
+        client = self._client
+        p.resetSimulation(physicsClientId=client)
+        physics = self.description.physics
+        p.setGravity(*physics.gravity, physicsClientId=client)
+        p.setTimeStep(self.physics_dt, physicsClientId=client)
+        self._ground = build_ground(self.description, client)
+        body = build_multibody(self.description, self.posture, client)
+        self._body = body
+        self._indices = list(body.joint_indices)
+        self._offsets = body.angle_offsets
+        p.setJointMotorControlArray(
+            body.body_id,
+            self._indices,
+            p.VELOCITY_CONTROL,
+            targetVelocities=[0.0] * self.n_joints,
+            forces=[0.0] * self.n_joints,
+            physicsClientId=client,
+        )
+        self._read_joints()
+        self.drives.reset(self._angle)
+        self.time = 0.0
+        return self._sensors()
+
+    def step(self, commands: np.ndarray) -> np.ndarray:
+        """Hold ``commands`` for one control tick, applying the drive law every physics step."""
+        body_id = self._body.body_id
+        client = self._client
+        indices = self._indices
+        dt = self.physics_dt
+        self.drives.set_command(commands)
+        for _ in range(self.steps_per_tick):
+            tau = self.drives.torque(self._angle, self._speed, dt)
+            p.setJointMotorControlArray(
+                body_id, indices, p.TORQUE_CONTROL, forces=tau.tolist(), physicsClientId=client
+            )
+            p.stepSimulation(physicsClientId=client)
+            self._read_joints()
+        self.time += self.steps_per_tick * dt
+        return self._sensors()
+
+    def observe(self) -> dict[str, np.ndarray]:
+        """Pose and contacts for recording.
+
+        ``joint_pos``/``motor_pos`` [legs, joints] (rad, authors' convention); ``body_pos`` [3]
+        is the main body's centre of mass in world coordinates (m); ``body_rpy`` [3] its roll,
+        pitch, yaw (rad, fixed x-y-z axes); ``foot_force`` [legs] is the ground's normal force on
+        each leg's distal segment (Hector: the tibia, N) and ``contact`` [legs] is True where
+        that force is positive (PyBullet also lists points a few mm before touch-down, with
+        zero force; those do not count).
+        """
+        body = self._body
+        client = self._client
+        shape = (len(self.leg_names), -1)
+        position, orientation = p.getBasePositionAndOrientation(body.body_id, physicsClientId=client)
+        force_on_link: dict[int, float] = {}
+        for point in p.getContactPoints(bodyA=body.body_id, bodyB=self._ground, physicsClientId=client):
+            force_on_link[point[3]] = force_on_link.get(point[3], 0.0) + point[9]
+        foot_force = np.array([force_on_link.get(link, 0.0) for link in body.distal_links])
+        return {
+            "joint_pos": self._angle.reshape(shape).copy(),
+            "motor_pos": self.drives.motor.reshape(shape).copy(),
+            "body_pos": np.array(position),
+            "body_rpy": np.array(p.getEulerFromQuaternion(orientation)),
+            "foot_force": foot_force,
+            "contact": foot_force > 0.0,
+        }
+
+    def close(self) -> None:
+        """Disconnect the physics client (safe to call twice)."""
+        if self._client is not None and p.isConnected(self._client):
+            p.disconnect(self._client)
+        self._client = None
+
+    # -- helpers ---------------------------------------------------------------------------
+
+    def _read_joints(self) -> None:
+        states = p.getJointStates(self._body.body_id, self._indices, physicsClientId=self._client)
+        self._angle = self._offsets + np.array([s[0] for s in states])
+        self._speed = np.array([s[1] for s in states])
+
+    def _sensors(self) -> np.ndarray:
+        return np.stack([self.drives.motor, self._angle, self._speed], axis=1).reshape(-1)
+
+    def __enter__(self) -> Self:
+        return self
+
+    def __exit__(
+        self,
+        exc_type: type[BaseException] | None,
+        exc: BaseException | None,
+        tb: TracebackType | None,
+    ) -> None:
+        self.close()
+

@@ -1,0 +1,199 @@
+"""Build a PyBullet multibody (via a generated URDF) from a body description.
+
+Every part's URDF link frame is the part frame of the description in the chosen posture, so
+PyBullet's joint positions are zero in that posture and the authors' joint angle is simply
+``posture angle + q``. The joint axis is expressed in the child frame; when the authors'
+"output" part is the parent (Hector's gamma joints: output = femur, child = tibia), the axis is
+negated so that ``q`` still increases with the authors' angle.
+"""
+
+from __future__ import annotations
+
+import os
+import tempfile
+import warnings
+from dataclasses import dataclass
+from xml.sax.saxutils import quoteattr
+
+import numpy as np
+import pybullet as p
+from scipy.spatial.transform import Rotation
+
+from simulate.bodies.description import (
+    MAIN_BODY,
+    BodyDescription,
+    Box,
+    Capsule,
+    Cylinder,
+    Pose,
+)
+
+
+@dataclass(frozen=True)
+class BuiltBody:
+    """Handles of a loaded multibody, in channel order (legs, then joints within a leg)."""
+
+    body_id: int
+    joint_indices: tuple[int, ...]
+    joint_names: tuple[str, ...]
+    angle_offsets: np.ndarray
+    distal_links: tuple[int, ...]
+
+
+def link_name(leg_id: str, part: str) -> str:
+    """URDF link name of a leg segment (the main body keeps its own name)."""
+    return MAIN_BODY if part == MAIN_BODY else f"{leg_id}_{part}"
+
+
+def joint_name(leg_id: str, joint: str) -> str:
+    """URDF joint name of a leg joint."""
+    return f"{leg_id}_{joint}"
+
+
+def _rotation(matrix) -> Rotation:
+    """Rotation from a rounded 3x3 matrix (scipy projects it onto the nearest rotation)."""
+    return Rotation.from_matrix(np.asarray(matrix, dtype=float))
+
+
+def _fmt(values) -> str:
+    return " ".join(f"{float(v):.9g}" for v in values)
+
+
+def _origin(xyz, rotation: Rotation) -> str:
+    with warnings.catch_warnings():
+        # At pitch ±90° scipy picks one of the equivalent angle triples and warns; any is exact.
+        warnings.simplefilter("ignore", UserWarning)
+        rpy = rotation.as_euler("xyz")  # URDF rpy: fixed axes x, y, z
+    return f'<origin xyz="{_fmt(xyz)}" rpy="{_fmt(rpy)}"/>'
+
+
+def _geometry(shape) -> str:
+    if isinstance(shape, Box):
+        return f'<box size="{_fmt(shape.size)}"/>'
+    if isinstance(shape, Cylinder):
+        return f'<cylinder radius="{shape.radius:.9g}" length="{shape.length:.9g}"/>'
+    if isinstance(shape, Capsule):
+        return f'<capsule radius="{shape.radius:.9g}" length="{shape.length:.9g}"/>'
+    raise TypeError(f"unsupported shape {shape!r}")
+
+
+def _link(name: str, part) -> str:
+    ixx, iyy, izz = part.inertia_diag
+    lines = [
+        f"<link name={quoteattr(name)}>",
+        "<inertial>",
+        _origin(part.com, Rotation.identity()),
+        f'<mass value="{part.mass:.9g}"/>',
+        f'<inertia ixx="{ixx:.9g}" iyy="{iyy:.9g}" izz="{izz:.9g}" ixy="0" ixz="0" iyz="0"/>',
+        "</inertial>",
+    ]
+    for shape in part.shapes:
+        placement = _origin(shape.position, _rotation(shape.rotation))
+        geometry = f"<geometry>{_geometry(shape)}</geometry>"
+        lines.append(f"<visual>{placement}{geometry}</visual>")
+        lines.append(f"<collision>{placement}{geometry}</collision>")
+    lines.append("</link>")
+    return "\n".join(lines)
+
+
+def _relative(parent: Pose, child: Pose) -> tuple[np.ndarray, Rotation]:
+    """Child frame in parent coordinates."""
+    r_parent = _rotation(parent.rotation)
+    xyz = r_parent.inv().apply(np.subtract(child.position, parent.position))
+    return xyz, r_parent.inv() * _rotation(child.rotation)
+
+
+def urdf_string(description: BodyDescription, posture: str) -> str:
+    """URDF text of the description in ``posture`` (zero joint positions = that posture)."""
+    if posture not in description.postures:
+        raise ValueError(f"unknown posture {posture!r}; the description has {description.postures}")
+    main = description.main_body
+    parts = [f"<robot name={quoteattr(description.name)}>", _link(MAIN_BODY, main)]
+    for leg_id, leg in description.legs.items():
+        for name, segment in leg.segments.items():
+            parts.append(_link(link_name(leg_id, name), segment))
+        for name, joint in leg.joints.items():
+            child = leg.segments[joint.child]
+            parent_pose = main.frame if joint.parent == MAIN_BODY else leg.segments[joint.parent].frame[posture]
+            child_pose = child.frame[posture]
+            xyz, rot = _relative(parent_pose, child_pose)
+            sign = 1.0 if joint.output == "child" else -1.0
+            axis = sign * _rotation(child_pose.rotation).inv().apply(joint.axis[posture])
+            axis /= np.linalg.norm(axis)
+            parts += [
+                f'<joint name={quoteattr(joint_name(leg_id, name))} type="continuous">',
+                f"<parent link={quoteattr(link_name(leg_id, joint.parent))}/>",
+                f"<child link={quoteattr(link_name(leg_id, joint.child))}/>",
+                _origin(xyz, rot),
+                f'<axis xyz="{_fmt(axis)}"/>',
+                '<dynamics damping="0" friction="0"/>',
+                "</joint>",
+            ]
+    parts.append("</robot>")
+    return "\n".join(parts)
+
+
+def build_ground(description: BodyDescription, client: int) -> int:
+    """Static ground plane z = 0 with the description's contact coefficients."""
+    shape = p.createCollisionShape(p.GEOM_PLANE, physicsClientId=client)
+    ground = p.createMultiBody(baseMass=0, baseCollisionShapeIndex=shape, physicsClientId=client)
+    contact = description.physics.ground
+    p.changeDynamics(
+        ground, -1, lateralFriction=contact.friction, restitution=contact.restitution, physicsClientId=client
+    )
+    return ground
+
+
+def build_multibody(description: BodyDescription, posture: str, client: int) -> BuiltBody:
+    """Load the description into ``client`` in ``posture`` and set per-part contact dynamics."""
+    text = urdf_string(description, posture)
+    flags = p.URDF_USE_INERTIA_FROM_FILE | p.URDF_MAINTAIN_LINK_ORDER
+    if description.physics.self_collision:
+        flags |= p.URDF_USE_SELF_COLLISION | p.URDF_USE_SELF_COLLISION_EXCLUDE_PARENT
+    fd, path = tempfile.mkstemp(suffix=".urdf", prefix=f"{description.name}_")
+    try:
+        with os.fdopen(fd, "w") as handle:
+            handle.write(text)
+        frame = description.main_body.frame
+        orientation = _rotation(frame.rotation).as_quat()  # x, y, z, w as PyBullet expects
+        body = p.loadURDF(path, frame.position, orientation, flags=flags, physicsClientId=client)
+    finally:
+        os.unlink(path)
+
+    index_of_joint: dict[str, int] = {}
+    index_of_link: dict[str, int] = {MAIN_BODY: -1}
+    for i in range(p.getNumJoints(body, physicsClientId=client)):
+        info = p.getJointInfo(body, i, physicsClientId=client)
+        index_of_joint[info[1].decode()] = i
+        index_of_link[info[12].decode()] = i
+
+    contact = description.physics.parts
+    anchored = {MAIN_BODY} if description.main_body.friction_anchor else set()
+    anchored |= {
+        link_name(leg_id, name)
+        for leg_id, leg in description.legs.items()
+        for name, segment in leg.segments.items()
+        if segment.friction_anchor
+    }
+    for name, link in index_of_link.items():
+        p.changeDynamics(
+            body,
+            link,
+            lateralFriction=contact.friction,
+            restitution=contact.restitution,
+            linearDamping=contact.linear_damping,
+            angularDamping=contact.angular_damping,
+            frictionAnchor=int(name in anchored),
+            physicsClientId=client,
+        )
+
+    names = tuple(joint_name(leg_id, j) for leg_id, leg in description.legs.items() for j in leg.joints)
+    offsets = np.array([joint.angle[posture] for leg in description.legs.values() for joint in leg.joints.values()])
+    distal = tuple(index_of_link[link_name(leg_id, list(leg.segments)[-1])] for leg_id, leg in description.legs.items())
+    return BuiltBody(
+        body_id=body,
+        joint_indices=tuple(index_of_joint[n] for n in names),
+        joint_names=names,
+        angle_offsets=offsets,
+        distal_links=distal,
+    )

@@ -1,0 +1,191 @@
+"""The engine: steps a compiled circuit, a batch of independent copies at a time.
+
+The public state is ``[B, N]`` (copy, unit); internally the arrays are unit-major
+(``[N, B]``) so that the batch is the innermost, contiguous dimension of every loop.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from nwn_dsl.compiler import PROGRAM_PHASES, CompiledCircuit
+
+from . import kernels
+
+_LOADS_CONST = 1  # LOAD_CONST reads the constant table, everything else the index table
+
+
+def _concatenate_programs(circuit: CompiledCircuit) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, int, int]:
+    codes, idxs, consts, bounds = [], [], [], [0]
+    idx_base = const_base = 0
+    lanes = regs = 1
+    for phase in PROGRAM_PHASES:
+        prog = circuit.programs[phase]
+        code, idx, cst = prog.arrays()
+        code = code.copy()
+        is_const = code[:, 0] == _LOADS_CONST
+        code[is_const, 6] += const_base
+        code[~is_const, 6] += idx_base
+        codes.append(code)
+        idxs.append(idx)
+        consts.append(cst)
+        idx_base += len(idx)
+        const_base += len(cst)
+        bounds.append(bounds[-1] + len(code))
+        lanes = max(lanes, prog.max_lanes)
+        regs = max(regs, prog.max_registers)
+    return (np.concatenate(codes).astype(np.int64).reshape(-1, 7), np.concatenate(idxs).astype(np.int64),
+            np.concatenate(consts).astype(np.float64), np.asarray(bounds, dtype=np.int64), lanes, regs)
+
+
+@dataclass
+class Recording:
+    """Unit values recorded during :meth:`Engine.run`: ``values[T, B, K]``."""
+
+    names: list[str]
+    values: np.ndarray
+    every: str  # "step" or "tick"
+
+
+class Engine:
+    """Steps ``batch`` independent copies of a compiled circuit synchronously.
+
+    Parameters
+    ----------
+    circuit:
+        The compiled circuit.
+    batch:
+        Number of independent copies (state ``[batch, n_units]``).
+    """
+
+    def __init__(self, circuit: CompiledCircuit, batch: int = 1):
+        if batch < 1:
+            raise ValueError("batch must be at least 1")
+        self.circuit = circuit
+        self.batch = batch
+        n = circuit.n_units
+        self._code, self._idx, self._consts, self._bounds, lanes, regs = _concatenate_programs(circuit)
+        dyn = circuit.dynamics
+        rng = dyn.get("range") or (-np.inf, np.inf)
+        out = dyn.get("output_range") or (-np.inf, np.inf)
+        cap = dyn.get("input_cap") or np.inf
+        self._circuit_arrays = (
+            circuit.dynamic_units, circuit.cm, circuit.vmax,
+            np.array([rng[0], rng[1], out[0], out[1], cap], dtype=np.float64),
+            circuit.we.indptr.astype(np.int64), circuit.we.indices.astype(np.int64), circuit.we.data,
+            circuit.wi.indptr.astype(np.int64), circuit.wi.indices.astype(np.int64), circuit.wi.data,
+            circuit.dyn_post, circuit.dyn_pre, circuit.dyn_excitatory,
+            circuit.bandpass_units, circuit.bandpass_rise, circuit.bandpass_fall,
+            circuit.inj_source, circuit.inj_target, circuit.inj_gain, circuit.reset_units,
+            np.int64(circuit.steps_per_tick), np.float64(circuit.dt),
+        )
+        b = batch
+        self._v = np.zeros((n, b))
+        self._iapp = np.zeros((n, b))
+        self._aux = np.zeros((len(circuit.bandpass_units), b))
+        self._bout = np.zeros((len(circuit.bandpass_units), b))
+        self._wdyn = np.zeros((len(circuit.dyn_post), b))
+        self._wscale = np.ones((len(circuit.dyn_post), b))
+        self._acc = np.zeros((len(circuit.output_names), b))
+        self._scratch = tuple(np.zeros((n, b)) for _ in range(4))
+        self._regs = np.zeros((regs, lanes, b))
+        self._empty3 = np.zeros((0, 0, b))
+        self._empty_idx = np.zeros(0, dtype=np.int64)
+        self.reset()
+
+    # -- state ---------------------------------------------------------------------------------
+    def reset(self) -> None:
+        """Initial state: unit ``init`` values, zero currents, band-pass state and step count."""
+        self._v[:] = self.circuit.init[:, None]
+        self._iapp[:] = 0.0
+        self._aux[:] = 0.0
+        self._bout[:] = 0.0
+        self._wdyn[:] = 0.0
+        self._acc[:] = 0.0
+        self.step_count = 0
+
+    @property
+    def v(self) -> np.ndarray:
+        """Unit values ``[B, N]`` (a view; writing to it changes the state)."""
+        return self._v.T
+
+    @property
+    def iapp(self) -> np.ndarray:
+        """Applied currents ``[B, N]`` (a view)."""
+        return self._iapp.T
+
+    @property
+    def time(self) -> float:
+        return self.step_count * self.circuit.dt
+
+    def value(self, name: str) -> np.ndarray:
+        """Current value of one unit in every copy, ``[B]``."""
+        return self._v[self.circuit.index(name)].copy()
+
+    def set_value(self, name: str, value: float | np.ndarray) -> None:
+        self._v[self.circuit.index(name)] = value
+
+    def set_input(self, name: str, value: float | np.ndarray) -> None:
+        """Write an input unit (e.g. the velocity command) in every copy."""
+        i = self.circuit.index(name)
+        if self.circuit.kind[i] != 3:
+            raise ValueError(f"'{name}' is not an input unit")
+        self._v[i] = value
+
+    def set_inputs(self, values: np.ndarray) -> None:
+        """Write all input units: ``values[B, n_inputs]`` in ``circuit.input_names`` order."""
+        values = np.asarray(values, dtype=np.float64).reshape(self.batch, -1)
+        self._v[self.circuit.input_units] = values.T
+
+    # -- stepping ------------------------------------------------------------------------------
+    def tick(self, inputs: np.ndarray | None = None) -> np.ndarray:
+        """One control tick; returns the accumulated outputs ``[B, n_outputs]``."""
+        outputs, _ = self.run(1, inputs=None if inputs is None else np.asarray(inputs)[None])
+        return outputs[0]
+
+    def run(self, n_ticks: int, inputs: np.ndarray | None = None, record: list[str] | None = None,
+            every: str = "tick") -> tuple[np.ndarray, Recording | None]:
+        """Advance ``n_ticks`` ticks in one compiled call.
+
+        Parameters
+        ----------
+        inputs:
+            ``[n_ticks, B, n_inputs]`` input values written at the start of each tick
+            (``None``: inputs keep their values).
+        record:
+            Flat unit names to record; ``every`` is ``"tick"`` (after each tick) or ``"step"``.
+
+        Returns ``(outputs[n_ticks, B, n_outputs], recording or None)``.
+        """
+        b = self.batch
+        n_in = len(self.circuit.input_units)
+        if inputs is None:
+            inputs_arr = np.zeros((0, n_in, b))
+            set_inputs = False
+        else:
+            inputs_arr = np.ascontiguousarray(np.asarray(inputs, dtype=np.float64).reshape(n_ticks, b, n_in)
+                                              .transpose(0, 2, 1))
+            set_inputs = True
+        outputs = np.zeros((n_ticks, len(self.circuit.output_names), b))
+        rec_idx = self._empty_idx
+        rec_step = rec_tick = self._empty3
+        if record:
+            rec_idx = self.circuit.indices(record)
+            if every == "step":
+                rec_step = np.zeros((n_ticks * self.circuit.steps_per_tick, len(rec_idx), b))
+            elif every == "tick":
+                rec_tick = np.zeros((n_ticks, len(rec_idx), b))
+            else:
+                raise ValueError("every is 'tick' or 'step'")
+        state = (self._v, self._iapp, self._aux, self._bout, self._wdyn, self._wscale, self._acc,
+                 *self._scratch, self._regs)
+        program = (self._code, self._idx, self._consts, self._bounds)
+        io = (self.circuit.input_units, inputs_arr, set_inputs, outputs, rec_idx, rec_step, rec_idx, rec_tick)
+        self.step_count = int(kernels.run_ticks(n_ticks, self.step_count, state, self._circuit_arrays, program, io))
+        recording = None
+        if record:
+            data = rec_step if every == "step" else rec_tick
+            recording = Recording(list(record), np.ascontiguousarray(data.transpose(0, 2, 1)), every)
+        return np.ascontiguousarray(outputs.transpose(0, 2, 1)), recording

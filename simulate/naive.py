@@ -1,0 +1,151 @@
+"""A deliberately plain implementation of the step semantics, for checking and comparison.
+
+:class:`NaiveEngine` reads the flattened graph's statements and evaluates their
+expressions with numpy, one statement and one instance at a time, with dense weight
+matrices. It is slow and obviously correct by inspection; the fast
+:class:`~simulate.engine.Engine` must give bit-identical results (tests and
+``nwn bench`` check this).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from nwn_dsl import expr as ex
+from nwn_dsl.compiler import KIND_CODES, CompiledCircuit
+from nwn_dsl.graph import Statement
+
+_PHASES_BY_PROGRAM = {
+    "pre": ("pre_units", "pre", "population"),
+    "before_clip": ("before_clip",),
+    "after_clip": ("after_clip",),
+    "outputs": ("outputs",),
+    "post": ("post",),
+    "after_injections": ("after_injections",),
+}
+
+
+class NaiveEngine:
+    """Single-copy reference engine with dense matrices and interpreted statements."""
+
+    def __init__(self, circuit: CompiledCircuit):
+        self.c = circuit
+        self.index = {n: i for i, n in enumerate(circuit.names)}
+        g = circuit.graph
+        self.statements: list[Statement] = list(g.graph["statements"])
+        self.twins: dict[int, list[int]] = {}
+        for name, attrs in g.nodes(data=True):
+            if attrs.get("twin_of"):
+                self.twins.setdefault(self.index[attrs["twin_of"]], []).append(self.index[name])
+        self.we = circuit.we.toarray()
+        self.wi = circuit.wi.toarray()
+        dyn = circuit.dynamics
+        self.range = dyn.get("range") or (-np.inf, np.inf)
+        self.out_range = dyn.get("output_range") or (-np.inf, np.inf)
+        self.cap = dyn.get("input_cap") or np.inf
+        self.dynamic = np.isin(circuit.kind, [KIND_CODES["leaky"], KIND_CODES["bandpass"], KIND_CODES["population"]])
+        self.dyn_edges = []
+        for pre_i, post_i in zip(circuit.dyn_pre, circuit.dyn_post):
+            pre, post = circuit.names[pre_i], circuit.names[post_i]
+            data = next(d for d in g[pre][post].values() if d["kind"] == "synapse")
+            self.dyn_edges.append((pre, post, data))
+        self.output_index = {name: i for i, name in enumerate(circuit.output_names)}
+        self.reset()
+
+    def reset(self) -> None:
+        n = self.c.n_units
+        self.v = self.c.init.astype(np.float64).copy()
+        self.iapp = np.zeros(n)
+        self.aux = np.zeros(n)
+        self.out = np.zeros(n)
+        self.acc = np.zeros(len(self.c.output_names))
+        self.step_count = 0
+
+    # -- expression evaluation ------------------------------------------------------------------
+    def _eval(self, node: ex.Node) -> float:
+        def value_of(name: ex.Name) -> float:
+            if name.id == "step":
+                return float(self.step_count)
+            if name.id == "t":
+                return self.step_count * self.c.dt
+            return self.v[self.index[name.id]]
+
+        def iapp_of(name: ex.Name) -> float:
+            return self.iapp[self.index[name.id]]
+
+        return float(ex.evaluate(node, value_of, iapp_of))
+
+    def _write(self, kind: str, name: str, value: float) -> None:
+        i = self.index[name]
+        for j in [i] + self.twins.get(i, []):
+            if kind == "set":
+                self.v[j] = value
+            else:
+                self.iapp[j] = value
+
+    def _run(self, phases: tuple[str, ...], scale: dict) -> None:
+        for s in self.statements:
+            if s.phase not in phases:
+                continue
+            if s.when is not None and self._eval(s.when) == 0.0:
+                continue
+            for a in s.actions:
+                value = self._eval(a.value)
+                if a.kind in ("set", "iapp"):
+                    self._write(a.kind, a.target, value)
+                elif a.kind == "scale":
+                    instance, key = a.target.split("|", 1)
+                    scale[(instance, key)] = scale.get((instance, key), 1.0) * value
+                elif a.kind == "acc":
+                    self.acc[self.output_index[a.target]] += value
+
+    # -- one step --------------------------------------------------------------------------------
+    def step(self) -> None:
+        self.step_count += 1
+        scale: dict = {}
+        self._run(_PHASES_BY_PROGRAM["pre"], scale)
+        lo_g, hi_g = self.out_range
+        g = np.minimum(np.maximum(self.v, lo_g), hi_g)
+        # A running sum in column order (not BLAS): the order of a sum is part of the result.
+        se = np.cumsum(self.we * g, axis=1)[:, -1] if len(g) else np.zeros(0)
+        si = np.cumsum(self.wi * g, axis=1)[:, -1] if len(g) else np.zeros(0)
+        for pre, post, d in self.dyn_edges:
+            instance = self.c.graph.nodes[post]["instance"]
+            w = self._eval(d["weight_expr"]) if d["modulated"] else d["weight"]
+            w = w * scale.get((instance, d["synapse"]), 1.0)
+            if d["sign"] == "excitatory":
+                se[self.index[post]] += w * g[self.index[pre]]
+            else:
+                si[self.index[post]] += w * g[self.index[pre]]
+        e = np.minimum(se, self.cap)
+        inh = np.minimum(si, self.cap)
+        new = self.v + (((-self.v) + (e + (-inh))) + self.iapp) / self.c.cm
+        new = np.maximum(new, self.range[0])
+        new = np.minimum(new, self.c.vmax)
+        for m, i in enumerate(self.c.bandpass_units):
+            a_prev = self.aux[i]
+            a_new = a_prev + self.out[i]
+            k = self.c.bandpass_rise[m] if a_new > a_prev else self.c.bandpass_fall[m]
+            y = new[i] - k * a_new
+            self.aux[i], self.out[i] = a_new, y
+            new[i] = y if y > 0.0 else 0.0
+        self.v = np.where(self.dynamic, new, self.v)
+        self._run(_PHASES_BY_PROGRAM["before_clip"], scale)
+        self.v = np.where(self.dynamic, np.minimum(np.maximum(self.v, self.range[0]), self.range[1]), self.v)
+        self._run(_PHASES_BY_PROGRAM["after_clip"], scale)
+        self._run(_PHASES_BY_PROGRAM["outputs"], scale)
+        self._run(_PHASES_BY_PROGRAM["post"], scale)
+        self.v[self.c.reset_units] = 0.0
+        for s, t, w in zip(self.c.inj_source, self.c.inj_target, self.c.inj_gain):
+            self.v[t] = self.v[t] + w * self.v[s]
+        self._run(_PHASES_BY_PROGRAM["after_injections"], scale)
+
+    def tick(self, inputs: np.ndarray | None = None) -> np.ndarray:
+        """One control tick (inputs in ``circuit.input_names`` order); returns the outputs."""
+        if inputs is not None:
+            self.v[self.c.input_units] = inputs
+        for _ in range(self.c.steps_per_tick):
+            self.step()
+        out = self.acc.copy()
+        self.acc[:] = 0.0
+        return out

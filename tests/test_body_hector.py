@@ -1,0 +1,178 @@
+"""Hector's body: drive law, data file, PyBullet model, standing still (real PyBullet)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pybullet as p
+import pytest
+from scipy.spatial.transform import Rotation
+
+from simulate.bodies import Body, PyBulletHector, load_body_description
+from simulate.bodies.actuator import SeriesElasticDrives
+from simulate.bodies.description import BodyDescriptionError
+from simulate.bodies.urdf import link_name
+
+LEGS = ("FL", "FR", "ML", "MR", "HL", "HR")
+JOINTS = ("alpha", "beta", "gamma")
+
+
+def one_drive() -> SeriesElasticDrives:
+    drive = SeriesElasticDrives(1, spring_coefficient=855.0, damping=0.4, max_torque=15.0, command_limit=np.pi)
+    drive.reset(np.array([0.2]))
+    return drive
+
+
+def test_drive_torque_by_hand() -> None:
+    drive = one_drive()
+    drive.set_command(np.array([1.0]))
+    # motor 0.2 + 1.0*0.001 = 0.201; torsion 0.201 - 0.15 = 0.051; speed 0.5
+    tau = drive.torque(np.array([0.15]), np.array([0.5]), 0.001)
+    expected = 855.0 * 0.051 * 0.051 + 0.4 * (1.0 - 0.5)
+    assert tau[0] == pytest.approx(expected, rel=1e-12)
+    assert drive.motor[0] == pytest.approx(0.201)
+
+
+def test_drive_negative_torsion_and_clipping() -> None:
+    drive = one_drive()
+    tau = drive.torque(np.array([0.25]), np.array([0.0]), 0.001)  # torsion -0.05, u = 0
+    assert tau[0] == pytest.approx(-855.0 * 0.05**2)
+    tau = drive.torque(np.array([0.0]), np.array([0.0]), 0.001)  # torsion 0.2 -> 34.2 N*m
+    assert tau[0] == 15.0
+    tau = drive.torque(np.array([0.5]), np.array([0.0]), 0.001)
+    assert tau[0] == -15.0
+
+
+def test_drive_motor_integrates_clipped_command() -> None:
+    drive = one_drive()
+    drive.set_command(np.array([10.0]))
+    assert drive.command[0] == pytest.approx(np.pi)
+    for _ in range(10):
+        drive.torque(np.array([0.2]), np.array([0.0]), 0.001)
+    assert drive.motor[0] == pytest.approx(0.2 + 10 * 0.001 * np.pi)
+
+
+def test_description_loads() -> None:
+    description = load_body_description()
+    assert tuple(description.legs) == LEGS
+    assert description.total_mass == pytest.approx(11.8)
+    assert description.actuator.spring_coefficient == 855.0
+
+
+def test_description_errors_are_clear(tmp_path) -> None:
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("name: x\nsurprise: 1\n")
+    with pytest.raises(BodyDescriptionError, match="surprise"):
+        load_body_description(bad)
+    with pytest.raises(BodyDescriptionError, match="cannot read"):
+        load_body_description(tmp_path / "missing.yaml")
+
+
+@pytest.fixture(scope="module")
+def hector():
+    with PyBulletHector() as body:
+        yield body
+
+
+def test_model_structure(hector: PyBulletHector) -> None:
+    body_id, client = hector._body.body_id, hector._client
+    assert p.getNumJoints(body_id, physicsClientId=client) == 18
+    types = {p.getJointInfo(body_id, i, physicsClientId=client)[2] for i in range(18)}
+    assert types == {p.JOINT_REVOLUTE}
+    mass = sum(p.getDynamicsInfo(body_id, i, physicsClientId=client)[0] for i in range(-1, 18))
+    assert mass == pytest.approx(11.8)
+
+
+def test_channels(hector: PyBulletHector) -> None:
+    assert isinstance(hector, Body)
+    assert hector.control_dt == 0.01
+    assert len(hector.sensor_names) == 54 and len(hector.command_names) == 18
+    assert hector.sensor_names[:3] == ("FL.alpha.motor_angle", "FL.alpha.joint_angle", "FL.alpha.speed")
+    assert hector.sensor_names[-1] == "HR.gamma.speed"
+    assert hector.command_names == tuple(f"{leg}.{j}.velocity" for leg in LEGS for j in JOINTS)
+    sensors = hector.step(np.zeros(18))
+    assert sensors.shape == (54,)
+    obs = hector.observe()
+    assert obs["joint_pos"].shape == (6, 3) and obs["motor_pos"].shape == (6, 3)
+    assert obs["body_pos"].shape == (3,) and obs["body_rpy"].shape == (3,)
+    assert obs["contact"].shape == (6,) and obs["contact"].dtype == bool
+
+
+@pytest.mark.parametrize("posture", ["default", "start"])
+def test_angles_at_t0_are_posture_angles(posture: str) -> None:
+    with PyBulletHector(posture=posture) as body:
+        sensors = body.reset().reshape(18, 3)
+        expected = [j.angle[posture] for leg in body.description.legs.values() for j in leg.joints.values()]
+        np.testing.assert_allclose(sensors[:, 0], expected, atol=1e-12)
+        np.testing.assert_allclose(sensors[:, 1], expected, atol=1e-9)
+        np.testing.assert_allclose(sensors[:, 2], 0.0, atol=1e-9)
+
+
+def test_joint_convention_maps_default_onto_start(hector: PyBulletHector) -> None:
+    """Turning the default model by (start - default) angles must give the start frames."""
+    description, built, client = hector.description, hector._body, hector._client
+    hector.reset()
+    start = np.array([j.angle["start"] for leg in description.legs.values() for j in leg.joints.values()])
+    for index, q in zip(built.joint_indices, start - built.angle_offsets):
+        p.resetJointState(built.body_id, index, q, physicsClientId=client)
+    links = {
+        p.getJointInfo(built.body_id, i, physicsClientId=client)[12].decode(): i for i in range(18)
+    }
+    for leg_id, leg in description.legs.items():
+        for name, segment in leg.segments.items():
+            state = p.getLinkState(
+                built.body_id, links[link_name(leg_id, name)], computeForwardKinematics=1, physicsClientId=client
+            )
+            frame = segment.frame["start"]
+            np.testing.assert_allclose(state[4], frame.position, atol=1e-4)
+            np.testing.assert_allclose(Rotation.from_quat(state[5]).as_matrix(), frame.rotation, atol=1e-4)
+    hector.reset()
+
+
+def test_stands_still_for_ten_seconds(hector: PyBulletHector) -> None:
+    hector.reset()
+    start = hector.observe()["body_pos"]
+    heights = []
+    for tick in range(1000):
+        hector.step(np.zeros(18))
+        if tick % 100 == 99:
+            heights.append(hector.observe()["body_pos"][2])
+    obs = hector.observe()
+    assert abs(obs["body_pos"][2] - start[2]) < 0.03  # settles onto its springs, no fall
+    assert max(heights[2:]) - min(heights[2:]) < 0.002  # and stays there after 2 s
+    assert np.degrees(np.abs(obs["body_rpy"][:2])).max() < 2.0
+    assert obs["contact"].all()
+    weight = hector.description.total_mass * 9.81
+    assert obs["foot_force"].sum() == pytest.approx(weight, rel=0.02)
+    np.testing.assert_allclose(obs["body_pos"][:2], start[:2], atol=0.02)
+
+
+def test_feet_start_just_above_ground(hector: PyBulletHector) -> None:
+    """The capsule tips start ~3 mm above the plane, so no foot carries load at t = 0."""
+    hector.reset()
+    assert not hector.observe()["contact"].any()
+
+
+@pytest.mark.parametrize(("leg", "lift_sign"), [("FR", 1.0), ("FL", -1.0)])
+def test_beta_direction_lifts_the_leg(hector: PyBulletHector, leg: str, lift_sign: float) -> None:
+    """Positive beta lifts FR and lowers FL (the authors' beta_direction convention)."""
+    hector.reset()
+    for _ in range(100):
+        hector.step(np.zeros(18))
+    command = np.zeros(18)
+    command[hector.command_names.index(f"{leg}.beta.velocity")] = lift_sign
+    for _ in range(30):
+        hector.step(command)
+    contact = hector.observe()["contact"]
+    assert not contact[LEGS.index(leg)]
+    assert contact.sum() == 5
+
+
+def test_physics_step_choice() -> None:
+    with PyBulletHector(physics_dt=0.002) as body:
+        assert body.steps_per_tick == 5
+        body.step(np.zeros(18))
+        assert body.time == pytest.approx(0.01)
+    with pytest.raises(ValueError, match="divide"):
+        PyBulletHector(physics_dt=0.003)
+    with pytest.raises(ValueError, match="posture"):
+        PyBulletHector(posture="crouch")
