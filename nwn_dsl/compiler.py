@@ -38,6 +38,7 @@ class CompiledCircuit:
     names: list[str]
     kind: np.ndarray  # [N] int codes, see KIND_CODES
     init: np.ndarray  # [N]
+    iapp_init: np.ndarray  # [N] applied currents at the start (constant ``iapp:`` of units)
     cm: np.ndarray  # [N]
     vmax: np.ndarray  # [N] upper bound before the band-pass stage (inf if none)
     unit_ref: np.ndarray  # [N] reference number or -1
@@ -201,7 +202,7 @@ def compile_graph(g: nx.MultiDiGraph) -> CompiledCircuit:
                 resets.append(target)
 
     # programs
-    statements: list[Statement] = list(g.graph["statements"])
+    statements, iapp_init = _constant_currents(list(g.graph["statements"]), index, twins, n)
     statements += _weight_statements(dyn_edges)
     outputs: list[str] = []
     commands: list[str | None] = []
@@ -220,7 +221,7 @@ def compile_graph(g: nx.MultiDiGraph) -> CompiledCircuit:
 
     inputs = [i for i, a in enumerate(nodes) if a["kind"] == "input"]
     return CompiledCircuit(
-        name=g.graph["name"], names=names, kind=kind, init=init, cm=cm, vmax=vmax, unit_ref=refs,
+        name=g.graph["name"], names=names, kind=kind, init=init, iapp_init=iapp_init, cm=cm, vmax=vmax, unit_ref=refs,
         dynamic_units=np.array([i for i, a in enumerate(nodes) if a["kind"] in ("leaky", "bandpass", "population")],
                                dtype=np.int64),
         bandpass_units=np.array(bp, dtype=np.int64),
@@ -241,6 +242,31 @@ def compile_graph(g: nx.MultiDiGraph) -> CompiledCircuit:
         recordings=g.graph.get("recordings", {}), files=g.graph.get("files", []),
         overlays=g.graph.get("overlays", []), params=g.graph.get("params", {}), _index=index,
     )
+
+
+def _constant_currents(statements: list[Statement], index, twins, n: int) -> tuple[list[Statement], np.ndarray]:
+    """Move constant unit currents that nothing else writes out of the step program.
+
+    ``iapp: 50`` on a unit holds from the start; re-writing it every step would change
+    nothing, so it becomes the unit's initial applied current instead.
+    """
+    written: dict[str, int] = {}
+    for s in statements:
+        for a in s.actions:
+            if a.kind == "iapp":
+                written[a.target] = written.get(a.target, 0) + 1
+    iapp_init = np.zeros(n)
+    kept = []
+    for s in statements:
+        a = s.actions[0] if len(s.actions) == 1 else None
+        if (s.phase == "pre_units" and a is not None and a.kind == "iapp" and isinstance(a.value, ex.Num)
+                and written[a.target] == 1):
+            i = index[a.target]
+            for j in [i] + twins.get(i, []):
+                iapp_init[j] = a.value.value
+            continue
+        kept.append(s)
+    return kept, iapp_init
 
 
 def _csr(rcv: tuple[list, list, list], n: int) -> sp.csr_matrix:

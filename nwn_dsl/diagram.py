@@ -18,8 +18,9 @@ import math
 import re
 import shutil
 import subprocess
+from collections.abc import Iterable
 from pathlib import Path
-from typing import Any, Iterable, NamedTuple
+from typing import Any, NamedTuple
 
 import networkx as nx
 
@@ -54,7 +55,7 @@ class Exported(NamedTuple):
     """Where :func:`export` wrote the diagram and what produced it."""
 
     path: Path
-    renderer: str  # "dot", "graphml", "graphviz" or "matplotlib"
+    renderer: str  # "text" (DOT), "networkx" (GraphML), "graphviz" or "matplotlib"
 
 
 # ---------------------------------------------------------------- selection
@@ -74,10 +75,33 @@ def select(G: nx.MultiDiGraph, module: str | None = None, instance: str | None =
         raise ValueError(f"no instance '{instance}'{suggest(instance, instances)}; "
                          f"instances: {', '.join(instances) or '(none)'}")
     own = {n for n, d in G.nodes(data=True) if d.get("instance") == instance}
-    touched = {m for n in own for m in nx.all_neighbors(G, n) if G.nodes[m].get("instance") == ""}
-    sub = G.subgraph(own | touched).copy()
+    sub = _ordered_subgraph(G, own | _globals_used_by(G, instance, own))
     sub.graph["selection"] = f"instance {instance} (module {instances[instance]})"
     return sub
+
+
+def _ordered_subgraph(G: nx.MultiDiGraph, keep: set[str]) -> nx.MultiDiGraph:
+    """An induced subgraph in the declaration order of ``G`` (``G.subgraph`` of a set iterates in
+    set order, which changes with the hash seed and makes diagrams differ from run to run)."""
+    sub = nx.MultiDiGraph()
+    sub.graph.update(G.graph)
+    sub.add_nodes_from((n, dict(d)) for n, d in G.nodes(data=True) if n in keep)
+    sub.add_edges_from((u, v, k, dict(d)) for u, v, k, d in G.edges(keys=True, data=True) if u in keep and v in keep)
+    return sub
+
+
+def _globals_used_by(G: nx.MultiDiGraph, instance: str, own: set[str]) -> set[str]:
+    """Global units wired to the instance or read by its expressions (currents, conditions,
+    modulated weights): global units enter modules through expressions, not synapses."""
+    used = {m for n in own for m in nx.all_neighbors(G, n)}
+    exprs: list[ex.Node] = [d["weight_expr"] for u, _, d in G.edges(data=True)
+                            if u in own and isinstance(d.get("weight_expr"), ex.Node)]
+    for st in G.graph.get("statements", []):
+        if getattr(st, "instance", None) == instance:
+            exprs += [st.when] if st.when is not None else []
+            exprs += [a.value for a in st.actions]
+    used |= {name.id for e in exprs for name in ex.names(e)}
+    return {n for n in used if n in G and G.nodes[n].get("instance") == ""}
 
 
 def _first_instance(G: nx.MultiDiGraph, module: str) -> str:
@@ -214,8 +238,9 @@ def to_dot(G: nx.MultiDiGraph) -> str:
     title = G.graph.get("name") or "circuit"
     if G.graph.get("selection"):
         title += f" — {G.graph['selection']}"
+    graph_attrs = {"label": title, "labelloc": "t", "rankdir": "LR", "fontname": "Helvetica", "newrank": "true"}
     lines = [f"digraph {dot_quote(G.graph.get('name') or 'circuit')} {{",
-             f"  graph {_dot_attrs({'label': title, 'labelloc': 't', 'rankdir': 'LR', 'fontname': 'Helvetica', 'compound': 'true'})};",
+             f"  graph {_dot_attrs(graph_attrs)};",
              f"  node {_dot_attrs({'style': 'filled', 'fontname': 'Helvetica', 'fontsize': '9'})};",
              f"  edge {_dot_attrs({'fontname': 'Helvetica', 'fontsize': '7', 'arrowsize': '0.6'})};"]
     clusters = _clusters(G)
@@ -274,15 +299,16 @@ def _column_types(rows: Iterable[dict]) -> dict[str, type]:
     seen: dict[str, set[type]] = {}
     for row in rows:
         for k, v in row.items():
+            types_of_k = seen.setdefault(k, set())
             if v is not None:
-                seen.setdefault(k, set()).add(type(_scalar(v)))
+                types_of_k.add(type(_scalar(v)))
     types: dict[str, type] = {}
     for k, ts in seen.items():
         if ts == {bool}:
             types[k] = bool
-        elif ts <= {int}:
+        elif ts and ts <= {int}:
             types[k] = int
-        elif ts <= {int, float}:
+        elif ts and ts <= {int, float}:
             types[k] = float
         else:
             types[k] = str
@@ -299,9 +325,7 @@ def _convert_row(row: dict, types: dict[str, type]) -> dict:
                 out[k] = ""
             continue
         v = _scalar(v)
-        out[k] = v if t is not str else (v if isinstance(v, str) else str(v))
-        if t is float:
-            out[k] = float(v)
+        out[k] = float(v) if t is float else (str(v) if t is str else v)
     return out
 
 
@@ -358,8 +382,11 @@ def render(G: nx.MultiDiGraph, path: str | Path, fmt: str = "svg", renderer: str
 
 def render_graphviz(G: nx.MultiDiGraph, path: Path, fmt: str, dot: str = "dot") -> None:
     """Run ``dot`` on :func:`to_dot` text; a timeout keeps a huge graph from hanging the CLI."""
-    subprocess.run([dot, f"-T{fmt}", "-o", str(path)], input=to_dot(G).encode(), check=True,
-                   capture_output=True, timeout=DOT_TIMEOUT)
+    result = subprocess.run([dot, f"-T{fmt}", "-o", str(path)], input=to_dot(G).encode(), capture_output=True,
+                            timeout=DOT_TIMEOUT)
+    if result.returncode != 0:
+        message = result.stderr.decode(errors="replace").strip()
+        raise subprocess.CalledProcessError(result.returncode, result.args, stderr=message or "(no message)")
 
 
 class _Box(NamedTuple):
@@ -371,8 +398,13 @@ class _Box(NamedTuple):
     y: float  # top edge; y grows downwards in layout units, flipped when drawn
 
 
-_PAD = 0.5
-_TITLE = 0.7
+_PAD = 0.2  # inside a group box, left, right and bottom
+_TITLE = 0.55  # height of a group box's title band
+_GAP = 0.3  # between group boxes
+
+
+def _box_size(cols: int, rows: int) -> tuple[float, float]:
+    return cols + 2 * _PAD, rows + _TITLE + _PAD
 
 
 def _box_shape(n: int) -> tuple[int, int]:
@@ -380,24 +412,34 @@ def _box_shape(n: int) -> tuple[int, int]:
     return cols, math.ceil(n / cols)
 
 
-def layout_boxes(G: nx.MultiDiGraph) -> tuple[list[_Box], float, float]:
-    """Group boxes shelf-packed in declaration order into a roughly 4:3 area (layout units are
-    node cells); returns the boxes and the total width and height."""
+def layout_boxes(G: nx.MultiDiGraph, aspect: float = 4 / 3) -> tuple[list[_Box], float, float]:
+    """Group boxes shelf-packed in declaration order (layout units are node cells); of several
+    shelf widths the one that fills a canvas of the given aspect best wins. Returns the boxes and
+    the total width and height."""
     groups: dict[tuple[str, str], list[str]] = {}
     for name, d in G.nodes(data=True):
         groups.setdefault((d.get("instance") or "", d.get("group") or ""), []).append(name)
-    shapes = {key: _box_shape(len(names)) for key, names in groups.items()}
-    area = sum((c + 2 * _PAD) * (r + 2 * _PAD + _TITLE) for c, r in shapes.values())
-    widest = max((c + 2 * _PAD for c, _ in shapes.values()), default=1.0)
-    target = max(widest, math.sqrt(area * 4 / 3) * 1.05)
+    items = [(key, names, *_box_shape(len(names))) for key, names in groups.items()]
+    widths = [_box_size(c, r)[0] for _, _, c, r in items]
+    lo, hi = max(widths, default=1.0), sum(w + _GAP for w in widths) or 1.0
+    best = None
+    for i in range(41):
+        packed = _shelf_pack(items, lo + (hi - lo) * i / 40)
+        fill = min(aspect / packed[1], 1 / packed[2])  # canvas scale that fits the packing
+        if best is None or fill > best[0]:
+            best = (fill, packed)
+    assert best is not None
+    return best[1]
+
+
+def _shelf_pack(items: list, target: float) -> tuple[list[_Box], float, float]:
     boxes, x, y, shelf, width = [], 0.0, 0.0, 0.0, 0.0
-    for key, names in groups.items():
-        cols, rows = shapes[key]
-        w, h = cols + 2 * _PAD, rows + 2 * _PAD + _TITLE
+    for key, names, cols, rows in items:
+        w, h = _box_size(cols, rows)
         if x > 0 and x + w > target:
-            x, y, shelf = 0.0, y + shelf + _PAD, 0.0
+            x, y, shelf = 0.0, y + shelf + _GAP, 0.0
         boxes.append(_Box(key, names, cols, rows, x, y))
-        x, shelf, width = x + w + _PAD, max(shelf, h), max(width, x + w)
+        x, shelf, width = x + w + _GAP, max(shelf, h), max(width, x + w)
     return boxes, max(width, 1.0), max(y + shelf, 1.0)
 
 
@@ -407,28 +449,27 @@ def node_positions(boxes: list[_Box]) -> dict[str, tuple[float, float]]:
     for b in boxes:
         for i, name in enumerate(b.names):
             r, c = divmod(i, b.cols)
-            pos[name] = (b.x + _PAD + c + 0.5, b.y + _PAD + _TITLE + r + 0.5)
+            pos[name] = (b.x + _PAD + c + 0.5, b.y + _TITLE + r + 0.5)
     return pos
 
 
 def render_matplotlib(G: nx.MultiDiGraph, path: str | Path, fmt: str = "svg") -> None:
-    """The Graphviz-free diagram: boxes per group, Fig. 2 colours, triangle/dot arrowheads."""
-    import matplotlib
+    """The Graphviz-free diagram: boxes per group, Fig. 2 colours, triangle/dot arrowheads.
 
-    matplotlib.use("Agg", force=False)
-    import matplotlib.pyplot as plt
+    A bare :class:`~matplotlib.figure.Figure` (no pyplot) leaves the caller's backend alone."""
+    from matplotlib.figure import Figure
 
-    boxes, width, height = layout_boxes(G)
-    pos = {n: (x, height - y) for n, (x, y) in node_positions(boxes).items()}
     scale = max(1.0, min(2.5, math.sqrt(G.number_of_nodes() / 300)))
     fig_w, fig_h = 24 * scale, 18 * scale
-    fig = plt.figure(figsize=(fig_w, fig_h))
+    boxes, width, height = layout_boxes(G, aspect=(fig_w * 0.98) / (fig_h * 0.95))
+    pos = {n: (x, height - y) for n, (x, y) in node_positions(boxes).items()}
+    fig = Figure(figsize=(fig_w, fig_h))
     ax = fig.add_axes((0.01, 0.01, 0.98, 0.95))
-    ax.set_xlim(-_PAD, width + _PAD)
-    ax.set_ylim(-_PAD, height + _PAD)
+    ax.set_xlim(-_GAP, width + _GAP)
+    ax.set_ylim(-_GAP, height + _GAP)
     ax.set_aspect("equal", adjustable="box")
     ax.axis("off")
-    unit_pts = min(fig_w * 0.98 / (width + 2 * _PAD), fig_h * 0.95 / (height + 2 * _PAD)) * 72
+    unit_pts = min(fig_w * 0.98 / (width + 2 * _GAP), fig_h * 0.95 / (height + 2 * _GAP)) * 72
     font = max(1.5, min(7.0, 0.075 * unit_pts))
     _draw_boxes(ax, boxes, height, font)
     _draw_edges(ax, G, pos, radius=0.2, unit_pts=unit_pts)
@@ -440,18 +481,17 @@ def render_matplotlib(G: nx.MultiDiGraph, path: str | Path, fmt: str = "svg") ->
     fig.suptitle(f"{title}  ({G.number_of_nodes()} units, {G.number_of_edges()} connections)",
                  fontsize=font * 2, y=0.99)
     fig.savefig(path, format=fmt, dpi=150 if scale == 1.0 else 100)
-    plt.close(fig)
 
 
 def _draw_boxes(ax, boxes: list[_Box], height: float, font: float) -> None:
     from matplotlib.patches import FancyBboxPatch
 
     for b in boxes:
-        w, h = b.cols + 2 * _PAD, b.rows + 2 * _PAD + _TITLE
+        w, h = _box_size(b.cols, b.rows)
         top = height - b.y
         ax.add_patch(FancyBboxPatch((b.x + 0.1, top - h + 0.1), w - 0.2, h - 0.2, boxstyle="round,pad=0.05",
                                     facecolor="#f6f6f6", edgecolor="#9a9a9a", linewidth=0.6, zorder=0))
-        ax.text(b.x + w / 2, top - _PAD * 0.6, _group_title(*b.key), ha="center", va="center",
+        ax.text(b.x + w / 2, top - _TITLE * 0.5, _group_title(*b.key), ha="center", va="center",
                 fontsize=font * 1.15, fontweight="bold", zorder=1)
 
 
@@ -509,7 +549,10 @@ _MARKERS = {"leaky": ("o", 0.4), "bandpass": ("o", 0.4), "input": ("s", 0.36), "
 
 
 def _draw_nodes(ax, G: nx.MultiDiGraph, pos: dict, unit_pts: float, font: float) -> None:
+    """Markers by kind (circle, double circle for band-pass, squares for inputs and population
+    elements, diamonds for constants), the ref number inside and the label below."""
     by_marker: dict[tuple[str, float], tuple[list, list, list]] = {}
+    rings: list[tuple[float, float]] = []
     for name, d in G.nodes(data=True):
         marker = _MARKERS.get(d.get("kind", "leaky"), ("o", 0.4))
         xs, ys, colours = by_marker.setdefault(marker, ([], [], []))
@@ -518,14 +561,15 @@ def _draw_nodes(ax, G: nx.MultiDiGraph, pos: dict, unit_pts: float, font: float)
         ys.append(y)
         colours.append(node_colour(d))
         if d.get("kind") == "bandpass":
-            ax.scatter([x], [y], s=(0.5 * unit_pts) ** 2, facecolors="none", edgecolors="black",
-                       linewidths=0.5, zorder=4)
+            rings.append((x, y))
         ref = d.get("ref")
         if ref is not None:
-            ax.text(x, y, str(ref), ha="center", va="center", fontsize=font * 0.8, zorder=6)
+            ax.text(x, y, str(ref), ha="center", va="center", fontsize=font * 0.9, zorder=6)
         label = str(d.get("label") or d.get("local") or name)
-        ax.text(x, y - 0.27, label, ha="center", va="top", fontsize=font, zorder=6, wrap=False,
-                clip_on=True)
+        ax.text(x, y - 0.27, label, ha="center", va="top", fontsize=font, zorder=6, clip_on=True)
+    if rings:
+        xs, ys = zip(*rings)
+        ax.scatter(xs, ys, s=(0.5 * unit_pts) ** 2, facecolors="none", edgecolors="black", linewidths=0.5, zorder=4)
     for (marker, size), (xs, ys, colours) in by_marker.items():
         ax.scatter(xs, ys, s=(size * unit_pts) ** 2, marker=marker, c=colours, edgecolors="black",
                    linewidths=0.5, zorder=5)
@@ -542,7 +586,7 @@ def _draw_legend(fig, font: float) -> None:
     handles += [Line2D([], [], color="#303030", marker=">", markerfacecolor="white", label="excitatory"),
                 Line2D([], [], color="black", marker="o", markersize=3, label="inhibitory"),
                 Line2D([], [], color=INJECTION_COLOUR, linestyle="--", label="injection")]
-    fig.legend(handles=handles, loc="lower right", fontsize=font * 1.2, frameon=True, ncol=2)
+    fig.legend(handles=handles, loc="lower right", fontsize=font * 1.8, frameon=True, ncol=2)
 
 
 # ---------------------------------------------------------------- convenience
@@ -565,7 +609,7 @@ def export(path_or_graph: str | Path | nx.MultiDiGraph, out: str | Path, fmt: st
     out = Path(out)
     if fmt == "dot":
         out.write_text(to_dot(G), encoding="utf-8")
-        return Exported(out, "dot")
+        return Exported(out, "text")
     if fmt == "graphml":
-        return Exported(to_graphml(G, out), "graphml")
+        return Exported(to_graphml(G, out), "networkx")
     return Exported(out, render(G, out, fmt, renderer))

@@ -178,6 +178,19 @@ def _fill_value(value: Any, env: dict[str, int], location: Location, key: str | 
     return value
 
 
+_INTEGER_FIELDS = ("ref", "size")
+
+
+def _integer(text: str, location: Location, key: str) -> int:
+    try:
+        value = constant_value(text, {})
+    except ExpressionError as exc:
+        raise CircuitError(f"'{key}' in a template must be an integer expression: {exc}", location) from None
+    if value != int(value):
+        raise CircuitError(f"'{key}' in a template must be an integer, got {value}", location)
+    return int(value)
+
+
 def expand_templates(entries: list, source: Source) -> list[tuple[Any, Source]]:
     """Expand list entries that carry ``for: {i: LO..HI}``; returns (entry, source) pairs."""
     result: list[tuple[Any, Source]] = []
@@ -197,6 +210,10 @@ def expand_templates(entries: list, source: Source) -> list[tuple[Any, Source]]:
         body = {k: v for k, v in entry.items() if k != "for"}
         for combo in itertools.product(*ranges):
             env = dict(zip(spec, combo))
-            result.append(({k if not isinstance(k, str) else _fill(k, env, loc, False): _fill_value(v, env, loc, k)
-                            for k, v in body.items()}, src))
+            filled = {k if not isinstance(k, str) else _fill(k, env, loc, False): _fill_value(v, env, loc, k)
+                      for k, v in body.items()}
+            for key in _INTEGER_FIELDS:
+                if isinstance(filled.get(key), str):
+                    filled[key] = _integer(filled[key], src.locate(key), key)
+            result.append((filled, src))
     return result

@@ -71,35 +71,52 @@ class Engine:
         rng = dyn.get("range") or (-np.inf, np.inf)
         out = dyn.get("output_range") or (-np.inf, np.inf)
         cap = dyn.get("input_cap") or np.inf
+        b = batch
+        dynamic = np.zeros(n, dtype=bool)
+        dynamic[circuit.dynamic_units] = True
+
+        def per_element(values: np.ndarray) -> np.ndarray:
+            return np.repeat(values.astype(np.float64), b)
+
+        order = np.argsort(circuit.dyn_post, kind="stable")
+        dyn_ptr = np.zeros(n + 1, dtype=np.int64)
+        np.add.at(dyn_ptr, circuit.dyn_post + 1, 1)
         self._circuit_arrays = (
-            circuit.dynamic_units, circuit.cm, circuit.vmax,
-            np.array([rng[0], rng[1], out[0], out[1], cap], dtype=np.float64),
+            np.where(dynamic, circuit.cm, np.inf),
+            np.where(dynamic, rng[0], -np.inf).astype(np.float64),
+            np.where(dynamic, circuit.vmax, np.inf),
+            np.where(dynamic, rng[0], -np.inf).astype(np.float64),
+            np.where(dynamic, rng[1], np.inf).astype(np.float64),
+            np.array([out[0], out[1], cap], dtype=np.float64),
             circuit.we.indptr.astype(np.int64), circuit.we.indices.astype(np.int64), circuit.we.data,
             circuit.wi.indptr.astype(np.int64), circuit.wi.indices.astype(np.int64), circuit.wi.data,
-            circuit.dyn_post, circuit.dyn_pre, circuit.dyn_excitatory,
+            np.cumsum(dyn_ptr), order.astype(np.int64), circuit.dyn_pre, circuit.dyn_excitatory,
             circuit.bandpass_units, circuit.bandpass_rise, circuit.bandpass_fall,
             circuit.inj_source, circuit.inj_target, circuit.inj_gain, circuit.reset_units,
-            np.int64(circuit.steps_per_tick), np.float64(circuit.dt),
+            np.int64(circuit.steps_per_tick), np.float64(circuit.dt), np.int64(b),
         )
-        b = batch
-        self._v = np.zeros((n, b))
-        self._iapp = np.zeros((n, b))
-        self._aux = np.zeros((len(circuit.bandpass_units), b))
-        self._bout = np.zeros((len(circuit.bandpass_units), b))
-        self._wdyn = np.zeros((len(circuit.dyn_post), b))
-        self._wscale = np.ones((len(circuit.dyn_post), b))
-        self._acc = np.zeros((len(circuit.output_names), b))
-        self._scratch = tuple(np.zeros((n, b)) for _ in range(4))
-        self._regs = np.zeros((regs, lanes, b))
+        n_bp = len(circuit.bandpass_units)
+        self._vbuf = np.zeros((2, n * b))
+        self._cur = 0
+        self._iapp = np.zeros(n * b)
+        self._aux = np.zeros(n_bp * b)
+        self._bout = np.zeros(n_bp * b)
+        self._wdyn = np.zeros(len(circuit.dyn_post) * b)
+        self._wscale = np.ones(len(circuit.dyn_post) * b)
+        self._acc = np.zeros(len(circuit.output_names) * b)
+        self._batch_scratch = (np.zeros(b), np.zeros(b))
+        self._regs = np.zeros(regs * lanes * b)
+        self._register_stride = np.int64(lanes * b)
         self._empty3 = np.zeros((0, 0, b))
         self._empty_idx = np.zeros(0, dtype=np.int64)
         self.reset()
 
     # -- state ---------------------------------------------------------------------------------
     def reset(self) -> None:
-        """Initial state: unit ``init`` values, zero currents, band-pass state and step count."""
-        self._v[:] = self.circuit.init[:, None]
-        self._iapp[:] = 0.0
+        """Initial state: unit ``init`` values and constant currents; band-pass state and step count 0."""
+        self._cur = 0
+        self._vbuf[:] = np.repeat(self.circuit.init, self.batch)[None]
+        self._iapp[:] = np.repeat(self.circuit.iapp_init, self.batch)
         self._aux[:] = 0.0
         self._bout[:] = 0.0
         self._wdyn[:] = 0.0
@@ -109,12 +126,12 @@ class Engine:
     @property
     def v(self) -> np.ndarray:
         """Unit values ``[B, N]`` (a view; writing to it changes the state)."""
-        return self._v.T
+        return self._vbuf[self._cur].reshape(-1, self.batch).T
 
     @property
     def iapp(self) -> np.ndarray:
         """Applied currents ``[B, N]`` (a view)."""
-        return self._iapp.T
+        return self._iapp.reshape(-1, self.batch).T
 
     @property
     def time(self) -> float:
@@ -122,22 +139,22 @@ class Engine:
 
     def value(self, name: str) -> np.ndarray:
         """Current value of one unit in every copy, ``[B]``."""
-        return self._v[self.circuit.index(name)].copy()
+        return self.v[:, self.circuit.index(name)].copy()
 
     def set_value(self, name: str, value: float | np.ndarray) -> None:
-        self._v[self.circuit.index(name)] = value
+        self.v[:, self.circuit.index(name)] = value
 
     def set_input(self, name: str, value: float | np.ndarray) -> None:
         """Write an input unit (e.g. the velocity command) in every copy."""
         i = self.circuit.index(name)
         if self.circuit.kind[i] != 3:
             raise ValueError(f"'{name}' is not an input unit")
-        self._v[i] = value
+        self.v[:, i] = value
 
     def set_inputs(self, values: np.ndarray) -> None:
         """Write all input units: ``values[B, n_inputs]`` in ``circuit.input_names`` order."""
         values = np.asarray(values, dtype=np.float64).reshape(self.batch, -1)
-        self._v[self.circuit.input_units] = values.T
+        self.v[:, self.circuit.input_units] = values
 
     # -- stepping ------------------------------------------------------------------------------
     def tick(self, inputs: np.ndarray | None = None) -> np.ndarray:
@@ -179,11 +196,12 @@ class Engine:
                 rec_tick = np.zeros((n_ticks, len(rec_idx), b))
             else:
                 raise ValueError("every is 'tick' or 'step'")
-        state = (self._v, self._iapp, self._aux, self._bout, self._wdyn, self._wscale, self._acc,
-                 *self._scratch, self._regs)
-        program = (self._code, self._idx, self._consts, self._bounds)
+        state = (self._vbuf, self._iapp, self._aux, self._bout, self._wdyn, self._wscale, self._acc,
+                 *self._batch_scratch, self._regs)
+        program = (self._code, self._idx, self._consts, self._bounds, self._register_stride)
         io = (self.circuit.input_units, inputs_arr, set_inputs, outputs, rec_idx, rec_step, rec_idx, rec_tick)
-        self.step_count = int(kernels.run_ticks(n_ticks, self.step_count, state, self._circuit_arrays, program, io))
+        step, cur = kernels.run_ticks(n_ticks, self.step_count, self._cur, state, self._circuit_arrays, program, io)
+        self.step_count, self._cur = int(step), int(cur)
         recording = None
         if record:
             data = rec_step if every == "step" else rec_tick

@@ -25,247 +25,330 @@ NEG, ABS, NOT, SIN, COS, WHERE, CLIP = bc.NEG, bc.ABS, bc.NOT, bc.SIN, bc.COS, b
 STORE_V, STORE_IAPP, SCALE_W, STORE_W, ACC = bc.STORE_V, bc.STORE_IAPP, bc.SCALE_W, bc.STORE_W, bc.ACC
 
 
+@nb.njit(inline="always", **_JIT)
+def _binary(op, r, o, xo, yo, n):
+    """``r[o:o+n] = r[xo:xo+n] OP r[yo:yo+n]`` on the flat register file."""
+    if op == ADD:
+        for e in range(n):
+            r[o + e] = r[xo + e] + r[yo + e]
+    elif op == SUB:
+        for e in range(n):
+            r[o + e] = r[xo + e] - r[yo + e]
+    elif op == MUL:
+        for e in range(n):
+            r[o + e] = r[xo + e] * r[yo + e]
+    elif op == DIV:
+        for e in range(n):
+            r[o + e] = r[xo + e] / r[yo + e]
+    elif op == MIN:
+        for e in range(n):
+            r[o + e] = r[yo + e] if r[yo + e] < r[xo + e] else r[xo + e]
+    elif op == MAX:
+        for e in range(n):
+            r[o + e] = r[yo + e] if r[yo + e] > r[xo + e] else r[xo + e]
+    elif op == LT:
+        for e in range(n):
+            r[o + e] = 1.0 if r[xo + e] < r[yo + e] else 0.0
+    elif op == LE:
+        for e in range(n):
+            r[o + e] = 1.0 if r[xo + e] <= r[yo + e] else 0.0
+    elif op == GT:
+        for e in range(n):
+            r[o + e] = 1.0 if r[xo + e] > r[yo + e] else 0.0
+    elif op == GE:
+        for e in range(n):
+            r[o + e] = 1.0 if r[xo + e] >= r[yo + e] else 0.0
+    elif op == EQ:
+        for e in range(n):
+            r[o + e] = 1.0 if r[xo + e] == r[yo + e] else 0.0
+    elif op == NE:
+        for e in range(n):
+            r[o + e] = 1.0 if r[xo + e] != r[yo + e] else 0.0
+    elif op == AND:
+        for e in range(n):
+            r[o + e] = 1.0 if (r[xo + e] != 0.0 and r[yo + e] != 0.0) else 0.0
+    else:
+        for e in range(n):
+            r[o + e] = 1.0 if (r[xo + e] != 0.0 or r[yo + e] != 0.0) else 0.0
+
+
+@nb.njit(inline="always", **_JIT)
+def _unary(op, r, o, xo, n):
+    if op == NEG:
+        for e in range(n):
+            r[o + e] = -r[xo + e]
+    elif op == ABS:
+        for e in range(n):
+            r[o + e] = abs(r[xo + e])
+    elif op == NOT:
+        for e in range(n):
+            r[o + e] = 1.0 if r[xo + e] == 0.0 else 0.0
+    elif op == SIN:
+        for e in range(n):
+            r[o + e] = np.sin(r[xo + e])
+    else:
+        for e in range(n):
+            r[o + e] = np.cos(r[xo + e])
+
+
 @nb.njit(**_JIT)
-def execute(code, start, stop, idx, consts, v, iapp, wdyn, wscale, acc, regs, step, dt):
-    """Run instructions ``start:stop`` of ``code`` for every lane and batch copy."""
-    nb_ = v.shape[1]
+def execute(code, start, stop, idx, consts, v, iapp, wdyn, wscale, acc, regs, rs, step, dt, nb_):
+    """Run instructions ``start:stop`` for every lane and batch copy.
+
+    State arrays are flat and unit-major (``unit * nb_ + copy``). The register file is flat
+    too: register ``r`` holds ``lanes * nb_`` values from ``r * rs`` on, lane-major, so every
+    arithmetic instruction is one loop over a contiguous range.
+    """
     for k in range(start, stop):
         op = code[k, 0]
-        d = code[k, 1]
+        o = code[k, 1] * rs
         a = code[k, 2]
         b2 = code[k, 3]
         c = code[k, 4]
         lanes = code[k, 5]
         off = code[k, 6]
-        if op == LOAD_V:
+        n = lanes * nb_
+        if op == LOAD_V or op == LOAD_IAPP:
+            src = v if op == LOAD_V else iapp
             for lane in range(lanes):
-                j = idx[off + lane]
+                j = idx[off + lane] * nb_
+                base = o + lane * nb_
                 for b in range(nb_):
-                    regs[d, lane, b] = v[j, b]
+                    regs[base + b] = src[j + b]
         elif op == LOAD_CONST:
             for lane in range(lanes):
                 x = consts[off + lane]
+                base = o + lane * nb_
                 for b in range(nb_):
-                    regs[d, lane, b] = x
-        elif op == LOAD_IAPP:
-            for lane in range(lanes):
-                j = idx[off + lane]
-                for b in range(nb_):
-                    regs[d, lane, b] = iapp[j, b]
+                    regs[base + b] = x
         elif op == LOAD_STEP or op == LOAD_TIME:
             x = float(step) if op == LOAD_STEP else step * dt
-            for lane in range(lanes):
-                for b in range(nb_):
-                    regs[d, lane, b] = x
+            for e in range(n):
+                regs[o + e] = x
         elif op < 30:
-            for lane in range(lanes):
-                for b in range(nb_):
-                    x = regs[a, lane, b]
-                    y = regs[b2, lane, b]
-                    if op == ADD:
-                        r = x + y
-                    elif op == SUB:
-                        r = x - y
-                    elif op == MUL:
-                        r = x * y
-                    elif op == DIV:
-                        r = x / y
-                    elif op == MIN:
-                        r = y if y < x else x
-                    elif op == MAX:
-                        r = y if y > x else x
-                    elif op == LT:
-                        r = 1.0 if x < y else 0.0
-                    elif op == LE:
-                        r = 1.0 if x <= y else 0.0
-                    elif op == GT:
-                        r = 1.0 if x > y else 0.0
-                    elif op == GE:
-                        r = 1.0 if x >= y else 0.0
-                    elif op == EQ:
-                        r = 1.0 if x == y else 0.0
-                    elif op == NE:
-                        r = 1.0 if x != y else 0.0
-                    elif op == AND:
-                        r = 1.0 if (x != 0.0 and y != 0.0) else 0.0
-                    elif op == OR:
-                        r = 1.0 if (x != 0.0 or y != 0.0) else 0.0
-                    else:
-                        r = np.nan
-                    regs[d, lane, b] = r
+            _binary(op, regs, o, a * rs, b2 * rs, n)
         elif op < 40:
-            for lane in range(lanes):
-                for b in range(nb_):
-                    x = regs[a, lane, b]
-                    if op == NEG:
-                        r = -x
-                    elif op == ABS:
-                        r = abs(x)
-                    elif op == NOT:
-                        r = 1.0 if x == 0.0 else 0.0
-                    elif op == SIN:
-                        r = np.sin(x)
-                    else:
-                        r = np.cos(x)
-                    regs[d, lane, b] = r
+            _unary(op, regs, o, a * rs, n)
         elif op == WHERE:
-            for lane in range(lanes):
-                for b in range(nb_):
-                    regs[d, lane, b] = regs[b2, lane, b] if regs[a, lane, b] != 0.0 else regs[c, lane, b]
+            ao, bo, co = a * rs, b2 * rs, c * rs
+            for e in range(n):
+                regs[o + e] = regs[bo + e] if regs[ao + e] != 0.0 else regs[co + e]
         elif op == CLIP:
-            for lane in range(lanes):
-                for b in range(nb_):
-                    x = regs[a, lane, b]
-                    lo = regs[b2, lane, b]
-                    hi = regs[c, lane, b]
-                    x = lo if lo > x else x
-                    regs[d, lane, b] = hi if hi < x else x
+            ao, bo, co = a * rs, b2 * rs, c * rs
+            for e in range(n):
+                x = regs[ao + e]
+                lo = regs[bo + e]
+                hi = regs[co + e]
+                x = lo if lo > x else x
+                regs[o + e] = hi if hi < x else x
         else:
-            # stores: d = value register, a = mask register (-1: unconditional)
+            # stores: code[k, 1] = value register, a = mask register (-1: unconditional)
+            mo = a * rs
+            if op == STORE_V or op == STORE_IAPP:
+                dest = v if op == STORE_V else iapp
+            elif op == ACC:
+                dest = acc
+            else:
+                dest = wdyn
             for lane in range(lanes):
-                j = idx[off + lane]
+                j = idx[off + lane] * nb_
+                base = lane * nb_
                 for b in range(nb_):
-                    if a >= 0 and regs[a, lane, b] == 0.0:
+                    if a >= 0 and regs[mo + base + b] == 0.0:
                         continue
-                    x = regs[d, lane, b]
-                    if op == STORE_V:
-                        v[j, b] = x
-                    elif op == STORE_IAPP:
-                        iapp[j, b] = x
+                    x = regs[o + base + b]
+                    if op == STORE_V or op == STORE_IAPP:
+                        dest[j + b] = x
                     elif op == SCALE_W:
-                        wscale[j, b] = wscale[j, b] * x
+                        wscale[j + b] = wscale[j + b] * x
                     elif op == STORE_W:
-                        wdyn[j, b] = x * wscale[j, b]
+                        dest[j + b] = x * wscale[j + b]
                     else:
-                        acc[j, b] = acc[j, b] + x
+                        dest[j + b] = dest[j + b] + x
 
 
 @nb.njit(**_JIT)
-def run_ticks(n_ticks, step, state, circuit, program, io):
-    """Advance ``n_ticks`` control ticks; return the step count reached.
+def _membrane(v, vnext, iapp, seb, sib, we_ptr, we_idx, we_val, wi_ptr, wi_idx, wi_val, dyn_ptr, dyn_order,
+              dyn_pre, dyn_exc, wdyn, cm_u, floor_u, vmax_u, olo, ohi, cap, n_units, nb_):
+    """Synaptic sums and membrane update of every unit, from ``v`` into ``vnext``.
 
-    state   = (v, iapp, bp_aux, bp_out, wdyn, wscale, acc, g, se, si, vn, regs)
-    circuit = (dynamic, cm, vmax, limits, we_ptr, we_idx, we_val, wi_ptr, wi_idx, wi_val,
-               dyn_post, dyn_pre, dyn_exc, bp_idx, bp_rise, bp_fall, inj_src, inj_tgt, inj_gain,
-               reset_idx, steps_per_tick, dt)
-    program = (code, idx, consts, bounds)   bounds: start of each phase program, plus the end
-    io      = (input_idx, inputs, set_inputs, outputs, rec_step_idx, rec_step, rec_tick_idx, rec_tick)
+    Each row sums its static synapses in stored (column) order, then its modulated ones,
+    over presynaptic outputs clipped to the output range; the two sums are capped
+    separately. Units without dynamics have an infinite membrane constant and copy over.
     """
-    v, iapp, aux, bout, wdyn, wscale, acc, g, se, si, vn, regs = state
-    (dynamic, cm, vmax, limits, we_ptr, we_idx, we_val, wi_ptr, wi_idx, wi_val, dyn_post, dyn_pre, dyn_exc,
-     bp_idx, bp_rise, bp_fall, inj_src, inj_tgt, inj_gain, reset_idx, spt, dt) = circuit
-    code, idx, consts, bounds = program
+    if nb_ == 1:
+        for i in range(n_units):
+            e_sum = 0.0
+            for k in range(we_ptr[i], we_ptr[i + 1]):
+                x = v[we_idx[k]]
+                x = olo if olo > x else x
+                e_sum += we_val[k] * (ohi if ohi < x else x)
+            i_sum = 0.0
+            for k in range(wi_ptr[i], wi_ptr[i + 1]):
+                x = v[wi_idx[k]]
+                x = olo if olo > x else x
+                i_sum += wi_val[k] * (ohi if ohi < x else x)
+            for kk in range(dyn_ptr[i], dyn_ptr[i + 1]):
+                k = dyn_order[kk]
+                x = v[dyn_pre[k]]
+                x = olo if olo > x else x
+                x = ohi if ohi < x else x
+                if dyn_exc[k]:
+                    e_sum += wdyn[k] * x
+                else:
+                    i_sum += wdyn[k] * x
+            e_sum = cap if cap < e_sum else e_sum
+            i_sum = cap if cap < i_sum else i_sum
+            x = v[i]
+            x = x + (((-x) + (e_sum + (-i_sum))) + iapp[i]) / cm_u[i]
+            x = floor_u[i] if floor_u[i] > x else x
+            vnext[i] = vmax_u[i] if vmax_u[i] < x else x
+        return
+    for i in range(n_units):
+        for b in range(nb_):
+            seb[b] = 0.0
+            sib[b] = 0.0
+        for k in range(we_ptr[i], we_ptr[i + 1]):
+            j = we_idx[k] * nb_
+            w = we_val[k]
+            for b in range(nb_):
+                x = v[j + b]
+                x = olo if olo > x else x
+                seb[b] += w * (ohi if ohi < x else x)
+        for k in range(wi_ptr[i], wi_ptr[i + 1]):
+            j = wi_idx[k] * nb_
+            w = wi_val[k]
+            for b in range(nb_):
+                x = v[j + b]
+                x = olo if olo > x else x
+                sib[b] += w * (ohi if ohi < x else x)
+        for kk in range(dyn_ptr[i], dyn_ptr[i + 1]):
+            k = dyn_order[kk]
+            j = dyn_pre[k] * nb_
+            wk = k * nb_
+            for b in range(nb_):
+                x = v[j + b]
+                x = olo if olo > x else x
+                x = ohi if ohi < x else x
+                if dyn_exc[k]:
+                    seb[b] += wdyn[wk + b] * x
+                else:
+                    sib[b] += wdyn[wk + b] * x
+        c = cm_u[i]
+        lo = floor_u[i]
+        hi = vmax_u[i]
+        base = i * nb_
+        for b in range(nb_):
+            e_sum = seb[b]
+            e_sum = cap if cap < e_sum else e_sum
+            i_sum = sib[b]
+            i_sum = cap if cap < i_sum else i_sum
+            x = v[base + b]
+            x = x + (((-x) + (e_sum + (-i_sum))) + iapp[base + b]) / c
+            x = lo if lo > x else x
+            vnext[base + b] = hi if hi < x else x
+
+
+@nb.njit(**_JIT)
+def _clip(v, lo_u, hi_u, n_units, nb_):
+    for i in range(n_units):
+        lo = lo_u[i]
+        hi = hi_u[i]
+        base = i * nb_
+        for b in range(nb_):
+            x = v[base + b]
+            x = lo if lo > x else x
+            v[base + b] = hi if hi < x else x
+
+
+@nb.njit(**_JIT)
+def run_ticks(n_ticks, step, cur, state, circuit, program, io):
+    """Advance ``n_ticks`` control ticks; return ``(step count, current buffer)``.
+
+    state   = (vbuf[2, units*B], iapp, bp_aux, bp_out, wdyn, wscale, acc, seb[B], sib[B], regs)
+    circuit = (cm_u, floor_u, vmax_u, lo_u, hi_u, limits, we_ptr, we_idx, we_val, wi_ptr, wi_idx, wi_val,
+               dyn_ptr, dyn_order, dyn_pre, dyn_exc, bp_idx, bp_rise, bp_fall, inj_src, inj_tgt, inj_gain,
+               reset_idx, steps_per_tick, dt, batch)
+    program = (code, idx, consts, bounds, rs)   bounds: phase starts plus the end; rs: register stride
+    io      = (input_idx, inputs, set_inputs, outputs, rec_step_idx, rec_step, rec_tick_idx, rec_tick)
+
+    Unit values are double-buffered: the membrane update reads ``vbuf[cur]`` (the previous
+    state, for a synchronous update) and writes the other buffer, which then becomes current.
+    """
+    vbuf, iapp, aux, bout, wdyn, wscale, acc, seb, sib, regs = state
+    (cm_u, floor_u, vmax_u, lo_u, hi_u, limits, we_ptr, we_idx, we_val, wi_ptr, wi_idx, wi_val, dyn_ptr,
+     dyn_order, dyn_pre, dyn_exc, bp_idx, bp_rise, bp_fall, inj_src, inj_tgt, inj_gain, reset_idx, spt, dt,
+     nb_) = circuit
+    code, idx, consts, bounds, rs = program
     input_idx, inputs, set_inputs, outputs, rec_step_idx, rec_step, rec_tick_idx, rec_tick = io
-    rlo, rhi, olo, ohi, cap = limits[0], limits[1], limits[2], limits[3], limits[4]
-    n_units, nb_ = v.shape
-    n_dyn = dynamic.shape[0]
-    n_w = dyn_post.shape[0]
+    olo, ohi, cap = limits[0], limits[1], limits[2]
+    n_units = cm_u.shape[0]
+    n_w = dyn_pre.shape[0]
     step_record = 0
     for tick in range(n_ticks):
+        v = vbuf[cur]
         if set_inputs:
             for m in range(input_idx.shape[0]):
-                j = input_idx[m]
+                j = input_idx[m] * nb_
                 for b in range(nb_):
-                    v[j, b] = inputs[tick, m, b]
+                    v[j + b] = inputs[tick, m, b]
         for _sub in range(spt):
             step += 1
+            v = vbuf[cur]
             # 1-2: pre phase (currents, clamps, conditions, population codes, weights)
-            for k in range(n_w):
-                for b in range(nb_):
-                    wscale[k, b] = 1.0
-            execute(code, bounds[0], bounds[1], idx, consts, v, iapp, wdyn, wscale, acc, regs, step, dt)
-            # 3: synaptic output and the separately capped sums
-            for j in range(n_units):
-                for b in range(nb_):
-                    x = v[j, b]
-                    x = olo if olo > x else x
-                    g[j, b] = ohi if ohi < x else x
-            for m in range(n_dyn):
-                i = dynamic[m]
-                for b in range(nb_):
-                    se[i, b] = 0.0
-                    si[i, b] = 0.0
-                for k in range(we_ptr[i], we_ptr[i + 1]):
-                    j = we_idx[k]
-                    w = we_val[k]
-                    for b in range(nb_):
-                        se[i, b] += w * g[j, b]
-                for k in range(wi_ptr[i], wi_ptr[i + 1]):
-                    j = wi_idx[k]
-                    w = wi_val[k]
-                    for b in range(nb_):
-                        si[i, b] += w * g[j, b]
-            for k in range(n_w):
-                i = dyn_post[k]
-                j = dyn_pre[k]
-                if dyn_exc[k]:
-                    for b in range(nb_):
-                        se[i, b] += wdyn[k, b] * g[j, b]
-                else:
-                    for b in range(nb_):
-                        si[i, b] += wdyn[k, b] * g[j, b]
-            # 4: membrane update, floor, unit bound
-            for m in range(n_dyn):
-                i = dynamic[m]
-                c = cm[i]
-                hi = vmax[i]
-                for b in range(nb_):
-                    e = se[i, b]
-                    e = cap if cap < e else e
-                    h = si[i, b]
-                    h = cap if cap < h else h
-                    total = e + (-h)
-                    x = v[i, b]
-                    x = x + (((-x) + total) + iapp[i, b]) / c
-                    x = rlo if rlo > x else x
-                    vn[i, b] = hi if hi < x else x
+            for e in range(n_w * nb_):
+                wscale[e] = 1.0
+            execute(code, bounds[0], bounds[1], idx, consts, v, iapp, wdyn, wscale, acc, regs, rs, step, dt, nb_)
+            # 3-4: synaptic sums, membrane update, floor and unit bound, band-pass stage
+            cur = 1 - cur
+            vn = vbuf[cur]
+            _membrane(v, vn, iapp, seb, sib, we_ptr, we_idx, we_val, wi_ptr, wi_idx, wi_val, dyn_ptr, dyn_order,
+                      dyn_pre, dyn_exc, wdyn, cm_u, floor_u, vmax_u, olo, ohi, cap, n_units, nb_)
+            v = vn
             for m in range(bp_idx.shape[0]):
-                i = bp_idx[m]
+                i = bp_idx[m] * nb_
                 for b in range(nb_):
-                    a_prev = aux[m, b]
-                    a_new = a_prev + bout[m, b]
+                    s_ = m * nb_ + b
+                    a_prev = aux[s_]
+                    a_new = a_prev + bout[s_]
                     k_leak = bp_rise[m] if a_new > a_prev else bp_fall[m]
-                    y = vn[i, b] - k_leak * a_new
-                    aux[m, b] = a_new
-                    bout[m, b] = y
-                    vn[i, b] = y if y > 0.0 else 0.0
-            for m in range(n_dyn):
-                i = dynamic[m]
-                for b in range(nb_):
-                    v[i, b] = vn[i, b]
+                    y = v[i + b] - k_leak * a_new
+                    aux[s_] = a_new
+                    bout[s_] = y
+                    v[i + b] = y if y > 0.0 else 0.0
             # 5-7: before_clip, range clip, after_clip
-            execute(code, bounds[1], bounds[2], idx, consts, v, iapp, wdyn, wscale, acc, regs, step, dt)
-            for m in range(n_dyn):
-                i = dynamic[m]
-                for b in range(nb_):
-                    x = v[i, b]
-                    x = rlo if rlo > x else x
-                    v[i, b] = rhi if rhi < x else x
-            execute(code, bounds[2], bounds[3], idx, consts, v, iapp, wdyn, wscale, acc, regs, step, dt)
+            execute(code, bounds[1], bounds[2], idx, consts, v, iapp, wdyn, wscale, acc, regs, rs, step, dt, nb_)
+            _clip(v, lo_u, hi_u, n_units, nb_)
+            execute(code, bounds[2], bounds[3], idx, consts, v, iapp, wdyn, wscale, acc, regs, rs, step, dt, nb_)
             # 8-9: outputs, post
-            execute(code, bounds[3], bounds[5], idx, consts, v, iapp, wdyn, wscale, acc, regs, step, dt)
-            # 10: injections in their exact order, then after_injections
+            execute(code, bounds[3], bounds[5], idx, consts, v, iapp, wdyn, wscale, acc, regs, rs, step, dt, nb_)
+            # 10-11: injections in their exact order, then after_injections
             for m in range(reset_idx.shape[0]):
+                j = reset_idx[m] * nb_
                 for b in range(nb_):
-                    v[reset_idx[m], b] = 0.0
+                    v[j + b] = 0.0
             for m in range(inj_src.shape[0]):
-                s = inj_src[m]
-                t = inj_tgt[m]
+                s_ = inj_src[m] * nb_
+                t_ = inj_tgt[m] * nb_
                 w = inj_gain[m]
                 for b in range(nb_):
-                    v[t, b] = v[t, b] + w * v[s, b]
-            execute(code, bounds[5], bounds[6], idx, consts, v, iapp, wdyn, wscale, acc, regs, step, dt)
+                    v[t_ + b] = v[t_ + b] + w * v[s_ + b]
+            execute(code, bounds[5], bounds[6], idx, consts, v, iapp, wdyn, wscale, acc, regs, rs, step, dt, nb_)
             if rec_step.shape[0] > 0:
                 for m in range(rec_step_idx.shape[0]):
+                    j = rec_step_idx[m] * nb_
                     for b in range(nb_):
-                        rec_step[step_record, m, b] = v[rec_step_idx[m], b]
+                        rec_step[step_record, m, b] = v[j + b]
                 step_record += 1
-        for o in range(acc.shape[0]):
+        n_out = acc.shape[0] // nb_
+        for o in range(n_out):
             for b in range(nb_):
-                outputs[tick, o, b] = acc[o, b]
-                acc[o, b] = 0.0
+                outputs[tick, o, b] = acc[o * nb_ + b]
+                acc[o * nb_ + b] = 0.0
         if rec_tick.shape[0] > 0:
+            v = vbuf[cur]
             for m in range(rec_tick_idx.shape[0]):
+                j = rec_tick_idx[m] * nb_
                 for b in range(nb_):
-                    rec_tick[tick, m, b] = v[rec_tick_idx[m], b]
-    return step
+                    rec_tick[tick, m, b] = v[j + b]
+    return step, cur

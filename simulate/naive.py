@@ -55,7 +55,7 @@ class NaiveEngine:
     def reset(self) -> None:
         n = self.c.n_units
         self.v = self.c.init.astype(np.float64).copy()
-        self.iapp = np.zeros(n)
+        self.iapp = self.c.iapp_init.copy()
         self.aux = np.zeros(n)
         self.out = np.zeros(n)
         self.acc = np.zeros(len(self.c.output_names))

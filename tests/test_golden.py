@@ -182,6 +182,127 @@ def _engine_api():
         import simulate
     except ImportError as exc:  # pragma: no cover
         pytest.skip(f"simulate is not importable: {exc}")
-    if not hasattr(simulate, "Engine") or not hasattr(simulate, "ReplayBody"):
-        pytest.skip("simulate.Engine / simulate.ReplayBody not implemented yet")
+    if not hasattr(simulate, "Engine"):
+        pytest.skip("simulate.Engine not implemented yet")
     return simulate
+
+
+def _replay_inputs(cc, g, scenario: str, ticks: slice) -> np.ndarray:
+    """Body sensor values per tick, ``[T, 1, n_inputs]`` in ``cc.input_names`` order.
+
+    Every leg reads the recorded motor-side (``in_pos``) and joint-side (``out_pos``) angles;
+    the frozen Knebel scenarios simply hold the start posture (that is what was recorded).
+    The global velocity input holds the scenario's velocity.
+    """
+    meta = json.loads(str(g["meta_json"]))
+    in_pos, out_pos = g["in_pos"][ticks], g["out_pos"][ticks]
+    values = np.zeros((in_pos.shape[0], 1, len(cc.input_names)))
+    joints = ["alpha", "beta", "gamma"]
+    for k, name in enumerate(cc.input_names):
+        if name == "velocity":
+            values[:, 0, k] = float(meta["velocity"])
+            continue
+        leg, joint, side = name.split(".")
+        src = {"motor": in_pos, "joint": out_pos}[side]
+        values[:, 0, k] = src[:, LEGS.index(leg), joints.index(joint)]
+    return values
+
+
+def _leg_units(cc):
+    """(leg index, ref, flat name, index of the original for twins or -1) of every unit with a ref."""
+    rows = []
+    for i, name in enumerate(cc.names):
+        leg = name.split(".", 1)[0]
+        if leg in LEGS and cc.unit_ref[i] >= 0:
+            twin_of = cc.graph.nodes[name].get("twin_of")
+            rows.append((LEGS.index(leg), int(cc.unit_ref[i]), name, cc.index(twin_of) if twin_of else -1))
+    return rows
+
+
+CHUNK = 250  # ticks per engine call (bounds the memory of the 1 kHz recording)
+
+
+@pytest.mark.parametrize("scenario", list(SCENARIOS))
+def test_replay(scenario):
+    g = _golden(scenario)
+    simulate = _engine_api()
+    cc = _compile(scenario)
+    T = g["in_pos"].shape[0]
+    spt = cc.steps_per_tick
+    assert spt == 10
+
+    units = _leg_units(cc)
+    names = [u[2] for u in units]
+    col = {u[2]: c for c, u in enumerate(units)}
+    key_units = [int(u) for u in g["key_units"]]
+    key_col = {r: k for k, r in enumerate(key_units)}
+    v_ms, v_tick, cmd_gold = g["v_ms"], g["v_tick"], g["cmd_vel"]
+
+    # unused slots are identically 0 in the reference, so nothing is skipped silently
+    present = np.zeros((6, N_SLOTS), dtype=bool)
+    for L, r, _, _ in units:
+        present[L, r] = True
+    for L in range(6):
+        unused = ~present[L]
+        assert not np.any(v_tick[:, L, unused]), f"{LEGS[L]}: a slot the circuit omits is nonzero in v_tick"
+        assert not np.any(g["Iapp_tick"][:, L, unused]), f"{LEGS[L]}: an omitted slot has a nonzero Iapp"
+    assert set(key_units) <= {r for _, r, _, _ in units}
+
+    joints = ["alpha", "beta", "gamma"]
+    out_map = []
+    for name in cc.output_names:
+        leg, joint = name.split(".")[:2]
+        out_map.append((LEGS.index(leg), joints.index(joint)))
+
+    engine = simulate.Engine(cc, batch=1)
+    worst = {"v_ms": 0.0, "v_tick": 0.0, "cmd_vel": 0.0}
+    first: list[tuple] = []  # (step, what, leg, name, ref, ours, golden)
+    for t0 in range(0, T, CHUNK):
+        t1 = min(T, t0 + CHUNK)
+        ticks = slice(t0, t1)
+        outputs, rec = engine.run(t1 - t0, inputs=_replay_inputs(cc, g, scenario, ticks), record=names,
+                                  every="step")
+        ours = rec.values[:, 0, :]  # [steps, K] float64
+        ours32 = ours.astype(np.float32)
+        m0, m1 = t0 * spt, t1 * spt
+        # twins are bit-identical to their originals
+        for c, (L, r, name, orig) in enumerate(units):
+            if orig >= 0:
+                oc = col[cc.names[orig]]
+                assert np.array_equal(ours[:, c], ours[:, oc]), f"twin {name} diverges from {cc.names[orig]}"
+        for c, (L, r, name, orig) in enumerate(units):
+            if orig >= 0:
+                continue
+            if r in key_col:
+                gold = v_ms[m0:m1, L, key_col[r]]
+                err = np.abs(ours32[:, c].astype(np.float64) - gold)
+                worst["v_ms"] = max(worst["v_ms"], float(err.max()))
+                bad = np.flatnonzero(err > TOL)
+                if bad.size:
+                    s = m0 + int(bad[0])
+                    first.append((s, "v_ms", LEGS[L], name, r, float(ours[bad[0], c]), float(gold[bad[0]])))
+            gold = v_tick[t0:t1, L, r]
+            err = np.abs(ours32[spt - 1::spt, c].astype(np.float64) - gold)
+            worst["v_tick"] = max(worst["v_tick"], float(err.max()))
+            bad = np.flatnonzero(err > TOL)
+            if bad.size:
+                s = (t0 + int(bad[0])) * spt + spt - 1
+                first.append((s, "v_tick", LEGS[L], name, r, float(ours[spt - 1 + bad[0] * spt, c]),
+                              float(gold[bad[0]])))
+        for k, (L, j) in enumerate(out_map):
+            err = np.abs(outputs[:, 0, k] - cmd_gold[t0:t1, L, j])
+            worst["cmd_vel"] = max(worst["cmd_vel"], float(err.max()))
+            bad = np.flatnonzero(err > TOL)
+            if bad.size:
+                s = (t0 + int(bad[0])) * spt + spt - 1
+                first.append((s, "cmd_vel", LEGS[L], cc.output_names[k], -1, float(outputs[bad[0], 0, k]),
+                              float(cmd_gold[t0 + bad[0], L, j])))
+        if first:
+            break
+    print(f"{scenario}: max abs error " + ", ".join(f"{k} {v:.3g}" for k, v in worst.items()))
+    if first:
+        first.sort()
+        s, what, leg, name, r, o, gv = first[0]
+        pytest.fail(f"{scenario}: first mismatch in {what} at step {s + 1} (tick {s // spt}, t = {(s + 1) * cc.dt:.3f} s): "
+                    f"{name} (ref {r}, leg {leg}) ours {o!r}, golden {gv!r}; "
+                    f"{len(first)} mismatching series in that chunk")

@@ -1,6 +1,7 @@
 nwn: 1
 overlay: borgmann
-description: Borgmann et al. (Bo07): the front-left leg walks on a treadmill, the other legs are deafferented with pilocarpine. Freeze the other joints.
+description: >
+  Borgmann et al. (Bo07): the front-left leg walks on a treadmill, the other legs are deafferented with pilocarpine. Freeze the other joints.
 instances:
   params:            # FL FR ML MR HL HR
     pilo:       [0, 1, 1, 1, 1, 1]

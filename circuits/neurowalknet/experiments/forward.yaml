@@ -1,6 +1,7 @@
 nwn: 1
 overlay: forward
-description: Forward walking at 30 mV with the forward rule set (restates the circuit defaults).
+description: >
+  Forward walking at 30 mV with the forward rule set (restates the circuit defaults).
 params:
   forward: 1
   backward: 0

@@ -1,6 +1,7 @@
 nwn: 1
 overlay: knebel_all
-description: Knebel et al. (paper Fig 8), all ganglia treated with pilocarpine and deafferented. Freeze the joints (the caller's job).
+description: >
+  Knebel et al. (paper Fig 8), all ganglia treated with pilocarpine and deafferented. Freeze the joints (the caller's job).
 instances:
   params:            # FL FR ML MR HL HR
     pilo:       [1, 1, 1, 1, 1, 1]

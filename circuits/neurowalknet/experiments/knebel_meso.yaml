@@ -1,6 +1,7 @@
 nwn: 1
 overlay: knebel_meso
-description: Knebel et al., mesothoracic ganglion treated (KnMes). Freeze the joints.
+description: >
+  Knebel et al., mesothoracic ganglion treated (KnMes). Freeze the joints.
 instances:
   params:            # FL FR ML MR HL HR
     pilo:       [1, 1, 1, 1, 1, 1]

@@ -1,6 +1,7 @@
 nwn: 1
 overlay: knebel_meta
-description: Knebel et al., metathoracic ganglion treated (KnMet). Freeze the joints.
+description: >
+  Knebel et al., metathoracic ganglion treated (KnMet). Freeze the joints.
 instances:
   params:            # FL FR ML MR HL HR
     pilo:       [1, 1, 1, 1, 1, 1]

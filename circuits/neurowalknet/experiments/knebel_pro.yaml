@@ -1,6 +1,7 @@
 nwn: 1
 overlay: knebel_pro
-description: Knebel et al., prothoracic ganglion treated (reference settings KnPro; pilo is 1 for every leg in all Kn cases). Freeze the joints.
+description: >
+  Knebel et al., prothoracic ganglion treated (reference settings KnPro; pilo is 1 for every leg in all Kn cases). Freeze the joints.
 instances:
   params:            # FL FR ML MR HL HR
     pilo:       [1, 1, 1, 1, 1, 1]

@@ -1,6 +1,7 @@
 nwn: 1
 overlay: saxler_a
-description: Saxler (Saxa): front and middle legs on treadmills, hind legs stand on force transducers.
+description: >
+  Saxler (Saxa): front and middle legs on treadmills, hind legs stand on force transducers.
 instances:
   params:            # FL FR ML MR HL HR
     pilo:       [0, 0, 0, 0, 0, 0]

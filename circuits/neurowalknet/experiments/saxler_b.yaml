@@ -1,6 +1,7 @@
 nwn: 1
 overlay: saxler_b
-description: Saxler (Saxb): left legs on treadmills, right legs stand on force transducers.
+description: >
+  Saxler (Saxb): left legs on treadmills, right legs stand on force transducers.
 instances:
   params:            # FL FR ML MR HL HR
     pilo:       [0, 0, 0, 0, 0, 0]

@@ -1,6 +1,7 @@
 nwn: 1
 overlay: saxler_c
-description: Saxler (Saxc): middle and hind legs on treadmills, front legs stand on force transducers.
+description: >
+  Saxler (Saxc): middle and hind legs on treadmills, front legs stand on force transducers.
 instances:
   params:            # FL FR ML MR HL HR
     pilo:       [0, 0, 0, 0, 0, 0]

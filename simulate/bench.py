@@ -1,0 +1,167 @@
+"""Engine benchmark: a synthetic six-instance circuit, the fast engine against the naive one.
+
+The synthetic circuit is generated as YAML text and goes through the ordinary loader and
+compiler, so the benchmark measures exactly what users run. Its shape follows a hexapod
+controller: six instances of one module joined by ipsilateral and contralateral relations,
+with leaky and band-pass units, sparse synapses of both signs, conditions in several
+phases, state-dependent currents and injections between neighbours.
+"""
+
+from __future__ import annotations
+
+import tempfile
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+INSTANCES = ("L1", "R1", "L2", "R2", "L3", "R3")
+
+
+@dataclass(frozen=True)
+class SyntheticShape:
+    """Size of the synthetic circuit (totals over the six instances)."""
+
+    units: int = 2000
+    synapses: int = 2500
+    conditions: int = 120
+    bandpass: int = 60
+    injections: int = 60
+    seed: int = 1
+
+
+def synthetic_circuit_text(shape: SyntheticShape = SyntheticShape()) -> tuple[str, str]:
+    """YAML of the synthetic circuit: ``(circuit document, module document)``."""
+    rng = np.random.default_rng(shape.seed)
+    n_inst = len(INSTANCES)
+    per = shape.units // n_inst
+    n_bp = shape.bandpass // n_inst
+    n_syn = shape.synapses // n_inst
+    n_cond = shape.conditions // n_inst
+    names = [f"u{i}" for i in range(per)]
+    module = ["nwn: 1", "module: cell", "params: {drive: 20, threshold: 10}",
+              f"ports: [{', '.join(names[:4])}]", "units:"]
+    for i, name in enumerate(names):
+        if i < n_bp:
+            module.append(f"  - {{name: {name}, kind: bandpass, bandpass: {{rise: 0.0001, fall: 0.1}}}}")
+        elif i < n_bp + 20:
+            module.append(f"  - {{name: {name}, iapp: drive * (1 + 0.1 * {i % 7}) - 0.2 * u{(i * 7) % per}}}")
+        else:
+            module.append(f"  - {{name: {name}, cm: {4.5 if i % 5 else 5}}}")
+    # Each unit is excitatory or inhibitory (Dale's law); synapses pick random pre/post pairs.
+    signs = rng.random(per) < 0.7
+    pairs: set[tuple[int, int]] = set()
+    while len(pairs) < n_syn:
+        pre, post = (int(x) for x in rng.integers(0, per, 2))
+        if pre != post:
+            pairs.add((pre, post))
+    module.append("synapses:")
+    for pre, post in sorted(pairs):
+        arrow = "->" if signs[pre] else "-|"
+        module.append(f"  u{pre} {arrow} u{post}: {round(float(rng.uniform(0.05, 2.0)), 4)}")
+    module.append("conditions:")
+    phases = ("pre", "post", "before_clip", "after_clip")
+    for c in range(n_cond):
+        a, b, t = (int(x) for x in rng.integers(n_bp + 20, per, 3))
+        phase = phases[c % len(phases)]
+        if c % 2:
+            action = f"iapp: {{u{t}: {round(float(rng.uniform(0, 30)), 3)}}}"
+        else:
+            action = f"set: {{u{t}: 0.5 * u{t} + 1}}"
+        module.append(f"  - {{name: c{c}, phase: {phase}, when: u{a} > u{b} + threshold and u{b} < 40, {action}}}")
+    module.append("outputs:")
+    module.append("  - {name: out, expr: u0 - u1}")
+    circuit = ["nwn: 1", "circuit: synthetic", "include: [cell.yaml]",
+               "dynamics: {steps_per_tick: 10, cm: 4.5, range: [0, 50], output_range: [0, 50], input_cap: 80}",
+               "params: {gain: 0.5}",
+               "instances:", "  module: cell", f"  names: [{', '.join(INSTANCES)}]",
+               "relations:",
+               "  ipsi: {roles: [front, back], pairs: [[L1, L2], [L2, L3], [R1, R2], [R2, R3]]}",
+               "  contra: {roles: [left, right], pairs: [[L1, R1], [L2, R2], [L3, R3]]}",
+               "couplings:"]
+    # 4 ipsi pairs and 3 contra pairs, both directions: 14 injections per coupling kind.
+    n_coupling = max(1, round(shape.injections / 14))
+    for k in range(n_coupling):
+        rel = "ipsi" if k % 2 == 0 else "contra"
+        circuit.append(f"  - {{name: k{k}, relation: {rel}, both: true, source: u{k % 4}, target: u{(k + 1) % 4}, "
+                       f"gain: gain, reset: {'true' if k == 0 else 'false'}}}")
+    return "\n".join(circuit) + "\n", "\n".join(module) + "\n"
+
+
+def write_synthetic_circuit(folder: Path, shape: SyntheticShape = SyntheticShape()) -> Path:
+    circuit, module = synthetic_circuit_text(shape)
+    (folder / "cell.yaml").write_text(module)
+    path = folder / "synthetic.yaml"
+    path.write_text(circuit)
+    return path
+
+
+def _time_per_step(run, steps_per_call: int, repeats: int) -> float:
+    run(1)
+    best = np.inf
+    for _ in range(repeats):
+        start = time.perf_counter()
+        run(steps_per_call)
+        best = min(best, time.perf_counter() - start)
+    return best / steps_per_call
+
+
+def benchmark_circuit(compiled, ticks: int = 200, batches: tuple[int, ...] = (16, 64), naive_ticks: int = 20,
+                      repeats: int = 5) -> dict:
+    """Time the fast engine (single copy and batches) and the naive engine on one circuit."""
+    from .engine import Engine
+    from .naive import NaiveEngine
+
+    spt = compiled.steps_per_tick
+    fast = Engine(compiled, batch=1)
+    naive = NaiveEngine(compiled)
+    for _ in range(naive_ticks):
+        out_fast = fast.tick()[0]
+        out_naive = naive.tick()
+        if not (np.array_equal(fast.v[0], naive.v) and np.array_equal(out_fast, out_naive)):
+            raise AssertionError("fast and naive engines disagree; the benchmark is invalid")
+    identical_steps = naive_ticks * spt
+    result = {
+        "units": compiled.n_units,
+        "summary": {k: v for k, v in compiled.summary().items() if k in ("synapses", "conditions",
+                                                                         "condition_instances", "injections")},
+        "bandpass": int(len(compiled.bandpass_units)),
+        "identical_steps_checked": identical_steps,
+        "single_us": 1e6 * _time_per_step(lambda n: fast.run(n), ticks, repeats) / spt,
+        "naive_us": 1e6 * _time_per_step(lambda n: [naive.tick() for _ in range(n)], max(2, naive_ticks // 4),
+                                         2) / spt,
+        "batch_us_per_copy": {},
+    }
+    for b in batches:
+        engine = Engine(compiled, batch=b)
+        per_step = _time_per_step(lambda n: engine.run(n), max(10, ticks // 4), repeats) / spt
+        result["batch_us_per_copy"][b] = 1e6 * per_step / b
+    result["speedup_single"] = result["naive_us"] / result["single_us"]
+    return result
+
+
+def run_benchmarks(circuit_paths: list[Path] = (), ticks: int = 200, shape: SyntheticShape = SyntheticShape()
+                   ) -> dict:
+    """Benchmark the synthetic circuit and any given circuit files."""
+    from nwn_dsl import compile_circuit
+
+    results = {}
+    with tempfile.TemporaryDirectory() as tmp:
+        path = write_synthetic_circuit(Path(tmp), shape)
+        results["synthetic"] = benchmark_circuit(compile_circuit(path), ticks=ticks)
+    for p in circuit_paths:
+        results[str(p)] = benchmark_circuit(compile_circuit(p), ticks=ticks)
+    return results
+
+
+def format_results(results: dict) -> str:
+    lines = [f"{'circuit':<40} {'units':>6} {'single µs/step':>15} {'naive µs/step':>14} {'ratio':>7} "
+             + " ".join(f"{'B=' + str(b) + ' µs/copy':>14}" for b in next(iter(results.values()))["batch_us_per_copy"])]
+    for name, r in results.items():
+        batch = " ".join(f"{v:>14.2f}" for v in r["batch_us_per_copy"].values())
+        lines.append(f"{Path(name).name:<40} {r['units']:>6} {r['single_us']:>15.1f} {r['naive_us']:>14.0f} "
+                     f"{r['speedup_single']:>6.0f}x {batch}")
+    lines.append("(fast and naive engines checked bit-identical over "
+                 f"{next(iter(results.values()))['identical_steps_checked']} steps before timing)")
+    return "\n".join(lines)

@@ -1,0 +1,92 @@
+"""A body whose joints never move: the setting of the deafferented (pilocarpine) experiments.
+
+The circuit still reads sensors, but they are the posture's joint angles forever, so the
+network runs open loop. Because nothing depends on the commands, the runner can step the whole
+run in one compiled engine call.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from types import TracebackType
+from typing import Self
+
+import numpy as np
+
+from simulate.bodies.description import load_body_description
+from simulate.bodies.hector import COMMAND_KIND, SENSOR_KINDS
+
+
+class FrozenBody:
+    """Joints fixed at a posture of a body description; commands are accepted and ignored.
+
+    Sensors have the names and order of :class:`~simulate.bodies.hector.PyBulletHector`
+    (motor and joint angle = posture angle, speed 0).
+    """
+
+    open_loop = True
+
+    def __init__(self, description_path: str | Path | None = None, posture: str = "default",
+                 seed: int | None = None) -> None:
+        self.description = load_body_description(description_path)
+        if posture not in self.description.postures:
+            raise ValueError(f"unknown posture {posture!r}; choose one of {self.description.postures}")
+        self.posture = posture
+        self.seed = seed
+        self.control_dt = self.description.physics.control_dt
+        self.physics_dt = None
+        legs = self.description.legs
+        self.leg_names = tuple(legs)
+        channels = [(name, joint) for name, leg in legs.items() for joint in leg.joints]
+        self.sensor_names = tuple(f"{leg}.{joint}.{kind}" for leg, joint in channels for kind in SENSOR_KINDS)
+        self.command_names = tuple(f"{leg}.{joint}.{COMMAND_KIND}" for leg, joint in channels)
+        angles = np.array([legs[leg].joints[joint].angle[posture] for leg, joint in channels])
+        self._angles = angles.reshape(len(self.leg_names), -1)
+        per_kind = {"motor_angle": angles, "joint_angle": angles, "speed": np.zeros_like(angles)}
+        self._sensors = np.stack([per_kind[kind] for kind in SENSOR_KINDS], axis=1).reshape(-1)
+        self.time = 0.0
+
+    def reset(self, seed: int | None = None) -> np.ndarray:
+        """Back to t = 0; the reading is always the posture."""
+        self.seed = seed
+        self.time = 0.0
+        return self._sensors.copy()
+
+    def step(self, commands: np.ndarray) -> np.ndarray:
+        """Ignore ``commands``; the joints stay where they are."""
+        self.time += self.control_dt
+        return self._sensors.copy()
+
+    def sensors_block(self, start: int, n: int) -> np.ndarray:
+        """The readings of ticks ``start .. start + n - 1`` (all the posture), for the fast path."""
+        return np.broadcast_to(self._sensors, (n, len(self._sensors)))
+
+    def receive_block(self, commands: np.ndarray) -> None:
+        """Ignore the commands of ``len(commands)`` ticks (fast-path counterpart of ``step``)."""
+        self.time += len(commands) * self.control_dt
+
+    def observe_block(self, start: int, n: int) -> dict[str, np.ndarray]:
+        """Observations after each of ``n`` ticks: constant, so one observation for all."""
+        return self.observe()
+
+    def observe(self) -> dict[str, np.ndarray]:
+        """Constant joint and motor angles, no body motion, no ground contact."""
+        n = len(self.leg_names)
+        return {
+            "joint_pos": self._angles.copy(),
+            "motor_pos": self._angles.copy(),
+            "body_pos": np.zeros(3),
+            "body_rpy": np.zeros(3),
+            "foot_force": np.zeros(n),
+            "contact": np.zeros(n, dtype=bool),
+        }
+
+    def close(self) -> None:
+        """Nothing to release."""
+
+    def __enter__(self) -> Self:
+        return self
+
+    def __exit__(self, exc_type: type[BaseException] | None, exc: BaseException | None,
+                 tb: TracebackType | None) -> None:
+        self.close()

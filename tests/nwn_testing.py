@@ -1,0 +1,115 @@
+"""Small helpers for the language and engine tests: write circuits, compile, run both engines."""
+
+from __future__ import annotations
+
+import re
+import textwrap
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from nwn_dsl import CircuitError, compile_circuit
+from simulate import Engine
+from simulate.naive import NaiveEngine
+
+
+def write(directory: Path, name: str, text: str) -> Path:
+    """Write ``text`` (dedented) to ``directory/name`` and return the path."""
+    path = Path(directory) / name
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(textwrap.dedent(text).lstrip("\n"), encoding="utf-8")
+    return path
+
+
+def make_circuit(directory: Path, module: str = "", *, dynamics: str = "{}", names: tuple[str, ...] = ("A",),
+                 instance_params: str = "", circuit: str = "", module_name: str = "m") -> Path:
+    """A circuit ``c.yaml`` with one module ``m`` (``m.yaml``, body ``module``) instantiated as ``names``.
+
+    ``circuit`` is extra top-level YAML of the circuit document (global params, units, relations, ...).
+    """
+    params = f"\n  params: {instance_params}" if instance_params else ""
+    write(directory, f"{module_name}.yaml", f"nwn: 1\nmodule: {module_name}\n" + textwrap.dedent(module).lstrip("\n"))
+    text = (f"nwn: 1\ncircuit: t\ndynamics: {dynamics}\ninclude: [{module_name}.yaml]\n"
+            f"instances:\n  module: {module_name}\n  names: [{', '.join(names)}]{params}\n"
+            + textwrap.dedent(circuit).lstrip("\n"))
+    return write(directory, "c.yaml", text)
+
+
+def compile_module(directory: Path, module: str, **kwargs):
+    """Compile a one-module circuit (see :func:`make_circuit`)."""
+    return compile_circuit(make_circuit(directory, module, **kwargs))
+
+
+def errors_of(path: Path, overlays=()) -> CircuitError:
+    """The :class:`CircuitError` raised by compiling ``path`` (fails the test when none is raised)."""
+    with pytest.raises(CircuitError) as info:
+        compile_circuit(path, overlays)
+    return info.value
+
+
+def messages(err: CircuitError) -> list[str]:
+    return [str(p) for p in err.problems]
+
+
+def assert_problem(err: CircuitError, pattern: str, file: str | None = None, line: int | None = None,
+                   column: int | None = None) -> None:
+    """Some problem of ``err`` matches the regex ``pattern`` (and the given location, when given)."""
+    for p in err.problems:
+        if not re.search(pattern, p.message):
+            continue
+        if file is not None and not p.location.file.endswith(file):
+            continue
+        if line is not None and p.location.line != line:
+            continue
+        if column is not None and p.location.column != column:
+            continue
+        return
+    raise AssertionError(f"no problem matching {pattern!r} at {file}:{line}:{column}; got:\n" + str(err))
+
+
+def run_fast(compiled, n_ticks: int, inputs=None, batch: int = 1) -> tuple[np.ndarray, np.ndarray]:
+    """Run the fast engine; returns (trajectory[steps, B, N] after every step, outputs[ticks, B, n_out])."""
+    engine = Engine(compiled, batch=batch)
+    outputs, rec = engine.run(n_ticks, inputs=inputs, record=list(compiled.names), every="step")
+    return rec.values, outputs
+
+
+def run_naive(compiled, n_ticks: int, inputs=None) -> tuple[np.ndarray, np.ndarray]:
+    """Run the reference engine one step at a time; same shapes as :func:`run_fast` with B = 1."""
+    engine = NaiveEngine(compiled)
+    states, outputs = [], []
+    for tick in range(n_ticks):
+        if inputs is not None:
+            engine.v[compiled.input_units] = np.asarray(inputs)[tick].reshape(-1)
+        for _ in range(compiled.steps_per_tick):
+            engine.step()
+            states.append(engine.v.copy())
+        outputs.append(engine.acc.copy())
+        engine.acc[:] = 0.0
+    return np.array(states)[:, None, :], np.array(outputs)[:, None, :]
+
+
+def assert_bitwise_equal(a: np.ndarray, b: np.ndarray, what: str = "") -> None:
+    a, b = np.asarray(a), np.asarray(b)
+    assert a.shape == b.shape, f"{what}: shapes {a.shape} != {b.shape}"
+    if a.tobytes() != b.tobytes():
+        diff = np.argwhere(~((a == b) | (np.isnan(a) & np.isnan(b))))
+        raise AssertionError(f"{what}: not bit-identical; first differences at {diff[:5].tolist()}")
+
+
+def simulate(compiled, n_ticks: int, inputs=None) -> dict[str, np.ndarray]:
+    """Trajectories per unit name (``[steps]``) from the fast engine, checked bit for bit against the naive one."""
+    fast, fast_out = run_fast(compiled, n_ticks, inputs)
+    naive, naive_out = run_naive(compiled, n_ticks, inputs)
+    assert_bitwise_equal(fast, naive, "fast vs naive states")
+    assert_bitwise_equal(fast_out, naive_out, "fast vs naive outputs")
+    return {name: fast[:, 0, i] for i, name in enumerate(compiled.names)}
+
+
+def outputs_of(compiled, n_ticks: int, inputs=None) -> np.ndarray:
+    """Outputs ``[ticks, n_out]`` of a single copy (fast engine, checked against the naive one)."""
+    _, fast_out = run_fast(compiled, n_ticks, inputs)
+    _, naive_out = run_naive(compiled, n_ticks, inputs)
+    assert_bitwise_equal(fast_out, naive_out, "fast vs naive outputs")
+    return fast_out[:, 0, :]
