@@ -9,6 +9,7 @@ from __future__ import annotations
 import argparse
 import json
 import sys
+from pathlib import Path
 
 from .errors import CircuitError
 
@@ -63,6 +64,7 @@ def cmd_info(ns: argparse.Namespace) -> int:
     s["files"] = compiled.files
     s["overlays"] = compiled.overlays
     if ns.json:
+        s["injection_order"] = compiled.inj_names
         print(json.dumps(s, indent=2))
         return 0
     print(f"circuit {s['name']}  (hash {s['hash']})")
@@ -91,6 +93,23 @@ def cmd_diagram(ns: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_bench(ns: argparse.Namespace) -> int:
+    from simulate.bench import format_results, run_benchmarks
+
+    if ns.closed_loop:
+        from simulate.loop_bench import run_closed_loop_benchmark
+
+        return run_closed_loop_benchmark(ns)
+    circuits = list(ns.circuit or [])
+    if not circuits and not ns.synthetic_only:
+        default = Path(__file__).resolve().parents[1] / "circuits" / "neurowalknet" / "hexapod.yaml"
+        if default.is_file():
+            circuits.append(default)
+    results = run_benchmarks([Path(c) for c in circuits], ticks=ns.ticks)
+    print(json.dumps(results, indent=2) if ns.json else format_results(results))
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="nwn", description="Declarative neural circuits for insect walking.")
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
@@ -112,6 +131,14 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--format", choices=["dot", "graphml", "svg", "png"], required=True)
     p.add_argument("--out", required=True, help="output file")
     p.set_defaults(func=cmd_diagram)
+
+    p = sub.add_parser("bench", help="engine speed: synthetic six-leg circuit and neuroWalknet, fast vs naive")
+    p.add_argument("--circuit", action="append", help="also benchmark this circuit file (repeatable)")
+    p.add_argument("--synthetic-only", action="store_true", help="only the synthetic circuit")
+    p.add_argument("--ticks", type=int, default=200, help="control ticks per timing (default 200)")
+    p.add_argument("--json", action="store_true", help="machine-readable output")
+    p.add_argument("--closed-loop", action="store_true", help="closed-loop real-time factor with the robot")
+    p.set_defaults(func=cmd_bench)
 
     _add_optional_commands(sub)
     return parser

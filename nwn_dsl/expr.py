@@ -414,6 +414,13 @@ def fold(node: Node, lookup: Callable[[Name], float | None]) -> Node:
                     raise ExpressionError("division by zero", n.pos) from None
             if n.op == "/" and isinstance(b, Num) and b.value == 0.0:
                 raise ExpressionError("division by zero", n.pos)
+            # A constant operand can decide a logical operator on its own (no side effects).
+            for side in (a, b):
+                if isinstance(side, Num):
+                    if n.op == "and" and not _truth(side.value):
+                        return Num(0.0, n.pos)
+                    if n.op == "or" and _truth(side.value):
+                        return Num(1.0, n.pos)
             return Binary(n.op, a, b, n.pos)
         if isinstance(n, Call):
             if n.func == "iapp":

@@ -15,9 +15,6 @@ from typing import Any
 from nwn_dsl import compile_circuit
 from nwn_dsl.errors import CircuitError, Location
 
-from .bodies import PyBulletHector
-from .bodies.description import DEFAULT_PATH
-from .bodies.frozen import FrozenBody
 from .rundir import check_target, command_line, file_digest, versions, write_run_dir
 from .runner import RunResult, Runner, Schedule, TickHook
 
@@ -46,6 +43,9 @@ class ExperimentConfig:
 
 def make_body(config: ExperimentConfig):
     """The body named by ``config.body``."""
+    from .bodies.frozen import FrozenBody
+    from .bodies.hector import PyBulletHector
+
     try:
         if config.body == "frozen":
             return FrozenBody(posture=config.posture, seed=config.seed)
@@ -64,6 +64,8 @@ def default_velocity(compiled) -> Schedule:
 
 def build_manifest(config: ExperimentConfig, compiled, body, result: RunResult, started: str) -> dict[str, Any]:
     """The manifest: what was run, with what, and how fast."""
+    from .bodies.description import DEFAULT_PATH
+
     graph = compiled.graph.graph
     timing = result.timing.to_dict(result.duration)
     description = getattr(body, "description", None)

@@ -2,14 +2,13 @@ nwn: 1
 module: leg
 # Behavioural states of one leg (Fig 2, grey "motivation" units): the leg-on / bias loop,
 # the swing/stance and forward/backward winner-take-all pairs with their copies, the
-# swing-lift band-pass, the velocity units, and the threshold switches that move the leg
+# swing-lift band-pass, and the threshold switches that move the leg
 # between swing and stance (AEP, PEP, load).  Also the pilocarpine (deafferentation)
-# interventions.  Included LAST of the leg parts by hexapod.yaml, so that its pre and post
+# interventions.  Included LAST of the leg parts by leg.yaml, so that its pre and post
 # conditions follow the reference order (P4/P5 before P9; Q1..Q4 after M4).
 
 params:
   aep_load: where(curve, curve_aepload, aepload)    # alpha position of a load-triggered AEP
-  vellocal: where(curve, curve_vellocal, 1)          # local velocity factor (box "local(theta)")
 
 aliases:
   swing: state.swing > state.stance
@@ -48,15 +47,9 @@ units:
     colour: green
   - {name: lift.relay, ref: 139, group: swing_lift, label: lift relay, colour: green}
   # ---- triggers: coordination inputs plus the threshold switches ----
-  - {name: trigger.swing_relay, ref: 142, group: swing_stance, label: swing relay, colour: cyan}
-  - {name: trigger.stance, ref: 170, group: swing_stance, label: load on, colour: cyan}
-  - {name: trigger.swing, ref: 171, group: swing_stance, label: load off, colour: cyan}
-  # ---- velocity ----
-  - {name: vel.in, iapp: velocity, ref: 180, group: velocity, label: vel, colour: white}
-  - {name: vel.box, sign: excitatory, ref: 169, group: velocity, label: local(theta), colour: white}
-  - {name: vel.box.inh, twin_of: vel.box, sign: inhibitory, ref: 169, group: velocity, label: local(theta) (inh), colour: white}
-  - {name: vel.local, sign: excitatory, ref: 260, group: velocity, label: local vel, colour: white}
-  - {name: vel.local.inh, twin_of: vel.local, sign: inhibitory, ref: 260, group: velocity, label: local vel (inh), colour: white}
+  - {name: trigger.swing_relay, ref: 142, group: swing_stance, label: swing relay, colour: turquoise}
+  - {name: trigger.stance, ref: 170, group: swing_stance, label: load on, colour: turquoise}
+  - {name: trigger.swing, ref: 171, group: swing_stance, label: load off, colour: turquoise}
 
 synapses:
   leg_on -> bias: 1
@@ -86,8 +79,6 @@ synapses:
   trigger.swing -> trigger.swing_relay: 1
   coord.stance_in -> trigger.stance: 1
   coord.swing_in -> trigger.swing: 1
-  vel.in -> vel.box: 1
-  vel.box -> vel.local: vellocal
 
 conditions:
   # ---------------- pre ----------------

@@ -11,12 +11,23 @@ module: leg
 #   layer 5 (gamma): local vel * |cos((i + s) pi/12)| * 0.2, vetoed by layer 3
 #                    positions 0..6 -> O4 (extensor), 7..11 -> O3 (flexor), 12 unread
 # pi is the literal 3.14; hind legs use the shift s = -1 and lose their last alpha weight.
+# The box "local(theta)" (Fig 2) gives each leg its direction theta and its local velocity
+# vel.local = vellocal * vel (curve walking: per-leg values, see hexapod.yaml curve_*).
 
 params:
-  theta: where(curve, curve_theta, 0)      # walking direction offset of this leg (box "local(theta)")
+  # box "local(theta)" of Fig 2: per-leg walking direction and velocity factor
+  theta: where(curve, curve_theta, 0)      # direction offset of this leg (spatial-code positions)
+  vellocal: where(curve, curve_vellocal, 1)  # local velocity = vellocal * global velocity
   ring_shift: shift_hind                   # 1 for hind legs: s = -1
 
 units:
+  # ---- velocity: global velocity copy and the local(theta) box ----
+  - {name: vel.in, iapp: velocity, ref: 180, group: velocity, label: vel, colour: white}
+  - {name: vel.box, sign: excitatory, ref: 169, group: velocity, label: local(theta), colour: white}
+  - {name: vel.box.inh, twin_of: vel.box, sign: inhibitory, ref: 169, group: velocity, label: local(theta) (inh), colour: white}
+  - {name: vel.local, sign: excitatory, ref: 260, group: velocity, label: local vel, colour: white}
+  - {name: vel.local.inh, twin_of: vel.local, sign: inhibitory, ref: 260, group: velocity, label: local vel (inh), colour: white}
+  # ---- spatial code ----
   - name: ring.delta
     clamp: 4.5 + alpha.sensor * 0.08 + theta
     ref: 190
@@ -75,6 +86,8 @@ units:
   - {name: ring.o4, ref: 194, group: ring_net, label: O4 extensor, colour: blue}
 
 synapses:
+  - vel.in -> vel.box: 1
+    vel.box -> vel.local: vellocal
   # the reference also keeps the synapse 8 -> 190, although the clamp overrides the sum
   - alpha.sensor.exc -> ring.delta: 0.08
   - for: {i: 0..12}

@@ -1,0 +1,210 @@
+"""``nwn run``, ``nwn demo`` and ``nwn bench --closed-loop``: the simulation commands.
+
+``nwn_dsl.cli`` builds the parser and calls :func:`register_commands`. Bad input raises
+``CircuitError`` (one line on stderr, exit 2); run-time failures of the network raise
+``FloatingPointError``, reported the same way.
+"""
+
+from __future__ import annotations
+
+import argparse
+import datetime as dt
+import sys
+from pathlib import Path
+
+from nwn_dsl.errors import CircuitError, Location
+
+from .experiment import BODIES, ExperimentConfig, run_experiment
+from .runner import Schedule
+
+#: Experiments whose overlays say "freeze the joints": they default to the frozen body.
+FROZEN_EXPERIMENT_PREFIXES = ("knebel", "borgmann")
+_HERE = Location("nwn run")
+
+
+def default_circuit() -> Path:
+    """The reference circuit, next to the installed package (the repository checkout)."""
+    return Path(__file__).resolve().parents[1] / "circuits" / "neurowalknet" / "hexapod.yaml"
+
+
+def experiment_overlay(circuit: Path, name: str) -> Path:
+    """``<circuit dir>/experiments/NAME.yaml``, or an error listing the available names."""
+    folder = circuit.parent / "experiments"
+    path = folder / f"{name}.yaml"
+    if path.is_file():
+        return path
+    available = sorted(p.stem for p in folder.glob("*.yaml")) if folder.is_dir() else []
+    raise CircuitError(f"unknown experiment '{name}'; available: {', '.join(available) or 'none'} (in {folder})",
+                       _HERE)
+
+
+def _float_text(value: float) -> str:
+    return f"{value:g}".replace(".", "p")
+
+
+def default_out(experiment: str | None, velocity: Schedule | None) -> Path:
+    stamp = dt.datetime.now().strftime("%Y%m%d-%H%M%S")
+    if velocity is None:
+        vel = "default"
+    else:
+        vel = _float_text(max((v for _, v in velocity.points), key=abs)) + "mV"
+    return Path("runs") / f"{experiment or 'walk'}-{vel}-{stamp}"
+
+
+def add_run_arguments(p: argparse.ArgumentParser) -> None:
+    p.add_argument("circuit", nargs="?", default=None, help="circuit file (default: the neuroWalknet hexapod)")
+    p.add_argument("-o", "--overlay", action="append", default=[], metavar="OVERLAY",
+                   help="overlay file applied after the experiment's (repeatable)")
+    p.add_argument("--experiment", metavar="NAME", help="apply <circuit dir>/experiments/NAME.yaml")
+    p.add_argument("--velocity", metavar="MV", help="velocity input: a value, or T:V,T:V,... steps "
+                   "(e.g. 0:0,2:30,20:0); default: the circuit's initial value")
+    p.add_argument("--duration", type=float, default=30.0, metavar="S", help="simulated seconds (default 30)")
+    p.add_argument("--out", metavar="DIR", help="run directory (default runs/<experiment>-<velocity>mV-<time>)")
+    p.add_argument("--seed", type=int, default=0, help="seed recorded in the manifest (default 0)")
+    p.add_argument("--set", action="append", default=[], metavar="NAME=VALUE", dest="set_params",
+                   help="override a global parameter (repeatable)")
+    p.add_argument("--record", action="append", default=[], metavar="UNIT", help="also record this flat unit "
+                   "name, e.g. FL.swing.trigger (repeatable)")
+    p.add_argument("--video", metavar="FILE.mp4", help="render a headless mp4 (needs imageio-ffmpeg)")
+    p.add_argument("--gui", action="store_true", help="open the PyBullet GUI")
+    p.add_argument("--body", choices=BODIES, default=None,
+                   help="hector (PyBullet) or frozen (joints fixed); default hector, frozen for knebel*/borgmann")
+    p.add_argument("--posture", choices=("default", "start"), default="default", help="initial posture")
+    p.add_argument("--physics-dt", type=float, default=None, metavar="S", help="physics step (default 0.001)")
+    p.add_argument("--force", action="store_true", help="replace an existing run directory")
+    p.add_argument("--quiet", action="store_true", help="no progress bar, only the result line")
+
+
+def config_from_args(ns: argparse.Namespace) -> ExperimentConfig:
+    from nwn_dsl.cli import parse_assignments
+
+    try:
+        params = parse_assignments(ns.set_params)
+    except CircuitError as exc:
+        raise CircuitError("; ".join(p.message for p in exc.problems), _HERE) from None
+    circuit = Path(ns.circuit) if ns.circuit else default_circuit()
+    if not circuit.is_file():
+        raise CircuitError(f"circuit file {circuit} does not exist", _HERE)
+    overlays: list[Path] = []
+    if ns.experiment:
+        overlays.append(experiment_overlay(circuit, ns.experiment))
+    overlays += [Path(o) for o in ns.overlay]
+    body = ns.body
+    if body is None:
+        frozen = ns.experiment and ns.experiment.startswith(FROZEN_EXPERIMENT_PREFIXES)
+        body = "frozen" if frozen else "hector"
+    if ns.duration <= 0:
+        raise CircuitError(f"--duration must be positive, got {ns.duration}", _HERE)
+    if ns.physics_dt is not None and ns.physics_dt <= 0:
+        raise CircuitError(f"--physics-dt must be positive, got {ns.physics_dt}", _HERE)
+    return ExperimentConfig(
+        circuit=circuit, overlays=overlays, params=params,
+        velocity=Schedule.from_text(ns.velocity) if ns.velocity is not None else None,
+        duration=ns.duration, seed=ns.seed, body=body, posture=ns.posture, physics_dt=ns.physics_dt,
+        record=list(ns.record), experiment=ns.experiment, gui=ns.gui)
+
+
+def _video_hooks(path: str | None):
+    if not path:
+        return []
+    from .video import VideoRecorder, require_ffmpeg
+
+    require_ffmpeg()
+    return [lambda body: VideoRecorder(body, path)]
+
+
+def _report(path: Path, manifest: dict, summary: dict) -> None:
+    timing = manifest["timing"]
+    print(f"run directory: {path}")
+    files = ", ".join(summary.get("files", [])) if summary else "summary.json"
+    print(f"  manifest.json, trace.npz, {files}")
+    body = summary.get("body") or {}
+    gait = summary.get("gait") or {}
+    parts = [f"{manifest['duration']:g} s simulated in {timing['total_s']:.1f} s "
+             f"({timing['real_time_factor']:.1f}x real time)"]
+    if gait:
+        parts.append(f"gait {gait.get('gait_class')}")
+    if body:
+        parts.append(f"speed {body.get('mean_speed') or 0:.3f} m/s, fell {'yes' if body.get('fell') else 'no'}")
+    print("  " + "; ".join(parts))
+    footfall = path / "footfall.png"
+    if footfall.exists():
+        print(f"  footfall plot: {footfall}")
+
+
+def cmd_run(ns: argparse.Namespace) -> int:
+    config = config_from_args(ns)
+    out = Path(ns.out) if ns.out else default_out(config.experiment, config.velocity)
+    hooks = _video_hooks(ns.video)
+    try:
+        path, manifest, summary = run_experiment(config, out, force=ns.force, quiet=ns.quiet, hooks=hooks)
+    except FloatingPointError as exc:
+        raise CircuitError(str(exc), _HERE) from None
+    _report(path, manifest, summary)
+    if ns.video:
+        print(f"  video: {ns.video}")
+    return 0
+
+
+def cmd_demo(ns: argparse.Namespace) -> int:
+    from nwn_dsl import compile_circuit
+
+    out = Path(ns.out)
+    circuit = default_circuit()
+    compiled = compile_circuit(circuit)
+    s = compiled.summary()
+    print(f"validated {circuit}: {s['units']} units, {s['synapses']} synapses, hash {s['hash'][:12]}")
+    out.mkdir(parents=True, exist_ok=True)
+    _demo_diagram(circuit, out, compiled)
+    ns_run = argparse.Namespace(circuit=str(circuit), overlay=[], experiment=None, velocity=str(ns.velocity),
+                                duration=ns.duration, seed=0, set_params=[], record=[], gui=False, body="hector",
+                                posture="default", physics_dt=None)
+    config = config_from_args(ns_run)
+    path, manifest, summary = run_experiment(config, out / "walk", force=True, quiet=ns.quiet)
+    _report(path, manifest, summary)
+    return 0
+
+
+def _demo_diagram(circuit: Path, out: Path, compiled) -> None:
+    try:
+        from nwn_dsl import diagram
+    except ImportError:
+        print("diagram: skipped (nwn_dsl.diagram is not available)")
+        return
+    instance = (compiled.recordings or {}).get("instances", [None])[0]
+    target = out / f"leg_{instance}.svg"
+    try:
+        path, renderer = diagram.export(str(circuit), str(target), "svg", instance=instance)
+    except Exception as exc:  # a broken diagram must not stop the demo walk
+        print(f"diagram: skipped ({type(exc).__name__}: {exc})")
+        return
+    print(f"diagram: {path} ({renderer})")
+
+
+def cmd_bench_closed_loop(ns: argparse.Namespace) -> int:
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+    from benchmarks.closed_loop import main as bench_main
+
+    return bench_main(["--duration", str(ns.duration)] + (["--physics-dt", str(ns.physics_dt)]
+                                                            if ns.physics_dt else []))
+
+
+def register_commands(sub) -> None:
+    """Add ``run`` and ``demo`` (and ``bench`` unless another package already did)."""
+    p = sub.add_parser("run", help="run a circuit on a body and write a run directory")
+    add_run_arguments(p)
+    p.set_defaults(func=cmd_run)
+
+    p = sub.add_parser("demo", help="validate, draw one leg, walk 30 s at 30 mV")
+    p.add_argument("--out", default="demo_out", metavar="DIR", help="output folder (default demo_out)")
+    p.add_argument("--velocity", type=float, default=30.0, metavar="MV", help="velocity input (default 30)")
+    p.add_argument("--duration", type=float, default=30.0, metavar="S", help="simulated seconds (default 30)")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.set_defaults(func=cmd_demo)
+
+    if "bench" not in sub.choices:
+        p = sub.add_parser("bench", help="benchmarks (closed-loop real-time factor)")
+        p.add_argument("--closed-loop", action="store_true", help="the closed-loop walk (the default)")
+        p.add_argument("--duration", type=float, default=80.0, metavar="S")
+        p.add_argument("--physics-dt", type=float, default=None, metavar="S")
+        p.set_defaults(func=cmd_bench_closed_loop)

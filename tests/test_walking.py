@@ -1,0 +1,83 @@
+"""Closed-loop walking acceptance on PyBullet Hector (real physics, real run directories).
+
+2 ms physics steps: docs/body.md shows the gait table does not change from 1 ms to 2 ms.
+The full eight-velocity sweep (80–300 s runs) is benchmarks/gait_sweep.py; these are the
+short versions that keep the suite fast.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from analysis import analyze, load_run
+from simulate.cli import default_circuit
+from simulate.experiment import ExperimentConfig, run_experiment
+from simulate.runner import Schedule
+
+PHYSICS_DT = 0.002
+
+
+def walk(tmp_path_factory, velocity, duration: float, posture: str = "default"):
+    out = tmp_path_factory.mktemp("walk") / "run"
+    config = ExperimentConfig(circuit=default_circuit(), velocity=Schedule.parse(velocity), duration=duration,
+                              posture=posture, physics_dt=PHYSICS_DT)
+    path, _, summary = run_experiment(config, out, quiet=True)
+    return load_run(path), summary
+
+
+@pytest.fixture(scope="module")
+def fast(tmp_path_factory):
+    return walk(tmp_path_factory, 40, 30.0, posture="start")
+
+
+@pytest.fixture(scope="module")
+def slow(tmp_path_factory):
+    return walk(tmp_path_factory, 20, 30.0)
+
+
+def test_stands_still_at_zero_velocity(tmp_path_factory) -> None:
+    run, summary = walk(tmp_path_factory, 0, 10.0)
+    a = run.arrays
+    assert not a["swing"].any()
+    assert np.ptp(a["body_pos"][:, :2], axis=0).max() < 0.005
+    assert a["contact"][-100:].all()
+    assert a["body_pos"][-1, 2] > 0.15
+    assert "gait" not in summary
+
+
+def test_fast_walk_is_a_tripod(fast) -> None:
+    run, summary = fast
+    assert summary["gait"]["gait_class"] == "tripod", summary["gait"]
+    assert summary["body"]["fell"] is False
+    assert run.arrays["body_pos"][-1, 0] - run.arrays["body_pos"][0, 0] > 1.5
+
+
+def test_slow_walk_is_a_tetrapod(slow) -> None:
+    run, summary = slow
+    assert summary["gait"]["gait_class"] == "tetrapod", summary["gait"]
+    assert summary["body"]["fell"] is False
+    assert run.arrays["body_pos"][-1, 0] - run.arrays["body_pos"][0, 0] > 0.5
+
+
+def test_faster_at_higher_velocity(fast, slow) -> None:
+    assert fast[1]["body"]["mean_speed"] > 1.5 * slow[1]["body"]["mean_speed"]
+    fast_period = np.mean([leg["period_mean"] for leg in fast[1]["gait"]["legs"].values()])
+    slow_period = np.mean([leg["period_mean"] for leg in slow[1]["gait"]["legs"].values()])
+    assert fast_period < slow_period
+
+
+def test_start_and_stop(tmp_path_factory) -> None:
+    start, stop, end = 2.0, 20.0, 30.0
+    run, _ = walk(tmp_path_factory, [(0, 0), (start, 30), (stop, 0)], end)
+    a, t = run.arrays, run.t
+    swing, x = a["swing"], a["body_pos"][:, 0]
+    assert not swing[t <= start].any()
+    assert swing[(t > start) & (t < stop)].any(axis=0).all(), "every leg steps while walking"
+    assert x[np.searchsorted(t, stop)] - x[np.searchsorted(t, start)] > 0.5
+    settled = t > end - 3.0
+    assert not swing[settled].any(), "legs in swing finish their swing"
+    assert a["contact"][settled].all(), "all six legs end on the ground"
+    assert np.ptp(x[settled]) < 0.005
+    summary = analyze(run.path, t_start=start, quiet=True)
+    assert summary["body"]["fell"] is False
