@@ -197,8 +197,6 @@ def apply_overlay(circuit: RawCircuit, path: str | Path) -> None:
             for key, value in data["dynamics"].items():
                 circuit.dynamics.data[key] = value
                 circuit.dynamics.field_sources[key] = src.child("dynamics", key)
-    if data.get("instances") is not None:
-        _patch_instances(circuit, data["instances"], src.child("instances"), problems)
     _patch_items(scope.units, data.get("units"), src.child("units"), "unit", problems)
     _patch_values(scope.aliases, data.get("aliases"), src.child("aliases"), "alias", problems)
     _patch_items(scope.conditions, data.get("conditions"), src.child("conditions"), "condition", problems)
@@ -212,6 +210,8 @@ def apply_overlay(circuit: RawCircuit, path: str | Path) -> None:
             _missing("module", str(name), circuit.modules, src.locate("modules", name, "<key>"), problems)
             continue
         _patch_module(circuit.modules[name], patch, src.child("modules", name), problems)
+    if data.get("instances") is not None:  # after the modules: a module param added above can be set per instance
+        _patch_instances(circuit, data["instances"], src.child("instances"), problems)
     _patch_items(circuit.couplings, data.get("couplings"), src.child("couplings"), "coupling", problems)
     if data.get("relations") is not None:
         _patch_relations(circuit, data["relations"], src.child("relations"), problems)
