@@ -143,8 +143,13 @@ def activity(
     min_gap: int = 0,
     min_duration: int = 0,
 ) -> np.ndarray:
-    """Boolean activity [T, legs, channels]: value > threshold, optionally de-chattered."""
-    act = np.asarray(mn, dtype=float) > threshold
+    """Boolean activity [T, legs, channels]: value > threshold, optionally de-chattered.
+
+    The value is compared as float32, as the authors recorded it: a switched-off motor
+    neuron decays geometrically and reaches 0 in float32 after a fraction of a second,
+    but never in float64, where "> 0" would call every neuron tonically active.
+    """
+    act = np.asarray(mn, dtype=np.float32) > threshold
     if min_gap or min_duration:
         for li in range(act.shape[1]):
             for ci in range(act.shape[2]):

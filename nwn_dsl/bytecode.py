@@ -7,7 +7,10 @@ per lane (unit indices, folded parameter values) lives in per-lane operand table
 instruction therefore acts on ``lanes × batch`` values in one tight loop of the engine
 kernel, so a step has no Python loop at all.
 
-Instruction layout (int64 rows): ``op, dst, a, b, c, lanes, offset``.
+Instruction layout (int64 rows): ``op, dst, a, b, c, lanes, offset, mode_a, mode_b, mode_c``.
+An operand is a register, a unit value or applied current (``a`` is then an offset into
+the per-lane index table) or a constant (an offset into the per-lane constant table), so
+most expressions need no separate load instructions.
 """
 
 from __future__ import annotations
@@ -19,7 +22,7 @@ import numpy as np
 from . import expr as ex
 
 # opcodes (kept in sync with simulate.kernels)
-LOAD_CONST, LOAD_V, LOAD_IAPP, LOAD_STEP, LOAD_TIME = 1, 2, 3, 4, 5
+LOAD_STEP, LOAD_TIME = 4, 5
 ADD, SUB, MUL, DIV, MIN, MAX, LT, LE, GT, GE, EQ, NE, AND, OR = range(10, 24)
 NEG, ABS, NOT, SIN, COS = range(30, 35)
 WHERE, CLIP = 40, 41
@@ -31,7 +34,13 @@ CALL_OPS = {"min": MIN, "max": MAX, "abs": ABS, "sin": SIN, "cos": COS, "where":
 UNARY_OPS = {"neg": NEG, "not": NOT}
 STORE_OPS = {"set": STORE_V, "iapp": STORE_IAPP, "scale": SCALE_W, "weight": STORE_W, "acc": ACC}
 
-OP_NAMES = {v: k for k, v in globals().items() if k.isupper() and isinstance(v, int) and not k.endswith("OPS")}
+# operand modes
+REG, VALUE, CONST, CURRENT = 0, 1, 2, 3
+MODE_NAMES = {REG: "r", VALUE: "v", CONST: "c", CURRENT: "i"}
+N_COLUMNS = 10
+
+OP_NAMES = {v: k for k, v in globals().items() if k.isupper() and isinstance(v, int) and not k.endswith("OPS")
+            and k not in ("REG", "VALUE", "CONST", "CURRENT", "N_COLUMNS")}
 
 
 def shape_of(node: ex.Node, local: dict[str, str]) -> str:
@@ -62,8 +71,11 @@ class Program:
     max_registers: int = 1
 
     def arrays(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        code = np.asarray(self.code, dtype=np.int64).reshape(-1, 7)
+        code = np.asarray(self.code, dtype=np.int64).reshape(-1, N_COLUMNS)
         return code, np.asarray(self.index, dtype=np.int64), np.asarray(self.consts, dtype=np.float64)
+
+
+Operand = tuple[int, int]  # (mode, register number or table offset)
 
 
 class LaneCompiler:
@@ -80,9 +92,10 @@ class LaneCompiler:
         self.p.max_registers = max(self.p.max_registers, self.next_reg)
         return r
 
-    def _emit(self, op: int, dst: int = -1, a: int = -1, b: int = -1, c: int = -1, lanes: int = 1,
-              offset: int = 0) -> None:
-        self.p.code.append([op, dst, a, b, c, lanes, offset])
+    def _emit(self, op: int, dst: int, lanes: int, *operands: Operand, offset: int = 0) -> None:
+        refs = [ref for _, ref in operands] + [-1] * (3 - len(operands))
+        modes = [mode for mode, _ in operands] + [REG] * (3 - len(operands))
+        self.p.code.append([op, dst, refs[0], refs[1], refs[2], lanes, offset, *modes])
 
     def _index_table(self, values: list[int]) -> int:
         offset = len(self.p.index)
@@ -94,56 +107,58 @@ class LaneCompiler:
         self.p.consts.extend(values)
         return offset
 
-    def expression(self, nodes: list[ex.Node]) -> int:
-        """Emit code computing ``nodes`` (one per lane, same shape); return its register."""
+    def expression(self, nodes: list[ex.Node]) -> Operand:
+        """Emit code for ``nodes`` (one per lane, same shape); return the operand holding it."""
         lanes = len(nodes)
         self.p.max_lanes = max(self.p.max_lanes, lanes)
         first = nodes[0]
         if isinstance(first, ex.Num):
-            r = self._reg()
-            self._emit(LOAD_CONST, r, lanes=lanes, offset=self._const_table([n.value for n in nodes]))
-            return r
+            return CONST, self._const_table([n.value for n in nodes])
         if isinstance(first, ex.Name):
-            r = self._reg()
-            if first.id == "step":
-                self._emit(LOAD_STEP, r, lanes=lanes)
-            elif first.id == "t":
-                self._emit(LOAD_TIME, r, lanes=lanes)
-            else:
-                self._emit(LOAD_V, r, lanes=lanes, offset=self._index_table([self.unit_index[n.id] for n in nodes]))
-            return r
+            if first.id in ("step", "t"):
+                r = self._reg()
+                self._emit(LOAD_STEP if first.id == "step" else LOAD_TIME, r, lanes)
+                return REG, r
+            return VALUE, self._index_table([self.unit_index[n.id] for n in nodes])
         if isinstance(first, ex.Unary):
             a = self.expression([n.operand for n in nodes])
             r = self._reg()
-            self._emit(UNARY_OPS[first.op], r, a, lanes=lanes)
-            return r
+            self._emit(UNARY_OPS[first.op], r, lanes, a)
+            return REG, r
         if isinstance(first, ex.Binary):
             a = self.expression([n.left for n in nodes])
             b = self.expression([n.right for n in nodes])
             r = self._reg()
-            self._emit(BINARY_OPS[first.op], r, a, b, lanes=lanes)
-            return r
+            self._emit(BINARY_OPS[first.op], r, lanes, a, b)
+            return REG, r
         if isinstance(first, ex.Call):
             if first.func == "iapp":
-                r = self._reg()
-                self._emit(LOAD_IAPP, r, lanes=lanes,
-                           offset=self._index_table([self.unit_index[n.args[0].id] for n in nodes]))
-                return r
+                return CURRENT, self._index_table([self.unit_index[n.args[0].id] for n in nodes])
             args = [self.expression([n.args[i] for n in nodes]) for i in range(len(first.args))]
             r = self._reg()
-            op = CALL_OPS[first.func]
-            self._emit(op, r, *args, lanes=lanes)
-            return r
+            self._emit(CALL_OPS[first.func], r, lanes, *args)
+            return REG, r
         raise TypeError(first)
 
-    def store(self, kind: str, value_reg: int, targets: list[int], mask_reg: int) -> None:
-        lanes = len(targets)
-        self._emit(STORE_OPS[kind], value_reg, mask_reg, lanes=lanes, offset=self._index_table(targets))
+    def mask(self, nodes: list[ex.Node]) -> Operand:
+        """A condition evaluated once into a register, so that later actions cannot change it."""
+        operand = self.expression(nodes)
+        if operand[0] == REG:
+            return operand
+        r = self._reg()
+        self._emit(NE, r, len(nodes), operand, (CONST, self._const_table([0.0] * len(nodes))))
+        return REG, r
+
+    def store(self, kind: str, value: Operand, targets: list[int], mask: Operand | None) -> None:
+        """Write ``value`` to the targets (units, currents, weights, outputs) where ``mask`` holds."""
+        mask = mask if mask is not None else (REG, -1)
+        self._emit(STORE_OPS[kind], -1, len(targets), value, mask, offset=self._index_table(targets))
 
 
 def disassemble(program: Program) -> str:
-    """A readable listing of a program (for debugging and ``nwn info --program``)."""
+    """A readable listing of a program (for debugging)."""
     lines = []
-    for op, dst, a, b, c, lanes, offset in program.code:
-        lines.append(f"{OP_NAMES.get(op, op):>10} r{dst} <- {a} {b} {c} x{lanes} @{offset}")
+    for op, dst, a, b, c, lanes, offset, ma, mb, mc in program.code:
+        args = " ".join(f"{MODE_NAMES[m]}{x}" for m, x in ((ma, a), (mb, b), (mc, c)) if x >= 0)
+        lines.append(f"{OP_NAMES.get(op, op):>10} r{dst} <- {args} x{lanes} @{offset}")
     return "\n".join(lines)

@@ -342,24 +342,24 @@ def _compile_group(group: list[Statement], program: bc.Program, index, local, tw
         partitions.setdefault(key, []).append(s)
     for lanes in partitions.values():
         lc = bc.LaneCompiler(program, index)
-        mask = lc.expression([s.when for s in lanes]) if lanes[0].when is not None else -1
+        mask = lc.mask([s.when for s in lanes]) if lanes[0].when is not None else None
         for k, action in enumerate(lanes[0].actions):
             values = [s.actions[k].value for s in lanes]
-            reg = lc.expression(values)
+            value = lc.expression(values)
             kind = action.kind
             if kind == "weight":
-                lc.store(kind, reg, [dyn_id[s.extra["dyn"]] for s in lanes], mask)
+                lc.store(kind, value, [dyn_id[s.extra["dyn"]] for s in lanes], mask)
             elif kind == "scale":
                 per_lane = [_scale_targets(g, s.actions[k].target) for s in lanes]
                 for j in range(len(per_lane[0])):
-                    lc.store(kind, reg, [dyn_id[edges[j]] for edges in per_lane], mask)
+                    lc.store(kind, value, [dyn_id[edges[j]] for edges in per_lane], mask)
             elif kind == "acc":
-                lc.store(kind, reg, [output_index[s.actions[k].target] for s in lanes], mask)
+                lc.store(kind, value, [output_index[s.actions[k].target] for s in lanes], mask)
             else:
                 targets = [index[s.actions[k].target] for s in lanes]
-                lc.store(kind, reg, targets, mask)
+                lc.store(kind, value, targets, mask)
                 for j in range(len(twins.get(targets[0], []))):
-                    lc.store(kind, reg, [twins[t][j] for t in targets], mask)
+                    lc.store(kind, value, [twins[t][j] for t in targets], mask)
 
 
 def load_and_compile(path: str | Path, overlays: list[str | Path] = (), params: dict | None = None

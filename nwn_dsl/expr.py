@@ -266,7 +266,10 @@ def parse(text: str | float | int) -> Node:
     if isinstance(text, bool):
         raise ExpressionError("booleans are not expressions; write 1 or 0", 0)
     if isinstance(text, (int, float)):
-        return Num(float(text))
+        try:
+            return Num(float(text))
+        except OverflowError:
+            raise ExpressionError(f"the number {text} is too large", 0) from None
     if not isinstance(text, str):
         raise ExpressionError(f"expected an expression, got {type(text).__name__}", 0)
     node = _CACHE.get(text)

@@ -31,21 +31,46 @@ def _patch_section(section: Any, src: Source, what: str, problems: ProblemList) 
     return section
 
 
+def _names(section: dict, key: str, src: Source, kind: str, problems: ProblemList) -> list[tuple[int, str]]:
+    """``section[key]`` as a list of (position, name); problems for anything else."""
+    value = section.get(key)
+    if value is None:
+        return []
+    if not isinstance(value, list):
+        problems.add(src.locate(key), f"'{key}' takes a list of {kind} names")
+        return []
+    result = []
+    for i, name in enumerate(value):
+        if isinstance(name, str):
+            result.append((i, name))
+        else:
+            problems.add(src.locate(key, i), f"'{key}' takes a list of {kind} names, got {name!r}")
+    return result
+
+
+def _mapping(section: dict, key: str, src: Source, what: str, problems: ProblemList) -> dict:
+    """``section[key]`` as a mapping (empty, with a problem, for anything else)."""
+    value = section.get(key)
+    if value is None:
+        return {}
+    if not isinstance(value, dict):
+        problems.add(src.locate(key), f"'{key}' maps {what}")
+        return {}
+    return value
+
+
 def _missing(kind: str, name: str, existing, loc, problems: ProblemList) -> None:
     problems.add(loc, f"cannot patch {kind} '{name}': it does not exist{suggest(name, existing)}")
 
 
 def _patch_items(items: dict[str, Item], section: Any, src: Source, kind: str, problems: ProblemList) -> None:
     section = _patch_section(section, src, kind + "s", problems)
-    for i, name in enumerate(section.get("remove") or []):
+    for i, name in _names(section, "remove", src, kind, problems):
         if name not in items:
             _missing(kind, str(name), items, src.locate("remove", i), problems)
         else:
             del items[name]
-    override = section.get("override") or {}
-    if not isinstance(override, dict):
-        problems.add(src.locate("override"), f"'override' maps {kind} names to the fields to change")
-        override = {}
+    override = _mapping(section, "override", src, f"{kind} names to the fields to change", problems)
     for name, fields in override.items():
         loc = src.locate("override", name, "<key>")
         if name not in items:
@@ -76,12 +101,12 @@ def _patch_items(items: dict[str, Item], section: Any, src: Source, kind: str, p
 
 def _patch_values(values: dict[str, Value], section: Any, src: Source, kind: str, problems: ProblemList) -> None:
     section = _patch_section(section, src, kind + "s", problems)
-    for i, name in enumerate(section.get("remove") or []):
+    for i, name in _names(section, "remove", src, kind, problems):
         if name not in values:
             _missing(kind, str(name), values, src.locate("remove", i), problems)
         else:
             del values[name]
-    for name, value in (section.get("override") or {}).items():
+    for name, value in _mapping(section, "override", src, f"{kind} names to new values", problems).items():
         if name not in values:
             _missing(kind, str(name), values, src.locate("override", name, "<key>"), problems)
         else:
@@ -106,13 +131,17 @@ def _patch_synapses(synapses: dict[str, RawSynapse], section: Any, src: Source, 
             return None
         return f"{pre} {'->' if sign == 'excitatory' else '-|'} {post}"
 
-    for i, key in enumerate(section.get("remove") or []):
+    remove = section.get("remove") or []
+    if not isinstance(remove, list):
+        problems.add(src.locate("remove"), "'remove' takes a list of synapses ('PRE -> POST')")
+        remove = []
+    for i, key in enumerate(remove):
         k = normal(key, src.locate("remove", i))
         if k is not None and k not in synapses:
             _missing("synapse", k, synapses, src.locate("remove", i), problems)
         elif k is not None:
             del synapses[k]
-    for key, weight in (section.get("override") or {}).items():
+    for key, weight in _mapping(section, "override", src, "synapses to new weights", problems).items():
         loc = src.locate("override", key, "<key>")
         k = normal(key, loc)
         if k is None:
@@ -160,13 +189,16 @@ def _patch_module(module: RawModule, patch: Any, src: Source, problems: ProblemL
     if patch.get("ports") is not None:
         ports = patch["ports"]
         section = _patch_section(ports, src.child("ports"), "ports", problems)
-        for i, name in enumerate(section.get("remove") or []):
+        for i, name in _names(section, "remove", src.child("ports"), "port", problems):
             if name in module.ports:
                 del module.ports[name]
             else:
                 _missing("port", str(name), module.ports, src.locate("ports", "remove", i), problems)
-        for i, name in enumerate(section.get("add") or []):
-            module.ports[name] = Value(name, src.child("ports", "add", i))
+        for i, name in _names(section, "add", src.child("ports"), "port", problems):
+            if name in module.ports:
+                problems.add(src.locate("ports", "add", i), f"cannot add port '{name}': it already exists")
+            else:
+                module.ports[name] = Value(name, src.child("ports", "add", i))
     _patch_items(module.units, patch.get("units"), src.child("units"), "unit", problems)
     _patch_synapses(module.synapses, patch.get("synapses"), src.child("synapses"), problems)
     _patch_values(module.aliases, patch.get("aliases"), src.child("aliases"), "alias", problems)
@@ -233,7 +265,11 @@ def _patch_instances(circuit: RawCircuit, patch: Any, src: Source, problems: Pro
     if not isinstance(patch, dict) or set(patch) - {"params"}:
         problems.add(src.locate(), "'instances' in an overlay takes {params: {NAME: value or [one per instance]}}")
         return
-    for name, value in (patch.get("params") or {}).items():
+    params = patch.get("params") or {}
+    if not isinstance(params, dict):
+        problems.add(src.locate("params"), "'params' maps instance parameter names to values")
+        params = {}
+    for name, value in params.items():
         blocks = [b for b in circuit.instances if isinstance(b.data.get("params"), dict) and name in b.data["params"]]
         if not blocks:
             module_blocks = [b for b in circuit.instances
@@ -253,12 +289,12 @@ def _patch_instances(circuit: RawCircuit, patch: Any, src: Source, problems: Pro
 
 def _patch_relations(circuit: RawCircuit, patch: Any, src: Source, problems: ProblemList) -> None:
     section = _patch_section(patch, src, "relations", problems)
-    for i, name in enumerate(section.get("remove") or []):
+    for i, name in _names(section, "remove", src, "relation", problems):
         if name not in circuit.relations:
             _missing("relation", str(name), circuit.relations, src.locate("remove", i), problems)
         else:
             del circuit.relations[name]
-    for name, fields in (section.get("override") or {}).items():
+    for name, fields in _mapping(section, "override", src, "relation names to new fields", problems).items():
         if name not in circuit.relations:
             _missing("relation", str(name), circuit.relations, src.locate("override", name, "<key>"), problems)
         elif not isinstance(fields, dict):
@@ -267,7 +303,7 @@ def _patch_relations(circuit: RawCircuit, patch: Any, src: Source, problems: Pro
             for key, value in fields.items():
                 circuit.relations[name].data[key] = value
                 circuit.relations[name].field_sources[key] = src.child("override", name, key)
-    for name, rel in (section.get("add") or {}).items():
+    for name, rel in _mapping(section, "add", src, "new relation names to relations", problems).items():
         if name in circuit.relations:
             problems.add(src.locate("add", name, "<key>"), f"cannot add relation '{name}': it already exists")
         elif not isinstance(rel, dict):

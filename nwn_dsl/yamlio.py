@@ -62,6 +62,10 @@ def _convert(node: yaml.Node, path: Path_, index: dict, file: str, constructor) 
             if key_node.tag not in _PLAIN_TAGS:
                 raise CircuitError(f"YAML tag '{key_node.tag}' is not allowed", _mark(key_node, file))
             key = constructor.construct_object(key_node)
+            if isinstance(key, bool) or key is None:
+                raise CircuitError(f"key '{key_node.value}' reads as YAML {'null' if key is None else 'boolean'} "
+                                   f"{key!r}; quote it (\"{key_node.value}\") to use it as a name",
+                                   _mark(key_node, file))
             if key == "<<":
                 raise CircuitError("YAML merge keys ('<<') are not allowed; write the keys out", _mark(key_node, file))
             if key in result:
@@ -76,7 +80,10 @@ def _convert(node: yaml.Node, path: Path_, index: dict, file: str, constructor) 
         return result
     if isinstance(node, yaml.SequenceNode):
         return [_convert(item, path + (i,), index, file, constructor) for i, item in enumerate(node.value)]
-    return constructor.construct_object(node)
+    try:
+        return constructor.construct_object(node)
+    except (ValueError, TypeError, OverflowError, yaml.constructor.ConstructorError) as exc:
+        raise CircuitError(f"YAML value error: {exc}", _mark(node, file)) from None
 
 
 def load_yaml(path: str | Path) -> LocatedDocument:
@@ -92,9 +99,35 @@ def load_yaml(path: str | Path) -> LocatedDocument:
     return parse_yaml(text, file)
 
 
+_SCAN_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)  # only scans tokens; fast when libyaml is present
+
+
+def _reject_tags_and_aliases(text: str, file: str) -> None:
+    """Reject every explicit tag (``!!str`` too: it is indistinguishable from a plain value once
+    composed), and anchors / aliases (they can nest a document into itself)."""
+    for token in yaml.scan(text, Loader=_SCAN_LOADER):
+        if isinstance(token, yaml.TagToken):
+            handle, suffix = token.value
+            raise CircuitError(f"YAML tag '{(handle or '') + suffix}' is not allowed: circuits are plain data",
+                               _mark_of(token.start_mark, file))
+        if isinstance(token, (yaml.AnchorToken, yaml.AliasToken)):
+            what = "anchors ('&')" if isinstance(token, yaml.AnchorToken) else "aliases ('*')"
+            raise CircuitError(f"YAML {what} are not allowed; write the values out", _mark_of(token.start_mark, file))
+
+
+def _mark_of(mark, file: str) -> Location:
+    return Location(file, mark.line + 1, mark.column + 1)
+
+
+def _position_location(text: str, position: int, file: str) -> Location:
+    before = text[:position]
+    return Location(file, before.count("\n") + 1, position - (before.rfind("\n") + 1) + 1)
+
+
 def parse_yaml(text: str, file: str = "<string>") -> LocatedDocument:
     """Parse YAML text (one document) into a :class:`LocatedDocument`."""
     try:
+        _reject_tags_and_aliases(text, file)
         loader = yaml.SafeLoader(text)
         try:
             node = loader.get_single_node()
@@ -108,8 +141,14 @@ def parse_yaml(text: str, file: str = "<string>") -> LocatedDocument:
         mark = exc.problem_mark or exc.context_mark
         loc = Location(file, mark.line + 1, mark.column + 1) if mark else Location(file)
         raise CircuitError(f"YAML syntax error: {exc.problem or exc.context}", loc) from None
+    except yaml.reader.ReaderError as exc:
+        char = f"#x{exc.character:04x}" if isinstance(exc.character, int) else repr(exc.character)
+        raise CircuitError(f"YAML error: character {char} is not allowed ({exc.reason})",
+                           _position_location(text, exc.position, file)) from None
     except yaml.YAMLError as exc:
-        raise CircuitError(f"YAML error: {exc}", Location(file)) from None
+        raise CircuitError(f"YAML error: {exc}", Location(file, 1, 1)) from None
     except (ValueError, TypeError, OverflowError) as exc:
-        raise CircuitError(f"YAML value error: {exc}", Location(file)) from None
+        raise CircuitError(f"YAML value error: {exc}", Location(file, 1, 1)) from None
+    except RecursionError:
+        raise CircuitError("the document is nested too deeply", Location(file, 1, 1)) from None
     return LocatedDocument(data, index, file)

@@ -48,7 +48,7 @@ def synthetic_circuit_text(shape: SyntheticShape = SyntheticShape()) -> tuple[st
         elif i < n_bp + 20:
             module.append(f"  - {{name: {name}, iapp: drive * (1 + 0.1 * {i % 7}) - 0.2 * u{(i * 7) % per}}}")
         else:
-            module.append(f"  - {{name: {name}, cm: {4.5 if i % 5 else 5}}}")
+            module.append(f"  - {{name: {name}, cm: {4 if i % 5 else 6}}}")
     # Each unit is excitatory or inhibitory (Dale's law); synapses pick random pre/post pairs.
     signs = rng.random(per) < 0.7
     pairs: set[tuple[int, int]] = set()
@@ -73,7 +73,7 @@ def synthetic_circuit_text(shape: SyntheticShape = SyntheticShape()) -> tuple[st
     module.append("outputs:")
     module.append("  - {name: out, expr: u0 - u1}")
     circuit = ["nwn: 1", "circuit: synthetic", "include: [cell.yaml]",
-               "dynamics: {steps_per_tick: 10, cm: 4.5, range: [0, 50], output_range: [0, 50], input_cap: 80}",
+               "dynamics: {steps_per_tick: 10, cm: 4, range: [0, 60], output_range: [0, 60], input_cap: 90}",
                "params: {gain: 0.5}",
                "instances:", "  module: cell", f"  names: [{', '.join(INSTANCES)}]",
                "relations:",

@@ -10,12 +10,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from nwn_dsl import bytecode as bc
 from nwn_dsl.compiler import PROGRAM_PHASES, CompiledCircuit
 
 from . import kernels
-
-_LOADS_CONST = 1  # LOAD_CONST reads the constant table, everything else the index table
-
 
 def _concatenate_programs(circuit: CompiledCircuit) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, int, int]:
     codes, idxs, consts, bounds = [], [], [], [0]
@@ -25,9 +23,12 @@ def _concatenate_programs(circuit: CompiledCircuit) -> tuple[np.ndarray, np.ndar
         prog = circuit.programs[phase]
         code, idx, cst = prog.arrays()
         code = code.copy()
-        is_const = code[:, 0] == _LOADS_CONST
-        code[is_const, 6] += const_base
-        code[~is_const, 6] += idx_base
+        code[:, 6] += idx_base  # store targets
+        for ref, mode in ((2, 7), (3, 8), (4, 9)):
+            is_const = (code[:, mode] == bc.CONST) & (code[:, ref] >= 0)
+            is_index = ((code[:, mode] == bc.VALUE) | (code[:, mode] == bc.CURRENT)) & (code[:, ref] >= 0)
+            code[is_const, ref] += const_base
+            code[is_index, ref] += idx_base
         codes.append(code)
         idxs.append(idx)
         consts.append(cst)
@@ -36,7 +37,7 @@ def _concatenate_programs(circuit: CompiledCircuit) -> tuple[np.ndarray, np.ndar
         bounds.append(bounds[-1] + len(code))
         lanes = max(lanes, prog.max_lanes)
         regs = max(regs, prog.max_registers)
-    return (np.concatenate(codes).astype(np.int64).reshape(-1, 7), np.concatenate(idxs).astype(np.int64),
+    return (np.concatenate(codes).astype(np.int64).reshape(-1, bc.N_COLUMNS), np.concatenate(idxs).astype(np.int64),
             np.concatenate(consts).astype(np.float64), np.asarray(bounds, dtype=np.int64), lanes, regs)
 
 
@@ -105,8 +106,9 @@ class Engine:
         self._wscale = np.ones(len(circuit.dyn_post) * b)
         self._acc = np.zeros(len(circuit.output_names) * b)
         self._batch_scratch = (np.zeros(b), np.zeros(b))
-        self._regs = np.zeros(regs * lanes * b)
+        self._regs = np.zeros((regs + 3) * lanes * b)  # three scratch rows for gathered operands
         self._register_stride = np.int64(lanes * b)
+        self._scratch_row = np.int64(regs)
         self._empty3 = np.zeros((0, 0, b))
         self._empty_idx = np.zeros(0, dtype=np.int64)
         self.reset()
@@ -198,7 +200,7 @@ class Engine:
                 raise ValueError("every is 'tick' or 'step'")
         state = (self._vbuf, self._iapp, self._aux, self._bout, self._wdyn, self._wscale, self._acc,
                  *self._batch_scratch, self._regs)
-        program = (self._code, self._idx, self._consts, self._bounds, self._register_stride)
+        program = (self._code, self._idx, self._consts, self._bounds, self._register_stride, self._scratch_row)
         io = (self.circuit.input_units, inputs_arr, set_inputs, outputs, rec_idx, rec_step, rec_idx, rec_tick)
         step, cur = kernels.run_ticks(n_ticks, self.step_count, self._cur, state, self._circuit_arrays, program, io)
         self.step_count, self._cur = int(step), int(cur)

@@ -16,7 +16,7 @@ from nwn_dsl import compile_circuit
 from nwn_dsl.errors import CircuitError, Location
 
 from .rundir import check_target, command_line, file_digest, versions, write_run_dir
-from .runner import RunResult, Runner, Schedule, TickHook
+from .runner import Runner, RunResult, Schedule, TickHook
 
 BODIES = ("hector", "frozen")
 #: Global input driven by ``velocity=``.
@@ -138,4 +138,6 @@ def run_experiment(config: ExperimentConfig, out: str | Path, force: bool = Fals
 
     manifest = build_manifest(config, compiled, body, result, started)
     path = write_run_dir(out, manifest, result.trace, force=force, analyze=_analyze)
+    if isinstance(summary.get("run"), dict):
+        summary["run"]["path"] = str(path)
     return path, manifest, summary

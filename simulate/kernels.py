@@ -18,11 +18,12 @@ from nwn_dsl import bytecode as bc
 
 _JIT = dict(cache=True, error_model="numpy", boundscheck=False, nogil=True)
 
-LOAD_CONST, LOAD_V, LOAD_IAPP, LOAD_STEP, LOAD_TIME = bc.LOAD_CONST, bc.LOAD_V, bc.LOAD_IAPP, bc.LOAD_STEP, bc.LOAD_TIME
+LOAD_STEP, LOAD_TIME = bc.LOAD_STEP, bc.LOAD_TIME
 ADD, SUB, MUL, DIV, MIN, MAX = bc.ADD, bc.SUB, bc.MUL, bc.DIV, bc.MIN, bc.MAX
 LT, LE, GT, GE, EQ, NE, AND, OR = bc.LT, bc.LE, bc.GT, bc.GE, bc.EQ, bc.NE, bc.AND, bc.OR
 NEG, ABS, NOT, SIN, COS, WHERE, CLIP = bc.NEG, bc.ABS, bc.NOT, bc.SIN, bc.COS, bc.WHERE, bc.CLIP
 STORE_V, STORE_IAPP, SCALE_W, STORE_W, ACC = bc.STORE_V, bc.STORE_IAPP, bc.SCALE_W, bc.STORE_W, bc.ACC
+REG, VALUE, CONST = bc.REG, bc.VALUE, bc.CONST
 
 
 @nb.njit(inline="always", **_JIT)
@@ -91,59 +92,71 @@ def _unary(op, r, o, xo, n):
             r[o + e] = np.cos(r[xo + e])
 
 
+@nb.njit(inline="always", **_JIT)
+def _operand(mode, ref, scratch, lanes, nb_, regs, rs, v, iapp, idx, consts):
+    """Offset in ``regs`` of an operand's values; non-register operands are gathered into ``scratch``."""
+    if mode == REG:
+        return ref * rs
+    o = scratch * rs
+    if mode == CONST:
+        for lane in range(lanes):
+            x = consts[ref + lane]
+            base = o + lane * nb_
+            for b in range(nb_):
+                regs[base + b] = x
+    else:
+        src = v if mode == VALUE else iapp
+        for lane in range(lanes):
+            j = idx[ref + lane] * nb_
+            base = o + lane * nb_
+            for b in range(nb_):
+                regs[base + b] = src[j + b]
+    return o
+
+
 @nb.njit(**_JIT)
-def execute(code, start, stop, idx, consts, v, iapp, wdyn, wscale, acc, regs, rs, step, dt, nb_):
+def execute(code, start, stop, idx, consts, v, iapp, wdyn, wscale, acc, regs, rs, scratch, step, dt, nb_):
     """Run instructions ``start:stop`` for every lane and batch copy.
 
     State arrays are flat and unit-major (``unit * nb_ + copy``). The register file is flat
     too: register ``r`` holds ``lanes * nb_`` values from ``r * rs`` on, lane-major, so every
-    arithmetic instruction is one loop over a contiguous range.
+    arithmetic instruction is one loop over a contiguous range. Rows ``scratch`` to
+    ``scratch + 2`` receive operands that are unit values or constants.
     """
     for k in range(start, stop):
         op = code[k, 0]
-        o = code[k, 1] * rs
-        a = code[k, 2]
-        b2 = code[k, 3]
-        c = code[k, 4]
         lanes = code[k, 5]
-        off = code[k, 6]
         n = lanes * nb_
-        if op == LOAD_V or op == LOAD_IAPP:
-            src = v if op == LOAD_V else iapp
-            for lane in range(lanes):
-                j = idx[off + lane] * nb_
-                base = o + lane * nb_
-                for b in range(nb_):
-                    regs[base + b] = src[j + b]
-        elif op == LOAD_CONST:
-            for lane in range(lanes):
-                x = consts[off + lane]
-                base = o + lane * nb_
-                for b in range(nb_):
-                    regs[base + b] = x
-        elif op == LOAD_STEP or op == LOAD_TIME:
+        o = code[k, 1] * rs
+        if op == LOAD_STEP or op == LOAD_TIME:
             x = float(step) if op == LOAD_STEP else step * dt
             for e in range(n):
                 regs[o + e] = x
-        elif op < 30:
-            _binary(op, regs, o, a * rs, b2 * rs, n)
+            continue
+        ao = _operand(code[k, 7], code[k, 2], scratch, lanes, nb_, regs, rs, v, iapp, idx, consts)
+        if op < 30:
+            bo = _operand(code[k, 8], code[k, 3], scratch + 1, lanes, nb_, regs, rs, v, iapp, idx, consts)
+            _binary(op, regs, o, ao, bo, n)
         elif op < 40:
-            _unary(op, regs, o, a * rs, n)
-        elif op == WHERE:
-            ao, bo, co = a * rs, b2 * rs, c * rs
-            for e in range(n):
-                regs[o + e] = regs[bo + e] if regs[ao + e] != 0.0 else regs[co + e]
-        elif op == CLIP:
-            ao, bo, co = a * rs, b2 * rs, c * rs
-            for e in range(n):
-                x = regs[ao + e]
-                lo = regs[bo + e]
-                hi = regs[co + e]
-                x = lo if lo > x else x
-                regs[o + e] = hi if hi < x else x
+            _unary(op, regs, o, ao, n)
+        elif op == WHERE or op == CLIP:
+            bo = _operand(code[k, 8], code[k, 3], scratch + 1, lanes, nb_, regs, rs, v, iapp, idx, consts)
+            co = _operand(code[k, 9], code[k, 4], scratch + 2, lanes, nb_, regs, rs, v, iapp, idx, consts)
+            if op == WHERE:
+                for e in range(n):
+                    regs[o + e] = regs[bo + e] if regs[ao + e] != 0.0 else regs[co + e]
+            else:
+                for e in range(n):
+                    x = regs[ao + e]
+                    lo = regs[bo + e]
+                    hi = regs[co + e]
+                    x = lo if lo > x else x
+                    regs[o + e] = hi if hi < x else x
         else:
-            # stores: code[k, 1] = value register, a = mask register (-1: unconditional)
-            mo = a * rs
+            # stores: operand a = value, operand b = mask (a register, -1: unconditional)
+            masked = code[k, 3] >= 0
+            mo = code[k, 3] * rs
+            off = code[k, 6]
             if op == STORE_V or op == STORE_IAPP:
                 dest = v if op == STORE_V else iapp
             elif op == ACC:
@@ -154,9 +167,9 @@ def execute(code, start, stop, idx, consts, v, iapp, wdyn, wscale, acc, regs, rs
                 j = idx[off + lane] * nb_
                 base = lane * nb_
                 for b in range(nb_):
-                    if a >= 0 and regs[mo + base + b] == 0.0:
+                    if masked and regs[mo + base + b] == 0.0:
                         continue
-                    x = regs[o + base + b]
+                    x = regs[ao + base + b]
                     if op == STORE_V or op == STORE_IAPP:
                         dest[j + b] = x
                     elif op == SCALE_W:
@@ -269,7 +282,8 @@ def run_ticks(n_ticks, step, cur, state, circuit, program, io):
     circuit = (cm_u, floor_u, vmax_u, lo_u, hi_u, limits, we_ptr, we_idx, we_val, wi_ptr, wi_idx, wi_val,
                dyn_ptr, dyn_order, dyn_pre, dyn_exc, bp_idx, bp_rise, bp_fall, inj_src, inj_tgt, inj_gain,
                reset_idx, steps_per_tick, dt, batch)
-    program = (code, idx, consts, bounds, rs)   bounds: phase starts plus the end; rs: register stride
+    program = (code, idx, consts, bounds, rs, scratch)   bounds: phase starts plus the end; rs: register
+              stride; scratch: first of the three operand rows
     io      = (input_idx, inputs, set_inputs, outputs, rec_step_idx, rec_step, rec_tick_idx, rec_tick)
 
     Unit values are double-buffered: the membrane update reads ``vbuf[cur]`` (the previous
@@ -279,7 +293,7 @@ def run_ticks(n_ticks, step, cur, state, circuit, program, io):
     (cm_u, floor_u, vmax_u, lo_u, hi_u, limits, we_ptr, we_idx, we_val, wi_ptr, wi_idx, wi_val, dyn_ptr,
      dyn_order, dyn_pre, dyn_exc, bp_idx, bp_rise, bp_fall, inj_src, inj_tgt, inj_gain, reset_idx, spt, dt,
      nb_) = circuit
-    code, idx, consts, bounds, rs = program
+    code, idx, consts, bounds, rs, scratch = program
     input_idx, inputs, set_inputs, outputs, rec_step_idx, rec_step, rec_tick_idx, rec_tick = io
     olo, ohi, cap = limits[0], limits[1], limits[2]
     n_units = cm_u.shape[0]
@@ -298,7 +312,7 @@ def run_ticks(n_ticks, step, cur, state, circuit, program, io):
             # 1-2: pre phase (currents, clamps, conditions, population codes, weights)
             for e in range(n_w * nb_):
                 wscale[e] = 1.0
-            execute(code, bounds[0], bounds[1], idx, consts, v, iapp, wdyn, wscale, acc, regs, rs, step, dt, nb_)
+            execute(code, bounds[0], bounds[1], idx, consts, v, iapp, wdyn, wscale, acc, regs, rs, scratch, step, dt, nb_)
             # 3-4: synaptic sums, membrane update, floor and unit bound, band-pass stage
             cur = 1 - cur
             vn = vbuf[cur]
@@ -317,11 +331,11 @@ def run_ticks(n_ticks, step, cur, state, circuit, program, io):
                     bout[s_] = y
                     v[i + b] = y if y > 0.0 else 0.0
             # 5-7: before_clip, range clip, after_clip
-            execute(code, bounds[1], bounds[2], idx, consts, v, iapp, wdyn, wscale, acc, regs, rs, step, dt, nb_)
+            execute(code, bounds[1], bounds[2], idx, consts, v, iapp, wdyn, wscale, acc, regs, rs, scratch, step, dt, nb_)
             _clip(v, lo_u, hi_u, n_units, nb_)
-            execute(code, bounds[2], bounds[3], idx, consts, v, iapp, wdyn, wscale, acc, regs, rs, step, dt, nb_)
+            execute(code, bounds[2], bounds[3], idx, consts, v, iapp, wdyn, wscale, acc, regs, rs, scratch, step, dt, nb_)
             # 8-9: outputs, post
-            execute(code, bounds[3], bounds[5], idx, consts, v, iapp, wdyn, wscale, acc, regs, rs, step, dt, nb_)
+            execute(code, bounds[3], bounds[5], idx, consts, v, iapp, wdyn, wscale, acc, regs, rs, scratch, step, dt, nb_)
             # 10-11: injections in their exact order, then after_injections
             for m in range(reset_idx.shape[0]):
                 j = reset_idx[m] * nb_
@@ -333,7 +347,7 @@ def run_ticks(n_ticks, step, cur, state, circuit, program, io):
                 w = inj_gain[m]
                 for b in range(nb_):
                     v[t_ + b] = v[t_ + b] + w * v[s_ + b]
-            execute(code, bounds[5], bounds[6], idx, consts, v, iapp, wdyn, wscale, acc, regs, rs, step, dt, nb_)
+            execute(code, bounds[5], bounds[6], idx, consts, v, iapp, wdyn, wscale, acc, regs, rs, scratch, step, dt, nb_)
             if rec_step.shape[0] > 0:
                 for m in range(rec_step_idx.shape[0]):
                     j = rec_step_idx[m] * nb_

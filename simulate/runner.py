@@ -175,7 +175,7 @@ def evaluate_signals(signals: list[Signal], unit_names: list[str], values: np.nd
 
 @dataclass
 class Timing:
-    """Wall time of a run and its split (s)."""
+    """Wall time of a run and its split (s); bookkeeping is everything but physics and engine."""
 
     physics: float = 0.0
     neural: float = 0.0
@@ -251,10 +251,9 @@ class Runner:
         finally:
             if progress is not None:
                 progress.close()
-        t0 = time.perf_counter()
         trace = self._assemble(n, dt, rec)
-        timing.bookkeeping += time.perf_counter() - t0
         timing.total = time.perf_counter() - wall0
+        timing.bookkeeping = max(timing.total - timing.physics - timing.neural, 0.0)
         return RunResult(trace, timing, n, dt, self.schedules)
 
     # -- loops ------------------------------------------------------------------------------
@@ -303,7 +302,6 @@ class Runner:
         done = 0
         while done < n:
             m = min(OPEN_LOOP_CHUNK, n - done)
-            t0 = time.perf_counter()
             inputs = sched[done:done + m].copy()
             inputs[:, from_body] = body.sensors_block(done, m)[:, src]
             t1 = time.perf_counter()
@@ -319,7 +317,6 @@ class Runner:
             done += m
             self._check_finite(done - 1, progress, advance=m)
             timing.neural += t2 - t1
-            timing.bookkeeping += t1 - t0 + time.perf_counter() - t2
         return rec.as_dict()
 
     def _check_finite(self, i: int, progress, advance: int | None = None) -> None:

@@ -221,7 +221,7 @@ def test_identical_runs_give_identical_bytes(tmp_path) -> None:
         assert proc.returncode == 0, proc.stderr
     a, b = ((tmp_path / n / "trace.npz").read_bytes() for n in ("a", "b"))
     assert a == b
-    assert load_run(tmp_path / "a").arrays["body_pos"][:, 0].ptp() > 0
+    assert np.ptp(load_run(tmp_path / "a").arrays["body_pos"][:, 0]) > 0
 
 
 # -- command line ---------------------------------------------------------------------------
