@@ -243,7 +243,7 @@ def check_circuit(circuit: Circuit, problems: ProblemList) -> None:
             continue
         what = f"coupling '{coupling.name}'"
         scope = Scope(circuit.scope, circuit)
-        for pair, gain in coupling.gains.items():
+        for gain in coupling.gains.values():
             check_expression(gain, scope, f"{what} gain", problems, allow_state=False)
         modules_seen = set()
         for pair in rel.pairs:

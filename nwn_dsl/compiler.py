@@ -11,7 +11,6 @@ from __future__ import annotations
 import hashlib
 import json
 from dataclasses import dataclass, field
-from pathlib import Path
 
 import networkx as nx
 import numpy as np
@@ -360,14 +359,6 @@ def _compile_group(group: list[Statement], program: bc.Program, index, local, tw
                 lc.store(kind, value, targets, mask)
                 for j in range(len(twins.get(targets[0], []))):
                     lc.store(kind, value, [twins[t][j] for t in targets], mask)
-
-
-def load_and_compile(path: str | Path, overlays: list[str | Path] = (), params: dict | None = None
-                     ) -> CompiledCircuit:
-    """Read, patch, validate, flatten and compile a circuit file."""
-    from .api import compile_circuit
-
-    return compile_circuit(path, overlays, params)
 
 
 __all__ = ["CompiledCircuit", "compile_graph", "CircuitError", "KIND_CODES", "PROGRAM_PHASES"]

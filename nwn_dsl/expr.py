@@ -13,8 +13,8 @@ from __future__ import annotations
 
 import math
 import re
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
-from typing import Callable, Mapping, Union
 
 import numpy as np
 
@@ -45,26 +45,26 @@ class Name:
 @dataclass(frozen=True)
 class Unary:
     op: str  # "neg" | "not"
-    operand: "Node"
+    operand: Node
     pos: int = 0
 
 
 @dataclass(frozen=True)
 class Binary:
     op: str  # "+", "-", "*", "/", "<", "<=", ">", ">=", "==", "!=", "and", "or"
-    left: "Node"
-    right: "Node"
+    left: Node
+    right: Node
     pos: int = 0
 
 
 @dataclass(frozen=True)
 class Call:
     func: str
-    args: tuple["Node", ...]
+    args: tuple[Node, ...]
     pos: int = 0
 
 
-Node = Union[Num, Name, Unary, Binary, Call]
+Node = Num | Name | Unary | Binary | Call
 
 #: function name -> (minimum, maximum) number of arguments
 FUNCTIONS: dict[str, tuple[int, int]] = {
@@ -451,7 +451,8 @@ def constant_value(text: str | float | int, values: Mapping[str, float]) -> floa
 # ----------------------------------------------------------------------------- numpy evaluation
 
 
-def evaluate(node: Node, value_of: Callable[[Name], np.ndarray | float], iapp_of: Callable[[Name], np.ndarray] | None = None):
+def evaluate(node: Node, value_of: Callable[[Name], np.ndarray | float],
+             iapp_of: Callable[[Name], np.ndarray] | None = None):
     """Evaluate with numpy arrays (element-wise, same semantics as the engine)."""
 
     def walk(n: Node):

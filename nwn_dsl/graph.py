@@ -189,7 +189,8 @@ def build_graph(circuit: Circuit) -> nx.MultiDiGraph:
         params=dict(circuit.params),
         instances={i.name: i.module for i in circuit.instances},
         instance_params={i.name: dict(i.params) for i in circuit.instances},
-        relations={n: {"roles": list(r.roles), "pairs": [list(p) for p in r.pairs]} for n, r in circuit.relations.items()},
+        relations={n: {"roles": list(r.roles), "pairs": [list(p) for p in r.pairs]}
+                   for n, r in circuit.relations.items()},
         recordings=_resolve_recordings(circuit, resolvers),
         statements=statements,
         files=list(circuit.files),

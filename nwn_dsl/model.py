@@ -14,7 +14,7 @@ from typing import Any
 from pydantic import ValidationError
 
 from . import expr as ex
-from .errors import CircuitError, Location, ProblemList, suggest
+from .errors import Location, ProblemList, suggest
 from .raw import Item, RawCircuit, RawModule, Value
 from .schema import (
     ConditionSpec,
@@ -313,7 +313,7 @@ def _build_units(spec: UnitSpec, item: Item, problems: ProblemList) -> list[Unit
     if spec.bandpass is not None:
         base["rise"] = p("bandpass", spec.bandpass.rise)
         base["fall"] = p("bandpass", spec.bandpass.fall)
-    if (spec.kind == "bandpass") != (spec.bandpass is not None):
+    if (spec.kind == "bandpass") != (spec.bandpass is not None) and not (spec.twin_of and spec.bandpass is None):
         problems.add(item.locate("kind"), f"{what}: a bandpass unit declares bandpass: {{rise: ..., fall: ...}}, "
                                           "and only a bandpass unit does")
     if spec.kind in ("input", "constant"):
@@ -472,7 +472,7 @@ def validate(raw: RawCircuit) -> Circuit:
     modules = {name: _build_module(m, problems) for name, m in raw.modules.items()}
     global_params = _evaluate_params(scope.params, {}, "global param", problems)
     instances = _instances(raw, modules, global_params, problems)
-    for name, module in modules.items():
+    for name in modules:
         if not any(i.module == name for i in instances):
             loc = raw.modules[name].source.locate() if raw.modules[name].source else raw.source.locate()
             problems.add(loc, f"module '{name}' is never instantiated (add an instances block)")

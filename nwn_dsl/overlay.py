@@ -276,8 +276,8 @@ def _patch_instances(circuit: RawCircuit, patch: Any, src: Source, problems: Pro
                              if name in circuit.modules.get(b.data.get("module", ""), RawModule("")).params]
             if not module_blocks:
                 known = {p for b in circuit.instances for p in (b.data.get("params") or {})}
-                problems.add(src.locate("params", name, "<key>"),
-                             f"cannot set instance param '{name}': no instantiated module has it{suggest(str(name), known)}")
+                problems.add(src.locate("params", name, "<key>"), f"cannot set instance param '{name}': "
+                             f"no instantiated module has it{suggest(str(name), known)}")
                 continue
             blocks = module_blocks
         for block in blocks:

@@ -28,7 +28,7 @@ class Source:
     def locate(self, *sub) -> Location:
         return self.doc.locate(self.path + tuple(sub))
 
-    def child(self, *sub) -> "Source":
+    def child(self, *sub) -> Source:
         return Source(self.doc, self.path + tuple(sub))
 
 

@@ -128,14 +128,14 @@ def benchmark_circuit(compiled, ticks: int = 200, batches: tuple[int, ...] = (16
                                                                          "condition_instances", "injections")},
         "bandpass": int(len(compiled.bandpass_units)),
         "identical_steps_checked": identical_steps,
-        "single_us": 1e6 * _time_per_step(lambda n: fast.run(n), ticks, repeats) / spt,
+        "single_us": 1e6 * _time_per_step(fast.run, ticks, repeats) / spt,
         "naive_us": 1e6 * _time_per_step(lambda n: [naive.tick() for _ in range(n)], max(2, naive_ticks // 4),
                                          2) / spt,
         "batch_us_per_copy": {},
     }
     for b in batches:
         engine = Engine(compiled, batch=b)
-        per_step = _time_per_step(lambda n: engine.run(n), max(10, ticks // 4), repeats) / spt
+        per_step = _time_per_step(engine.run, max(10, ticks // 4), repeats) / spt
         result["batch_us_per_copy"][b] = 1e6 * per_step / b
     result["speedup_single"] = result["naive_us"] / result["single_us"]
     return result

@@ -1,4 +1,4 @@
-"""``nwn run``, ``nwn demo`` and ``nwn bench --closed-loop``: the simulation commands.
+"""``nwn run`` and ``nwn demo``: the simulation commands (``nwn bench --closed-loop`` is loop_bench).
 
 ``nwn_dsl.cli`` builds the parser and calls :func:`register_commands`. Bad input raises
 ``CircuitError`` (one line on stderr, exit 2); run-time failures of the network raise
@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import argparse
 import datetime as dt
-import sys
 from pathlib import Path
 
 from nwn_dsl.errors import CircuitError, Location
@@ -181,16 +180,8 @@ def _demo_diagram(circuit: Path, out: Path, compiled) -> None:
     print(f"diagram: {path} ({renderer})")
 
 
-def cmd_bench_closed_loop(ns: argparse.Namespace) -> int:
-    sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
-    from benchmarks.closed_loop import main as bench_main
-
-    return bench_main(["--duration", str(ns.duration)] + (["--physics-dt", str(ns.physics_dt)]
-                                                            if ns.physics_dt else []))
-
-
 def register_commands(sub) -> None:
-    """Add ``run`` and ``demo`` (and ``bench`` unless another package already did)."""
+    """Add ``run`` and ``demo`` to the ``nwn`` subcommands."""
     p = sub.add_parser("run", help="run a circuit on a body and write a run directory")
     add_run_arguments(p)
     p.set_defaults(func=cmd_run)
@@ -202,9 +193,3 @@ def register_commands(sub) -> None:
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=cmd_demo)
 
-    if "bench" not in sub.choices:
-        p = sub.add_parser("bench", help="benchmarks (closed-loop real-time factor)")
-        p.add_argument("--closed-loop", action="store_true", help="the closed-loop walk (the default)")
-        p.add_argument("--duration", type=float, default=80.0, metavar="S")
-        p.add_argument("--physics-dt", type=float, default=None, metavar="S")
-        p.set_defaults(func=cmd_bench_closed_loop)

@@ -15,6 +15,7 @@ from nwn_dsl.compiler import PROGRAM_PHASES, CompiledCircuit
 
 from . import kernels
 
+
 def _concatenate_programs(circuit: CompiledCircuit) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, int, int]:
     codes, idxs, consts, bounds = [], [], [], [0]
     idx_base = const_base = 0

@@ -115,14 +115,17 @@ def _operand(mode, ref, scratch, lanes, nb_, regs, rs, v, iapp, idx, consts):
 
 
 @nb.njit(**_JIT)
-def execute(code, start, stop, idx, consts, v, iapp, wdyn, wscale, acc, regs, rs, scratch, step, dt, nb_):
+def execute(ctx, start, stop, v, step):
     """Run instructions ``start:stop`` for every lane and batch copy.
 
     State arrays are flat and unit-major (``unit * nb_ + copy``). The register file is flat
     too: register ``r`` holds ``lanes * nb_`` values from ``r * rs`` on, lane-major, so every
     arithmetic instruction is one loop over a contiguous range. Rows ``scratch`` to
     ``scratch + 2`` receive operands that are unit values or constants.
+
+    ctx = (code, idx, consts, iapp, wdyn, wscale, acc, regs, rs, scratch, dt, nb_)
     """
+    code, idx, consts, iapp, wdyn, wscale, acc, regs, rs, scratch, dt, nb_ = ctx
     for k in range(start, stop):
         op = code[k, 0]
         lanes = code[k, 5]
@@ -296,6 +299,7 @@ def run_ticks(n_ticks, step, cur, state, circuit, program, io):
     code, idx, consts, bounds, rs, scratch = program
     input_idx, inputs, set_inputs, outputs, rec_step_idx, rec_step, rec_tick_idx, rec_tick = io
     olo, ohi, cap = limits[0], limits[1], limits[2]
+    ctx = (code, idx, consts, iapp, wdyn, wscale, acc, regs, rs, scratch, dt, nb_)
     n_units = cm_u.shape[0]
     n_w = dyn_pre.shape[0]
     step_record = 0
@@ -312,7 +316,7 @@ def run_ticks(n_ticks, step, cur, state, circuit, program, io):
             # 1-2: pre phase (currents, clamps, conditions, population codes, weights)
             for e in range(n_w * nb_):
                 wscale[e] = 1.0
-            execute(code, bounds[0], bounds[1], idx, consts, v, iapp, wdyn, wscale, acc, regs, rs, scratch, step, dt, nb_)
+            execute(ctx, bounds[0], bounds[1], v, step)
             # 3-4: synaptic sums, membrane update, floor and unit bound, band-pass stage
             cur = 1 - cur
             vn = vbuf[cur]
@@ -331,11 +335,11 @@ def run_ticks(n_ticks, step, cur, state, circuit, program, io):
                     bout[s_] = y
                     v[i + b] = y if y > 0.0 else 0.0
             # 5-7: before_clip, range clip, after_clip
-            execute(code, bounds[1], bounds[2], idx, consts, v, iapp, wdyn, wscale, acc, regs, rs, scratch, step, dt, nb_)
+            execute(ctx, bounds[1], bounds[2], v, step)
             _clip(v, lo_u, hi_u, n_units, nb_)
-            execute(code, bounds[2], bounds[3], idx, consts, v, iapp, wdyn, wscale, acc, regs, rs, scratch, step, dt, nb_)
+            execute(ctx, bounds[2], bounds[3], v, step)
             # 8-9: outputs, post
-            execute(code, bounds[3], bounds[5], idx, consts, v, iapp, wdyn, wscale, acc, regs, rs, scratch, step, dt, nb_)
+            execute(ctx, bounds[3], bounds[5], v, step)
             # 10-11: injections in their exact order, then after_injections
             for m in range(reset_idx.shape[0]):
                 j = reset_idx[m] * nb_
@@ -347,7 +351,7 @@ def run_ticks(n_ticks, step, cur, state, circuit, program, io):
                 w = inj_gain[m]
                 for b in range(nb_):
                     v[t_ + b] = v[t_ + b] + w * v[s_ + b]
-            execute(code, bounds[5], bounds[6], idx, consts, v, iapp, wdyn, wscale, acc, regs, rs, scratch, step, dt, nb_)
+            execute(ctx, bounds[5], bounds[6], v, step)
             if rec_step.shape[0] > 0:
                 for m in range(rec_step_idx.shape[0]):
                     j = rec_step_idx[m] * nb_

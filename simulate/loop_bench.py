@@ -1,0 +1,55 @@
+"""Closed-loop real-time factor: the 80 s forward walk on PyBullet Hector, with its time split.
+
+Simulated seconds per wall second and the shares of physics (body step + observation), neural
+engine (one compiled tick per control tick) and bookkeeping (binding, recording, trace). No run
+directory is written: this measures the loop, not the disk. ``nwn bench --closed-loop`` and
+``benchmarks/closed_loop.py`` both call :func:`measure`.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+
+TARGET = 10.0
+DURATION = 80.0
+VELOCITY = 30.0
+
+
+def measure(duration: float = DURATION, velocity: float = VELOCITY, physics_dt: float | None = None,
+            posture: str = "default") -> dict:
+    from nwn_dsl import compile_circuit
+
+    from .bodies import PyBulletHector
+    from .cli import default_circuit
+    from .runner import Runner
+
+    compiled = compile_circuit(default_circuit())
+    with PyBulletHector(posture=posture, physics_dt=physics_dt) as body:
+        runner = Runner(compiled, body, {"velocity": velocity})
+        runner.run(0.1)  # load the compiled kernels before timing
+        result = runner.run(duration)
+        timing = result.timing.to_dict(result.duration)
+        timing["physics_dt"] = body.physics_dt
+    timing.update(duration=duration, velocity=velocity, posture=posture, load_average=os.getloadavg()[0])
+    return timing
+
+
+def format_timing(t: dict) -> str:
+    share = t["share"]
+    return (f"closed loop, {t['duration']:g} s at {t['velocity']:g} mV, physics step {t['physics_dt'] * 1e3:g} ms: "
+            f"{t['total_s']:.2f} s wall, {t['real_time_factor']:.1f}x real time (target {TARGET:g}x)\n"
+            f"  physics {t['physics_s']:.2f} s ({share['physics']:.0%}), neural engine {t['neural_s']:.2f} s "
+            f"({share['neural']:.0%}), bookkeeping {t['bookkeeping_s']:.2f} s ({share['bookkeeping']:.0%}); "
+            f"load average {t['load_average']:.2f}")
+
+
+def run_closed_loop_benchmark(ns: argparse.Namespace) -> int:
+    """``nwn bench --closed-loop``: both physics steps (1 ms, the default, and 2 ms)."""
+    results = [measure(getattr(ns, "duration", None) or DURATION, physics_dt=dt) for dt in (None, 0.002)]
+    if getattr(ns, "json", False):
+        print(json.dumps(results, indent=2))
+    else:
+        print("\n".join(format_timing(t) for t in results))
+    return 0

@@ -1,0 +1,108 @@
+"""The results table of ``nwn sweep``: one row per run, read from the runs' summary.json.
+
+The columns are the quantities of a Fig-8-style motor-burst comparison: per-leg burst period
+and phase relative to the reference leg, the contralateral phases per segment and two pattern
+flags (all legs in phase; ipsilateral in phase with contralateral anti-phase). Everything comes
+from the summary that ``nwn analyze`` writes, so a row can always be recomputed from its run.
+"""
+
+from __future__ import annotations
+
+import csv
+import math
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+from analysis.deafferented import DEFAULT_IN_PHASE_TOLERANCE
+from analysis.events import circular_distance
+from analysis.gait import IPSILATERAL_PAIRS
+
+#: Phase of anti-phase coupling (fraction of a cycle).
+ANTI_PHASE = 0.5
+#: Digits of the floats in the printed and markdown tables (the CSV keeps full precision).
+SHOWN_DIGITS = 3
+
+
+def _dig(data: Any, path: str) -> Any:
+    """``data`` at the dotted ``path`` (``deafferented.legs.FL.phase``), None where absent."""
+    for key in path.split("."):
+        if not isinstance(data, dict) or key not in data:
+            return None
+        data = data[key]
+    return data
+
+
+def _near(phase: float | None, target: float, tolerance: float) -> bool:
+    return phase is not None and math.isfinite(phase) and circular_distance(phase, target) <= tolerance
+
+
+def pattern_flags(deaff: dict[str, Any], tolerance: float = DEFAULT_IN_PHASE_TOLERANCE) -> dict[str, bool]:
+    """``all_in_phase`` and ``ipsi_in_contra_anti`` (the paper's Fig 8D pattern) of one summary."""
+    legs = deaff.get("legs") or {}
+    phase = {name: leg.get("phase") for name, leg in legs.items()}
+    silent = bool(deaff.get("legs_without_bursts"))
+    ipsi = all(_near(_diff(phase, a, b), 0.0, tolerance) for a, b in IPSILATERAL_PAIRS if a in phase and b in phase)
+    contra_phases = list((deaff.get("contralateral_phase") or {}).values())
+    contra = bool(contra_phases) and all(_near(p, ANTI_PHASE, tolerance) for p in contra_phases)
+    return {"all_in_phase": bool(deaff.get("all_in_phase")), "ipsi_in_contra_anti": not silent and ipsi and contra}
+
+
+def _diff(phase: dict[str, float | None], leg: str, ref: str) -> float | None:
+    a, b = phase.get(leg), phase.get(ref)
+    if a is None or b is None:
+        return None
+    return (a - b) % 1.0
+
+
+def summary_row(summary: dict[str, Any], metrics: Sequence[str] = (),
+                tolerance: float = DEFAULT_IN_PHASE_TOLERANCE) -> dict[str, Any]:
+    """The table columns of one run's summary (without the swept parameter values)."""
+    deaff = summary.get("deafferented") or {}
+    legs = deaff.get("legs") or {}
+    channel = deaff.get("phase_channel", "depressor")
+    row: dict[str, Any] = {}
+    for name, leg in legs.items():
+        row[f"T_{name}"] = _dig(leg, f"{channel}.period_mean")
+    for name, leg in legs.items():
+        row[f"phase_{name}"] = leg.get("phase")
+    for pair, value in (deaff.get("contralateral_phase") or {}).items():
+        row[f"contra_{pair.replace('/', '_')}"] = value
+    row.update(pattern_flags(deaff, tolerance))
+    row["silent_legs"] = " ".join(deaff.get("legs_without_bursts") or []) or "-"
+    for path in metrics:
+        row[path] = _dig(summary, path)
+    return row
+
+
+def _shown(value: Any) -> str:
+    if value is None:
+        return "-"
+    if isinstance(value, bool):
+        return "yes" if value else "no"
+    if isinstance(value, float):
+        return "nan" if not math.isfinite(value) else f"{value:.{SHOWN_DIGITS}f}"
+    return str(value)
+
+
+def columns(rows: Sequence[dict[str, Any]]) -> list[str]:
+    """All column names in first-seen order."""
+    return list(dict.fromkeys(key for row in rows for key in row))
+
+
+def markdown(rows: Sequence[dict[str, Any]]) -> str:
+    """A GitHub markdown table of ``rows``."""
+    cols = columns(rows)
+    lines = ["| " + " | ".join(cols) + " |", "|" + "|".join("---" for _ in cols) + "|"]
+    lines += ["| " + " | ".join(_shown(row.get(c)) for c in cols) + " |" for row in rows]
+    return "\n".join(lines) + "\n"
+
+
+def write_csv(rows: Sequence[dict[str, Any]], path: Path) -> None:
+    """``rows`` as CSV (full precision, empty cells for missing values)."""
+    cols = columns(rows)
+    with path.open("w", newline="", encoding="utf-8") as fh:
+        writer = csv.DictWriter(fh, fieldnames=cols)
+        writer.writeheader()
+        for row in rows:
+            writer.writerow({c: ("" if row.get(c) is None else row.get(c)) for c in cols})
