@@ -73,7 +73,8 @@ def cmd_info(ns: argparse.Namespace) -> int:
     print("  by sign: " + ", ".join(f"{k} {v}" for k, v in s["units_by_sign"].items()))
     print(f"  synapses: {s['synapses']} ({s['synapses_excitatory']} excitatory, {s['synapses_inhibitory']} "
           f"inhibitory, {s['modulated_synapses']} with per-step weights)")
-    print(f"  conditions: {s['conditions']} declared, {s['condition_instances']} instantiated")
+    print(f"  conditions: {s['conditions']} declared, {s['conditions_active']} active after parameter "
+          f"switches, {s['condition_instances']} instance statements")
     print(f"  injections: {s['injections']}; outputs: {s['outputs']}; inputs: {s['inputs']}")
     print("  modules: " + ", ".join(f"{m} x{n}" for m, n in s["modules"].items()))
     print("  instances: " + ", ".join(s["instances"]))
@@ -158,6 +159,14 @@ def _add_optional_commands(sub) -> None:
         register_commands = None
     if register_commands is not None:
         register_commands(sub)
+
+    try:
+        from simulate.sweep import add_sweep_arguments, run_sweep
+    except ImportError:
+        return
+    p = sub.add_parser("sweep", help="run an experiment over parameter values and tabulate periods and phases")
+    add_sweep_arguments(p)
+    p.set_defaults(func=run_sweep)
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -196,6 +196,7 @@ def build_graph(circuit: Circuit) -> nx.MultiDiGraph:
         files=list(circuit.files),
         overlays=list(circuit.overlays),
         modules={name: m.description for name, m in circuit.modules.items()},
+        declared_conditions=len(circuit.scope.conditions) + sum(len(m.conditions) for m in circuit.modules.values()),
     )
     return g
 

@@ -7,11 +7,11 @@ as written (expressions are parsed and checked later, with their location).
 
 from __future__ import annotations
 
-from typing import Literal, Union
+from typing import Literal
 
 from pydantic import BaseModel, ConfigDict, Field, StrictFloat, StrictInt, StrictStr, field_validator
 
-Expr = Union[StrictInt, StrictFloat, StrictStr]
+Expr = StrictInt | StrictFloat | StrictStr
 
 UNIT_KINDS = ("leaky", "bandpass", "input", "population", "constant")
 PHASES = ("pre", "before_clip", "after_clip", "post", "after_injections")
@@ -79,7 +79,7 @@ class CouplingSpec(_Strict):
     both: bool = False
     source: StrictStr
     target: StrictStr
-    gain: Union[Expr, dict[StrictStr, Expr]] = 1
+    gain: Expr | dict[StrictStr, Expr] = 1
     reset: bool = False
     doc: StrictStr | None = None
 
@@ -101,7 +101,7 @@ class RelationSpec(_Strict):
 class InstancesSpec(_Strict):
     module: StrictStr
     names: list[StrictStr]
-    params: dict[StrictStr, Union[Expr, list[Expr]]] = {}
+    params: dict[StrictStr, Expr | list[Expr]] = {}
 
 
 class DynamicsSpec(_Strict):

@@ -75,7 +75,8 @@ def _convert(node: yaml.Node, path: Path_, index: dict, file: str, constructor) 
                     _mark(key_node, file),
                 )
             result[key] = _convert(value_node, path + (key,), index, file, constructor)
-            index[path + (key,)] = _mark(key_node, file) if not isinstance(value_node, yaml.ScalarNode) else _mark(value_node, file)
+            scalar = isinstance(value_node, yaml.ScalarNode)
+            index[path + (key,)] = _mark(value_node if scalar else key_node, file)
             index[path + (key, "<key>")] = _mark(key_node, file)
         return result
     if isinstance(node, yaml.SequenceNode):
