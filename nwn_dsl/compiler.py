@@ -46,6 +46,7 @@ class CompiledCircuit:
     bandpass_rise: np.ndarray
     bandpass_fall: np.ndarray
     input_units: np.ndarray
+    late_clip_units: np.ndarray  # units written by before_clip conditions (clipped after that phase)
     input_names: list[str]  # flat unit names of the input units
     input_channels: list[str | None]  # bound sensor channel per input (None: set by the runner)
     we: sp.csr_matrix  # static excitatory weights [N, N], row = post
@@ -228,6 +229,7 @@ def compile_graph(g: nx.MultiDiGraph) -> CompiledCircuit:
         bandpass_rise=np.array([nodes[i]["rise"] for i in bp], dtype=np.float64),
         bandpass_fall=np.array([nodes[i]["fall"] for i in bp], dtype=np.float64),
         input_units=np.array(inputs, dtype=np.int64),
+        late_clip_units=_late_clip_units(statements, index, twins),
         input_names=[names[i] for i in inputs],
         input_channels=[nodes[i].get("sensor") for i in inputs],
         we=we, wi=wi,
@@ -267,6 +269,17 @@ def _constant_currents(statements: list[Statement], index, twins, n: int) -> tup
             continue
         kept.append(s)
     return kept, iapp_init
+
+
+def _late_clip_units(statements: list[Statement], index, twins) -> np.ndarray:
+    units: set[int] = set()
+    for s in statements:
+        if s.phase == "before_clip":
+            for a in s.actions:
+                if a.kind == "set":
+                    i = index[a.target]
+                    units.update([i] + twins.get(i, []))
+    return np.array(sorted(units), dtype=np.int64)
 
 
 def _csr(rcv: tuple[list, list, list], n: int) -> sp.csr_matrix:

@@ -47,7 +47,10 @@ class LocatedDocument:
 
 
 def _mark(node: yaml.Node, file: str) -> Location:
-    return Location(file, node.start_mark.line + 1, node.start_mark.column + 1)
+    # A quoted scalar is located at its first character, not at the quote, so that positions
+    # inside an expression (column + offset) point at the right character.
+    quoted = isinstance(node, yaml.ScalarNode) and node.style in ("'", '"')
+    return Location(file, node.start_mark.line + 1, node.start_mark.column + 1 + quoted)
 
 
 def _convert(node: yaml.Node, path: Path_, index: dict, file: str, constructor) -> Any:
@@ -59,6 +62,8 @@ def _convert(node: yaml.Node, path: Path_, index: dict, file: str, constructor) 
         for key_node, value_node in node.value:
             if not isinstance(key_node, yaml.ScalarNode):
                 raise CircuitError("mapping keys must be plain scalars", _mark(key_node, file))
+            if key_node.tag == "tag:yaml.org,2002:merge":
+                raise CircuitError("YAML merge keys ('<<') are not allowed; write the keys out", _mark(key_node, file))
             if key_node.tag not in _PLAIN_TAGS:
                 raise CircuitError(f"YAML tag '{key_node.tag}' is not allowed", _mark(key_node, file))
             key = constructor.construct_object(key_node)

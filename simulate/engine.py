@@ -83,12 +83,17 @@ class Engine:
         order = np.argsort(circuit.dyn_post, kind="stable")
         dyn_ptr = np.zeros(n + 1, dtype=np.int64)
         np.add.at(dyn_ptr, circuit.dyn_post + 1, 1)
+        late = np.zeros(n, dtype=bool)
+        late[circuit.late_clip_units] = True
+        clip_early = dynamic & ~late
+        clip_early[circuit.bandpass_units] = False
         self._circuit_arrays = (
             np.where(dynamic, circuit.cm, np.inf),
             np.where(dynamic, rng[0], -np.inf).astype(np.float64),
-            np.where(dynamic, circuit.vmax, np.inf),
+            np.where(clip_early, np.minimum(circuit.vmax, rng[1]), np.where(dynamic, circuit.vmax, np.inf)),
             np.where(dynamic, rng[0], -np.inf).astype(np.float64),
             np.where(dynamic, rng[1], np.inf).astype(np.float64),
+            circuit.late_clip_units,
             np.array([out[0], out[1], cap], dtype=np.float64),
             circuit.we.indptr.astype(np.int64), circuit.we.indices.astype(np.int64), circuit.we.data,
             circuit.wi.indptr.astype(np.int64), circuit.wi.indices.astype(np.int64), circuit.wi.data,

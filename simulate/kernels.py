@@ -266,8 +266,10 @@ def _membrane(v, vnext, iapp, seb, sib, we_ptr, we_idx, we_val, wi_ptr, wi_idx, 
 
 
 @nb.njit(**_JIT)
-def _clip(v, lo_u, hi_u, n_units, nb_):
-    for i in range(n_units):
+def _clip(v, units, lo_u, hi_u, nb_):
+    """Clip the listed units to their range."""
+    for m in range(units.shape[0]):
+        i = units[m]
         lo = lo_u[i]
         hi = hi_u[i]
         base = i * nb_
@@ -282,8 +284,8 @@ def run_ticks(n_ticks, step, cur, state, circuit, program, io):
     """Advance ``n_ticks`` control ticks; return ``(step count, current buffer)``.
 
     state   = (vbuf[2, units*B], iapp, bp_aux, bp_out, wdyn, wscale, acc, seb[B], sib[B], regs)
-    circuit = (cm_u, floor_u, vmax_u, lo_u, hi_u, limits, we_ptr, we_idx, we_val, wi_ptr, wi_idx, wi_val,
-               dyn_ptr, dyn_order, dyn_pre, dyn_exc, bp_idx, bp_rise, bp_fall, inj_src, inj_tgt, inj_gain,
+    circuit = (cm_u, floor_u, vmax_u, lo_u, hi_u, late_clip, limits, we_ptr, we_idx, we_val, wi_ptr, wi_idx,
+               wi_val, dyn_ptr, dyn_order, dyn_pre, dyn_exc, bp_idx, bp_rise, bp_fall, inj_src, inj_tgt, inj_gain,
                reset_idx, steps_per_tick, dt, batch)
     program = (code, idx, consts, bounds, rs, scratch)   bounds: phase starts plus the end; rs: register
               stride; scratch: first of the three operand rows
@@ -291,11 +293,17 @@ def run_ticks(n_ticks, step, cur, state, circuit, program, io):
 
     Unit values are double-buffered: the membrane update reads ``vbuf[cur]`` (the previous
     state, for a synchronous update) and writes the other buffer, which then becomes current.
+
+    The range clip of step 6 is folded into the membrane update (``vmax_u`` already holds the
+    smaller of the unit bound and the range) for every unit that neither passes the band-pass
+    stage nor is written by a before_clip condition; band-pass units are clipped right after
+    their stage, and only the ``late_clip`` units after the before_clip conditions. The result
+    is the same as clipping every unit after the before_clip phase.
     """
     vbuf, iapp, aux, bout, wdyn, wscale, acc, seb, sib, regs = state
-    (cm_u, floor_u, vmax_u, lo_u, hi_u, limits, we_ptr, we_idx, we_val, wi_ptr, wi_idx, wi_val, dyn_ptr,
-     dyn_order, dyn_pre, dyn_exc, bp_idx, bp_rise, bp_fall, inj_src, inj_tgt, inj_gain, reset_idx, spt, dt,
-     nb_) = circuit
+    (cm_u, floor_u, vmax_u, lo_u, hi_u, late_clip, limits, we_ptr, we_idx, we_val, wi_ptr, wi_idx, wi_val,
+     dyn_ptr, dyn_order, dyn_pre, dyn_exc, bp_idx, bp_rise, bp_fall, inj_src, inj_tgt, inj_gain, reset_idx, spt,
+     dt, nb_) = circuit
     code, idx, consts, bounds, rs, scratch = program
     input_idx, inputs, set_inputs, outputs, rec_step_idx, rec_step, rec_tick_idx, rec_tick = io
     olo, ohi, cap = limits[0], limits[1], limits[2]
@@ -335,8 +343,9 @@ def run_ticks(n_ticks, step, cur, state, circuit, program, io):
                     bout[s_] = y
                     v[i + b] = y if y > 0.0 else 0.0
             # 5-7: before_clip, range clip, after_clip
+            _clip(v, bp_idx, lo_u, hi_u, nb_)
             execute(ctx, bounds[1], bounds[2], v, step)
-            _clip(v, lo_u, hi_u, n_units, nb_)
+            _clip(v, late_clip, lo_u, hi_u, nb_)
             execute(ctx, bounds[2], bounds[3], v, step)
             # 8-9: outputs, post
             execute(ctx, bounds[3], bounds[5], v, step)

@@ -20,6 +20,12 @@ from analysis.gait import IPSILATERAL_PAIRS
 
 #: Phase of anti-phase coupling (fraction of a cycle).
 ANTI_PHASE = 0.5
+#: Smallest phase concentration (mean resultant length, 0..1) of every leg relative to the
+#: reference for the run to count as phase-locked; a drifting pair has a low concentration.
+LOCKED_CONCENTRATION = 0.9
+#: Largest spread of the legs' burst periods, relative to their mean, for phase-locked legs; it
+#: catches slow drifts that the concentration over a few cycles misses.
+LOCKED_PERIOD_SPREAD = 0.001
 #: Digits of the floats in the printed and markdown tables (the CSV keeps full precision).
 SHOWN_DIGITS = 3
 
@@ -37,15 +43,40 @@ def _near(phase: float | None, target: float, tolerance: float) -> bool:
     return phase is not None and math.isfinite(phase) and circular_distance(phase, target) <= tolerance
 
 
+def period_spread(deaff: dict[str, Any]) -> float | None:
+    """(max − min) / mean of the legs' phase-channel burst periods (None if any leg has none)."""
+    channel = deaff.get("phase_channel", "depressor")
+    periods = [_dig(leg, f"{channel}.period_mean") for leg in (deaff.get("legs") or {}).values()]
+    if not periods or any(p is None for p in periods):
+        return None
+    mean = sum(periods) / len(periods)
+    return (max(periods) - min(periods)) / mean if mean > 0 else None
+
+
+def phase_lock(deaff: dict[str, Any]) -> float | None:
+    """The smallest phase concentration of any leg relative to the reference (None without bursts)."""
+    values = [leg.get("phase_concentration") for leg in (deaff.get("legs") or {}).values()]
+    return None if not values or any(v is None for v in values) else float(min(values))
+
+
 def pattern_flags(deaff: dict[str, Any], tolerance: float = DEFAULT_IN_PHASE_TOLERANCE) -> dict[str, bool]:
-    """``all_in_phase`` and ``ipsi_in_contra_anti`` (the paper's Fig 8D pattern) of one summary."""
+    """``all_in_phase`` and ``ipsi_in_contra_anti`` (the paper's Fig 8D pattern) of one summary.
+
+    Both need every leg phase-locked to the reference (phase concentration and equal periods):
+    a drifting pair passes through every phase, so its mean phase can fall anywhere.
+    """
     legs = deaff.get("legs") or {}
     phase = {name: leg.get("phase") for name, leg in legs.items()}
-    silent = bool(deaff.get("legs_without_bursts"))
+    lock = phase_lock(deaff)
+    spread = period_spread(deaff)
+    locked = lock is not None and lock >= LOCKED_CONCENTRATION and spread is not None \
+        and spread <= LOCKED_PERIOD_SPREAD
+    silent = bool(deaff.get("legs_without_bursts")) or not locked
     ipsi = all(_near(_diff(phase, a, b), 0.0, tolerance) for a, b in IPSILATERAL_PAIRS if a in phase and b in phase)
     contra_phases = list((deaff.get("contralateral_phase") or {}).values())
     contra = bool(contra_phases) and all(_near(p, ANTI_PHASE, tolerance) for p in contra_phases)
-    return {"all_in_phase": bool(deaff.get("all_in_phase")), "ipsi_in_contra_anti": not silent and ipsi and contra}
+    return {"all_in_phase": locked and bool(deaff.get("all_in_phase")),
+            "ipsi_in_contra_anti": not silent and ipsi and contra}
 
 
 def _diff(phase: dict[str, float | None], leg: str, ref: str) -> float | None:
@@ -68,6 +99,8 @@ def summary_row(summary: dict[str, Any], metrics: Sequence[str] = (),
         row[f"phase_{name}"] = leg.get("phase")
     for pair, value in (deaff.get("contralateral_phase") or {}).items():
         row[f"contra_{pair.replace('/', '_')}"] = value
+    row["phase_lock"] = phase_lock(deaff)
+    row["period_spread"] = period_spread(deaff)
     row.update(pattern_flags(deaff, tolerance))
     row["silent_legs"] = " ".join(deaff.get("legs_without_bursts") or []) or "-"
     for path in metrics:
