@@ -46,7 +46,7 @@ class CompiledCircuit:
     bandpass_rise: np.ndarray
     bandpass_fall: np.ndarray
     input_units: np.ndarray
-    late_clip_units: np.ndarray  # units written by before_clip conditions (clipped after that phase)
+    late_clip_units: np.ndarray  # units before_clip conditions write or read (clipped after that phase)
     input_names: list[str]  # flat unit names of the input units
     input_channels: list[str | None]  # bound sensor channel per input (None: set by the runner)
     we: sp.csr_matrix  # static excitatory weights [N, N], row = post
@@ -272,14 +272,39 @@ def _constant_currents(statements: list[Statement], index, twins, n: int) -> tup
 
 
 def _late_clip_units(statements: list[Statement], index, twins) -> np.ndarray:
+    """Units that before_clip conditions write or read: their range clip must wait for that phase."""
     units: set[int] = set()
+
+    def add(name: str) -> None:
+        if name in index:
+            i = index[name]
+            units.update([i] + twins.get(i, []))
+
     for s in statements:
-        if s.phase == "before_clip":
-            for a in s.actions:
-                if a.kind == "set":
-                    i = index[a.target]
-                    units.update([i] + twins.get(i, []))
+        if s.phase != "before_clip":
+            continue
+        nodes = [a.value for a in s.actions] + ([s.when] if s.when is not None else [])
+        for node in nodes:
+            for name, in_iapp in _names_read(node):
+                if not in_iapp:
+                    add(name)
+        for a in s.actions:
+            if a.kind == "set":
+                add(a.target)
     return np.array(sorted(units), dtype=np.int64)
+
+
+def _names_read(node: ex.Node, in_iapp: bool = False):
+    if isinstance(node, ex.Name):
+        yield node.id, in_iapp
+    elif isinstance(node, ex.Unary):
+        yield from _names_read(node.operand, in_iapp)
+    elif isinstance(node, ex.Binary):
+        yield from _names_read(node.left, in_iapp)
+        yield from _names_read(node.right, in_iapp)
+    elif isinstance(node, ex.Call):
+        for arg in node.args:
+            yield from _names_read(arg, in_iapp or node.func == "iapp")
 
 
 def _csr(rcv: tuple[list, list, list], n: int) -> sp.csr_matrix:

@@ -110,7 +110,7 @@ def _tokenize(text: str) -> list[_Tok]:
         if not m:
             ch = text[pos]
             hint = " ('**' is not supported; write x * x)" if text.startswith("**", pos) else ""
-            raise ExpressionError(f"unexpected character '{ch}'{hint}", pos)
+            raise ExpressionError(f"unexpected character {ch!r}{hint}", pos)
         kind = m.lastgroup
         if kind != "ws":
             value = m.group()

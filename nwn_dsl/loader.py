@@ -244,7 +244,12 @@ def _load_into(circuit: RawCircuit, path: Path, doc: LocatedDocument, kind: str,
         if not isinstance(inc, str):
             problems.add(loc, "an include is a file path relative to this file")
             continue
-        target = (path.parent / inc).resolve()
+        try:
+            target = (path.parent / inc).resolve()
+            target.is_file()
+        except (ValueError, OSError) as exc:
+            problems.add(loc, f"include {inc!r} is not a usable file path ({exc})")
+            continue
         if root_dir not in target.parents and target != root_dir:
             problems.add(loc, f"include '{inc}' points outside the circuits root {display_path(root_dir)}")
             continue

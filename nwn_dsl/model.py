@@ -577,7 +577,10 @@ def _recordings(raw: RawCircuit, modules: dict[str, Module], problems: ProblemLi
     if item is None:
         return None
     module = item.data.get("module")
-    if module is not None and module not in modules:
+    if module is not None and not isinstance(module, str):
+        problems.add(item.locate("module"), "recordings: 'module' is a module name")
+        module = None
+    elif module is not None and module not in modules:
         problems.add(item.locate("module"), f"recordings: no module '{module}'{suggest(str(module), modules)}")
         module = None
     signals: dict[str, Expression | list[str]] = {}

@@ -273,7 +273,8 @@ def _patch_instances(circuit: RawCircuit, patch: Any, src: Source, problems: Pro
         blocks = [b for b in circuit.instances if isinstance(b.data.get("params"), dict) and name in b.data["params"]]
         if not blocks:
             module_blocks = [b for b in circuit.instances
-                             if name in circuit.modules.get(b.data.get("module", ""), RawModule("")).params]
+                             if isinstance(b.data.get("module"), str)
+                             and name in circuit.modules.get(b.data["module"], RawModule("")).params]
             if not module_blocks:
                 known = {p for b in circuit.instances for p in (b.data.get("params") or {})}
                 problems.add(src.locate("params", name, "<key>"), f"cannot set instance param '{name}': "

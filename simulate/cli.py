@@ -63,12 +63,14 @@ def add_run_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--set", action="append", default=[], metavar="NAME=VALUE", dest="set_params",
                    help="override a global parameter (repeatable)")
     p.add_argument("--record", action="append", default=[], metavar="UNIT", help="also record this flat unit "
-                   "name, e.g. FL.swing.trigger (repeatable)")
+                   "name, e.g. FL.state.swing (repeatable)")
     p.add_argument("--video", metavar="FILE.mp4", help="render a headless mp4 (needs imageio-ffmpeg)")
     p.add_argument("--gui", action="store_true", help="open the PyBullet GUI")
     p.add_argument("--body", choices=BODIES, default=None,
                    help="hector (PyBullet) or frozen (joints fixed); default hector, frozen for knebel*/borgmann")
-    p.add_argument("--posture", choices=("default", "start"), default="default", help="initial posture")
+    p.add_argument("--posture", choices=("default", "start"), default=None,
+                   help="initial posture (default: start for hector, the paper's starting posture, see "
+                   "docs/body.md; default for the frozen body)")
     p.add_argument("--physics-dt", type=float, default=None, metavar="S", help="physics step (default 0.001)")
     p.add_argument("--force", action="store_true", help="replace an existing run directory")
     p.add_argument("--quiet", action="store_true", help="no progress bar, only the result line")
@@ -92,6 +94,7 @@ def config_from_args(ns: argparse.Namespace) -> ExperimentConfig:
     if body is None:
         frozen = ns.experiment and ns.experiment.startswith(FROZEN_EXPERIMENT_PREFIXES)
         body = "frozen" if frozen else "hector"
+    posture = ns.posture or ("default" if body == "frozen" else "start")
     if ns.duration <= 0:
         raise CircuitError(f"--duration must be positive, got {ns.duration}", _HERE)
     if ns.physics_dt is not None and ns.physics_dt <= 0:
@@ -99,7 +102,7 @@ def config_from_args(ns: argparse.Namespace) -> ExperimentConfig:
     return ExperimentConfig(
         circuit=circuit, overlays=overlays, params=params,
         velocity=Schedule.from_text(ns.velocity) if ns.velocity is not None else None,
-        duration=ns.duration, seed=ns.seed, body=body, posture=ns.posture, physics_dt=ns.physics_dt,
+        duration=ns.duration, seed=ns.seed, body=body, posture=posture, physics_dt=ns.physics_dt,
         record=list(ns.record), experiment=ns.experiment, gui=ns.gui)
 
 
@@ -157,7 +160,7 @@ def cmd_demo(ns: argparse.Namespace) -> int:
     _demo_diagram(circuit, out, compiled)
     ns_run = argparse.Namespace(circuit=str(circuit), overlay=[], experiment=None, velocity=str(ns.velocity),
                                 duration=ns.duration, seed=0, set_params=[], record=[], gui=False, body="hector",
-                                posture="default", physics_dt=None)
+                                posture="start", physics_dt=None)
     config = config_from_args(ns_run)
     path, manifest, summary = run_experiment(config, out / "walk", force=True, quiet=ns.quiet)
     _report(path, manifest, summary)

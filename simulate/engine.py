@@ -94,6 +94,7 @@ class Engine:
             np.where(dynamic, rng[0], -np.inf).astype(np.float64),
             np.where(dynamic, rng[1], np.inf).astype(np.float64),
             circuit.late_clip_units,
+            np.array([i for i in circuit.bandpass_units if not late[i]], dtype=np.int64),
             np.array([out[0], out[1], cap], dtype=np.float64),
             circuit.we.indptr.astype(np.int64), circuit.we.indices.astype(np.int64), circuit.we.data,
             circuit.wi.indptr.astype(np.int64), circuit.wi.indices.astype(np.int64), circuit.wi.data,

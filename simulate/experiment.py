@@ -34,7 +34,7 @@ class ExperimentConfig:
     duration: float = 30.0
     seed: int | None = 0
     body: str = "hector"
-    posture: str = "default"
+    posture: str = "start"
     physics_dt: float | None = None
     record: list[str] = field(default_factory=list)
     experiment: str | None = None

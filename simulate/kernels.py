@@ -284,7 +284,7 @@ def run_ticks(n_ticks, step, cur, state, circuit, program, io):
     """Advance ``n_ticks`` control ticks; return ``(step count, current buffer)``.
 
     state   = (vbuf[2, units*B], iapp, bp_aux, bp_out, wdyn, wscale, acc, seb[B], sib[B], regs)
-    circuit = (cm_u, floor_u, vmax_u, lo_u, hi_u, late_clip, limits, we_ptr, we_idx, we_val, wi_ptr, wi_idx,
+    circuit = (cm_u, floor_u, vmax_u, lo_u, hi_u, late_clip, early_bp, limits, we_ptr, we_idx, we_val, wi_ptr, wi_idx,
                wi_val, dyn_ptr, dyn_order, dyn_pre, dyn_exc, bp_idx, bp_rise, bp_fall, inj_src, inj_tgt, inj_gain,
                reset_idx, steps_per_tick, dt, batch)
     program = (code, idx, consts, bounds, rs, scratch)   bounds: phase starts plus the end; rs: register
@@ -296,12 +296,13 @@ def run_ticks(n_ticks, step, cur, state, circuit, program, io):
 
     The range clip of step 6 is folded into the membrane update (``vmax_u`` already holds the
     smaller of the unit bound and the range) for every unit that neither passes the band-pass
-    stage nor is written by a before_clip condition; band-pass units are clipped right after
-    their stage, and only the ``late_clip`` units after the before_clip conditions. The result
+    stage nor is written or read by a before_clip condition; the other band-pass units
+    (``early_bp``) are clipped right after their stage, and the ``late_clip`` units after the
+    before_clip conditions. The result
     is the same as clipping every unit after the before_clip phase.
     """
     vbuf, iapp, aux, bout, wdyn, wscale, acc, seb, sib, regs = state
-    (cm_u, floor_u, vmax_u, lo_u, hi_u, late_clip, limits, we_ptr, we_idx, we_val, wi_ptr, wi_idx, wi_val,
+    (cm_u, floor_u, vmax_u, lo_u, hi_u, late_clip, early_bp, limits, we_ptr, we_idx, we_val, wi_ptr, wi_idx, wi_val,
      dyn_ptr, dyn_order, dyn_pre, dyn_exc, bp_idx, bp_rise, bp_fall, inj_src, inj_tgt, inj_gain, reset_idx, spt,
      dt, nb_) = circuit
     code, idx, consts, bounds, rs, scratch = program
@@ -343,7 +344,7 @@ def run_ticks(n_ticks, step, cur, state, circuit, program, io):
                     bout[s_] = y
                     v[i + b] = y if y > 0.0 else 0.0
             # 5-7: before_clip, range clip, after_clip
-            _clip(v, bp_idx, lo_u, hi_u, nb_)
+            _clip(v, early_bp, lo_u, hi_u, nb_)
             execute(ctx, bounds[1], bounds[2], v, step)
             _clip(v, late_clip, lo_u, hi_u, nb_)
             execute(ctx, bounds[2], bounds[3], v, step)

@@ -3,7 +3,9 @@
 Everything is matched by name: an input unit's ``sensor`` channel must be one of the body's
 sensor names, an output's command one of the body's command names, and global inputs without a
 body channel (the velocity command) are driven by schedules. Bodies that ignore their commands
-(``open_loop = True``: frozen, replay) are stepped in large compiled engine calls instead.
+(``open_loop = True``: frozen, replay) are stepped in large compiled engine calls instead; they
+provide ``sensors_block(start, n)``, ``receive_block(commands)`` and ``observe_block(start, n)``,
+and the result is bit-identical to stepping them tick by tick (tested).
 """
 
 from __future__ import annotations

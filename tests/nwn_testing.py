@@ -8,6 +8,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+import yaml
 
 from nwn_dsl import CircuitError, compile_circuit
 from simulate import Engine
@@ -113,3 +114,108 @@ def outputs_of(compiled, n_ticks: int, inputs=None) -> np.ndarray:
     _, naive_out = run_naive(compiled, n_ticks, inputs)
     assert_bitwise_equal(fast_out, naive_out, "fast vs naive outputs")
     return fast_out[:, 0, :]
+
+
+# ----------------------------------------------------------------------------- a circuit using everything
+
+RICH_MODULE: dict = {
+    "nwn": 1,
+    "module": "cell",
+    "description": "a cell",
+    "params": {"k": 1, "gain2": "k * 2", "on": 1},
+    "ports": ["out", "recv"],
+    "aliases": {"active": "x > 1", "both": "active and on"},
+    "include": ["cell_more.yaml"],
+    "units": [
+        {"name": "x", "iapp": "velocity * k", "ref": 1},
+        {"name": "y", "kind": "bandpass", "bandpass": {"rise": 0.001, "fall": "0.1 * k"}, "max": 20},
+        {"name": "out", "init": "k", "cm": 3},
+        {"name": "out.inh", "twin_of": "out", "sign": "inhibitory"},
+        {"name": "recv"},
+        {"name": "code", "kind": "population", "size": 3, "driver": "x / 10", "ref": 10},
+        {"name": "sensor", "kind": "input", "sensor": "angle", "init": 2},
+        {"name": "bias", "kind": "constant", "init": 3},
+        {"for": {"i": "0..2"}, "name": "ring.{i}", "ref": "20 + i"},
+    ],
+    "synapses": {
+        "x -> y": 1,
+        "y -| out": 0.5,
+        "x -> out": "2 / (1 + y)",
+        "out.inh -| recv": 0.5,
+        "out -> recv": 1,
+        "code.1 -> recv": "gain2",
+    },
+    "conditions": [
+        {"name": "c", "phase": "post", "when": "both and step > 2", "iapp": {"out": 5}},
+        {"name": "kick", "phase": "pre", "when": "on", "set": {"x": "x + 1"}, "scale": {"x -> y": 2}},
+        {"name": "late", "phase": "after_injections", "set": {"recv": "min(recv, 40)"}},
+    ],
+    "injections": [{"name": "copy", "source": "x", "target": "recv", "gain": 0.5}],
+    "outputs": [{"name": "o", "expr": "x - y", "command": "vel", "when": "not active"}],
+}
+
+RICH_MODULE_MORE: dict = {
+    "nwn": 1,
+    "module": "cell",
+    "units": [{"for": {"j": [0, 1]}, "name": "extra.{j}", "iapp": "iapp(x) + j"}],
+    "synapses": [{"for": {"j": "0..1"}, "extra.{j} -> ring.{j}": 1, "ring.{j+1} -| extra.{j}": 2}],
+}
+
+RICH_CIRCUIT: dict = {
+    "nwn": 1,
+    "circuit": "tiny",
+    "description": "fuzz base",
+    "dynamics": {"dt": 0.001, "steps_per_tick": 2, "cm": 4.5, "range": [0, 50], "output_range": [0, 50],
+                 "input_cap": 80},
+    "params": {"gain": 2, "half": "gain / 2"},
+    "units": [{"name": "velocity", "kind": "input", "init": 30}],
+    "aliases": {"fast": "velocity > 40"},
+    "instances": {"module": "cell", "names": ["A", "B", "C"], "params": {"k": [1, 2, "half"], "on": [1, 0, 1]}},
+    "relations": {
+        "pair": {"roles": ["left", "right"], "pairs": [["A", "B"], ["B", "C"]]},
+        "ring": {"roles": ["front", "back"], "pairs": [["A", "C"]]},
+    },
+    "couplings": [
+        {"name": "c1", "relation": "pair", "from": "left", "to": "right", "source": "out", "target": "recv",
+         "gain": "gain", "reset": True},
+        {"name": "c2", "relation": "pair", "both": True, "source": "recv", "target": "recv",
+         "gain": {"A-B": 1, "B-C": "half"}},
+        {"name": "c3", "relation": "ring", "from": "back", "to": "front", "source": "out", "target": "recv"},
+    ],
+    "recordings": {"module": "cell", "swing": "x > y", "mn": ["x", "y"]},
+    "include": ["cell.yaml"],
+}
+
+RICH_OVERLAY: dict = {
+    "nwn": 1,
+    "overlay": "patch",
+    "params": {"gain": 3},
+    "add_params": {"extra": 1},
+    "dynamics": {"steps_per_tick": 1},
+    "instances": {"params": {"on": [0, 0, 1]}},
+    "units": {"add": [{"name": "speed", "kind": "constant", "init": 1}]},
+    "modules": {
+        "cell": {
+            "params": {"k": 2},
+            "units": {"override": {"out": {"init": 2}}, "add": [{"name": "new"}], "remove": ["bias"]},
+            "synapses": {"override": {"x -> y": 2}, "remove": ["out -> recv"], "add": {"new -> out": 1}},
+            "conditions": {"override": {"c": {"when": "x > 3"}}, "remove": ["late"],
+                           "add": [{"name": "d", "phase": "before_clip", "set": {"new": 1}}]},
+            "aliases": {"override": {"active": "x > 2"}},
+        }
+    },
+    "couplings": {"override": {"c1": {"gain": 0}}, "remove": ["c3"]},
+    "relations": {"add": {"other": {"roles": ["p", "q"], "pairs": [["C", "A"]]}}},
+}
+
+#: a small circuit that uses every construct: circuit, two parts of module "cell" and an overlay
+RICH_FILES = {"c.yaml": RICH_CIRCUIT, "cell.yaml": RICH_MODULE, "cell_more.yaml": RICH_MODULE_MORE,
+              "o.yaml": RICH_OVERLAY}
+
+
+def write_rich(directory: Path) -> Path:
+    """Write :data:`RICH_FILES` into ``directory``; returns the circuit file (overlay: ``o.yaml``)."""
+    Path(directory).mkdir(parents=True, exist_ok=True)
+    for name, doc in RICH_FILES.items():
+        (Path(directory) / name).write_text(yaml.safe_dump(doc, sort_keys=False), encoding="utf-8")
+    return Path(directory) / "c.yaml"

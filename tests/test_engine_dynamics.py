@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-
 from nwn_testing import compile_module, simulate
 
 
@@ -249,7 +248,8 @@ def test_input_and_constant_units_are_never_updated_or_clipped(tmp_path):
     assert traj["A.inp"].tolist() == [70.0] * 4
     assert traj["A.k"].tolist() == [-3.0] * 4
     # no output range: the synapses see 70 and -3 as they are
-    assert traj["A.x"][0] == 0 + ((-0 + (70 + -(-3.0))) + 1) / 3
+    e, i = 70.0 * 1, -3.0 * 1  # E = 70; the inhibitory sum is -3, so E + I = 70 - (-3)
+    assert traj["A.x"][0] == 0 + ((-0 + (e + -i)) + 1) / 3 == 74 / 3
 
 
 def test_input_units_take_the_values_given_each_tick(tmp_path):

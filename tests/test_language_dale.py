@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import numpy as np
-
 from nwn_testing import assert_bitwise_equal, assert_problem, compile_module, errors_of, make_circuit, simulate
 
 MIXED = """

@@ -6,9 +6,9 @@ import math
 
 import numpy as np
 import pytest
+from nwn_testing import assert_problem, compile_module, errors_of, make_circuit, simulate
 
 from nwn_dsl import expr as ex
-from nwn_testing import assert_problem, compile_module, errors_of, make_circuit, simulate
 
 A, B, C = 0.1, 0.2, 0.3  # (A + B) + C != A + (B + C) in binary floating point
 

@@ -18,100 +18,9 @@ import pytest
 import yaml
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
+from nwn_testing import RICH_FILES as FILES
 
 from nwn_dsl import CircuitError, compile_circuit
-
-MODULE = {
-    "nwn": 1,
-    "module": "cell",
-    "description": "a cell",
-    "params": {"k": 1, "gain2": "k * 2", "on": 1},
-    "ports": ["out", "recv"],
-    "aliases": {"active": "x > 1", "both": "active and on"},
-    "include": ["cell_more.yaml"],
-    "units": [
-        {"name": "x", "iapp": "velocity * k", "ref": 1},
-        {"name": "y", "kind": "bandpass", "bandpass": {"rise": 0.001, "fall": "0.1 * k"}, "max": 20},
-        {"name": "out", "init": "k", "cm": 3},
-        {"name": "out.inh", "twin_of": "out", "sign": "inhibitory"},
-        {"name": "recv"},
-        {"name": "code", "kind": "population", "size": 3, "driver": "x / 10", "ref": 10},
-        {"name": "sensor", "kind": "input", "sensor": "angle", "init": 2},
-        {"name": "bias", "kind": "constant", "init": 3},
-        {"for": {"i": "0..2"}, "name": "ring.{i}", "ref": "20 + i"},
-    ],
-    "synapses": {
-        "x -> y": 1,
-        "y -| out": 0.5,
-        "x -> out": "2 / (1 + y)",
-        "out.inh -| recv": 0.5,
-        "out -> recv": 1,
-        "code.1 -> recv": "gain2",
-    },
-    "conditions": [
-        {"name": "c", "phase": "post", "when": "both and step > 2", "iapp": {"out": 5}},
-        {"name": "kick", "phase": "pre", "when": "on", "set": {"x": "x + 1"}, "scale": {"x -> y": 2}},
-        {"name": "late", "phase": "after_injections", "set": {"recv": "min(recv, 40)"}},
-    ],
-    "injections": [{"name": "copy", "source": "x", "target": "recv", "gain": 0.5}],
-    "outputs": [{"name": "o", "expr": "x - y", "command": "vel", "when": "not active"}],
-}
-
-MODULE_MORE = {
-    "nwn": 1,
-    "module": "cell",
-    "units": [{"for": {"j": [0, 1]}, "name": "extra.{j}", "iapp": "iapp(x) + j"}],
-    "synapses": [{"for": {"j": "0..1"}, "extra.{j} -> ring.{j}": 1, "ring.{j+1} -| extra.{j}": 2}],
-}
-
-CIRCUIT = {
-    "nwn": 1,
-    "circuit": "tiny",
-    "description": "fuzz base",
-    "dynamics": {"dt": 0.001, "steps_per_tick": 2, "cm": 4.5, "range": [0, 50], "output_range": [0, 50],
-                 "input_cap": 80},
-    "params": {"gain": 2, "half": "gain / 2"},
-    "units": [{"name": "velocity", "kind": "input", "init": 30}],
-    "aliases": {"fast": "velocity > 40"},
-    "instances": {"module": "cell", "names": ["A", "B", "C"], "params": {"k": [1, 2, "half"], "on": [1, 0, 1]}},
-    "relations": {
-        "pair": {"roles": ["left", "right"], "pairs": [["A", "B"], ["B", "C"]]},
-        "ring": {"roles": ["front", "back"], "pairs": [["A", "C"]]},
-    },
-    "couplings": [
-        {"name": "c1", "relation": "pair", "from": "left", "to": "right", "source": "out", "target": "recv",
-         "gain": "gain", "reset": True},
-        {"name": "c2", "relation": "pair", "both": True, "source": "recv", "target": "recv",
-         "gain": {"A-B": 1, "B-C": "half"}},
-        {"name": "c3", "relation": "ring", "from": "back", "to": "front", "source": "out", "target": "recv"},
-    ],
-    "recordings": {"module": "cell", "swing": "x > y", "mn": ["x", "y"]},
-    "include": ["cell.yaml"],
-}
-
-OVERLAY = {
-    "nwn": 1,
-    "overlay": "patch",
-    "params": {"gain": 3},
-    "add_params": {"extra": 1},
-    "dynamics": {"steps_per_tick": 1},
-    "instances": {"params": {"on": [0, 0, 1]}},
-    "units": {"add": [{"name": "speed", "kind": "constant", "init": 1}]},
-    "modules": {
-        "cell": {
-            "params": {"k": 2},
-            "units": {"override": {"out": {"init": 2}}, "add": [{"name": "new"}], "remove": ["bias"]},
-            "synapses": {"override": {"x -> y": 2}, "remove": ["out -> recv"], "add": {"new -> out": 1}},
-            "conditions": {"override": {"c": {"when": "x > 3"}}, "remove": ["late"],
-                           "add": [{"name": "d", "phase": "before_clip", "set": {"new": 1}}]},
-            "aliases": {"override": {"active": "x > 2"}},
-        }
-    },
-    "couplings": {"override": {"c1": {"gain": 0}}, "remove": ["c3"]},
-    "relations": {"add": {"other": {"roles": ["p", "q"], "pairs": [["C", "A"]]}}},
-}
-
-FILES = {"c.yaml": CIRCUIT, "cell.yaml": MODULE, "cell_more.yaml": MODULE_MORE, "o.yaml": OVERLAY}
 
 # ----------------------------------------------------------------------------- strategies
 
@@ -168,6 +77,16 @@ def _containers(node, path=()):
                 yield from _containers(v, path + (i,))
 
 
+_DUMPER = getattr(yaml, "CSafeDumper", yaml.SafeDumper)
+
+
+def _dump(doc) -> str:
+    return yaml.dump(doc, Dumper=_DUMPER, sort_keys=False, allow_unicode=True)
+
+
+BASE_TEXTS = {name: _dump(doc) for name, doc in FILES.items()}
+
+
 @st.composite
 def mutated_documents(draw) -> dict[str, str]:
     docs = copy.deepcopy(FILES)
@@ -207,7 +126,7 @@ def mutated_documents(draw) -> dict[str, str]:
                 node.insert(i, draw(VALUES))
             else:
                 node[i] = draw(expressions())
-    texts = {name: yaml.safe_dump(doc, sort_keys=False, allow_unicode=True) for name, doc in docs.items()}
+    texts = {name: _dump(doc) if doc != FILES[name] else BASE_TEXTS[name] for name, doc in docs.items()}
     for _ in range(draw(st.integers(0, 2))):
         name = draw(st.sampled_from(sorted(texts)))
         lines = texts[name].splitlines(keepends=True)
@@ -236,7 +155,8 @@ def mutated_documents(draw) -> dict[str, str]:
 
 @pytest.fixture(scope="module")
 def workdir():
-    d = Path(tempfile.mkdtemp(prefix="nwn_fuzz_"))
+    shm = Path("/dev/shm")
+    d = Path(tempfile.mkdtemp(prefix="nwn_fuzz_", dir=shm if shm.is_dir() else None))
     yield d
     shutil.rmtree(d, ignore_errors=True)
 
@@ -244,15 +164,22 @@ def workdir():
 def test_the_unmodified_base_circuit_compiles_with_and_without_its_overlay(workdir):
     for name, doc in FILES.items():
         (workdir / name).write_text(yaml.safe_dump(doc, sort_keys=False), encoding="utf-8")
+        _WRITTEN.pop(workdir / name, None)
     plain = compile_circuit(workdir / "c.yaml")
     patched = compile_circuit(workdir / "c.yaml", [workdir / "o.yaml"])
     assert plain.n_units > 30 and patched.n_units == plain.n_units - 3 + 1 + 3  # -bias +new +speed, per instance
     assert plain.content_hash() != patched.content_hash()
 
 
+_WRITTEN: dict[Path, str] = {}
+
+
 def _check(workdir: Path, texts: dict[str, str], with_overlay: bool) -> None:
     for name, text in texts.items():
-        (workdir / name).write_text(text, encoding="utf-8")
+        path = workdir / name
+        if _WRITTEN.get(path) != text:  # writing is slow on some file systems: only what changed
+            path.write_text(text, encoding="utf-8")
+            _WRITTEN[path] = text
     files = {str((workdir / n).resolve()) for n in texts} | {n for n in texts}
     try:
         compile_circuit(workdir / "c.yaml", [workdir / "o.yaml"] if with_overlay else [])
@@ -272,3 +199,34 @@ def _check(workdir: Path, texts: dict[str, str], with_overlay: bool) -> None:
 @given(texts=mutated_documents(), with_overlay=st.booleans())
 def test_mutated_documents_fail_only_with_located_circuit_errors(workdir, texts, with_overlay):
     _check(workdir, texts, with_overlay)
+
+
+YAML_ALPHABET = st.sampled_from(list("abcnw1: -[]{},'\"\n\t#&*!|>?%@`\\<=.") + ["\x00", "\x1d", "é", "\ufeff", "nwn: 1\n",
+                                                                                "!!python/object ", "<<: "])
+
+
+@settings(max_examples=1000, deadline=None)
+@given(text=st.lists(YAML_ALPHABET, max_size=40).map("".join))
+def test_random_text_fails_to_parse_only_with_a_located_circuit_error(text):
+    from nwn_dsl.yamlio import parse_yaml
+
+    try:
+        parse_yaml(text, "f.yaml")
+    except CircuitError as err:
+        assert all(p.location.file == "f.yaml" and p.location.line >= 1 for p in err.problems), str(err)
+
+
+@settings(max_examples=1000, deadline=None)
+@given(text=st.one_of(expressions(), st.text(max_size=20)))
+def test_random_expressions_fail_to_parse_only_with_an_expression_error(text):
+    from nwn_dsl import expr as ex
+
+    try:
+        node = ex.parse(text)
+    except ex.ExpressionError as err:
+        assert 0 <= err.offset <= len(text)
+        return
+    try:
+        ex.fold(node, lambda name: 1.0)
+    except ex.ExpressionError as err:
+        assert "division by zero" in str(err)

@@ -3,10 +3,10 @@
 from __future__ import annotations
 
 import pytest
+from nwn_testing import assert_problem, errors_of, make_circuit, write
 
 from nwn_dsl import CircuitError, compile_circuit
 from nwn_dsl.yamlio import parse_yaml
-from nwn_testing import assert_problem, errors_of, make_circuit, write
 
 # In a module file written by make_circuit, line 1 is `nwn: 1`, line 2 `module: m`, the body starts on line 3.
 
@@ -210,7 +210,7 @@ def test_giving_a_module_file_as_the_circuit(tmp_path):
 @pytest.mark.parametrize("header, message, line, col", [
     ("nwn: 2\nmodule: m\n", r"unsupported format version nwn: 2; this nwn reads version 1", 1, 6),
     ("nwn: true\nmodule: m\n", r"unsupported format version nwn: True", 1, 6),
-    ("nwn: '1'\nmodule: m\n", r"unsupported format version nwn: '1'", 1, 6),
+    ("nwn: '1'\nmodule: m\n", r"unsupported format version nwn: '1'", 1, 7),  # inside the quotes
     ("module: m\n", r"missing 'nwn: 1' at the top of the document", 1, 1),
     ("nwn: 1\nmodule: m\ncircuit: x\n", r"declares exactly one of 'circuit: NAME', 'module: NAME'", 1, 1),
     ("nwn: 1\n", r"declares exactly one of", 1, 1),
@@ -236,7 +236,7 @@ def test_unreadable_file_names_the_file(tmp_path):
     ("params: [1]\nunits: []\n", r"'params' must be a mapping", 3, 1),
     ("units: [{name: a}, {name: a}]\n", r"unit 'a' is declared twice \(first at .*m\.yaml:3:16\)", 3, 27),
     ("units: [{init: 3}]\n", r"every unit needs a 'name'", 3, 9),
-    ("units: [{name: 'a b'}]\n", r"unit 'a b': field 'name': 'a b' is not a valid name", 3, 16),
+    ("units: [{name: 'a b'}]\n", r"unit 'a b': field 'name': 'a b' is not a valid name", 3, 17),
     ("units: [{name: step}]\n", r"'step' is a reserved word", 3, 16),
     ("units: [{name: a, kind: leaky2}]\n", r"unit 'a': field 'kind': Input should be", 3, 25),
     ("units: [{name: a, kind: population, size: 0, driver: 1}]\n", r"field 'size': Input should be greater", 3, 43),

@@ -3,9 +3,9 @@
 from __future__ import annotations
 
 import numpy as np
+from nwn_testing import assert_problem, compile_module, errors_of, make_circuit, simulate, write
 
 from nwn_dsl import compile_circuit
-from nwn_testing import assert_problem, compile_module, errors_of, make_circuit, simulate, write
 
 
 def test_instances_get_their_own_parameter_values(tmp_path):
@@ -76,7 +76,8 @@ def test_two_modules_with_their_own_instances(tmp_path):
     write(tmp_path, "other.yaml", "nwn: 1\nmodule: other\nparams: {w: 1}\nunits: [{name: y, init: w}]\n")
     path = make_circuit(tmp_path, "include: [other.yaml]\nunits: [{name: x}]\n", names=("A",))
     text = path.read_text() + "  - {module: other, names: [P, Q], params: {w: [5, 6]}}\n"
-    path.write_text(text.replace("instances:\n  module: m\n  names: [A]\n", "instances:\n  - {module: m, names: [A]}\n"))
+    path.write_text(text.replace("instances:\n  module: m\n  names: [A]\n",
+                                 "instances:\n  - {module: m, names: [A]}\n"))
     c = compile_circuit(path)
     assert c.names == ["A.x", "P.y", "Q.y"]
     assert c.init.tolist() == [0.0, 5.0, 6.0]
@@ -94,7 +95,7 @@ def test_templates_expand_units_and_synapses_with_index_expressions(tmp_path):
           - for: {i: 0..2}
             ring.{i} -> ring.{i+1}: 1 + i
           - for: {i: [1, 3]}
-            ring.{i} -| ring.{i-1}: 0.25
+            ring.3 -| ring.{i-1}: 0.25 * i
         """)
     assert c.names == [f"A.ring.{i}" for i in range(4)]
     assert c.unit_ref.tolist() == [221, 222, 223, 224]
@@ -103,8 +104,8 @@ def test_templates_expand_units_and_synapses_with_index_expressions(tmp_path):
     wi = np.zeros((4, 4))
     for i in range(3):
         we[i + 1, i] = 1 + i  # row = post, column = pre
-    for i in (1, 2, 3):
-        wi[i - 1, i] = 0.25
+    for i in (1, 2, 3):  # [1, 3] is the inclusive range 1..3
+        wi[i - 1, 3] = 0.25 * i
     assert c.we.toarray().tolist() == we.tolist()
     assert c.wi.toarray().tolist() == wi.tolist()
 

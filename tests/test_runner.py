@@ -267,3 +267,14 @@ def test_stored_run_is_current(compiled) -> None:
     assert set(stored.arrays) >= {"swing", "joint_pos", "motor_pos", "cmd_vel", "body_pos", "contact", "mn"}
     assert stored.manifest["schema"] == "nwn.run.manifest/1"
 
+
+
+def test_cli_video(tmp_path) -> None:
+    ffmpeg = pytest.importorskip("imageio_ffmpeg")
+    video = tmp_path / "walk.mp4"
+    proc = nwn("run", "--velocity", "30", "--duration", "1", "--physics-dt", "0.002", "--quiet",
+               "--video", str(video), "--out", str(tmp_path / "run"))
+    assert proc.returncode == 0, proc.stderr
+    reader = ffmpeg.read_frames(str(video))
+    meta = next(reader)
+    assert meta["size"] == (640, 360) and sum(1 for _ in reader) == 25

@@ -18,7 +18,7 @@ from simulate.runner import Schedule
 PHYSICS_DT = 0.002
 
 
-def walk(tmp_path_factory, velocity, duration: float, posture: str = "default"):
+def walk(tmp_path_factory, velocity, duration: float, posture: str = "start"):
     out = tmp_path_factory.mktemp("walk") / "run"
     config = ExperimentConfig(circuit=default_circuit(), velocity=Schedule.parse(velocity), duration=duration,
                               posture=posture, physics_dt=PHYSICS_DT)
@@ -28,7 +28,7 @@ def walk(tmp_path_factory, velocity, duration: float, posture: str = "default"):
 
 @pytest.fixture(scope="module")
 def fast(tmp_path_factory):
-    return walk(tmp_path_factory, 40, 30.0, posture="start")
+    return walk(tmp_path_factory, 40, 30.0)
 
 
 @pytest.fixture(scope="module")
@@ -37,13 +37,18 @@ def slow(tmp_path_factory):
 
 
 def test_stands_still_at_zero_velocity(tmp_path_factory) -> None:
+    """At 0 mV the robot stands; the one leg the start posture puts behind its PEP (FR) makes a
+    single slow swing to its AEP, nothing else steps and the body does not travel."""
     run, summary = walk(tmp_path_factory, 0, 10.0)
-    a = run.arrays
-    assert not a["swing"].any()
-    assert np.ptp(a["body_pos"][:, :2], axis=0).max() < 0.005
-    assert a["contact"][-100:].all()
-    assert a["body_pos"][-1, 2] > 0.15
-    assert "gait" not in summary
+    a, t = run.arrays, run.t
+    onsets = np.diff(a["swing"].astype(int), axis=0) == 1
+    assert not onsets[t[1:] > 1.0].any(), "no swing starts after the posture correction"
+    assert not a["swing"][t > 8.0].any()
+    assert np.abs(a["body_pos"][:, :2] - a["body_pos"][0, :2]).max() < 0.03
+    assert np.abs(a["body_rpy"]).max() < np.radians(5)
+    assert np.ptp(a["body_pos"][t > 8.0, :2], axis=0).max() < 0.002
+    assert a["contact"][t > 9.0].all()
+    assert summary["body"]["fell"] is False
 
 
 def test_fast_walk_is_a_tripod(fast) -> None:
@@ -60,6 +65,13 @@ def test_slow_walk_is_a_tetrapod(slow) -> None:
     assert run.arrays["body_pos"][-1, 0] - run.arrays["body_pos"][0, 0] > 0.5
 
 
+@pytest.mark.parametrize(("velocity", "duration", "gait"), [(50, 30.0, "tripod"), (10, 60.0, "pentapod")])
+def test_gait_at_the_ends_of_the_range(tmp_path_factory, velocity, duration, gait) -> None:
+    run, summary = walk(tmp_path_factory, velocity, duration)
+    assert summary["gait"]["gait_class"] == gait, summary["gait"]
+    assert summary["body"]["fell"] is False
+
+
 def test_faster_at_higher_velocity(fast, slow) -> None:
     assert fast[1]["body"]["mean_speed"] > 1.5 * slow[1]["body"]["mean_speed"]
     fast_period = np.mean([leg["period_mean"] for leg in fast[1]["gait"]["legs"].values()])
@@ -68,16 +80,19 @@ def test_faster_at_higher_velocity(fast, slow) -> None:
 
 
 def test_start_and_stop(tmp_path_factory) -> None:
-    start, stop, end = 2.0, 20.0, 30.0
+    """0 → 30 mV at 2 s → 0 at 17 s: it walks in between; after the stop, swings finish, all six
+    feet end on the ground and the body comes to rest."""
+    start, stop, end = 2.0, 17.0, 30.0
     run, _ = walk(tmp_path_factory, [(0, 0), (start, 30), (stop, 0)], end)
     a, t = run.arrays, run.t
     swing, x = a["swing"], a["body_pos"][:, 0]
-    assert not swing[t <= start].any()
+    onsets = np.diff(swing.astype(int), axis=0) == 1
+    assert not onsets[(t[1:] > 1.0) & (t[1:] <= start)].any(), "standing until the start"
     assert swing[(t > start) & (t < stop)].any(axis=0).all(), "every leg steps while walking"
     assert x[np.searchsorted(t, stop)] - x[np.searchsorted(t, start)] > 0.5
     settled = t > end - 3.0
     assert not swing[settled].any(), "legs in swing finish their swing"
-    assert a["contact"][settled].all(), "all six legs end on the ground"
-    assert np.ptp(x[settled]) < 0.005
+    assert a["contact"][t > end - 1.0].all(), "all six legs end on the ground"
+    assert np.ptp(x[settled]) < 0.002
     summary = analyze(run.path, t_start=start, quiet=True)
     assert summary["body"]["fell"] is False
