@@ -59,7 +59,8 @@ def format_table(summary: dict[str, Any]) -> str:
     gait = summary.get("gait")
     if gait:
         lines.append(
-            f"gait {gait['gait_class']}  3L1 {_num(gait['lag_3L1'].get('mean'))} s  "
+            f"gait {gait['gait_class']} (by legs on the ground: {gait.get('ground_class', '-')})  "
+            f"3L1 {_num(gait['lag_3L1'].get('mean'))} s  "
             f"phase rel. {gait['reference_leg']}"
         )
         lines.append(f"{'leg':<4}{'steps':>6}{'period s':>10}{'duty':>7}{'phase':>7}")

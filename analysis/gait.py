@@ -253,6 +253,24 @@ def classify_gait(
     return GaitClass("other", evidence)
 
 
+def ground_class(swing: np.ndarray, tolerances: GaitTolerances = DEFAULT_GAIT_TOLERANCES) -> str:
+    """The traditional class by legs on the ground alone (no coordination test).
+
+    ``pentapod`` when at most one leg swings (five on the ground), ``tetrapod`` at most two,
+    ``tripod`` at most three, each allowing ``max_outside_fraction`` of the time outside;
+    ``other`` otherwise or when a leg makes fewer than ``min_steps`` steps.
+    """
+    swing = np.asarray(swing, dtype=bool)
+    steps = [rising_edges(swing[:, i]).size for i in range(swing.shape[1])]
+    if not steps or min(steps) < tolerances.min_steps:
+        return "other"
+    counts = swing.sum(axis=1)
+    for name, limit in (("pentapod", 1), ("tetrapod", 2), ("tripod", 3)):
+        if np.mean(counts > limit) <= tolerances.max_outside_fraction:
+            return name
+    return "other"
+
+
 def pair_phases(
     onsets: Sequence[np.ndarray],
     legs: Sequence[str],
@@ -310,6 +328,7 @@ def gait_metrics(
         "legs": {leg: leg_steps(swing[:, i], t, leg).to_dict() for i, leg in enumerate(legs)},
         "swing_count_fractions": swing_count_fractions(swing).tolist(),
         "gait_class": gait.name,
+        "ground_class": ground_class(swing, tolerances),
         "gait_evidence": gait.evidence,
         "tolerances": asdict(tolerances),
         "reference_leg": reference,

@@ -211,8 +211,8 @@ def merge_circuit_part(circuit: RawCircuit, data: dict, doc: LocatedDocument, pr
 def load_raw_circuit(path: str | Path) -> RawCircuit:
     """Read a top-level circuit file and everything it includes."""
     path = Path(path)
-    root_dir = find_root(path)
     doc, kind = read_document(path)
+    root_dir = find_root(path)
     if kind != "circuit":
         raise CircuitError(f"{display_path(path)} is a {kind} document; give the circuit file "
                            "(the one with 'circuit: NAME')", doc.locate((kind,)))

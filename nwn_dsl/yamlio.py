@@ -100,7 +100,7 @@ def load_yaml(path: str | Path) -> LocatedDocument:
         text = path.read_text(encoding="utf-8")
     except FileNotFoundError:
         raise CircuitError(f"file not found: {file}", Location(file)) from None
-    except (OSError, UnicodeDecodeError) as exc:
+    except (OSError, UnicodeDecodeError, ValueError) as exc:
         raise CircuitError(f"cannot read file: {exc}", Location(file)) from None
     return parse_yaml(text, file)
 

@@ -457,3 +457,17 @@ def test_arbitrary_swing_is_well_formed(swing: np.ndarray) -> None:
         assert np.isnan(duty) or 0.0 <= duty <= 1.0
     for value in {**g["contralateral_phase"], **g["ipsilateral_phase"]}.values():
         assert np.isnan(value) or 0.0 <= value < 1.0
+
+
+def test_ground_class_counts_only_legs_in_swing():
+    """Four groups a quarter period apart: at most two legs swing, so 'tetrapod' by the ground."""
+    from analysis import ground_class
+
+    t = np.arange(0, 40, 0.01)
+    phase_of = {"FR": 0.0, "ML": 0.0, "FL": 0.25, "HR": 0.5, "MR": 0.75, "HL": 0.75}
+    legs = ["FL", "FR", "ML", "MR", "HL", "HR"]
+    swing = np.stack([((t / 4.0 - phase_of[leg]) % 1.0) < 0.2 for leg in legs], axis=1)
+    assert ground_class(swing) == "tetrapod"
+    assert ground_class(swing[:, :1].repeat(6, axis=1)) == "other"
+    wave = np.stack([((t / 6.0 - k / 6) % 1.0) < 1 / 6 - 0.01 for k in range(6)], axis=1)
+    assert ground_class(wave) == "pentapod"

@@ -6,9 +6,9 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from nwn_testing import assert_bitwise_equal, compile_module, run_fast, run_naive, write_rich
 
 from nwn_dsl import compile_circuit
-from nwn_testing import assert_bitwise_equal, compile_module, run_fast, run_naive, write_rich
 from simulate import Engine
 from simulate.naive import NaiveEngine
 

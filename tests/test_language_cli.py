@@ -9,9 +9,9 @@ import sys
 from pathlib import Path
 
 import pytest
+from nwn_testing import make_circuit, write, write_rich
 
 from nwn_dsl import compile_circuit
-from nwn_testing import make_circuit, write, write_rich
 
 REPO = Path(__file__).resolve().parents[1]
 HEXAPOD = REPO / "circuits" / "neurowalknet" / "hexapod.yaml"

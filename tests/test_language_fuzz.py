@@ -201,8 +201,8 @@ def test_mutated_documents_fail_only_with_located_circuit_errors(workdir, texts,
     _check(workdir, texts, with_overlay)
 
 
-YAML_ALPHABET = st.sampled_from(list("abcnw1: -[]{},'\"\n\t#&*!|>?%@`\\<=.") + ["\x00", "\x1d", "é", "\ufeff", "nwn: 1\n",
-                                                                                "!!python/object ", "<<: "])
+YAML_ALPHABET = st.sampled_from(list("abcnw1: -[]{},'\"\n\t#&*!|>?%@`\\<=.")
+                                + ["\x00", "\x1d", "é", "\ufeff", "nwn: 1\n", "!!python/object ", "<<: "])
 
 
 @settings(max_examples=1000, deadline=None)

@@ -329,3 +329,19 @@ def test_set_of_an_unknown_global_param(tmp_path):
     path = make_circuit(tmp_path, "units: [{name: a}]\n", circuit="params: {gain: 2}\n")
     with pytest.raises(CircuitError, match=r"--set gainn: no global param 'gainn' \(did you mean 'gain'\?\)"):
         load_circuit(path, params={"gainn": 1.0})
+
+
+def test_non_string_names_in_a_mapping_do_not_break_suggestions(tmp_path):
+    err = errors_of(make_circuit(tmp_path, "params: {1: 2}\nunits:\n  - {name: a, iapp: b}\n"))
+    assert_problem(err, r"'1' is not a valid name", "m.yaml", 3)
+    assert_problem(err, r"unit 'a' iapp: unknown name 'b'", "m.yaml", 5, 21)
+
+
+def test_include_path_with_a_null_byte(tmp_path):
+    err = errors_of(make_circuit(tmp_path, 'include: ["a\\0b"]\nunits: [{name: a}]\n'))
+    assert_problem(err, r"include 'a\\x00b' is not a usable file path", "m.yaml", 3, 12)
+
+
+def test_recordings_module_must_be_a_name(tmp_path):
+    err = errors_of(make_circuit(tmp_path, "units: [{name: a}]\n", circuit="recordings: {module: [m], x: a}\n"))
+    assert_problem(err, r"recordings: 'module' is a module name", "c.yaml", 8)
