@@ -274,9 +274,33 @@ def parse(text: str | float | int) -> Node:
         raise ExpressionError(f"expected an expression, got {type(text).__name__}", 0)
     node = _CACHE.get(text)
     if node is None:
-        node = _Parser(text).parse()
+        try:
+            node = _Parser(text).parse()
+        except RecursionError:
+            raise ExpressionError("the expression is nested too deeply", 0) from None
+        depth = _depth(node)
+        if depth > MAX_DEPTH:
+            raise ExpressionError(f"the expression is nested too deeply ({depth} levels, at most {MAX_DEPTH})", 0)
         _CACHE[text] = node
     return node
+
+
+MAX_DEPTH = 200  # every later pass over an expression recurses once per level
+
+
+def _depth(node: Node) -> int:
+    """Depth of the tree, without recursion."""
+    deepest, stack = 0, [(node, 1)]
+    while stack:
+        n, d = stack.pop()
+        deepest = max(deepest, d)
+        if isinstance(n, Unary):
+            stack.append((n.operand, d + 1))
+        elif isinstance(n, Binary):
+            stack += [(n.left, d + 1), (n.right, d + 1)]
+        elif isinstance(n, Call):
+            stack += [(a, d + 1) for a in n.args]
+    return deepest
 
 
 # ----------------------------------------------------------------------------- utilities

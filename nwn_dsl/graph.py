@@ -75,6 +75,8 @@ class _Resolver:
         try:
             node = ex.fold(node, self._param_value)
         except ex.ExpressionError as exc:
+            if loc is not None and loc.line:
+                loc = Location(loc.file, loc.line, loc.column + exc.offset)
             raise CircuitError(f"{what} (instance {self.instance or 'global'}): {exc}", loc) from None
         return ex.substitute(node, self._rename)
 

@@ -136,6 +136,9 @@ _NAME_FIELDS = {"name", "twin_of", "sensor", "source", "target", "command", "gro
                 "sign", "phase", "relation", "from", "to"}
 
 
+MAX_TEMPLATE_ENTRIES = 100_000  # per 'for' entry: a guard against typos such as 0..1000000000
+
+
 def _parse_range(spec: Any, location: Location) -> list[int]:
     if isinstance(spec, list) and len(spec) == 2 and all(isinstance(x, int) and not isinstance(x, bool) for x in spec):
         lo, hi = spec
@@ -145,6 +148,8 @@ def _parse_range(spec: Any, location: Location) -> list[int]:
         raise CircuitError(f"a 'for' range is 'LO..HI' or [LO, HI] with integers, got {spec!r}", location)
     if hi < lo:
         raise CircuitError(f"empty 'for' range {spec!r}", location)
+    if hi - lo + 1 > MAX_TEMPLATE_ENTRIES:
+        raise CircuitError(f"'for' range {spec!r} has {hi - lo + 1} values (at most {MAX_TEMPLATE_ENTRIES})", location)
     return list(range(lo, hi + 1))
 
 
@@ -207,6 +212,9 @@ def expand_templates(entries: list, source: Source) -> list[tuple[Any, Source]]:
             if not isinstance(var, str) or not re.fullmatch(r"[A-Za-z_][A-Za-z0-9_]*", var):
                 raise CircuitError(f"template index name {var!r} must be a simple identifier", loc)
         ranges = [_parse_range(spec[var], loc) for var in spec]
+        if len(ranges) > 1 and sum(1 for _ in itertools.islice(itertools.product(*ranges),
+                                                             MAX_TEMPLATE_ENTRIES + 1)) > MAX_TEMPLATE_ENTRIES:
+            raise CircuitError(f"'for' expands to more than {MAX_TEMPLATE_ENTRIES} entries", loc)
         body = {k: v for k, v in entry.items() if k != "for"}
         for combo in itertools.product(*ranges):
             env = dict(zip(spec, combo))

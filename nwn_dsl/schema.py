@@ -36,7 +36,7 @@ class UnitSpec(_Strict):
     iapp: Expr | None = None
     clamp: Expr | None = None
     bandpass: Bandpass | None = None
-    size: StrictInt | None = Field(default=None, ge=1)
+    size: StrictInt | None = Field(default=None, ge=1, le=100_000)
     driver: Expr | None = None
     sensor: StrictStr | None = None
     twin_of: StrictStr | None = None

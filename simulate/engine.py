@@ -88,6 +88,7 @@ class Engine:
         clip_early = dynamic & ~late
         clip_early[circuit.bandpass_units] = False
         self._circuit_arrays = (
+            dynamic,
             np.where(dynamic, circuit.cm, np.inf),
             np.where(dynamic, rng[0], -np.inf).astype(np.float64),
             np.where(clip_early, np.minimum(circuit.vmax, rng[1]), np.where(dynamic, circuit.vmax, np.inf)),

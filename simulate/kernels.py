@@ -185,15 +185,18 @@ def execute(ctx, start, stop, v, step):
 
 @nb.njit(**_JIT)
 def _membrane(v, vnext, iapp, seb, sib, we_ptr, we_idx, we_val, wi_ptr, wi_idx, wi_val, dyn_ptr, dyn_order,
-              dyn_pre, dyn_exc, wdyn, cm_u, floor_u, vmax_u, olo, ohi, cap, n_units, nb_):
+              dyn_pre, dyn_exc, wdyn, dynamic_u, cm_u, floor_u, vmax_u, olo, ohi, cap, n_units, nb_):
     """Synaptic sums and membrane update of every unit, from ``v`` into ``vnext``.
 
     Each row sums its static synapses in stored (column) order, then its modulated ones,
     over presynaptic outputs clipped to the output range; the two sums are capped
-    separately. Units without dynamics have an infinite membrane constant and copy over.
+    separately. Units without dynamics (inputs, constants) are copied unchanged.
     """
     if nb_ == 1:
         for i in range(n_units):
+            if not dynamic_u[i]:
+                vnext[i] = v[i]
+                continue
             e_sum = 0.0
             for k in range(we_ptr[i], we_ptr[i + 1]):
                 x = v[we_idx[k]]
@@ -221,6 +224,10 @@ def _membrane(v, vnext, iapp, seb, sib, we_ptr, we_idx, we_val, wi_ptr, wi_idx, 
             vnext[i] = vmax_u[i] if vmax_u[i] < x else x
         return
     for i in range(n_units):
+        if not dynamic_u[i]:
+            for b in range(i * nb_, (i + 1) * nb_):
+                vnext[b] = v[b]
+            continue
         for b in range(nb_):
             seb[b] = 0.0
             sib[b] = 0.0
@@ -284,9 +291,9 @@ def run_ticks(n_ticks, step, cur, state, circuit, program, io):
     """Advance ``n_ticks`` control ticks; return ``(step count, current buffer)``.
 
     state   = (vbuf[2, units*B], iapp, bp_aux, bp_out, wdyn, wscale, acc, seb[B], sib[B], regs)
-    circuit = (cm_u, floor_u, vmax_u, lo_u, hi_u, late_clip, early_bp, limits, we_ptr, we_idx, we_val, wi_ptr, wi_idx,
-               wi_val, dyn_ptr, dyn_order, dyn_pre, dyn_exc, bp_idx, bp_rise, bp_fall, inj_src, inj_tgt, inj_gain,
-               reset_idx, steps_per_tick, dt, batch)
+    circuit = (dynamic_u, cm_u, floor_u, vmax_u, lo_u, hi_u, late_clip, early_bp, limits,
+               we_ptr, we_idx, we_val, wi_ptr, wi_idx, wi_val, dyn_ptr, dyn_order, dyn_pre, dyn_exc,
+               bp_idx, bp_rise, bp_fall, inj_src, inj_tgt, inj_gain, reset_idx, steps_per_tick, dt, batch)
     program = (code, idx, consts, bounds, rs, scratch)   bounds: phase starts plus the end; rs: register
               stride; scratch: first of the three operand rows
     io      = (input_idx, inputs, set_inputs, outputs, rec_step_idx, rec_step, rec_tick_idx, rec_tick)
@@ -302,9 +309,9 @@ def run_ticks(n_ticks, step, cur, state, circuit, program, io):
     is the same as clipping every unit after the before_clip phase.
     """
     vbuf, iapp, aux, bout, wdyn, wscale, acc, seb, sib, regs = state
-    (cm_u, floor_u, vmax_u, lo_u, hi_u, late_clip, early_bp, limits, we_ptr, we_idx, we_val, wi_ptr, wi_idx, wi_val,
-     dyn_ptr, dyn_order, dyn_pre, dyn_exc, bp_idx, bp_rise, bp_fall, inj_src, inj_tgt, inj_gain, reset_idx, spt,
-     dt, nb_) = circuit
+    (dynamic_u, cm_u, floor_u, vmax_u, lo_u, hi_u, late_clip, early_bp, limits,
+     we_ptr, we_idx, we_val, wi_ptr, wi_idx, wi_val, dyn_ptr, dyn_order, dyn_pre, dyn_exc,
+     bp_idx, bp_rise, bp_fall, inj_src, inj_tgt, inj_gain, reset_idx, spt, dt, nb_) = circuit
     code, idx, consts, bounds, rs, scratch = program
     input_idx, inputs, set_inputs, outputs, rec_step_idx, rec_step, rec_tick_idx, rec_tick = io
     olo, ohi, cap = limits[0], limits[1], limits[2]
@@ -330,7 +337,7 @@ def run_ticks(n_ticks, step, cur, state, circuit, program, io):
             cur = 1 - cur
             vn = vbuf[cur]
             _membrane(v, vn, iapp, seb, sib, we_ptr, we_idx, we_val, wi_ptr, wi_idx, wi_val, dyn_ptr, dyn_order,
-                      dyn_pre, dyn_exc, wdyn, cm_u, floor_u, vmax_u, olo, ohi, cap, n_units, nb_)
+                      dyn_pre, dyn_exc, wdyn, dynamic_u, cm_u, floor_u, vmax_u, olo, ohi, cap, n_units, nb_)
             v = vn
             for m in range(bp_idx.shape[0]):
                 i = bp_idx[m] * nb_

@@ -1,8 +1,8 @@
 """A deliberately plain implementation of the step semantics, for checking and comparison.
 
 :class:`NaiveEngine` reads the flattened graph's statements and evaluates their
-expressions with numpy, one statement and one instance at a time, with dense weight
-matrices. It is slow and obviously correct by inspection; the fast
+expressions with numpy, one statement and one instance at a time, and sums each unit's
+synapses in a plain Python loop. It is slow and obviously correct by inspection; the fast
 :class:`~simulate.engine.Engine` must give bit-identical results (tests and
 ``nwn bench`` check this).
 """
@@ -25,8 +25,17 @@ _PHASES_BY_PROGRAM = {
 }
 
 
+def _at_least(x, lo):
+    """``lo if lo > x else x`` element-wise: the comparison the kernels and ``clip()`` use."""
+    return np.where(lo > x, lo, x)
+
+
+def _at_most(x, hi):
+    return np.where(hi < x, hi, x)
+
+
 class NaiveEngine:
-    """Single-copy reference engine with dense matrices and interpreted statements."""
+    """Single-copy reference engine: interpreted statements, plain row-by-row sums."""
 
     def __init__(self, circuit: CompiledCircuit):
         self.c = circuit
@@ -37,8 +46,6 @@ class NaiveEngine:
         for name, attrs in g.nodes(data=True):
             if attrs.get("twin_of"):
                 self.twins.setdefault(self.index[attrs["twin_of"]], []).append(self.index[name])
-        self.we = circuit.we.toarray()
-        self.wi = circuit.wi.toarray()
         dyn = circuit.dynamics
         self.range = dyn.get("range") or (-np.inf, np.inf)
         self.out_range = dyn.get("output_range") or (-np.inf, np.inf)
@@ -85,7 +92,7 @@ class NaiveEngine:
 
     def _run(self, phases: tuple[str, ...], scale: dict) -> None:
         for s in self.statements:
-            if s.phase not in phases:
+            if s.phase not in phases or s.phase == "population":
                 continue
             if s.when is not None and self._eval(s.when) == 0.0:
                 continue
@@ -99,16 +106,37 @@ class NaiveEngine:
                 elif a.kind == "acc":
                     self.acc[self.output_index[a.target]] += value
 
+    def _population_codes(self) -> None:
+        """Each population's driver is read once, before any of its elements is written."""
+        groups: dict[tuple, list[tuple[str, float]]] = {}
+        for s in self.statements:
+            if s.phase == "population":
+                a = s.actions[0]
+                groups.setdefault((s.group, s.instance), []).append((a.target, self._eval(a.value)))
+        for writes in groups.values():
+            for target, value in writes:
+                self._write("set", target, value)
+
+    def _sums(self, w, g: np.ndarray) -> np.ndarray:
+        """Row by row over the stored synapses, in column order, from 0 (as the docs define)."""
+        out = np.zeros(len(g))
+        for i in range(len(g)):
+            total = 0.0
+            for k in range(w.indptr[i], w.indptr[i + 1]):
+                total += w.data[k] * g[w.indices[k]]
+            out[i] = total
+        return out
+
     # -- one step --------------------------------------------------------------------------------
     def step(self) -> None:
         self.step_count += 1
         scale: dict = {}
         self._run(_PHASES_BY_PROGRAM["pre"], scale)
+        self._population_codes()
         lo_g, hi_g = self.out_range
-        g = np.minimum(np.maximum(self.v, lo_g), hi_g)
-        # A running sum in column order (not BLAS): the order of a sum is part of the result.
-        se = np.cumsum(self.we * g, axis=1)[:, -1] if len(g) else np.zeros(0)
-        si = np.cumsum(self.wi * g, axis=1)[:, -1] if len(g) else np.zeros(0)
+        g = _at_most(_at_least(self.v, lo_g), hi_g)
+        se = self._sums(self.c.we, g)
+        si = self._sums(self.c.wi, g)
         for pre, post, d in self.dyn_edges:
             instance = self.c.graph.nodes[post]["instance"]
             w = self._eval(d["weight_expr"]) if d["modulated"] else d["weight"]
@@ -117,11 +145,11 @@ class NaiveEngine:
                 se[self.index[post]] += w * g[self.index[pre]]
             else:
                 si[self.index[post]] += w * g[self.index[pre]]
-        e = np.minimum(se, self.cap)
-        inh = np.minimum(si, self.cap)
-        new = self.v + (((-self.v) + (e + (-inh))) + self.iapp) / self.c.cm
-        new = np.maximum(new, self.range[0])
-        new = np.minimum(new, self.c.vmax)
+        e = _at_most(se, self.cap)
+        inh = _at_most(si, self.cap)
+        with np.errstate(all="ignore"):
+            new = self.v + (((-self.v) + (e + (-inh))) + self.iapp) / self.c.cm
+        new = _at_most(_at_least(new, self.range[0]), self.c.vmax)
         for m, i in enumerate(self.c.bandpass_units):
             a_prev = self.aux[i]
             a_new = a_prev + self.out[i]
@@ -131,7 +159,7 @@ class NaiveEngine:
             new[i] = y if y > 0.0 else 0.0
         self.v = np.where(self.dynamic, new, self.v)
         self._run(_PHASES_BY_PROGRAM["before_clip"], scale)
-        self.v = np.where(self.dynamic, np.minimum(np.maximum(self.v, self.range[0]), self.range[1]), self.v)
+        self.v = np.where(self.dynamic, _at_most(_at_least(self.v, self.range[0]), self.range[1]), self.v)
         self._run(_PHASES_BY_PROGRAM["after_clip"], scale)
         self._run(_PHASES_BY_PROGRAM["outputs"], scale)
         self._run(_PHASES_BY_PROGRAM["post"], scale)

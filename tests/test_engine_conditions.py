@@ -335,3 +335,18 @@ def test_outputs_accumulate_over_the_steps_of_a_tick_and_respect_when(tmp_path):
     assert c.output_names == ["A.o", "A.gated"]
     assert c.output_commands == ["A.vel", None]
     assert out.tolist() == [[2.0 * (1 + 2 + 3), 2.0], [2.0 * (4 + 5 + 6), 3.0]]
+
+
+def test_outputs_see_after_clip_writes_but_not_post_writes(tmp_path):
+    from nwn_testing import outputs_of
+
+    c = compile_module(tmp_path, """
+        units:
+          - {name: x, kind: input}
+        conditions:
+          - {name: early, phase: after_clip, set: {x: 5}}
+          - {name: late, phase: post, set: {x: 100}}
+        outputs:
+          - {name: o, expr: x}
+        """, dynamics="{steps_per_tick: 2}")
+    assert outputs_of(c, 2).tolist() == [[10.0], [10.0]]

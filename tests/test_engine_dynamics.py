@@ -302,3 +302,55 @@ def test_step_and_t_builtins_count_from_one(tmp_path, steps_per_tick):
     n = 2 * steps_per_tick
     assert traj["A.s"].tolist() == [float(k) for k in range(1, n + 1)]
     assert traj["A.tt"].tolist() == [k * 0.002 * 1000 for k in range(1, n + 1)]
+
+
+def test_input_and_constant_units_keep_infinite_values(tmp_path):
+    c = compile_module(tmp_path, """
+        units:
+          - {name: k, kind: constant, init: .inf}
+          - {name: i, kind: input, init: -.inf}
+        """)
+    traj = simulate(c, 2)
+    assert traj["A.k"].tolist() == [np.inf, np.inf]
+    assert traj["A.i"].tolist() == [-np.inf, -np.inf]
+
+
+def test_an_infinite_unit_does_not_reach_units_it_has_no_synapse_to(tmp_path):
+    c = compile_module(tmp_path, """
+        units:
+          - {name: big, kind: input, init: .inf}
+          - {name: a, kind: constant, init: 1}
+          - {name: y}
+        synapses:
+          a -> y: 1
+        """)
+    assert simulate(c, 2)["A.y"].tolist() == [1.0, 1.0]
+
+
+def test_the_range_clip_treats_a_signed_zero_like_the_clip_function(tmp_path):
+    # clip(x, lo, hi) in expressions keeps x when lo > x is false (so -0.0 stays -0.0); the range clip
+    # of the engines must do the same, or the engines disagree in the sign of zero (visible as 1 / x).
+    c = compile_module(tmp_path, """
+        units:
+          - {name: x}
+          - {name: seen, kind: input}
+          - {name: expected, kind: input}
+          - {name: negz, kind: input}
+        conditions:
+          - {name: negative_zero, phase: before_clip, set: {x: -(0)}}
+          - {name: look, phase: after_clip, set: {seen: 1 / x, negz: -(0), expected: '1 / clip(negz, 0, 50)'}}
+        """, dynamics="{range: [0, 50]}")
+    traj = simulate(c, 1)
+    assert traj["A.seen"][0] == traj["A.expected"][0]
+
+
+def test_a_population_driver_reading_its_own_code_is_evaluated_once(tmp_path):
+    # "unit i is set to 1 if i < driver": one driver value for the whole code, taken before the code is set
+    c = compile_module(tmp_path, """
+        units:
+          - {name: code, kind: population, size: 3, driver: code.0 + code.1, init: 5, cm: 2}
+        """)
+    traj = simulate(c, 1)
+    # driver = 5 + 5 = 10 before the code is written: code = [1, 1, 1], then the leak halves it
+    # (re-evaluating the driver per element after writing code.0 = 1 would give code.2 = (2 < 1 + 1) = 0)
+    assert [traj[f"A.code.{i}"][0] for i in range(3)] == [0.5, 0.5, 0.5]

@@ -37,6 +37,8 @@ CASES = {
     "not a < b": 0.0,
     "not a": 0.0,
     "not not a": 1.0,
+    "not (a - b)": 0.0,  # a negative number is true
+    "where(a - b, 1, 2)": 1.0,
     "a or b and 0": 1.0,
     "(a or b) and 0": 0.0,
     "0 and b or c": 1.0,
@@ -249,3 +251,23 @@ def test_aliases_are_substituted_at_the_point_of_use(tmp_path):
     traj = simulate(c, 1)
     assert traj["A.x"][0] == 7.0
     assert traj["A.y"][0] == 15.0  # evaluated again with the new x
+
+
+def test_division_by_a_per_instance_zero_names_the_instance(tmp_path):
+    err = errors_of(make_circuit(tmp_path, "params: {k: 1}\nunits:\n  - {name: x, iapp: 1 / k}\n", names=("A", "B"),
+                                 instance_params="{k: [2, 0]}"))
+    assert len(err.problems) == 1
+    assert_problem(err, r"unit 'x' iapp \(instance B\): division by zero", "m.yaml", 5)
+
+
+@pytest.mark.parametrize("text", ["(" * 3000 + "1" + ")" * 3000, " + ".join(["x"] * 3000), "-" * 3000 + "1",
+                                  "not " * 3000 + "x"])
+def test_deeply_nested_expressions_are_syntax_errors_not_crashes(text):
+    with pytest.raises(ex.ExpressionError, match="nested too deeply"):
+        ex.parse(text)
+
+
+def test_a_long_but_shallow_expression_is_fine(tmp_path):
+    c = compile_module(tmp_path, "units:\n  - {name: x, kind: input, init: 1}\n  - {name: y, iapp: '"
+                       + " + ".join(["x"] * 150) + "'}\n")
+    assert simulate(c, 1)["A.y"][0] == 150.0

@@ -345,3 +345,18 @@ def test_include_path_with_a_null_byte(tmp_path):
 def test_recordings_module_must_be_a_name(tmp_path):
     err = errors_of(make_circuit(tmp_path, "units: [{name: a}]\n", circuit="recordings: {module: [m], x: a}\n"))
     assert_problem(err, r"recordings: 'module' is a module name", "c.yaml", 8)
+
+
+@pytest.mark.parametrize("body, message", [
+    ("units:\n  - {for: {i: 0..1000000000}, name: 'u{i}'}\n", r"'for' range '0\.\.1000000000' has 1000000001 values"),
+    ("units:\n  - {for: {i: 0..999, j: 0..999}, name: 'u{i}.{j}'}\n", r"'for' expands to more than 100000 entries"),
+    ("units:\n  - {name: code, kind: population, size: 1000000000, driver: 1}\n",
+     r"field 'size': Input should be less than or equal to 100000"),
+])
+def test_huge_expansions_are_rejected_quickly(tmp_path, body, message):
+    import time
+
+    start = time.perf_counter()
+    err = errors_of(make_circuit(tmp_path, body))
+    assert time.perf_counter() - start < 5
+    assert_problem(err, message, "m.yaml", 4)
