@@ -14,7 +14,7 @@ import numpy as np
 from matplotlib.figure import Figure
 
 from .atomic import atomic_write
-from .deafferented import DEFAULT_THRESHOLD
+from .deafferented import DEFAULT_THRESHOLD, activity
 from .events import all_intervals
 from .run_dir import Run
 
@@ -101,7 +101,7 @@ def motor_bursts(
     mn = run.get("mn")
     if mn is None:
         raise ValueError(f"{run.path}: run has no 'mn' array to plot")
-    active = mn[:, :, run.channel_index(channel)] > threshold
+    active = activity(mn, threshold)[:, :, run.channel_index(channel)]
     fig = bar_figure(
         run.t, active, run.legs, f"{channel} motor neurons active (black)", t_range, t_mark
     )

@@ -23,6 +23,7 @@ from typing import Any
 
 import numpy as np
 
+from analysis.summary import jsonable
 from nwn_dsl.errors import CircuitError, Location
 
 MANIFEST_NAME = "manifest.json"
@@ -84,7 +85,7 @@ def write_run_dir(out: str | Path, manifest: dict[str, Any], trace: dict[str, np
     old = target.parent / f".{target.name}.old-{tag}"
     try:
         tmp.mkdir()
-        (tmp / MANIFEST_NAME).write_text(json.dumps(_jsonable(manifest), indent=2, allow_nan=False) + "\n",
+        (tmp / MANIFEST_NAME).write_text(json.dumps(jsonable(manifest), indent=2, allow_nan=False) + "\n",
                                          encoding="utf-8")
         write_npz(tmp / TRACE_NAME, trace)
         if analyze is not None:
@@ -116,19 +117,3 @@ def command_line() -> list[str]:
     return [Path(sys.argv[0]).name, *sys.argv[1:]]
 
 
-def _jsonable(obj: Any) -> Any:
-    if isinstance(obj, dict):
-        return {str(k): _jsonable(v) for k, v in obj.items()}
-    if isinstance(obj, (list, tuple)):
-        return [_jsonable(v) for v in obj]
-    if isinstance(obj, np.ndarray):
-        return _jsonable(obj.tolist())
-    if isinstance(obj, (bool, np.bool_)):
-        return bool(obj)
-    if isinstance(obj, (int, np.integer)):
-        return int(obj)
-    if isinstance(obj, (float, np.floating)):
-        return float(obj) if np.isfinite(obj) else None
-    if isinstance(obj, Path):
-        return str(obj)
-    return obj

@@ -33,7 +33,7 @@ from analysis.events import cycle_phases, rising_edges
 from analysis.window import analysis_window
 from nwn_dsl import compile_circuit
 from simulate.bodies.frozen import FrozenBody
-from simulate.bodies.hector import SENSOR_KINDS
+from simulate.bodies.protocol import SENSOR_KINDS
 from simulate.runner import run_circuit
 
 REPO = Path(__file__).resolve().parents[1]

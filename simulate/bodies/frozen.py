@@ -8,16 +8,14 @@ run in one compiled engine call.
 from __future__ import annotations
 
 from pathlib import Path
-from types import TracebackType
-from typing import Self
 
 import numpy as np
 
 from simulate.bodies.description import load_body_description
-from simulate.bodies.hector import COMMAND_KIND, SENSOR_KINDS
+from simulate.bodies.protocol import SENSOR_KINDS, ClosesOnExit, joint_channel_names
 
 
-class FrozenBody:
+class FrozenBody(ClosesOnExit):
     """Joints fixed at a posture of a body description; commands are accepted and ignored.
 
     Sensors have the names and order of :class:`~simulate.bodies.hector.PyBulletHector`
@@ -38,8 +36,7 @@ class FrozenBody:
         legs = self.description.legs
         self.leg_names = tuple(legs)
         channels = [(name, joint) for name, leg in legs.items() for joint in leg.joints]
-        self.sensor_names = tuple(f"{leg}.{joint}.{kind}" for leg, joint in channels for kind in SENSOR_KINDS)
-        self.command_names = tuple(f"{leg}.{joint}.{COMMAND_KIND}" for leg, joint in channels)
+        self.sensor_names, self.command_names = joint_channel_names(channels)
         angles = np.array([legs[leg].joints[joint].angle[posture] for leg, joint in channels])
         self._angles = angles.reshape(len(self.leg_names), -1)
         per_kind = {"motor_angle": angles, "joint_angle": angles, "speed": np.zeros_like(angles)}
@@ -80,13 +77,3 @@ class FrozenBody:
             "foot_force": np.zeros(n),
             "contact": np.zeros(n, dtype=bool),
         }
-
-    def close(self) -> None:
-        """Nothing to release."""
-
-    def __enter__(self) -> Self:
-        return self
-
-    def __exit__(self, exc_type: type[BaseException] | None, exc: BaseException | None,
-                 tb: TracebackType | None) -> None:
-        self.close()

@@ -8,21 +8,17 @@ posture angle + PyBullet joint position.
 from __future__ import annotations
 
 from pathlib import Path
-from types import TracebackType
-from typing import Self
 
 import numpy as np
 import pybullet as p
 
 from simulate.bodies.actuator import SeriesElasticDrives
 from simulate.bodies.description import BodyDescription, load_body_description
+from simulate.bodies.protocol import ClosesOnExit, joint_channel_names
 from simulate.bodies.urdf import BuiltBody, build_ground, build_multibody
 
-SENSOR_KINDS = ("motor_angle", "joint_angle", "speed")
-COMMAND_KIND = "velocity"
 
-
-class PyBulletHector:
+class PyBulletHector(ClosesOnExit):
     """A :class:`~simulate.bodies.protocol.Body` simulated with PyBullet.
 
     Sensors, per leg and joint in description order: ``"{leg}.{joint}.motor_angle"``
@@ -56,8 +52,7 @@ class PyBulletHector:
         self.leg_names = tuple(legs)
         self.joints_per_leg = tuple(tuple(leg.joints) for leg in legs.values())
         channels = [(leg, joint) for leg, joints in zip(self.leg_names, self.joints_per_leg) for joint in joints]
-        self.sensor_names = tuple(f"{leg}.{joint}.{kind}" for leg, joint in channels for kind in SENSOR_KINDS)
-        self.command_names = tuple(f"{leg}.{joint}.{COMMAND_KIND}" for leg, joint in channels)
+        self.sensor_names, self.command_names = joint_channel_names(channels)
         self.n_joints = len(channels)
 
         self.drives = SeriesElasticDrives.from_description(self.n_joints, self.description.actuator)
@@ -155,15 +150,4 @@ class PyBulletHector:
 
     def _sensors(self) -> np.ndarray:
         return np.stack([self.drives.motor, self._angle, self._speed], axis=1).reshape(-1)
-
-    def __enter__(self) -> Self:
-        return self
-
-    def __exit__(
-        self,
-        exc_type: type[BaseException] | None,
-        exc: BaseException | None,
-        tb: TracebackType | None,
-    ) -> None:
-        self.close()
 

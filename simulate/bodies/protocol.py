@@ -8,9 +8,24 @@ unlike Gymnasium it knows nothing about rewards. The experiment runner calls
 
 from __future__ import annotations
 
-from typing import Protocol, runtime_checkable
+from collections.abc import Iterable
+from types import TracebackType
+from typing import Protocol, Self, runtime_checkable
 
 import numpy as np
+
+#: Sensor channels of a jointed body, per joint: motor-side angle, joint-side angle, joint speed.
+SENSOR_KINDS = ("motor_angle", "joint_angle", "speed")
+#: Command channel per joint: the motor velocity.
+COMMAND_KIND = "velocity"
+
+
+def joint_channel_names(joints: Iterable[tuple[str, str]]) -> tuple[tuple[str, ...], tuple[str, ...]]:
+    """Sensor and command names ``"{leg}.{joint}.{kind}"`` for ``(leg, joint)`` pairs, in order."""
+    joints = list(joints)
+    sensors = tuple(f"{leg}.{joint}.{kind}" for leg, joint in joints for kind in SENSOR_KINDS)
+    commands = tuple(f"{leg}.{joint}.{COMMAND_KIND}" for leg, joint in joints)
+    return sensors, commands
 
 
 @runtime_checkable
@@ -48,3 +63,17 @@ class Body(Protocol):
     def close(self) -> None:
         """Release resources (physics clients, files)."""
         ...
+
+
+class ClosesOnExit:
+    """Mixin: ``with body: ...`` calls ``body.close()`` at the end."""
+
+    def close(self) -> None:
+        """Release resources; bodies that hold none inherit this."""
+
+    def __enter__(self) -> Self:
+        return self
+
+    def __exit__(self, exc_type: type[BaseException] | None, exc: BaseException | None,
+                 tb: TracebackType | None) -> None:
+        self.close()

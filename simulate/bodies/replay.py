@@ -7,13 +7,13 @@ commands the network sends are kept so they can be compared with the recorded on
 from __future__ import annotations
 
 from collections.abc import Sequence
-from types import TracebackType
-from typing import Self
 
 import numpy as np
 
+from simulate.bodies.protocol import ClosesOnExit
 
-class ReplayBody:
+
+class ReplayBody(ClosesOnExit):
     """Replays ``values[T, n_sensors]``: ``reset`` returns row 0, the k-th ``step`` row k.
 
     After the last row the last reading is held. ``commands`` [steps, n_commands] holds every
@@ -79,13 +79,3 @@ class ReplayBody:
         """Observations after each of the ticks ``start .. start + n - 1`` (rows start+1 ...)."""
         return {k: v[np.minimum(np.arange(start + 1, start + n + 1), len(v) - 1)]
                 for k, v in self.observations.items()}
-
-    def close(self) -> None:
-        """Nothing to release."""
-
-    def __enter__(self) -> Self:
-        return self
-
-    def __exit__(self, exc_type: type[BaseException] | None, exc: BaseException | None,
-                 tb: TracebackType | None) -> None:
-        self.close()
