@@ -11,6 +11,8 @@ measured results of this reproduction; docs/experiments.md tabulates them and ex
   and locks at 0.36 (not the paper's 0.5, Fig 8D). Breaking the symmetry by the initial state
   (hypotheses/knebel_symmetry_break.yaml) gives the mirror-image lock, 0.35 with the right legs
   leading.
+* The best rule-5 change found for Fig 8D (hypotheses/knebel_hind_antiphase.yaml) gives it in
+  KnMet but breaks KnAll's in-phase pattern.
 * The literal "deafferented, no pilocarpine" reading of the untreated ganglia
   (hypotheses/knebel_meta_deafferented_only.yaml) silences the untreated legs (MR excepted:
   the ipsilateral rule 5 drives it from HR).
@@ -214,3 +216,19 @@ def test_knmet_deafferented_only_silences_untreated_legs() -> None:
     assert mr.period_mean == pytest.approx(hr.period_mean, abs=PERIOD_TOL)
     assert hl.period_mean == pytest.approx(DEAFF_ONLY_PERIODS[0], abs=PERIOD_TOL)
     assert hr.period_mean == pytest.approx(DEAFF_ONLY_PERIODS[1], abs=PERIOD_TOL)
+
+
+def test_hind_antiphase_gains_give_8d_but_break_8a() -> None:
+    """hypotheses/knebel_hind_antiphase.yaml (R5chD 0.5, R5iD 0.3): KnMet anti-phase, KnAll no longer in phase.
+
+    The best rule-5 change found (docs/experiments.md §4): every contralateral pair ends near 0.5
+    with the ipsilateral legs in phase, but the same gains pull HL out of KnAll's in-phase group.
+    """
+    meta = cached("knebel_meta", "knebel_hind_antiphase", "knebel_symmetry_break")
+    for leg, ref in (("FR", "FL"), ("MR", "ML"), ("HR", "HL")):
+        assert meta.cycle_phases(leg, ref)[-1] == pytest.approx(0.5, abs=0.05)
+    for leg, ref in (("ML", "FL"), ("HL", "ML"), ("MR", "FR"), ("HR", "MR")):
+        assert np.all(np.abs((meta.cycle_phases(leg, ref)[2:] + 0.5) % 1 - 0.5) < PHASE_TOL)
+    knall = cached("knebel_all", "knebel_hind_antiphase", "knebel_symmetry_break").report()
+    assert not knall.all_in_phase()
+    assert knall.legs["HL"].phase.mean == pytest.approx(0.68, abs=PHASE_TOL)

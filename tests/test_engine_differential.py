@@ -85,12 +85,9 @@ def circuits(draw) -> tuple[str, str, str, int]:
     dynamic = [r for r in readable if next(k for nm, k in units if r == nm or r.startswith(nm + ".")) in
                ("leaky", "bandpass", "population")]
     ex = expressions(readable, dynamic)
-    for (name, kind), fields in zip(units, lines):
+    for (_, kind), fields in zip(units, lines):
         if kind == "population":
-            # a driver reading its own code is tests/test_engine_dynamics.py::
-            # test_a_population_driver_reading_its_own_code_is_evaluated_once
-            others = [r for r in readable if not r.startswith(name + ".")] or ["1"]
-            fields.append(f"driver: '{draw(expressions(others, dynamic))}'")
+            fields.append(f"driver: '{draw(ex)}'")
         elif kind in ("leaky", "bandpass"):
             if draw(st.booleans()):
                 fields.append(f"iapp: '{draw(ex)}'")
@@ -174,15 +171,6 @@ def test_random_circuits_run_identically_in_the_fast_and_the_naive_engine(spec, 
     inputs = np.random.default_rng(seed).uniform(-5, 60, size=(n_ticks, 1, len(c.input_units)))
     fast, fast_out = run_fast(c, n_ticks, inputs)
     naive, naive_out = run_naive(c, n_ticks, inputs)
-    # Circuits without a range can overflow to ±inf; from the step after that the naive engine's dense sums
-    # turn 0 * inf into NaN (LANGUAGE_REQUESTS T4, tests/test_engine_dynamics.py::
-    # test_an_infinite_unit_does_not_reach_units_it_has_no_synapse_to), so compare up to that step.
-    infinite = np.flatnonzero(~np.isfinite(fast[:, 0]).all(axis=1))
-    if len(infinite):
-        last = infinite[0] + 1
-        fast, naive = fast[:last], naive[:last]
-        ticks = infinite[0] // c.steps_per_tick
-        fast_out, naive_out = fast_out[:ticks], naive_out[:ticks]
     if not np.array_equal(_canonical(fast), _canonical(naive)):
         step, _, unit = np.argwhere(_canonical(fast) != _canonical(naive))[0]
         raise AssertionError(f"unit {c.names[unit]} differs after step {step + 1}: fast {fast[step, 0, unit]!r}, "
@@ -191,6 +179,5 @@ def test_random_circuits_run_identically_in_the_fast_and_the_naive_engine(spec, 
     # the same circuit as copy 1 of a batch of 2 (copy 0 gets other inputs) gives the same run
     other = np.random.default_rng(seed + 1).uniform(-5, 60, size=inputs.shape)
     batch, batch_out = run_fast(c, n_ticks, np.concatenate([other, inputs], axis=1), batch=2)
-    single, single_out = run_fast(c, n_ticks, inputs)
-    assert np.array_equal(_canonical(batch[:, 1:]), _canonical(single)), f"batch copy differs\n{module}"
-    assert np.array_equal(_canonical(batch_out[:, 1:]), _canonical(single_out)), f"batch outputs differ\n{module}"
+    assert np.array_equal(_canonical(batch[:, 1:]), _canonical(fast)), f"batch copy differs\n{module}"
+    assert np.array_equal(_canonical(batch_out[:, 1:]), _canonical(fast_out)), f"batch outputs differ\n{module}"

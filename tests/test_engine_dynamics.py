@@ -315,6 +315,16 @@ def test_input_and_constant_units_keep_infinite_values(tmp_path):
     assert traj["A.i"].tolist() == [-np.inf, -np.inf]
 
 
+def test_an_input_set_to_negative_zero_keeps_its_sign(tmp_path):
+    c = compile_module(tmp_path, """
+        units:
+          - {name: i, kind: input, init: 1}
+        conditions:
+          - {name: zero, phase: pre, set: {i: -(0)}}
+        """)
+    assert np.signbit(simulate(c, 1)["A.i"][0])
+
+
 def test_an_infinite_unit_does_not_reach_units_it_has_no_synapse_to(tmp_path):
     c = compile_module(tmp_path, """
         units:
