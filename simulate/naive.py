@@ -107,15 +107,15 @@ class NaiveEngine:
                     self.acc[self.output_index[a.target]] += value
 
     def _population_codes(self) -> None:
-        """Each population's driver is read once, before any of its elements is written."""
-        groups: dict[tuple, list[tuple[str, float]]] = {}
+        """Populations in order; each one's driver is read once, before its elements are written."""
+        groups: dict[tuple, list[Statement]] = {}
         for s in self.statements:
             if s.phase == "population":
-                a = s.actions[0]
-                groups.setdefault((s.group, s.instance), []).append((a.target, self._eval(a.value)))
-        for writes in groups.values():
-            for target, value in writes:
-                self._write("set", target, value)
+                groups.setdefault((s.group, s.instance), []).append(s)
+        for members in groups.values():
+            values = [self._eval(s.actions[0].value) for s in members]
+            for s, value in zip(members, values):
+                self._write("set", s.actions[0].target, value)
 
     def _sums(self, w, g: np.ndarray) -> np.ndarray:
         """Row by row over the stored synapses, in column order, from 0 (as the docs define)."""

@@ -364,3 +364,15 @@ def test_a_population_driver_reading_its_own_code_is_evaluated_once(tmp_path):
     # driver = 5 + 5 = 10 before the code is written: code = [1, 1, 1], then the leak halves it
     # (re-evaluating the driver per element after writing code.0 = 1 would give code.2 = (2 < 1 + 1) = 0)
     assert [traj[f"A.code.{i}"][0] for i in range(3)] == [0.5, 0.5, 0.5]
+
+
+def test_population_codes_are_set_in_declaration_order(tmp_path):
+    # Like conditions, a later population code sees the elements an earlier one has just set.
+    c = compile_module(tmp_path, """
+        units:
+          - {name: first, kind: population, size: 1, driver: 1, cm: 2}
+          - {name: second, kind: population, size: 1, driver: first.0, cm: 2}
+        """)
+    traj = simulate(c, 1)
+    assert traj["A.first.0"][0] == 0.5
+    assert traj["A.second.0"][0] == 0.5  # 0 < first.0 = 1 (just set), then the leak halves it
