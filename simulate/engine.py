@@ -115,7 +115,6 @@ class Engine:
         self._acc = np.zeros(len(circuit.output_names) * b)
         self._batch_scratch = (np.zeros(b), np.zeros(b))
         self._regs = np.zeros((regs + 3) * lanes * b)  # three scratch rows for gathered operands
-        self._register_stride = np.int64(lanes * b)
         self._scratch_row = np.int64(regs)
         self._empty3 = np.zeros((0, 0, b))
         self._empty_idx = np.zeros(0, dtype=np.int64)
@@ -208,7 +207,7 @@ class Engine:
                 raise ValueError("every is 'tick' or 'step'")
         state = (self._vbuf, self._iapp, self._aux, self._bout, self._wdyn, self._wscale, self._acc,
                  *self._batch_scratch, self._regs)
-        program = (self._code, self._idx, self._consts, self._bounds, self._register_stride, self._scratch_row)
+        program = (self._code, self._idx, self._consts, self._bounds, self._scratch_row)
         io = (self.circuit.input_units, inputs_arr, set_inputs, outputs, rec_idx, rec_step, rec_idx, rec_tick)
         step, cur = kernels.run_ticks(n_ticks, self.step_count, self._cur, state, self._circuit_arrays, program, io)
         self.step_count, self._cur = int(step), int(cur)

@@ -24,94 +24,84 @@ LT, LE, GT, GE, EQ, NE, AND, OR = bc.LT, bc.LE, bc.GT, bc.GE, bc.EQ, bc.NE, bc.A
 NEG, ABS, NOT, SIN, COS, WHERE, CLIP = bc.NEG, bc.ABS, bc.NOT, bc.SIN, bc.COS, bc.WHERE, bc.CLIP
 STORE_V, STORE_IAPP, SCALE_W, STORE_W, ACC = bc.STORE_V, bc.STORE_IAPP, bc.SCALE_W, bc.STORE_W, bc.ACC
 REG, VALUE, CONST = bc.REG, bc.VALUE, bc.CONST
+#: From this many values per instruction on, arithmetic runs on array views (vectorized loops).
+VIEW_MIN = 32
 
 
 @nb.njit(inline="always", **_JIT)
-def _binary(op, r, o, xo, yo, n):
-    """``r[o:o+n] = r[xo:xo+n] OP r[yo:yo+n]`` on the flat register file."""
+def _binary(op, out, oo, x, xo, y, yo, n):
+    """``out[oo:] = x[xo:] OP y[yo:]`` for ``n`` elements."""
     if op == ADD:
         for e in range(n):
-            r[o + e] = r[xo + e] + r[yo + e]
+            out[oo + e] = x[xo + e] + y[yo + e]
     elif op == SUB:
         for e in range(n):
-            r[o + e] = r[xo + e] - r[yo + e]
+            out[oo + e] = x[xo + e] - y[yo + e]
     elif op == MUL:
         for e in range(n):
-            r[o + e] = r[xo + e] * r[yo + e]
+            out[oo + e] = x[xo + e] * y[yo + e]
     elif op == DIV:
         for e in range(n):
-            r[o + e] = r[xo + e] / r[yo + e]
+            out[oo + e] = x[xo + e] / y[yo + e]
     elif op == MIN:
         for e in range(n):
-            r[o + e] = r[yo + e] if r[yo + e] < r[xo + e] else r[xo + e]
+            out[oo + e] = y[yo + e] if y[yo + e] < x[xo + e] else x[xo + e]
     elif op == MAX:
         for e in range(n):
-            r[o + e] = r[yo + e] if r[yo + e] > r[xo + e] else r[xo + e]
+            out[oo + e] = y[yo + e] if y[yo + e] > x[xo + e] else x[xo + e]
     elif op == LT:
         for e in range(n):
-            r[o + e] = 1.0 if r[xo + e] < r[yo + e] else 0.0
+            out[oo + e] = 1.0 if x[xo + e] < y[yo + e] else 0.0
     elif op == LE:
         for e in range(n):
-            r[o + e] = 1.0 if r[xo + e] <= r[yo + e] else 0.0
+            out[oo + e] = 1.0 if x[xo + e] <= y[yo + e] else 0.0
     elif op == GT:
         for e in range(n):
-            r[o + e] = 1.0 if r[xo + e] > r[yo + e] else 0.0
+            out[oo + e] = 1.0 if x[xo + e] > y[yo + e] else 0.0
     elif op == GE:
         for e in range(n):
-            r[o + e] = 1.0 if r[xo + e] >= r[yo + e] else 0.0
+            out[oo + e] = 1.0 if x[xo + e] >= y[yo + e] else 0.0
     elif op == EQ:
         for e in range(n):
-            r[o + e] = 1.0 if r[xo + e] == r[yo + e] else 0.0
+            out[oo + e] = 1.0 if x[xo + e] == y[yo + e] else 0.0
     elif op == NE:
         for e in range(n):
-            r[o + e] = 1.0 if r[xo + e] != r[yo + e] else 0.0
+            out[oo + e] = 1.0 if x[xo + e] != y[yo + e] else 0.0
     elif op == AND:
         for e in range(n):
-            r[o + e] = 1.0 if (r[xo + e] != 0.0 and r[yo + e] != 0.0) else 0.0
+            out[oo + e] = 1.0 if (x[xo + e] != 0.0 and y[yo + e] != 0.0) else 0.0
     else:
         for e in range(n):
-            r[o + e] = 1.0 if (r[xo + e] != 0.0 or r[yo + e] != 0.0) else 0.0
+            out[oo + e] = 1.0 if (x[xo + e] != 0.0 or y[yo + e] != 0.0) else 0.0
 
 
 @nb.njit(inline="always", **_JIT)
-def _unary(op, r, o, xo, n):
+def _unary(op, out, oo, x, xo, n):
     if op == NEG:
         for e in range(n):
-            r[o + e] = -r[xo + e]
+            out[oo + e] = -x[xo + e]
     elif op == ABS:
         for e in range(n):
-            r[o + e] = abs(r[xo + e])
+            out[oo + e] = abs(x[xo + e])
     elif op == NOT:
         for e in range(n):
-            r[o + e] = 1.0 if r[xo + e] == 0.0 else 0.0
+            out[oo + e] = 1.0 if x[xo + e] == 0.0 else 0.0
     elif op == SIN:
         for e in range(n):
-            r[o + e] = np.sin(r[xo + e])
+            out[oo + e] = np.sin(x[xo + e])
     else:
         for e in range(n):
-            r[o + e] = np.cos(r[xo + e])
+            out[oo + e] = np.cos(x[xo + e])
 
 
-@nb.njit(inline="always", **_JIT)
-def _operand(mode, ref, scratch, lanes, nb_, regs, rs, v, iapp, idx, consts):
-    """Offset in ``regs`` of an operand's values; non-register operands are gathered into ``scratch``."""
-    if mode == REG:
-        return ref * rs
-    o = scratch * rs
-    if mode == CONST:
-        for lane in range(lanes):
-            x = consts[ref + lane]
-            base = o + lane * nb_
-            for b in range(nb_):
-                regs[base + b] = x
+@nb.njit(**_JIT)
+def _arithmetic_on_views(op, regs, o, ao, bo, n):
+    """Arithmetic on distinct array views, which the compiler vectorizes (worth a call for long rows)."""
+    out = regs[o:o + n]
+    if op < 30:
+        _binary(op, out, 0, regs[ao:ao + n], 0, regs[bo:bo + n], 0, n)
     else:
-        src = v if mode == VALUE else iapp
-        for lane in range(lanes):
-            j = idx[ref + lane] * nb_
-            base = o + lane * nb_
-            for b in range(nb_):
-                regs[base + b] = src[j + b]
-    return o
+        _unary(op, out, 0, regs[ao:ao + n], 0, n)
 
 
 @nb.njit(**_JIT)
@@ -119,53 +109,86 @@ def execute(ctx, start, stop, v, step):
     """Run instructions ``start:stop`` for every lane and batch copy.
 
     State arrays are flat and unit-major (``unit * nb_ + copy``). The register file is flat
-    too: register ``r`` holds ``lanes * nb_`` values from ``r * rs`` on, lane-major, so every
-    arithmetic instruction is one loop over a contiguous range. Rows ``scratch`` to
-    ``scratch + 2`` receive operands that are unit values or constants.
+    too: within a statement (whose instructions all have the same lanes) register ``r`` holds
+    ``lanes * nb_`` values from ``r * lanes * nb_`` on, lane-major, so every arithmetic
+    instruction is one loop over a contiguous range and a statement's registers lie together.
+    Operands that are unit values, applied currents or constants are first gathered into the
+    rows ``scratch + slot``. (All of
+    this is written out in one function: calls between compiled functions cost more than the
+    arithmetic of a small instruction.)
 
-    ctx = (code, idx, consts, iapp, wdyn, wscale, acc, regs, rs, scratch, dt, nb_)
+    ctx = (code, idx, consts, iapp, wdyn, wscale, acc, regs, scratch, dt, nb_, offsets)
     """
-    code, idx, consts, iapp, wdyn, wscale, acc, regs, rs, scratch, dt, nb_ = ctx
+    code, idx, consts, iapp, wdyn, wscale, acc, regs, scratch, dt, nb_, offs = ctx
     for k in range(start, stop):
         op = code[k, 0]
         lanes = code[k, 5]
         n = lanes * nb_
+        rs = n
         o = code[k, 1] * rs
         if op == LOAD_STEP or op == LOAD_TIME:
             x = float(step) if op == LOAD_STEP else step * dt
             for e in range(n):
                 regs[o + e] = x
             continue
-        ao = _operand(code[k, 7], code[k, 2], scratch, lanes, nb_, regs, rs, v, iapp, idx, consts)
         if op < 30:
-            bo = _operand(code[k, 8], code[k, 3], scratch + 1, lanes, nb_, regs, rs, v, iapp, idx, consts)
-            _binary(op, regs, o, ao, bo, n)
-        elif op < 40:
-            _unary(op, regs, o, ao, n)
-        elif op == WHERE or op == CLIP:
-            bo = _operand(code[k, 8], code[k, 3], scratch + 1, lanes, nb_, regs, rs, v, iapp, idx, consts)
-            co = _operand(code[k, 9], code[k, 4], scratch + 2, lanes, nb_, regs, rs, v, iapp, idx, consts)
-            if op == WHERE:
-                for e in range(n):
-                    regs[o + e] = regs[bo + e] if regs[ao + e] != 0.0 else regs[co + e]
-            else:
-                for e in range(n):
-                    x = regs[ao + e]
-                    lo = regs[bo + e]
-                    hi = regs[co + e]
-                    x = lo if lo > x else x
-                    regs[o + e] = hi if hi < x else x
+            n_operands = 2
+        elif op < 40 or op >= STORE_V:
+            n_operands = 1
         else:
-            # stores: operand a = value, operand b = mask (a register, -1: unconditional)
+            n_operands = 3
+        for slot in range(n_operands):
+            mode = code[k, 7 + slot]
+            ref = code[k, 2 + slot]
+            if mode == REG:
+                offs[slot] = ref * rs
+                continue
+            row = (scratch + slot) * rs
+            offs[slot] = row
+            if mode == CONST:
+                for lane in range(lanes):
+                    x = consts[ref + lane]
+                    base = row + lane * nb_
+                    for b in range(nb_):
+                        regs[base + b] = x
+            elif mode == VALUE:
+                for lane in range(lanes):
+                    j = idx[ref + lane] * nb_
+                    base = row + lane * nb_
+                    for b in range(nb_):
+                        regs[base + b] = v[j + b]
+            else:
+                for lane in range(lanes):
+                    j = idx[ref + lane] * nb_
+                    base = row + lane * nb_
+                    for b in range(nb_):
+                        regs[base + b] = iapp[j + b]
+        ao = offs[0]
+        if op < 40 and n >= VIEW_MIN:
+            _arithmetic_on_views(op, regs, o, ao, offs[1], n)
+        elif op < 30:
+            _binary(op, regs, o, regs, ao, regs, offs[1], n)
+        elif op < 40:
+            _unary(op, regs, o, regs, ao, n)
+        elif op == WHERE:
+            bo = offs[1]
+            co = offs[2]
+            for e in range(n):
+                regs[o + e] = regs[bo + e] if regs[ao + e] != 0.0 else regs[co + e]
+        elif op == CLIP:
+            bo = offs[1]
+            co = offs[2]
+            for e in range(n):
+                x = regs[ao + e]
+                lo = regs[bo + e]
+                hi = regs[co + e]
+                x = lo if lo > x else x
+                regs[o + e] = hi if hi < x else x
+        else:
+            # stores: operand 0 = value, code[k, 3] = mask register (-1: unconditional)
             masked = code[k, 3] >= 0
             mo = code[k, 3] * rs
             off = code[k, 6]
-            if op == STORE_V or op == STORE_IAPP:
-                dest = v if op == STORE_V else iapp
-            elif op == ACC:
-                dest = acc
-            else:
-                dest = wdyn
             for lane in range(lanes):
                 j = idx[off + lane] * nb_
                 base = lane * nb_
@@ -173,14 +196,16 @@ def execute(ctx, start, stop, v, step):
                     if masked and regs[mo + base + b] == 0.0:
                         continue
                     x = regs[ao + base + b]
-                    if op == STORE_V or op == STORE_IAPP:
-                        dest[j + b] = x
+                    if op == STORE_V:
+                        v[j + b] = x
+                    elif op == STORE_IAPP:
+                        iapp[j + b] = x
                     elif op == SCALE_W:
                         wscale[j + b] = wscale[j + b] * x
                     elif op == STORE_W:
-                        dest[j + b] = x * wscale[j + b]
+                        wdyn[j + b] = x * wscale[j + b]
                     else:
-                        dest[j + b] = dest[j + b] + x
+                        acc[j + b] = acc[j + b] + x
 
 
 @nb.njit(**_JIT)
@@ -294,8 +319,8 @@ def run_ticks(n_ticks, step, cur, state, circuit, program, io):
     circuit = (dynamic_u, cm_u, floor_u, vmax_u, lo_u, hi_u, late_clip, early_bp, limits,
                we_ptr, we_idx, we_val, wi_ptr, wi_idx, wi_val, dyn_ptr, dyn_order, dyn_pre, dyn_exc,
                bp_idx, bp_rise, bp_fall, inj_src, inj_tgt, inj_gain, reset_idx, steps_per_tick, dt, batch)
-    program = (code, idx, consts, bounds, rs, scratch)   bounds: phase starts plus the end; rs: register
-              stride; scratch: first of the three operand rows
+    program = (code, idx, consts, bounds, scratch)   bounds: phase starts plus the end; scratch: the first
+              of the three operand rows
     io      = (input_idx, inputs, set_inputs, outputs, rec_step_idx, rec_step, rec_tick_idx, rec_tick)
 
     Unit values are double-buffered: the membrane update reads ``vbuf[cur]`` (the previous
@@ -312,10 +337,10 @@ def run_ticks(n_ticks, step, cur, state, circuit, program, io):
     (dynamic_u, cm_u, floor_u, vmax_u, lo_u, hi_u, late_clip, early_bp, limits,
      we_ptr, we_idx, we_val, wi_ptr, wi_idx, wi_val, dyn_ptr, dyn_order, dyn_pre, dyn_exc,
      bp_idx, bp_rise, bp_fall, inj_src, inj_tgt, inj_gain, reset_idx, spt, dt, nb_) = circuit
-    code, idx, consts, bounds, rs, scratch = program
+    code, idx, consts, bounds, scratch = program
     input_idx, inputs, set_inputs, outputs, rec_step_idx, rec_step, rec_tick_idx, rec_tick = io
     olo, ohi, cap = limits[0], limits[1], limits[2]
-    ctx = (code, idx, consts, iapp, wdyn, wscale, acc, regs, rs, scratch, dt, nb_)
+    ctx = (code, idx, consts, iapp, wdyn, wscale, acc, regs, scratch, dt, nb_, np.zeros(3, dtype=np.int64))
     n_units = cm_u.shape[0]
     n_w = dyn_pre.shape[0]
     step_record = 0

@@ -9,10 +9,12 @@ step and on every output.
 
 from __future__ import annotations
 
+import shutil
 import tempfile
 from pathlib import Path
 
 import numpy as np
+import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from nwn_testing import make_circuit, run_fast, run_naive
@@ -158,14 +160,18 @@ def circuits(draw) -> tuple[str, str, str, int]:
     return "\n".join(body) + "\n", dynamics, f"{{k: [{ks[0]}, {ks[1]}]}}", draw(st.integers(5, 25))
 
 
-_DIR = Path(tempfile.mkdtemp(prefix="nwn_diff_", dir="/dev/shm" if Path("/dev/shm").is_dir() else None))
+@pytest.fixture(scope="module")
+def workdir():
+    d = Path(tempfile.mkdtemp(prefix="nwn_diff_", dir="/dev/shm" if Path("/dev/shm").is_dir() else None))
+    yield d
+    shutil.rmtree(d, ignore_errors=True)
 
 
 @settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
 @given(spec=circuits(), seed=st.integers(0, 2 ** 16))
-def test_random_circuits_run_identically_in_the_fast_and_the_naive_engine(spec, seed):
+def test_random_circuits_run_identically_in_the_fast_and_the_naive_engine(workdir, spec, seed):
     module, dynamics, params, n_ticks = spec
-    path = make_circuit(_DIR, module, dynamics=dynamics, names=("A", "B"), instance_params=params,
+    path = make_circuit(workdir, module, dynamics=dynamics, names=("A", "B"), instance_params=params,
                         circuit="params: {g: 1.5}\n")
     c = compile_circuit(path)
     inputs = np.random.default_rng(seed).uniform(-5, 60, size=(n_ticks, 1, len(c.input_units)))

@@ -266,11 +266,11 @@ def test_replay(scenario):
         ours32 = ours.astype(np.float32)
         m0, m1 = t0 * spt, t1 * spt
         # twins are bit-identical to their originals
-        for c, (L, r, name, orig) in enumerate(units):
+        for c, (_leg, _ref, name, orig) in enumerate(units):
             if orig >= 0:
                 oc = col[cc.names[orig]]
                 assert np.array_equal(ours[:, c], ours[:, oc]), f"twin {name} diverges from {cc.names[orig]}"
-        for c, (L, r, name, orig) in enumerate(units):
+        for c, (_leg, _ref, name, orig) in enumerate(units):
             if orig >= 0:
                 continue
             if r in key_col:
@@ -303,6 +303,7 @@ def test_replay(scenario):
     if first:
         first.sort()
         s, what, leg, name, r, o, gv = first[0]
-        pytest.fail(f"{scenario}: first mismatch in {what} at step {s + 1} (tick {s // spt}, t = {(s + 1) * cc.dt:.3f} s): "
+        pytest.fail(f"{scenario}: first mismatch in {what} at step {s + 1} (tick {s // spt}, "
+                    f"t = {(s + 1) * cc.dt:.3f} s): "
                     f"{name} (ref {r}, leg {leg}) ours {o!r}, golden {gv!r}; "
                     f"{len(first)} mismatching series in that chunk")
