@@ -112,6 +112,7 @@ def benchmark_circuit(compiled, ticks: int = 200, batches: tuple[int, ...] = (16
     """Time the fast engine (single copy and batches) and the naive engine on one circuit."""
     from .engine import Engine
     from .naive import NaiveEngine
+    from .parallel import ParallelEngine
 
     spt = compiled.steps_per_tick
     fast = Engine(compiled, batch=1)
@@ -133,10 +134,19 @@ def benchmark_circuit(compiled, ticks: int = 200, batches: tuple[int, ...] = (16
                                          2) / spt,
         "batch_us_per_copy": {},
     }
+    result["parallel_us_per_copy"] = {}
     for b in batches:
         engine = Engine(compiled, batch=b)
         per_step = _time_per_step(engine.run, max(10, ticks // 4), repeats) / spt
         result["batch_us_per_copy"][b] = 1e6 * per_step / b
+        parallel = ParallelEngine(compiled, batch=b)
+        check = Engine(compiled, batch=b)
+        if not np.array_equal(parallel.run(5)[0], check.run(5)[0]) or not np.array_equal(parallel.v, check.v):
+            raise AssertionError("the parallel engine disagrees with the single-thread engine")
+        per_step = _time_per_step(parallel.run, max(10, ticks // 4), repeats) / spt
+        result["parallel_us_per_copy"][b] = 1e6 * per_step / b
+        result["threads"] = parallel.threads
+        parallel.close()
     result["speedup_single"] = result["naive_us"] / result["single_us"]
     return result
 
@@ -156,12 +166,15 @@ def run_benchmarks(circuit_paths: list[Path] = (), ticks: int = 200, shape: Synt
 
 
 def format_results(results: dict) -> str:
-    lines = [f"{'circuit':<40} {'units':>6} {'single µs/step':>15} {'naive µs/step':>14} {'ratio':>7} "
-             + " ".join(f"{'B=' + str(b) + ' µs/copy':>14}" for b in next(iter(results.values()))["batch_us_per_copy"])]
+    first = next(iter(results.values()))
+    batches = list(first["batch_us_per_copy"])
+    head = [f"B={b} µs/copy" for b in batches] + [f"B={b} {first['threads']} thr" for b in batches]
+    lines = [f"{'circuit':<24} {'units':>6} {'single µs/step':>15} {'naive µs/step':>14} {'ratio':>7} "
+             + " ".join(f"{h:>14}" for h in head)]
     for name, r in results.items():
-        batch = " ".join(f"{v:>14.2f}" for v in r["batch_us_per_copy"].values())
-        lines.append(f"{Path(name).name:<40} {r['units']:>6} {r['single_us']:>15.1f} {r['naive_us']:>14.0f} "
-                     f"{r['speedup_single']:>6.0f}x {batch}")
-    lines.append("(fast and naive engines checked bit-identical over "
-                 f"{next(iter(results.values()))['identical_steps_checked']} steps before timing)")
+        cells = list(r["batch_us_per_copy"].values()) + list(r["parallel_us_per_copy"].values())
+        lines.append(f"{Path(name).name:<24} {r['units']:>6} {r['single_us']:>15.1f} {r['naive_us']:>14.0f} "
+                     f"{r['speedup_single']:>6.0f}x " + " ".join(f"{v:>14.2f}" for v in cells))
+    lines.append(f"(fast and naive engines checked bit-identical over {first['identical_steps_checked']} steps, "
+                 "and the threaded batches against the single-thread engine, before timing)")
     return "\n".join(lines)

@@ -25,7 +25,7 @@ NEG, ABS, NOT, SIN, COS, WHERE, CLIP = bc.NEG, bc.ABS, bc.NOT, bc.SIN, bc.COS, b
 STORE_V, STORE_IAPP, SCALE_W, STORE_W, ACC = bc.STORE_V, bc.STORE_IAPP, bc.SCALE_W, bc.STORE_W, bc.ACC
 REG, VALUE, CONST = bc.REG, bc.VALUE, bc.CONST
 #: From this many values per instruction on, arithmetic runs on array views (vectorized loops).
-VIEW_MIN = 32
+VIEW_MIN = 64
 
 
 @nb.njit(inline="always", **_JIT)

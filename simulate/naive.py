@@ -1,8 +1,8 @@
 """A deliberately plain implementation of the step semantics, for checking and comparison.
 
 :class:`NaiveEngine` reads the flattened graph's statements and evaluates their
-expressions with numpy, one statement and one instance at a time, and sums each unit's
-synapses in a plain Python loop. It is slow and obviously correct by inspection; the fast
+expressions with numpy, one statement and one instance at a time, and sums the synapses as
+dense running sums over full weight matrices. It is slow and obviously correct by inspection; the fast
 :class:`~simulate.engine.Engine` must give bit-identical results (tests and
 ``nwn bench`` check this).
 """
@@ -35,7 +35,7 @@ def _at_most(x, hi):
 
 
 class NaiveEngine:
-    """Single-copy reference engine: interpreted statements, plain row-by-row sums."""
+    """Single-copy reference engine: interpreted statements, dense running sums."""
 
     def __init__(self, circuit: CompiledCircuit):
         self.c = circuit
@@ -57,6 +57,8 @@ class NaiveEngine:
             data = next(d for d in g[pre][post].values() if d["kind"] == "synapse")
             self.dyn_edges.append((pre, post, data))
         self.output_index = {name: i for i, name in enumerate(circuit.output_names)}
+        self.we_dense = circuit.we.toarray()
+        self.wi_dense = circuit.wi.toarray()
         self.reset()
 
     def reset(self) -> None:
@@ -117,8 +119,14 @@ class NaiveEngine:
             for s, value in zip(members, values):
                 self._write("set", s.actions[0].target, value)
 
-    def _sums(self, w, g: np.ndarray) -> np.ndarray:
-        """Row by row over the stored synapses, in column order, from 0 (as the docs define)."""
+    def _sums(self, w, dense: np.ndarray, g: np.ndarray) -> np.ndarray:
+        """Each row's sum in column order, from 0 (as the docs define).
+
+        The dense running sum (zeros add nothing) gives the same values while every output
+        is finite; with an infinite output (0 · inf = nan) only the stored synapses count.
+        """
+        if np.all(np.isfinite(g)):
+            return 0.0 + np.cumsum(dense * g, axis=1)[:, -1] if len(g) else np.zeros(0)
         out = np.zeros(len(g))
         for i in range(len(g)):
             total = 0.0
@@ -135,8 +143,8 @@ class NaiveEngine:
         self._population_codes()
         lo_g, hi_g = self.out_range
         g = _at_most(_at_least(self.v, lo_g), hi_g)
-        se = self._sums(self.c.we, g)
-        si = self._sums(self.c.wi, g)
+        se = self._sums(self.c.we, self.we_dense, g)
+        si = self._sums(self.c.wi, self.wi_dense, g)
         for pre, post, d in self.dyn_edges:
             instance = self.c.graph.nodes[post]["instance"]
             w = self._eval(d["weight_expr"]) if d["modulated"] else d["weight"]

@@ -270,7 +270,7 @@ def test_replay(scenario):
             if orig >= 0:
                 oc = col[cc.names[orig]]
                 assert np.array_equal(ours[:, c], ours[:, oc]), f"twin {name} diverges from {cc.names[orig]}"
-        for c, (_leg, _ref, name, orig) in enumerate(units):
+        for c, (L, r, name, orig) in enumerate(units):
             if orig >= 0:
                 continue
             if r in key_col:

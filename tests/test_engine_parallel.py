@@ -1,0 +1,42 @@
+"""The threaded batch engine gives exactly what one engine with the whole batch gives."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from nwn_dsl import compile_circuit
+from simulate import Engine, ParallelEngine
+from simulate.bench import SyntheticShape, write_synthetic_circuit
+from simulate.parallel import split_batch
+
+
+def test_split_batch_covers_every_copy_once():
+    for batch in (1, 5, 16, 33, 64):
+        for groups in (1, 2, 3, 7, 100):
+            ranges = split_batch(batch, groups)
+            assert ranges[0][0] == 0 and ranges[-1][1] == batch
+            assert all(a[1] == b[0] and a[0] < a[1] for a, b in zip(ranges, ranges[1:]))
+
+
+@pytest.mark.parametrize("threads, group_size", [(2, 4), (3, 5), (2, 32)])
+def test_parallel_equals_single_engine(tmp_path: Path, threads: int, group_size: int):
+    circuit = compile_circuit(write_synthetic_circuit(tmp_path, SyntheticShape(units=300, synapses=400,
+                                                                               conditions=24, bandpass=12,
+                                                                               injections=14)))
+    batch = 11
+    single, parallel = Engine(circuit, batch=batch), ParallelEngine(circuit, batch, threads, group_size)
+    start = np.linspace(0, 40, batch)
+    for engine in (single, parallel):
+        engine.set_value("L2.u30", start)
+    names = ["L1.u0", "R3.u31", "L2.u30"]
+    out_a, rec_a = single.run(30, record=names, every="step")
+    out_b, rec_b = parallel.run(30, record=names, every="step")
+    parallel.close()
+    assert np.array_equal(out_a, out_b)
+    assert np.array_equal(rec_a.values, rec_b.values)
+    assert np.array_equal(single.v, parallel.v)
+    assert single.step_count == parallel.step_count == 30 * circuit.steps_per_tick
+    assert len({tuple(row) for row in single.v}) > 1  # the copies really differ
