@@ -80,12 +80,14 @@ def synthetic_circuit_text(shape: SyntheticShape = SyntheticShape()) -> tuple[st
                "  ipsi: {roles: [front, back], pairs: [[L1, L2], [L2, L3], [R1, R2], [R2, R3]]}",
                "  contra: {roles: [left, right], pairs: [[L1, R1], [L2, R2], [L3, R3]]}",
                "couplings:"]
-    # 4 ipsi pairs and 3 contra pairs, both directions: 14 injections per coupling kind.
-    n_coupling = max(1, round(shape.injections / 14))
-    for k in range(n_coupling):
+    # Both directions over 4 ipsilateral pairs (8 injections) or 3 contralateral pairs (6).
+    k = injections = 0
+    while injections < shape.injections:
         rel = "ipsi" if k % 2 == 0 else "contra"
+        injections += 8 if rel == "ipsi" else 6
         circuit.append(f"  - {{name: k{k}, relation: {rel}, both: true, source: u{k % 4}, target: u{(k + 1) % 4}, "
                        f"gain: gain, reset: {'true' if k == 0 else 'false'}}}")
+        k += 1
     return "\n".join(circuit) + "\n", "\n".join(module) + "\n"
 
 

@@ -203,9 +203,10 @@ def test_failed_write_leaves_nothing(tmp_path) -> None:
 
 def test_interrupted_run_leaves_no_directory(tmp_path) -> None:
     out = tmp_path / "run"
-    proc = subprocess.Popen([NWN, "run", "--velocity", "30", "--duration", "120", "--out", str(out), "--quiet"],
+    proc = subprocess.Popen([NWN, "run", "--velocity", "30", "--duration", "3600", "--out", str(out), "--quiet"],
                             cwd=REPO, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    time.sleep(4.0)
+    time.sleep(4.0)  # an hour of walking takes minutes, so the run is still going
+    assert proc.poll() is None, "the run ended before it could be interrupted"
     proc.send_signal(signal.SIGINT)
     _, err = proc.communicate(timeout=60)
     assert proc.returncode == 130, err
