@@ -38,17 +38,17 @@ class ParallelEngine:
     Parameters
     ----------
     threads:
-        Worker threads (default: one per core).
+        Worker threads (default: one per core, at most one per group).
     group_size:
-        Copies per group (the last groups may be smaller or larger by one).
+        Copies per group, at most (a batch of up to this size is one group on one thread).
     """
 
     def __init__(self, circuit: CompiledCircuit, batch: int, threads: int | None = None,
                  group_size: int = GROUP_SIZE):
         self.circuit = circuit
         self.batch = batch
-        self.threads = max(1, threads or os.cpu_count() or 1)
-        groups = max(self.threads, -(-batch // group_size))
+        groups = max(1, -(-batch // group_size))
+        self.threads = max(1, min(threads or os.cpu_count() or 1, groups))
         self.ranges = split_batch(batch, groups)
         self.parts = [Engine(circuit, batch=hi - lo) for lo, hi in self.ranges]
         self._pool = ThreadPoolExecutor(self.threads)
