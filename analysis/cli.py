@@ -77,15 +77,26 @@ def format_table(summary: dict[str, Any]) -> str:
             f"all in phase: {'yes' if deaff['all_in_phase'] else 'no'}"
         )
         lines.append(
-            f"{'leg':<4}{'bursts':>7}{'period s':>10}{'duty':>7}{'phase':>7}{'lev:dep':>9}"
+            f"{'':<4}{ch:>24}{'retractor':>18}\n"
+            f"{'leg':<4}{'bursts':>7}{'period s':>10}{'duty':>7}{'period s':>11}{'duty':>7}"
+            f"{'phase':>8}{'lev:dep':>9}"
         )
         for leg, st in deaff["legs"].items():
             b = st[ch]
+            r = st.get("retractor", {})
             lines.append(
                 f"{leg:<4}{b['n_bursts']:>7}{_num(b['period_mean']):>10}{_num(b['duty'], '.2f'):>7}"
-                f"{_num(st['phase'], '.2f'):>7}{_num(st['levator_depressor_ratio'], '.2f'):>9}"
+                f"{_num(r.get('period_mean')):>11}{_num(r.get('duty'), '.2f'):>7}"
+                f"{_num(_signed_phase(st['phase']), '+.2f'):>8}{_num(st['levator_depressor_ratio'], '.2f'):>9}"
             )
+        lines.append("(phase shown in -0.5..0.5: a leg slightly ahead of FL reads -0.01, not 0.99)")
     return "\n".join(lines)
+
+
+def _signed_phase(phase: float | None) -> float | None:
+    if phase is None:
+        return None
+    return (phase + 0.5) % 1.0 - 0.5
 
 
 def run_analyze(
