@@ -18,7 +18,6 @@ import scipy.sparse as sp
 
 from . import bytecode as bc
 from . import expr as ex
-from .errors import CircuitError
 from .graph import PHASE_ORDER, Statement
 
 KIND_CODES = {"leaky": 0, "bandpass": 1, "population": 2, "input": 3, "constant": 4}
@@ -400,4 +399,4 @@ def _compile_group(group: list[Statement], program: bc.Program, index, local, tw
                     lc.store(kind, value, [twins[t][j] for t in targets], mask)
 
 
-__all__ = ["CompiledCircuit", "compile_graph", "CircuitError", "KIND_CODES", "PROGRAM_PHASES"]
+__all__ = ["CompiledCircuit", "compile_graph", "KIND_CODES", "PROGRAM_PHASES"]
