@@ -55,7 +55,10 @@ class SweepParam:
 
 
 def parse_param(text: str) -> SweepParam:
-    """``NAME=0,0.1`` (a global param) or ``NAME[FL,FR]=0,1`` (an instance param of those legs) (raises CircuitError on bad input)."""
+    """``NAME=0,0.1`` (a global param) or ``NAME[FL,FR]=0,1`` (an instance param of those legs).
+
+    Raises CircuitError on bad input.
+    """
     m = _PARAM.match(text)
     if not m:
         raise CircuitError(f"--param expects NAME=V1,V2,... or NAME[LEG,...]=V1,..., got '{text}'", _HERE)
