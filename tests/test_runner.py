@@ -203,10 +203,16 @@ def test_failed_write_leaves_nothing(tmp_path) -> None:
 
 def test_interrupted_run_leaves_no_directory(tmp_path) -> None:
     out = tmp_path / "run"
-    proc = subprocess.Popen([NWN, "run", "--velocity", "30", "--duration", "3600", "--out", str(out), "--quiet"],
+    proc = subprocess.Popen([NWN, "run", "--velocity", "30", "--duration", "3600", "--out", str(out)],
                             cwd=REPO, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    time.sleep(4.0)  # an hour of walking takes minutes, so the run is still going
+    # Interrupt once the walk is really being simulated (the progress bar has moved), not while
+    # the kernels are still being compiled on a fresh machine.
+    seen = ""
+    deadline = time.monotonic() + 180
+    while "tick/s" not in seen and time.monotonic() < deadline and proc.poll() is None:
+        seen += proc.stderr.read(1)
     assert proc.poll() is None, "the run ended before it could be interrupted"
+    time.sleep(0.5)
     proc.send_signal(signal.SIGINT)
     _, err = proc.communicate(timeout=60)
     assert proc.returncode == 130, err
