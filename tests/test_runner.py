@@ -203,8 +203,11 @@ def test_failed_write_leaves_nothing(tmp_path) -> None:
 
 def test_interrupted_run_leaves_no_directory(tmp_path) -> None:
     out = tmp_path / "run"
+    # A test runner started in the background may pass on an ignored SIGINT; give the child the
+    # default disposition, as in a terminal, so that Python turns Ctrl-C into KeyboardInterrupt.
     proc = subprocess.Popen([NWN, "run", "--velocity", "30", "--duration", "3600", "--out", str(out)],
-                            cwd=REPO, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+                            cwd=REPO, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     # Interrupt once the walk is really being simulated (the progress bar has moved), not while
     # the kernels are still being compiled on a fresh machine.
     seen = ""
