@@ -57,7 +57,7 @@ def check_expression(e: Expression | None, scope: Scope, what: str, problems: Pr
     """Every name resolves; ``iapp()`` names a unit; optionally no state at all."""
     if e is None:
         return
-    for node in _names_with_context(e.node):
+    for node in ex.names_in_context(e.node):
         name, in_iapp = node
         kind = scope.kind_of(name.id)
         loc = _offset(e, name.pos)
@@ -69,19 +69,6 @@ def check_expression(e: Expression | None, scope: Scope, what: str, problems: Pr
         elif not allow_state and kind in ("unit", "global_unit", "alias", "global_alias", "builtin"):
             problems.add(loc, f"{what}: '{name.id}' is a {kind.replace('global_', '')}, but only numbers "
                               "and params are allowed here")
-
-
-def _names_with_context(node: ex.Node, in_iapp: bool = False):
-    if isinstance(node, ex.Name):
-        yield node, in_iapp
-    elif isinstance(node, ex.Unary):
-        yield from _names_with_context(node.operand)
-    elif isinstance(node, ex.Binary):
-        yield from _names_with_context(node.left)
-        yield from _names_with_context(node.right)
-    elif isinstance(node, ex.Call):
-        for a in node.args:
-            yield from _names_with_context(a, node.func == "iapp")
 
 
 def _offset(e: Expression, pos: int) -> Location:

@@ -284,26 +284,13 @@ def _late_clip_units(statements: list[Statement], index, twins) -> np.ndarray:
             continue
         nodes = [a.value for a in s.actions] + ([s.when] if s.when is not None else [])
         for node in nodes:
-            for name, in_iapp in _names_read(node):
+            for name, in_iapp in ex.names_in_context(node):
                 if not in_iapp:
-                    add(name)
+                    add(name.id)
         for a in s.actions:
             if a.kind == "set":
                 add(a.target)
     return np.array(sorted(units), dtype=np.int64)
-
-
-def _names_read(node: ex.Node, in_iapp: bool = False):
-    if isinstance(node, ex.Name):
-        yield node.id, in_iapp
-    elif isinstance(node, ex.Unary):
-        yield from _names_read(node.operand, in_iapp)
-    elif isinstance(node, ex.Binary):
-        yield from _names_read(node.left, in_iapp)
-        yield from _names_read(node.right, in_iapp)
-    elif isinstance(node, ex.Call):
-        for arg in node.args:
-            yield from _names_read(arg, in_iapp or node.func == "iapp")
 
 
 def _csr(rcv: tuple[list, list, list], n: int) -> sp.csr_matrix:

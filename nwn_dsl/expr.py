@@ -308,22 +308,21 @@ def _depth(node: Node) -> int:
 
 def names(node: Node) -> list[Name]:
     """All name references in the expression (including ``iapp`` arguments), in order."""
-    found: list[Name] = []
+    return [name for name, _ in names_in_context(node)]
 
-    def walk(n: Node) -> None:
-        if isinstance(n, Name):
-            found.append(n)
-        elif isinstance(n, Unary):
-            walk(n.operand)
-        elif isinstance(n, Binary):
-            walk(n.left)
-            walk(n.right)
-        elif isinstance(n, Call):
-            for a in n.args:
-                walk(a)
 
-    walk(node)
-    return found
+def names_in_context(node: Node, in_iapp: bool = False):
+    """Yield ``(name, inside_iapp)`` for every name reference, in order."""
+    if isinstance(node, Name):
+        yield node, in_iapp
+    elif isinstance(node, Unary):
+        yield from names_in_context(node.operand, in_iapp)
+    elif isinstance(node, Binary):
+        yield from names_in_context(node.left, in_iapp)
+        yield from names_in_context(node.right, in_iapp)
+    elif isinstance(node, Call):
+        for arg in node.args:
+            yield from names_in_context(arg, in_iapp or node.func == "iapp")
 
 
 def substitute(node: Node, replace: Callable[[Name, bool], Node | None]) -> Node:
