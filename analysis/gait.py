@@ -8,8 +8,13 @@ Gait classes follow the number of legs on the ground:
 
 * ``tripod`` — never more than three legs in swing and the diagonal triplets
   {FL, MR, HL} / {FR, ML, HR} swing as groups that alternate;
-* ``tetrapod`` — at most two legs in swing (four on the ground) and diagonal
-  pairs swing together;
+* ``tetrapod`` — at most two legs in swing (four on the ground) and two
+  neighbouring diagonal pairs of one mirror-image version swing together: HL+MR
+  with ML+FR, or HR+ML with MR+FL. These are the paper's "dummies" D1+D2 or D3+D4
+  (Discussion and Fig 4B): the pairs the coordination rules couple. The remaining
+  front and hind leg (FL and HR, or FR and HL) have no coupling of their own; in a
+  three-group tetrapod they swing together, at the slow end of the range they may
+  not. ``outer_pair_synchrony`` in the evidence tells which;
 * ``pentapod`` — mostly at most one leg in swing (wave gait);
 * ``other`` — anything else, including legs that hardly step.
 
@@ -36,11 +41,13 @@ LegGroup = tuple[str, ...]
 
 #: Diagonal triplets of the tripod gait.
 TRIPOD_TRIPLETS: tuple[LegGroup, LegGroup] = (("FL", "MR", "HL"), ("FR", "ML", "HR"))
-#: The two mirror-image sets of diagonal pairs of a tetrapod gait.
+#: The two mirror-image versions of a tetrapod gait: per version, the neighbouring diagonal
+#: pairs that swing together (paper: D1+D2 and D3+D4) and the outer pair that completes it.
 TETRAPOD_PAIRINGS: tuple[tuple[LegGroup, ...], ...] = (
-    (("HL", "MR"), ("ML", "FR"), ("FL", "HR")),
-    (("HR", "ML"), ("MR", "FL"), ("FR", "HL")),
+    (("HL", "MR"), ("ML", "FR")),
+    (("HR", "ML"), ("MR", "FL")),
 )
+TETRAPOD_OUTER_PAIRS: tuple[LegGroup, ...] = (("FL", "HR"), ("FR", "HL"))
 #: (leg, reference) pairs for contralateral phases, one per segment.
 CONTRALATERAL_PAIRS: tuple[tuple[str, str], ...] = (("FR", "FL"), ("MR", "ML"), ("HR", "HL"))
 #: (leg, reference) pairs for ipsilateral phases, rear leg relative to its front neighbour.
@@ -195,12 +202,6 @@ def _worst(values: Sequence[float]) -> float:
     return float(arr.min()) if arr.size and np.all(np.isfinite(arr)) else float("nan")
 
 
-def _best(values: Sequence[float]) -> float:
-    arr = np.asarray(values, dtype=float)
-    arr = arr[np.isfinite(arr)]
-    return float(arr.max()) if arr.size else float("nan")
-
-
 def _ge(value: float, bound: float) -> bool:
     return bool(np.isfinite(value) and value >= bound)
 
@@ -211,6 +212,7 @@ def classify_gait(
     tolerances: GaitTolerances = DEFAULT_GAIT_TOLERANCES,
     triplets: tuple[LegGroup, LegGroup] = TRIPOD_TRIPLETS,
     pairings: tuple[tuple[LegGroup, ...], ...] = TETRAPOD_PAIRINGS,
+    outer_pairs: tuple[LegGroup, ...] = TETRAPOD_OUTER_PAIRS,
 ) -> GaitClass:
     """Classify the windowed swing pattern as tripod, tetrapod, pentapod or other."""
     swing = np.asarray(swing, dtype=bool)
@@ -228,13 +230,19 @@ def classify_gait(
         a, b = (swing[:, i].any(axis=1) for i in tri)
         evidence["triplet_synchrony"] = _worst([group_synchrony(swing, i) for i in tri])
         evidence["triplet_co_swing"] = co_swing(a, b)
-    pair_scores = []
-    for pairing in pairings:
+    versions = []
+    for pairing, outer in zip(pairings, outer_pairs, strict=True):
         idx = [_indices(legs, p) for p in pairing]
-        if all(i is not None for i in idx):
-            pair_scores.append(_worst([group_synchrony(swing, i) for i in idx]))
-    if pair_scores:
-        evidence["pair_synchrony"] = _best(pair_scores)
+        outer_idx = _indices(legs, outer)
+        if all(i is not None for i in idx) and outer_idx is not None:
+            versions.append((_worst([group_synchrony(swing, i) for i in idx]), group_synchrony(swing, outer_idx)))
+    scored = [v for v in versions if np.isfinite(v[0])]
+    if scored:
+        best = max(scored, key=lambda v: v[0])
+        evidence["pair_synchrony"] = best[0]
+        evidence["outer_pair_synchrony"] = best[1]
+    elif versions:
+        evidence["pair_synchrony"] = float("nan")
 
     if evidence["min_steps"] < tol.min_steps:
         return GaitClass("other", evidence)

@@ -1,6 +1,6 @@
 """Closed-loop real-time factor of the 80 s walk with its physics / engine / bookkeeping split.
 
-    .venv/bin/python benchmarks/closed_loop.py [--duration 80] [--velocity 30] [--physics-dt 0.002] [--json]
+    .venv/bin/python benchmarks/closed_loop.py [--duration 80] [--velocity 30] [--physics-dt 0.001] [--json]
 
 The measurement itself is simulate.loop_bench (also behind ``nwn bench --closed-loop``).
 """
@@ -21,8 +21,8 @@ def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--duration", type=float, default=DURATION)
     ap.add_argument("--velocity", type=float, default=VELOCITY)
-    ap.add_argument("--physics-dt", type=float, default=None, help="default: the body's 1 ms")
-    ap.add_argument("--posture", default="default")
+    ap.add_argument("--physics-dt", type=float, default=None, help="default: the body description's step")
+    ap.add_argument("--posture", default="start")
     ap.add_argument("--json", action="store_true")
     ns = ap.parse_args(argv)
     t = measure(ns.duration, ns.velocity, ns.physics_dt, ns.posture)

@@ -71,7 +71,9 @@ def add_run_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--posture", choices=("default", "start"), default=None,
                    help="initial posture (default: start for hector, the paper's starting posture, see "
                    "docs/body.md; default for the frozen body)")
-    p.add_argument("--physics-dt", type=float, default=None, metavar="S", help="physics step (default 0.001)")
+    p.add_argument("--physics-dt", type=float, default=None, metavar="S",
+                   help="physics step in s (default: the body description's physics_dt; its "
+                   "reference_physics_dt is the step of the authors' simulator)")
     p.add_argument("--force", action="store_true", help="replace an existing run directory")
     p.add_argument("--quiet", action="store_true", help="no progress bar, only the result line")
 

@@ -26,6 +26,17 @@ STORE_V, STORE_IAPP, SCALE_W, STORE_W, ACC = bc.STORE_V, bc.STORE_IAPP, bc.SCALE
 REG, VALUE, CONST = bc.REG, bc.VALUE, bc.CONST
 #: From this many values per instruction on, arithmetic runs on array views (vectorized loops).
 VIEW_MIN = 64
+#: Smallest normal float64. Decaying states end up a few units of the last place above zero,
+#: where ``x - x / cm`` rounds back to ``x`` forever; such subnormal numbers cost about a
+#: hundred times a normal operation on x86, so state updates flush them to a zero of the
+#: same sign (as the CPU's flush-to-zero mode would, but portable and explicit).
+TINY = float(np.finfo(np.float64).tiny)
+
+
+@nb.njit(inline="always", **_JIT)
+def _flush(x):
+    """``x``, or a zero of its sign when ``x`` is subnormal."""
+    return x * 0.0 if -TINY < x < TINY else x
 
 
 @nb.njit(inline="always", **_JIT)
@@ -244,7 +255,7 @@ def _membrane(v, vnext, iapp, seb, sib, we_ptr, we_idx, we_val, wi_ptr, wi_idx, 
             e_sum = cap if cap < e_sum else e_sum
             i_sum = cap if cap < i_sum else i_sum
             x = v[i]
-            x = x + (((-x) + (e_sum + (-i_sum))) + iapp[i]) / cm_u[i]
+            x = _flush(x + (((-x) + (e_sum + (-i_sum))) + iapp[i]) / cm_u[i])
             x = floor_u[i] if floor_u[i] > x else x
             vnext[i] = vmax_u[i] if vmax_u[i] < x else x
         return
@@ -292,7 +303,7 @@ def _membrane(v, vnext, iapp, seb, sib, we_ptr, we_idx, we_val, wi_ptr, wi_idx, 
             i_sum = sib[b]
             i_sum = cap if cap < i_sum else i_sum
             x = v[base + b]
-            x = x + (((-x) + (e_sum + (-i_sum))) + iapp[base + b]) / c
+            x = _flush(x + (((-x) + (e_sum + (-i_sum))) + iapp[base + b]) / c)
             x = lo if lo > x else x
             vnext[base + b] = hi if hi < x else x
 
@@ -369,9 +380,9 @@ def run_ticks(n_ticks, step, cur, state, circuit, program, io):
                 for b in range(nb_):
                     s_ = m * nb_ + b
                     a_prev = aux[s_]
-                    a_new = a_prev + bout[s_]
+                    a_new = _flush(a_prev + bout[s_])
                     k_leak = bp_rise[m] if a_new > a_prev else bp_fall[m]
-                    y = v[i + b] - k_leak * a_new
+                    y = _flush(v[i + b] - k_leak * a_new)
                     aux[s_] = a_new
                     bout[s_] = y
                     v[i + b] = y if y > 0.0 else 0.0

@@ -18,7 +18,7 @@ VELOCITY = 30.0
 
 
 def measure(duration: float = DURATION, velocity: float = VELOCITY, physics_dt: float | None = None,
-            posture: str = "default") -> dict:
+            posture: str = "start") -> dict:
     from nwn_dsl import compile_circuit
 
     from .bodies import PyBulletHector
@@ -45,9 +45,17 @@ def format_timing(t: dict) -> str:
             f"load average {t['load_average']:.2f}")
 
 
+def physics_steps() -> list[float | None]:
+    """The body's default physics step (None) and, if it differs, its reference step."""
+    from .bodies.description import load_body_description
+
+    reference = load_body_description().physics.reference_physics_dt
+    return [None] if reference is None else [None, reference]
+
+
 def run_closed_loop_benchmark(ns: argparse.Namespace) -> int:
-    """``nwn bench --closed-loop``: both physics steps (1 ms, the default, and 2 ms)."""
-    results = [measure(getattr(ns, "duration", None) or DURATION, physics_dt=dt) for dt in (None, 0.002)]
+    """``nwn bench --closed-loop``: the default physics step and the authors' reference step."""
+    results = [measure(getattr(ns, "duration", None) or DURATION, physics_dt=dt) for dt in physics_steps()]
     if getattr(ns, "json", False):
         print(json.dumps(results, indent=2))
     else:

@@ -15,6 +15,8 @@ from nwn_dsl import expr as ex
 from nwn_dsl.compiler import KIND_CODES, CompiledCircuit
 from nwn_dsl.graph import Statement
 
+from .kernels import TINY
+
 _PHASES_BY_PROGRAM = {
     "pre": ("pre_units", "pre", "population"),
     "before_clip": ("before_clip",),
@@ -32,6 +34,11 @@ def _at_least(x, lo):
 
 def _at_most(x, hi):
     return np.where(hi < x, hi, x)
+
+
+def _flush(x):
+    """Subnormal values become zeros of their sign, as in the kernels' state updates."""
+    return np.where(np.abs(x) < TINY, x * 0.0, x)
 
 
 class NaiveEngine:
@@ -156,13 +163,13 @@ class NaiveEngine:
         e = _at_most(se, self.cap)
         inh = _at_most(si, self.cap)
         with np.errstate(all="ignore"):
-            new = self.v + (((-self.v) + (e + (-inh))) + self.iapp) / self.c.cm
+            new = _flush(self.v + (((-self.v) + (e + (-inh))) + self.iapp) / self.c.cm)
         new = _at_most(_at_least(new, self.range[0]), self.c.vmax)
         for m, i in enumerate(self.c.bandpass_units):
             a_prev = self.aux[i]
-            a_new = a_prev + self.out[i]
+            a_new = _flush(a_prev + self.out[i])
             k = self.c.bandpass_rise[m] if a_new > a_prev else self.c.bandpass_fall[m]
-            y = new[i] - k * a_new
+            y = _flush(new[i] - k * a_new)
             self.aux[i], self.out[i] = a_new, y
             new[i] = y if y > 0.0 else 0.0
         self.v = np.where(self.dynamic, new, self.v)

@@ -166,6 +166,28 @@ def test_mirrored_tetrapod() -> None:
     assert g["contralateral_phase"]["FR/FL"] == pytest.approx(1 / 3)
 
 
+def test_tetrapod_needs_two_neighbouring_diagonal_pairs_not_the_outer_pair() -> None:
+    """The paper's slow tetrapod (D1 + D2 coupled): FL and HR, which no rule couples, apart."""
+    four_groups = {"FL": 0.0, "HR": 0.25, "MR": 0.5, "HL": 0.5, "FR": 0.75, "ML": 0.75}
+    swing = periodic_swing(4000, 1.6, 0.24, four_groups)
+    g = gait_metrics(swing, np.arange(4000) * DT, LEGS)
+    assert g["gait_class"] == "tetrapod"
+    assert g["gait_evidence"]["pair_synchrony"] == 1.0
+    assert g["gait_evidence"]["outer_pair_synchrony"] == 0.0
+    ideal = gait_metrics(periodic_swing(1800, 0.9, 0.3, TETRAPOD), np.arange(1800) * DT, LEGS)
+    assert ideal["gait_evidence"]["outer_pair_synchrony"] == 1.0
+
+
+def test_one_synchronous_diagonal_pair_is_not_a_tetrapod() -> None:
+    """Only HL+MR together (and only the outer pair FL+HR): neither mirror version holds."""
+    for offsets in ({"HL": 0.0, "MR": 0.0, "ML": 0.25, "FR": 0.5, "FL": 0.75, "HR": 0.875},
+                    {"FL": 0.0, "HR": 0.0, "HL": 0.25, "MR": 0.4, "ML": 0.6, "FR": 0.8}):
+        swing = periodic_swing(4000, 1.6, 0.18, offsets)
+        g = gait_metrics(swing, np.arange(4000) * DT, LEGS)
+        assert g["gait_evidence"]["frac_gt2_swing"] == 0.0
+        assert g["gait_class"] != "tetrapod", g["gait_evidence"]
+
+
 def test_wave_gait_is_pentapod() -> None:
     swing = periodic_swing(2400, 1.2, 0.2, WAVE)
     t = np.arange(2400) * DT

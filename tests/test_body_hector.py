@@ -51,11 +51,41 @@ def test_drive_motor_integrates_clipped_command() -> None:
     assert drive.motor[0] == pytest.approx(0.2 + 10 * 0.001 * np.pi)
 
 
+def test_drive_law_of_many_joints_equals_the_formula_bit_for_bit() -> None:
+    rng = np.random.default_rng(3)
+    n, dt = 18, 0.001
+    drives = SeriesElasticDrives(n, spring_coefficient=855.0, damping=0.4, max_torque=15.0, command_limit=np.pi)
+    motor = rng.uniform(-1, 1, n)
+    drives.reset(motor)
+    for _ in range(50):
+        command = rng.uniform(-4, 4, n)
+        angle, speed = rng.uniform(-1.2, 1.2, n), rng.uniform(-3, 3, n)
+        drives.set_command(command)
+        u = np.clip(command, -np.pi, np.pi)
+        motor = motor + u * dt
+        t = motor - angle
+        expected = np.clip(855.0 * t * np.abs(t) + 0.4 * (u - speed), -15.0, 15.0)
+        tau = drives.torque(angle, speed, dt)
+        assert np.array_equal(drives.motor, motor)
+        assert np.array_equal(tau, expected)
+    assert np.any(np.abs(expected) == 15.0) and np.any(np.abs(expected) < 15.0)
+
+
 def test_description_loads() -> None:
     description = load_body_description()
     assert tuple(description.legs) == LEGS
     assert description.total_mass == pytest.approx(11.8)
     assert description.actuator.spring_coefficient == 855.0
+
+
+def test_a_reference_step_that_does_not_divide_the_tick_is_an_error(tmp_path) -> None:
+    from simulate.bodies.description import DEFAULT_PATH
+
+    text = DEFAULT_PATH.read_text().replace("reference_physics_dt: 0.001", "reference_physics_dt: 0.003")
+    bad = tmp_path / "hector.yaml"
+    bad.write_text(text)
+    with pytest.raises(BodyDescriptionError, match="reference_physics_dt"):
+        load_body_description(bad)
 
 
 def test_description_errors_are_clear(tmp_path) -> None:
@@ -168,6 +198,14 @@ def test_beta_direction_lifts_the_leg(hector: PyBulletHector, leg: str, lift_sig
 
 
 def test_physics_step_choice() -> None:
+    physics = load_body_description().physics
+    with PyBulletHector() as body:
+        assert body.physics_dt == physics.physics_dt
+        assert body.steps_per_tick == round(physics.control_dt / physics.physics_dt)
+    with PyBulletHector(physics_dt=physics.reference_physics_dt) as body:
+        assert body.steps_per_tick == round(physics.control_dt / physics.reference_physics_dt)
+        body.step(np.zeros(18))
+        assert body.time == pytest.approx(physics.control_dt)
     with PyBulletHector(physics_dt=0.002) as body:
         assert body.steps_per_tick == 5
         body.step(np.zeros(18))

@@ -376,3 +376,33 @@ def test_population_codes_are_set_in_declaration_order(tmp_path):
     traj = simulate(c, 1)
     assert traj["A.first.0"][0] == 0.5
     assert traj["A.second.0"][0] == 0.5  # 0 < first.0 = 1 (just set), then the leak halves it
+
+
+def test_a_decaying_unit_is_flushed_to_a_signed_zero_instead_of_stalling_subnormal(tmp_path):
+    c = compile_module(tmp_path, """
+        units:
+          - {name: up, init: 1e-300, cm: 5}
+          - {name: down, init: -1e-300, cm: 5}
+        """)
+    traj = simulate(c, 120)
+    tiny = np.finfo(np.float64).tiny
+    stalled = leaky_reference(1e-300, 300, cm=5.0)[-1]
+    assert 0.0 < stalled < tiny  # without the flush, plain floats stall a few units above zero
+    first_flushed = next(k for k, v in enumerate(leaky_reference(1e-300, 300, cm=5.0)) if abs(v) < tiny)
+    up, down = traj["A.up"], traj["A.down"]
+    assert up[first_flushed - 1] == leaky_reference(1e-300, first_flushed, cm=5.0)[-1] >= tiny
+    assert up[first_flushed] == 0.0 and not np.signbit(up[first_flushed])
+    assert down[first_flushed] == 0.0 and np.signbit(down[first_flushed])
+    assert np.all(up[first_flushed:] == 0.0) and np.all(down[first_flushed:] == 0.0)
+
+
+def test_bandpass_state_is_flushed_when_it_becomes_subnormal(tmp_path):
+    c = compile_module(tmp_path, """
+        units:
+          - {name: x, kind: bandpass, init: 1e-300, cm: 5, bandpass: {rise: 0.5, fall: 0.5}}
+        """)
+    traj = simulate(c, 60)["A.x"]
+    tiny = np.finfo(np.float64).tiny
+    assert traj[0] > 0.0
+    assert np.all((traj == 0.0) | (np.abs(traj) >= tiny))
+    assert traj[-1] == 0.0

@@ -1,6 +1,7 @@
 """Closed-loop walking acceptance on PyBullet Hector (real physics, real run directories).
 
-2 ms physics steps: docs/body.md shows the gait table does not change from 1 ms to 2 ms.
+The body's default physics step (2 ms; docs/body.md shows the gait table does not change from
+the authors' 1 ms to 2 ms).
 The full eight-velocity sweep (80–300 s runs) is benchmarks/gait_sweep.py; these are the
 short versions that keep the suite fast.
 """
@@ -15,13 +16,11 @@ from simulate.cli import default_circuit
 from simulate.experiment import ExperimentConfig, run_experiment
 from simulate.runner import Schedule
 
-PHYSICS_DT = 0.002
 
-
-def walk(tmp_path_factory, velocity, duration: float, posture: str = "start"):
+def walk(tmp_path_factory, velocity, duration: float, posture: str = "start", physics_dt: float | None = None):
     out = tmp_path_factory.mktemp("walk") / "run"
     config = ExperimentConfig(circuit=default_circuit(), velocity=Schedule.parse(velocity), duration=duration,
-                              posture=posture, physics_dt=PHYSICS_DT)
+                              posture=posture, physics_dt=physics_dt)
     path, _, summary = run_experiment(config, out, quiet=True)
     return load_run(path), summary
 
@@ -65,11 +64,40 @@ def test_slow_walk_is_a_tetrapod(slow) -> None:
     assert run.arrays["body_pos"][-1, 0] - run.arrays["body_pos"][0, 0] > 0.5
 
 
+def test_slowest_tetrapod_couples_two_diagonal_pairs(tmp_path_factory) -> None:
+    """15 mV: HL+MR and ML+FR swing together (the paper's D1 + D2); FL and HR, which no rule
+    couples, swing a quarter period apart (docs/body.md)."""
+    run, summary = walk(tmp_path_factory, 15, 60.0)
+    gait = summary["gait"]
+    assert gait["gait_class"] == "tetrapod", gait
+    assert gait["gait_evidence"]["pair_synchrony"] >= 0.9
+    assert gait["gait_evidence"]["frac_gt2_swing"] == 0.0
+    phase = gait["phase"]
+    assert abs(phase["MR"] - phase["HL"]) < 0.05 and abs(phase["FR"] - phase["ML"]) < 0.05
+    assert summary["body"]["fell"] is False
+
+
 @pytest.mark.parametrize(("velocity", "duration", "gait"), [(50, 30.0, "tripod"), (10, 60.0, "pentapod")])
 def test_gait_at_the_ends_of_the_range(tmp_path_factory, velocity, duration, gait) -> None:
     run, summary = walk(tmp_path_factory, velocity, duration)
     assert summary["gait"]["gait_class"] == gait, summary["gait"]
     assert summary["body"]["fell"] is False
+
+
+def test_the_default_physics_step_walks_like_the_authors_step(tmp_path_factory, slow) -> None:
+    """20 mV for 30 s at the authors' 1 ms against the default step: the same steps, tick by tick."""
+    from simulate.bodies.description import load_body_description
+
+    reference = load_body_description().physics.reference_physics_dt
+    run, summary = walk(tmp_path_factory, 20, 30.0, physics_dt=reference)
+    default_run, default_summary = slow
+    assert run.manifest["body"]["physics_dt"] == reference != default_run.manifest["body"]["physics_dt"]
+    agreement = (run.arrays["swing"] == default_run.arrays["swing"]).mean(axis=0)
+    assert agreement.min() > 0.98, agreement
+    travel = run.arrays["body_pos"][-1] - run.arrays["body_pos"][0]
+    default_travel = default_run.arrays["body_pos"][-1] - default_run.arrays["body_pos"][0]
+    assert np.abs(travel[:2] - default_travel[:2]).max() < 0.03
+    assert summary["gait"]["gait_class"] == default_summary["gait"]["gait_class"]
 
 
 def test_faster_at_higher_velocity(fast, slow) -> None:

@@ -29,7 +29,11 @@ postures: [default, start]
 physics:
   source: "RobotSim Universe.cpp/Bodies.cpp: ODE at 1000 Hz, gravity -9.81, one friction coefficient 1.0 for all contacts, no restitution, no world damping; the controller advances the simulator by 10 ms per control tick. Self-collision is off here (see docs/body.md)."
   gravity: [0, 0, -9.81]
-  physics_dt: 0.001
+  # Our default step is 2 ms, the authors' 1 ms: the eight-velocity sweep gives the same gaits,
+  # periods within 0.01 s and speeds within 1.3 % at both, and 2 ms runs 1.6x faster
+  # (docs/body.md, deviation 14). `nwn run --physics-dt 0.001` runs the authors' step.
+  physics_dt: 0.002
+  reference_physics_dt: 0.001
   control_dt: 0.01
   ground: {friction: 1.0, restitution: 0.0}
   # PyBullet multiplies the two coefficients of a contact pair, so the robot's parts get 1.0

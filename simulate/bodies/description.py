@@ -123,11 +123,16 @@ class PartContact(GroundContact):
 
 
 class Physics(_Strict):
-    """Simulator settings; ``control_dt`` must be a whole number of ``physics_dt``."""
+    """Simulator settings; ``control_dt`` must be a whole number of ``physics_dt``.
+
+    ``physics_dt`` is the default step; ``reference_physics_dt`` the step of the simulator the
+    body was taken from, where the two differ (benchmarks measure both).
+    """
 
     source: str
     gravity: Vec3
     physics_dt: float = Field(gt=0)
+    reference_physics_dt: float | None = Field(default=None, gt=0)
     control_dt: float = Field(gt=0)
     ground: GroundContact
     parts: PartContact
@@ -180,9 +185,11 @@ class BodyDescription(_Strict):
             missing = set(leg.segments) - children
             if missing:
                 raise ValueError(f"{where}: segments without a joint: {sorted(missing)}")
-        ratio = self.physics.control_dt / self.physics.physics_dt
-        if abs(ratio - round(ratio)) > 1e-6:
-            raise ValueError("physics.control_dt must be a whole number of physics.physics_dt")
+        for field in ("physics_dt", "reference_physics_dt"):
+            step = getattr(self.physics, field)
+            ratio = self.physics.control_dt / step if step else 1.0
+            if abs(ratio - round(ratio)) > 1e-6 or round(ratio) < 1:
+                raise ValueError(f"physics.control_dt must be a whole number of physics.{field}")
         return self
 
     @property

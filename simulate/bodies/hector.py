@@ -145,8 +145,9 @@ class PyBulletHector(ClosesOnExit):
 
     def _read_joints(self) -> None:
         states = p.getJointStates(self._body.body_id, self._indices, physicsClientId=self._client)
-        self._angle = self._offsets + np.array([s[0] for s in states])
-        self._speed = np.array([s[1] for s in states])
+        positions, speeds, _, _ = zip(*states)
+        self._angle = self._offsets + np.array(positions)
+        self._speed = np.array(speeds)
 
     def _sensors(self) -> np.ndarray:
         return np.stack([self.drives.motor, self._angle, self._speed], axis=1).reshape(-1)
