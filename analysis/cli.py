@@ -52,7 +52,8 @@ def format_table(summary: dict[str, Any]) -> str:
     if body:
         fell = f"yes at {body['fall_time']:.2f} s" if body["fell"] else "no"
         lines.append(
-            f"speed {_num(body['mean_speed'])} m/s  distance {_num(body['distance'])} m  "
+            f"net speed {_num(body['net_speed'])} m/s  displacement {_num(body['displacement'])} m  "
+            f"path {_num(body['distance'])} m  "
             f"heading change {_num(body['heading_change'], '+.3f')} rad  "
             f"fell {fell}"
         )
@@ -63,6 +64,13 @@ def format_table(summary: dict[str, Any]) -> str:
             f"3L1 {_num(gait['lag_3L1'].get('mean'))} s  "
             f"phase rel. {gait['reference_leg']}"
         )
+        evidence = gait.get("gait_evidence") or {}
+        if "pair_synchrony" in evidence:
+            lines.append(
+                f"synchrony: diagonal triplets {_num(evidence.get('triplet_synchrony'), '.2f')}, "
+                f"neighbouring diagonal pairs {_num(evidence.get('pair_synchrony'), '.2f')}, "
+                f"outer diagonal pair {_num(evidence.get('outer_pair_synchrony'), '.2f')}"
+            )
         lines.append(f"{'leg':<4}{'steps':>6}{'period s':>10}{'duty':>7}{'phase':>7}")
         for leg, st in gait["legs"].items():
             lines.append(

@@ -129,7 +129,7 @@ def _report(path: Path, manifest: dict, summary: dict) -> None:
     if gait:
         parts.append(f"gait {gait.get('gait_class')}")
     if body:
-        parts.append(f"speed {body.get('mean_speed') or 0:.3f} m/s, fell {'yes' if body.get('fell') else 'no'}")
+        parts.append(f"net speed {body.get('net_speed') or 0:.3f} m/s, fell {'yes' if body.get('fell') else 'no'}")
     print("  " + "; ".join(parts))
     footfall = path / "footfall.png"
     if footfall.exists():
