@@ -6,7 +6,7 @@ PIP := $(VENV)/bin/pip
 STAMP := $(VENV)/.installed
 TEST_STAMP := $(VENV)/.installed-test
 
-.PHONY: demo test venv lint bench clean
+.PHONY: demo test fuzz venv lint bench clean
 
 $(PY):
 	$(PYTHON) -m venv $(VENV)
@@ -27,6 +27,10 @@ demo: $(STAMP)
 
 test: $(TEST_STAMP)
 	$(PY) -m pytest -q
+
+# Property tests with fresh random examples (the suite itself is derandomized).
+fuzz: $(TEST_STAMP)
+	HYPOTHESIS_PROFILE=explore $(PY) -m pytest -q tests/test_language_fuzz.py tests/test_engine_differential.py tests/test_analysis.py
 
 lint: $(TEST_STAMP)
 	$(VENV)/bin/ruff check nwn_dsl simulate analysis tests benchmarks

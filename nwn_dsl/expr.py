@@ -404,10 +404,12 @@ def scalar_call(func: str, args: list[float]) -> float:
     if func == "clip":
         x = args[1] if args[1] > args[0] else args[0]
         return args[2] if args[2] < x else x
-    if func == "sin":
-        return math.sin(args[0])
-    if func == "cos":
-        return math.cos(args[0])
+    if func in ("sin", "cos"):
+        # IEEE, as numpy and the kernels at run time: sin(±inf) is NaN (math.sin raises).
+        x = args[0]
+        if math.isinf(x):
+            return math.nan
+        return math.sin(x) if func == "sin" else math.cos(x)
     if func == "where":
         return args[1] if _truth(args[0]) else args[2]
     raise ExpressionError(f"{func}() cannot be folded")

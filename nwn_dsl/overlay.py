@@ -269,16 +269,22 @@ def _patch_instances(circuit: RawCircuit, patch: Any, src: Source, problems: Pro
     if not isinstance(params, dict):
         problems.add(src.locate("params"), "'params' maps instance parameter names to values")
         params = {}
+    # Blocks whose own params are not a mapping are left alone: validating the base reports them.
+    patchable = [b for b in circuit.instances if isinstance(b.data.get("params"), (dict, type(None)))]
     for name, value in params.items():
-        blocks = [b for b in circuit.instances if isinstance(b.data.get("params"), dict) and name in b.data["params"]]
+        blocks = [b for b in patchable if name in (b.data.get("params") or {})]
         if not blocks:
-            module_blocks = [b for b in circuit.instances
+            module_blocks = [b for b in patchable
                              if isinstance(b.data.get("module"), str)
                              and name in circuit.modules.get(b.data["module"], RawModule("")).params]
             if not module_blocks:
-                known = {p for b in circuit.instances for p in (b.data.get("params") or {})}
-                problems.add(src.locate("params", name, "<key>"), f"cannot set instance param '{name}': "
-                             f"no instantiated module has it{suggest(str(name), known)}")
+                malformed = [b for b in circuit.instances if b not in patchable]
+                if malformed:
+                    reason = f"the base's instance 'params' at {malformed[0].locate('params')} is not a mapping"
+                else:
+                    known = {p for b in patchable for p in (b.data.get("params") or {})}
+                    reason = f"no instantiated module has it{suggest(str(name), known)}"
+                problems.add(src.locate("params", name, "<key>"), f"cannot set instance param '{name}': {reason}")
                 continue
             blocks = module_blocks
         for block in blocks:

@@ -161,6 +161,22 @@ def test_division_by_zero_at_run_time_follows_ieee(tmp_path):
     assert np.isnan(traj["A.nan"][0])
 
 
+def test_sine_and_cosine_of_infinity_are_nan_when_folded_and_at_run_time(tmp_path):
+    for func in ("sin", "cos"):
+        assert np.isnan(ex.constant_value(f"{func}(1e999)", {}))
+        assert np.isnan(ex.constant_value(f"{func}(-1e999)", {}))
+    c = compile_module(tmp_path, """
+        units:
+          - {name: inf, kind: input, init: 1e999}
+          - {name: s, kind: input}
+          - {name: k, kind: input}
+        conditions:
+          - {name: trig, phase: after_clip, set: {s: sin(inf), k: cos(inf)}}
+        """)
+    traj = simulate(c, 1)
+    assert np.isnan(traj["A.s"][0]) and np.isnan(traj["A.k"][0])
+
+
 def test_nan_from_run_time_division_propagates_through_the_membrane(tmp_path):
     c = compile_module(tmp_path, """
         units:

@@ -204,3 +204,13 @@ def test_overlay_dynamics_patch(base):
     c = compile_circuit(base, [o])
     assert c.steps_per_tick == 4
     assert c.cm.tolist()[1] == 2.0
+
+
+@pytest.mark.parametrize("bad_params", ["true", "[k]"])
+def test_an_instance_overlay_on_a_base_with_malformed_instance_params_is_a_located_error(tmp_path, bad_params):
+    """Found by fuzzing: the overlay step crashed (TypeError) instead of letting the base be reported."""
+    base = make_circuit(tmp_path, MODULE, names=("A", "B"), instance_params=bad_params, circuit=CIRCUIT)
+    o = overlay(tmp_path, "o.yaml", "instances: {params: {k: [3, 4]}}\n")
+    err = errors_of(base, [o])
+    assert_problem(err, r"cannot set instance param 'k': the base's instance 'params' at .*c\.yaml:8:\d+ "
+                   r"is not a mapping", "o.yaml", 3)
