@@ -278,7 +278,7 @@ def _patch_instances(circuit: RawCircuit, patch: Any, src: Source, problems: Pro
                              if isinstance(b.data.get("module"), str)
                              and name in circuit.modules.get(b.data["module"], RawModule("")).params]
             if not module_blocks:
-                malformed = [b for b in circuit.instances if b not in patchable]
+                malformed = [b for b in circuit.instances if all(b is not q for q in patchable)]
                 if malformed:
                     reason = f"the base's instance 'params' at {malformed[0].locate('params')} is not a mapping"
                 else:

@@ -187,7 +187,9 @@ class BodyDescription(_Strict):
                 raise ValueError(f"{where}: segments without a joint: {sorted(missing)}")
         for field in ("physics_dt", "reference_physics_dt"):
             step = getattr(self.physics, field)
-            ratio = self.physics.control_dt / step if step else 1.0
+            if step is None:
+                continue
+            ratio = self.physics.control_dt / step
             if abs(ratio - round(ratio)) > 1e-6 or round(ratio) < 1:
                 raise ValueError(f"physics.control_dt must be a whole number of physics.{field}")
         return self
