@@ -2,7 +2,7 @@
 
     .venv/bin/python benchmarks/closed_loop.py [--duration 80] [--velocity 30] [--physics-dt 0.001] [--json]
 
-The measurement itself is simulate.loop_bench (also behind ``nwn bench --closed-loop``).
+The measurement itself is nwn.bench_loop (also behind ``nwn bench --closed-loop``).
 """
 
 from __future__ import annotations
@@ -14,7 +14,7 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from simulate.loop_bench import DURATION, VELOCITY, format_timing, measure  # noqa: E402
+from nwn.bench_loop import DURATION, VELOCITY, format_timing, measure  # noqa: E402
 
 
 def main(argv: list[str] | None = None) -> int:

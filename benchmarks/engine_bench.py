@@ -4,7 +4,7 @@ give bit-identical states. Run: ``python benchmarks/engine_bench.py [--json]``."
 
 import sys
 
-from nwn_dsl.cli import main
+from nwn.cli import main
 
 if __name__ == "__main__":
     sys.exit(main(["bench", *sys.argv[1:]]))

@@ -20,8 +20,8 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from analysis import analyze  # noqa: E402
-from simulate.cli import default_circuit  # noqa: E402
-from simulate.experiment import ExperimentConfig, run_experiment  # noqa: E402
+from nwn.cli.common import default_circuit  # noqa: E402
+from nwn.experiment import ExperimentConfig, run_experiment  # noqa: E402
 from simulate.runner import Schedule  # noqa: E402
 
 #: (velocity mV, duration s) of the acceptance runs.

@@ -27,7 +27,7 @@ from analysis import (
     summarize,
     swing_count_fractions,
 )
-from analysis.cli import add_analyze_arguments, format_table, run_analyze
+from nwn.cli.analyze import add_analyze_arguments, format_table, run_analyze
 from analysis.events import clean_activity
 
 DT = 0.01

@@ -123,7 +123,7 @@ def test_cli_knebel_all(tmp_path: Path) -> None:
     """The real command line: all legs in phase, depressor 6.83 s, retractor 11.25 s, lev:dep 1:2."""
     out = tmp_path / "knebel_all"
     env = {**os.environ, "MPLBACKEND": "Agg"}
-    proc = subprocess.run([sys.executable, "-m", "nwn_dsl.cli", "run", "--experiment", "knebel_all",
+    proc = subprocess.run([sys.executable, "-m", "nwn", "run", "--experiment", "knebel_all",
                            "--duration", str(DURATION), "--out", str(out), "--quiet"],
                           cwd=REPO, capture_output=True, text=True, env=env, timeout=120)
     assert proc.returncode == 0, proc.stderr

@@ -9,7 +9,7 @@ import pytest
 
 from nwn_dsl import compile_circuit
 from simulate import Engine, ParallelEngine
-from simulate.bench import SyntheticShape, write_synthetic_circuit
+from nwn.bench import SyntheticShape, write_synthetic_circuit
 from simulate.parallel import split_batch
 
 

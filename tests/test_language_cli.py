@@ -19,7 +19,7 @@ LOCATED = re.compile(r"^\S+\.yaml:\d+:\d+: \S")
 
 
 def nwn(*args, cwd: Path | None = None) -> subprocess.CompletedProcess:
-    return subprocess.run([sys.executable, "-m", "nwn_dsl.cli", *map(str, args)], capture_output=True, text=True,
+    return subprocess.run([sys.executable, "-m", "nwn", *map(str, args)], capture_output=True, text=True,
                           cwd=cwd, timeout=120)
 
 

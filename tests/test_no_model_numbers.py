@@ -19,7 +19,7 @@ import pytest
 from nwn_dsl import compile_circuit
 
 ROOT = Path(__file__).resolve().parents[1]
-PACKAGES = ("nwn_dsl", "simulate", "analysis")
+PACKAGES = ("nwn_dsl", "simulate", "analysis", "nwn")
 CIRCUIT = ROOT / "circuits" / "neurowalknet" / "hexapod.yaml"
 
 

@@ -18,9 +18,9 @@ from nwn_dsl import compile_circuit
 from nwn_dsl.errors import CircuitError
 from simulate.bodies.frozen import FrozenBody
 from simulate.bodies.replay import ReplayBody
-from simulate.cli import default_circuit
-from simulate.experiment import ExperimentConfig, run_experiment
-from simulate.rundir import write_run_dir
+from nwn.cli.common import default_circuit
+from nwn.experiment import ExperimentConfig, run_experiment
+from nwn.rundir import write_run_dir
 from simulate.runner import Runner, Schedule, bind, run_circuit
 
 REPO = Path(__file__).resolve().parents[1]

@@ -12,10 +12,10 @@ from pathlib import Path
 import pytest
 import yaml
 
-from nwn_dsl.cli import main
+from nwn.cli import main
 from nwn_dsl.errors import CircuitError
-from simulate.sweep import grid, parse_param
-from simulate.sweep_table import markdown, pattern_flags
+from nwn.sweep import grid, parse_param
+from nwn.sweep_table import markdown, pattern_flags
 
 REPO = Path(__file__).resolve().parents[1]
 
@@ -64,7 +64,7 @@ def test_sweep_cli_two_values(tmp_path: Path) -> None:
     """The real command: two values, two run directories, one row each in results.csv / .md."""
     out = tmp_path / "sw"
     env = {**os.environ, "MPLBACKEND": "Agg"}
-    proc = subprocess.run([sys.executable, "-m", "nwn_dsl.cli", "sweep", "--experiment", "knebel_meta",
+    proc = subprocess.run([sys.executable, "-m", "nwn", "sweep", "--experiment", "knebel_meta",
                            "--param", "R5chD=0.1,0.3", "--duration", "16", "--out", str(out), "--quiet",
                            "--metric", "deafferented.legs.HL.levator.duty"],
                           cwd=REPO, capture_output=True, text=True, env=env, timeout=120)

@@ -12,8 +12,8 @@ import numpy as np
 import pytest
 
 from analysis import analyze, load_run
-from simulate.cli import default_circuit
-from simulate.experiment import ExperimentConfig, run_experiment
+from nwn.cli.common import default_circuit
+from nwn.experiment import ExperimentConfig, run_experiment
 from simulate.runner import Schedule
 
 

@@ -1,6 +1,6 @@
-"""``nwn run`` and ``nwn demo``: the simulation commands (``nwn bench --closed-loop`` is loop_bench).
+"""``nwn run`` and ``nwn demo``: the simulation commands (``nwn bench --closed-loop`` is nwn.bench_loop).
 
-``nwn_dsl.cli`` builds the parser and calls :func:`register_commands`. Bad input raises
+``nwn.cli.main`` builds the parser and calls :func:`register_commands`. Bad input raises
 ``CircuitError`` (one line on stderr, exit 2); run-time failures of the network raise
 ``FloatingPointError``, reported the same way.
 """
@@ -11,30 +11,13 @@ import argparse
 import datetime as dt
 from pathlib import Path
 
+from nwn.experiment import BODIES, run_experiment
 from nwn_dsl.errors import CircuitError, Location
+from simulate.runner import Schedule
 
-from .experiment import BODIES, ExperimentConfig, run_experiment
-from .runner import Schedule
+from .common import config_from_args, default_circuit
 
-#: Experiments whose overlays say "freeze the joints": they default to the frozen body.
-FROZEN_EXPERIMENT_PREFIXES = ("knebel", "borgmann")
 _HERE = Location("nwn run")
-
-
-def default_circuit() -> Path:
-    """The reference circuit, next to the installed package (the repository checkout)."""
-    return Path(__file__).resolve().parents[1] / "circuits" / "neurowalknet" / "hexapod.yaml"
-
-
-def experiment_overlay(circuit: Path, name: str) -> Path:
-    """``<circuit dir>/experiments/NAME.yaml``, or an error listing the available names."""
-    folder = circuit.parent / "experiments"
-    path = folder / f"{name}.yaml"
-    if path.is_file():
-        return path
-    available = sorted(p.stem for p in folder.glob("*.yaml")) if folder.is_dir() else []
-    raise CircuitError(f"unknown experiment '{name}'; available: {', '.join(available) or 'none'} (in {folder})",
-                       _HERE)
 
 
 def _float_text(value: float) -> str:
@@ -78,40 +61,10 @@ def add_run_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--quiet", action="store_true", help="no progress bar, only the result line")
 
 
-def config_from_args(ns: argparse.Namespace) -> ExperimentConfig:
-    from nwn_dsl.cli import parse_assignments
-
-    try:
-        params = parse_assignments(ns.set_params)
-    except CircuitError as exc:
-        raise CircuitError("; ".join(p.message for p in exc.problems), _HERE) from None
-    circuit = Path(ns.circuit) if ns.circuit else default_circuit()
-    if not circuit.is_file():
-        raise CircuitError(f"circuit file {circuit} does not exist", _HERE)
-    overlays: list[Path] = []
-    if ns.experiment:
-        overlays.append(experiment_overlay(circuit, ns.experiment))
-    overlays += [Path(o) for o in ns.overlay]
-    body = ns.body
-    if body is None:
-        frozen = ns.experiment and ns.experiment.startswith(FROZEN_EXPERIMENT_PREFIXES)
-        body = "frozen" if frozen else "hector"
-    posture = ns.posture or ("default" if body == "frozen" else "start")
-    if ns.duration <= 0:
-        raise CircuitError(f"--duration must be positive, got {ns.duration}", _HERE)
-    if ns.physics_dt is not None and ns.physics_dt <= 0:
-        raise CircuitError(f"--physics-dt must be positive, got {ns.physics_dt}", _HERE)
-    return ExperimentConfig(
-        circuit=circuit, overlays=overlays, params=params,
-        velocity=Schedule.from_text(ns.velocity) if ns.velocity is not None else None,
-        duration=ns.duration, seed=ns.seed, body=body, posture=posture, physics_dt=ns.physics_dt,
-        record=list(ns.record), experiment=ns.experiment, gui=ns.gui)
-
-
 def _video_hooks(path: str | None):
     if not path:
         return []
-    from .video import VideoRecorder, require_ffmpeg
+    from simulate.video import VideoRecorder, require_ffmpeg
 
     require_ffmpeg()
     return [lambda body: VideoRecorder(body, path)]

@@ -11,7 +11,9 @@ import json
 import sys
 from pathlib import Path
 
-from .errors import CircuitError
+from nwn_dsl.errors import CircuitError
+
+from .common import parse_assignments
 
 EXIT_INPUT = 2
 
@@ -25,22 +27,8 @@ def _add_circuit_arguments(p: argparse.ArgumentParser, circuit_required: bool = 
                    help="override a global parameter (repeatable)")
 
 
-def parse_assignments(items: list[str]) -> dict[str, float]:
-    """``["a=1", "b=2.5"]`` → ``{"a": 1.0, "b": 2.5}`` (raises CircuitError on bad input)."""
-    result: dict[str, float] = {}
-    for item in items:
-        name, sep, value = item.partition("=")
-        if not sep or not name.strip():
-            raise CircuitError(f"--set expects NAME=VALUE, got '{item}'")
-        try:
-            result[name.strip()] = float(value)
-        except ValueError:
-            raise CircuitError(f"--set {name}: '{value}' is not a number") from None
-    return result
-
-
 def _compile(ns: argparse.Namespace):
-    from .api import compile_circuit
+    from nwn_dsl.api import compile_circuit
 
     return compile_circuit(ns.circuit, ns.overlay, parse_assignments(ns.set_params) or None)
 
@@ -83,7 +71,7 @@ def cmd_info(ns: argparse.Namespace) -> int:
 
 
 def cmd_diagram(ns: argparse.Namespace) -> int:
-    from . import diagram
+    from nwn_dsl import diagram
 
     try:
         path, renderer = diagram.export(ns.circuit, ns.out, ns.format, module=ns.module, instance=ns.instance,
@@ -95,15 +83,15 @@ def cmd_diagram(ns: argparse.Namespace) -> int:
 
 
 def cmd_bench(ns: argparse.Namespace) -> int:
-    from simulate.bench import format_results, run_benchmarks
+    from nwn.bench import format_results, run_benchmarks
 
     if ns.closed_loop:
-        from simulate.loop_bench import run_closed_loop_benchmark
+        from nwn.bench_loop import run_closed_loop_benchmark
 
         return run_closed_loop_benchmark(ns)
     circuits = list(ns.circuit or [])
     if not circuits and not ns.synthetic_only:
-        default = Path(__file__).resolve().parents[1] / "circuits" / "neurowalknet" / "hexapod.yaml"
+        default = Path(__file__).resolve().parents[2] / "circuits" / "neurowalknet" / "hexapod.yaml"
         if default.is_file():
             circuits.append(default)
     results = run_benchmarks([Path(c) for c in circuits], ticks=ns.ticks)
@@ -147,21 +135,21 @@ def build_parser() -> argparse.ArgumentParser:
 
 def _add_optional_commands(sub) -> None:
     """Commands implemented by the simulate, analysis and benchmark packages."""
-    from analysis.cli import add_analyze_arguments, run_analyze
+    from .analyze import add_analyze_arguments, run_analyze
 
     p = sub.add_parser("analyze", help="recompute summary.json and plots of a run directory")
     add_analyze_arguments(p)
     p.set_defaults(func=run_analyze)
 
     try:
-        from simulate.cli import register_commands
+        from .run import register_commands
     except ImportError:
         register_commands = None
     if register_commands is not None:
         register_commands(sub)
 
     try:
-        from simulate.sweep import add_sweep_arguments, run_sweep
+        from nwn.sweep import add_sweep_arguments, run_sweep
     except ImportError:
         return
     p = sub.add_parser("sweep", help="run an experiment over parameter values and tabulate periods and phases")

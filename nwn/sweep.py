@@ -24,7 +24,7 @@ import yaml
 
 from nwn_dsl.errors import CircuitError, Location, suggest
 
-from .cli import config_from_args
+from .cli.common import config_from_args
 from .experiment import ExperimentConfig, run_experiment
 from .rundir import check_target, command_line
 from .sweep_table import markdown, summary_row, write_csv

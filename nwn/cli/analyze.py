@@ -11,9 +11,9 @@ import json
 import sys
 from typing import Any, TextIO
 
-from .run_dir import RunDirectoryError
-from .summary import analyze
-from .window import AnalysisWindowError
+from analysis.run_dir import RunDirectoryError
+from analysis.summary import analyze
+from analysis.window import AnalysisWindowError
 
 #: Exit code for an unusable run directory or window (usage-type error).
 EXIT_BAD_INPUT = 2

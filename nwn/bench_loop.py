@@ -20,10 +20,10 @@ VELOCITY = 30.0
 def measure(duration: float = DURATION, velocity: float = VELOCITY, physics_dt: float | None = None,
             posture: str = "start") -> dict:
     from nwn_dsl import compile_circuit
+    from simulate.bodies import PyBulletHector
+    from simulate.runner import Runner
 
-    from .bodies import PyBulletHector
-    from .cli import default_circuit
-    from .runner import Runner
+    from .cli.common import default_circuit
 
     compiled = compile_circuit(default_circuit())
     with PyBulletHector(posture=posture, physics_dt=physics_dt) as body:
@@ -47,7 +47,7 @@ def format_timing(t: dict) -> str:
 
 def physics_steps() -> list[float | None]:
     """The body's default physics step (None) and, if it differs, its reference step."""
-    from .bodies.description import load_body_description
+    from simulate.bodies.description import load_body_description
 
     reference = load_body_description().physics.reference_physics_dt
     return [None] if reference is None else [None, reference]

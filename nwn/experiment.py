@@ -14,9 +14,9 @@ from typing import Any
 
 from nwn_dsl import compile_circuit
 from nwn_dsl.errors import CircuitError, Location
+from simulate.runner import Runner, RunResult, Schedule, TickHook
 
 from .rundir import check_target, command_line, file_digest, versions, write_run_dir
-from .runner import Runner, RunResult, Schedule, TickHook
 
 BODIES = ("hector", "frozen")
 #: Global input driven by ``velocity=``.
@@ -43,8 +43,8 @@ class ExperimentConfig:
 
 def make_body(config: ExperimentConfig):
     """The body named by ``config.body``."""
-    from .bodies.frozen import FrozenBody
-    from .bodies.hector import PyBulletHector
+    from simulate.bodies.frozen import FrozenBody
+    from simulate.bodies.hector import PyBulletHector
 
     try:
         if config.body == "frozen":
@@ -64,7 +64,7 @@ def default_velocity(compiled) -> Schedule:
 
 def build_manifest(config: ExperimentConfig, compiled, body, result: RunResult, started: str) -> dict[str, Any]:
     """The manifest: what was run, with what, and how fast."""
-    from .bodies.description import DEFAULT_PATH
+    from simulate.bodies.description import DEFAULT_PATH
 
     graph = compiled.graph.graph
     timing = result.timing.to_dict(result.duration)

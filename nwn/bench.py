@@ -112,9 +112,9 @@ def _time_per_step(run, steps_per_call: int, repeats: int) -> float:
 def benchmark_circuit(compiled, ticks: int = 200, batches: tuple[int, ...] = (16, 64), naive_ticks: int = 20,
                       repeats: int = 5) -> dict:
     """Time the fast engine (single copy and batches) and the naive engine on one circuit."""
-    from .engine import Engine
-    from .naive import NaiveEngine
-    from .parallel import ParallelEngine
+    from simulate.engine import Engine
+    from simulate.naive import NaiveEngine
+    from simulate.parallel import ParallelEngine
 
     spt = compiled.steps_per_tick
     fast = Engine(compiled, batch=1)
