@@ -129,3 +129,10 @@ def run_analyze(
     elif not ns.quiet:
         print(format_table(summary), file=out)
     return 0
+
+
+def register(sub) -> None:
+    """Add ``analyze`` to the ``nwn`` subcommands."""
+    p = sub.add_parser("analyze", help="recompute summary.json and plots of a run directory")
+    add_analyze_arguments(p)
+    p.set_defaults(func=run_analyze)

@@ -138,7 +138,7 @@ def _demo_diagram(circuit: Path, out: Path, compiled) -> None:
     print(f"diagram: {path} ({renderer})")
 
 
-def register_commands(sub) -> None:
+def register(sub) -> None:
     """Add ``run`` and ``demo`` to the ``nwn`` subcommands."""
     p = sub.add_parser("run", help="run a circuit on a body and write a run directory")
     add_run_arguments(p)

@@ -1,0 +1,96 @@
+"""``nwn validate``, ``nwn info`` and ``nwn diagram``: commands that read a circuit without running it."""
+
+from __future__ import annotations
+
+import argparse
+import json
+
+from nwn_dsl.errors import CircuitError
+
+from .common import parse_assignments
+
+
+def _add_circuit_arguments(p: argparse.ArgumentParser, circuit_required: bool = True) -> None:
+    if circuit_required:
+        p.add_argument("circuit", help="circuit file (the one with 'circuit: NAME')")
+    p.add_argument("-o", "--overlay", action="append", default=[], metavar="OVERLAY",
+                   help="overlay file applied on top, in the order given (repeatable)")
+    p.add_argument("--set", action="append", default=[], metavar="NAME=VALUE", dest="set_params",
+                   help="override a global parameter (repeatable)")
+
+
+def _compile(ns: argparse.Namespace):
+    from nwn_dsl.api import compile_circuit
+
+    return compile_circuit(ns.circuit, ns.overlay, parse_assignments(ns.set_params) or None)
+
+
+# ----------------------------------------------------------------------------- commands
+
+
+def cmd_validate(ns: argparse.Namespace) -> int:
+    compiled = _compile(ns)
+    s = compiled.summary()
+    n_inst = len(s["instances"])
+    print(f"{ns.circuit}: ok — {s['units']} units ({n_inst} instances), {s['synapses']} synapses, "
+          f"{s['conditions']} conditions, {s['injections']} injections, {s['outputs']} outputs; "
+          f"hash {s['hash'][:12]}")
+    return 0
+
+
+def cmd_info(ns: argparse.Namespace) -> int:
+    compiled = _compile(ns)
+    s = compiled.summary()
+    s["files"] = compiled.files
+    s["overlays"] = compiled.overlays
+    if ns.json:
+        s["injection_order"] = compiled.inj_names
+        print(json.dumps(s, indent=2))
+        return 0
+    print(f"circuit {s['name']}  (hash {s['hash']})")
+    print(f"  files: {len(s['files'])}; overlays: {', '.join(s['overlays']) or 'none'}")
+    print(f"  units: {s['units']}  by kind: " + ", ".join(f"{k} {v}" for k, v in s["units_by_kind"].items() if v))
+    print("  by sign: " + ", ".join(f"{k} {v}" for k, v in s["units_by_sign"].items()))
+    print(f"  synapses: {s['synapses']} ({s['synapses_excitatory']} excitatory, {s['synapses_inhibitory']} "
+          f"inhibitory, {s['modulated_synapses']} with per-step weights)")
+    print(f"  conditions: {s['conditions']} declared, {s['conditions_active']} active after parameter "
+          f"switches, {s['condition_instances']} instance statements")
+    print(f"  injections: {s['injections']}; outputs: {s['outputs']}; inputs: {s['inputs']}")
+    print("  modules: " + ", ".join(f"{m} x{n}" for m, n in s["modules"].items()))
+    print("  instances: " + ", ".join(s["instances"]))
+    print("  bytecode per phase: " + ", ".join(f"{p} {n}" for p, n in s["instructions"].items()))
+    return 0
+
+
+def cmd_diagram(ns: argparse.Namespace) -> int:
+    from nwn_dsl import diagram
+
+    try:
+        path, renderer = diagram.export(ns.circuit, ns.out, ns.format, module=ns.module, instance=ns.instance,
+                                        overlays=ns.overlay)
+    except ValueError as exc:
+        raise CircuitError(str(exc)) from None
+    print(f"wrote {path} ({ns.format}, {renderer})")
+    return 0
+
+
+def register(sub) -> None:
+    """Add the circuit commands to the ``nwn`` subcommands."""
+    p = sub.add_parser("validate", help="check a circuit; one-line summary or the errors")
+    _add_circuit_arguments(p)
+    p.set_defaults(func=cmd_validate)
+
+    p = sub.add_parser("info", help="units, synapses, conditions, modules and the content hash")
+    _add_circuit_arguments(p)
+    p.add_argument("--json", action="store_true", help="machine-readable output")
+    p.set_defaults(func=cmd_info)
+
+    p = sub.add_parser("diagram", help="export a diagram (dot, graphml, svg, png)")
+    _add_circuit_arguments(p)
+    group = p.add_mutually_exclusive_group()
+    group.add_argument("--module", help="only one module (its first instance)")
+    group.add_argument("--instance", help="only one instance, e.g. FL")
+    p.add_argument("--format", choices=["dot", "graphml", "svg", "png"], required=True)
+    p.add_argument("--out", required=True, help="output file")
+    p.set_defaults(func=cmd_diagram)
+
