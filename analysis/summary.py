@@ -26,9 +26,10 @@ from .deafferented import (
     DEFAULT_THRESHOLD,
     deafferented_metrics,
 )
-from .gait import DEFAULT_GAIT_TOLERANCES, GaitTolerances, gait_metrics
+from .gait import DEFAULT_GAIT_TOLERANCES, TETRAPOD_PAIRINGS, GaitTolerances, gait_metrics
 from .plots import footfall, motor_bursts
 from .run_dir import SUMMARY_NAME, Run, load_run
+from .tetrapod_version import version_report
 from .window import analysis_window
 
 #: Version tag of the summary.json layout.
@@ -99,6 +100,9 @@ def summarize(
     }
     if swing is not None and swing.any():
         out["gait"] = gait_metrics(swing[sl], t, run.legs, gait_tolerances)
+        out["gait"]["tetrapod_version"] = version_report(
+            swing, run.t, run.legs, TETRAPOD_PAIRINGS, window=sl,
+            min_synchrony=gait_tolerances.min_group_synchrony)
     if walking:
         rpy = run.get("body_rpy")
         body = body_metrics(t, pos[sl], None if rpy is None else rpy[sl], fall_criteria)

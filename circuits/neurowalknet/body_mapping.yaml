@@ -111,16 +111,6 @@ outputs:
     when: not (pilo or standL)
 
 conditions:
-  # disturbance experiment (dead by default: disturb_duration = 0): motor neurons of the
-  # ongoing swing silenced for a while, after the clip
-  - name: disturb_forward
-    phase: after_clip
-    when: disturb and disturb_duration > 0 and forward and step > disturb_start and step <= disturb_start + disturb_duration and swing and alpha.sensor > 25
-    set: {alpha.pro.mn: 0, beta.dep.mn: 0}
-  - name: disturb_backward
-    phase: after_clip
-    when: disturb and disturb_duration > 0 and backward and step > disturb_start and step <= disturb_start + disturb_duration and swing and alpha.sensor < 25
-    set: {alpha.ret.mn: 0, beta.lev.mn: 0}
   # treadmill leg: the retractor MN is limited to 0.2 vel (before the motor output)
   - name: treadmill_mn_limit
     phase: after_clip

@@ -41,9 +41,18 @@ params:
   R5ch: 0.1
   R5chD: 0.1
   R5Pc: 0
-  # disturbance experiment (dead in the reference: duration 0)
-  disturb_start: 3000
-  disturb_duration: 0
+  # swing prolongation (swing_disturbance.yaml; the reference's disturbance experiment, dead
+  # there): slot k holds the first swing of leg number prolong{k}_leg (0: off) that reaches
+  # its second half after prolong{k}_after s, for prolong{k}_by s
+  prolong1_leg: 0
+  prolong1_after: 0
+  prolong1_by: 0
+  prolong2_leg: 0
+  prolong2_after: 0
+  prolong2_by: 0
+  prolong3_leg: 0
+  prolong3_after: 0
+  prolong3_by: 0
 
 units:
   # global velocity command (mV); unit vel.in of every leg follows it
@@ -53,6 +62,7 @@ instances:
   module: leg
   names: [FL, FR, ML, MR, HL, HR]
   params:
+    leg_number:        [1, 2, 3, 4, 5, 6]   # how the prolong{k}_leg params name a leg
     o:                 [1, -1, 1, -1, 1, -1]
     h:                 [1, 1, 1, 1, -1, -1]
     alpha_offset:      [-0.5, 0.5, 0, 0, 0, 0]
@@ -77,7 +87,6 @@ instances:
     deaff_only:        [0, 0, 0, 0, 0, 0]
     frictW:            [0, 0, 0, 0, 0, 0]
     standL:            [0, 0, 0, 0, 0, 0]
-    disturb:           [0, 0, 0, 0, 0, 0]
     standL_alpha:      [31, 31, 31, 31, 31, 31]
     standL_beta:       [26, 26, 29, 29, 29, 29]
     standL_gamma:      [31, 31, 34, 34, 33, 33]

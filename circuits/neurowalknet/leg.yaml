@@ -13,6 +13,7 @@ description: >
 #   - nothing else (synapse sums do not depend on where a synapse is written).
 include:
   - body_mapping.yaml
+  - swing_disturbance.yaml
   - leg_joints.yaml
   - height_net.yaml
   - ring.yaml
@@ -23,6 +24,8 @@ include:
 # Per-instance parameters.  The defaults below are those of the front-left leg; the circuit
 # (hexapod.yaml) gives every value for all six legs.
 params:
+  # --- identity ---
+  leg_number: 0              # 1-based place in the instance list; prolong{k}_leg selects by it
   # --- geometry and sensor encoding ---
   o: 1                       # +1 left, -1 right
   h: 1                       # -1 hind legs, +1 otherwise
@@ -52,7 +55,6 @@ params:
   deaff_only: 0              # rule-5c inputs cut ("deafferented only")
   frictW: 0                  # leg walks on a treadmill
   standL: 0                  # leg stands on a force transducer
-  disturb: 0                 # swing disturbance (needs disturb_duration > 0)
   standL_alpha: 31           # constant sensor values of a standing leg (mV)
   standL_beta: 26
   standL_gamma: 31

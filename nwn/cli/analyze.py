@@ -71,6 +71,9 @@ def format_table(summary: dict[str, Any]) -> str:
                 f"neighbouring diagonal pairs {_num(evidence.get('pair_synchrony'), '.2f')}, "
                 f"outer diagonal pair {_num(evidence.get('outer_pair_synchrony'), '.2f')}"
             )
+        version = gait.get("tetrapod_version")
+        if version:
+            lines.append(format_version(version))
         lines.append(f"{'leg':<4}{'steps':>6}{'period s':>10}{'duty':>7}{'phase':>7}")
         for leg, st in gait["legs"].items():
             lines.append(
@@ -99,6 +102,18 @@ def format_table(summary: dict[str, Any]) -> str:
             )
         lines.append("(phase shown in -0.5..0.5: a leg slightly ahead of FL reads -0.01, not 0.99)")
     return "\n".join(lines)
+
+
+def format_version(version: dict[str, Any]) -> str:
+    """One line on the tetrapod's mirror-image version: window, last cycles, switches."""
+    pairs = version.get("pairs") or {}
+    scores = version.get("scores") or {}
+    named = ", ".join(f"{name} ({' '.join(pairs.get(name, []))}) {_num(scores.get(name), '.2f')}"
+                      for name in pairs)
+    switches = version.get("switches") or []
+    moved = "; ".join(f"{s['from']} -> {s['to']} at {s['t']:.1f} s" for s in switches) or "none"
+    return (f"tetrapod version {version.get('version')} (pair synchrony: {named}); "
+            f"last cycles {version.get('final')}; switches: {moved}")
 
 
 def _signed_phase(phase: float | None) -> float | None:

@@ -1,0 +1,218 @@
+"""Attractor map of the tetrapod versions: which swing prolongations switch the walk's version.
+
+Each point of the map is one run with one slot of the circuit's swing prolongation set
+(``prolong{k}_leg``, ``prolong{k}_after``, ``prolong{k}_by``, global parameters, see
+``circuits/neurowalknet/swing_disturbance.yaml``): the first swing of one leg after an onset
+time is held for a duration. Per velocity one undisturbed run gives the baseline version;
+a disturbed run whose last cycles walk in the other named version *switched* it. The
+records go to ``attractors.json``; :func:`analysis.attractor_plot.plot_attractor_map` draws
+them. ``benchmarks/attractor_map.py`` is the command line.
+"""
+
+from __future__ import annotations
+
+import json
+import time
+from collections.abc import Sequence
+from concurrent.futures import ProcessPoolExecutor
+from dataclasses import dataclass, replace
+from pathlib import Path
+from typing import Any
+
+from nwn_dsl.errors import CircuitError, Location
+
+from .experiment import ExperimentConfig, run_experiment
+
+__all__ = [
+    "LEG_NUMBER_PARAM",
+    "MapSpec",
+    "leg_numbers",
+    "outcome",
+    "prolong_params",
+    "run_map",
+]
+
+#: Instance parameter by which a prolongation slot names its leg.
+LEG_NUMBER_PARAM = "leg_number"
+#: Name of the latch unit of slot k (per leg): when the hold began, 0 if it never did.
+ONSET_UNIT = "prolong{slot}.onset"
+RESULTS_NAME = "attractors.json"
+SCHEMA = "nwn.attractors/1"
+_HERE = Location("attractor map")
+
+
+def prolong_params(leg_number: int, after: float, by: float, slot: int = 1) -> dict[str, float]:
+    """The global parameters of one prolongation slot (as ``--set`` would give them)."""
+    return {f"prolong{slot}_leg": float(leg_number), f"prolong{slot}_after": float(after),
+            f"prolong{slot}_by": float(by)}
+
+
+def leg_numbers(compiled) -> dict[str, int]:
+    """Leg name → its ``leg_number`` in the compiled circuit (how a slot selects it)."""
+    table = compiled.graph.graph.get("instance_params", {})
+    numbers = {leg: int(p[LEG_NUMBER_PARAM]) for leg, p in table.items() if LEG_NUMBER_PARAM in p}
+    if not numbers:
+        raise CircuitError(f"the circuit has no instance parameter '{LEG_NUMBER_PARAM}'", _HERE)
+    return numbers
+
+
+@dataclass(frozen=True)
+class MapSpec:
+    """The grid of one map: velocities × legs × onsets × durations, and how each run is made."""
+
+    velocities: tuple[float, ...]
+    legs: tuple[str, ...]
+    onsets: tuple[float, ...]
+    durations: tuple[float, ...]
+    base: ExperimentConfig
+    run_duration: float = 60.0
+    cycles: float = 1.5
+    slot: int = 1
+
+    def to_dict(self) -> dict[str, Any]:
+        out: dict[str, Any] = {"velocities": list(self.velocities), "legs": list(self.legs),
+                               "onsets": list(self.onsets), "durations": list(self.durations),
+                               "run_duration": self.run_duration, "cycles": self.cycles, "slot": self.slot}
+        out["base"] = {"circuit": str(self.base.circuit), "overlays": [str(o) for o in self.base.overlays],
+                       "params": dict(self.base.params), "body": self.base.body, "posture": self.base.posture,
+                       "seed": self.base.seed, "physics_dt": self.base.physics_dt}
+        return out
+
+
+def outcome(final: str, baseline: str, names: Sequence[str]) -> str:
+    """``kept`` (same version as undisturbed), ``switched`` (the other one) or ``undecided``."""
+    if final == baseline:
+        return "kept"
+    if final in names and baseline in names:
+        return "switched"
+    return "undecided"
+
+
+def _point_dir(out: Path, velocity: float, leg: str | None, after: float, by: float) -> Path:
+    name = "undisturbed" if leg is None else f"{leg}_after{after:g}_by{by:g}"
+    return out / "runs" / f"{velocity:g}mV" / name
+
+
+def _versions(run_path: Path, cycles: float) -> dict[str, Any]:
+    from analysis.gait import TETRAPOD_PAIRINGS
+    from analysis.run_dir import load_run
+    from analysis.tetrapod_version import version_report
+
+    run = load_run(run_path)
+    report = version_report(run.get("swing"), run.t, run.legs, TETRAPOD_PAIRINGS, cycles=cycles)
+    held = None
+    units = run.get("units")
+    if units is not None and run.unit_names:
+        values = units[-1]
+        onsets = [float(v) for v in values if v > 0]
+        held = onsets[0] if onsets else None
+    return {"final": report["final"], "switches": report["switches"], "held_at": held,
+            "names": list(report["pairs"])}
+
+
+def _run_one(job: tuple[ExperimentConfig, str, float, bool]) -> tuple[str, dict[str, Any], float]:
+    config, path, cycles, force = job
+    start = time.perf_counter()
+    target = Path(path)
+    if force or not (target / "summary.json").is_file():
+        run_experiment(config, target, force=True, quiet=True)
+    return path, _versions(target, cycles), time.perf_counter() - start
+
+
+def _jobs(spec: MapSpec, out: Path, numbers: dict[str, int], force: bool) -> list[tuple[dict[str, Any], tuple]]:
+    from simulate.runner import Schedule
+
+    jobs = []
+    for velocity in spec.velocities:
+        base = replace(spec.base, velocity=Schedule.parse(velocity), duration=spec.run_duration)
+        path = _point_dir(out, velocity, None, 0, 0)
+        jobs.append(({"velocity": velocity, "leg": None, "onset": None, "duration": 0.0},
+                     (base, str(path), spec.cycles, force)))
+        for leg in spec.legs:
+            unit = f"{leg}.{ONSET_UNIT.format(slot=spec.slot)}"
+            for after in spec.onsets:
+                for by in spec.durations:
+                    params = {**base.params, **prolong_params(numbers[leg], after, by, spec.slot)}
+                    config = replace(base, params=params, record=[*base.record, unit])
+                    path = _point_dir(out, velocity, leg, after, by)
+                    jobs.append(({"velocity": velocity, "leg": leg, "onset": after, "duration": by},
+                                 (config, str(path), spec.cycles, force)))
+    return jobs
+
+
+def run_map(spec: MapSpec, out: str | Path, workers: int = 1, force: bool = False,
+            progress: bool = True) -> dict[str, Any]:
+    """Run (or reuse) every point of ``spec`` under ``out/runs/`` and write ``out/attractors.json``.
+
+    Parameters
+    ----------
+    spec
+        The grid and the base configuration (circuit, overlays, body, posture).
+    out
+        Folder for the run directories and the results.
+    workers
+        Parallel processes (each run is one process's work; results do not depend on it).
+    force
+        Re-run points whose run directory is already complete (default: reuse them).
+    progress
+        Show a progress bar.
+
+    Returns
+    -------
+    dict
+        The content of ``attractors.json``: the spec, the per-velocity baseline, one record
+        per disturbed run (``velocity, leg, onset, duration, held_at, final, outcome, run``)
+        and the wall time.
+    """
+    from nwn_dsl import compile_circuit
+
+    out = Path(out)
+    compiled = compile_circuit(spec.base.circuit, [str(o) for o in spec.base.overlays], spec.base.params or None)
+    numbers = leg_numbers(compiled)
+    unknown = [leg for leg in spec.legs if leg not in numbers]
+    if unknown:
+        raise CircuitError(f"unknown leg(s) {', '.join(unknown)}; legs: {', '.join(numbers)}", _HERE)
+    jobs = _jobs(spec, out, numbers, force)
+    started = time.perf_counter()
+    results: dict[str, tuple[dict[str, Any], float]] = {}
+    bar = None
+    if progress:
+        from tqdm import tqdm
+
+        bar = tqdm(total=len(jobs), unit="run", desc="attractor map", leave=False)
+    if workers > 1:
+        with ProcessPoolExecutor(max_workers=workers) as pool:
+            for path, versions, seconds in pool.map(_run_one, [job for _, job in jobs]):
+                results[path] = (versions, seconds)
+                if bar is not None:
+                    bar.update()
+    else:
+        for _, job in jobs:
+            path, versions, seconds = _run_one(job)
+            results[path] = (versions, seconds)
+            if bar is not None:
+                bar.update()
+    if bar is not None:
+        bar.close()
+    wall = time.perf_counter() - started
+    baseline: dict[str, str] = {}
+    records: list[dict[str, Any]] = []
+    for point, job in jobs:
+        versions, seconds = results[job[1]]
+        if point["leg"] is None:
+            baseline[f"{point['velocity']:g}"] = versions["final"]
+    for point, job in jobs:
+        versions, seconds = results[job[1]]
+        if point["leg"] is None:
+            continue
+        base_version = baseline[f"{point['velocity']:g}"]
+        records.append({**point, "held_at": versions["held_at"], "final": versions["final"],
+                        "baseline": base_version, "outcome": outcome(versions["final"], base_version,
+                                                                     versions["names"]),
+                        "switches": versions["switches"], "run": str(Path(job[1]).relative_to(out)),
+                        "seconds": round(seconds, 2)})
+    result = {"schema": SCHEMA, "spec": spec.to_dict(), "baseline": baseline, "records": records,
+              "n_runs": len(jobs), "workers": workers, "wall_time_s": round(wall, 1)}
+    out.mkdir(parents=True, exist_ok=True)
+    (out / RESULTS_NAME).write_text(json.dumps(result, indent=2) + "\n", encoding="utf-8")
+    return result
