@@ -72,15 +72,15 @@ def plot_attractor_map(
     velocities = _sorted_unique(r["velocity"] for r in records)
     legs = _leg_rows([r["leg"] for r in records])
     durations = _sorted_unique(r["duration"] for r in records)
-    onsets = _sorted_unique(r["onset"] for r in records)
-    if not (velocities and legs and durations and onsets):
+    if not (velocities and legs and durations):
         raise ValueError("no disturbed runs to draw")
     by_key = {(r["velocity"], r["leg"], r["onset"], r["duration"]): r for r in records}
     n = len(velocities)
     fig = Figure(figsize=(3.0 + 2.6 * n, 1.2 + 0.42 * len(legs)), dpi=120)
     axes = fig.subplots(1, n, squeeze=False)[0]
-    width = 1.0 / len(onsets)
     for ax, velocity in zip(axes, velocities, strict=True):
+        onsets = _sorted_unique(r["onset"] for r in records if r["velocity"] == velocity)
+        width = 1.0 / len(onsets)
         for row, leg in enumerate(legs):
             for col, duration in enumerate(durations):
                 for k, onset in enumerate(onsets):
@@ -98,18 +98,17 @@ def plot_attractor_map(
         ax.set_xticks(range(len(durations)), [f"{d:g}" for d in durations])
         ax.set_yticks(range(len(legs)), legs)
         ax.set_xlabel("prolonged by (s)")
-        label = f"{velocity:g} mV"
+        label = f"{velocity:g} mV, first swing after {' / '.join(f'{o:g}' for o in onsets)} s"
         if baseline and f"{velocity:g}" in baseline:
-            label += f" (undisturbed: {baseline[f'{velocity:g}']})"
+            label += f"\nundisturbed: {baseline[f'{velocity:g}']}"
         ax.set_title(label, fontsize=9)
         for side in ("top", "right"):
             ax.spines[side].set_visible(False)
     axes[0].set_ylabel("disturbed leg")
     handles = [Patch(facecolor=c, edgecolor="0.4", label=name) for name, c in OUTCOME_COLOURS.items()]
     handles.append(Patch(facecolor="white", edgecolor="0.4", label="x: never took hold"))
-    onset_text = ", ".join(f"{o:g}" for o in onsets)
     fig.legend(handles=handles, loc="lower center", ncol=len(handles), frameon=False, fontsize=8,
-               title=f"version in the last cycles; squares in a cell: first swing after {onset_text} s",
+               title="version in the last cycles; one square per onset, in the order of the title",
                title_fontsize=8)
     fig.suptitle(title, fontsize=10)
     fig.tight_layout(rect=(0, 0.12, 1, 0.95))

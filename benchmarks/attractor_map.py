@@ -8,42 +8,57 @@ wall time. Finished run directories are reused, so an interrupted map resumes.
     .venv/bin/python benchmarks/attractor_map.py --out runs/attractors [--workers 2]
         [--velocities 15 20 25] [--legs FL FR ML MR HL HR] [--onsets 8 14] [--durations 1 2 4 7]
         [--duration 60] [--posture start] [-o OVERLAY] [--set NAME=VALUE]
+    .venv/bin/python benchmarks/attractor_map.py --combine runs/map15 runs/map2025 --out runs/attractors
 """
 
 from __future__ import annotations
 
 import argparse
+import json
 import sys
 from collections import Counter
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from analysis.attractor_plot import plot_attractor_map  # noqa: E402
+from analysis.attractor_plot import load_attractor_records, plot_attractor_map  # noqa: E402
 from nwn.attractors import MapSpec, run_map  # noqa: E402
 from nwn.cli.common import default_circuit, parse_assignments  # noqa: E402
 from nwn.experiment import ExperimentConfig  # noqa: E402
 
+SYMBOLS = {"kept": "·", "switched": "**S**", "undecided": "?"}
 
-def table(result: dict) -> str:
-    """Markdown: per velocity and leg, the outcome of each (duration, onset)."""
-    spec = result["spec"]
-    cols = [(d, o) for d in spec["durations"] for o in spec["onsets"]]
-    short = {"kept": "·", "switched": "**S**", "undecided": "?"}
-    lines = ["| mV | undisturbed | leg | " + " | ".join(f"{d:g} s @{o:g}" for d, o in cols) + " |",
-             "|---|---|---|" + "---|" * len(cols)]
-    by_key = {(r["velocity"], r["leg"], r["duration"], r["onset"]): r for r in result["records"]}
-    for v in spec["velocities"]:
-        for leg in spec["legs"]:
+
+def table(records: list[dict], baseline: dict[str, str]) -> str:
+    """Markdown: a row per velocity and leg, a column per duration, the onsets' outcomes in a cell."""
+    velocities = sorted({r["velocity"] for r in records})
+    durations = sorted({r["duration"] for r in records})
+    legs = list(dict.fromkeys(r["leg"] for r in records))
+    lines = ["| mV | undisturbed | onsets (s) | leg | " + " | ".join(f"+{d:g} s" for d in durations) + " |",
+             "|---|---|---|---|" + "---|" * len(durations)]
+    for v in velocities:
+        onsets = sorted({r["onset"] for r in records if r["velocity"] == v})
+        by_key = {(r["leg"], r["duration"], r["onset"]): r for r in records if r["velocity"] == v}
+        for leg in legs:
             cells = []
-            for d, o in cols:
-                r = by_key.get((v, leg, d, o))
-                cell = "-" if r is None else short.get(r["outcome"], r["outcome"])
-                if r is not None and r["held_at"] is None:
-                    cell = "x"
-                cells.append(cell)
-            lines.append(f"| {v:g} | {result['baseline'].get(f'{v:g}', '-')} | {leg} | " + " | ".join(cells) + " |")
+            for d in durations:
+                marks = []
+                for o in onsets:
+                    r = by_key.get((leg, d, o))
+                    marks.append("-" if r is None else "x" if r["held_at"] is None else SYMBOLS[r["outcome"]])
+                cells.append(" ".join(marks))
+            lines.append(f"| {v:g} | {baseline.get(f'{v:g}', '-')} | {', '.join(f'{o:g}' for o in onsets)} | "
+                         f"{leg} | " + " | ".join(cells) + " |")
     return "\n".join(lines) + "\n"
+
+
+def combine(folders: list[str]) -> dict:
+    """Records, baselines, run counts and wall times of several maps, as one."""
+    parts = [load_attractor_records(f) for f in folders]
+    return {"records": [r for p in parts for r in p["records"]],
+            "baseline": {k: v for p in parts for k, v in p["baseline"].items()},
+            "n_runs": sum(p["n_runs"] for p in parts), "wall_time_s": sum(p["wall_time_s"] for p in parts),
+            "workers": max(p["workers"] for p in parts)}
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -63,18 +78,29 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--set", action="append", default=[], dest="set_params", metavar="NAME=VALUE")
     ap.add_argument("--workers", type=int, default=1, help="parallel runs (default 1)")
     ap.add_argument("--force", action="store_true", help="re-run finished points")
+    ap.add_argument("--combine", nargs="+", metavar="DIR", help="run nothing: draw and tabulate the maps "
+                    "stored in these folders together, into --out")
     ns = ap.parse_args(argv)
+    if ns.combine:
+        result = combine(ns.combine)
+        Path(ns.out).mkdir(parents=True, exist_ok=True)
+        (Path(ns.out) / "attractors.json").write_text(json.dumps(result, indent=2) + "\n", encoding="utf-8")
+        return report(result, ns.out)
     base = ExperimentConfig(circuit=default_circuit(), overlays=[Path(o) for o in ns.overlay],
                             params=parse_assignments(ns.set_params), posture=ns.posture, seed=ns.seed,
                             physics_dt=ns.physics_dt)
     spec = MapSpec(velocities=tuple(ns.velocities), legs=tuple(ns.legs), onsets=tuple(ns.onsets),
                    durations=tuple(ns.durations), base=base, run_duration=ns.duration, cycles=ns.cycles)
-    result = run_map(spec, ns.out, workers=ns.workers, force=ns.force)
-    files = plot_attractor_map(result["records"], Path(ns.out) / "attractors", baseline=result["baseline"])
-    print(table(result), end="")
+    return report(run_map(spec, ns.out, workers=ns.workers, force=ns.force), ns.out)
+
+
+def report(result: dict, out: str) -> int:
+    """Draw OUT/attractors.png/.svg, print the table, the outcome counts and the wall time."""
+    files = plot_attractor_map(result["records"], Path(out) / "attractors", baseline=result["baseline"])
+    print(table(result["records"], result["baseline"]), end="")
     counts = Counter(r["outcome"] for r in result["records"])
     print(f"\n{result['n_runs']} runs ({dict(counts)}) in {result['wall_time_s']:.0f} s wall with "
-          f"{ns.workers} worker(s); {', '.join(str(f) for f in files)}")
+          f"{result['workers']} worker(s); {', '.join(str(f) for f in files)}")
     return 0
 
 
