@@ -57,7 +57,7 @@ def combine(folders: list[str]) -> dict:
     parts = [load_attractor_records(f) for f in folders]
     return {"records": [r for p in parts for r in p["records"]],
             "baseline": {k: v for p in parts for k, v in p["baseline"].items()},
-            "n_runs": sum(p["n_runs"] for p in parts), "wall_time_s": sum(p["wall_time_s"] for p in parts),
+            "n_runs": sum(p["n_runs"] for p in parts), "wall_time_s": [p["wall_time_s"] for p in parts],
             "workers": max(p["workers"] for p in parts)}
 
 
@@ -99,8 +99,9 @@ def report(result: dict, out: str) -> int:
     files = plot_attractor_map(result["records"], Path(out) / "attractors", baseline=result["baseline"])
     print(table(result["records"], result["baseline"]), end="")
     counts = Counter(r["outcome"] for r in result["records"])
-    print(f"\n{result['n_runs']} runs ({dict(counts)}) in {result['wall_time_s']:.0f} s wall with "
-          f"{result['workers']} worker(s); {', '.join(str(f) for f in files)}")
+    walls = result["wall_time_s"] if isinstance(result["wall_time_s"], list) else [result["wall_time_s"]]
+    print(f"\n{result['n_runs']} runs ({dict(counts)}); wall time {' + '.join(f'{w:.0f}' for w in walls)} s "
+          f"(per map), {result['workers']} worker(s) each; {', '.join(str(f) for f in files)}")
     return 0
 
 
