@@ -33,10 +33,10 @@ fuzz: $(TEST_STAMP)
 	HYPOTHESIS_PROFILE=explore $(PY) -m pytest -q tests/test_language_fuzz.py tests/test_engine_differential.py tests/test_analysis.py
 
 lint: $(TEST_STAMP)
-	$(VENV)/bin/ruff check nwn_dsl simulate analysis tests benchmarks
+	$(VENV)/bin/ruff check nwn nwn_dsl simulate analysis tests benchmarks
 
 bench: $(STAMP)
 	$(VENV)/bin/nwn bench
 
 clean:
-	rm -rf $(VENV) demo_out
+	rm -rf $(VENV) demo_out build dist

@@ -1,31 +1,47 @@
 """nwn analysis: metrics and plots computed from run directories only."""
 
-from .body import BodyMetrics, FallCriteria, body_metrics, detect_fall
-from .deafferented import (
-    BurstStats,
-    DeafferentedReport,
-    LegBursts,
-    burst_stats,
-    deafferented_metrics,
-)
-from .events import PhaseStat, circular_distance, circular_mean, relative_phase
-from .gait import (
-    GaitClass,
-    GaitTolerances,
-    LegSteps,
-    classify_gait,
-    gait_metrics,
-    ground_class,
-    lag_3l1,
-    leg_steps,
-    pair_phases,
-    swing_count_fractions,
-    swing_onsets,
-)
-from .plots import footfall, motor_bursts
-from .run_dir import Run, RunDirectoryError, load_run
-from .summary import analyze, summarize, write_summary
-from .window import AnalysisWindowError, Window, analysis_window, default_t_start
+from importlib import import_module
+
+#: Public name → submodule that defines it. Submodules are imported on first use, so importing
+#: the package (for one function, or the CLI's start-up) does not load everything.
+_LAZY = {
+    "BodyMetrics": "body",
+    "FallCriteria": "body",
+    "body_metrics": "body",
+    "detect_fall": "body",
+    "BurstStats": "deafferented",
+    "DeafferentedReport": "deafferented",
+    "LegBursts": "deafferented",
+    "burst_stats": "deafferented",
+    "deafferented_metrics": "deafferented",
+    "PhaseStat": "events",
+    "circular_distance": "events",
+    "circular_mean": "events",
+    "relative_phase": "events",
+    "GaitClass": "gait",
+    "GaitTolerances": "gait",
+    "LegSteps": "gait",
+    "classify_gait": "gait",
+    "gait_metrics": "gait",
+    "ground_class": "gait",
+    "lag_3l1": "gait",
+    "leg_steps": "gait",
+    "pair_phases": "gait",
+    "swing_count_fractions": "gait",
+    "swing_onsets": "gait",
+    "footfall": "plots",
+    "motor_bursts": "plots",
+    "Run": "run_dir",
+    "RunDirectoryError": "run_dir",
+    "load_run": "run_dir",
+    "analyze": "summary",
+    "summarize": "summary",
+    "write_summary": "summary",
+    "AnalysisWindowError": "window",
+    "Window": "window",
+    "analysis_window": "window",
+    "default_t_start": "window",
+}
 
 __all__ = [
     "AnalysisWindowError",
@@ -65,3 +81,15 @@ __all__ = [
     "swing_onsets",
     "write_summary",
 ]
+
+
+def __getattr__(name: str):
+    if name in _LAZY:
+        value = getattr(import_module(f".{_LAZY[name]}", __name__), name)
+        globals()[name] = value
+        return value
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+def __dir__() -> list[str]:
+    return sorted(__all__)

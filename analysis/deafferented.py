@@ -24,7 +24,7 @@ from .events import (
     relative_phase,
     rising_edges,
 )
-from .gait import CONTRALATERAL_PAIRS
+from .topology import Topology
 
 #: Default activity threshold (mV): a motor neuron is active when its value is > 0.
 DEFAULT_THRESHOLD = 0.0
@@ -78,6 +78,7 @@ class DeafferentedReport:
     phase_channel: str
     threshold: float
     contralateral_phase: dict[str, PhaseStat] = field(default_factory=dict)
+    ipsilateral_phase: dict[str, PhaseStat] = field(default_factory=dict)
 
     def legs_without_bursts(self) -> list[str]:
         return [name for name, leg in self.legs.items() if not leg.has_bursts]
@@ -105,6 +106,7 @@ class DeafferentedReport:
             "phase_channel": self.phase_channel,
             "legs": legs,
             "contralateral_phase": {k: v.mean for k, v in self.contralateral_phase.items()},
+            "ipsilateral_phase": {k: v.mean for k, v in self.ipsilateral_phase.items()},
             "legs_without_bursts": self.legs_without_bursts(),
             "in_phase_tolerance": tolerance,
             "all_in_phase": self.all_in_phase(tolerance),
@@ -160,11 +162,10 @@ def activity(
 def deafferented_metrics(
     mn: np.ndarray,
     t: np.ndarray,
-    legs: Sequence[str],
-    mn_channels: Sequence[str],
+    topology: Topology,
     *,
     threshold: float = DEFAULT_THRESHOLD,
-    reference: str = "FL",
+    reference: str | None = None,
     phase_channel: str = "depressor",
     channels: Sequence[str] = DEFAULT_CHANNELS,
     min_gap: int = 0,
@@ -173,10 +174,12 @@ def deafferented_metrics(
     """Burst statistics and inter-leg phases of the windowed motor-neuron trace.
 
     ``phase_channel`` is analysed first and defines ``has_bursts`` and the
-    phases; ``min_gap``/``min_duration`` (samples) suppress threshold chatter.
+    phases (relative to ``reference``, default the first leg); ``min_gap``/``min_duration``
+    (samples) suppress threshold chatter. Legs and channel names come from ``topology``.
     """
-    names = list(legs)
-    chan = list(mn_channels)
+    names = list(topology.legs)
+    chan = list(topology.mn_channels)
+    reference = names[0] if reference is None else reference
     wanted = [phase_channel] + [c for c in channels if c != phase_channel and c in chan]
     act = activity(mn, threshold, min_gap, min_duration)
     pidx = chan.index(phase_channel)
@@ -194,15 +197,17 @@ def deafferented_metrics(
             levator_depressor_ratio=ratio,
             phase=relative_phase(ref_onsets, onsets[li]),
         )
-    contra = {
-        f"{leg}/{ref}": relative_phase(onsets[names.index(ref)], onsets[names.index(leg)])
-        for leg, ref in CONTRALATERAL_PAIRS
-        if leg in names and ref in names
-    }
+    def phases(pairs) -> dict[str, PhaseStat]:
+        return {f"{leg}/{ref}": relative_phase(onsets[names.index(ref)], onsets[names.index(leg)])
+                for ref, leg in pairs if leg in names and ref in names}
+
+    contra = phases(topology.contralateral_pairs())
+    ipsi = phases(topology.ipsilateral_pairs())
     return DeafferentedReport(
         legs=out,
         reference=reference,
         phase_channel=phase_channel,
         threshold=threshold,
         contralateral_phase=contra,
+        ipsilateral_phase=ipsi,
     )

@@ -23,12 +23,6 @@ def rising_edges(active: np.ndarray) -> np.ndarray:
     return np.flatnonzero(a[1:] & ~a[:-1]) + 1
 
 
-def falling_edges(active: np.ndarray) -> np.ndarray:
-    """Indices of the first inactive sample after each burst (sample 0 never counts)."""
-    a = np.asarray(active, dtype=bool)
-    return np.flatnonzero(~a[1:] & a[:-1]) + 1
-
-
 def all_intervals(active: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Start and end (exclusive) indices of every burst, including cut-off ones."""
     a = np.asarray(active, dtype=bool)

@@ -4,9 +4,10 @@ Inputs are the windowed ``swing`` array ``[T, n_legs]`` (True = leg in swing),
 the matching time axis and the leg names.  Everything is derived from swing
 onsets and offsets, which is how step patterns are read off footfall diagrams.
 
-Gait classes follow the number of legs on the ground:
+The leg groups come from the run's :class:`~analysis.topology.Topology`. Gait classes
+follow the number of legs on the ground (examples for a hexapod with legs FL..HR):
 
-* ``tripod`` — never more than three legs in swing and the diagonal triplets
+* ``tripod`` — never more than three legs in swing and the alternating triplets
   {FL, MR, HL} / {FR, ML, HR} swing as groups that alternate;
 * ``tetrapod`` — at most two legs in swing (four on the ground) and two
   neighbouring diagonal pairs of one mirror-image version swing together: HL+MR
@@ -36,29 +37,9 @@ from .events import (
     relative_phase,
     rising_edges,
 )
+from .topology import Topology
 
 LegGroup = tuple[str, ...]
-
-#: Diagonal triplets of the tripod gait.
-TRIPOD_TRIPLETS: tuple[LegGroup, LegGroup] = (("FL", "MR", "HL"), ("FR", "ML", "HR"))
-#: The two mirror-image versions of a tetrapod gait: per version, the neighbouring diagonal
-#: pairs that swing together (paper: D1+D2 and D3+D4) and the outer pair that completes it.
-TETRAPOD_PAIRINGS: tuple[tuple[LegGroup, ...], ...] = (
-    (("HL", "MR"), ("ML", "FR")),
-    (("HR", "ML"), ("MR", "FL")),
-)
-TETRAPOD_OUTER_PAIRS: tuple[LegGroup, ...] = (("FL", "HR"), ("FR", "HL"))
-#: (leg, reference) pairs for contralateral phases, one per segment.
-CONTRALATERAL_PAIRS: tuple[tuple[str, str], ...] = (("FR", "FL"), ("MR", "ML"), ("HR", "HL"))
-#: (leg, reference) pairs for ipsilateral phases, rear leg relative to its front neighbour.
-IPSILATERAL_PAIRS: tuple[tuple[str, str], ...] = (
-    ("ML", "FL"),
-    ("HL", "ML"),
-    ("MR", "FR"),
-    ("HR", "MR"),
-)
-#: (hind, front) leg per side for the 3L1 lag.
-HIND_FRONT: dict[str, tuple[str, str]] = {"left": ("HL", "FL"), "right": ("HR", "FR")}
 
 
 @dataclass(frozen=True)
@@ -208,13 +189,15 @@ def _ge(value: float, bound: float) -> bool:
 
 def classify_gait(
     swing: np.ndarray,
-    legs: Sequence[str],
+    topology: Topology,
     tolerances: GaitTolerances = DEFAULT_GAIT_TOLERANCES,
-    triplets: tuple[LegGroup, LegGroup] = TRIPOD_TRIPLETS,
-    pairings: tuple[tuple[LegGroup, ...], ...] = TETRAPOD_PAIRINGS,
-    outer_pairs: tuple[LegGroup, ...] = TETRAPOD_OUTER_PAIRS,
 ) -> GaitClass:
     """Classify the windowed swing pattern as tripod, tetrapod, pentapod or other."""
+    legs = topology.legs
+    triplets = topology.tripod_triplets()
+    versions_of = topology.tetrapod_versions()
+    pairings = [pairs for pairs, _ in versions_of.values()]
+    outer_pairs = [outer for _, outer in versions_of.values()]
     swing = np.asarray(swing, dtype=bool)
     tol = tolerances
     counts = swing.sum(axis=1)
@@ -226,7 +209,7 @@ def classify_gait(
         "min_steps": int(steps.min()) if steps.size else 0,
     }
     tri = [_indices(legs, g) for g in triplets]
-    if all(i is not None for i in tri):
+    if len(tri) == 2 and all(i is not None for i in tri):
         a, b = (swing[:, i].any(axis=1) for i in tri)
         evidence["triplet_synchrony"] = _worst([group_synchrony(swing, i) for i in tri])
         evidence["triplet_co_swing"] = co_swing(a, b)
@@ -296,10 +279,11 @@ def pair_phases(
 def lag_3l1(
     onsets: Sequence[np.ndarray],
     legs: Sequence[str],
-    sides: dict[str, tuple[str, str]] = HIND_FRONT,
+    sides: dict[str, tuple[str, str]],
 ) -> dict[str, float]:
     """Mean time (s) from each hind-leg swing onset to the next ipsilateral front-leg onset.
 
+    ``sides`` maps a side name to its (hind, front) legs (:meth:`Topology.hind_front`).
     Keys are the side names plus ``mean`` (mean over the sides that stepped).
 
     "Next" includes a simultaneous onset (lag 0), as in an ideal tripod.
@@ -318,19 +302,23 @@ def lag_3l1(
 def gait_metrics(
     swing: np.ndarray,
     t: np.ndarray,
-    legs: Sequence[str],
+    topology: Topology,
     tolerances: GaitTolerances = DEFAULT_GAIT_TOLERANCES,
-    reference: str = "FL",
+    reference: str | None = None,
 ) -> dict[str, object]:
     """All swing-derived metrics of one window as plain, JSON-friendly values.
 
-    ``phase`` holds every leg's swing-onset phase relative to ``reference``.
+    ``phase`` holds every leg's swing-onset phase relative to ``reference`` (default: the
+    first leg). Contralateral phases are the second side's leg relative to the first side's,
+    ipsilateral phases each leg relative to its anterior neighbour.
     """
+    legs = topology.legs
+    reference = legs[0] if reference is None else reference
     swing = np.asarray(swing, dtype=bool)
     onsets = swing_onsets(swing, t)
-    gait = classify_gait(swing, legs, tolerances)
-    contra = pair_phases(onsets, legs, CONTRALATERAL_PAIRS)
-    ipsi = pair_phases(onsets, legs, IPSILATERAL_PAIRS)
+    gait = classify_gait(swing, topology, tolerances)
+    contra = pair_phases(onsets, legs, [(b, a) for a, b in topology.contralateral_pairs()])
+    ipsi = pair_phases(onsets, legs, [(post, ant) for ant, post in topology.ipsilateral_pairs()])
     per_leg = pair_phases(onsets, legs, [(leg, reference) for leg in legs])
     return {
         "legs": {leg: leg_steps(swing[:, i], t, leg).to_dict() for i, leg in enumerate(legs)},
@@ -344,5 +332,5 @@ def gait_metrics(
         "contralateral_phase": {k: v.mean for k, v in contra.items()},
         "ipsilateral_phase": {k: v.mean for k, v in ipsi.items()},
         "phase_concentration": {k: v.concentration for k, v in {**contra, **ipsi}.items()},
-        "lag_3L1": lag_3l1(onsets, legs),
+        "lag_3L1": lag_3l1(onsets, legs, topology.hind_front()),
     }

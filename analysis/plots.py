@@ -18,15 +18,8 @@ from .deafferented import DEFAULT_THRESHOLD, activity
 from .events import all_intervals
 from .run_dir import Run
 
-#: Row order from top to bottom.
-FOOTFALL_ORDER: tuple[str, ...] = ("FR", "MR", "HR", "FL", "ML", "HL")
 #: File formats written for every plot.
 FORMATS: tuple[str, ...] = ("png", "svg")
-
-
-def _row_order(legs: Sequence[str]) -> list[int]:
-    known = [list(legs).index(leg) for leg in FOOTFALL_ORDER if leg in legs]
-    return known + [i for i, leg in enumerate(legs) if leg not in FOOTFALL_ORDER]
 
 
 def bar_figure(
@@ -36,13 +29,15 @@ def bar_figure(
     title: str = "",
     t_range: tuple[float, float] | None = None,
     t_mark: float | None = None,
+    row_order: Sequence[str] | None = None,
 ) -> Figure:
     """Figure with one row of black bars per leg for ``active`` [T, n_legs].
 
-    ``t_mark`` draws a dashed grey line, e.g. where the analysis window starts.
+    ``row_order`` lists the legs from the top row down (default: ``legs``); ``t_mark`` draws a
+    dashed grey line, e.g. where the analysis window starts.
     """
     dt = float(np.median(np.diff(t))) if t.size > 1 else 1.0
-    order = _row_order(legs)
+    order = [list(legs).index(leg) for leg in (legs if row_order is None else row_order)]
     fig = Figure(figsize=(10.0, 0.35 * len(order) + 1.0), dpi=120)
     ax = fig.add_subplot()
     for row, li in enumerate(order):
@@ -85,7 +80,7 @@ def footfall(
     swing = run.get("swing")
     if swing is None:
         raise ValueError(f"{run.path}: run has no 'swing' array to plot")
-    fig = bar_figure(run.t, swing, run.legs, "swing (black)", t_range, t_mark)
+    fig = bar_figure(run.t, swing, run.legs, "swing (black)", t_range, t_mark, run.topology.plot_order())
     return save_figure(fig, path_stem)
 
 
@@ -102,7 +97,6 @@ def motor_bursts(
     if mn is None:
         raise ValueError(f"{run.path}: run has no 'mn' array to plot")
     active = activity(mn, threshold)[:, :, run.channel_index(channel)]
-    fig = bar_figure(
-        run.t, active, run.legs, f"{channel} motor neurons active (black)", t_range, t_mark
-    )
+    fig = bar_figure(run.t, active, run.legs, f"{channel} motor neurons active (black)", t_range, t_mark,
+                     run.topology.plot_order())
     return save_figure(fig, path_stem)

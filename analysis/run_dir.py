@@ -1,38 +1,42 @@
-"""Loading a run directory written by the runner.
+"""The run-directory format: writing it atomically, and loading it back.
 
 Analysis never talks to the simulator: everything it knows about a run comes
 from ``manifest.json`` and ``trace.npz`` in the run directory.  This module is
-the single place that knows the file layout and validates array shapes, so
-metric code can assume consistent ``[T, ...]`` arrays.
+the single place that knows the file layout: it writes run directories (into a
+hidden temporary folder renamed into place only when complete, with fixed zip
+timestamps so identical runs give identical bytes), and it loads and validates
+them, so metric code can assume consistent ``[T, ...]`` arrays.
 """
 
 from __future__ import annotations
 
+import io
 import json
+import os
+import shutil
+import tempfile
+import uuid
 import zipfile
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+from .jsonable import jsonable
+from .topology import Topology, TopologyError
+
 MANIFEST_NAME = "manifest.json"
 TRACE_NAME = "trace.npz"
 SUMMARY_NAME = "summary.json"
+#: Written (with the reason) into a run directory whose run did not finish.
+INCOMPLETE_NAME = "INCOMPLETE"
 
-#: Leg order used when a trace lacks a ``legs`` array (documented contract order).
-DEFAULT_LEGS: tuple[str, ...] = ("FL", "FR", "ML", "MR", "HL", "HR")
-
-#: Motor-neuron channel order of ``mn[..., k]`` (documented contract order).
-#: A manifest may override it with an ``mn_channels`` list.
-DEFAULT_MN_CHANNELS: tuple[str, ...] = (
-    "protractor",
-    "retractor",
-    "levator",
-    "depressor",
-    "flexor",
-    "extensor",
-)
+#: Schema of the manifests this version writes; version 1 (no topology) is still read.
+MANIFEST_SCHEMA = "nwn.run.manifest/2"
+#: Zip timestamp of every trace member (the zip epoch): bytes must not depend on the wall clock.
+_ZIP_EPOCH = (1980, 1, 1, 0, 0, 0)
 
 #: Control interval assumed when neither ``t`` nor ``manifest['control_dt']`` exist.
 DEFAULT_CONTROL_DT = 0.01
@@ -55,8 +59,13 @@ class Run:
     arrays: dict[str, np.ndarray]
     t: np.ndarray
     legs: tuple[str, ...]
-    mn_channels: tuple[str, ...] = DEFAULT_MN_CHANNELS
+    topology: Topology
     unit_names: tuple[str, ...] = field(default_factory=tuple)
+
+    @property
+    def mn_channels(self) -> tuple[str, ...]:
+        """Names of the motor-neuron channels (axis 2 of ``mn``), from the manifest."""
+        return self.topology.mn_channels
 
     @property
     def dt(self) -> float:
@@ -190,12 +199,20 @@ def load_run(path: str | Path) -> Run:
     if not root.is_dir():
         raise RunDirectoryError(f"{root}: run directory does not exist")
     manifest = _read_manifest(root)
+    if manifest.get("completed") is False:
+        raise RunDirectoryError(f"{root}: the run did not finish ({manifest.get('stop_reason', 'no reason given')})")
     arrays = _read_trace(root)
     trace_file = root / TRACE_NAME
 
-    legs = _strings(arrays.pop("legs", None)) or DEFAULT_LEGS
+    try:
+        topology = Topology.from_json(manifest.get("topology"))
+    except TopologyError as exc:
+        raise RunDirectoryError(f"{root / MANIFEST_NAME}: {exc}") from None
+    legs = _strings(arrays.pop("legs", None)) or topology.legs
+    if tuple(legs) != topology.legs:
+        raise RunDirectoryError(f"{trace_file}: legs {legs} differ from the manifest's topology {topology.legs}")
     unit_names = _strings(arrays.pop("unit_names", None)) or ()
-    channels = tuple(manifest.get("mn_channels") or DEFAULT_MN_CHANNELS)
+    channels = topology.mn_channels
     for name in ("swing", "contact"):
         if name in arrays:
             arrays[name] = arrays[name].astype(bool)
@@ -230,6 +247,112 @@ def load_run(path: str | Path) -> Run:
         arrays=arrays,
         t=t,
         legs=legs,
-        mn_channels=channels,
+        topology=topology,
         unit_names=unit_names,
     )
+
+
+# ----------------------------------------------------------------------------- writing
+
+
+def check_target(out: str | Path, force: bool) -> Path:
+    """Fail early (before simulating) when ``out`` exists and ``force`` is off, or cannot be written.
+
+    A missing parent folder is created when the run directory is written; the nearest existing
+    ancestor must accept a file now (a read-only file system or folder is refused here).
+    """
+    target = Path(out)
+    if target.exists() and not force:
+        raise RunDirectoryError(f"{target} already exists (use --force to replace it)")
+    if target.exists() and not target.is_dir():
+        raise RunDirectoryError(f"{target} exists and is not a directory")
+    ancestor = target.absolute().parent
+    while not ancestor.exists():
+        ancestor = ancestor.parent
+    if not ancestor.is_dir():
+        raise RunDirectoryError(f"cannot write {target}: {ancestor} is not a folder")
+    try:
+        with tempfile.TemporaryFile(dir=ancestor):
+            pass
+    except OSError as exc:
+        raise RunDirectoryError(f"cannot write {target}: {ancestor} does not accept files "
+                                f"({exc.strerror or exc})") from None
+    return target
+
+
+def write_npz(path: Path, arrays: dict[str, np.ndarray]) -> None:
+    """Deterministic, compressed ``.npz`` (members in the given order, fixed timestamps)."""
+    with zipfile.ZipFile(path, "w", compression=zipfile.ZIP_DEFLATED) as zf:
+        for name, value in arrays.items():
+            buf = io.BytesIO()
+            np.lib.format.write_array(buf, np.ascontiguousarray(value), allow_pickle=False)
+            info = zipfile.ZipInfo(f"{name}.npy", date_time=_ZIP_EPOCH)
+            info.compress_type = zipfile.ZIP_DEFLATED
+            info.external_attr = 0o644 << 16
+            zf.writestr(info, buf.getvalue())
+
+
+def write_run_dir(out: str | Path, manifest: dict[str, Any], trace: dict[str, np.ndarray], force: bool = False,
+                  analyze: Callable[[Path], Any] | None = None) -> Path:
+    """Write a complete run directory at ``out`` atomically; return its path.
+
+    ``analyze(tmp_dir)`` runs inside the temporary folder before the rename (the summary is
+    part of the run). An existing ``out`` is replaced only with ``force``.
+    """
+    target = check_target(out, force)
+    target.parent.mkdir(parents=True, exist_ok=True)
+    tag = uuid.uuid4().hex[:8]
+    tmp = target.parent / f".{target.name}.tmp-{tag}"
+    old = target.parent / f".{target.name}.old-{tag}"
+    try:
+        tmp.mkdir()
+        (tmp / MANIFEST_NAME).write_text(json.dumps(jsonable(manifest), indent=2, allow_nan=False) + "\n",
+                                         encoding="utf-8")
+        write_npz(tmp / TRACE_NAME, trace)
+        if analyze is not None:
+            analyze(tmp)
+            _fix_summary_path(tmp, target)
+        if target.exists():
+            os.replace(target, old)
+        os.replace(tmp, target)
+    except BaseException:
+        shutil.rmtree(tmp, ignore_errors=True)
+        if old.exists() and not target.exists():
+            os.replace(old, target)
+        raise
+    shutil.rmtree(old, ignore_errors=True)
+    return target
+
+
+def write_incomplete_run_dir(out: str | Path, manifest: dict[str, Any], reason: str, force: bool = False) -> Path:
+    """Write a run directory that says it is incomplete: a manifest with ``completed: false`` and
+    the reason, and no trace, so no reader mistakes it for a finished run."""
+    target = check_target(out, force)
+    target.parent.mkdir(parents=True, exist_ok=True)
+    tag = uuid.uuid4().hex[:8]
+    tmp = target.parent / f".{target.name}.tmp-{tag}"
+    try:
+        tmp.mkdir()
+        data = {**manifest, "completed": False, "stop_reason": reason}
+        (tmp / INCOMPLETE_NAME).write_text(reason + "\n", encoding="utf-8")
+        (tmp / MANIFEST_NAME).write_text(json.dumps(jsonable(data), indent=2, allow_nan=False) + "\n",
+                                         encoding="utf-8")
+        if target.exists():
+            shutil.rmtree(target)
+        os.replace(tmp, target)
+    except BaseException:
+        shutil.rmtree(tmp, ignore_errors=True)
+        raise
+    return target
+
+
+def _fix_summary_path(tmp: Path, target: Path) -> None:
+    """The analysis saw the temporary folder; the summary must name the final one."""
+    summary = tmp / SUMMARY_NAME
+    if summary.exists():
+        data = json.loads(summary.read_text(encoding="utf-8"))
+        if isinstance(data.get("run"), dict):
+            data["run"]["path"] = str(target)
+        summary.write_text(json.dumps(data, indent=2, allow_nan=False) + "\n", encoding="utf-8")
+
+

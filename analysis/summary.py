@@ -11,13 +11,10 @@ point serves walking and deafferented runs:
 from __future__ import annotations
 
 import json
-import math
 import sys
 from dataclasses import asdict
 from pathlib import Path
 from typing import Any
-
-import numpy as np
 
 from .atomic import atomic_write_text
 from .body import DEFAULT_FALL_CRITERIA, FallCriteria, body_metrics
@@ -27,6 +24,7 @@ from .deafferented import (
     deafferented_metrics,
 )
 from .gait import DEFAULT_GAIT_TOLERANCES, GaitTolerances, gait_metrics
+from .jsonable import jsonable
 from .plots import footfall, motor_bursts
 from .run_dir import SUMMARY_NAME, Run, load_run
 from .window import analysis_window
@@ -36,25 +34,6 @@ SCHEMA = "nwn.analysis.summary/1"
 #: Stems of the plots written by :func:`analyze`.
 FOOTFALL_STEM = "footfall"
 MOTOR_BURSTS_STEM = "motor_bursts"
-
-
-def jsonable(obj: Any) -> Any:
-    """Plain-JSON copy of ``obj``: numpy → Python, NaN/inf → None, tuples → lists."""
-    if isinstance(obj, dict):
-        return {str(k): jsonable(v) for k, v in obj.items()}
-    if isinstance(obj, (list, tuple)):
-        return [jsonable(v) for v in obj]
-    if isinstance(obj, np.ndarray):
-        return jsonable(obj.tolist())
-    if isinstance(obj, (bool, np.bool_)):
-        return bool(obj)
-    if isinstance(obj, (int, np.integer)):
-        return int(obj)
-    if isinstance(obj, (float, np.floating)):
-        return float(obj) if math.isfinite(obj) else None
-    if isinstance(obj, Path):
-        return str(obj)
-    return obj
 
 
 def _run_info(run: Run) -> dict[str, Any]:
@@ -98,13 +77,13 @@ def summarize(
         "window": {"t_start": win.t_start, "t_end": win.t_end, "n_samples": win.stop - win.start},
     }
     if swing is not None and swing.any():
-        out["gait"] = gait_metrics(swing[sl], t, run.legs, gait_tolerances)
+        out["gait"] = gait_metrics(swing[sl], t, run.topology, gait_tolerances)
     if walking:
         rpy = run.get("body_rpy")
         body = body_metrics(t, pos[sl], None if rpy is None else rpy[sl], fall_criteria)
         out["body"] = {**body.to_dict(), "fall_criteria": asdict(fall_criteria)}
     if mn is not None:
-        report = deafferented_metrics(mn[sl], t, run.legs, run.mn_channels, threshold=mn_threshold)
+        report = deafferented_metrics(mn[sl], t, run.topology, threshold=mn_threshold)
         out["deafferented"] = report.to_dict(in_phase_tolerance)
     return jsonable(out)
 

@@ -1,142 +1,127 @@
-"""One experiment end to end: compile, build the body, run, write the run directory, analyse.
+"""One experiment end to end: compile, resolve the settings, build the body, run, write, analyse.
 
-The CLI, the demo, the benchmarks and the tests all go through :func:`run_experiment`, so a
-run directory always records the same manifest fields however it was produced.
+The CLI, the demo, sweeps, figures, the benchmarks and the tests all go through
+:func:`run_experiment`, so a run directory always records the same manifest fields however it
+was produced. Settings are resolved as :mod:`nwn.config` describes.
 """
 
 from __future__ import annotations
 
 import datetime as dt
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from analysis.run_dir import MANIFEST_SCHEMA, check_target, write_run_dir
 from nwn_dsl import compile_circuit
 from nwn_dsl.errors import CircuitError, Location
-from simulate.runner import Runner, RunResult, Schedule, TickHook
+from nwn_dsl.loader import find_root
 
-from .rundir import check_target, command_line, file_digest, versions, write_run_dir
+from .config import VELOCITY_INPUT, ExperimentConfig, Setting, check_velocity, resolve_settings
+from .manifest import build_manifest
 
-BODIES = ("hector", "frozen")
-#: Global input driven by ``velocity=``.
-VELOCITY_INPUT = "velocity"
+__all__ = ["ExperimentConfig", "RunSettings", "VELOCITY_INPUT", "make_body", "resolve_run", "run_experiment"]
 
-
-@dataclass
-class ExperimentConfig:
-    """Everything that determines a run (and goes into its manifest)."""
-
-    circuit: Path
-    overlays: list[Path] = field(default_factory=list)
-    params: dict[str, float] = field(default_factory=dict)
-    velocity: Schedule | None = None
-    duration: float = 30.0
-    seed: int | None = 0
-    body: str = "hector"
-    posture: str = "start"
-    physics_dt: float | None = None
-    record: list[str] = field(default_factory=list)
-    experiment: str | None = None
-    gui: bool = False
+_HERE = Location("nwn run")
 
 
-def make_body(config: ExperimentConfig):
-    """The body named by ``config.body``."""
-    from simulate.bodies.frozen import FrozenBody
-    from simulate.bodies.hector import PyBulletHector
+class RunSettings:
+    """The resolved settings of one run, with their sources (see :mod:`nwn.config`)."""
+
+    def __init__(self, compiled, config: ExperimentConfig) -> None:
+        from simulate.runner import Schedule
+
+        self.all: dict[str, Setting] = resolve_settings(compiled.run_settings, config.overrides())
+        if "body" not in self.all:
+            raise CircuitError("no body to run on: the circuit's run: block names none; pass --body", _HERE)
+        velocity = self.all.get("velocity")
+        if velocity is None:
+            self.velocity = Schedule.parse(float(compiled.init[compiled.index(VELOCITY_INPUT)]))
+            self.all["velocity"] = Setting(self.velocity.to_json(), f"initial value of input '{VELOCITY_INPUT}'")
+        else:
+            value = velocity.value
+            self.velocity = Schedule.from_text(value) if isinstance(value, str) else Schedule.parse(value)
+            self.all["velocity"] = Setting(self.velocity.to_json(), velocity.source)
+        check_velocity(list(self.velocity.points), _value_range(compiled))
+        self.body: str = str(self.all["body"].value)
+        self.posture: str = str(self.all["posture"].value)
+        self.duration: float = float(self.all["duration"].value)
+        t_start = self.all.get("analysis.t_start")
+        self.t_start: float | None = None if t_start is None else float(t_start.value)
+        if self.t_start is not None and not 0 <= self.t_start < self.duration:
+            raise CircuitError(f"analysis window start {self.t_start:g} s ({t_start.source}) is outside the "
+                               f"run (0 .. {self.duration:g} s)", _HERE)
+
+    def to_json(self) -> dict[str, dict[str, Any]]:
+        return {key: s.to_json() for key, s in self.all.items()}
+
+
+def _value_range(compiled) -> tuple[float, float] | None:
+    bounds = (compiled.dynamics or {}).get("range")
+    return (float(bounds[0]), float(bounds[1])) if bounds else None
+
+
+def make_body(settings: RunSettings, config: ExperimentConfig):
+    """The body the settings name, at their posture."""
+    from simulate.bodies.registry import make_body as build
 
     try:
-        if config.body == "frozen":
-            return FrozenBody(posture=config.posture, seed=config.seed)
-        if config.body == "hector":
-            return PyBulletHector(posture=config.posture, physics_dt=config.physics_dt, gui=config.gui,
-                                  seed=config.seed)
+        return build(settings.body, settings.posture, physics_dt=config.physics_dt, gui=config.gui, seed=config.seed,
+                     roots=[find_root(Path(config.circuit))])
     except ValueError as exc:
-        raise CircuitError(str(exc), Location("nwn run")) from None
-    raise CircuitError(f"unknown body '{config.body}'; choose one of {', '.join(BODIES)}", Location("nwn run"))
+        raise CircuitError(f"{exc} (body from {settings.all['body'].source}, posture from "
+                           f"{settings.all['posture'].source})", _HERE) from None
 
 
-def default_velocity(compiled) -> Schedule:
-    """The velocity unit's initial value: the circuit's own default."""
-    return Schedule.parse(float(compiled.init[compiled.index(VELOCITY_INPUT)]))
+def _stopped(exc, config: ExperimentConfig, settings: RunSettings, compiled, out, started: str) -> CircuitError:
+    """Write the incomplete run directory of a run whose state became non-finite; the error to raise."""
+    from analysis.run_dir import write_incomplete_run_dir
+
+    overrides = ", ".join(f"{k}={v:g}" for k, v in config.params.items()) or "none"
+    reason = f"{exc}; parameters set for this run (--set): {overrides}"
+    manifest = {"schema": MANIFEST_SCHEMA, "experiment": config.experiment, "circuit": str(config.circuit),
+                "circuit_hash": compiled.content_hash(), "overlays": [str(o) for o in config.overlays],
+                "param_overrides": dict(config.params), "settings": settings.to_json(), "seed": config.seed,
+                "started": started, "failure": {"unit": exc.unit, "t": exc.t, "declared_at": exc.declared_at}}
+    path = write_incomplete_run_dir(out, manifest, reason, force=True)
+    return CircuitError(f"{reason} (run directory {path} is marked incomplete)", _HERE)
 
 
-def build_manifest(config: ExperimentConfig, compiled, body, result: RunResult, started: str) -> dict[str, Any]:
-    """The manifest: what was run, with what, and how fast."""
-    from simulate.bodies.description import DEFAULT_PATH
-
-    graph = compiled.graph.graph
-    timing = result.timing.to_dict(result.duration)
-    description = getattr(body, "description", None)
-    return {
-        "schema": "nwn.run.manifest/1",
-        "experiment": config.experiment,
-        "circuit": {
-            "path": str(config.circuit),
-            "name": graph.get("name"),
-            "files": [{"path": f, "sha256": file_digest(f)} for f in compiled.files],
-            "overlays": [{"path": str(f), "sha256": file_digest(f)} for f in compiled.overlays],
-            "hash": compiled.content_hash(),
-        },
-        "circuit_hash": compiled.content_hash(),
-        "params": dict(graph.get("params", {})),
-        "instance_params": dict(graph.get("instance_params", {})),
-        "param_overrides": dict(config.params),
-        "inputs": {name: s.to_json() for name, s in result.schedules.items()},
-        "velocity_schedule": result.schedules[VELOCITY_INPUT].to_json() if VELOCITY_INPUT in result.schedules
-        else None,
-        "duration": result.duration,
-        "n_ticks": result.n_ticks,
-        "seed": config.seed,
-        "body": {
-            "kind": config.body,
-            "posture": config.posture,
-            "physics_dt": getattr(body, "physics_dt", None),
-            "control_dt": body.control_dt,
-            "description": str(DEFAULT_PATH) if description is not None else None,
-            "description_sha256": file_digest(DEFAULT_PATH) if description is not None else None,
-            "sensors": len(body.sensor_names),
-            "commands": len(body.command_names),
-        },
-        "control_dt": body.control_dt,
-        "neural": {"dt": compiled.dt, "steps_per_tick": compiled.steps_per_tick},
-        "recorded_units": list(config.record),
-        "versions": versions(),
-        "command_line": command_line(),
-        "started": started,
-        "timing": timing,
-        "real_time_factor": timing["real_time_factor"],
-    }
+def resolve_run(config: ExperimentConfig):
+    """Compile the circuit and resolve its settings: ``(compiled, settings)``, before any simulation."""
+    compiled = compile_circuit(config.circuit, [str(o) for o in config.overlays], config.params or None)
+    return compiled, RunSettings(compiled, config)
 
 
 def run_experiment(config: ExperimentConfig, out: str | Path, force: bool = False, quiet: bool = False,
-                   hooks: Sequence[Callable[[Any], TickHook]] = ()) -> tuple[Path, dict[str, Any], dict[str, Any]]:
+                   hooks: Sequence[Callable[[Any], Any]] = ()) -> tuple[Path, dict[str, Any], dict[str, Any]]:
     """Run ``config`` and write the run directory ``out``; return (path, manifest, summary).
 
     ``hooks`` are factories called with the body, returning per-tick callbacks (video frames).
     """
     from analysis import analyze
+    from simulate.runner import NonFiniteState, Runner
 
     check_target(out, force)
     started = dt.datetime.now(dt.UTC).isoformat(timespec="seconds")
-    compiled = compile_circuit(config.circuit, [str(o) for o in config.overlays], config.params or None)
-    body = make_body(config)
+    compiled, settings = resolve_run(config)
+    body = make_body(settings, config)
     try:
-        velocity = config.velocity or default_velocity(compiled)
         tick_hooks = [make(body) for make in hooks]
-        runner = Runner(compiled, body, {VELOCITY_INPUT: velocity}, record=config.record, hooks=tick_hooks)
-        result = runner.run(config.duration, seed=config.seed, quiet=quiet)
+        runner = Runner(compiled, body, {VELOCITY_INPUT: settings.velocity}, record=config.record, hooks=tick_hooks)
+        result = runner.run(settings.duration, seed=config.seed, quiet=quiet)
         for hook in tick_hooks:
             getattr(hook, "close", lambda: None)()
+    except NonFiniteState as exc:
+        raise _stopped(exc, config, settings, compiled, out, started) from None
     finally:
         body.close()
     summary: dict[str, Any] = {}
 
     def _analyze(tmp: Path) -> None:
-        summary.update(analyze(tmp, quiet=True))
+        summary.update(analyze(tmp, t_start=settings.t_start, quiet=True))
 
-    manifest = build_manifest(config, compiled, body, result, started)
+    manifest = build_manifest(config, settings, compiled, body, result, started)
     path = write_run_dir(out, manifest, result.trace, force=force, analyze=_analyze)
     if isinstance(summary.get("run"), dict):
         summary["run"]["path"] = str(path)

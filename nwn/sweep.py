@@ -22,11 +22,12 @@ from typing import Any
 
 import yaml
 
+from analysis.run_dir import check_target
 from nwn_dsl.errors import CircuitError, Location, suggest
 
 from .cli.common import config_from_args
-from .experiment import ExperimentConfig, run_experiment
-from .rundir import check_target, command_line
+from .experiment import ExperimentConfig, resolve_run, run_experiment
+from .manifest import command_line
 from .sweep_table import markdown, summary_row, write_csv
 
 _HERE = Location("nwn sweep")
@@ -157,38 +158,26 @@ def point_config(base: ExperimentConfig, params: list[SweepParam], point: tuple[
 
 
 def _base_config(ns: argparse.Namespace) -> ExperimentConfig:
-    run_ns = argparse.Namespace(circuit=ns.circuit, overlay=ns.overlay, experiment=ns.experiment,
-                                set_params=ns.set_params, velocity=ns.velocity, duration=ns.duration,
-                                seed=ns.seed, body=ns.body, posture=ns.posture, physics_dt=None, record=[],
-                                gui=False)
     try:
-        return config_from_args(run_ns)
+        return config_from_args(ns)
     except CircuitError as exc:
         raise CircuitError("; ".join(p.message for p in exc.problems), _HERE) from None
 
 
 def _run_point(config: ExperimentConfig, path: Path, ns: argparse.Namespace) -> dict[str, Any]:
-    from analysis import analyze
-
     try:
         _, _, summary = run_experiment(config, path, force=ns.force, quiet=True)
     except FloatingPointError as exc:
         raise CircuitError(f"{path.name}: {exc}", _HERE) from None
-    if ns.t_start is not None:
-        summary = analyze(path, t_start=ns.t_start, quiet=True)
     return summary
 
 
 def run_sweep(ns: argparse.Namespace) -> int:
     """Run every point, write the run directories and the results table; print the table."""
-    from nwn_dsl import compile_circuit
-
     params = [parse_param(text) for text in ns.param]
     base = _base_config(ns)
-    compiled = compile_circuit(base.circuit, [str(o) for o in base.overlays], base.params or None)
+    compiled, settings = resolve_run(base)
     check_params(params, compiled)
-    if ns.t_start is not None and not 0 <= ns.t_start < ns.duration:
-        raise CircuitError(f"--t-start {ns.t_start:g} is outside the run (0 .. {ns.duration:g} s)", _HERE)
     points = grid(params, ns.zip)
     out = Path(ns.out)
     names = [point_name(i, params, point) for i, point in enumerate(points)]
@@ -209,7 +198,7 @@ def run_sweep(ns: argparse.Namespace) -> int:
     header = (f"# nwn sweep: {ns.experiment or 'no experiment'}\n\n"
               f"Command: `{shlex.join(command_line())}`\n\n"
               f"Circuit {base.circuit}; overlays: {', '.join(str(o) for o in base.overlays) or 'none'}; "
-              f"{ns.duration:g} s per run, body {base.body}. Periods (s) and phases (cycles, relative to FL, "
+              f"{settings.duration:g} s per run, body {settings.body}. Periods (s) and phases (cycles, relative to FL, "
               f"and right relative to left per segment) of the depressor bursts (MN > 0).\n\n")
     (out / RESULTS_MD).write_text(header + table, encoding="utf-8")
     if not ns.quiet:

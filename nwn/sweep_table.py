@@ -16,7 +16,6 @@ from typing import Any
 
 from analysis.deafferented import DEFAULT_IN_PHASE_TOLERANCE
 from analysis.events import circular_distance
-from analysis.gait import IPSILATERAL_PAIRS
 
 #: Phase of anti-phase coupling (fraction of a cycle).
 ANTI_PHASE = 0.5
@@ -65,25 +64,17 @@ def pattern_flags(deaff: dict[str, Any], tolerance: float = DEFAULT_IN_PHASE_TOL
     Both need every leg phase-locked to the reference (phase concentration and equal periods):
     a drifting pair passes through every phase, so its mean phase can fall anywhere.
     """
-    legs = deaff.get("legs") or {}
-    phase = {name: leg.get("phase") for name, leg in legs.items()}
     lock = phase_lock(deaff)
     spread = period_spread(deaff)
     locked = lock is not None and lock >= LOCKED_CONCENTRATION and spread is not None \
         and spread <= LOCKED_PERIOD_SPREAD
     silent = bool(deaff.get("legs_without_bursts")) or not locked
-    ipsi = all(_near(_diff(phase, a, b), 0.0, tolerance) for a, b in IPSILATERAL_PAIRS if a in phase and b in phase)
+    ipsi_phases = list((deaff.get("ipsilateral_phase") or {}).values())
+    ipsi = bool(ipsi_phases) and all(_near(p, 0.0, tolerance) for p in ipsi_phases)
     contra_phases = list((deaff.get("contralateral_phase") or {}).values())
     contra = bool(contra_phases) and all(_near(p, ANTI_PHASE, tolerance) for p in contra_phases)
     return {"all_in_phase": locked and bool(deaff.get("all_in_phase")),
             "ipsi_in_contra_anti": not silent and ipsi and contra}
-
-
-def _diff(phase: dict[str, float | None], leg: str, ref: str) -> float | None:
-    a, b = phase.get(leg), phase.get(ref)
-    if a is None or b is None:
-        return None
-    return (a - b) % 1.0
 
 
 def summary_row(summary: dict[str, Any], metrics: Sequence[str] = (),

@@ -247,8 +247,8 @@ def check_circuit(circuit: Circuit, problems: ProblemList) -> None:
         module = circuit.modules[circuit.recordings.module]
         scope = Scope(module, circuit)
         for key, value in circuit.recordings.signals.items():
-            if isinstance(value, list):
-                for unit in value:
+            if isinstance(value, (list, dict)):
+                for unit in (value.values() if isinstance(value, dict) else value):
                     if unit not in module.units:
                         problems.add(circuit.recordings.loc, f"recording '{key}': no unit '{unit}' in module "
                                                              f"'{module.name}'{suggest(unit, module.units)}")

@@ -65,6 +65,8 @@ class CompiledCircuit:
     dynamics: dict
     graph: nx.MultiDiGraph
     recordings: dict = field(default_factory=dict)
+    #: Run settings of the ``run:`` blocks, with their sources (not part of the content hash).
+    run_settings: dict = field(default_factory=dict)
     files: list[str] = field(default_factory=list)
     overlays: list[str] = field(default_factory=list)
     params: dict = field(default_factory=dict)
@@ -240,7 +242,7 @@ def compile_graph(g: nx.MultiDiGraph) -> CompiledCircuit:
         inj_gain=np.array(inj_gain, dtype=np.float64), inj_names=inj_names,
         reset_units=np.array(resets, dtype=np.int64),
         output_names=outputs, output_commands=commands, programs=programs, dynamics=dict(dyn), graph=g,
-        recordings=g.graph.get("recordings", {}), files=g.graph.get("files", []),
+        recordings=g.graph.get("recordings", {}), run_settings=g.graph.get("run", {}), files=g.graph.get("files", []),
         overlays=g.graph.get("overlays", []), params=g.graph.get("params", {}), _index=index,
     )
 

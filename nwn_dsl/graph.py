@@ -194,6 +194,7 @@ def build_graph(circuit: Circuit) -> nx.MultiDiGraph:
         relations={n: {"roles": list(r.roles), "pairs": [list(p) for p in r.pairs]}
                    for n, r in circuit.relations.items()},
         recordings=_resolve_recordings(circuit, resolvers),
+        run=dict(circuit.run),
         statements=statements,
         files=list(circuit.files),
         overlays=list(circuit.overlays),
@@ -327,7 +328,9 @@ def _resolve_recordings(circuit: Circuit, resolvers) -> dict:
     result: dict = {"module": rec.module, "instances": [i.name for i in circuit.instances_of(rec.module)],
                     "signals": {}}
     for key, value in rec.signals.items():
-        if isinstance(value, list):
+        if isinstance(value, dict):
+            result["signals"][key] = {"units": list(value.values()), "channels": list(value)}
+        elif isinstance(value, list):
             result["signals"][key] = {"units": list(value)}
         else:
             per_instance = {inst: resolvers[(rec.module, inst)].resolve(value, f"recording '{key}'")

@@ -11,16 +11,17 @@ from typing import Any
 
 from .errors import CircuitError, Location, ProblemList, display_path, suggest
 from .raw import Item, RawCircuit, RawModule, RawSynapse, Source, Value, expand_templates, parse_synapse_key
+from .run_block import merge_run_block
 from .yamlio import LocatedDocument, load_yaml
 
 FORMAT_VERSION = 1
 
 CIRCUIT_KEYS = {"nwn", "circuit", "description", "include", "dynamics", "params", "units", "aliases", "conditions",
-                "outputs", "instances", "relations", "couplings", "recordings"}
+                "outputs", "instances", "relations", "couplings", "recordings", "run"}
 MODULE_KEYS = {"nwn", "module", "description", "include", "params", "ports", "units", "synapses", "aliases",
                "conditions", "injections", "outputs"}
 OVERLAY_KEYS = {"nwn", "overlay", "description", "params", "add_params", "dynamics", "instances", "units", "aliases",
-                "conditions", "outputs", "modules", "couplings", "relations", "recordings"}
+                "conditions", "outputs", "modules", "couplings", "relations", "recordings", "run"}
 
 
 def find_root(path: Path) -> Path:
@@ -206,6 +207,7 @@ def merge_circuit_part(circuit: RawCircuit, data: dict, doc: LocatedDocument, pr
         else:
             _expect(data["recordings"], dict, "'recordings'", root.locate("recordings"))
             circuit.recordings = Item(dict(data["recordings"]), root.child("recordings"))
+    merge_run_block(circuit, data.get("run"), root.child("run"), problems)
 
 
 def load_raw_circuit(path: str | Path) -> RawCircuit:

@@ -162,7 +162,8 @@ class Coupling:
 @dataclass
 class Recordings:
     module: str | None
-    signals: dict[str, Expression | list[str]]
+    #: per signal: an expression, a list of units, or a mapping channel name -> unit
+    signals: dict[str, Expression | list[str] | dict[str, str]]
     loc: Location
 
 
@@ -183,6 +184,8 @@ class Circuit:
     couplings: list[Coupling]
     recordings: Recordings | None
     loc: Location
+    #: The merged ``run:`` blocks: ``{key: {"value": v, "source": "file:line:col"}}`` (nwn_dsl.run_block).
+    run: dict = field(default_factory=dict)
 
     def instance(self, name: str) -> Instance:
         for inst in self.instances:
@@ -483,6 +486,7 @@ def validate(raw: RawCircuit) -> Circuit:
         name=raw.name, description=raw.description, files=list(raw.files), overlays=list(raw.overlays),
         dynamics=dynamics, params=global_params, scope=scope, modules=modules, instances=instances,
         relations=relations, couplings=couplings, recordings=recordings, loc=raw.source.locate(),
+        run={key: {"value": v.value, "source": str(v.locate())} for key, v in raw.run.items()},
     )
     from .checks import check_circuit
 
@@ -583,7 +587,7 @@ def _recordings(raw: RawCircuit, modules: dict[str, Module], problems: ProblemLi
     elif module is not None and module not in modules:
         problems.add(item.locate("module"), f"recordings: no module '{module}'{suggest(str(module), modules)}")
         module = None
-    signals: dict[str, Expression | list[str]] = {}
+    signals: dict[str, Expression | list[str] | dict[str, str]] = {}
     for key, value in item.data.items():
         if key == "module":
             continue
@@ -592,6 +596,11 @@ def _recordings(raw: RawCircuit, modules: dict[str, Module], problems: ProblemLi
                 problems.add(item.locate(key), f"recording '{key}': a list of unit names")
                 continue
             signals[key] = list(value)
+        elif isinstance(value, dict):
+            if not all(isinstance(k, str) and isinstance(v, str) for k, v in value.items()) or not value:
+                problems.add(item.locate(key), f"recording '{key}': a mapping of channel names to unit names")
+                continue
+            signals[key] = dict(value)
         else:
             e = _parse(value, item.locate(key), f"recording '{key}'", problems)
             if e:

@@ -13,6 +13,7 @@ from typing import Any
 from .errors import CircuitError, ProblemList, display_path, suggest
 from .loader import add_items, add_synapses, add_values, read_document
 from .raw import Item, RawCircuit, RawModule, RawSynapse, Source, Value, parse_synapse_key
+from .run_block import merge_run_block
 
 _PATCH_KEYS = {"add", "remove", "override"}
 
@@ -256,6 +257,7 @@ def apply_overlay(circuit: RawCircuit, path: str | Path) -> None:
             for key, value in data["recordings"].items():
                 circuit.recordings.data[key] = value
                 circuit.recordings.field_sources[key] = src.child("recordings", key)
+    merge_run_block(circuit, data.get("run"), src.child("run"), problems)
     problems.raise_if_any()
     circuit.overlays.append(str(Path(path).resolve()))
     circuit.files.append(str(Path(path).resolve()))

@@ -108,6 +108,7 @@ class RawCircuit:
     relations: dict[str, Item] = field(default_factory=dict)
     couplings: dict[str, Item] = field(default_factory=dict)
     recordings: Item | None = None
+    run: dict[str, Value] = field(default_factory=dict)
     overlays: list[str] = field(default_factory=list)
 
 

@@ -10,6 +10,7 @@ and the result is bit-identical to stepping them tick by tick (tested).
 
 from __future__ import annotations
 
+import math
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
@@ -49,8 +50,12 @@ class Schedule:
         if isinstance(spec, Schedule):
             return spec
         if isinstance(spec, (int, float)):
+            if not math.isfinite(spec):
+                raise CircuitError(f"an input value must be a finite number, got {spec}", _RUNNER)
             return cls(((0.0, float(spec)),))
         points = tuple((float(t), float(v)) for t, v in spec)
+        if not all(math.isfinite(x) for point in points for x in point):
+            raise CircuitError(f"schedule values and times must be finite numbers, got {list(points)}", _RUNNER)
         if not points:
             raise CircuitError("a schedule needs at least one (time, value) point", _RUNNER)
         if any(b[0] <= a[0] for a, b in zip(points, points[1:])):
@@ -77,6 +82,18 @@ class Schedule:
 
     def to_json(self) -> list[list[float]]:
         return [list(p) for p in self.points]
+
+
+class NonFiniteState(FloatingPointError):
+    """A unit's state became NaN or infinite: the run stops at the next check.
+
+    Attributes name the first such unit, where it is declared, and the simulated time.
+    """
+
+    def __init__(self, unit: str, t: float, declared_at: str | None = None) -> None:
+        where = f" (declared at {declared_at})" if declared_at else ""
+        super().__init__(f"non-finite state of unit '{unit}'{where} at t = {t:.2f} s")
+        self.unit, self.t, self.declared_at = unit, t, declared_at
 
 
 @dataclass(frozen=True)
@@ -325,7 +342,8 @@ class Runner:
         v = self.engine.v[0]
         if not np.isfinite(v).all():
             bad = self.compiled.names[int(np.flatnonzero(~np.isfinite(v))[0])]
-            raise FloatingPointError(f"non-finite state of unit '{bad}' at t = {(i + 1) * self.body.control_dt:.2f} s")
+            declared_at = self.compiled.graph.nodes[bad].get("loc") if bad in self.compiled.graph else None
+            raise NonFiniteState(bad, (i + 1) * self.body.control_dt, declared_at)
         if progress is not None:
             progress.update(advance if advance is not None else (i % CHECK_EVERY) + 1)
 

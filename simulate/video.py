@@ -21,7 +21,8 @@ def require_ffmpeg():
     try:
         import imageio_ffmpeg
     except ImportError:
-        raise CircuitError("--video needs imageio-ffmpeg: pip install -e '.[video]'", Location("nwn run")) from None
+        raise CircuitError("--video needs imageio-ffmpeg: pip install 'nwn-toolkit[video]'",
+                           Location("nwn run")) from None
     return imageio_ffmpeg
 
 

@@ -219,3 +219,17 @@ def write_rich(directory: Path) -> Path:
     for name, doc in RICH_FILES.items():
         (Path(directory) / name).write_text(yaml.safe_dump(doc, sort_keys=False), encoding="utf-8")
     return Path(directory) / "c.yaml"
+
+
+def hexapod_topology():
+    """The topology of a run of the packaged hexapod on the packaged body (as the manifest records it)."""
+    from analysis.topology import Topology
+    from nwn_dsl.library import library_path
+    from simulate.bodies.description import load_body_description
+
+    body = load_body_description()
+    recordings = yaml.safe_load(library_path("neurowalknet/hexapod.yaml").read_text(encoding="utf-8"))["recordings"]
+    legs = tuple(body.legs)
+    return Topology(legs, {leg: body.legs[leg].side for leg in legs}, {leg: body.legs[leg].segment for leg in legs},
+                    tuple(body.layout.sides), tuple(body.layout.segments), tuple(recordings["mn"]),
+                    tuple(body.layout.plot_order))

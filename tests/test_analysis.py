@@ -12,6 +12,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
+from nwn_testing import hexapod_topology
 
 from analysis import (
     GaitTolerances,
@@ -27,12 +28,14 @@ from analysis import (
     summarize,
     swing_count_fractions,
 )
-from nwn.cli.analyze import add_analyze_arguments, format_table, run_analyze
 from analysis.events import clean_activity
+from analysis.topology import Topology
+from nwn.cli.analyze import add_analyze_arguments, format_table, run_analyze
 
 DT = 0.01
 LEGS = ("FL", "FR", "ML", "MR", "HL", "HR")
 CHANNELS = ("protractor", "retractor", "levator", "depressor", "flexor", "extensor")
+TOPOLOGY = hexapod_topology()
 
 TRIPOD = {"FL": 0.0, "MR": 0.0, "HL": 0.0, "FR": 0.5, "ML": 0.5, "HR": 0.5}
 TETRAPOD = {"HL": 0.0, "MR": 0.0, "ML": 0.3, "FR": 0.3, "FL": 0.6, "HR": 0.6}
@@ -82,7 +85,8 @@ def walking_arrays(
 def write_run(path: Path, arrays: dict[str, np.ndarray], manifest: dict | None = None) -> Path:
     path.mkdir(parents=True, exist_ok=True)
     np.savez(path / "trace.npz", **arrays)
-    (path / "manifest.json").write_text(json.dumps(manifest or {"control_dt": DT, "seed": 1}))
+    (path / "manifest.json").write_text(json.dumps(manifest or {"control_dt": DT, "seed": 1,
+                                                              "topology": TOPOLOGY.to_json()}))
     return path
 
 
@@ -147,7 +151,7 @@ def test_ideal_tripod(tmp_path: Path, swing_s: float) -> None:
 def test_ideal_tetrapod() -> None:
     swing = periodic_swing(1800, 0.9, 0.3, TETRAPOD)
     t = np.arange(1800) * DT
-    g = gait_metrics(swing[450:], t[450:], LEGS)
+    g = gait_metrics(swing[450:], t[450:], TOPOLOGY)
     assert g["gait_class"] == "tetrapod"
     assert g["swing_count_fractions"][2] == pytest.approx(1.0)
     assert g["legs"]["FL"]["duty_factor"] == pytest.approx(2 / 3)
@@ -161,7 +165,7 @@ def test_mirrored_tetrapod() -> None:
     mirror = {"HR": 0.0, "ML": 0.0, "MR": 0.3, "FL": 0.3, "FR": 0.6, "HL": 0.6}
     swing = periodic_swing(1800, 0.9, 0.3, mirror)
     t = np.arange(1800) * DT
-    g = gait_metrics(swing, t, LEGS)
+    g = gait_metrics(swing, t, TOPOLOGY)
     assert g["gait_class"] == "tetrapod"
     assert g["contralateral_phase"]["FR/FL"] == pytest.approx(1 / 3)
 
@@ -170,11 +174,11 @@ def test_tetrapod_needs_two_neighbouring_diagonal_pairs_not_the_outer_pair() -> 
     """The paper's slow tetrapod (D1 + D2 coupled): FL and HR, which no rule couples, apart."""
     four_groups = {"FL": 0.0, "HR": 0.25, "MR": 0.5, "HL": 0.5, "FR": 0.75, "ML": 0.75}
     swing = periodic_swing(4000, 1.6, 0.24, four_groups)
-    g = gait_metrics(swing, np.arange(4000) * DT, LEGS)
+    g = gait_metrics(swing, np.arange(4000) * DT, TOPOLOGY)
     assert g["gait_class"] == "tetrapod"
     assert g["gait_evidence"]["pair_synchrony"] == 1.0
     assert g["gait_evidence"]["outer_pair_synchrony"] == 0.0
-    ideal = gait_metrics(periodic_swing(1800, 0.9, 0.3, TETRAPOD), np.arange(1800) * DT, LEGS)
+    ideal = gait_metrics(periodic_swing(1800, 0.9, 0.3, TETRAPOD), np.arange(1800) * DT, TOPOLOGY)
     assert ideal["gait_evidence"]["outer_pair_synchrony"] == 1.0
 
 
@@ -183,7 +187,7 @@ def test_one_synchronous_diagonal_pair_is_not_a_tetrapod() -> None:
     for offsets in ({"HL": 0.0, "MR": 0.0, "ML": 0.25, "FR": 0.5, "FL": 0.75, "HR": 0.875},
                     {"FL": 0.0, "HR": 0.0, "HL": 0.25, "MR": 0.4, "ML": 0.6, "FR": 0.8}):
         swing = periodic_swing(4000, 1.6, 0.18, offsets)
-        g = gait_metrics(swing, np.arange(4000) * DT, LEGS)
+        g = gait_metrics(swing, np.arange(4000) * DT, TOPOLOGY)
         assert g["gait_evidence"]["frac_gt2_swing"] == 0.0
         assert g["gait_class"] != "tetrapod", g["gait_evidence"]
 
@@ -191,7 +195,7 @@ def test_one_synchronous_diagonal_pair_is_not_a_tetrapod() -> None:
 def test_wave_gait_is_pentapod() -> None:
     swing = periodic_swing(2400, 1.2, 0.2, WAVE)
     t = np.arange(2400) * DT
-    g = gait_metrics(swing[600:], t[600:], LEGS)
+    g = gait_metrics(swing[600:], t[600:], TOPOLOGY)
     assert g["gait_class"] == "pentapod"
     assert g["legs"]["ML"]["duty_factor"] == pytest.approx(5 / 6)
     assert g["ipsilateral_phase"]["ML/FL"] == pytest.approx((0.2 - 0.4) % 1.2 / 1.2)
@@ -201,18 +205,18 @@ def test_wave_gait_is_pentapod() -> None:
 
 def test_other_gaits() -> None:
     pronk = periodic_swing(1000, 1.0, 0.4, dict.fromkeys(LEGS, 0.0))
-    assert classify_gait(pronk, LEGS).name == "other"
+    assert classify_gait(pronk, TOPOLOGY).name == "other"
     barely = periodic_swing(1000, 8.0, 0.4, TRIPOD)
-    cls = classify_gait(barely, LEGS)
+    cls = classify_gait(barely, TOPOLOGY)
     assert cls.name == "other" and cls.evidence["min_steps"] < GaitTolerances().min_steps
 
 
 def test_tolerance_is_a_parameter() -> None:
     swing = periodic_swing(2000, 1.0, 0.5, TRIPOD)
     swing[100:130, LEGS.index("ML")] = True  # 4 legs in swing for 1.5 % of the time
-    assert classify_gait(swing, LEGS).name == "tripod"
+    assert classify_gait(swing, TOPOLOGY).name == "tripod"
     strict = GaitTolerances(max_outside_fraction=0.001)
-    assert classify_gait(swing, LEGS, strict).name != "tripod"
+    assert classify_gait(swing, TOPOLOGY, strict).name != "tripod"
 
 
 # --- body ------------------------------------------------------------------------
@@ -277,12 +281,12 @@ def test_deafferented_in_phase_and_silent_leg() -> None:
     n = 3000
     t = np.arange(n) * DT
     jitter = {leg: 0.03 * k for k, leg in enumerate(LEGS)}
-    rep = deafferented_metrics(deafferented_mn(n, 2.0, jitter), t, LEGS, CHANNELS)
+    rep = deafferented_metrics(deafferented_mn(n, 2.0, jitter), t, TOPOLOGY)
     assert rep.all_in_phase(tolerance=0.2)
     assert not rep.all_in_phase(tolerance=0.05)
     silent = deafferented_mn(n, 2.0, dict.fromkeys(LEGS, 0.0))
     silent[:, LEGS.index("HR"), :] = -50.0
-    rep = deafferented_metrics(silent, t, LEGS, CHANNELS)
+    rep = deafferented_metrics(silent, t, TOPOLOGY)
     assert rep.legs_without_bursts() == ["HR"]
     assert np.isnan(rep.legs["HR"].phase.mean)
     assert not rep.all_in_phase()
@@ -302,8 +306,8 @@ def test_chatter_suppression() -> None:
     t = np.arange(n) * DT
     mn = deafferented_mn(n, 2.0, dict.fromkeys(LEGS, 0.0))
     mn[50::97, :, 3] = -5.0  # dropouts that would split bursts
-    noisy = deafferented_metrics(mn, t, LEGS, CHANNELS)
-    clean = deafferented_metrics(mn, t, LEGS, CHANNELS, min_gap=3)
+    noisy = deafferented_metrics(mn, t, TOPOLOGY)
+    clean = deafferented_metrics(mn, t, TOPOLOGY, min_gap=3)
     assert (
         noisy.legs["FL"].channels["depressor"].n_bursts
         > clean.legs["FL"].channels["depressor"].n_bursts
@@ -377,10 +381,33 @@ def test_load_run_errors(tmp_path: Path) -> None:
 def test_load_run_defaults(tmp_path: Path) -> None:
     arrays = walking_arrays(periodic_swing(100, 1.0, 0.5, TRIPOD))
     del arrays["t"], arrays["legs"]
-    run = load_run(write_run(tmp_path / "r", arrays, {"control_dt": 0.02}))
+    run = load_run(write_run(tmp_path / "r", arrays, {"control_dt": 0.02, "topology": TOPOLOGY.to_json()}))
     assert run.legs == LEGS
     assert run.dt == pytest.approx(0.02) and run.t[-1] == pytest.approx(99 * 0.02)
     assert run.get("swing").any() and run.has_body_motion
+
+
+def test_a_run_without_topology_is_refused_with_the_reason(tmp_path: Path) -> None:
+    """The analysis keeps no leg table: a manifest without the topology cannot be analysed."""
+    arrays = walking_arrays(periodic_swing(100, 1.0, 0.5, TRIPOD))
+    with pytest.raises(RunDirectoryError, match="no 'topology'.*older nwn"):
+        load_run(write_run(tmp_path / "old", arrays, {"control_dt": DT}))
+    broken = {"control_dt": DT, "topology": {**TOPOLOGY.to_json(), "side": {"FL": "up"}}}
+    with pytest.raises(RunDirectoryError, match="leg 'FL'"):
+        load_run(write_run(tmp_path / "bad", arrays, broken))
+
+
+def test_topology_relations_follow_sides_and_segments() -> None:
+    """The relations the metrics use, derived from each leg's side and segment."""
+    topo = TOPOLOGY
+    assert topo.ipsilateral_pairs() == [("FL", "ML"), ("ML", "HL"), ("FR", "MR"), ("MR", "HR")]
+    assert topo.contralateral_pairs() == [("FL", "FR"), ("ML", "MR"), ("HL", "HR")]
+    assert topo.diagonal_pairs() == {"left": [("ML", "FR"), ("HL", "MR")], "right": [("MR", "FL"), ("HR", "ML")]}
+    assert topo.tetrapod_versions()["left"][1] == ("FL", "HR")
+    assert topo.tripod_triplets() == [("FL", "MR", "HL"), ("FR", "ML", "HR")]
+    assert topo.hind_front() == {"left": ("HL", "FL"), "right": ("HR", "FR")}
+    assert topo.plot_order() == ["FR", "MR", "HR", "FL", "ML", "HL"]
+    assert Topology.from_json(topo.to_json()) == topo
 
 
 def test_to_dataframe(tmp_path: Path) -> None:
@@ -462,7 +489,7 @@ def test_phase_invariant_to_common_time_shift(
 def test_gait_phases_invariant_to_window_start(start: int) -> None:
     swing = periodic_swing(1500, 0.9, 0.3, TETRAPOD)
     t = np.arange(1500) * DT
-    g = gait_metrics(swing[start:], t[start:], LEGS)
+    g = gait_metrics(swing[start:], t[start:], TOPOLOGY)
     assert g["gait_class"] == "tetrapod"
     assert g["contralateral_phase"]["FR/FL"] == pytest.approx(2 / 3)
 
@@ -471,7 +498,7 @@ def test_gait_phases_invariant_to_window_start(start: int) -> None:
 @given(arrays(np.bool_, st.tuples(st.integers(2, 120), st.just(6))))
 def test_arbitrary_swing_is_well_formed(swing: np.ndarray) -> None:
     t = np.arange(swing.shape[0]) * DT
-    g = gait_metrics(swing, t, LEGS)
+    g = gait_metrics(swing, t, TOPOLOGY)
     assert sum(swing_count_fractions(swing)) == pytest.approx(1.0)
     assert g["gait_class"] in {"tripod", "tetrapod", "pentapod", "other"}
     for leg in LEGS:

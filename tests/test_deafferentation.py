@@ -29,6 +29,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from nwn_testing import hexapod_topology
 
 from analysis.deafferented import DeafferentedReport, deafferented_metrics
 from analysis.events import cycle_phases, rising_edges
@@ -87,7 +88,9 @@ class Run:
 
     def report(self) -> DeafferentedReport:
         sl = analysis_window(self.t).slice
-        return deafferented_metrics(self.mn[sl], self.t[sl], self.legs, self.channels)
+        topology = hexapod_topology()
+        assert list(topology.legs) == self.legs and list(topology.mn_channels) == self.channels
+        return deafferented_metrics(self.mn[sl], self.t[sl], topology)
 
     def onsets(self, leg: str) -> np.ndarray:
         active = self.mn[:, self.legs.index(leg), self.channels.index(DEPRESSOR)] > 0
@@ -103,8 +106,7 @@ def simulate(experiment: str, *hypotheses: str, body: FrozenBody | None = None) 
     body = body or FrozenBody()
     result = run_circuit(compiled, body, DURATION, {"velocity": float(compiled.init[compiled.index("velocity")])})
     rec = compiled.recordings or {}
-    channels = ["protractor", "retractor", "levator", "depressor", "flexor", "extensor"]
-    assert len(channels) == len(rec["signals"]["mn"]["units"])
+    channels = rec["signals"]["mn"]["channels"]
     return Run(np.asarray(result.trace["mn"], dtype=np.float32), result.trace["t"], list(result.trace["legs"]),
                channels)
 

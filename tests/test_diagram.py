@@ -333,12 +333,7 @@ def test_colour_attribute_wins_and_bad_names_fall_back() -> None:
 
 
 def test_one_leg_of_neurowalknet_renders(tmp_path: Path) -> None:
-    if not HEXAPOD.exists():
-        pytest.skip("circuits/neurowalknet/hexapod.yaml is not written yet")
-    try:
-        graph = circuit_graph(HEXAPOD)
-    except Exception as exc:  # the circuit is being written; its own tests report why it fails
-        pytest.skip(f"hexapod.yaml does not validate yet: {str(exc).splitlines()[0]}")
+    graph = circuit_graph(HEXAPOD)
     leg = D.select(graph, instance="FL")
     assert D.render(leg, tmp_path / "fl.png", "png", renderer="matplotlib") == "matplotlib"
     nodes, edges = parse_dot(D.to_dot(leg))

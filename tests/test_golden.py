@@ -23,6 +23,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+import simulate
+
 REPO = Path(__file__).resolve().parents[1]
 SHARED = Path(os.environ.get("NWN_SHARED", REPO.parent / "shared"))
 GOLDEN = SHARED / "spec" / "golden"
@@ -177,16 +179,6 @@ def test_constructor_weights_cm_init(scenario):
 # ----------------------------------------------------------------------------- replay
 
 
-def _engine_api():
-    try:
-        import simulate
-    except ImportError as exc:  # pragma: no cover
-        pytest.skip(f"simulate is not importable: {exc}")
-    if not hasattr(simulate, "Engine"):
-        pytest.skip("simulate.Engine not implemented yet")
-    return simulate
-
-
 def _replay_inputs(cc, g, scenario: str, ticks: slice) -> np.ndarray:
     """Body sensor values per tick, ``[T, 1, n_inputs]`` in ``cc.input_names`` order.
 
@@ -225,7 +217,6 @@ CHUNK = 250  # ticks per engine call (bounds the memory of the 1 kHz recording)
 @pytest.mark.parametrize("scenario", list(SCENARIOS))
 def test_replay(scenario):
     g = _golden(scenario)
-    simulate = _engine_api()
     cc = _compile(scenario)
     T = g["in_pos"].shape[0]
     spt = cc.steps_per_tick

@@ -12,15 +12,16 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from nwn_testing import hexapod_topology
 
 from analysis import load_run
+from analysis.run_dir import MANIFEST_SCHEMA, write_run_dir
+from nwn.cli.common import default_circuit
+from nwn.experiment import ExperimentConfig, run_experiment
 from nwn_dsl import compile_circuit
 from nwn_dsl.errors import CircuitError
 from simulate.bodies.frozen import FrozenBody
 from simulate.bodies.replay import ReplayBody
-from nwn.cli.common import default_circuit
-from nwn.experiment import ExperimentConfig, run_experiment
-from nwn.rundir import write_run_dir
 from simulate.runner import Runner, Schedule, bind, run_circuit
 
 REPO = Path(__file__).resolve().parents[1]
@@ -275,7 +276,8 @@ def test_stored_run_is_current(compiled) -> None:
     """The stored run is what the runner writes today (regenerate it when this fails)."""
     stored = load_run(STORED_RUN)
     assert set(stored.arrays) >= {"swing", "joint_pos", "motor_pos", "cmd_vel", "body_pos", "contact", "mn"}
-    assert stored.manifest["schema"] == "nwn.run.manifest/1"
+    assert stored.manifest["schema"] == MANIFEST_SCHEMA
+    assert stored.topology == hexapod_topology()
 
 
 

@@ -11,11 +11,12 @@ from pathlib import Path
 
 import pytest
 import yaml
+from nwn_testing import hexapod_topology
 
 from nwn.cli import main
-from nwn_dsl.errors import CircuitError
 from nwn.sweep import grid, parse_param
 from nwn.sweep_table import markdown, pattern_flags
+from nwn_dsl.errors import CircuitError
 
 REPO = Path(__file__).resolve().parents[1]
 
@@ -44,7 +45,10 @@ def test_grid_and_zip() -> None:
 def _summary(phases: dict[str, float], contra: dict[str, float], conc: float = 1.0) -> dict:
     legs = {leg: {"phase": ph, "phase_concentration": conc, "depressor": {"period_mean": 6.0}}
             for leg, ph in phases.items()}
-    return {"legs": legs, "contralateral_phase": contra, "legs_without_bursts": [], "all_in_phase": False}
+    ipsi = {f"{post}/{ant}": (phases[post] - phases[ant]) % 1.0
+            for ant, post in hexapod_topology().ipsilateral_pairs()}
+    return {"legs": legs, "contralateral_phase": contra, "ipsilateral_phase": ipsi, "legs_without_bursts": [],
+            "all_in_phase": False}
 
 
 def test_pattern_flags() -> None:

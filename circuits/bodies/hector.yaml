@@ -26,6 +26,14 @@ source: "Hector.xml and StartingPosture.xml (geometry, masses, inertias, shapes,
 
 postures: [default, start]
 
+# How the legs are laid out: sides, and segments from front to back. The analysis derives the
+# ipsilateral, contralateral and diagonal relations from each leg's side and segment, and lists
+# the legs in plot_order in footfall plots (the paper's order: right side first).
+layout:
+  sides: [left, right]
+  segments: [front, middle, hind]
+  plot_order: [FR, MR, HR, FL, ML, HL]
+
 physics:
   source: "RobotSim Universe.cpp/Bodies.cpp: ODE at 1000 Hz, gravity -9.81, one friction coefficient 1.0 for all contacts, no restitution, no world damping; the controller advances the simulator by 10 ms per control tick. Self-collision is off here (see docs/body.md)."
   gravity: [0, 0, -9.81]
@@ -73,6 +81,8 @@ main_body:
 legs:
   FL:
     name: front_left
+    side: left
+    segment: front
     source: "Hector.xml / StartingPosture.xml bodies FrontLeftLegCoxa, FrontLeftLegFemur, FrontLeftLegTibia and drives 17, 18, 19"
     segments:
       coxa:
@@ -130,6 +140,8 @@ legs:
         angle: {default: -0.2895, start: -0.21347}
   FR:
     name: front_right
+    side: right
+    segment: front
     source: "Hector.xml / StartingPosture.xml bodies FrontRightLegCoxa, FrontRightLegFemur, FrontRightLegTibia and drives 33, 34, 35"
     segments:
       coxa:
@@ -187,6 +199,8 @@ legs:
         angle: {default: 0.35113, start: 0.34561}
   ML:
     name: middle_left
+    side: left
+    segment: middle
     source: "Hector.xml / StartingPosture.xml bodies MiddleLeftLegCoxa, MiddleLeftLegFemur, MiddleLeftLegTibia and drives 49, 50, 51"
     segments:
       coxa:
@@ -244,6 +258,8 @@ legs:
         angle: {default: -0.28932, start: -0.33563}
   MR:
     name: middle_right
+    side: right
+    segment: middle
     source: "Hector.xml / StartingPosture.xml bodies MiddleRightLegCoxa, MiddleRightLegFemur, MiddleRightLegTibia and drives 65, 66, 67"
     segments:
       coxa:
@@ -301,6 +317,8 @@ legs:
         angle: {default: 0.35121, start: 0.33563}
   HL:
     name: hind_left
+    side: left
+    segment: hind
     source: "Hector.xml / StartingPosture.xml bodies HindLeftLegCoxa, HindLeftLegFemur, HindLeftLegTibia and drives 81, 82, 83"
     segments:
       coxa:
@@ -358,6 +376,8 @@ legs:
         angle: {default: 0.33451, start: 0.35065}
   HR:
     name: hind_right
+    side: right
+    segment: hind
     source: "Hector.xml / StartingPosture.xml bodies HindRightLegCoxa, HindRightLegFemur, HindRightLegTibia and drives 97, 98, 99"
     segments:
       coxa:

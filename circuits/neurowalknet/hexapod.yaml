@@ -100,4 +100,16 @@ instances:
 recordings:
   module: leg
   swing: swing
-  mn: [alpha.pro.mn, alpha.ret.mn, beta.lev.mn, beta.dep.mn, gamma.flex.mn, gamma.ext.mn]
+  # motor neurons by channel name: mn[t, leg, k] is the k-th entry (the analysis reads the names)
+  mn:
+    protractor: alpha.pro.mn
+    retractor: alpha.ret.mn
+    levator: beta.lev.mn
+    depressor: beta.dep.mn
+    flexor: gamma.flex.mn
+    extensor: gamma.ext.mn
+
+run:
+  body: hector
+  posture: start       # the paper's starting posture (docs/body.md, deviation 15)
+  duration: 30

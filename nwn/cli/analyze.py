@@ -1,8 +1,4 @@
-"""``nwn analyze`` subcommand: argument definition and execution.
-
-The lead's top-level CLI owns the parser; this module only adds the
-subcommand's arguments and runs it, returning a process exit code.
-"""
+"""``nwn analyze``: recompute the summary and plots of a run directory, and print them."""
 
 from __future__ import annotations
 
@@ -10,10 +6,6 @@ import argparse
 import json
 import sys
 from typing import Any, TextIO
-
-from analysis.run_dir import RunDirectoryError
-from analysis.summary import analyze
-from analysis.window import AnalysisWindowError
 
 #: Exit code for an unusable run directory or window (usage-type error).
 EXIT_BAD_INPUT = 2
@@ -114,6 +106,10 @@ def run_analyze(
 
     Exit 1 (one line) when the results cannot be written, 0 on success.
     """
+    from analysis.run_dir import RunDirectoryError
+    from analysis.summary import analyze
+    from analysis.window import AnalysisWindowError
+
     out = sys.stdout if out is None else out
     err = sys.stderr if err is None else err
     try:

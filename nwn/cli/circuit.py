@@ -4,15 +4,16 @@ from __future__ import annotations
 
 import argparse
 import json
+import textwrap
+from pathlib import Path
 
-from nwn_dsl.errors import CircuitError
+from nwn_dsl.errors import CircuitError, Location
 
-from .common import parse_assignments
+from .common import DEFAULT_CIRCUIT, add_circuit_argument, circuit_path, parse_assignments
 
 
-def _add_circuit_arguments(p: argparse.ArgumentParser, circuit_required: bool = True) -> None:
-    if circuit_required:
-        p.add_argument("circuit", help="circuit file (the one with 'circuit: NAME')")
+def _add_circuit_arguments(p: argparse.ArgumentParser) -> None:
+    add_circuit_argument(p)
     p.add_argument("-o", "--overlay", action="append", default=[], metavar="OVERLAY",
                    help="overlay file applied on top, in the order given (repeatable)")
     p.add_argument("--set", action="append", default=[], metavar="NAME=VALUE", dest="set_params",
@@ -22,6 +23,7 @@ def _add_circuit_arguments(p: argparse.ArgumentParser, circuit_required: bool = 
 def _compile(ns: argparse.Namespace):
     from nwn_dsl.api import compile_circuit
 
+    ns.circuit = str(circuit_path(ns.circuit))
     return compile_circuit(ns.circuit, ns.overlay, parse_assignments(ns.set_params) or None)
 
 
@@ -66,16 +68,50 @@ def cmd_diagram(ns: argparse.Namespace) -> int:
     from nwn_dsl import diagram
 
     try:
-        path, renderer = diagram.export(ns.circuit, ns.out, ns.format, module=ns.module, instance=ns.instance,
-                                        overlays=ns.overlay)
+        path, renderer = diagram.export(str(circuit_path(ns.circuit)), ns.out, ns.format, module=ns.module,
+                                        instance=ns.instance, overlays=ns.overlay)
     except ValueError as exc:
         raise CircuitError(str(exc)) from None
     print(f"wrote {path} ({ns.format}, {renderer})")
     return 0
 
 
+def cmd_circuits(ns: argparse.Namespace) -> int:
+    """List the packaged circuits with their experiments and hypotheses, or copy them out."""
+    from nwn_dsl.library import copy_library, library_circuits, library_root
+
+    if ns.copy:
+        try:
+            copies = copy_library(ns.copy)
+        except FileExistsError as exc:
+            raise CircuitError(str(exc), Location("nwn circuits")) from None
+        print(f"copied {len(copies)} files of {library_root()} to {ns.copy}; validate the copy with "
+              f"`nwn validate {Path(ns.copy) / DEFAULT_CIRCUIT}`")
+        return 0
+    circuits = library_circuits()
+    if ns.json:
+        print(json.dumps([{"path": str(c.path), "name": c.name, "description": c.description,
+                           "experiments": list(c.experiments), "hypotheses": list(c.hypotheses)} for c in circuits],
+                         indent=2))
+        return 0
+    root = library_root()
+    print(f"packaged circuits in {root}:")
+    for c in circuits:
+        print(f"  {c.path.relative_to(root)}  (circuit {c.name})")
+        print(f"    {textwrap.shorten(c.description, 100)}")
+        print(f"    experiments ({len(c.experiments)}): {', '.join(c.experiments) or '-'}")
+        print(f"    hypotheses ({len(c.hypotheses)}): {', '.join(c.hypotheses) or '-'}")
+    print("copy them for editing with `nwn circuits --copy DIR`")
+    return 0
+
+
 def register(sub) -> None:
     """Add the circuit commands to the ``nwn`` subcommands."""
+    p = sub.add_parser("circuits", help="list the packaged circuits, experiments and hypotheses; --copy DIR")
+    p.add_argument("--copy", metavar="DIR", help="copy the packaged circuits to DIR for editing (same layout)")
+    p.add_argument("--json", action="store_true", help="machine-readable list")
+    p.set_defaults(func=cmd_circuits)
+
     p = sub.add_parser("validate", help="check a circuit; one-line summary or the errors")
     _add_circuit_arguments(p)
     p.set_defaults(func=cmd_validate)

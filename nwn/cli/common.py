@@ -1,38 +1,42 @@
-"""Helpers shared by the command modules: ``--set`` parsing and the run configuration."""
+"""Arguments shared by the command modules, and the run configuration built from them.
+
+Nothing here imports the engine, the bodies or matplotlib: the CLI modules import this at start-up.
+"""
 
 from __future__ import annotations
 
 import argparse
 from pathlib import Path
 
-from nwn.experiment import ExperimentConfig
+from nwn.config import ExperimentConfig, parse_assignments
 from nwn_dsl.errors import CircuitError, Location
-from simulate.runner import Schedule
+from nwn_dsl.library import library_path
 
+__all__ = ["add_circuit_argument", "add_setting_arguments", "config_from_args", "default_circuit",
+           "experiment_overlay", "parse_assignments"]
 
-def parse_assignments(items: list[str]) -> dict[str, float]:
-    """``["a=1", "b=2.5"]`` → ``{"a": 1.0, "b": 2.5}`` (raises CircuitError on bad input)."""
-    result: dict[str, float] = {}
-    for item in items:
-        name, sep, value = item.partition("=")
-        if not sep or not name.strip():
-            raise CircuitError(f"--set expects NAME=VALUE, got '{item}'")
-        try:
-            result[name.strip()] = float(value)
-        except ValueError:
-            raise CircuitError(f"--set {name}: '{value}' is not a number") from None
-    return result
-
-
-
-#: Experiments whose overlays say "freeze the joints": they default to the frozen body.
-FROZEN_EXPERIMENT_PREFIXES = ("knebel", "borgmann")
 _HERE = Location("nwn run")
+#: The circuit every command uses when none is given.
+DEFAULT_CIRCUIT = "neurowalknet/hexapod.yaml"
 
 
 def default_circuit() -> Path:
-    """The reference circuit, next to the installed package (the repository checkout)."""
-    return Path(__file__).resolve().parents[2] / "circuits" / "neurowalknet" / "hexapod.yaml"
+    """The packaged neuroWalknet hexapod (``nwn circuits`` lists every packaged circuit)."""
+    return library_path(DEFAULT_CIRCUIT)
+
+
+def add_circuit_argument(p: argparse.ArgumentParser) -> None:
+    """The optional circuit file positional, defaulting to the packaged neuroWalknet."""
+    p.add_argument("circuit", nargs="?", default=None,
+                   help="circuit file (the one with 'circuit: NAME'; default: the packaged neuroWalknet hexapod)")
+
+
+def circuit_path(text: str | None) -> Path:
+    """The circuit file named on the command line, or the default; a clear error if missing."""
+    circuit = Path(text) if text else default_circuit()
+    if not circuit.is_file():
+        raise CircuitError("file not found (a circuit file does not exist here)", Location(str(circuit)))
+    return circuit
 
 
 def experiment_overlay(circuit: Path, name: str) -> Path:
@@ -46,31 +50,57 @@ def experiment_overlay(circuit: Path, name: str) -> Path:
                        _HERE)
 
 
+def add_setting_arguments(p: argparse.ArgumentParser) -> None:
+    """Circuit, overlays, parameters and the run settings that override the circuit's ``run:`` blocks."""
+    add_circuit_argument(p)
+    p.add_argument("-o", "--overlay", action="append", default=[], metavar="OVERLAY",
+                   help="overlay file applied after the experiment's (repeatable)")
+    p.add_argument("--experiment", metavar="NAME", help="apply <circuit dir>/experiments/NAME.yaml")
+    p.add_argument("--set", action="append", default=[], metavar="NAME=VALUE", dest="set_params",
+                   help="override a global parameter (repeatable)")
+    p.add_argument("--velocity", metavar="MV", help="velocity input: a value, or T:V,T:V,... steps "
+                   "(e.g. 0:0,2:30,20:0); default: the run: blocks, else the circuit's initial value")
+    p.add_argument("--duration", type=float, default=None, metavar="S",
+                   help="simulated seconds (default: the run: blocks, else 30)")
+    p.add_argument("--body", default=None, metavar="NAME",
+                   help="body: a description of circuits/bodies (hector) or frozen (joints held); "
+                   "default: the run: blocks")
+    p.add_argument("--posture", default=None, metavar="NAME",
+                   help="start posture of the body description (default, start); default: the run: blocks")
+    p.add_argument("--t-start", type=float, default=None, metavar="S",
+                   help="analysis window start in s (default: the run: blocks, else skip min(25%%, 10 s))")
+    p.add_argument("--seed", type=int, default=0, help="seed of the run, recorded in the manifest (default 0)")
+
+
 def config_from_args(ns: argparse.Namespace) -> ExperimentConfig:
+    """The run configuration the arguments ask for; settings not given stay ``None`` (run blocks decide)."""
+    from simulate.runner import Schedule
+
     try:
         params = parse_assignments(ns.set_params)
     except CircuitError as exc:
         raise CircuitError("; ".join(p.message for p in exc.problems), _HERE) from None
-    circuit = Path(ns.circuit) if ns.circuit else default_circuit()
-    if not circuit.is_file():
-        raise CircuitError(f"circuit file {circuit} does not exist", _HERE)
+    circuit = circuit_path(ns.circuit)
     overlays: list[Path] = []
     if ns.experiment:
         overlays.append(experiment_overlay(circuit, ns.experiment))
     overlays += [Path(o) for o in ns.overlay]
-    body = ns.body
-    if body is None:
-        frozen = ns.experiment and ns.experiment.startswith(FROZEN_EXPERIMENT_PREFIXES)
-        body = "frozen" if frozen else "hector"
-    posture = ns.posture or ("default" if body == "frozen" else "start")
-    if ns.duration <= 0:
-        raise CircuitError(f"--duration must be positive, got {ns.duration}", _HERE)
-    if ns.physics_dt is not None and ns.physics_dt <= 0:
-        raise CircuitError(f"--physics-dt must be positive, got {ns.physics_dt}", _HERE)
+    for overlay in overlays:
+        if not overlay.is_file():
+            raise CircuitError("file not found (an overlay file does not exist here)", Location(str(overlay)))
+    duration = getattr(ns, "duration", None)
+    if duration is not None and not 0 < duration < float("inf"):
+        raise CircuitError(f"--duration must be a positive number of seconds, got {duration}", _HERE)
+    physics_dt = getattr(ns, "physics_dt", None)
+    if physics_dt is not None and not 0 < physics_dt < float("inf"):
+        raise CircuitError(f"--physics-dt must be positive, got {physics_dt}", _HERE)
+    t_start = getattr(ns, "t_start", None)
+    if t_start is not None and not 0 <= t_start < float("inf"):
+        raise CircuitError(f"--t-start must be a time >= 0 in s, got {t_start}", _HERE)
+    velocity = getattr(ns, "velocity", None)
     return ExperimentConfig(
         circuit=circuit, overlays=overlays, params=params,
-        velocity=Schedule.from_text(ns.velocity) if ns.velocity is not None else None,
-        duration=ns.duration, seed=ns.seed, body=body, posture=posture, physics_dt=ns.physics_dt,
-        record=list(ns.record), experiment=ns.experiment, gui=ns.gui)
-
-
+        velocity=Schedule.from_text(velocity) if velocity is not None else None,
+        duration=duration, seed=ns.seed, body=getattr(ns, "body", None), posture=getattr(ns, "posture", None),
+        physics_dt=physics_dt, record=list(getattr(ns, "record", [])), experiment=ns.experiment,
+        gui=getattr(ns, "gui", False), t_start=t_start)

@@ -10,6 +10,7 @@ import argparse
 import importlib
 import sys
 import traceback
+import warnings
 
 from nwn_dsl.errors import CircuitError
 
@@ -31,8 +32,26 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _input_errors() -> tuple[type[Exception], ...]:
+    """Errors of the other layers that mean bad input (imported only when one is handled)."""
+    from analysis.run_dir import RunDirectoryError
+    from analysis.window import AnalysisWindowError
+    from nwn.config import MissingDependency
+
+    return RunDirectoryError, AnalysisWindowError, MissingDependency
+
+
+def _one_line_warnings() -> None:
+    """Warnings to the user are one line, ``nwn: warning: ...``, without the source line."""
+    def show(message, category, filename, lineno, file=None, line=None) -> None:
+        print(f"nwn: warning: {message}", file=sys.stderr if file is None else file)
+
+    warnings.showwarning = show
+
+
 def main(argv: list[str] | None = None) -> int:
     """Run one ``nwn`` command; return its exit status."""
+    _one_line_warnings()
     parser = build_parser()
     ns = parser.parse_args(argv)
     try:
@@ -41,6 +60,10 @@ def main(argv: list[str] | None = None) -> int:
         for problem in exc.problems:
             print(str(problem), file=sys.stderr)
         return EXIT_INPUT
+    except ModuleNotFoundError as exc:
+        print(f"nwn {ns.command}: error: the Python package '{exc.name}' is not installed "
+              "(pip install nwn-toolkit brings everything nwn needs)", file=sys.stderr)
+        return EXIT_INPUT
     except KeyboardInterrupt:
         print("interrupted", file=sys.stderr)
         return EXIT_INTERRUPTED
@@ -48,6 +71,9 @@ def main(argv: list[str] | None = None) -> int:
         print(f"nwn: error: {exc}", file=sys.stderr)
         return EXIT_INPUT
     except Exception as exc:  # the last line of defence: never a raw traceback unless asked
+        if isinstance(exc, _input_errors()):
+            print(f"nwn {ns.command}: error: {exc}", file=sys.stderr)
+            return EXIT_INPUT
         if ns.debug:
             traceback.print_exc()
         else:

@@ -11,11 +11,9 @@ import argparse
 import datetime as dt
 from pathlib import Path
 
-from nwn.experiment import BODIES, run_experiment
 from nwn_dsl.errors import CircuitError, Location
-from simulate.runner import Schedule
 
-from .common import config_from_args, default_circuit
+from .common import add_setting_arguments, config_from_args, default_circuit
 
 _HERE = Location("nwn run")
 
@@ -24,7 +22,8 @@ def _float_text(value: float) -> str:
     return f"{value:g}".replace(".", "p")
 
 
-def default_out(experiment: str | None, velocity: Schedule | None) -> Path:
+def default_out(experiment: str | None, velocity) -> Path:
+    """``runs/<experiment>-<velocity>mV-<time>`` for a run without ``--out``."""
     stamp = dt.datetime.now().strftime("%Y%m%d-%H%M%S")
     if velocity is None:
         vel = "default"
@@ -34,26 +33,12 @@ def default_out(experiment: str | None, velocity: Schedule | None) -> Path:
 
 
 def add_run_arguments(p: argparse.ArgumentParser) -> None:
-    p.add_argument("circuit", nargs="?", default=None, help="circuit file (default: the neuroWalknet hexapod)")
-    p.add_argument("-o", "--overlay", action="append", default=[], metavar="OVERLAY",
-                   help="overlay file applied after the experiment's (repeatable)")
-    p.add_argument("--experiment", metavar="NAME", help="apply <circuit dir>/experiments/NAME.yaml")
-    p.add_argument("--velocity", metavar="MV", help="velocity input: a value, or T:V,T:V,... steps "
-                   "(e.g. 0:0,2:30,20:0); default: the circuit's initial value")
-    p.add_argument("--duration", type=float, default=30.0, metavar="S", help="simulated seconds (default 30)")
+    add_setting_arguments(p)
     p.add_argument("--out", metavar="DIR", help="run directory (default runs/<experiment>-<velocity>mV-<time>)")
-    p.add_argument("--seed", type=int, default=0, help="seed recorded in the manifest (default 0)")
-    p.add_argument("--set", action="append", default=[], metavar="NAME=VALUE", dest="set_params",
-                   help="override a global parameter (repeatable)")
     p.add_argument("--record", action="append", default=[], metavar="UNIT", help="also record this flat unit "
                    "name, e.g. FL.state.swing (repeatable)")
-    p.add_argument("--video", metavar="FILE.mp4", help="render a headless mp4 (needs imageio-ffmpeg)")
+    p.add_argument("--video", metavar="FILE.mp4", help="render a headless mp4 (needs the 'video' extra)")
     p.add_argument("--gui", action="store_true", help="open the PyBullet GUI")
-    p.add_argument("--body", choices=BODIES, default=None,
-                   help="hector (PyBullet) or frozen (joints fixed); default hector, frozen for knebel*/borgmann")
-    p.add_argument("--posture", choices=("default", "start"), default=None,
-                   help="initial posture (default: start for hector, the paper's starting posture, see "
-                   "docs/body.md; default for the frozen body)")
     p.add_argument("--physics-dt", type=float, default=None, metavar="S",
                    help="physics step in s (default: the body description's physics_dt; its "
                    "reference_physics_dt is the step of the authors' simulator)")
@@ -90,6 +75,9 @@ def _report(path: Path, manifest: dict, summary: dict) -> None:
 
 
 def cmd_run(ns: argparse.Namespace) -> int:
+    from nwn.experiment import run_experiment
+
+
     config = config_from_args(ns)
     out = Path(ns.out) if ns.out else default_out(config.experiment, config.velocity)
     hooks = _video_hooks(ns.video)
@@ -104,6 +92,7 @@ def cmd_run(ns: argparse.Namespace) -> int:
 
 
 def cmd_demo(ns: argparse.Namespace) -> int:
+    from nwn.experiment import run_experiment
     from nwn_dsl import compile_circuit
 
     out = Path(ns.out)
@@ -114,8 +103,7 @@ def cmd_demo(ns: argparse.Namespace) -> int:
     out.mkdir(parents=True, exist_ok=True)
     _demo_diagram(circuit, out, compiled)
     ns_run = argparse.Namespace(circuit=str(circuit), overlay=[], experiment=None, velocity=str(ns.velocity),
-                                duration=ns.duration, seed=0, set_params=[], record=[], gui=False, body="hector",
-                                posture="start", physics_dt=None)
+                                duration=ns.duration, seed=0, set_params=[])
     config = config_from_args(ns_run)
     path, manifest, summary = run_experiment(config, out / "walk", force=True, quiet=ns.quiet)
     _report(path, manifest, summary)

@@ -14,12 +14,14 @@ import numpy as np
 import yaml
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
 
+from nwn_dsl.library import library_path
+
 Vec3 = tuple[float, float, float]
 Mat3 = tuple[Vec3, Vec3, Vec3]
 
 IDENTITY: Mat3 = ((1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0))
 MAIN_BODY = "main_body"
-DEFAULT_PATH = Path(__file__).resolve().parents[2] / "circuits" / "bodies" / "hector.yaml"
+DEFAULT_PATH = library_path("bodies/hector.yaml")
 
 # Tolerance for consistency checks between redundant numbers (the sources round to ~5 digits).
 _GEOMETRY_TOL = 1e-3
@@ -108,6 +110,8 @@ class Leg(_Strict):
 
     name: str
     source: str
+    side: str = Field(min_length=1)
+    segment: str = Field(min_length=1)
     segments: dict[str, Segment]
     joints: dict[str, Joint]
 
@@ -150,12 +154,21 @@ class Actuator(_Strict):
     command_limit: float = Field(gt=0)
 
 
+class Layout(_Strict):
+    """Where the legs sit: the side names, the segments from front to back, the plot order."""
+
+    sides: list[str] = Field(min_length=1)
+    segments: list[str] = Field(min_length=1)
+    plot_order: list[str] = Field(default_factory=list)
+
+
 class BodyDescription(_Strict):
     """A whole robot: main body, legs, drives and the physics it was tuned for."""
 
     name: str
     source: str
     postures: list[str] = Field(min_length=1)
+    layout: Layout
     physics: Physics
     actuator: Actuator
     main_body: MainBody
@@ -164,8 +177,15 @@ class BodyDescription(_Strict):
     @model_validator(mode="after")
     def _check_consistency(self) -> BodyDescription:
         postures = set(self.postures)
+        places: dict[tuple[str, str], str] = {}
         for leg_id, leg in self.legs.items():
             where = f"legs.{leg_id}"
+            if leg.side not in self.layout.sides or leg.segment not in self.layout.segments:
+                raise ValueError(f"{where}: side {leg.side!r} / segment {leg.segment!r} not in layout "
+                                 f"{self.layout.sides} / {self.layout.segments}")
+            if (leg.side, leg.segment) in places:
+                raise ValueError(f"{where}: {places[(leg.side, leg.segment)]} already sits at {leg.side} {leg.segment}")
+            places[(leg.side, leg.segment)] = leg_id
             for seg_name, seg in leg.segments.items():
                 _require_postures(seg.frame, postures, f"{where}.segments.{seg_name}.frame")
             children: set[str] = set()
@@ -185,6 +205,8 @@ class BodyDescription(_Strict):
             missing = set(leg.segments) - children
             if missing:
                 raise ValueError(f"{where}: segments without a joint: {sorted(missing)}")
+        if self.layout.plot_order and sorted(self.layout.plot_order) != sorted(self.legs):
+            raise ValueError(f"layout.plot_order {self.layout.plot_order} must list every leg once")
         for field in ("physics_dt", "reference_physics_dt"):
             step = getattr(self.physics, field)
             if step is None:

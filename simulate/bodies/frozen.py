@@ -11,7 +11,7 @@ from pathlib import Path
 
 import numpy as np
 
-from simulate.bodies.description import load_body_description
+from simulate.bodies.description import DEFAULT_PATH, load_body_description
 from simulate.bodies.protocol import SENSOR_KINDS, ClosesOnExit, joint_channel_names
 
 
@@ -27,6 +27,7 @@ class FrozenBody(ClosesOnExit):
     def __init__(self, description_path: str | Path | None = None, posture: str = "default",
                  seed: int | None = None) -> None:
         self.description = load_body_description(description_path)
+        self.description_path = Path(description_path) if description_path is not None else DEFAULT_PATH
         if posture not in self.description.postures:
             raise ValueError(f"unknown posture {posture!r}; choose one of {self.description.postures}")
         self.posture = posture

@@ -13,7 +13,7 @@ import numpy as np
 import pybullet as p
 
 from simulate.bodies.actuator import SeriesElasticDrives
-from simulate.bodies.description import BodyDescription, load_body_description
+from simulate.bodies.description import DEFAULT_PATH, BodyDescription, load_body_description
 from simulate.bodies.protocol import ClosesOnExit, joint_channel_names
 from simulate.bodies.urdf import BuiltBody, build_ground, build_multibody
 
@@ -37,6 +37,7 @@ class PyBulletHector(ClosesOnExit):
         seed: int | None = None,
     ) -> None:
         self.description: BodyDescription = load_body_description(description_path)
+        self.description_path = Path(description_path) if description_path is not None else DEFAULT_PATH
         if posture not in self.description.postures:
             raise ValueError(f"unknown posture {posture!r}; choose one of {self.description.postures}")
         self.posture = posture

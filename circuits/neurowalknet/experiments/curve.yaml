@@ -10,3 +10,5 @@ params:
 units:
   override:
     velocity: {init: 45}
+run:
+  duration: 100       # Fig 6: the first 90 degree turn after about 30 s

@@ -8,3 +8,7 @@ instances:
     deaff_only: [0, 0, 0, 0, 0, 0]
     frictW:     [1, 1, 1, 1, 0, 0]
     standL:     [0, 0, 0, 0, 1, 1]
+run:
+  body: hector
+  posture: default    # the authors start Saxler from the default posture (docs/body.md)
+  duration: 60

@@ -1,0 +1,96 @@
+"""The packaged circuit library: where the circuits and body descriptions that ship with nwn live.
+
+The files sit in the data package ``nwn_circuits`` (the repository's ``circuits/`` folder), found
+through :mod:`importlib.resources`, so they are there after a normal wheel install as well as in
+an editable checkout. Nothing here knows a particular model: a *circuit* is any top-level YAML
+document with a ``circuit:`` key, its *experiments* and *hypotheses* are the overlays in the
+folders of those names beside it.
+"""
+
+from __future__ import annotations
+
+import shutil
+from dataclasses import dataclass
+from importlib import resources
+from pathlib import Path
+
+import yaml
+
+__all__ = ["LibraryCircuit", "PACKAGE", "copy_library", "library_circuits", "library_root", "library_path"]
+
+#: Import name of the data package that holds the shipped circuits.
+PACKAGE = "nwn_circuits"
+_OVERLAY_FOLDERS = ("experiments", "hypotheses")
+_DATA_SUFFIXES = {".yaml", ".yml", ".md", ".png", ".svg", ".txt"}
+
+
+def library_root() -> Path:
+    """The folder of the packaged circuits (``circuits/`` of the repository)."""
+    return Path(str(resources.files(PACKAGE)))
+
+
+def library_path(relative: str) -> Path:
+    """A file of the library by its path relative to the root, e.g. ``bodies/hector.yaml``."""
+    return library_root() / relative
+
+
+@dataclass(frozen=True)
+class LibraryCircuit:
+    """One circuit of a library folder with the overlays that sit beside it."""
+
+    path: Path
+    name: str
+    description: str
+    experiments: tuple[str, ...]
+    hypotheses: tuple[str, ...]
+
+
+def _top_level(path: Path) -> dict:
+    try:
+        data = yaml.safe_load(path.read_text(encoding="utf-8"))
+    except (OSError, UnicodeDecodeError, yaml.YAMLError):
+        return {}
+    return data if isinstance(data, dict) else {}
+
+
+def library_circuits(root: Path | None = None) -> list[LibraryCircuit]:
+    """Every top-level circuit under ``root`` (default: the packaged library), sorted by path.
+
+    A document with a ``circuit:`` key that another document includes is a part, not a circuit.
+    """
+    root = library_root() if root is None else Path(root)
+    documents = {path: _top_level(path) for path in sorted(root.rglob("*.yaml"))
+                 if path.parent.name not in _OVERLAY_FOLDERS}
+    included = {(path.parent / str(name)).resolve() for path, data in documents.items()
+                for name in (data.get("include") or []) if isinstance(data.get("include"), list)}
+    found: list[LibraryCircuit] = []
+    for path, data in documents.items():
+        if "circuit" not in data or path.resolve() in included:
+            continue
+        overlays = {folder: tuple(sorted(p.stem for p in (path.parent / folder).glob("*.yaml")))
+                    for folder in _OVERLAY_FOLDERS}
+        description = " ".join(str(data.get("description") or "").split())
+        found.append(LibraryCircuit(path, str(data["circuit"]), description, overlays["experiments"],
+                                    overlays["hypotheses"]))
+    return found
+
+
+def copy_library(destination: str | Path, root: Path | None = None) -> list[Path]:
+    """Copy the library's data files to ``destination``, keeping the folder layout; return the copies.
+
+    Raises ``FileExistsError`` when a file would be overwritten, so edited copies are never lost.
+    """
+    root = library_root() if root is None else Path(root)
+    destination = Path(destination)
+    sources = [p for p in sorted(root.rglob("*")) if p.is_file() and p.suffix in _DATA_SUFFIXES]
+    clashes = [destination / p.relative_to(root) for p in sources if (destination / p.relative_to(root)).exists()]
+    if clashes:
+        raise FileExistsError(f"{clashes[0]} already exists ({len(clashes)} file(s) would be overwritten); "
+                              "copy into an empty folder")
+    copies = []
+    for source in sources:
+        target = destination / source.relative_to(root)
+        target.parent.mkdir(parents=True, exist_ok=True)
+        shutil.copy2(source, target)
+        copies.append(target)
+    return copies

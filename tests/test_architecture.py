@@ -1,0 +1,124 @@
+"""The layers of docs/architecture.md, checked on every import statement (function-level ones too).
+
+``nwn_dsl`` (the language) imports no other project package; ``simulate`` imports only
+``nwn_dsl``; ``analysis`` imports none of them; ``nwn`` (the application) may import all. No
+import cycle joins two project modules, and no experiment of the circuit library is named in
+Python: experiments say how they run in their own ``run:`` blocks.
+"""
+
+from __future__ import annotations
+
+import ast
+import subprocess
+import sys
+import tomllib
+from pathlib import Path
+
+import networkx as nx
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+PACKAGES = ("nwn_dsl", "simulate", "analysis", "nwn")
+#: What each package may import from the project (besides itself).
+ALLOWED = {"nwn_dsl": set(), "simulate": {"nwn_dsl"}, "analysis": set(), "nwn": {"nwn_dsl", "simulate", "analysis"}}
+HEAVY = ("numba", "pybullet", "matplotlib")
+
+
+def module_name(path: Path) -> str:
+    parts = list(path.relative_to(ROOT).with_suffix("").parts)
+    return ".".join(parts[:-1] if parts[-1] == "__init__" else parts)
+
+
+def imported_modules(path: Path) -> list[tuple[int, str]]:
+    """Every module an import statement of ``path`` names, relative imports resolved."""
+    tree = ast.parse(path.read_text(encoding="utf-8"))
+    here = module_name(path)
+    package = here if path.name == "__init__.py" else here.rpartition(".")[0]
+    found = []
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Import):
+            found += [(node.lineno, alias.name) for alias in node.names]
+        elif isinstance(node, ast.ImportFrom):
+            base = node.module or ""
+            if node.level:
+                anchor = package.split(".")[: len(package.split(".")) - node.level + 1]
+                base = ".".join(anchor + ([base] if base else []))
+            found.append((node.lineno, base))
+            found += [(node.lineno, f"{base}.{alias.name}") for alias in node.names]
+    return found
+
+
+def project_files() -> list[Path]:
+    return [p for pkg in PACKAGES for p in sorted((ROOT / pkg).rglob("*.py"))]
+
+
+def project_modules() -> set[str]:
+    return {module_name(p) for p in project_files()}
+
+
+def test_every_import_respects_the_layers() -> None:
+    violations = []
+    for path in project_files():
+        own = path.relative_to(ROOT).parts[0]
+        for line, name in imported_modules(path):
+            top = name.split(".")[0]
+            if top in PACKAGES and top != own and top not in ALLOWED[own]:
+                violations.append(f"{path.relative_to(ROOT)}:{line} imports {name}")
+    assert not violations, "imports against the layers:\n" + "\n".join(violations)
+
+
+def test_no_import_cycle_between_project_modules() -> None:
+    modules = project_modules()
+    graph = nx.DiGraph()
+    for path in project_files():
+        source = module_name(path)
+        graph.add_node(source)
+        for _, name in imported_modules(path):
+            target = name if name in modules else name.rpartition(".")[0]
+            if target in modules and target != source and not source.startswith(f"{target}."):
+                graph.add_edge(source, target)
+    cycles = list(nx.simple_cycles(graph))
+    assert not cycles, "import cycles: " + "; ".join(" -> ".join(c + c[:1]) for c in cycles[:5])
+
+
+def test_the_layer_check_sees_function_level_and_relative_imports(tmp_path) -> None:
+    """The checker itself: a lazy import inside a function and a relative import are both found."""
+    sample = ROOT / "nwn" / "cli" / "run.py"
+    names = {name for _, name in imported_modules(sample)}
+    assert "nwn.experiment" in names  # imported inside cmd_run
+    assert "nwn.cli.common" in names  # "from .common import ..."
+
+
+def test_no_experiment_is_named_in_python() -> None:
+    """The body, posture and duration of an experiment come from its run: block, not from its name."""
+    names = {p.stem for p in (ROOT / "circuits").rglob("experiments/*.yaml")}
+    prefixes = {n.rstrip("_abcdefghijklmnopqrstuvwxyz").split("_")[0] for n in names} - {""}
+    hits = []
+    for path in project_files():
+        for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+            if isinstance(node, ast.Constant) and isinstance(node.value, str):
+                text = node.value.strip()
+                if text in names or any(text.startswith(f"{p}_") or text == p for p in prefixes if len(p) > 6):
+                    hits.append(f"{path.relative_to(ROOT)}:{node.lineno} {text!r}")
+    assert not hits, "experiment names in Python:\n" + "\n".join(hits)
+
+
+def test_every_circuit_folder_ships_in_the_wheel() -> None:
+    """pyproject lists every folder of circuits/ that holds data as a package of nwn_circuits."""
+    config = tomllib.loads((ROOT / "pyproject.toml").read_text(encoding="utf-8"))
+    packaged = set(config["tool"]["setuptools"]["packages"])
+    folders = {p.parent for p in (ROOT / "circuits").rglob("*") if p.is_file() and p.suffix in {".yaml", ".md"}}
+    missing = sorted(".".join(["nwn_circuits", *f.relative_to(ROOT / "circuits").parts]) for f in folders)
+    missing = [m for m in missing if m not in packaged]
+    assert not missing, f"add to [tool.setuptools] packages (and package-data): {missing}"
+
+
+@pytest.mark.parametrize("args", [["--help"], ["validate"], ["circuits"], ["info", "--json"]])
+def test_light_commands_import_no_engine_physics_or_plotting(args) -> None:
+    probe = ("import sys, contextlib, io\nfrom nwn.cli import main\n"
+             "with contextlib.redirect_stdout(io.StringIO()):\n"
+             "    try:\n        main(sys.argv[1:])\n    except SystemExit:\n        pass\n"
+             f"print(sorted(m for m in {HEAVY!r} if m in sys.modules))")
+    proc = subprocess.run([sys.executable, "-c", probe, *args], capture_output=True, text=True, cwd=ROOT, timeout=120)
+    assert proc.returncode == 0, proc.stderr
+    assert proc.stdout.strip().splitlines()[-1] == "[]", proc.stdout

@@ -1,0 +1,70 @@
+"""Run-time faults are located: extreme parameter values never crash a run or leave a run
+directory that looks complete (issue: bad input at scale)."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+import warnings
+from pathlib import Path
+
+import pytest
+
+from analysis.run_dir import RunDirectoryError, load_run
+from nwn.cli.common import default_circuit, experiment_overlay
+from nwn_dsl import compile_circuit
+from simulate.bodies.frozen import FrozenBody
+from simulate.runner import NonFiniteState, Runner
+
+REPO = Path(__file__).resolve().parents[1]
+EXTREMES = (1e308, -1e308, 0.0, 5e-324)
+
+
+def _outcome(compiled, duration: float = 2.0) -> str:
+    """Run ``compiled`` on the frozen body: "finished", or "stopped" with a located message."""
+    with FrozenBody(posture="default") as body:
+        try:
+            Runner(compiled, body, {"velocity": 30.0}).run(duration)
+        except NonFiniteState as exc:
+            assert exc.unit in compiled.names and 0 < exc.t <= duration
+            assert exc.declared_at and ".yaml:" in exc.declared_at, exc.declared_at
+            assert f"'{exc.unit}'" in str(exc) and "at t = " in str(exc)
+            return "stopped"
+    return "finished"
+
+
+def test_every_global_parameter_at_extreme_values_finishes_or_stops_located() -> None:
+    """Each global parameter at 1e308, -1e308, 0 and a denormal, 2 s open loop: no other outcome."""
+    circuit = default_circuit()
+    overlay = experiment_overlay(circuit, "knebel_all")
+    params = sorted(compile_circuit(circuit, [overlay]).params)
+    outcomes = {}
+    for name in params:
+        for value in EXTREMES:
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore", RuntimeWarning)  # overflow while folding 1e308 * 2
+                compiled = compile_circuit(circuit, [overlay], {name: value})
+            outcomes[(name, value)] = _outcome(compiled)
+    assert len(outcomes) == 4 * len(params) and set(outcomes.values()) <= {"finished", "stopped"}
+    assert "stopped" in outcomes.values() and "finished" in outcomes.values()
+
+
+def test_a_non_finite_run_exits_2_naming_unit_time_and_parameters(tmp_path) -> None:
+    stopped = None
+    for name in ("R3i", "R2i", "ampl", "R1a"):
+        out = tmp_path / name
+        proc = subprocess.run([sys.executable, "-m", "nwn", "run", "--experiment", "knebel_all", "--duration", "2",
+                               "--set", f"{name}=1e308", "--out", str(out), "--quiet"],
+                              capture_output=True, text=True, cwd=REPO, timeout=300)
+        assert proc.returncode in (0, 2) and "Traceback" not in proc.stderr, proc.stderr
+        if proc.returncode == 2:
+            stopped = (name, proc.stderr, out)
+            break
+    assert stopped is not None, "no global parameter at 1e308 made the state non-finite"
+    name, stderr, out = stopped
+    assert "non-finite state of unit" in stderr and f"{name}=1e+308" in stderr and "marked incomplete" in stderr
+    assert (out / "INCOMPLETE").exists() and not (out / "summary.json").exists()
+    assert json.loads((out / "manifest.json").read_text())["completed"] is False
+    with pytest.raises(RunDirectoryError, match="did not finish"):
+        load_run(out)
