@@ -5,7 +5,7 @@ each cell one square per onset time, coloured by the outcome of that run: the ve
 kept, switched to its mirror image, or left undecided (no single version in the last
 cycles). A cross marks a run in which the disturbance never took hold (the leg made no
 qualifying swing after the onset). Reads only the records, so it can redraw a stored map
-(``attractors.json`` of ``nwn.attractors.run_map``).
+(``attractors.json`` of ``nwn.attractors.run_map``, whose ``leg_order`` gives the rows).
 """
 
 from __future__ import annotations
@@ -18,7 +18,7 @@ from typing import Any
 from matplotlib.figure import Figure
 from matplotlib.patches import Patch, Rectangle
 
-from .plots import FOOTFALL_ORDER, save_figure
+from .plots import save_figure
 
 __all__ = ["OUTCOME_COLOURS", "load_attractor_records", "plot_attractor_map"]
 
@@ -38,15 +38,17 @@ def _sorted_unique(values) -> list:
     return sorted({v for v in values if v is not None})
 
 
-def _leg_rows(legs: Sequence[str]) -> list[str]:
-    known = [leg for leg in FOOTFALL_ORDER if leg in legs]
-    return known + sorted(leg for leg in legs if leg not in known)
+def _leg_rows(legs: Sequence[str], order: Sequence[str] | None) -> list[str]:
+    present = list(dict.fromkeys(legs))
+    known = [leg for leg in (order or ()) if leg in present]
+    return known + [leg for leg in present if leg not in known]
 
 
 def plot_attractor_map(
     records: Sequence[dict[str, Any]],
     path_stem: str | Path,
     baseline: dict[str, str] | None = None,
+    leg_order: Sequence[str] | None = None,
     title: str = "Swing prolongation: does the tetrapod version switch?",
 ) -> list[Path]:
     """Draw the map of ``records`` and write ``<path_stem>.png`` and ``.svg``.
@@ -61,6 +63,9 @@ def plot_attractor_map(
         Output path without suffix, e.g. ``DIR/attractors``.
     baseline
         Velocity (as ``f"{v:g}"``) → the undisturbed run's version, shown in panel titles.
+    leg_order
+        Rows from the top, e.g. the run topology's footfall order (``Topology.plot_order``);
+        legs it does not name follow in the order of the records.
     title
         Figure title.
 
@@ -70,7 +75,7 @@ def plot_attractor_map(
         The written files.
     """
     velocities = _sorted_unique(r["velocity"] for r in records)
-    legs = _leg_rows([r["leg"] for r in records])
+    legs = _leg_rows([r["leg"] for r in records], leg_order)
     durations = _sorted_unique(r["duration"] for r in records)
     if not (velocities and legs and durations):
         raise ValueError("no disturbed runs to draw")

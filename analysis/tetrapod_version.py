@@ -5,6 +5,7 @@ the diagonal pairs HL+MR and ML+FR swing together (the "dummies" D1 and D2), in 
 HR+ML and MR+FL (D3 and D4). The pairs are arguments here: a version is a sequence of leg
 pairs, and the versions are numbered the paper's way, pair after pair (``D1``, ``D2``, ...
 across all versions in order), so the two pairings above are named ``D1+D2`` and ``D3+D4``.
+:func:`tetrapod_pairings` derives them from a run's topology (its manifest).
 
 A pair's synchrony (:func:`pair_synchrony`) is the fraction of both legs' complete swings
 that share at least half of their time with a swing of the other. A version holds
@@ -22,6 +23,7 @@ import numpy as np
 
 from .events import all_intervals, complete_intervals, rising_edges
 from .gait import DEFAULT_GAIT_TOLERANCES
+from .topology import Topology
 
 __all__ = [
     "BOTH",
@@ -30,6 +32,7 @@ __all__ = [
     "name_versions",
     "pair_synchrony",
     "stretch_length",
+    "tetrapod_pairings",
     "tetrapod_version",
     "version_report",
     "version_timeline",
@@ -48,6 +51,16 @@ class VersionCall:
 
     version: str
     scores: dict[str, float]
+
+
+def tetrapod_pairings(topology: Topology) -> list[tuple[LegPair, ...]]:
+    """The two versions' diagonal pairs of a run's legs, ordered so the paper's names come out.
+
+    One version per side of the body (its pairs have their posterior leg on that side), in the
+    order of the body's ``sides``; within a version the pairs run from the back, so for the
+    hexapod with sides ``[left, right]`` D1 = HL+MR, D2 = ML+FR, D3 = HR+ML, D4 = MR+FL.
+    """
+    return [tuple(reversed(pairs)) for pairs in topology.diagonal_pairs().values()]
 
 
 def name_versions(pairings: Sequence[Sequence[LegPair]]) -> dict[str, tuple[LegPair, ...]]:

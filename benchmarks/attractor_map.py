@@ -57,6 +57,7 @@ def combine(folders: list[str]) -> dict:
     parts = [load_attractor_records(f) for f in folders]
     return {"records": [r for p in parts for r in p["records"]],
             "baseline": {k: v for p in parts for k, v in p["baseline"].items()},
+            "leg_order": next((p["leg_order"] for p in parts if p.get("leg_order")), None),
             "n_runs": sum(p["n_runs"] for p in parts), "wall_time_s": [p["wall_time_s"] for p in parts],
             "workers": max(p["workers"] for p in parts)}
 
@@ -96,7 +97,8 @@ def main(argv: list[str] | None = None) -> int:
 
 def report(result: dict, out: str) -> int:
     """Draw OUT/attractors.png/.svg, print the table, the outcome counts and the wall time."""
-    files = plot_attractor_map(result["records"], Path(out) / "attractors", baseline=result["baseline"])
+    files = plot_attractor_map(result["records"], Path(out) / "attractors", baseline=result["baseline"],
+                               leg_order=result.get("leg_order"))
     print(table(result["records"], result["baseline"]), end="")
     counts = Counter(r["outcome"] for r in result["records"])
     walls = result["wall_time_s"] if isinstance(result["wall_time_s"], list) else [result["wall_time_s"]]

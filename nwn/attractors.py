@@ -94,12 +94,11 @@ def _point_dir(out: Path, velocity: float, leg: str | None, after: float, by: fl
 
 
 def _versions(run_path: Path, cycles: float) -> dict[str, Any]:
-    from analysis.gait import TETRAPOD_PAIRINGS
     from analysis.run_dir import load_run
-    from analysis.tetrapod_version import version_report
+    from analysis.tetrapod_version import tetrapod_pairings, version_report
 
     run = load_run(run_path)
-    report = version_report(run.get("swing"), run.t, run.legs, TETRAPOD_PAIRINGS, cycles=cycles)
+    report = version_report(run.get("swing"), run.t, run.legs, tetrapod_pairings(run.topology), cycles=cycles)
     held = None
     units = run.get("units")
     if units is not None and run.unit_names:
@@ -160,7 +159,8 @@ def run_map(spec: MapSpec, out: str | Path, workers: int = 1, force: bool = Fals
     Returns
     -------
     dict
-        The content of ``attractors.json``: the spec, the per-velocity baseline, one record
+        The content of ``attractors.json``: the spec, the per-velocity baseline, the legs in
+        footfall order (``leg_order``, from the runs' topology), one record
         per disturbed run (``velocity, leg, onset, duration, held_at, final, outcome, run``)
         and the wall time.
     """
@@ -211,7 +211,12 @@ def run_map(spec: MapSpec, out: str | Path, workers: int = 1, force: bool = Fals
                                                                      versions["names"]),
                         "switches": versions["switches"], "run": str(Path(job[1]).relative_to(out)),
                         "seconds": round(seconds, 2)})
-    result = {"schema": SCHEMA, "spec": spec.to_dict(), "baseline": baseline, "records": records,
+    from analysis.run_dir import load_run
+
+    first = next(job for point, job in jobs if point["leg"] is None)
+    leg_order = load_run(first[1]).topology.plot_order()
+    result = {"schema": SCHEMA, "spec": spec.to_dict(), "baseline": baseline, "leg_order": leg_order,
+              "records": records,
               "n_runs": len(jobs), "workers": workers, "wall_time_s": round(wall, 1)}
     out.mkdir(parents=True, exist_ok=True)
     (out / RESULTS_NAME).write_text(json.dumps(result, indent=2) + "\n", encoding="utf-8")

@@ -8,15 +8,15 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from test_analysis import DT, LEGS, TETRAPOD, TRIPOD, WAVE, periodic_swing, walking_arrays, write_run
+from test_analysis import DT, LEGS, TETRAPOD, TOPOLOGY, TRIPOD, WAVE, periodic_swing, walking_arrays, write_run
 
 from analysis import analyze
 from analysis.attractor_plot import load_attractor_records, plot_attractor_map
-from analysis.gait import TETRAPOD_PAIRINGS
 from analysis.tetrapod_version import (
     BOTH,
     NONE,
     name_versions,
+    tetrapod_pairings,
     tetrapod_version,
     version_report,
     version_timeline,
@@ -26,10 +26,12 @@ from nwn.cli.analyze import format_table
 
 #: The mirror image of test_analysis.TETRAPOD: HR+ML, MR+FL (and FR+HL) swing together.
 MIRROR = {"HR": 0.0, "ML": 0.0, "MR": 0.3, "FL": 0.3, "FR": 0.6, "HL": 0.6}
-VERSIONS = name_versions(TETRAPOD_PAIRINGS)
+PAIRINGS = tetrapod_pairings(TOPOLOGY)
+VERSIONS = name_versions(PAIRINGS)
 
 
 def test_versions_are_numbered_like_the_paper_dummies() -> None:
+    """From the hexapod topology (sides left, right; segments front to back) the paper's D1..D4."""
     assert VERSIONS == {"D1+D2": (("HL", "MR"), ("ML", "FR")), "D3+D4": (("HR", "ML"), ("MR", "FL"))}
     assert list(name_versions([[("A", "B")], [("C", "D"), ("E", "F")]])) == ["D1", "D2+D3"]
 
@@ -64,7 +66,7 @@ def test_switch_from_one_version_to_its_mirror() -> None:
     timeline = version_timeline(swing, t, LEGS, VERSIONS, cycles=2)
     assert timeline[0]["version"] == "D1+D2" and timeline[-1]["version"] == "D3+D4"
     assert all(b["t_start"] == pytest.approx(a["t_end"]) for a, b in zip(timeline, timeline[1:]))
-    report = version_report(swing, t, LEGS, TETRAPOD_PAIRINGS, cycles=2)
+    report = version_report(swing, t, LEGS, PAIRINGS, cycles=2)
     assert report["final"] == "D3+D4"
     assert [(s["from"], s["to"]) for s in report["switches"]] == [("D1+D2", "D3+D4")]
     assert abs(report["switches"][0]["t"] - n // 2 * DT) <= 2 * 0.9 * 1.5   # within one stretch
@@ -94,7 +96,8 @@ def test_attractor_map_is_drawn_from_records(tmp_path: Path) -> None:
                for v in (15, 20) for leg in ("ML", "MR") for o in (8, 14) for d in (1, 4, 7)]
     (tmp_path / "attractors.json").write_text(json.dumps({"records": records, "baseline": {"15": "D1+D2"}}))
     loaded = load_attractor_records(tmp_path)
-    files = plot_attractor_map(loaded["records"], tmp_path / "attractors", baseline=loaded["baseline"])
+    files = plot_attractor_map(loaded["records"], tmp_path / "attractors", baseline=loaded["baseline"],
+                               leg_order=TOPOLOGY.plot_order())
     assert [f.suffix for f in files] == [".png", ".svg"]
     assert all(f.stat().st_size > 1000 for f in files)
     with pytest.raises(ValueError, match="no disturbed runs"):

@@ -7,7 +7,7 @@ description: >
   (1, 4 or 7 s after 8 or 14 s, see docs/experiments.md), but holding HL's first swing after
   14 s (it begins at 23 s and is held from 24.1 s) for 7 s does: from about 43 s on the walk
   is in D3+D4 (HR+ML and MR+FL) and stays there (checked to 120 s).  The paper's own
-  disturbance is this file with --set prolong1_leg=4.  Run 120 s; analyse from 45 s.
+  disturbance is this file with --set prolong1_leg=4.
 params:
   prolong1_leg: 5          # leg_number of HL
   prolong1_after: 14
@@ -15,3 +15,6 @@ params:
 units:
   override:
     velocity: {init: 15}
+run:
+  duration: 120
+  analysis: {t_start: 45}   # after the switch (about 43 s)
