@@ -61,13 +61,23 @@ def _value_range(compiled) -> tuple[float, float] | None:
     return (float(bounds[0]), float(bounds[1])) if bounds else None
 
 
+def _library_roots(circuit: Path) -> list[Path]:
+    """Where a circuit's own bodies may be: its circuits root and the folder above it.
+
+    A library copied with ``nwn circuits --copy DIR`` keeps ``DIR/neurowalknet/`` beside
+    ``DIR/bodies/``, so the copy runs on its own (editable) body descriptions.
+    """
+    root = find_root(circuit)
+    return [root, root.parent]
+
+
 def make_body(settings: RunSettings, config: ExperimentConfig):
     """The body the settings name, at their posture."""
     from simulate.bodies.registry import make_body as build
 
     try:
         return build(settings.body, settings.posture, physics_dt=config.physics_dt, gui=config.gui, seed=config.seed,
-                     roots=[find_root(Path(config.circuit))])
+                     roots=_library_roots(Path(config.circuit)))
     except ValueError as exc:
         raise CircuitError(f"{exc} (body from {settings.all['body'].source}, posture from "
                            f"{settings.all['posture'].source})", _HERE) from None

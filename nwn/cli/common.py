@@ -6,6 +6,7 @@ Nothing here imports the engine, the bodies or matplotlib: the CLI modules impor
 from __future__ import annotations
 
 import argparse
+import os
 from pathlib import Path
 
 from nwn.config import ExperimentConfig, parse_assignments
@@ -97,6 +98,8 @@ def config_from_args(ns: argparse.Namespace) -> ExperimentConfig:
     t_start = getattr(ns, "t_start", None)
     if t_start is not None and not 0 <= t_start < float("inf"):
         raise CircuitError(f"--t-start must be a time >= 0 in s, got {t_start}", _HERE)
+    if getattr(ns, "gui", False) and not os.environ.get("DISPLAY"):
+        raise CircuitError("--gui needs a display (DISPLAY is not set); without it use --video FILE.mp4", _HERE)
     velocity = getattr(ns, "velocity", None)
     return ExperimentConfig(
         circuit=circuit, overlays=overlays, params=params,
