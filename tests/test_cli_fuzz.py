@@ -10,6 +10,7 @@ from __future__ import annotations
 import contextlib
 import io
 import os
+import shutil
 from pathlib import Path
 
 import pytest
@@ -72,7 +73,9 @@ def test_random_command_lines_never_crash(argv, tmp_path_factory) -> None:
             if argv[0] == "run":
                 argv.append("--quiet")
         elif argv[0] in ("analyze", "report", "compare"):
-            argv = [argv[0], str(STORED_RUN), *argv[1:]] if "--json" not in argv else argv
+            run = folder / "stored_run"
+            shutil.copytree(STORED_RUN, run)  # commands write into a run directory: never into the repository
+            argv = [argv[0], str(run), *argv[1:]] if "--json" not in argv else argv
         code, err = run_main(argv)
     finally:
         os.chdir(old)
