@@ -46,6 +46,10 @@ PALETTE = {
     "black": "#404040",
 }
 INJECTION_COLOUR = "#8b4513"
+#: Marks of a diff diagram (``diff`` attribute of nodes and edges, see :mod:`nwn_dsl.diff`):
+#: added parts in purple, removed parts dashed grey, changed parts outlined in orange.
+DIFF_COLOURS = {"added": "#8e24aa", "removed": "#9e9e9e", "changed": "#ef6c00"}
+DIFF_ADDED_FILL = "#e8c8f0"
 SHAPES = {"leaky": "ellipse", "bandpass": "doublecircle", "input": "box", "population": "box",
           "constant": "diamond"}
 _HEX = re.compile(r"^#[0-9a-fA-F]{6}$")
@@ -214,7 +218,20 @@ def _dot_node(name: str, d: dict) -> str:
                              "tooltip": "\n".join(p for p in (name, d.get("doc") or "", d.get("loc") or "") if p)}
     if kind == "population":
         attrs.update(fontsize="7", width="0.3", height="0.2", margin="0.02")
+    attrs.update(_dot_diff_node(d.get("diff")))
     return f"{dot_quote(name)} {_dot_attrs(attrs)};"
+
+
+def _dot_diff_node(mark: str | None) -> dict[str, str]:
+    if mark == "added":
+        return {"color": DIFF_COLOURS["added"], "fillcolor": DIFF_ADDED_FILL, "fontcolor": DIFF_COLOURS["added"],
+                "penwidth": "3"}
+    if mark == "removed":
+        return {"style": "dashed", "color": DIFF_COLOURS["removed"], "fontcolor": DIFF_COLOURS["removed"],
+                "penwidth": "2"}
+    if mark == "changed":
+        return {"color": DIFF_COLOURS["changed"], "penwidth": "4"}
+    return {}
 
 
 def _dot_edge(u: str, v: str, d: dict) -> str:
@@ -229,7 +246,20 @@ def _dot_edge(u: str, v: str, d: dict) -> str:
         attrs["style"] = "bold"
     if d.get("twin_copy"):
         attrs.update(color="gray55", fontcolor="gray55")
+    mark = d.get("diff")
+    if mark in DIFF_COLOURS:
+        attrs.update(color=DIFF_COLOURS[mark], fontcolor=DIFF_COLOURS[mark], penwidth="2.5")
+        if mark == "removed":
+            attrs["style"] = "dashed"
     return f"{dot_quote(u)} -> {dot_quote(v)} {_dot_attrs(attrs)};"
+
+
+def _diff_legend(G: nx.MultiDiGraph) -> str:
+    """The title suffix of a diff diagram (empty for an ordinary diagram)."""
+    marks = {d.get("diff") for _, d in G.nodes(data=True)} | {d.get("diff") for _, _, d in G.edges(data=True)}
+    if not marks & set(DIFF_COLOURS):
+        return ""
+    return "\nadded: purple · removed: dashed grey · changed: orange outline"
 
 
 def to_dot(G: nx.MultiDiGraph) -> str:
@@ -238,6 +268,7 @@ def to_dot(G: nx.MultiDiGraph) -> str:
     title = G.graph.get("name") or "circuit"
     if G.graph.get("selection"):
         title += f" — {G.graph['selection']}"
+    title += _diff_legend(G)
     graph_attrs = {"label": title, "labelloc": "t", "rankdir": "LR", "fontname": "Helvetica", "newrank": "true"}
     lines = [f"digraph {dot_quote(G.graph.get('name') or 'circuit')} {{",
              f"  graph {_dot_attrs(graph_attrs)};",
@@ -478,6 +509,7 @@ def render_matplotlib(G: nx.MultiDiGraph, path: str | Path, fmt: str = "svg") ->
     title = G.graph.get("name") or "circuit"
     if G.graph.get("selection"):
         title += f" — {G.graph['selection']}"
+    title += _diff_legend(G)
     fig.suptitle(f"{title}  ({G.number_of_nodes()} units, {G.number_of_edges()} connections)",
                  fontsize=font * 2, y=0.99)
     fig.savefig(path, format=fmt, dpi=150 if scale == 1.0 else 100)
@@ -528,9 +560,15 @@ def _draw_edges(ax, G: nx.MultiDiGraph, pos: dict, radius: float, unit_pts: floa
             px, py = -uy * 0.07, ux * 0.07
             triangles.append((end, (base[0] + px, base[1] + py), (base[0] - px, base[1] - py)))
     line_width = max(0.15, min(0.6, unit_pts / 250))
-    for segments, colour, style in styles.values():
+    for mark, colour in DIFF_COLOURS.items():
+        marked = [_edge_geometry(pos[u], pos[v], radius)[:2] for u, v, d in G.edges(data=True)
+                  if d.get("diff") == mark and u != v]
+        if marked:
+            styles[mark] = (marked, colour, "dashed" if mark == "removed" else "solid")
+    for kind, (segments, colour, style) in styles.items():
         if segments:
-            ax.add_collection(LineCollection(segments, colors=colour, linewidths=line_width, linestyles=style,
+            width = line_width * (4 if kind in DIFF_COLOURS else 1)
+            ax.add_collection(LineCollection(segments, colors=colour, linewidths=width, linestyles=style,
                                              alpha=0.55, zorder=2))
     if triangles:
         ax.add_collection(PolyCollection(triangles, facecolors="white", edgecolors="#202020",
@@ -573,6 +611,19 @@ def _draw_nodes(ax, G: nx.MultiDiGraph, pos: dict, unit_pts: float, font: float)
     for (marker, size), (xs, ys, colours) in by_marker.items():
         ax.scatter(xs, ys, s=(size * unit_pts) ** 2, marker=marker, c=colours, edgecolors="black",
                    linewidths=0.5, zorder=5)
+    _draw_node_marks(ax, G, pos, unit_pts)
+
+
+def _draw_node_marks(ax, G: nx.MultiDiGraph, pos: dict, unit_pts: float) -> None:
+    """Rings around the units of a diff diagram: purple (added), dashed grey (removed), orange (changed)."""
+    for mark, colour in DIFF_COLOURS.items():
+        marked = [pos[n] for n, d in G.nodes(data=True) if d.get("diff") == mark]
+        if not marked:
+            continue
+        xs, ys = zip(*marked)
+        ax.scatter(xs, ys, s=(0.55 * unit_pts) ** 2, facecolors=DIFF_ADDED_FILL if mark == "added" else "none",
+                   edgecolors=colour, linewidths=2.0, linestyles="dashed" if mark == "removed" else "solid",
+                   zorder=4.5)
 
 
 def _draw_legend(fig, font: float) -> None:
