@@ -90,22 +90,29 @@ def circular_distance(a: float | np.ndarray, b: float | np.ndarray) -> np.ndarra
     return np.minimum(d, 1.0 - d)
 
 
-def cycle_phases(ref_onsets: np.ndarray, other_onsets: np.ndarray) -> np.ndarray:
-    """Per reference cycle, (first other onset in the cycle − cycle start) / cycle length.
+def cycle_phase_series(ref_onsets: np.ndarray, other_onsets: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Per reference cycle: its start time and (first other onset in the cycle − cycle start)
+    / cycle length.
 
     A reference cycle runs from one reference onset to the next; cycles with no
-    onset of the other signal yield no phase.
+    onset of the other signal yield no phase. Returns (start times, phases).
     """
     r = np.asarray(ref_onsets, dtype=float)
     o = np.asarray(other_onsets, dtype=float)
     if r.size < 2 or o.size == 0:
-        return np.empty(0)
+        return np.empty(0), np.empty(0)
     idx = np.searchsorted(o, r[:-1], side="left")
     inside = idx < o.size
     found = np.full(r.size - 1, np.inf)
     found[inside] = o[idx[inside]]
     valid = found < r[1:]
-    return (found[valid] - r[:-1][valid]) / (r[1:][valid] - r[:-1][valid])
+    start, end = r[:-1][valid], r[1:][valid]
+    return start, (found[valid] - start) / (end - start)
+
+
+def cycle_phases(ref_onsets: np.ndarray, other_onsets: np.ndarray) -> np.ndarray:
+    """The phases of :func:`cycle_phase_series` (one per reference cycle with an other onset)."""
+    return cycle_phase_series(ref_onsets, other_onsets)[1]
 
 
 def relative_phase(ref_onsets: np.ndarray, other_onsets: np.ndarray) -> PhaseStat:

@@ -69,8 +69,9 @@ a { color: var(--accent); }
 figure { margin: .6rem 0 1.2rem; }
 figure svg, figure img, figure video { max-width: 100%; height: auto; display: block; }
 figcaption { color: var(--muted); font-size: .88rem; margin-top: .3rem; }
-table { border-collapse: collapse; margin: .4rem 0 1rem; font-size: .9rem; }
-caption { caption-side: top; text-align: left; color: var(--muted); padding-bottom: .3rem; }
+div.table { margin: .4rem 0 1rem; overflow-x: auto; }
+div.table .caption { color: var(--muted); font-size: .9rem; padding-bottom: .3rem; }
+table { border-collapse: collapse; font-size: .9rem; }
 th, td { border: 1px solid var(--line); padding: .25rem .55rem; text-align: left; vertical-align: top; }
 th { background: var(--bg-alt); font-weight: 600; }
 td.num { text-align: right; font-variant-numeric: tabular-nums; }
@@ -246,6 +247,13 @@ def _cell(value: Any, digits: int) -> str:
     return f"<td{cls}>{escape(format_value(value, digits))}</td>"
 
 
+def _captioned(caption: str | None, table_html: str) -> str:
+    """A table with its caption above it, as wide as the text (a ``<caption>`` would wrap to
+    the width of a narrow table)."""
+    cap = f'<div class="caption">{escape(caption)}</div>' if caption else ""
+    return f'<div class="table">{cap}{table_html}</div>\n'
+
+
 def table(records: Sequence[Mapping[str, Any]], columns: Sequence[str] | None = None,
           headers: Mapping[str, str] | None = None, caption: str | None = None, digits: int = 4,
           css_class: str = "") -> str:
@@ -269,9 +277,8 @@ def table(records: Sequence[Mapping[str, Any]], columns: Sequence[str] | None = 
     headers = headers or {}
     head = "".join(f"<th>{escape(headers.get(c, c))}</th>" for c in columns)
     rows = "".join("<tr>" + "".join(_cell(r.get(c), digits) for c in columns) + "</tr>\n" for r in records)
-    cap = f"<caption>{escape(caption)}</caption>" if caption else ""
     cls = f' class="{escape(css_class)}"' if css_class else ""
-    return f"<table{cls}>{cap}<thead><tr>{head}</tr></thead>\n<tbody>\n{rows}</tbody></table>\n"
+    return _captioned(caption, f"<table{cls}><thead><tr>{head}</tr></thead>\n<tbody>\n{rows}</tbody></table>")
 
 
 def key_values(pairs: Mapping[str, Any] | Iterable[tuple[str, Any]], digits: int = 6) -> str:
@@ -293,7 +300,6 @@ def claims_table(claims: Sequence[Mapping[str, Any]], columns: Sequence[str] = (
 
     Every record has ``holds`` (True, False or None for "not checked") and any of ``columns``;
     the "holds" column comes first and reads "✓ holds", "✗ fails" or "—"."""
-    cap = f"<caption>{escape(caption)}</caption>" if caption else ""
     head = "<th>holds</th>" + "".join(f"<th>{escape(c)}</th>" for c in columns)
     rows = []
     for c in claims:
@@ -301,7 +307,8 @@ def claims_table(claims: Sequence[Mapping[str, Any]], columns: Sequence[str] = (
         cls, mark = {True: ("true", "✓ holds"), False: ("false", "✗ fails")}.get(holds, ("unknown", "—"))
         cells = "".join(_cell(c.get(col), digits) for col in columns)
         rows.append(f'<tr class="{cls}"><td class="holds">{mark}</td>{cells}</tr>\n')
-    return f'<table class="claims">{cap}<thead><tr>{head}</tr></thead>\n<tbody>\n{"".join(rows)}</tbody></table>\n'
+    return _captioned(caption, f'<table class="claims"><thead><tr>{head}</tr></thead>\n<tbody>\n{"".join(rows)}'
+                               "</tbody></table>")
 
 
 # ---------------------------------------------------------------- the page

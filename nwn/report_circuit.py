@@ -1,0 +1,120 @@
+"""The circuit part of a run report: what the run's overlays change, and one leg's diagram.
+
+Both need the circuit files the manifest names. They are read again from disk, so a report
+says when a file is missing or differs from the one that ran (its SHA-256 in the manifest).
+"""
+
+from __future__ import annotations
+
+import tempfile
+from pathlib import Path
+from typing import Any
+
+from nwn_dsl.errors import CircuitError
+
+from . import html
+from .rundir import file_digest
+
+__all__ = ["CircuitContext", "circuit_context", "diagram_fragment", "overlay_fragment"]
+
+
+class CircuitContext:
+    """The run's circuit re-read from disk: base graph, run graph and the diff between them."""
+
+    def __init__(self, path: Path, overlays: list[Path], params: dict[str, float]):
+        from nwn_dsl import circuit_graph
+        from nwn_dsl.diff import diff_graphs
+
+        self.path, self.overlays, self.params = path, overlays, params
+        self.base = circuit_graph(path)
+        self.graph = circuit_graph(path, overlays, params or None)
+        self.diff = diff_graphs(self.base, self.graph)
+        steps = [self.base] + [circuit_graph(path, overlays[: k + 1]) for k in range(len(overlays))]
+        self.steps = [diff_graphs(a, b) for a, b in zip(steps[:-1], steps[1:], strict=True)]
+
+
+def _changed_files(manifest: dict[str, Any]) -> list[str]:
+    """Files of the run that are missing now or whose content differs from the recorded digest."""
+    circuit = manifest.get("circuit") or {}
+    out = []
+    for entry in list(circuit.get("files") or []) + list(circuit.get("overlays") or []):
+        path = Path(entry.get("path", ""))
+        if not path.is_file():
+            out.append(f"{path} (missing)")
+        elif entry.get("sha256") and file_digest(path) != entry["sha256"]:
+            out.append(f"{path} (changed since the run)")
+    return out
+
+
+def circuit_context(manifest: dict[str, Any]) -> tuple[CircuitContext | None, list[str]]:
+    """The context, or None with the reasons it could not be built (and file warnings)."""
+    circuit = manifest.get("circuit") or {}
+    warnings = _changed_files(manifest)
+    path = Path(circuit.get("path") or "")
+    overlays = [Path(o["path"]) for o in circuit.get("overlays") or []]
+    if not path.is_file() or any(not o.is_file() for o in overlays):
+        return None, warnings + ["the circuit files are not available, so the overlay summary and the diagram "
+                                 "are left out"]
+    try:
+        return CircuitContext(path, overlays, dict(manifest.get("param_overrides") or {})), warnings
+    except CircuitError as exc:
+        return None, warnings + [f"the circuit no longer loads: {exc.problems[0]}"]
+
+
+def _description(path: Path) -> str:
+    import yaml
+
+    try:
+        doc = yaml.safe_load(path.read_text(encoding="utf-8"))
+    except (OSError, yaml.YAMLError):
+        return ""
+    text = doc.get("description") if isinstance(doc, dict) else ""
+    return " ".join(str(text or "").split())
+
+
+def overlay_fragment(ctx: CircuitContext | None, manifest: dict[str, Any]) -> str:
+    """A table: each overlay, its description and what it changes on top of the ones before it;
+    then the total against the base circuit, with the changed global parameters spelled out."""
+    overlays = [o["path"] for o in (manifest.get("circuit") or {}).get("overlays") or []]
+    overrides = manifest.get("param_overrides") or {}
+    if not overlays and not overrides:
+        return html.note("No overlays: the base circuit as it is.")
+    parts = []
+    if ctx is not None and overlays:
+        rows = [{"overlay": Path(p).name, "description": _description(Path(p)), "changes": d.summary()}
+                for p, d in zip(overlays, ctx.steps, strict=True)]
+        parts.append(html.table(rows, caption="Overlays in the order applied; changes are relative to the "
+                                "circuit before each overlay (nwn diff)"))
+        params = [{"parameter": c.name, "base": c.fields["value"][0], "this run": c.fields["value"][1]}
+                  for c in ctx.diff.of("params", "changed") if not c.instance]
+        parts.append(html.paragraph(f"Total against the base circuit: {ctx.diff.summary()}."))
+        if params:
+            parts.append(html.table(params, caption="Global parameters that differ from the base circuit"))
+    elif overlays:
+        parts.append(html.table([{"overlay": p} for p in overlays]))
+    if overrides:
+        parts.append(html.table([{"parameter": k, "value": v} for k, v in overrides.items()],
+                                caption="Parameters set on the command line (--set)"))
+    return "".join(parts)
+
+
+def diagram_fragment(ctx: CircuitContext | None, instance: str) -> str:
+    """The SVG diagram of one instance; with overlays, the parts they change are marked."""
+    from nwn_dsl import diagram
+    from nwn_dsl.diff import highlight_graph
+
+    if ctx is None:
+        return html.note("The circuit diagram needs the circuit files (see the warnings above).")
+    if instance not in ctx.graph.graph.get("instances", {}):
+        return html.note(f"The circuit has no instance '{instance}' to draw.")
+    if ctx.diff:
+        graph = highlight_graph(ctx.base, ctx.graph, ctx.diff, instance)
+        caption = (f"Circuit of instance {instance} as run; the overlays' changes are marked (added purple, "
+                   "removed dashed grey, changed orange).")
+    else:
+        graph = diagram.select(ctx.graph, instance=instance)
+        caption = f"Circuit of instance {instance} (nwn diagram --instance {instance})."
+    with tempfile.TemporaryDirectory() as tmp:
+        target = Path(tmp) / "leg.svg"
+        renderer = diagram.render(graph, target, "svg")
+        return html.embed_file(target, caption=f"{caption} Drawn by {renderer}.")
