@@ -24,6 +24,7 @@ import io
 import itertools
 import math
 import mimetypes
+import re
 from collections.abc import Iterable, Mapping, Sequence
 from pathlib import Path
 from typing import Any
@@ -172,10 +173,14 @@ def _svg_text(fig: Any) -> str:
 
 
 def _strip_prolog(svg: str) -> str:
+    """The ``<svg>`` element alone, without the ids nothing refers to: matplotlib and Graphviz
+    number their groups (``axes_1``, ``node1``) per file, so two inline SVGs would share ids."""
     start = svg.find("<svg")
     if start < 0:
         raise ValueError("not an SVG document")
-    return svg[start:]
+    svg = svg[start:]
+    used = set(re.findall(r"#([\w.:-]+)", svg))
+    return re.sub(r'\sid="([^"]*)"', lambda m: m.group(0) if m.group(1) in used else "", svg)
 
 
 def figure_svg(fig: Any, caption: str | None = None, alt: str | None = None) -> str:

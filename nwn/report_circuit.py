@@ -26,11 +26,12 @@ class CircuitContext:
         from nwn_dsl.diff import diff_graphs
 
         self.path, self.overlays, self.params = path, overlays, params
-        self.base = circuit_graph(path)
-        self.graph = circuit_graph(path, overlays, params or None)
+        graphs = [circuit_graph(path)] + [circuit_graph(path, overlays[: k + 1]) for k in range(len(overlays))]
+        self.base = graphs[0]
+        self.graph = circuit_graph(path, overlays, params) if params else graphs[-1]
         self.diff = diff_graphs(self.base, self.graph)
-        steps = [self.base] + [circuit_graph(path, overlays[: k + 1]) for k in range(len(overlays))]
-        self.steps = [diff_graphs(a, b) for a, b in zip(steps[:-1], steps[1:], strict=True)]
+        #: what each overlay changes on top of the ones before it
+        self.steps = [diff_graphs(a, b) for a, b in zip(graphs[:-1], graphs[1:], strict=True)]
 
 
 def _changed_files(manifest: dict[str, Any]) -> list[str]:

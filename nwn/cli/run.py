@@ -100,7 +100,15 @@ def cmd_run(ns: argparse.Namespace) -> int:
     _report(path, manifest, summary)
     if ns.video:
         print(f"  video: {ns.video}")
+    if ns.report:
+        _write_page(path, ns.video)
     return 0
+
+
+def _write_page(run_dir: Path, video: str | None = None) -> None:
+    from nwn.report import write_report
+
+    print(f"  report: {write_report(run_dir, video=video)}")
 
 
 def cmd_demo(ns: argparse.Namespace) -> int:
@@ -119,6 +127,7 @@ def cmd_demo(ns: argparse.Namespace) -> int:
     config = config_from_args(ns_run)
     path, manifest, summary = run_experiment(config, out / "walk", force=True, quiet=ns.quiet)
     _report(path, manifest, summary)
+    _write_page(path)
     return 0
 
 
@@ -142,9 +151,10 @@ def register(sub) -> None:
     """Add ``run`` and ``demo`` to the ``nwn`` subcommands."""
     p = sub.add_parser("run", help="run a circuit on a body and write a run directory")
     add_run_arguments(p)
+    p.add_argument("--report", action="store_true", help="also write RUN/report.html (see nwn report)")
     p.set_defaults(func=cmd_run)
 
-    p = sub.add_parser("demo", help="validate, draw one leg, walk 30 s at 30 mV")
+    p = sub.add_parser("demo", help="validate, draw one leg, walk 30 s at 30 mV, write report.html")
     p.add_argument("--out", default="demo_out", metavar="DIR", help="output folder (default demo_out)")
     p.add_argument("--velocity", type=float, default=30.0, metavar="MV", help="velocity input (default 30)")
     p.add_argument("--duration", type=float, default=30.0, metavar="S", help="simulated seconds (default 30)")
