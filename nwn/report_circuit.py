@@ -102,20 +102,26 @@ def overlay_fragment(ctx: CircuitContext | None, manifest: dict[str, Any]) -> st
 def diagram_fragment(ctx: CircuitContext | None, instance: str) -> str:
     """The SVG diagram of one instance; with overlays, the parts they change are marked."""
     from nwn_dsl import diagram
-    from nwn_dsl.diff import highlight_graph
+    from nwn_dsl.diff import focus, highlight_graph
 
     if ctx is None:
         return html.note("The circuit diagram needs the circuit files (see the warnings above).")
     if instance not in ctx.graph.graph.get("instances", {}):
         return html.note(f"The circuit has no instance '{instance}' to draw.")
+    figures = []
     if ctx.diff:
         graph = highlight_graph(ctx.base, ctx.graph, ctx.diff, instance)
-        caption = (f"Circuit of instance {instance} as run; the overlays' changes are marked (added purple, "
-                   "removed dashed grey, changed orange).")
+        if any(c.instance == instance for c in ctx.diff.changes):
+            figures.append((focus(graph), f"What the overlays change in {instance}: the changed parts and their "
+                            "neighbours (nwn diff --focus; added purple, removed dashed grey, changed orange)."))
+        figures.append((graph, f"The whole circuit of instance {instance} as run, changes marked."))
     else:
-        graph = diagram.select(ctx.graph, instance=instance)
-        caption = f"Circuit of instance {instance} (nwn diagram --instance {instance})."
+        figures.append((diagram.select(ctx.graph, instance=instance),
+                        f"Circuit of instance {instance} (nwn diagram --instance {instance})."))
+    parts = []
     with tempfile.TemporaryDirectory() as tmp:
-        target = Path(tmp) / "leg.svg"
-        renderer = diagram.render(graph, target, "svg")
-        return html.embed_file(target, caption=f"{caption} Drawn by {renderer}.")
+        for k, (graph, caption) in enumerate(figures):
+            target = Path(tmp) / f"diagram{k}.svg"
+            renderer = diagram.render(graph, target, "svg")
+            parts.append(html.embed_file(target, caption=f"{caption} Drawn by {renderer}."))
+    return "".join(parts)

@@ -29,7 +29,7 @@ import networkx as nx
 
 from . import expr as ex
 
-__all__ = ["CATEGORIES", "Change", "CircuitDiff", "diff_files", "diff_graphs", "highlight_graph"]
+__all__ = ["CATEGORIES", "Change", "CircuitDiff", "diff_files", "diff_graphs", "focus", "highlight_graph"]
 
 #: Categories in report order.
 CATEGORIES = ("params", "dynamics", "units", "synapses", "conditions", "outputs", "injections", "couplings",
@@ -404,6 +404,22 @@ def highlight_graph(a: nx.MultiDiGraph, b: nx.MultiDiGraph, diff: CircuitDiff, i
             H.edges[u, v, k]["diff"] = marks_edges[(u, v, k)]
     H.graph["selection"] = f"changes in instance {instance}"
     return H
+
+
+def focus(H: nx.MultiDiGraph, hops: int = 1) -> nx.MultiDiGraph:
+    """Only the marked parts of a :func:`highlight_graph` and the units within ``hops``
+    connections of them: a readable picture of a few changes in a large module."""
+    from .diagram import _ordered_subgraph
+
+    keep = {n for n, d in H.nodes(data=True) if d.get("diff")}
+    keep |= {n for u, v, d in H.edges(data=True) if d.get("diff") for n in (u, v)}
+    frontier = set(keep)
+    for _ in range(max(0, hops)):
+        frontier = {m for n in frontier for m in nx.all_neighbors(H, n)} - keep
+        keep |= frontier
+    sub = _ordered_subgraph(H, keep)
+    sub.graph["selection"] = f"{H.graph.get('selection', '')} (changed parts and {hops}-step neighbours)".strip()
+    return sub
 
 
 def _statement_targets(G: nx.MultiDiGraph, change: Change) -> list[str]:

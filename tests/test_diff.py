@@ -12,7 +12,7 @@ import yaml
 from nwn_testing import make_circuit, write, write_rich
 
 from nwn_dsl import circuit_graph
-from nwn_dsl.diff import CATEGORIES, diff_files, diff_graphs, highlight_graph
+from nwn_dsl.diff import CATEGORIES, diff_files, diff_graphs, focus, highlight_graph
 
 REPO = Path(__file__).resolve().parents[1]
 CIRCUITS = REPO / "circuits" / "neurowalknet"
@@ -110,6 +110,9 @@ def test_a_changed_current_and_a_new_unit_are_located_in_their_instance(tmp_path
     assert H.nodes["L.d"]["diff"] == "added" and H.nodes["L.a"]["diff"] == "changed"
     assert H.edges["L.d", "L.c", "syn:d -> c"]["diff"] == "added"
     assert "R.a" not in H
+    near = focus(H, hops=0)
+    assert set(near) == {"L.a", "L.d", "L.c"}  # the changed unit, the new one and the new synapse's target
+    assert set(focus(H, hops=1)) == set(near) | {"L.b"}
 
 
 def test_backward_changes_exactly_the_parameters_it_sets():

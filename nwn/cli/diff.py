@@ -77,7 +77,7 @@ def _emit(text: str, out: str | None) -> None:
 
 def _draw(ns: argparse.Namespace, a, b, diff) -> None:
     from nwn_dsl import diagram
-    from nwn_dsl.diff import highlight_graph
+    from nwn_dsl.diff import focus, highlight_graph
 
     instances = list(b.graph.get("instances", {})) or list(a.graph.get("instances", {}))
     instance = ns.instance or next(iter(diff.instances()), None) or next(iter(instances), None)
@@ -86,7 +86,10 @@ def _draw(ns: argparse.Namespace, a, b, diff) -> None:
     if instance not in instances and instance not in a.graph.get("instances", {}):
         raise CircuitError(f"no instance '{instance}'; instances: {', '.join(instances)}", _HERE)
     out = Path(ns.out or f"diff.{ns.format}")
-    renderer = diagram.render(highlight_graph(a, b, diff, instance), out, ns.format, ns.renderer)
+    graph = highlight_graph(a, b, diff, instance)
+    if ns.focus is not None:
+        graph = focus(graph, ns.focus)
+    renderer = diagram.render(graph, out, ns.format, ns.renderer)
     here = [c for c in diff.changes if c.instance == instance]
     print(f"wrote {out} ({ns.format}, {renderer}): instance {instance}, {len(here)} of {len(diff)} changes; "
           f"{diff.summary()}")
@@ -104,6 +107,8 @@ def register(sub) -> None:
     p.add_argument("--format", choices=FORMATS, default="text", help="text (default), json, svg or png")
     p.add_argument("--out", metavar="FILE", help="output file (default: stdout for text/json, diff.svg / diff.png)")
     p.add_argument("--instance", help="instance drawn by svg/png (default: the first one with changes)")
+    p.add_argument("--focus", type=int, nargs="?", const=1, default=None, metavar="HOPS",
+                   help="svg/png: draw only the changed parts and units within HOPS connections (default 1)")
     p.add_argument("--renderer", choices=("auto", "graphviz", "matplotlib"), default="auto",
                    help="diagram renderer for svg/png (default auto: Graphviz when installed)")
     p.add_argument("--limit", type=int, default=None, metavar="N", help="text: at most N lines per category")
