@@ -181,6 +181,20 @@ def _pairs(manifest: dict) -> tuple[tuple[tuple[str, str], ...], tuple[tuple[str
     return contra, ipsi
 
 
+def _phase_section(title: str, run, active, pairs, t_range, mark, cycle: str, event: str) -> str:
+    """Contralateral and ipsilateral phases per cycle of ``active`` (swing or bursts) over time."""
+    from analysis.report_plots import phase_series_figure
+    from analysis.timeline import pair_phase_series
+
+    contra, ipsi = pairs
+    groups = {"contralateral (right relative to left)": pair_phase_series(active, run.t, run.legs, contra),
+              "ipsilateral (rear relative to front neighbour)": pair_phase_series(active, run.t, run.legs, ipsi)}
+    return html.section(title, html.figure(
+        phase_series_figure(groups, t_range, mark),
+        caption=f"Each point is one {cycle} of the reference leg, placed at its start: where in that cycle the "
+                f"other leg's {event} began."))
+
+
 def run_page(run_dir: str | Path, page: str | Path | None = None, leg: str | None = None,
              video: str | Path | None = None, embed_video: bool = False) -> str:
     """The HTML document of one run directory (``page`` is where it will live, for relative links)."""
@@ -189,9 +203,9 @@ def run_page(run_dir: str | Path, page: str | Path | None = None, leg: str | Non
     from analysis import load_run, summarize
     from analysis.deafferented import activity
     from analysis.plots import bar_figure
-    from analysis.report_plots import body_figure, leg_traces_figure, phase_series_figure
+    from analysis.report_plots import body_figure, leg_traces_figure
     from analysis.run_dir import SUMMARY_NAME
-    from analysis.timeline import gait_windows, pair_phase_series
+    from analysis.timeline import gait_windows
 
     from .report_circuit import circuit_context, diagram_fragment, overlay_fragment
 
@@ -221,13 +235,8 @@ def run_page(run_dir: str | Path, page: str | Path | None = None, leg: str | Non
         width = _window_width(summary)
         windows = gait_windows(swing, run.t, run.legs, width)
         sections.append(html.section("Gait", _gait_tables(summary, windows, width)))
-        contra, ipsi = _pairs(manifest)
-        groups = {"contralateral (right relative to left)": pair_phase_series(swing, run.t, run.legs, contra),
-                  "ipsilateral (rear relative to front neighbour)": pair_phase_series(swing, run.t, run.legs, ipsi)}
-        sections.append(html.section("Phases over time", html.figure(
-            phase_series_figure(groups, t_range, mark),
-            caption="Each point is one cycle of the reference leg, placed at its start: where in that cycle "
-                    "the other leg's swing began.")))
+        sections.append(_phase_section("Phases over time", run, swing, _pairs(manifest), t_range, mark,
+                                       "step cycle", "swing"))
     elif mn is not None:
         channel = (summary.get("deafferented") or {}).get("phase_channel", "depressor")
         active = activity(mn)[:, :, run.channel_index(channel)]
@@ -235,6 +244,8 @@ def run_page(run_dir: str | Path, page: str | Path | None = None, leg: str | Non
         sections.append(html.section("Motor-neuron bursts", html.note(
             "The body is frozen (no stepping), so the bursts of the motor neurons take the footfall's place."),
             html.figure(fig, caption=f"{channel} > threshold per leg (black)."), _burst_tables(summary)))
+        sections.append(_phase_section("Burst phases over time", run, active, _pairs(manifest), t_range, mark,
+                                       f"{channel} burst cycle", "burst"))
     pos = run.get("body_pos")
     if walking and pos is not None:
         body = summary.get("body") or {}

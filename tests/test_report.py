@@ -81,7 +81,8 @@ def test_report_of_another_leg_to_another_file(runs, tmp_path):
 def test_frozen_run_shows_motor_neuron_bursts_and_the_overlay_changes(runs):
     ok(nwn("report", runs["frozen"]))
     text = assert_self_contained(runs["frozen"] / "report.html")
-    assert ">Motor-neuron bursts</h2>" in text and ">Footfall</h2>" not in text and ">Body</h2>" not in text
+    assert ">Motor-neuron bursts</h2>" in text and ">Burst phases over time</h2>" in text
+    assert ">Footfall</h2>" not in text and ">Body</h2>" not in text
     assert "knebel_all.yaml" in text
     assert re.search(r"params: \d+ changed", text), "the overlay's changes are summarised"
     assert "changed orange" in text  # the leg diagram marks what the overlay changes
