@@ -315,6 +315,13 @@ def _small_multiple(run_dir: Path) -> str:
     return html.figure(fig)
 
 
+def _markdown_paragraph(text: str) -> str:
+    """A paragraph of results.md: plain text with `code` spans."""
+    pieces = text.strip().split("`")
+    inner = "".join(f"<code>{html.escape(p)}</code>" if k % 2 else html.escape(p) for k, p in enumerate(pieces))
+    return f"<p>{inner}</p>\n"
+
+
 def sweep_page(folder: str | Path) -> str:
     """The HTML document of a sweep folder: results table, then one small footfall per run."""
     from analysis.run_dir import TRACE_NAME
@@ -324,7 +331,7 @@ def sweep_page(folder: str | Path) -> str:
     rows = _read_results(folder)
     md = folder / "results.md"
     intro = md.read_text(encoding="utf-8").split("\n\n")[1:3] if md.is_file() else []
-    parts = [html.section("Sweep", *(html.paragraph(p.strip()) for p in intro if not p.startswith("|")),
+    parts = [html.section("Sweep", *(_markdown_paragraph(p) for p in intro if not p.startswith("|")),
                           html.table(rows, caption="results.csv") if rows else html.note("No results.csv.")),
              html.section("Runs", html.note("One diagram per run, in the order of the table; black marks swing "
                                             "(walking) or depressor bursts (frozen body)."),
