@@ -46,6 +46,7 @@ __all__ = [
     "page",
     "paragraph",
     "section",
+    "slug",
     "table",
     "video",
     "write_page",
@@ -84,6 +85,7 @@ table.claims td.holds { font-weight: 600; text-align: center; white-space: nowra
 table.claims tr.true td.holds { color: var(--ok); background: var(--ok-bg); }
 table.claims tr.false td.holds { color: var(--bad); background: var(--bad-bg); }
 table.claims tr.unknown td.holds { color: var(--muted); }
+nav.contents ol { columns: 3; margin: .2rem 0 1rem; padding-left: 1.4rem; font-size: .92rem; }
 .grid { display: grid; gap: .8rem; grid-template-columns: repeat(var(--cols, 3), minmax(0, 1fr)); }
 .grid figure { margin: 0; }
 @media print { body { max-width: none; } h2 { break-after: avoid; } figure { break-inside: avoid; } }
@@ -142,10 +144,16 @@ def link(href: str, text: str | None = None) -> str:
     return f'<a href="{escape(href)}">{escape(text or href)}</a>'
 
 
+def slug(text: str) -> str:
+    """An anchor name for a heading: lower case, runs of other characters as one hyphen."""
+    return re.sub(r"[^a-z0-9]+", "-", text.lower()).strip("-") or "section"
+
+
 def section(title: str, *parts: str, anchor: str | None = None, level: int = 2) -> str:
-    """A ``<section>`` with a heading followed by the given fragments (empty ones dropped)."""
+    """A ``<section>`` with a heading (anchor: ``anchor`` or :func:`slug` of the title) followed
+    by the given fragments (empty ones dropped)."""
     inner = "".join(p for p in parts if p)
-    return f"<section>\n{heading(title, level, anchor)}{inner}</section>\n"
+    return f"<section>\n{heading(title, level, anchor or slug(title))}{inner}</section>\n"
 
 
 def grid(items: Iterable[str], columns: int = 3) -> str:
@@ -319,10 +327,15 @@ def claims_table(claims: Sequence[Mapping[str, Any]], columns: Sequence[str] = (
 # ---------------------------------------------------------------- the page
 
 
-def page(title: str, body_html: str, subtitle: str | None = None, extra_css: str = "") -> str:
+def page(title: str, body_html: str, subtitle: str | None = None, extra_css: str = "",
+         toc: bool = False) -> str:
     """The whole document: ``<head>`` with the inline style sheet, a header with ``title`` and
-    ``subtitle``, then ``body_html``."""
+    ``subtitle``, then ``body_html``; with ``toc``, links to its ``<h2>`` sections first."""
     sub = f'<div class="subtitle">{escape(subtitle)}</div>' if subtitle else ""
+    if toc:
+        found = re.findall(r'<h2 id="([^"]+)">(.*?)</h2>', body_html)
+        entries = "".join(f'<li><a href="#{anchor}">{text}</a></li>' for anchor, text in found)
+        body_html = f'<nav class="contents"><ol>{entries}</ol></nav>\n{body_html}' if found else body_html
     return ("<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
             "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n"
             f"<title>{escape(title)}</title>\n<style>{STYLE}{extra_css}</style>\n</head>\n<body>\n"

@@ -272,7 +272,7 @@ def run_page(run_dir: str | Path, page: str | Path | None = None, leg: str | Non
                                       f"{manifest.get('duration', run.duration):g} s",
                                       f"body {(manifest.get('body') or {}).get('kind', '?')}",
                                       f"gait {gait}" if gait else "") if p)
-    return html.page(f"Run {run_dir.name}", "".join(sections), subtitle)
+    return html.page(f"Run {run_dir.name}", "".join(sections), subtitle, toc=True)
 
 
 # ---------------------------------------------------------------- a sweep
