@@ -165,7 +165,10 @@ def grid(items: Iterable[str], columns: int = 3) -> str:
 # ---------------------------------------------------------------- figures
 
 
-def _caption(caption: str | None) -> str:
+def _caption(caption: str | None, caption_html: str | None = None) -> str:
+    """A ``<figcaption>`` of escaped text, or of a fragment of this module (e.g. a link)."""
+    if caption_html:
+        return f"<figcaption>{caption_html}</figcaption>"
     return f"<figcaption>{escape(caption)}</figcaption>" if caption else ""
 
 
@@ -191,15 +194,16 @@ def _strip_prolog(svg: str) -> str:
     return re.sub(r'\sid="([^"]*)"', lambda m: m.group(0) if m.group(1) in used else "", svg)
 
 
-def figure_svg(fig: Any, caption: str | None = None, alt: str | None = None) -> str:
+def figure_svg(fig: Any, caption: str | None = None, alt: str | None = None,
+               caption_html: str | None = None) -> str:
     """A matplotlib :class:`~matplotlib.figure.Figure` as inline SVG in a ``<figure>``.
 
     Best for plots of few elements (bars, tables, diagrams): sharp and searchable. ``alt``
-    becomes the SVG's accessible label."""
+    becomes the SVG's accessible label; ``caption_html`` is a caption that is already HTML."""
     svg = _svg_text(fig)
     if alt:
         svg = svg.replace("<svg", f'<svg role="img" aria-label="{escape(alt)}"', 1)
-    return f"<figure>{svg}{_caption(caption)}</figure>\n"
+    return f"<figure>{svg}{_caption(caption, caption_html)}</figure>\n"
 
 
 def figure_png(fig: Any, caption: str | None = None, alt: str | None = None, dpi: int = 110) -> str:

@@ -308,11 +308,14 @@ def _small_multiple(run_dir: Path) -> str:
     if run.has_body_motion and swing is not None:
         fig = small_bars(run.t, swing, run.legs, f"{run_dir.name}: swing")
     elif mn is not None:
-        fig = small_bars(run.t, activity(mn)[:, :, run.channel_index("depressor")], run.legs,
-                         f"{run_dir.name}: depressor bursts")
+        channel = "depressor" if "depressor" in run.mn_channels else run.mn_channels[0]
+        fig = small_bars(run.t, activity(mn)[:, :, run.channel_index(channel)], run.legs,
+                         f"{run_dir.name}: {channel} bursts")
     else:
         return html.note(f"{run_dir.name}: nothing to plot")
-    return html.figure(fig)
+    own = run_dir / DEFAULT_NAME
+    link = html.link(f"{run_dir.name}/{DEFAULT_NAME}", "the run's page") if own.is_file() else None
+    return html.figure_svg(fig, caption_html=link)
 
 
 def _markdown_paragraph(text: str) -> str:

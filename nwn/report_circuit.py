@@ -118,8 +118,11 @@ def diagram_fragment(ctx: CircuitContext | None, instance: str) -> str:
     else:
         figures.append((diagram.select(ctx.graph, instance=instance),
                         f"Circuit of instance {instance} (nwn diagram --instance {instance})."))
+    import matplotlib
+
     parts = []
-    with tempfile.TemporaryDirectory() as tmp:
+    # text stays text when matplotlib draws (no Graphviz): a third smaller than glyph outlines
+    with tempfile.TemporaryDirectory() as tmp, matplotlib.rc_context({"svg.fonttype": "none"}):
         for k, (graph, caption) in enumerate(figures):
             target = Path(tmp) / f"diagram{k}.svg"
             renderer = diagram.render(graph, target, "svg")

@@ -89,12 +89,14 @@ def test_frozen_run_shows_motor_neuron_bursts_and_the_overlay_changes(runs):
 
 
 def test_sweep_report_has_the_table_and_one_small_multiple_per_run(runs):
+    ok(nwn("report", runs["sweep"] / "00_R3i=1"))
     ok(nwn("report", runs["sweep"]))
     text = assert_self_contained(runs["sweep"] / "report.html")
     assert ">Sweep</h2>" in text and "R3i" in text
     grid = text[text.index('<div class="grid"'):]
     assert grid.count("<svg") == 2
     assert all(f"{name}: swing" in text for name in ("00_R3i=1", "01_R3i=0.5"))
+    assert '<a href="00_R3i=1/report.html">' in text and "01_R3i=0.5/report.html" not in text
 
 
 def test_a_video_in_the_run_directory_is_linked_by_relative_path(runs, tmp_path):
