@@ -129,6 +129,35 @@ def test_backward_changes_exactly_the_parameters_it_sets():
                      for u in ("forward", "forward_copy", "backward", "backward_copy")}
 
 
+OVERLAYS = sorted((CIRCUITS / "experiments").glob("*.yaml")) + sorted((CIRCUITS / "hypotheses").glob("*.yaml"))
+
+
+@pytest.fixture(scope="module")
+def base_graph():
+    return circuit_graph(HEXAPOD)
+
+
+@pytest.mark.parametrize("overlay", OVERLAYS, ids=lambda p: f"{p.parent.name}/{p.stem}")
+def test_every_shipped_overlay_changes_the_parameters_it_sets(base_graph, overlay):
+    """Global params: exactly the declared ones whose value differs; instance params: every
+    declared column entry that differs, in its instance."""
+    doc = yaml.safe_load(overlay.read_text())
+    diff = diff_graphs(base_graph, circuit_graph(HEXAPOD, [overlay]))
+    base = base_graph.graph["params"]
+    declared = {k for k, v in (doc.get("params") or {}).items() if float(v) != base[k]}
+    assert {c.name for c in diff.of("params", "changed") if not c.instance} == declared
+    assert {c.name for c in diff.of("params", "added") if not c.instance} == set(doc.get("add_params") or {})
+    columns = (doc.get("instances") or {}).get("params") or {}
+    table = base_graph.graph["instance_params"]
+    expected = {f"{inst}.{name}" for name, values in columns.items() if isinstance(values, list)
+                for inst, value in zip(table, values) if isinstance(value, (int, float))
+                and float(value) != table[inst].get(name)}
+    changed = {c.name for c in diff.of("params") if c.instance}
+    assert expected <= changed
+    if overlay.stem == "forward":
+        assert not diff, "forward is the base circuit's own mode"
+
+
 # ----------------------------------------------------------------------------- the command
 
 
