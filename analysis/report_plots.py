@@ -27,9 +27,10 @@ def _tidy(ax) -> None:
 
 
 def small_bars(t: np.ndarray, active: np.ndarray, legs: Sequence[str], title: str = "",
-               size: tuple[float, float] = (4.0, 1.9)) -> Figure:
-    """A footfall-style bar diagram (:func:`analysis.plots.bar_figure`) at small-multiple size."""
-    fig = bar_figure(t, active, legs, title)
+               size: tuple[float, float] = (4.0, 1.9), row_order: Sequence[str] | None = None) -> Figure:
+    """A footfall-style bar diagram (:func:`analysis.plots.bar_figure`, rows in ``row_order``) at
+    small-multiple size."""
+    fig = bar_figure(t, active, legs, title, row_order=row_order)
     fig.set_size_inches(*size)
     for ax in fig.axes:
         ax.tick_params(labelsize=7)

@@ -13,6 +13,7 @@ import numpy as np
 
 from .events import cycle_phase_series, rising_edges
 from .gait import DEFAULT_GAIT_TOLERANCES, GaitTolerances, classify_gait, ground_class
+from .topology import Topology
 
 __all__ = ["gait_windows", "pair_phase_series"]
 
@@ -28,11 +29,12 @@ def pair_phase_series(swing: np.ndarray, t: np.ndarray, legs: Sequence[str],
             for leg, ref in pairs if leg in onsets and ref in onsets}
 
 
-def gait_windows(swing: np.ndarray, t: np.ndarray, legs: Sequence[str], window: float = 5.0,
+def gait_windows(swing: np.ndarray, t: np.ndarray, topology: Topology, window: float = 5.0,
                  t_start: float | None = None,
                  tolerances: GaitTolerances = DEFAULT_GAIT_TOLERANCES) -> list[dict[str, object]]:
-    """The gait class (:func:`analysis.gait.classify_gait`) and the class by legs on the ground
-    in consecutive windows of ``window`` seconds from ``t_start`` (default: the first sample).
+    """The gait class (:func:`analysis.gait.classify_gait`, on the legs of ``topology``) and the
+    class by legs on the ground in consecutive windows of ``window`` seconds from ``t_start``
+    (default: the first sample).
 
     A last window shorter than half a window is merged into the one before it. Each record has
     ``t_start``, ``t_end``, ``gait_class``, ``ground_class`` and ``max_in_swing``.
@@ -56,7 +58,7 @@ def gait_windows(swing: np.ndarray, t: np.ndarray, legs: Sequence[str], window: 
         if part.shape[0] < 2:
             continue
         out.append({"t_start": float(lo), "t_end": float(hi),
-                    "gait_class": classify_gait(part, legs, tolerances).name,
+                    "gait_class": classify_gait(part, topology, tolerances).name,
                     "ground_class": ground_class(part, tolerances),
                     "max_in_swing": int(part.sum(axis=1).max())})
     return out

@@ -94,7 +94,11 @@ def _header(run, summary: dict, manifest: dict) -> str:
         ("command", f"<code>{html.escape(' '.join(manifest.get('command_line') or []))}</code>"),
         ("versions", ", ".join(f"{k} {v}" for k, v in versions.items() if v) or "—"),
     ]
-    return html.key_values(pairs)
+    settings = manifest.get("settings") or {}
+    rows = [{"setting": k, "value": v.get("value"), "from": v.get("source")} for k, v in settings.items()
+            if isinstance(v, dict)]
+    return html.key_values(pairs) + (html.table(rows, caption="Run settings and where each came from") if rows
+                                     else "")
 
 
 def _window_width(summary: dict) -> float:
@@ -170,15 +174,12 @@ def _video_fragment(run_dir: Path, page: Path, manifest: dict, video: str | Path
                                             embed=found if embed else None))
 
 
-def _pairs(manifest: dict) -> tuple[tuple[tuple[str, str], ...], tuple[tuple[str, str], ...]]:
-    """Contralateral and ipsilateral (leg, reference) pairs: the manifest's topology when it has
-    one, else the pairs the gait analysis uses."""
-    from analysis.gait import CONTRALATERAL_PAIRS, IPSILATERAL_PAIRS
-
-    topo = manifest.get("topology") or {}
-    contra = tuple(tuple(p) for p in topo.get("contralateral_pairs") or CONTRALATERAL_PAIRS)
-    ipsi = tuple(tuple(p) for p in topo.get("ipsilateral_pairs") or IPSILATERAL_PAIRS)
-    return contra, ipsi
+def _pairs(run) -> tuple[list[tuple[str, str]], list[tuple[str, str]]]:
+    """(leg, reference) pairs from the run's topology: each contralateral partner relative to the
+    first side's leg, each posterior leg relative to its anterior neighbour."""
+    topology = run.topology
+    return ([(b, a) for a, b in topology.contralateral_pairs()],
+            [(post, ant) for ant, post in topology.ipsilateral_pairs()])
 
 
 def _phase_section(title: str, run, active, pairs, t_range, mark, cycle: str, event: str) -> str:
@@ -217,34 +218,36 @@ def run_page(run_dir: str | Path, page: str | Path | None = None, leg: str | Non
     if leg not in run.legs:
         raise CircuitError(f"--leg {leg}: not a leg of this run; legs: {', '.join(run.legs)}", _HERE)
     saved = run_dir / SUMMARY_NAME
-    t_start = json.loads(saved.read_text())["window"]["t_start"] if saved.is_file() else None
+    t_start = json.loads(saved.read_text())["window"]["t_start"] if saved.is_file() \
+        else (manifest.get("analysis") or {}).get("t_start")
     summary = summarize(run, t_start=t_start)
     mark = summary["window"]["t_start"]
     t_range = (float(run.t[0]), float(run.t[-1] + run.dt))
     swing, mn = run.get("swing"), run.get("mn")
     walking = summary["kind"] == "walking"
+    order = run.topology.plot_order()
     ctx, warnings = circuit_context(manifest)
 
     sections = [html.section("Run", _header(run, summary, manifest),
                              "".join(html.note(f"Warning: {w}") for w in warnings)),
                 html.section("Overlays", overlay_fragment(ctx, manifest))]
     if walking and swing is not None:
-        fig = bar_figure(run.t, swing, run.legs, "swing (black)", t_range, mark)
+        fig = bar_figure(run.t, swing, run.legs, "swing (black)", t_range, mark, order)
         sections.append(html.section("Footfall", html.figure(
             fig, caption="Swing phases per leg (black); the dashed line is the start of the analysis window.")))
         width = _window_width(summary)
-        windows = gait_windows(swing, run.t, run.legs, width)
+        windows = gait_windows(swing, run.t, run.topology, width)
         sections.append(html.section("Gait", _gait_tables(summary, windows, width)))
-        sections.append(_phase_section("Phases over time", run, swing, _pairs(manifest), t_range, mark,
+        sections.append(_phase_section("Phases over time", run, swing, _pairs(run), t_range, mark,
                                        "step cycle", "swing"))
     elif mn is not None:
         channel = (summary.get("deafferented") or {}).get("phase_channel", "depressor")
         active = activity(mn)[:, :, run.channel_index(channel)]
-        fig = bar_figure(run.t, active, run.legs, f"{channel} motor neurons active (black)", t_range, mark)
+        fig = bar_figure(run.t, active, run.legs, f"{channel} motor neurons active (black)", t_range, mark, order)
         sections.append(html.section("Motor-neuron bursts", html.note(
             "The body is frozen (no stepping), so the bursts of the motor neurons take the footfall's place."),
             html.figure(fig, caption=f"{channel} > threshold per leg (black)."), _burst_tables(summary)))
-        sections.append(_phase_section("Burst phases over time", run, active, _pairs(manifest), t_range, mark,
+        sections.append(_phase_section("Burst phases over time", run, active, _pairs(run), t_range, mark,
                                        f"{channel} burst cycle", "burst"))
     pos = run.get("body_pos")
     if walking and pos is not None:
@@ -306,11 +309,11 @@ def _small_multiple(run_dir: Path) -> str:
     run = load_run(run_dir)
     swing, mn = run.get("swing"), run.get("mn")
     if run.has_body_motion and swing is not None:
-        fig = small_bars(run.t, swing, run.legs, f"{run_dir.name}: swing")
+        fig = small_bars(run.t, swing, run.legs, f"{run_dir.name}: swing", row_order=run.topology.plot_order())
     elif mn is not None:
         channel = "depressor" if "depressor" in run.mn_channels else run.mn_channels[0]
         fig = small_bars(run.t, activity(mn)[:, :, run.channel_index(channel)], run.legs,
-                         f"{run_dir.name}: {channel} bursts")
+                         f"{run_dir.name}: {channel} bursts", row_order=run.topology.plot_order())
     else:
         return html.note(f"{run_dir.name}: nothing to plot")
     own = run_dir / DEFAULT_NAME

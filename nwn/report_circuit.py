@@ -13,7 +13,7 @@ from typing import Any
 from nwn_dsl.errors import CircuitError
 
 from . import html
-from .rundir import file_digest
+from .manifest import file_digest
 
 __all__ = ["CircuitContext", "circuit_context", "diagram_fragment", "overlay_fragment"]
 

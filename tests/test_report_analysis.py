@@ -8,8 +8,12 @@ import pytest
 from analysis.events import cycle_phase_series, cycle_phases
 from analysis.report_plots import body_figure, leg_traces_figure, phase_series_figure, small_bars
 from analysis.timeline import gait_windows, pair_phase_series
+from analysis.topology import Topology
 
 LEGS = ("FL", "FR", "ML", "MR", "HL", "HR")
+TOPOLOGY = Topology(LEGS, {leg: "left" if leg.endswith("L") else "right" for leg in LEGS},
+                    {leg: {"F": "front", "M": "middle", "H": "hind"}[leg[0]] for leg in LEGS},
+                    ("left", "right"), ("front", "middle", "hind"))
 DT = 0.01
 
 
@@ -49,7 +53,7 @@ def test_gait_windows_follow_a_change_of_pattern():
     for i in range(len(LEGS)):
         wave[:, i] = ((t - i / 6) % 1.0) < 1 / 6 - DT
     swing[later] = wave[later]
-    windows = gait_windows(swing, t, LEGS, window=5.0)
+    windows = gait_windows(swing, t, TOPOLOGY, window=5.0)
     assert [w["t_start"] for w in windows] == [0.0, 5.0, 10.0, 15.0]
     assert [w["gait_class"] for w in windows] == ["tripod", "tripod", "pentapod", "pentapod"]
     assert [w["max_in_swing"] for w in windows] == [3, 3, 1, 1]
@@ -57,10 +61,10 @@ def test_gait_windows_follow_a_change_of_pattern():
 
 def test_a_short_last_window_joins_the_one_before():
     t, swing = tripod(duration=12.0)
-    windows = gait_windows(swing, t, LEGS, window=5.0)
+    windows = gait_windows(swing, t, TOPOLOGY, window=5.0)
     assert [(w["t_start"], round(w["t_end"], 6)) for w in windows] == [(0.0, 5.0), (5.0, 12.0)]
     with pytest.raises(ValueError, match="window must be positive"):
-        gait_windows(swing, t, LEGS, window=0)
+        gait_windows(swing, t, TOPOLOGY, window=0)
 
 
 def test_report_figures_have_their_panels():
