@@ -95,8 +95,9 @@ def _header(run, summary: dict, manifest: dict) -> str:
         ("versions", ", ".join(f"{k} {v}" for k, v in versions.items() if v) or "—"),
     ]
     settings = manifest.get("settings") or {}
-    rows = [{"setting": k, "value": v.get("value"), "from": v.get("source")} for k, v in settings.items()
-            if isinstance(v, dict)]
+    rows = [{"setting": k, "value": _schedule_text(v.get("value")) if k == "velocity" and isinstance(
+             v.get("value"), list) else v.get("value"), "from": v.get("source")}
+            for k, v in settings.items() if isinstance(v, dict)]
     return html.key_values(pairs) + (html.table(rows, caption="Run settings and where each came from") if rows
                                      else "")
 
