@@ -113,6 +113,13 @@ def test_every_circuit_folder_ships_in_the_wheel() -> None:
     assert not missing, f"add to [tool.setuptools] packages (and package-data): {missing}"
 
 
+def test_every_python_package_ships_in_the_wheel() -> None:
+    config = tomllib.loads((ROOT / "pyproject.toml").read_text(encoding="utf-8"))
+    packaged = set(config["tool"]["setuptools"]["packages"])
+    found = {module_name(p) for p in project_files() if p.name == "__init__.py"}
+    assert found <= packaged, f"add to [tool.setuptools] packages: {sorted(found - packaged)}"
+
+
 @pytest.mark.parametrize("args", [["--help"], ["validate"], ["circuits"], ["info", "--json"]])
 def test_light_commands_import_no_engine_physics_or_plotting(args) -> None:
     probe = ("import sys, contextlib, io\nfrom nwn.cli import main\n"
