@@ -17,7 +17,7 @@ $(STAMP): $(PY) pyproject.toml
 	touch $(STAMP)
 
 $(TEST_STAMP): $(STAMP)
-	$(PIP) install --quiet -e '.[test,video]'
+	$(PIP) install --quiet -e '.[test,video,dask]'
 	touch $(TEST_STAMP)
 
 venv: $(STAMP)

@@ -1,209 +1,271 @@
-"""``nwn sweep``: one experiment over a list (or grid) of parameter values, tabulated.
+"""``nwn sweep``: one experiment over a grid of velocities, parameters, seeds and overlays, tabulated.
 
-A hypothesis is usually "what if this gain were different": the sweep runs the experiment once
-per value, keeps every run directory (so each row can be re-analysed and plotted), and writes
-``results.csv`` / ``results.md`` with the per-leg burst periods and phases of each run.
+A hypothesis is usually "what if this were different": the sweep runs the experiment once per
+point of the grid (:mod:`nwn.sweep_axes`), keeps every run directory (so each row can be
+re-analysed, compared and plotted), and writes ``results.csv`` / ``results.md`` with the per-leg
+burst periods and phases of each run and ``sweep.json`` with the points.
 
-``--param NAME=V1,V2,...`` sweeps a global parameter (passed like ``--set``);
-``--param NAME[FL,FR]=V1,...`` sets an instance parameter for the chosen legs (the other legs
-keep their value), through a small overlay written into ``DIR/overlays/``. Several ``--param``
-options form a grid, or are varied together with ``--zip``.
+- **Execution** (:mod:`nwn.sweep_exec`): ``--workers N`` processes (default: the cores), or a
+  Dask cluster with ``--scheduler tcp://HOST:PORT``. Workers stream each run directory back;
+  only this process writes into the sweep folder.
+- **Batching**: frozen-body points that share a compiled circuit (they differ in velocity or
+  seed) run as one engine batch; ``--no-batch`` runs them one by one. Traces are identical.
+- **Resume**: running the same command again keeps every complete run directory whose manifest
+  records the point's configuration hash and redoes the others; ``--force`` redoes all.
 """
 
 from __future__ import annotations
 
 import argparse
-import itertools
-import re
+import json
 import shlex
-from dataclasses import dataclass, replace
+import sys
+import time
+from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
-import yaml
-
-from nwn_dsl.errors import CircuitError, Location, suggest
+from nwn_dsl.errors import CircuitError, Location
 
 from .cli.common import config_from_args
-from .experiment import ExperimentConfig, run_experiment
-from .rundir import check_target, command_line
+from .experiment import ExperimentConfig
+from .rundir import MANIFEST_NAME, command_line
+from .sweep_axes import Axes, check_params, grid, parse_overlay_set, parse_param, parse_seeds, parse_velocities, points
+from .sweep_points import PreparedPoint, compile_key, prepare_points
+from .sweep_store import SWEEP_FILE, check_folder, clean_stale, kept_run, write_json_atomic, write_run_files
 from .sweep_table import markdown, summary_row, write_csv
+from .sweep_worker import PointTask, Task, TaskResult, remember
+
+__all__ = ["grid", "make_tasks", "parse_param", "run_sweep"]
 
 _HERE = Location("nwn sweep")
-_PARAM = re.compile(r"^\s*(?P<name>[A-Za-z_][\w.]*)\s*(?:\[(?P<legs>[^\]]*)\])?\s*=(?P<values>.*)$")
 RESULTS_CSV = "results.csv"
 RESULTS_MD = "results.md"
-OVERLAY_DIR = "overlays"
+#: Bodies that ignore their commands: their points can share an engine batch.
+OPEN_LOOP_BODIES = ("frozen",)
+#: Most copies in one engine batch.
+MAX_BATCH = 64
 
 
-@dataclass(frozen=True)
-class SweepParam:
-    """One swept parameter: a global one (``legs`` empty) or an instance column for ``legs``."""
-
-    name: str
-    legs: tuple[str, ...]
-    values: tuple[float, ...]
-
-    @property
-    def label(self) -> str:
-        return f"{self.name}[{','.join(self.legs)}]" if self.legs else self.name
-
-    @property
-    def slug(self) -> str:
-        """The label as a file-name part."""
-        return f"{self.name}.{'-'.join(self.legs)}" if self.legs else self.name
+def _axes(ns: argparse.Namespace) -> Axes:
+    return Axes(params=tuple(parse_param(text) for text in ns.param), zipped=ns.zip,
+                velocities=parse_velocities(ns.velocity), seeds=parse_seeds(ns.seeds),
+                overlays=parse_overlay_set(ns.overlay_set))
 
 
-def parse_param(text: str) -> SweepParam:
-    """``NAME=0,0.1`` (a global param) or ``NAME[FL,FR]=0,1`` (an instance param of those legs).
-
-    Raises CircuitError on bad input.
-    """
-    m = _PARAM.match(text)
-    if not m:
-        raise CircuitError(f"--param expects NAME=V1,V2,... or NAME[LEG,...]=V1,..., got '{text}'", _HERE)
-    legs = tuple(leg.strip() for leg in (m["legs"] or "").split(",") if leg.strip())
-    if m["legs"] is not None and not legs:
-        raise CircuitError(f"--param {m['name']}: empty leg list in '{text}'", _HERE)
-    items = [v.strip() for v in m["values"].split(",")]
-    if not items or any(not v for v in items):
-        raise CircuitError(f"--param {m['name']}: empty value in '{m['values']}'", _HERE)
+def _base_config(ns: argparse.Namespace, axes: Axes) -> ExperimentConfig:
+    fields = {"physics_dt": None, "record": [], "gui": False, **vars(ns)}
+    fields["velocity"] = None if axes.velocities is not None else ns.velocity
     try:
-        values = tuple(float(v) for v in items)
-    except ValueError:
-        bad = next(v for v in items if not _is_number(v))
-        raise CircuitError(f"--param {m['name']}: '{bad}' is not a number", _HERE) from None
-    if len(set(values)) != len(values):
-        raise CircuitError(f"--param {m['name']}: repeated value in '{m['values']}'", _HERE)
-    return SweepParam(m["name"], legs, values)
-
-
-def _is_number(text: str) -> bool:
-    try:
-        float(text)
-    except ValueError:
-        return False
-    return True
-
-
-def check_params(params: list[SweepParam], compiled) -> None:
-    """Every swept name must exist (global, or instance parameter with known legs); all problems at once."""
-    problems: list[str] = []
-    instance_params = compiled.graph.graph.get("instance_params", {})
-    instances = list(instance_params)
-    columns = set(next(iter(instance_params.values()), {}))
-    for p in params:
-        if not p.legs and p.name not in compiled.params:
-            hint = " (an instance parameter: give the legs, NAME[FL,FR]=...)" if p.name in columns else \
-                suggest(p.name, compiled.params)
-            problems.append(f"--param: unknown global parameter '{p.name}'{hint}")
-        if p.legs:
-            if p.name not in columns:
-                problems.append(f"--param: unknown instance parameter '{p.name}'{suggest(p.name, columns)}")
-            unknown = [leg for leg in p.legs if leg not in instances]
-            if unknown:
-                problems.append(f"--param {p.name}: unknown leg(s) {', '.join(unknown)}; legs: {', '.join(instances)}")
-    if len({p.label for p in params}) != len(params):
-        problems.append("--param: the same parameter is swept twice")
-    if problems:
-        raise CircuitError("; ".join(problems), _HERE)
-
-
-def grid(params: list[SweepParam], zipped: bool) -> list[tuple[float, ...]]:
-    """The points of the sweep: the cartesian product, or the values side by side with ``zipped``."""
-    if zipped:
-        lengths = {len(p.values) for p in params}
-        if len(lengths) != 1:
-            raise CircuitError("--zip: every --param needs the same number of values", _HERE)
-        return list(zip(*(p.values for p in params)))
-    return list(itertools.product(*(p.values for p in params)))
-
-
-def point_name(index: int, params: list[SweepParam], point: tuple[float, ...]) -> str:
-    """Run-directory name of one point, e.g. ``03_R5ch=0.3``."""
-    return f"{index:02d}_" + "_".join(f"{p.slug}={v:g}" for p, v in zip(params, point))
-
-
-def instance_overlay(params: list[SweepParam], point: tuple[float, ...], compiled, name: str) -> dict | None:
-    """The overlay that sets the point's instance parameters (None if all swept params are global)."""
-    columns: dict[str, list[float]] = {}
-    table = compiled.graph.graph.get("instance_params", {})
-    for p, value in zip(params, point):
-        if not p.legs:
-            continue
-        column = columns.setdefault(p.name, [float(table[leg][p.name]) for leg in table])
-        for leg in p.legs:
-            column[list(table).index(leg)] = float(value)
-    if not columns:
-        return None
-    return {"nwn": 1, "overlay": name, "description": "written by nwn sweep for one point of the sweep",
-            "instances": {"params": columns}}
-
-
-def point_config(base: ExperimentConfig, params: list[SweepParam], point: tuple[float, ...], compiled,
-                 name: str, out: Path) -> ExperimentConfig:
-    """``base`` with the point's global values added to its parameters and its instance overlay appended."""
-    values = dict(base.params)
-    values.update({p.name: float(v) for p, v in zip(params, point) if not p.legs})
-    overlays = list(base.overlays)
-    overlay = instance_overlay(params, point, compiled, name)
-    if overlay is not None:
-        folder = out / OVERLAY_DIR
-        folder.mkdir(parents=True, exist_ok=True)
-        path = folder / f"{name}.yaml"
-        path.write_text(yaml.safe_dump(overlay, sort_keys=False), encoding="utf-8")
-        overlays.append(path)
-    return replace(base, params=values, overlays=overlays)
-
-
-def _base_config(ns: argparse.Namespace) -> ExperimentConfig:
-    run_ns = argparse.Namespace(circuit=ns.circuit, overlay=ns.overlay, experiment=ns.experiment,
-                                set_params=ns.set_params, velocity=ns.velocity, duration=ns.duration,
-                                seed=ns.seed, body=ns.body, posture=ns.posture, physics_dt=None, record=[],
-                                gui=False)
-    try:
-        return config_from_args(run_ns)
+        return config_from_args(argparse.Namespace(**fields))
     except CircuitError as exc:
         raise CircuitError("; ".join(p.message for p in exc.problems), _HERE) from None
 
 
-def _run_point(config: ExperimentConfig, path: Path, ns: argparse.Namespace) -> dict[str, Any]:
+def _batch_key(config: ExperimentConfig) -> tuple | None:
+    """Points with equal keys can share an engine batch (None: never batched)."""
+    if config.body not in OPEN_LOOP_BODIES:
+        return None
+    return (compile_key(config), config.duration, config.body, config.posture, config.physics_dt,
+            tuple(config.record))
+
+
+def _chunks(items: list, parts: int) -> list[list]:
+    bounds = [round(len(items) * k / parts) for k in range(parts + 1)]
+    return [items[a:b] for a, b in zip(bounds, bounds[1:]) if b > a]
+
+
+def make_tasks(todo: Sequence[PreparedPoint], batch: bool, workers: int, make: Any) -> list[Task]:
+    """Group the points into tasks: batches of frozen points sharing a circuit, or single points.
+
+    A batch group is split into as many tasks as there are workers (so all of them work), and
+    into pieces of at most :data:`MAX_BATCH` copies. ``make(points)`` builds one task.
+    """
+    groups: dict[Any, list[PreparedPoint]] = {}
+    tasks: list[tuple[int, Task]] = []
+    for p in todo:
+        key = _batch_key(p.config) if batch else None
+        if key is None:
+            tasks.append((p.point.index, make([p], False)))
+        else:
+            groups.setdefault(key, []).append(p)
+    for group in groups.values():
+        parts = max(min(workers, len(group)), -(-len(group) // MAX_BATCH))
+        for chunk in _chunks(group, parts):
+            tasks.append((chunk[0].point.index, make(chunk, len(chunk) > 1)))
+    return [task for _, task in sorted(tasks, key=lambda t: t[0])]
+
+
+def _task_factory(ns: argparse.Namespace, axes: Axes, out: Path):
+    cmd = command_line()
+
+    def make(prepared: list[PreparedPoint], batch: bool) -> Task:
+        pts = [PointTask(p.point.name, p.config, _sweep_block(p, axes, ns), str(out / p.point.name))
+               for p in prepared]
+        generated = {k: v for p in prepared for k, v in p.generated.items()}
+        return Task(pts, batch, ns.t_start, ns.plots, cmd, generated)
+
+    return make
+
+
+def _sweep_block(p: PreparedPoint, axes: Axes, ns: argparse.Namespace) -> dict[str, Any]:
+    return {"name": p.point.name, "index": p.point.index, "point_hash": p.hash,
+            "values": {k: (str(v) if isinstance(v, Path) else v) for k, v in p.point.row(axes).items()},
+            "t_start": ns.t_start, "plots": bool(ns.plots)}
+
+
+def _reanalyze(path: Path, ns: argparse.Namespace) -> dict[str, Any]:
+    """The summary of a kept run, recomputed when this sweep asks for another window or for plots."""
     from analysis import analyze
 
-    try:
-        _, _, summary = run_experiment(config, path, force=ns.force, quiet=True)
-    except FloatingPointError as exc:
-        raise CircuitError(f"{path.name}: {exc}", _HERE) from None
-    if ns.t_start is not None:
-        summary = analyze(path, t_start=ns.t_start, quiet=True)
+    sweep = json.loads((path / MANIFEST_NAME).read_text(encoding="utf-8")).get("sweep", {})
+    if sweep.get("t_start") == ns.t_start and (sweep.get("plots") or not ns.plots):
+        return json.loads((path / "summary.json").read_text(encoding="utf-8"))
+    if ns.plots:
+        return analyze(path, t_start=ns.t_start, quiet=True)
+    from analysis.summary import load_run, summarize, write_summary
+
+    summary = summarize(load_run(path), t_start=ns.t_start)
+    summary["files"] = ["summary.json"]
+    write_summary(summary, path)
     return summary
 
 
+def _dry_run(prepared: list[PreparedPoint], kept: dict[str, Any], tasks: list[Task], axes: Axes) -> None:
+    mode = {pt.name: (f"batch of {len(t.points)}" if t.batch else "single") for t in tasks for pt in t.points}
+    rows = [{"run": p.point.name, **p.point.row(axes),
+             "status": "kept" if p.point.name in kept else "to run", "mode": mode.get(p.point.name, "-")}
+            for p in prepared]
+    print(markdown(rows), end="")
+    print(f"sweep (dry run): {len(prepared)} points, {len(kept)} kept, {len(prepared) - len(kept)} to run "
+          f"in {len(tasks)} tasks; nothing written")
+
+
+def _execute(tasks: list[Task], total: int, ns: argparse.Namespace, out: Path) -> tuple[dict, dict]:
+    """Run the tasks, write every run as it arrives; return (summaries, errors) by run name."""
+    from .sweep_exec import run_tasks
+
+    summaries: dict[str, Any] = {}
+    errors: dict[str, str] = {}
+    bar = None
+    if not ns.quiet:
+        from tqdm import tqdm
+
+        bar = tqdm(total=total, unit="run", desc="sweep", dynamic_ncols=True, file=sys.stderr)
+    results = run_tasks(tasks, ns.workers, ns.scheduler)
+    try:
+        for result in results:
+            _store(result, out, summaries, errors)
+            if bar is not None:
+                bar.update(len(result.runs) + len(result.errors))
+    except KeyboardInterrupt:
+        close = getattr(results, "close", None)
+        if close is not None:
+            close()
+        print(f"\nsweep: interrupted; {len(summaries)} runs of {total} written, the rest left no trace. "
+              "Run the same command again to continue.", file=sys.stderr)
+        raise SystemExit(130) from None
+    finally:
+        if bar is not None:
+            bar.close()
+    return summaries, errors
+
+
+def _store(result: TaskResult, out: Path, summaries: dict, errors: dict) -> None:
+    for name, files in result.runs.items():
+        write_run_files(out / name, files)
+        summaries[name] = json.loads(files["summary.json"])
+    errors.update(result.errors)
+
+
+def _workers(ns: argparse.Namespace) -> int:
+    from .sweep_exec import available_cores, dask_workers
+
+    if ns.scheduler is not None:
+        return dask_workers(ns.scheduler)
+    if ns.workers is None:
+        ns.workers = available_cores()
+    if ns.workers < 1:
+        raise CircuitError(f"--workers must be at least 1, got {ns.workers}", _HERE)
+    return ns.workers
+
+
 def run_sweep(ns: argparse.Namespace) -> int:
-    """Run every point, write the run directories and the results table; print the table."""
+    """Run (or continue) the sweep, write the run directories and the results table; print the table."""
     from nwn_dsl import compile_circuit
 
-    params = [parse_param(text) for text in ns.param]
-    base = _base_config(ns)
+    axes = _axes(ns)
+    base = _base_config(ns, axes)
     compiled = compile_circuit(base.circuit, [str(o) for o in base.overlays], base.params or None)
-    check_params(params, compiled)
+    check_params(list(axes.params), compiled)
+    remember(base, compiled)
     if ns.t_start is not None and not 0 <= ns.t_start < ns.duration:
         raise CircuitError(f"--t-start {ns.t_start:g} is outside the run (0 .. {ns.duration:g} s)", _HERE)
-    points = grid(params, ns.zip)
     out = Path(ns.out)
-    names = [point_name(i, params, point) for i, point in enumerate(points)]
-    for name in names:
-        check_target(out / name, ns.force)
-    for table in (RESULTS_CSV, RESULTS_MD):
-        if (out / table).exists() and not ns.force:
-            raise CircuitError(f"{out / table} already exists (use --force to replace it)", _HERE)
+    prepared = prepare_points(base, axes, points(axes), compiled, out)
+    check_folder(out, ns.force)
+    kept: dict[str, Any] = {}
+    if not ns.force:
+        for p in prepared:
+            summary = kept_run(out / p.point.name, p.hash)
+            if summary is not None:
+                kept[p.point.name] = summary
+    todo = [p for p in prepared if p.point.name not in kept]
+    workers = _workers(ns)
+    tasks = make_tasks(todo, not ns.no_batch, workers, _task_factory(ns, axes, out))
+    if ns.dry_run:
+        _dry_run(prepared, kept, tasks, axes)
+        return 0
     out.mkdir(parents=True, exist_ok=True)
-    rows: list[dict[str, Any]] = []
-    for name, point in _progress(list(zip(names, points)), ns.quiet):
-        config = point_config(base, params, point, compiled, name, out)
-        summary = _run_point(config, out / name, ns)
-        row: dict[str, Any] = {"run": name, **{p.label: v for p, v in zip(params, point)}}
-        rows.append({**row, **summary_row(summary, ns.metric)})
+    clean_stale(out, [p.point.name for p in prepared])
+    for p in todo:
+        for path, text in p.generated.items():
+            Path(path).parent.mkdir(parents=True, exist_ok=True)
+            Path(path).write_text(text, encoding="utf-8")
+    write_json_atomic(out / SWEEP_FILE, _sweep_json(base, axes, prepared))
+    where = f"Dask cluster {ns.scheduler}" if ns.scheduler else f"{min(workers, max(len(tasks), 1))} worker(s)"
+    batched = sum(len(t.points) for t in tasks if t.batch)
+    print(f"sweep: {len(prepared)} runs, {len(kept)} kept, {len(todo)} to run in {len(tasks)} tasks "
+          f"({batched} in engine batches) on {where}", file=sys.stderr)
+    wall = time.perf_counter()
+    summaries, errors = _execute(tasks, len(todo), ns, out)
+    wall = time.perf_counter() - wall
+    for name in kept:
+        kept[name] = _reanalyze(out / name, ns)
+    rows = _rows(prepared, axes, {**kept, **summaries}, errors, ns.metric)
+    table = _write_results(rows, out, base, ns)
+    if not ns.quiet:
+        print(table, end="")
+    rate = f", {len(summaries) / wall * 60:.1f} runs/min" if summaries and wall > 0 else ""
+    print(f"sweep: {len(rows)} runs in {out} ({len(summaries)} run in {wall:.1f} s{rate}, {len(kept)} kept); "
+          f"table: {out / RESULTS_CSV}, {out / RESULTS_MD}")
+    for name, message in errors.items():
+        print(f"sweep: {name} failed: {message}", file=sys.stderr)
+    return 1 if errors else 0
+
+
+def _rows(prepared: list[PreparedPoint], axes: Axes, summaries: dict, errors: dict,
+          metrics: Sequence[str]) -> list[dict[str, Any]]:
+    rows = []
+    for p in prepared:
+        row: dict[str, Any] = {"run": p.point.name, **p.point.row(axes)}
+        if p.point.name in summaries:
+            row.update(summary_row(summaries[p.point.name], metrics))
+        else:
+            row["error"] = errors.get(p.point.name, "not run")
+        rows.append(row)
+    return rows
+
+
+def _sweep_json(base: ExperimentConfig, axes: Axes, prepared: list[PreparedPoint]) -> dict[str, Any]:
+    return {"schema": "nwn.sweep/1", "command_line": command_line(), "experiment": base.experiment,
+            "circuit": str(base.circuit), "body": base.body, "duration": base.duration, "axes": axes.columns(),
+            "points": [{"run": p.point.name, "point_hash": p.hash,
+                        **{k: (str(v) if isinstance(v, Path) else v) for k, v in p.point.row(axes).items()}}
+                       for p in prepared]}
+
+
+def _write_results(rows: list[dict[str, Any]], out: Path, base: ExperimentConfig, ns: argparse.Namespace) -> str:
     write_csv(rows, out / RESULTS_CSV)
     table = markdown(rows)
     header = (f"# nwn sweep: {ns.experiment or 'no experiment'}\n\n"
@@ -212,15 +274,4 @@ def run_sweep(ns: argparse.Namespace) -> int:
               f"{ns.duration:g} s per run, body {base.body}. Periods (s) and phases (cycles, relative to FL, "
               f"and right relative to left per segment) of the depressor bursts (MN > 0).\n\n")
     (out / RESULTS_MD).write_text(header + table, encoding="utf-8")
-    if not ns.quiet:
-        print(table, end="")
-    print(f"sweep: {len(rows)} runs in {out}; table: {out / RESULTS_CSV}, {out / RESULTS_MD}")
-    return 0
-
-
-def _progress(items: list, quiet: bool):
-    if quiet:
-        return items
-    from tqdm import tqdm
-
-    return tqdm(items, unit="run", desc="sweep", leave=False)
+    return table

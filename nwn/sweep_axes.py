@@ -1,0 +1,235 @@
+"""The axes of ``nwn sweep`` and the points they span.
+
+Four axes, each optional, spanned as a grid in this order (the last varies fastest):
+
+- ``--overlay-set A.yaml,B.yaml,none``: a hypothesis axis, one extra overlay per value
+  (``none``: no extra overlay);
+- ``--velocity 50,40,30``: the velocity command (a single value or a ``T:V,...`` schedule is
+  not an axis but the fixed input of every run);
+- ``--param NAME=V1,...`` / ``NAME[FL,FR]=V1,...``: global or per-leg instance parameters
+  (several form a grid, or vary together with ``--zip``);
+- ``--seeds 0-7`` / ``1,5,9``: the ensemble axis (the run's seed, e.g. the random start posture).
+
+Each point gets a run-directory name from its index and values, e.g.
+``05_v=30_R5ch=0.3_seed=2``.
+"""
+
+from __future__ import annotations
+
+import itertools
+import re
+from dataclasses import dataclass
+from pathlib import Path
+
+from nwn_dsl.errors import CircuitError, Location, suggest
+
+__all__ = ["Axes", "NO_OVERLAY", "Point", "SweepParam", "check_params", "grid", "parse_overlay_set",
+           "parse_param", "parse_seeds", "parse_velocities", "points"]
+
+_HERE = Location("nwn sweep")
+_PARAM = re.compile(r"^\s*(?P<name>[A-Za-z_][\w.]*)\s*(?:\[(?P<legs>[^\]]*)\])?\s*=(?P<values>.*)$")
+_SEED_RANGE = re.compile(r"^\s*(\d+)\s*-\s*(\d+)\s*$")
+#: The ``--overlay-set`` word for "no extra overlay".
+NO_OVERLAY = "none"
+
+
+@dataclass(frozen=True)
+class SweepParam:
+    """One swept parameter: a global one (``legs`` empty) or an instance column for ``legs``."""
+
+    name: str
+    legs: tuple[str, ...]
+    values: tuple[float, ...]
+
+    @property
+    def label(self) -> str:
+        return f"{self.name}[{','.join(self.legs)}]" if self.legs else self.name
+
+    @property
+    def slug(self) -> str:
+        """The label as a file-name part."""
+        return f"{self.name}.{'-'.join(self.legs)}" if self.legs else self.name
+
+
+def parse_param(text: str) -> SweepParam:
+    """``NAME=0,0.1`` (a global param) or ``NAME[FL,FR]=0,1`` (an instance param of those legs).
+
+    Raises CircuitError on bad input.
+    """
+    m = _PARAM.match(text)
+    if not m:
+        raise CircuitError(f"--param expects NAME=V1,V2,... or NAME[LEG,...]=V1,..., got '{text}'", _HERE)
+    legs = tuple(leg.strip() for leg in (m["legs"] or "").split(",") if leg.strip())
+    if m["legs"] is not None and not legs:
+        raise CircuitError(f"--param {m['name']}: empty leg list in '{text}'", _HERE)
+    values = _numbers(m["values"], f"--param {m['name']}")
+    return SweepParam(m["name"], legs, values)
+
+
+def _numbers(text: str, option: str) -> tuple[float, ...]:
+    """Comma-separated distinct numbers (CircuitError naming ``option`` otherwise)."""
+    items = [v.strip() for v in text.split(",")]
+    if not items or any(not v for v in items):
+        raise CircuitError(f"{option}: empty value in '{text}'", _HERE)
+    values = []
+    for item in items:
+        try:
+            values.append(float(item))
+        except ValueError:
+            raise CircuitError(f"{option}: '{item}' is not a number", _HERE) from None
+    if len(set(values)) != len(values):
+        raise CircuitError(f"{option}: repeated value in '{text}'", _HERE)
+    return tuple(values)
+
+
+def parse_velocities(text: str | None) -> tuple[float, ...] | None:
+    """``50,40,30`` → the velocity axis; None for no axis (absent, one value or a T:V schedule)."""
+    if text is None or ":" in text or "," not in text:
+        return None
+    return _numbers(text, "--velocity")
+
+
+def parse_seeds(text: str | None) -> tuple[int, ...] | None:
+    """``0-7``, ``1,5,9`` or a mix (``0-3,8``) → the seeds; None when absent."""
+    if text is None:
+        return None
+    seeds: list[int] = []
+    for item in text.split(","):
+        span = _SEED_RANGE.match(item)
+        if span:
+            lo, hi = int(span[1]), int(span[2])
+            if hi < lo:
+                raise CircuitError(f"--seeds: empty range '{item.strip()}'", _HERE)
+            seeds += range(lo, hi + 1)
+        elif item.strip().isdigit():
+            seeds.append(int(item))
+        else:
+            raise CircuitError(f"--seeds expects N-M or N,M,... (non-negative integers), got '{item.strip()}'",
+                               _HERE)
+    if len(set(seeds)) != len(seeds):
+        raise CircuitError(f"--seeds: repeated seed in '{text}'", _HERE)
+    return tuple(seeds)
+
+
+def parse_overlay_set(text: str | None) -> tuple[Path | None, ...] | None:
+    """``A.yaml,B.yaml,none`` → overlay paths (None for ``none``); None when absent."""
+    if text is None:
+        return None
+    items = [item.strip() for item in text.split(",")]
+    if any(not item for item in items):
+        raise CircuitError(f"--overlay-set: empty entry in '{text}'", _HERE)
+    paths: list[Path | None] = []
+    for item in items:
+        if item == NO_OVERLAY:
+            paths.append(None)
+            continue
+        path = Path(item)
+        if not path.is_file():
+            raise CircuitError(f"--overlay-set: overlay file {path} does not exist", _HERE)
+        paths.append(path)
+    stems = [_overlay_label(p) for p in paths]
+    if len(set(stems)) != len(stems):
+        raise CircuitError(f"--overlay-set: two entries share the name {stems} (file names must differ)", _HERE)
+    return tuple(paths)
+
+
+def _overlay_label(path: Path | None) -> str:
+    return NO_OVERLAY if path is None else path.stem
+
+
+def check_params(params: list[SweepParam], compiled) -> None:
+    """Every swept name must exist (global, or instance parameter with known legs); all problems at once."""
+    problems: list[str] = []
+    instance_params = compiled.graph.graph.get("instance_params", {})
+    instances = list(instance_params)
+    columns = set(next(iter(instance_params.values()), {}))
+    for p in params:
+        if not p.legs and p.name not in compiled.params:
+            hint = " (an instance parameter: give the legs, NAME[FL,FR]=...)" if p.name in columns else \
+                suggest(p.name, compiled.params)
+            problems.append(f"--param: unknown global parameter '{p.name}'{hint}")
+        if p.legs:
+            if p.name not in columns:
+                problems.append(f"--param: unknown instance parameter '{p.name}'{suggest(p.name, columns)}")
+            unknown = [leg for leg in p.legs if leg not in instances]
+            if unknown:
+                problems.append(f"--param {p.name}: unknown leg(s) {', '.join(unknown)}; legs: {', '.join(instances)}")
+    if len({p.label for p in params}) != len(params):
+        problems.append("--param: the same parameter is swept twice")
+    if problems:
+        raise CircuitError("; ".join(problems), _HERE)
+
+
+def grid(params: list[SweepParam], zipped: bool) -> list[tuple[float, ...]]:
+    """The parameter points: the cartesian product, or the values side by side with ``zipped``."""
+    if zipped:
+        lengths = {len(p.values) for p in params}
+        if len(lengths) > 1:
+            raise CircuitError("--zip: every --param needs the same number of values", _HERE)
+        return list(zip(*(p.values for p in params)))
+    return list(itertools.product(*(p.values for p in params)))
+
+
+@dataclass(frozen=True)
+class Axes:
+    """What a sweep varies; an axis that is None (or no params) is not varied."""
+
+    params: tuple[SweepParam, ...] = ()
+    zipped: bool = False
+    velocities: tuple[float, ...] | None = None
+    seeds: tuple[int, ...] | None = None
+    overlays: tuple[Path | None, ...] | None = None
+
+    def __post_init__(self) -> None:
+        if not self.params and self.velocities is None and self.seeds is None and self.overlays is None:
+            raise CircuitError("nothing to sweep: give --param, --velocity V1,V2,..., --seeds or --overlay-set",
+                               _HERE)
+
+    def columns(self) -> list[str]:
+        """Column names of the axis values in the results table, in axis order."""
+        cols = ["overlay"] if self.overlays is not None else []
+        cols += ["velocity"] if self.velocities is not None else []
+        cols += [p.label for p in self.params]
+        return cols + (["seed"] if self.seeds is not None else [])
+
+
+@dataclass(frozen=True)
+class Point:
+    """One run of the sweep: its index, run-directory name and the values of every axis."""
+
+    index: int
+    name: str
+    overlay: Path | None
+    velocity: float | None
+    values: tuple[float, ...]
+    seed: int | None
+
+    def row(self, axes: Axes) -> dict[str, object]:
+        """The axis columns of this point's row in the results table."""
+        row: dict[str, object] = {}
+        if axes.overlays is not None:
+            row["overlay"] = _overlay_label(self.overlay)
+        if axes.velocities is not None:
+            row["velocity"] = self.velocity
+        row.update({p.label: v for p, v in zip(axes.params, self.values)})
+        if axes.seeds is not None:
+            row["seed"] = self.seed
+        return row
+
+
+def points(axes: Axes) -> list[Point]:
+    """Every point of the grid, named ``NN_part_part...`` (index width grows with the count)."""
+    overlays = axes.overlays if axes.overlays is not None else (None,)
+    velocities = axes.velocities if axes.velocities is not None else (None,)
+    values = grid(list(axes.params), axes.zipped) if axes.params else [()]
+    seeds = axes.seeds if axes.seeds is not None else (None,)
+    combos = list(itertools.product(overlays, velocities, values, seeds))
+    width = max(2, len(str(len(combos) - 1)))
+    result = []
+    for i, (overlay, velocity, vals, seed) in enumerate(combos):
+        parts = [f"ov={_overlay_label(overlay)}"] if axes.overlays is not None else []
+        parts += [f"v={velocity:g}"] if velocity is not None else []
+        parts += [f"{p.slug}={v:g}" for p, v in zip(axes.params, vals)]
+        parts += [f"seed={seed}"] if seed is not None else []
+        result.append(Point(i, f"{i:0{width}d}_" + "_".join(parts), overlay, velocity, tuple(vals), seed))
+    return result

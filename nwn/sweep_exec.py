@@ -1,0 +1,95 @@
+"""Where sweep tasks run: in the client, on a local process pool, or on a Dask cluster.
+
+Every executor calls :func:`nwn.sweep_worker.run_task` and yields the results as tasks finish;
+the client alone writes the run directories. The process pool forks its workers from a
+server process that has imported the simulator once (``forkserver``), so a worker starts in
+milliseconds and shares no state with the client. On Ctrl-C the pool is terminated; Dask
+futures are cancelled.
+"""
+
+from __future__ import annotations
+
+import multiprocessing
+import os
+from collections.abc import Iterator, Sequence
+
+from nwn_dsl.errors import CircuitError, Location
+
+from .sweep_worker import Task, TaskResult, run_task
+
+__all__ = ["available_cores", "dask_workers", "run_tasks"]
+
+_HERE = Location("nwn sweep")
+#: Imported once by the fork server, so that pool workers start with the simulator loaded.
+_PRELOAD = ["nwn.sweep_worker", "analysis"]
+
+
+def available_cores() -> int:
+    """Cores this process may use (the default ``--workers``)."""
+    try:
+        return max(1, len(os.sched_getaffinity(0)))
+    except AttributeError:
+        return max(1, os.cpu_count() or 1)
+
+
+def _local(tasks: Sequence[Task]) -> Iterator[TaskResult]:
+    for task in tasks:
+        yield run_task(task)
+
+
+def _pool(tasks: Sequence[Task], workers: int) -> Iterator[TaskResult]:
+    ctx = multiprocessing.get_context("forkserver")
+    ctx.set_forkserver_preload(_PRELOAD)
+    pool = ctx.Pool(processes=workers)
+    finished = False
+    try:
+        yield from pool.imap_unordered(run_task, tasks, chunksize=1)
+        finished = True
+    finally:
+        if finished:
+            pool.close()
+        else:
+            pool.terminate()
+        pool.join()
+
+
+def _client(scheduler: str):
+    try:
+        from distributed import Client
+    except ImportError:
+        raise CircuitError("--scheduler needs Dask: pip install 'nwn[dask]'", _HERE) from None
+    try:
+        return Client(scheduler, timeout="20s", set_as_default=False)
+    except OSError as exc:
+        raise CircuitError(f"--scheduler {scheduler}: cannot connect ({exc})", _HERE) from None
+
+
+def dask_workers(scheduler: str) -> int:
+    """Worker threads of the cluster at ``scheduler`` (how many tasks run at once there)."""
+    client = _client(scheduler)
+    try:
+        return max(1, sum(client.nthreads().values()))
+    finally:
+        client.close()
+
+
+def _dask(tasks: Sequence[Task], scheduler: str) -> Iterator[TaskResult]:
+    from distributed import as_completed
+
+    client = _client(scheduler)
+    futures = [client.submit(run_task, task, pure=False) for task in tasks]
+    try:
+        for future in as_completed(futures):
+            yield future.result()
+    finally:
+        client.cancel([f for f in futures if not f.done()])
+        client.close()
+
+
+def run_tasks(tasks: Sequence[Task], workers: int, scheduler: str | None = None) -> Iterator[TaskResult]:
+    """The results of ``tasks`` in completion order (``workers`` processes, or the Dask cluster)."""
+    if scheduler is not None:
+        return _dask(tasks, scheduler)
+    if workers <= 1 or len(tasks) <= 1:
+        return _local(tasks)
+    return _pool(tasks, min(workers, len(tasks)))

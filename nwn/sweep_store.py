@@ -1,0 +1,102 @@
+"""The sweep folder on disk: which runs are complete, and writing streamed runs atomically.
+
+Workers never write into the sweep folder: they send each run directory back as file
+contents, and only the client writes them, each into a hidden temporary folder that is renamed
+into place once complete (the manifest is written last inside it, so even a copied or
+half-synchronised folder without a manifest never looks complete). A killed sweep therefore
+leaves complete run directories and, at worst, hidden ``.NAME.tmp-*`` folders, which the next
+run of the sweep removes. A run directory is kept on resume only if its manifest records the
+point's configuration hash (:func:`nwn.sweep_points.point_hash`).
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import shutil
+import uuid
+from collections.abc import Iterable, Mapping
+from pathlib import Path
+from typing import Any
+
+from nwn_dsl.errors import CircuitError, Location
+
+from .rundir import MANIFEST_NAME, TRACE_NAME
+
+__all__ = ["SUMMARY_NAME", "SWEEP_FILE", "check_folder", "clean_stale", "kept_run", "write_json_atomic",
+           "write_run_files"]
+
+_HERE = Location("nwn sweep")
+SWEEP_FILE = "sweep.json"
+SUMMARY_NAME = "summary.json"
+#: Folder entries that a sweep folder holds besides run directories.
+_SWEEP_ENTRIES = (SWEEP_FILE, "results.csv", "results.md", "overlays")
+
+
+def check_folder(out: Path, force: bool) -> None:
+    """A non-empty folder that is not a sweep folder is refused unless ``force``."""
+    if not out.exists():
+        return
+    if not out.is_dir():
+        raise CircuitError(f"{out} exists and is not a directory", _HERE)
+    if force or (out / SWEEP_FILE).is_file():
+        return
+    found = [p.name for p in out.iterdir() if p.name in _SWEEP_ENTRIES or not p.name.startswith(".")]
+    if found:
+        raise CircuitError(f"{out} already exists and is not a sweep folder ({found[0]}; use --force to replace "
+                           "its runs and results)", _HERE)
+
+
+def kept_run(path: Path, point_hash: str) -> dict[str, Any] | None:
+    """The summary of a complete run directory made for ``point_hash``, else None (redo it)."""
+    try:
+        manifest = json.loads((path / MANIFEST_NAME).read_text(encoding="utf-8"))
+        summary = json.loads((path / SUMMARY_NAME).read_text(encoding="utf-8"))
+    except (OSError, ValueError):
+        return None
+    sweep = manifest.get("sweep") if isinstance(manifest, dict) else None
+    if not isinstance(sweep, dict) or sweep.get("point_hash") != point_hash or not (path / TRACE_NAME).is_file():
+        return None
+    return summary
+
+
+def clean_stale(out: Path, names: Iterable[str]) -> int:
+    """Remove the hidden temporary folders an interrupted sweep left for these runs; return the count."""
+    removed = 0
+    for name in names:
+        for stale in out.glob(f".{name}.tmp-*"):
+            shutil.rmtree(stale, ignore_errors=True)
+            removed += 1
+        for stale in out.glob(f".{name}.old-*"):
+            shutil.rmtree(stale, ignore_errors=True)
+            removed += 1
+    return removed
+
+
+def write_run_files(target: Path, files: Mapping[str, bytes]) -> Path:
+    """Write a run directory from its files' contents atomically (manifest last, then one rename)."""
+    target.parent.mkdir(parents=True, exist_ok=True)
+    tag = uuid.uuid4().hex[:8]
+    tmp = target.parent / f".{target.name}.tmp-{tag}"
+    old = target.parent / f".{target.name}.old-{tag}"
+    try:
+        tmp.mkdir()
+        for name in sorted(files, key=lambda n: n == MANIFEST_NAME):
+            (tmp / name).write_bytes(files[name])
+        if target.exists():
+            os.replace(target, old)
+        os.replace(tmp, target)
+    except BaseException:
+        shutil.rmtree(tmp, ignore_errors=True)
+        if old.exists() and not target.exists():
+            os.replace(old, target)
+        raise
+    shutil.rmtree(old, ignore_errors=True)
+    return target
+
+
+def write_json_atomic(path: Path, data: Any) -> None:
+    """``data`` as indented JSON, through a temporary file and a rename."""
+    tmp = path.parent / f".{path.name}.tmp-{uuid.uuid4().hex[:8]}"
+    tmp.write_text(json.dumps(data, indent=2, allow_nan=False) + "\n", encoding="utf-8")
+    os.replace(tmp, path)

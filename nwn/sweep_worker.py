@@ -1,0 +1,181 @@
+"""What a sweep worker does with one task: simulate its points and return the run directories.
+
+A task is one point, or a group of frozen-body points that share a compiled circuit and run as
+one engine batch. The worker writes each run directory (manifest, trace, summary) into its own
+temporary folder with the ordinary writer, reads the files back and returns their contents:
+the client writes them into the sweep folder (:mod:`nwn.sweep_store`). The same function runs
+in the client process, in a process-pool worker or on a Dask worker, so the bytes are the same
+whichever way a sweep runs.
+
+The inputs (circuit and overlay files) must be readable at the same paths on every worker, as
+they are on one machine or with a shared checkout; the overlays the sweep generates travel with
+the task and are written where they are missing.
+"""
+
+from __future__ import annotations
+
+import datetime as dt
+import json
+import tempfile
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from nwn_dsl import compile_circuit
+from nwn_dsl.errors import CircuitError
+from simulate.batch_runner import BatchFloatingPointError, can_batch, run_open_loop_batch
+from simulate.runner import Runner
+
+from .experiment import VELOCITY_INPUT, ExperimentConfig, build_manifest, default_velocity, make_body
+from .rundir import write_run_dir
+from .sweep_points import compile_key
+from .sweep_store import SUMMARY_NAME
+
+__all__ = ["PointTask", "Task", "TaskResult", "remember", "run_task"]
+
+#: Compiled circuits kept per process (points with equal compile keys share one).
+_CACHE_SIZE = 8
+_compiled_cache: dict[tuple, Any] = {}
+
+
+@dataclass
+class PointTask:
+    """One point to simulate: its run name, configuration and the manifest's ``sweep`` block."""
+
+    name: str
+    config: ExperimentConfig
+    sweep: dict[str, Any]
+    target: str
+
+
+@dataclass
+class Task:
+    """Points run together (``batch``: as one engine batch if they allow it)."""
+
+    points: list[PointTask]
+    batch: bool
+    t_start: float | None
+    plots: bool
+    command_line: list[str]
+    generated: dict[str, str] = field(default_factory=dict)
+
+
+@dataclass
+class TaskResult:
+    """Run directories by name (file name → bytes), and the points that failed (name → message)."""
+
+    runs: dict[str, dict[str, bytes]]
+    errors: dict[str, str]
+    batched: int = 0
+
+
+def remember(config: ExperimentConfig, compiled) -> None:
+    """Keep ``compiled`` as this process's compilation of ``config`` (the client's base circuit)."""
+    if len(_compiled_cache) >= _CACHE_SIZE:
+        _compiled_cache.pop(next(iter(_compiled_cache)))
+    _compiled_cache[compile_key(config)] = compiled
+
+
+def _compiled(config: ExperimentConfig):
+    key = compile_key(config)
+    if key not in _compiled_cache:
+        remember(config, compile_circuit(config.circuit, [str(o) for o in config.overlays], config.params or None))
+    return _compiled_cache[key]
+
+
+def _materialize(generated: dict[str, str]) -> None:
+    for path, text in generated.items():
+        p = Path(path)
+        if not p.is_file() or p.read_text(encoding="utf-8") != text:
+            p.parent.mkdir(parents=True, exist_ok=True)
+            p.write_text(text, encoding="utf-8")
+
+
+def _runner(point: PointTask):
+    compiled = _compiled(point.config)
+    body = make_body(point.config)
+    velocity = point.config.velocity or default_velocity(compiled)
+    return Runner(compiled, body, {VELOCITY_INPUT: velocity}, record=point.config.record)
+
+
+def _analyzer(task: Task):
+    from analysis import analyze
+    from analysis.summary import load_run, summarize, write_summary
+
+    def run(path: Path) -> None:
+        if task.plots:
+            analyze(path, t_start=task.t_start, quiet=True)
+            return
+        summary = summarize(load_run(path), t_start=task.t_start)
+        summary["files"] = [SUMMARY_NAME]
+        write_summary(summary, path)
+
+    return run
+
+
+def _files(point: PointTask, task: Task, runner: Runner, result, started: str) -> dict[str, bytes]:
+    manifest = build_manifest(point.config, runner.compiled, runner.body, result, started)
+    manifest["command_line"] = list(task.command_line)
+    manifest["sweep"] = dict(point.sweep)
+    with tempfile.TemporaryDirectory(prefix="nwn-sweep-") as tmp:
+        path = write_run_dir(Path(tmp) / point.name, manifest, result.trace, analyze=_analyzer(task))
+        files = {p.name: p.read_bytes() for p in sorted(path.iterdir()) if p.is_file()}
+    summary = json.loads(files[SUMMARY_NAME])
+    if isinstance(summary.get("run"), dict):
+        summary["run"]["path"] = point.target
+    files[SUMMARY_NAME] = (json.dumps(summary, indent=2, allow_nan=False) + "\n").encode("utf-8")
+    return files
+
+
+def _now() -> str:
+    return dt.datetime.now(dt.UTC).isoformat(timespec="seconds")
+
+
+def _run_one(point: PointTask, task: Task, result: TaskResult) -> None:
+    started = _now()
+    try:
+        runner = _runner(point)
+        try:
+            run = runner.run(point.config.duration, seed=point.config.seed, quiet=True)
+        finally:
+            runner.body.close()
+        result.runs[point.name] = _files(point, task, runner, run, started)
+    except (CircuitError, FloatingPointError, ValueError) as exc:
+        result.errors[point.name] = str(exc)
+
+
+def _run_batch(task: Task, result: TaskResult) -> bool:
+    """Run the task's points as one batch; False if they cannot share one (or a copy failed)."""
+    started = _now()
+    runners = [_runner(p) for p in task.points]
+    try:
+        if not can_batch(runners):
+            return False
+        runs = run_open_loop_batch(runners, task.points[0].config.duration, [p.config.seed for p in task.points])
+    except BatchFloatingPointError:
+        return False
+    finally:
+        for r in runners:
+            r.body.close()
+    for point, runner, run in zip(task.points, runners, runs):
+        result.runs[point.name] = _files(point, task, runner, run, started)
+    result.batched = len(task.points)
+    return True
+
+
+def run_task(task: Task) -> TaskResult:
+    """Simulate the task's points; errors of single points are reported, not raised.
+
+    A batch whose copies cannot share an engine, or in which a copy goes non-finite, is run
+    point by point instead, so every point gets the result (or error) it gets alone.
+    """
+    _materialize(task.generated)
+    result = TaskResult({}, {})
+    try:
+        if task.batch and len(task.points) > 1 and _run_batch(task, result):
+            return result
+    except (CircuitError, ValueError):
+        pass
+    for point in task.points:
+        _run_one(point, task, result)
+    return result
