@@ -59,7 +59,7 @@ def _client(scheduler: str):
     except ImportError:
         raise CircuitError("--scheduler needs Dask: pip install 'nwn[dask]'", _HERE) from None
     try:
-        return Client(scheduler, timeout="20s", set_as_default=False)
+        return Client(scheduler, timeout="10s", set_as_default=False)
     except OSError as exc:
         raise CircuitError(f"--scheduler {scheduler}: cannot connect ({exc})", _HERE) from None
 
@@ -79,8 +79,9 @@ def _dask(tasks: Sequence[Task], scheduler: str) -> Iterator[TaskResult]:
     client = _client(scheduler)
     futures = [client.submit(run_task, task, pure=False) for task in tasks]
     try:
-        for future in as_completed(futures):
-            yield future.result()
+        with client.as_current():
+            for future in as_completed(futures):
+                yield future.result()
     finally:
         client.cancel([f for f in futures if not f.done()])
         client.close()

@@ -13,9 +13,9 @@ import pytest
 import yaml
 
 from nwn.cli import main
-from nwn_dsl.errors import CircuitError
 from nwn.sweep import grid, parse_param
 from nwn.sweep_table import markdown, pattern_flags
+from nwn_dsl.errors import CircuitError
 
 REPO = Path(__file__).resolve().parents[1]
 
