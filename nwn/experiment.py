@@ -19,6 +19,8 @@ from simulate.runner import Runner, RunResult, Schedule, TickHook
 from .rundir import check_target, command_line, file_digest, versions, write_run_dir
 
 BODIES = ("hector", "frozen")
+#: Start postures: the body description's named ones and ``random`` (drawn per seed).
+POSTURES = ("default", "start", "random")
 #: Global input driven by ``velocity=``.
 VELOCITY_INPUT = "velocity"
 
@@ -92,6 +94,7 @@ def build_manifest(config: ExperimentConfig, compiled, body, result: RunResult, 
         "body": {
             "kind": config.body,
             "posture": config.posture,
+            "posture_angles": getattr(body, "posture_angles", None),
             "physics_dt": getattr(body, "physics_dt", None),
             "control_dt": body.control_dt,
             "description": str(DEFAULT_PATH) if description is not None else None,

@@ -7,10 +7,11 @@ import pybullet as p
 import pytest
 from scipy.spatial.transform import Rotation
 
-from simulate.bodies import Body, PyBulletHector, load_body_description
+from simulate.bodies import Body, FrozenBody, PyBulletHector, load_body_description
 from simulate.bodies.actuator import SeriesElasticDrives
 from simulate.bodies.description import BodyDescriptionError
-from simulate.bodies.urdf import link_name
+from simulate.bodies.posture import foot_position, posture_angles
+from simulate.bodies.urdf import build_multibody, link_name
 
 LEGS = ("FL", "FR", "ML", "MR", "HL", "HR")
 JOINTS = ("alpha", "beta", "gamma")
@@ -214,3 +215,73 @@ def test_physics_step_choice() -> None:
         PyBulletHector(physics_dt=0.003)
     with pytest.raises(ValueError, match="posture"):
         PyBulletHector(posture="crouch")
+
+
+# -- random start postures ------------------------------------------------------------------
+
+
+def _deltas(angles: np.ndarray, description) -> dict[str, np.ndarray]:
+    base = posture_angles(description, description.random_posture.around).reshape(len(LEGS), -1)
+    delta = np.asarray(angles).reshape(len(LEGS), -1) - base
+    return {joint: delta[:, k] for k, joint in enumerate(JOINTS)}
+
+
+def test_random_posture_is_reproducible_differs_between_seeds_and_stays_in_range() -> None:
+    description = load_body_description()
+    spec = description.random_posture
+    first = posture_angles(description, "random", 4)
+    np.testing.assert_array_equal(first, posture_angles(description, "random", 4))
+    assert np.abs(first - posture_angles(description, "random", 5)).max() > 0.01
+    for seed in range(8):
+        deltas = _deltas(posture_angles(description, "random", seed), description)
+        for joint, width in spec.half_width.items():
+            assert np.abs(deltas[joint]).max() <= width
+        assert np.abs(deltas[spec.level]).max() < spec.level_range
+    with pytest.raises(ValueError, match="seed"):
+        posture_angles(description, "random", None)
+
+
+def test_random_posture_kinematics_puts_every_foot_on_the_ground_in_pybullet() -> None:
+    """The numpy kinematics of the draw agrees with PyBullet's: every foot point at z = 0."""
+    description = load_body_description()
+    spec = description.random_posture
+    angles = posture_angles(description, "random", 11)
+    client = p.connect(p.DIRECT)
+    try:
+        built = build_multibody(description, spec.around, client)
+        for index, q in zip(built.joint_indices, angles - built.angle_offsets):
+            p.resetJointState(built.body_id, index, float(q), physicsClientId=client)
+        for link, leg in zip(built.distal_links, LEGS):
+            state = p.getLinkState(built.body_id, link, computeForwardKinematics=1, physicsClientId=client)
+            foot = np.array(state[4]) + Rotation.from_quat(state[5]).apply(spec.foot.point)
+            assert foot[2] == pytest.approx(0.0, abs=1e-4), leg
+            deltas = {j: d[LEGS.index(leg)] for j, d in _deltas(angles, description).items()}
+            np.testing.assert_allclose(foot_position(description, spec.around, leg, deltas), foot, atol=1e-4)
+    finally:
+        p.disconnect(client)
+
+
+def test_random_posture_body_settles_on_all_feet_before_t0() -> None:
+    with PyBulletHector(posture="random", seed=2) as body:
+        assert body.time == 0.0
+        obs = body.observe()
+        assert obs["contact"].all()
+        assert obs["foot_force"].sum() == pytest.approx(load_body_description().total_mass * 9.81, rel=0.02)
+        assert np.degrees(np.abs(obs["body_rpy"][:2])).max() < 2.0
+        drawn = np.array([[body.posture_angles[leg][j] for j in JOINTS] for leg in LEGS])
+        np.testing.assert_allclose(obs["motor_pos"], drawn, atol=1e-9)  # drives held the drawn angles
+        first = body.step(np.zeros(18))
+        assert np.isfinite(first).all()
+        body.reset(2)
+        np.testing.assert_allclose(body.observe()["body_pos"], obs["body_pos"], atol=1e-12)
+    with pytest.raises(ValueError, match="seed"):
+        PyBulletHector(posture="random")
+
+
+def test_frozen_body_holds_the_same_random_posture() -> None:
+    with PyBulletHector(posture="random", seed=6) as hector:
+        drawn = hector.posture_angles
+    frozen = FrozenBody(posture="random", seed=6)
+    assert frozen.posture_angles == drawn
+    frozen.reset(7)
+    assert frozen.posture_angles != drawn

@@ -8,12 +8,18 @@ short versions that keep the suite fast.
 
 from __future__ import annotations
 
+import json
+import subprocess
+import sys
+from pathlib import Path
+
 import numpy as np
 import pytest
 
 from analysis import analyze, load_run
 from nwn.cli.common import default_circuit
 from nwn.experiment import ExperimentConfig, run_experiment
+from simulate.bodies import load_body_description
 from simulate.runner import Schedule
 
 
@@ -124,3 +130,25 @@ def test_start_and_stop(tmp_path_factory) -> None:
     assert np.ptp(x[settled]) < 0.002
     summary = analyze(run.path, t_start=start, quiet=True)
     assert summary["body"]["fell"] is False
+
+
+def test_random_start_posture_through_the_cli(tmp_path) -> None:
+    """``nwn run --posture random --seed K``: same seed, same bytes; another seed, another
+    posture; the manifest records the drawn angles and every foot is loaded at the first tick."""
+    nwn = str(Path(sys.executable).with_name("nwn"))
+    runs = {}
+    for name, seed in (("a", 3), ("a_again", 3), ("b", 4)):
+        out = tmp_path / name
+        proc = subprocess.run([nwn, "run", "--posture", "random", "--seed", str(seed), "--velocity", "30",
+                               "--duration", "1", "--quiet", "--out", str(out)],
+                              capture_output=True, text=True, timeout=300)
+        assert proc.returncode == 0, proc.stderr
+        manifest = json.loads((out / "manifest.json").read_text())
+        assert manifest["body"]["posture"] == "random" and manifest["seed"] == seed
+        runs[name] = (manifest["body"]["posture_angles"], (out / "trace.npz").read_bytes(), load_run(out))
+    assert runs["a"][0] == runs["a_again"][0] and runs["a"][1] == runs["a_again"][1]
+    assert runs["a"][0] != runs["b"][0]
+    start = load_body_description().legs
+    for angles, _, run in runs.values():
+        assert run.arrays["contact"][0].all()
+        assert set(angles) == set(start) and all(set(angles[leg]) == set(start[leg].joints) for leg in start)

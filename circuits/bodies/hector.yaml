@@ -41,6 +41,23 @@ physics:
   parts: {friction: 1.0, restitution: 0.0, linear_damping: 0.0, angular_damping: 0.0}
   self_collision: false
 
+# `--posture random --seed K`: a start posture drawn per seed (not the authors'; nwn's test of
+# the paper's claim that the patterns do not depend on the start). Alpha (protraction) and gamma
+# (knee) are drawn uniformly around the walking posture `start`, then each leg's beta is solved
+# so that its foot point (0.30 m down the tibia, on the ground in both postures) is back on the
+# ground; the robot then stands `settle` seconds on its drives before the controller starts
+# (2 s: the sag of the springs and the foot forces are still changing at 1 s).
+# Ranges: alpha +-0.2 rad (11 deg) and gamma +-0.1 rad (6 deg)
+# (docs/body.md, "Random start postures").
+random_posture:
+  source: "nwn: ranges chosen around StartingPosture.xml, see docs/body.md"
+  around: start
+  half_width: {alpha: 0.2, gamma: 0.1}
+  level: beta
+  level_range: 0.5
+  foot: {segment: tibia, point: [0, -0.30, 0]}
+  settle: 2.0
+
 actuator:
   source: "BioFlexRotatory.cpp PostSimulationStepUpdate: quadratic series-elastic drive; spring coefficient is the literal 855, damping and max torque the member defaults (the XML spring/damping values and the beta spring constants the controller sends are not used). Commands are 14-bit encoded in -pi..pi on the bus."
   model: series_elastic

@@ -11,7 +11,7 @@ import argparse
 import datetime as dt
 from pathlib import Path
 
-from nwn.experiment import BODIES, run_experiment
+from nwn.experiment import BODIES, POSTURES, run_experiment
 from nwn_dsl.errors import CircuitError, Location
 from simulate.runner import Schedule
 
@@ -42,7 +42,8 @@ def add_run_arguments(p: argparse.ArgumentParser) -> None:
                    "(e.g. 0:0,2:30,20:0); default: the circuit's initial value")
     p.add_argument("--duration", type=float, default=30.0, metavar="S", help="simulated seconds (default 30)")
     p.add_argument("--out", metavar="DIR", help="run directory (default runs/<experiment>-<velocity>mV-<time>)")
-    p.add_argument("--seed", type=int, default=0, help="seed recorded in the manifest (default 0)")
+    p.add_argument("--seed", type=int, default=0, help="seed of --posture random, recorded in the manifest "
+                   "(default 0)")
     p.add_argument("--set", action="append", default=[], metavar="NAME=VALUE", dest="set_params",
                    help="override a global parameter (repeatable)")
     p.add_argument("--record", action="append", default=[], metavar="UNIT", help="also record this flat unit "
@@ -51,9 +52,9 @@ def add_run_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--gui", action="store_true", help="open the PyBullet GUI")
     p.add_argument("--body", choices=BODIES, default=None,
                    help="hector (PyBullet) or frozen (joints fixed); default hector, frozen for knebel*/borgmann")
-    p.add_argument("--posture", choices=("default", "start"), default=None,
+    p.add_argument("--posture", choices=POSTURES, default=None,
                    help="initial posture (default: start for hector, the paper's starting posture, see "
-                   "docs/body.md; default for the frozen body)")
+                   "docs/body.md; default for the frozen body); random draws one from --seed")
     p.add_argument("--physics-dt", type=float, default=None, metavar="S",
                    help="physics step in s (default: the body description's physics_dt; its "
                    "reference_physics_dt is the step of the authors' simulator)")

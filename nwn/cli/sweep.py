@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import argparse
 
+from nwn.experiment import POSTURES
+
 
 def add_sweep_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("circuit", nargs="?", default=None, help="circuit file (default: the neuroWalknet hexapod)")
@@ -24,7 +26,8 @@ def add_sweep_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--velocity", metavar="MV", help="velocity input (value or T:V,... steps)")
     p.add_argument("--body", choices=("hector", "frozen"), default=None,
                    help="default hector, frozen for knebel*/borgmann experiments")
-    p.add_argument("--posture", choices=("default", "start"), default="default", help="initial posture")
+    p.add_argument("--posture", choices=POSTURES, default="default",
+                   help="initial posture; random draws one from --seed")
     p.add_argument("--seed", type=int, default=0, help="seed recorded in the manifests (default 0)")
     p.add_argument("--force", action="store_true", help="replace existing run directories and results")
     p.add_argument("--quiet", action="store_true", help="no progress bar and no table, only the result paths")

@@ -19,6 +19,8 @@ Mat3 = tuple[Vec3, Vec3, Vec3]
 
 IDENTITY: Mat3 = ((1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0))
 MAIN_BODY = "main_body"
+#: Posture name that draws a start posture from the description's ``random_posture`` block.
+RANDOM_POSTURE = "random"
 DEFAULT_PATH = Path(__file__).resolve().parents[2] / "circuits" / "bodies" / "hector.yaml"
 
 # Tolerance for consistency checks between redundant numbers (the sources round to ~5 digits).
@@ -150,6 +152,39 @@ class Actuator(_Strict):
     command_limit: float = Field(gt=0)
 
 
+class FootPoint(_Strict):
+    """The point of a leg that stands on the ground: ``point`` in the frame of ``segment``."""
+
+    segment: str
+    point: Vec3
+
+
+class RandomPosture(_Strict):
+    """How ``posture: random`` draws a start posture (deterministic per seed).
+
+    Every joint named in ``half_width`` is drawn uniformly in ``angle[around] ± half_width``;
+    then, per leg, the ``level`` joint is solved (within ``± level_range`` of its ``around``
+    angle) so that the foot is as high as in ``around``, i.e. on the ground. The body then
+    stands for ``settle`` seconds with its drives holding the drawn angles before t = 0.
+    """
+
+    source: str
+    around: str
+    half_width: dict[str, float]
+    level: str
+    level_range: float = Field(gt=0)
+    foot: FootPoint
+    settle: float = Field(ge=0)
+
+    @model_validator(mode="after")
+    def _check(self) -> RandomPosture:
+        if self.level in self.half_width:
+            raise ValueError(f"random_posture.level {self.level!r} is solved, it cannot also be drawn")
+        if any(w < 0 for w in self.half_width.values()):
+            raise ValueError("random_posture.half_width: widths must be >= 0")
+        return self
+
+
 class BodyDescription(_Strict):
     """A whole robot: main body, legs, drives and the physics it was tuned for."""
 
@@ -160,10 +195,15 @@ class BodyDescription(_Strict):
     actuator: Actuator
     main_body: MainBody
     legs: dict[str, Leg] = Field(min_length=1)
+    random_posture: RandomPosture | None = None
 
     @model_validator(mode="after")
     def _check_consistency(self) -> BodyDescription:
         postures = set(self.postures)
+        if RANDOM_POSTURE in postures:
+            raise ValueError(f"postures: {RANDOM_POSTURE!r} is reserved for the random_posture block")
+        if self.random_posture is not None:
+            _check_random_posture(self)
         for leg_id, leg in self.legs.items():
             where = f"legs.{leg_id}"
             for seg_name, seg in leg.segments.items():
@@ -199,6 +239,18 @@ class BodyDescription(_Strict):
         """Sum of all part masses."""
         legs = sum(seg.mass for leg in self.legs.values() for seg in leg.segments.values())
         return self.main_body.mass + legs
+
+
+def _check_random_posture(description: BodyDescription) -> None:
+    spec = description.random_posture
+    if spec.around not in description.postures:
+        raise ValueError(f"random_posture.around: unknown posture {spec.around!r}; have {description.postures}")
+    for leg_id, leg in description.legs.items():
+        for joint in (*spec.half_width, spec.level):
+            if joint not in leg.joints:
+                raise ValueError(f"random_posture: leg {leg_id} has no joint {joint!r}")
+        if spec.foot.segment not in leg.segments:
+            raise ValueError(f"random_posture.foot: leg {leg_id} has no segment {spec.foot.segment!r}")
 
 
 def _require_postures(values: dict, postures: set[str], where: str) -> None:

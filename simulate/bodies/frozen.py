@@ -11,7 +11,8 @@ from pathlib import Path
 
 import numpy as np
 
-from simulate.bodies.description import load_body_description
+from simulate.bodies.description import RANDOM_POSTURE, load_body_description
+from simulate.bodies.posture import angles_by_leg, base_posture, posture_angles
 from simulate.bodies.protocol import SENSOR_KINDS, ClosesOnExit, joint_channel_names
 
 
@@ -27,24 +28,31 @@ class FrozenBody(ClosesOnExit):
     def __init__(self, description_path: str | Path | None = None, posture: str = "default",
                  seed: int | None = None) -> None:
         self.description = load_body_description(description_path)
-        if posture not in self.description.postures:
-            raise ValueError(f"unknown posture {posture!r}; choose one of {self.description.postures}")
+        base_posture(self.description, posture)
         self.posture = posture
-        self.seed = seed
         self.control_dt = self.description.physics.control_dt
         self.physics_dt = None
         legs = self.description.legs
         self.leg_names = tuple(legs)
         channels = [(name, joint) for name, leg in legs.items() for joint in leg.joints]
         self.sensor_names, self.command_names = joint_channel_names(channels)
-        angles = np.array([legs[leg].joints[joint].angle[posture] for leg, joint in channels])
+        self._hold(seed)
+        self.time = 0.0
+
+    def _hold(self, seed: int | None) -> None:
+        """Fix the joints at the posture (``random``: the angles drawn from ``seed``)."""
+        self.seed = seed
+        angles = posture_angles(self.description, self.posture, seed)
+        #: The joint angles {leg: {joint: rad}} the body holds.
+        self.posture_angles = angles_by_leg(self.description, angles)
         self._angles = angles.reshape(len(self.leg_names), -1)
         per_kind = {"motor_angle": angles, "joint_angle": angles, "speed": np.zeros_like(angles)}
         self._sensors = np.stack([per_kind[kind] for kind in SENSOR_KINDS], axis=1).reshape(-1)
-        self.time = 0.0
 
     def reset(self, seed: int | None = None) -> np.ndarray:
-        """Back to t = 0; the reading is always the posture."""
+        """Back to t = 0; the reading is always the posture (``random``: redrawn from ``seed``)."""
+        if self.posture == RANDOM_POSTURE:
+            self._hold(seed)
         self.seed = seed
         self.time = 0.0
         return self._sensors.copy()

@@ -13,7 +13,8 @@ import numpy as np
 import pybullet as p
 
 from simulate.bodies.actuator import SeriesElasticDrives
-from simulate.bodies.description import BodyDescription, load_body_description
+from simulate.bodies.description import RANDOM_POSTURE, BodyDescription, load_body_description
+from simulate.bodies.posture import angles_by_leg, base_posture, posture_angles
 from simulate.bodies.protocol import ClosesOnExit, joint_channel_names
 from simulate.bodies.urdf import BuiltBody, build_ground, build_multibody
 
@@ -37,8 +38,7 @@ class PyBulletHector(ClosesOnExit):
         seed: int | None = None,
     ) -> None:
         self.description: BodyDescription = load_body_description(description_path)
-        if posture not in self.description.postures:
-            raise ValueError(f"unknown posture {posture!r}; choose one of {self.description.postures}")
+        self._base = base_posture(self.description, posture)
         self.posture = posture
         physics = self.description.physics
         self.control_dt = physics.control_dt
@@ -60,24 +60,37 @@ class PyBulletHector(ClosesOnExit):
         self._body: BuiltBody | None = None
         self._ground = -1
         self.time = 0.0
-        self.reset(seed)
+        try:
+            self.reset(seed)
+        except ValueError:
+            self.close()
+            raise
 
     # -- protocol -------------------------------------------------------------------------
 
     def reset(self, seed: int | None = None) -> np.ndarray:
-        """Rebuild the world in the chosen posture, drives at zero torsion; ``seed`` is unused
-        because the body is deterministic."""
+        """Rebuild the world in the chosen posture, drives at zero torsion.
+
+        The physics is deterministic; ``seed`` only matters for ``posture="random"``, where it
+        draws the start angles (then the robot stands ``random_posture.settle`` seconds on its
+        drives, and the clock restarts at 0).
+        """
         self.seed = seed
+        angles = posture_angles(self.description, self.posture, seed)
+        #: The start posture's joint angles {leg: {joint: rad}} (drawn ones for ``random``).
+        self.posture_angles = angles_by_leg(self.description, angles)
         client = self._client
         p.resetSimulation(physicsClientId=client)
         physics = self.description.physics
         p.setGravity(*physics.gravity, physicsClientId=client)
         p.setTimeStep(self.physics_dt, physicsClientId=client)
         self._ground = build_ground(self.description, client)
-        body = build_multibody(self.description, self.posture, client)
+        body = build_multibody(self.description, self._base, client)
         self._body = body
         self._indices = list(body.joint_indices)
         self._offsets = body.angle_offsets
+        for index, q in zip(self._indices, angles - self._offsets):
+            p.resetJointState(body.body_id, index, float(q), physicsClientId=client)
         p.setJointMotorControlArray(
             body.body_id,
             self._indices,
@@ -88,8 +101,13 @@ class PyBulletHector(ClosesOnExit):
         )
         self._read_joints()
         self.drives.reset(self._angle)
+        sensors = self._sensors()
+        if self.posture == RANDOM_POSTURE:
+            rest = np.zeros(self.n_joints)
+            for _ in range(round(self.description.random_posture.settle / self.control_dt)):
+                sensors = self.step(rest)
         self.time = 0.0
-        return self._sensors()
+        return sensors
 
     def step(self, commands: np.ndarray) -> np.ndarray:
         """Hold ``commands`` for one control tick, applying the drive law every physics step."""
