@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import argparse
 
+from nwn.experiment import POSTURES
+
 
 def add_sweep_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("circuit", nargs="?", default=None, help="circuit file (default: the neuroWalknet hexapod)")
@@ -29,8 +31,9 @@ def add_sweep_arguments(p: argparse.ArgumentParser) -> None:
                    help="analysis window start (s); default: the analysis default (skip min(25%%, 10 s))")
     p.add_argument("--body", choices=("hector", "frozen"), default=None,
                    help="default hector, frozen for knebel*/borgmann experiments")
-    p.add_argument("--posture", choices=("default", "start"), default=None,
-                   help="initial posture (default: start for hector, default for the frozen body)")
+    p.add_argument("--posture", choices=POSTURES, default=None,
+                   help="initial posture (default: start for hector, default for the frozen body); random draws "
+                   "one per run from its seed (with --seeds: an ensemble of start postures)")
     p.add_argument("--seed", type=int, default=0, help="seed of every run without --seeds (default 0)")
     run = p.add_argument_group("execution")
     run.add_argument("--workers", type=int, default=None, metavar="N",
