@@ -7,6 +7,7 @@ live in the YAML file (``circuits/bodies/hector.yaml``), never in Python.
 
 from __future__ import annotations
 
+import functools
 from pathlib import Path
 from typing import Annotated, Literal
 
@@ -270,8 +271,21 @@ def _check_joint_geometry(child: Segment, joint: Joint, posture: str, where: str
 
 
 def load_body_description(path: str | Path | None = None) -> BodyDescription:
-    """Read and validate a body description YAML (default: Hector)."""
+    """Read and validate a body description YAML (default: Hector).
+
+    The (frozen) description is kept per file version, so the bodies of a sweep, built one
+    after another in one process, read and validate the file once.
+    """
     path = Path(path) if path is not None else DEFAULT_PATH
+    try:
+        stat = path.stat()
+    except OSError as exc:
+        raise BodyDescriptionError(f"cannot read body description {path}: {exc}") from exc
+    return _load_version(path.resolve(), stat.st_mtime_ns, stat.st_size)
+
+
+@functools.lru_cache(maxsize=8)
+def _load_version(path: Path, mtime_ns: int, size: int) -> BodyDescription:
     try:
         raw = yaml.safe_load(path.read_text())
     except OSError as exc:

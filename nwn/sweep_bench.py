@@ -1,0 +1,84 @@
+"""Sweep throughput (``nwn bench --sweep``): runs per minute with 1 and 2 workers, batched or not.
+
+Two measurements, each through the real command line (``python -m nwn sweep`` in a subprocess,
+so start-up, compilation, analysis and writing are included):
+
+- walks: ``WALKS`` PyBullet walks (a velocity axis) with ``--workers 1`` and ``--workers 2``;
+- frozen: a ``FROZEN_VALUES``-value velocity sweep of the deafferented experiment on the frozen
+  body, batched and with ``--no-batch`` (one worker each).
+
+Each pair's run directories are compared byte for byte (``trace.npz``): the speed-up must not
+change a single bit. The machine's load average is reported with the numbers, because a shared
+machine makes absolute times noisy; the ratios within one measurement are what counts.
+"""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+__all__ = ["format_sweep_results", "run_sweep_benchmark"]
+
+#: Velocities (mV) of the walking sweep and of the frozen sweep.
+WALK_VELOCITIES = (50, 40, 30, 20)
+FROZEN_VELOCITIES = tuple(range(0, 80, 5))
+
+
+def _sweep(out: Path, args: list[str]) -> float:
+    """Wall time of one ``nwn sweep`` into ``out`` (s)."""
+    cmd = [sys.executable, "-m", "nwn", "sweep", *args, "--out", str(out), "--quiet"]
+    start = time.perf_counter()
+    proc = subprocess.run(cmd, capture_output=True, text=True, env={**os.environ, "MPLBACKEND": "Agg"})
+    wall = time.perf_counter() - start
+    if proc.returncode != 0:
+        raise RuntimeError(f"{' '.join(cmd)} failed: {proc.stderr.strip().splitlines()[-1:]}")
+    return wall
+
+
+def _traces(folder: Path) -> dict[str, bytes]:
+    return {d.name: (d / "trace.npz").read_bytes() for d in sorted(folder.iterdir()) if (d / "trace.npz").is_file()}
+
+
+def _pair(tmp: Path, name: str, common: list[str], a: list[str], b: list[str], runs: int) -> dict:
+    walls = {}
+    for label, extra in (("a", a), ("b", b)):
+        walls[label] = _sweep(tmp / f"{name}-{label}", [*common, *extra])
+    identical = _traces(tmp / f"{name}-a") == _traces(tmp / f"{name}-b")
+    return {"runs": runs, "args": common, "a": a, "b": b, "wall_a_s": walls["a"], "wall_b_s": walls["b"],
+            "runs_per_min_a": runs / walls["a"] * 60, "runs_per_min_b": runs / walls["b"] * 60,
+            "speedup": walls["a"] / walls["b"], "traces_identical": identical}
+
+
+def run_sweep_benchmark(walk_duration: float = 30.0, frozen_duration: float = 30.0) -> dict:
+    """Both measurements (see the module docstring) and the load average before and after."""
+    load0 = os.getloadavg()
+    with tempfile.TemporaryDirectory(prefix="nwn-bench-sweep-") as tmp:
+        folder = Path(tmp)
+        walks = _pair(folder, "walks",
+                      ["--velocity", ",".join(map(str, WALK_VELOCITIES)), "--duration", f"{walk_duration:g}"],
+                      ["--workers", "1"], ["--workers", "2"], len(WALK_VELOCITIES))
+        frozen = _pair(folder, "frozen",
+                       ["--experiment", "knebel_meta", "--velocity", ",".join(map(str, FROZEN_VELOCITIES)),
+                        "--duration", f"{frozen_duration:g}", "--workers", "1"],
+                       ["--no-batch"], [], len(FROZEN_VELOCITIES))
+    return {"cores": os.cpu_count(), "load_average_before": load0, "load_average_after": os.getloadavg(),
+            "walks_1_vs_2_workers": walks, "frozen_unbatched_vs_batched": frozen}
+
+
+def format_sweep_results(results: dict) -> str:
+    """A short text report of :func:`run_sweep_benchmark`."""
+    walks, frozen = results["walks_1_vs_2_workers"], results["frozen_unbatched_vs_batched"]
+    load = ", ".join(f"{x:.1f}" for x in results["load_average_before"])
+    return "\n".join([
+        f"sweep throughput ({results['cores']} cores, load average {load} before)",
+        f"  {walks['runs']} walks: 1 worker {walks['runs_per_min_a']:.1f} runs/min, 2 workers "
+        f"{walks['runs_per_min_b']:.1f} runs/min: x{walks['speedup']:.2f}; traces identical: "
+        f"{walks['traces_identical']}",
+        f"  {frozen['runs']} frozen points: --no-batch {frozen['runs_per_min_a']:.1f} runs/min, batched "
+        f"{frozen['runs_per_min_b']:.1f} runs/min: x{frozen['speedup']:.2f}; traces identical: "
+        f"{frozen['traces_identical']}",
+    ])
