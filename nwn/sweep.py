@@ -43,6 +43,11 @@ RESULTS_CSV = "results.csv"
 RESULTS_MD = "results.md"
 #: Bodies that ignore their commands: their points can share an engine batch.
 OPEN_LOOP_BODIES = ("frozen",)
+#: What the table's columns are, for walks (False) and for frozen-body runs (True).
+_COLUMNS = {False: "Gait class, mean step period (s) and duty factor over the legs, net speed along the body "
+                   "axis and whether the robot fell, over the analysis window.",
+            True: "Periods (s) and phases (cycles, relative to FL, and right relative to left per segment) of "
+                  "the depressor bursts (MN > 0)."}
 #: Most copies in one engine batch.
 MAX_BATCH = 64
 
@@ -271,7 +276,6 @@ def _write_results(rows: list[dict[str, Any]], out: Path, base: ExperimentConfig
     header = (f"# nwn sweep: {ns.experiment or 'no experiment'}\n\n"
               f"Command: `{shlex.join(command_line())}`\n\n"
               f"Circuit {base.circuit}; overlays: {', '.join(str(o) for o in base.overlays) or 'none'}; "
-              f"{ns.duration:g} s per run, body {base.body}. Periods (s) and phases (cycles, relative to FL, "
-              f"and right relative to left per segment) of the depressor bursts (MN > 0).\n\n")
+              f"{ns.duration:g} s per run, body {base.body}. {_COLUMNS[base.body in OPEN_LOOP_BODIES]}\n\n")
     (out / RESULTS_MD).write_text(header + table, encoding="utf-8")
     return table

@@ -86,9 +86,29 @@ def _diff(phase: dict[str, float | None], leg: str, ref: str) -> float | None:
     return (a - b) % 1.0
 
 
+def _mean(values: list) -> float | None:
+    finite = [float(v) for v in values if isinstance(v, (int, float)) and math.isfinite(v)]
+    return sum(finite) / len(finite) if finite else None
+
+
+def walking_row(summary: dict[str, Any]) -> dict[str, Any]:
+    """Gait class, mean step period and duty factor over the legs, net speed and fall of a walk."""
+    gait = summary.get("gait") or {}
+    body = summary.get("body") or {}
+    legs = (gait.get("legs") or {}).values()
+    return {"gait": gait.get("gait_class"), "period": _mean([leg.get("period_mean") for leg in legs]),
+            "duty": _mean([leg.get("duty_factor") for leg in legs]), "net_speed": body.get("net_speed"),
+            "fell": body.get("fell")}
+
+
 def summary_row(summary: dict[str, Any], metrics: Sequence[str] = (),
                 tolerance: float = DEFAULT_IN_PHASE_TOLERANCE) -> dict[str, Any]:
-    """The table columns of one run's summary (without the swept parameter values)."""
+    """The table columns of one run's summary (without the swept parameter values).
+
+    A walk gets :func:`walking_row`; a deafferented run the per-leg burst periods and phases.
+    """
+    if summary.get("kind") == "walking":
+        return {**walking_row(summary), **{path: _dig(summary, path) for path in metrics}}
     deaff = summary.get("deafferented") or {}
     legs = deaff.get("legs") or {}
     channel = deaff.get("phase_channel", "depressor")

@@ -14,7 +14,7 @@ import yaml
 
 from nwn.cli import main
 from nwn.sweep import grid, parse_param
-from nwn.sweep_table import markdown, pattern_flags
+from nwn.sweep_table import markdown, pattern_flags, summary_row
 from nwn_dsl.errors import CircuitError
 
 REPO = Path(__file__).resolve().parents[1]
@@ -121,3 +121,12 @@ def test_sweep_refuses_existing_results(tmp_path: Path, capsys: pytest.CaptureFi
     assert main(["sweep", "--experiment", "knebel_meta", "--param", "R5ch=0", "--duration", "1", "--out", str(out),
                  "--quiet"]) == 2
     assert "--force" in capsys.readouterr().err
+
+
+def test_walking_rows_show_gait_speed_and_fall() -> None:
+    summary = {"kind": "walking", "gait": {"gait_class": "tetrapod", "legs": {
+        "FL": {"period_mean": 1.0, "duty_factor": 0.6}, "FR": {"period_mean": 1.2, "duty_factor": 0.8}}},
+        "body": {"net_speed": 0.05, "fell": False}, "deafferented": {"legs": {}}}
+    row = summary_row(summary, ["body.net_speed"])
+    assert row == {"gait": "tetrapod", "period": 1.1, "duty": 0.7, "net_speed": 0.05, "fell": False,
+                   "body.net_speed": 0.05}

@@ -169,3 +169,17 @@ def test_sweep_axis_errors_are_one_line(tmp_path: Path, capsys: pytest.CaptureFi
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and message in err[0], err
     assert not (tmp_path / "x").exists()
+
+
+def test_random_postures_over_seeds_batch_identically(tmp_path: Path) -> None:
+    """``--posture random --seeds``: an ensemble of frozen start postures, batched = one by one."""
+    args = ["sweep", "--experiment", "knebel_meta", "--posture", "random", "--seeds", "0-2", "--duration", "2",
+            "--quiet", "--workers", "1"]
+    assert main([*args, "--out", str(tmp_path / "a")]) == 0
+    assert main([*args, "--out", str(tmp_path / "b"), "--no-batch"]) == 0
+    a, b = _runs(tmp_path / "a"), _runs(tmp_path / "b")
+    assert a == b
+    assert list(a) == ["00_seed=0", "01_seed=1", "02_seed=2"]
+    angles = [json.loads((tmp_path / "a" / name / "manifest.json").read_text())["body"]["posture_angles"]
+              for name in a]
+    assert angles[0] != angles[1]
