@@ -156,6 +156,7 @@ def _execute(tasks: list[Task], total: int, ns: argparse.Namespace, out: Path) -
     if not ns.quiet:
         from tqdm import tqdm
 
+        tqdm.monitor_interval = 0  # no monitor thread: the process pool forks this process
         bar = tqdm(total=total, unit="run", desc="sweep", dynamic_ncols=True, file=sys.stderr)
     results = run_tasks(tasks, ns.workers, ns.scheduler)
     try:

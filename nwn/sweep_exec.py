@@ -1,16 +1,18 @@
 """Where sweep tasks run: in the client, on a local process pool, or on a Dask cluster.
 
 Every executor calls :func:`nwn.sweep_worker.run_task` and yields the results as tasks finish;
-the client alone writes the run directories. The process pool forks its workers from a
-server process that has imported the simulator once (``forkserver``), so a worker starts in
-milliseconds and shares no state with the client. On Ctrl-C the pool is terminated; Dask
-futures are cancelled.
+the client alone writes the run directories. On Linux the pool forks its workers from the
+client, which has imported the simulator and compiled the base circuit by then (and runs no
+threads: the progress bar's monitor thread is off), so workers start at once and share that
+compilation; elsewhere a fork server that has imported the simulator starts them. On Ctrl-C
+the pool is terminated; Dask futures are cancelled.
 """
 
 from __future__ import annotations
 
 import multiprocessing
 import os
+import sys
 from collections.abc import Iterator, Sequence
 
 from nwn_dsl.errors import CircuitError, Location
@@ -20,7 +22,7 @@ from .sweep_worker import Task, TaskResult, run_task
 __all__ = ["available_cores", "dask_workers", "run_tasks"]
 
 _HERE = Location("nwn sweep")
-#: Imported once by the fork server, so that pool workers start with the simulator loaded.
+#: Imported once by the fork server (not on Linux), so that pool workers start with the simulator loaded.
 _PRELOAD = ["nwn.sweep_worker", "analysis"]
 
 
@@ -38,8 +40,11 @@ def _local(tasks: Sequence[Task]) -> Iterator[TaskResult]:
 
 
 def _pool(tasks: Sequence[Task], workers: int) -> Iterator[TaskResult]:
-    ctx = multiprocessing.get_context("forkserver")
-    ctx.set_forkserver_preload(_PRELOAD)
+    if sys.platform == "linux":
+        ctx = multiprocessing.get_context("fork")
+    else:
+        ctx = multiprocessing.get_context("forkserver")
+        ctx.set_forkserver_preload(_PRELOAD)
     pool = ctx.Pool(processes=workers)
     finished = False
     try:

@@ -183,3 +183,14 @@ def test_random_postures_over_seeds_batch_identically(tmp_path: Path) -> None:
     angles = [json.loads((tmp_path / "a" / name / "manifest.json").read_text())["body"]["posture_angles"]
               for name in a]
     assert angles[0] != angles[1]
+
+
+def test_plots_on_request_and_window_change_resummarizes_kept_runs(tmp_path: Path) -> None:
+    out = tmp_path / "sw"
+    args = ["sweep", "--experiment", "knebel_meta", "--seeds", "0", "--duration", "3", "--quiet", "--out", str(out)]
+    assert main(args) == 0
+    assert sorted(p.name for p in (out / "00_seed=0").iterdir()) == ["manifest.json", "summary.json", "trace.npz"]
+    assert main([*args, "--t-start", "1.5", "--plots"]) == 0
+    summary = json.loads((out / "00_seed=0" / "summary.json").read_text())
+    assert summary["window"]["t_start"] == pytest.approx(1.5, abs=0.011)
+    assert (out / "00_seed=0" / "motor_bursts.png").is_file()
