@@ -7,7 +7,7 @@ so start-up, compilation, analysis and writing are included):
 - frozen: a ``FROZEN_VALUES``-value velocity sweep of the deafferented experiment on the frozen
   body, batched and with ``--no-batch`` (one worker each).
 
-Each pair's run directories are compared byte for byte (``trace.npz``): the speed-up must not
+Every sweep's run directories are compared byte for byte (``trace.npz``): the speed-up must not
 change a single bit. The machine's load average is reported with the numbers, because a shared
 machine makes absolute times noisy; the ratios within one measurement are what counts.
 """
@@ -43,28 +43,36 @@ def _traces(folder: Path) -> dict[str, bytes]:
     return {d.name: (d / "trace.npz").read_bytes() for d in sorted(folder.iterdir()) if (d / "trace.npz").is_file()}
 
 
-def _pair(tmp: Path, name: str, common: list[str], a: list[str], b: list[str], runs: int) -> dict:
-    walls = {}
-    for label, extra in (("a", a), ("b", b)):
-        walls[label] = _sweep(tmp / f"{name}-{label}", [*common, *extra])
-    identical = _traces(tmp / f"{name}-a") == _traces(tmp / f"{name}-b")
-    return {"runs": runs, "args": common, "a": a, "b": b, "wall_a_s": walls["a"], "wall_b_s": walls["b"],
-            "runs_per_min_a": runs / walls["a"] * 60, "runs_per_min_b": runs / walls["b"] * 60,
-            "speedup": walls["a"] / walls["b"], "traces_identical": identical}
+def _pair(tmp: Path, name: str, common: list[str], a: list[str], b: list[str], runs: int, repeats: int) -> dict:
+    """Time sweeps ``a`` and ``b`` in the order a b b a ... (linear drift of the load cancels in the sums)."""
+    order = [label for k in range(repeats) for label in (("a", "b") if k % 2 == 0 else ("b", "a"))]
+    walls: dict[str, list[float]] = {"a": [], "b": []}
+    for k, label in enumerate(order):
+        walls[label].append(_sweep(tmp / f"{name}-{label}-{k}", [*common, *(a if label == "a" else b)]))
+    folders = sorted(tmp.glob(f"{name}-*"))
+    identical = all(_traces(f) == _traces(folders[0]) for f in folders[1:])
+    wall_a, wall_b = sum(walls["a"]) / repeats, sum(walls["b"]) / repeats
+    return {"runs": runs, "args": common, "a": a, "b": b, "walls_a_s": walls["a"], "walls_b_s": walls["b"],
+            "runs_per_min_a": runs / wall_a * 60, "runs_per_min_b": runs / wall_b * 60,
+            "speedup": wall_a / wall_b, "traces_identical": identical}
 
 
-def run_sweep_benchmark(walk_duration: float = 30.0, frozen_duration: float = 30.0) -> dict:
-    """Both measurements (see the module docstring) and the load average before and after."""
+def run_sweep_benchmark(walk_duration: float = 30.0, frozen_duration: float = 30.0, repeats: int = 2) -> dict:
+    """Both measurements (see the module docstring) and the load average before and after.
+
+    Each sweep of a pair runs ``repeats`` times, alternating; the speed-up is the ratio of the
+    mean walls.
+    """
     load0 = os.getloadavg()
     with tempfile.TemporaryDirectory(prefix="nwn-bench-sweep-") as tmp:
         folder = Path(tmp)
         walks = _pair(folder, "walks",
                       ["--velocity", ",".join(map(str, WALK_VELOCITIES)), "--duration", f"{walk_duration:g}"],
-                      ["--workers", "1"], ["--workers", "2"], len(WALK_VELOCITIES))
+                      ["--workers", "1"], ["--workers", "2"], len(WALK_VELOCITIES), repeats)
         frozen = _pair(folder, "frozen",
                        ["--experiment", "knebel_meta", "--velocity", ",".join(map(str, FROZEN_VELOCITIES)),
                         "--duration", f"{frozen_duration:g}", "--workers", "1"],
-                       ["--no-batch"], [], len(FROZEN_VELOCITIES))
+                       ["--no-batch"], [], len(FROZEN_VELOCITIES), repeats)
     return {"cores": os.cpu_count(), "load_average_before": load0, "load_average_after": os.getloadavg(),
             "walks_1_vs_2_workers": walks, "frozen_unbatched_vs_batched": frozen}
 

@@ -30,7 +30,7 @@ def cmd_bench_sweep(ns: argparse.Namespace) -> int:
     """``nwn bench --sweep``: sweep throughput (see nwn.sweep_bench)."""
     from nwn.sweep_bench import format_sweep_results, run_sweep_benchmark
 
-    results = run_sweep_benchmark(ns.sweep_duration, ns.sweep_duration)
+    results = run_sweep_benchmark(ns.sweep_duration, ns.sweep_duration, ns.sweep_repeats)
     print(json.dumps(results, indent=2) if ns.json else format_sweep_results(results))
     return 0
 
@@ -47,5 +47,7 @@ def register(sub) -> None:
                    help="sweep throughput: runs/min of 4 walks with 1 and 2 workers, 16 frozen points batched or not")
     p.add_argument("--sweep-duration", type=float, default=30.0, metavar="S",
                    help="simulated seconds per run of --sweep (default 30)")
+    p.add_argument("--sweep-repeats", type=int, default=2, metavar="N",
+                   help="times each sweep of --sweep runs, alternating (default 2)")
     p.set_defaults(func=cmd_bench)
 
