@@ -21,7 +21,7 @@ import json
 import shlex
 import sys
 import time
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -32,9 +32,17 @@ from .experiment import ExperimentConfig
 from .rundir import MANIFEST_NAME, command_line
 from .sweep_axes import Axes, check_params, grid, parse_overlay_set, parse_param, parse_seeds, parse_velocities, points
 from .sweep_points import PreparedPoint, compile_key, prepare_points
-from .sweep_store import SWEEP_FILE, check_folder, clean_stale, kept_run, write_json_atomic, write_run_files
+from .sweep_store import (
+    SUMMARY_NAME,
+    SWEEP_FILE,
+    check_folder,
+    clean_stale,
+    kept_run,
+    write_json_atomic,
+    write_run_files,
+)
 from .sweep_table import markdown, summary_row, write_csv
-from .sweep_worker import PointTask, Task, TaskResult, remember
+from .sweep_worker import PointTask, Task, TaskResult, analyse_run, remember
 
 __all__ = ["grid", "make_tasks", "parse_param", "run_sweep"]
 
@@ -80,11 +88,12 @@ def _chunks(items: list, parts: int) -> list[list]:
     return [items[a:b] for a, b in zip(bounds, bounds[1:]) if b > a]
 
 
-def make_tasks(todo: Sequence[PreparedPoint], batch: bool, workers: int, make: Any) -> list[Task]:
+def make_tasks(todo: Sequence[PreparedPoint], batch: bool, workers: int,
+               make: Callable[[list[PreparedPoint], bool], Task]) -> list[Task]:
     """Group the points into tasks: batches of frozen points sharing a circuit, or single points.
 
     A batch group is split into as many tasks as there are workers (so all of them work), and
-    into pieces of at most :data:`MAX_BATCH` copies. ``make(points)`` builds one task.
+    into pieces of at most :data:`MAX_BATCH` copies. ``make(points, batch)`` builds one task.
     """
     groups: dict[Any, list[PreparedPoint]] = {}
     tasks: list[tuple[int, Task]] = []
@@ -115,25 +124,16 @@ def _task_factory(ns: argparse.Namespace, axes: Axes, out: Path):
 
 def _sweep_block(p: PreparedPoint, axes: Axes, ns: argparse.Namespace) -> dict[str, Any]:
     return {"name": p.point.name, "index": p.point.index, "point_hash": p.hash,
-            "values": {k: (str(v) if isinstance(v, Path) else v) for k, v in p.point.row(axes).items()},
+            "values": p.point.row(axes),
             "t_start": ns.t_start, "plots": bool(ns.plots)}
 
 
 def _reanalyze(path: Path, ns: argparse.Namespace) -> dict[str, Any]:
     """The summary of a kept run, recomputed when this sweep asks for another window or for plots."""
-    from analysis import analyze
-
     sweep = json.loads((path / MANIFEST_NAME).read_text(encoding="utf-8")).get("sweep", {})
     if sweep.get("t_start") == ns.t_start and (sweep.get("plots") or not ns.plots):
-        return json.loads((path / "summary.json").read_text(encoding="utf-8"))
-    if ns.plots:
-        return analyze(path, t_start=ns.t_start, quiet=True)
-    from analysis.summary import load_run, summarize, write_summary
-
-    summary = summarize(load_run(path), t_start=ns.t_start)
-    summary["files"] = ["summary.json"]
-    write_summary(summary, path)
-    return summary
+        return json.loads((path / SUMMARY_NAME).read_text(encoding="utf-8"))
+    return analyse_run(path, ns.t_start, ns.plots)
 
 
 def _dry_run(prepared: list[PreparedPoint], kept: dict[str, Any], tasks: list[Task], axes: Axes) -> None:
@@ -180,7 +180,7 @@ def _execute(tasks: list[Task], total: int, ns: argparse.Namespace, out: Path) -
 def _store(result: TaskResult, out: Path, summaries: dict, errors: dict) -> None:
     for name, files in result.runs.items():
         write_run_files(out / name, files)
-        summaries[name] = json.loads(files["summary.json"])
+        summaries[name] = json.loads(files[SUMMARY_NAME])
     errors.update(result.errors)
 
 
@@ -266,9 +266,7 @@ def _rows(prepared: list[PreparedPoint], axes: Axes, summaries: dict, errors: di
 def _sweep_json(base: ExperimentConfig, axes: Axes, prepared: list[PreparedPoint]) -> dict[str, Any]:
     return {"schema": "nwn.sweep/1", "command_line": command_line(), "experiment": base.experiment,
             "circuit": str(base.circuit), "body": base.body, "duration": base.duration, "axes": axes.columns(),
-            "points": [{"run": p.point.name, "point_hash": p.hash,
-                        **{k: (str(v) if isinstance(v, Path) else v) for k, v in p.point.row(axes).items()}}
-                       for p in prepared]}
+            "points": [{"run": p.point.name, "point_hash": p.hash, **p.point.row(axes)} for p in prepared]}
 
 
 def _write_results(rows: list[dict[str, Any]], out: Path, base: ExperimentConfig, ns: argparse.Namespace) -> str:

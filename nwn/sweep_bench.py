@@ -9,12 +9,16 @@ so start-up, compilation, analysis and writing are included):
 
 Every sweep's run directories are compared byte for byte (``trace.npz``): the speed-up must not
 change a single bit. The machine's load average is reported with the numbers, because a shared
-machine makes absolute times noisy; the ratios within one measurement are what counts.
+machine makes absolute times noisy; the ratios within one measurement are what counts. The CPU
+time of each sweep (its pool workers included) is reported too: where the scheduler shares the
+CPU between sessions (Linux autogroups), more workers in one session get no more CPU on a
+machine that other sessions keep busy, and the CPU time shows what parallel workers cost.
 """
 
 from __future__ import annotations
 
 import os
+import resource
 import subprocess
 import sys
 import tempfile
@@ -28,15 +32,20 @@ WALK_VELOCITIES = (50, 40, 30, 20)
 FROZEN_VELOCITIES = tuple(range(0, 80, 5))
 
 
-def _sweep(out: Path, args: list[str]) -> float:
-    """Wall time of one ``nwn sweep`` into ``out`` (s)."""
+def _cpu() -> float:
+    usage = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return usage.ru_utime + usage.ru_stime
+
+
+def _sweep(out: Path, args: list[str]) -> tuple[float, float]:
+    """Wall time and CPU time (with the pool workers) of one ``nwn sweep`` into ``out`` (s)."""
     cmd = [sys.executable, "-m", "nwn", "sweep", *args, "--out", str(out), "--quiet"]
-    start = time.perf_counter()
+    start, cpu = time.perf_counter(), _cpu()
     proc = subprocess.run(cmd, capture_output=True, text=True, env={**os.environ, "MPLBACKEND": "Agg"})
     wall = time.perf_counter() - start
     if proc.returncode != 0:
         raise RuntimeError(f"{' '.join(cmd)} failed: {proc.stderr.strip().splitlines()[-1:]}")
-    return wall
+    return wall, _cpu() - cpu
 
 
 def _traces(folder: Path) -> dict[str, bytes]:
@@ -47,12 +56,16 @@ def _pair(tmp: Path, name: str, common: list[str], a: list[str], b: list[str], r
     """Time sweeps ``a`` and ``b`` in the order a b b a ... (linear drift of the load cancels in the sums)."""
     order = [label for k in range(repeats) for label in (("a", "b") if k % 2 == 0 else ("b", "a"))]
     walls: dict[str, list[float]] = {"a": [], "b": []}
+    cpus: dict[str, list[float]] = {"a": [], "b": []}
     for k, label in enumerate(order):
-        walls[label].append(_sweep(tmp / f"{name}-{label}-{k}", [*common, *(a if label == "a" else b)]))
+        wall, cpu = _sweep(tmp / f"{name}-{label}-{k}", [*common, *(a if label == "a" else b)])
+        walls[label].append(wall)
+        cpus[label].append(cpu)
     folders = sorted(tmp.glob(f"{name}-*"))
     identical = all(_traces(f) == _traces(folders[0]) for f in folders[1:])
     wall_a, wall_b = sum(walls["a"]) / repeats, sum(walls["b"]) / repeats
     return {"runs": runs, "args": common, "a": a, "b": b, "walls_a_s": walls["a"], "walls_b_s": walls["b"],
+            "cpu_a_s": cpus["a"], "cpu_b_s": cpus["b"],
             "runs_per_min_a": runs / wall_a * 60, "runs_per_min_b": runs / wall_b * 60,
             "speedup": wall_a / wall_b, "traces_identical": identical}
 

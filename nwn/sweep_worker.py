@@ -31,7 +31,7 @@ from .rundir import write_run_dir
 from .sweep_points import compile_key
 from .sweep_store import SUMMARY_NAME
 
-__all__ = ["PointTask", "Task", "TaskResult", "remember", "run_task"]
+__all__ = ["PointTask", "Task", "TaskResult", "analyse_run", "remember", "run_task"]
 
 #: Compiled circuits kept per process (points with equal compile keys share one).
 _CACHE_SIZE = 8
@@ -98,19 +98,20 @@ def _runner(point: PointTask):
     return Runner(compiled, body, {VELOCITY_INPUT: velocity}, record=point.config.record)
 
 
-def _analyzer(task: Task):
+def analyse_run(path: Path, t_start: float | None, plots: bool) -> dict[str, Any]:
+    """Write (and return) the run's summary.json; with ``plots`` also its footfall and burst plots.
+
+    A sweep of many runs wants the table first: each plot costs more than the summary.
+    """
     from analysis import analyze
     from analysis.summary import load_run, summarize, write_summary
 
-    def run(path: Path) -> None:
-        if task.plots:
-            analyze(path, t_start=task.t_start, quiet=True)
-            return
-        summary = summarize(load_run(path), t_start=task.t_start)
-        summary["files"] = [SUMMARY_NAME]
-        write_summary(summary, path)
-
-    return run
+    if plots:
+        return analyze(path, t_start=t_start, quiet=True)
+    summary = summarize(load_run(path), t_start=t_start)
+    summary["files"] = [SUMMARY_NAME]
+    write_summary(summary, path)
+    return summary
 
 
 def _files(point: PointTask, task: Task, runner: Runner, result, started: str) -> dict[str, bytes]:
@@ -118,7 +119,8 @@ def _files(point: PointTask, task: Task, runner: Runner, result, started: str) -
     manifest["command_line"] = list(task.command_line)
     manifest["sweep"] = dict(point.sweep)
     with tempfile.TemporaryDirectory(prefix="nwn-sweep-") as tmp:
-        path = write_run_dir(Path(tmp) / point.name, manifest, result.trace, analyze=_analyzer(task))
+        path = write_run_dir(Path(tmp) / point.name, manifest, result.trace,
+                             analyze=lambda run: analyse_run(run, task.t_start, task.plots))
         files = {p.name: p.read_bytes() for p in sorted(path.iterdir()) if p.is_file()}
     summary = json.loads(files[SUMMARY_NAME])
     if isinstance(summary.get("run"), dict):
