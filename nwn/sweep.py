@@ -243,7 +243,7 @@ def run_sweep(ns: argparse.Namespace) -> int:
     if not ns.quiet:
         print(table, end="")
     rate = f", {len(summaries) / wall * 60:.1f} runs/min" if summaries and wall > 0 else ""
-    print(f"sweep: {len(rows)} runs in {out} ({len(summaries)} run in {wall:.1f} s{rate}, {len(kept)} kept); "
+    print(f"sweep: {len(rows)} runs in {out} ({len(summaries)} simulated in {wall:.1f} s{rate}, {len(kept)} kept); "
           f"table: {out / RESULTS_CSV}, {out / RESULTS_MD}")
     for name, message in errors.items():
         print(f"sweep: {name} failed: {message}", file=sys.stderr)
