@@ -25,15 +25,16 @@ from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
 
+from analysis.run_dir import MANIFEST_NAME, SUMMARY_NAME
 from nwn_dsl.errors import CircuitError, Location
 
 from .cli.common import config_from_args
-from .experiment import ExperimentConfig
-from .rundir import MANIFEST_NAME, command_line
+from .config import ExperimentConfig
+from .experiment import RunSettings, resolve_run
+from .manifest import command_line
 from .sweep_axes import Axes, check_params, grid, parse_overlay_set, parse_param, parse_seeds, parse_velocities, points
 from .sweep_points import PreparedPoint, compile_key, prepare_points
 from .sweep_store import (
-    SUMMARY_NAME,
     SWEEP_FILE,
     check_folder,
     clean_stale,
@@ -75,12 +76,26 @@ def _base_config(ns: argparse.Namespace, axes: Axes) -> ExperimentConfig:
         raise CircuitError("; ".join(p.message for p in exc.problems), _HERE) from None
 
 
-def _batch_key(config: ExperimentConfig) -> tuple | None:
+def _settings_resolver(base: ExperimentConfig, compiled) -> Callable[[ExperimentConfig, tuple], RunSettings]:
+    """Run settings of a point from its overlays' ``run:`` blocks (one compilation per overlay list) and flags."""
+    from nwn_dsl import compile_circuit
+
+    circuits = {tuple(base.overlays): compiled}
+
+    def resolve(config: ExperimentConfig, overlays: tuple) -> RunSettings:
+        if overlays not in circuits:
+            circuits[overlays] = compile_circuit(config.circuit, [str(o) for o in overlays], base.params or None)
+        return RunSettings(circuits[overlays], config)
+
+    return resolve
+
+
+def _batch_key(p: PreparedPoint) -> tuple | None:
     """Points with equal keys can share an engine batch (None: never batched)."""
-    if config.body not in OPEN_LOOP_BODIES:
+    s = p.settings
+    if s.body not in OPEN_LOOP_BODIES:
         return None
-    return (compile_key(config), config.duration, config.body, config.posture, config.physics_dt,
-            tuple(config.record))
+    return (compile_key(p.config), s.duration, s.body, s.posture, p.config.physics_dt, tuple(p.config.record))
 
 
 def _chunks(items: list, parts: int) -> list[list]:
@@ -98,7 +113,7 @@ def make_tasks(todo: Sequence[PreparedPoint], batch: bool, workers: int,
     groups: dict[Any, list[PreparedPoint]] = {}
     tasks: list[tuple[int, Task]] = []
     for p in todo:
-        key = _batch_key(p.config) if batch else None
+        key = _batch_key(p) if batch else None
         if key is None:
             tasks.append((p.point.index, make([p], False)))
         else:
@@ -117,23 +132,27 @@ def _task_factory(ns: argparse.Namespace, axes: Axes, out: Path):
         pts = [PointTask(p.point.name, p.config, _sweep_block(p, axes, ns), str(out / p.point.name))
                for p in prepared]
         generated = {k: v for p in prepared for k, v in p.generated.items()}
-        return Task(pts, batch, ns.t_start, ns.plots, cmd, generated)
+        return Task(pts, batch, ns.plots, cmd, generated)
 
     return make
 
 
 def _sweep_block(p: PreparedPoint, axes: Axes, ns: argparse.Namespace) -> dict[str, Any]:
     return {"name": p.point.name, "index": p.point.index, "point_hash": p.hash,
-            "values": p.point.row(axes),
-            "t_start": ns.t_start, "plots": bool(ns.plots)}
+            "values": p.point.row(axes), "plots": bool(ns.plots)}
 
 
-def _reanalyze(path: Path, ns: argparse.Namespace) -> dict[str, Any]:
+def _reanalyze(path: Path, p: PreparedPoint, plots: bool) -> dict[str, Any]:
     """The summary of a kept run, recomputed when this sweep asks for another window or for plots."""
-    sweep = json.loads((path / MANIFEST_NAME).read_text(encoding="utf-8")).get("sweep", {})
-    if sweep.get("t_start") == ns.t_start and (sweep.get("plots") or not ns.plots):
-        return json.loads((path / SUMMARY_NAME).read_text(encoding="utf-8"))
-    return analyse_run(path, ns.t_start, ns.plots)
+    manifest = json.loads((path / MANIFEST_NAME).read_text(encoding="utf-8"))
+    summary = json.loads((path / SUMMARY_NAME).read_text(encoding="utf-8"))
+    asked = p.settings.t_start
+    window = (manifest.get("analysis") or {}).get("t_start")
+    if asked == window and (manifest.get("sweep", {}).get("plots") or not plots):
+        return summary
+    if asked is not None and asked == (summary.get("window") or {}).get("t_start") and not plots:
+        return summary
+    return analyse_run(path, asked, plots)
 
 
 def _dry_run(prepared: list[PreparedPoint], kept: dict[str, Any], tasks: list[Task], axes: Axes) -> None:
@@ -198,17 +217,13 @@ def _workers(ns: argparse.Namespace) -> int:
 
 def run_sweep(ns: argparse.Namespace) -> int:
     """Run (or continue) the sweep, write the run directories and the results table; print the table."""
-    from nwn_dsl import compile_circuit
-
     axes = _axes(ns)
     base = _base_config(ns, axes)
-    compiled = compile_circuit(base.circuit, [str(o) for o in base.overlays], base.params or None)
+    compiled, settings = resolve_run(base)
     check_params(list(axes.params), compiled)
     remember(base, compiled)
-    if ns.t_start is not None and not 0 <= ns.t_start < ns.duration:
-        raise CircuitError(f"--t-start {ns.t_start:g} is outside the run (0 .. {ns.duration:g} s)", _HERE)
     out = Path(ns.out)
-    prepared = prepare_points(base, axes, points(axes), compiled, out)
+    prepared = prepare_points(base, axes, points(axes), compiled, out, _settings_resolver(base, compiled))
     check_folder(out, ns.force)
     kept: dict[str, Any] = {}
     if not ns.force:
@@ -236,10 +251,11 @@ def run_sweep(ns: argparse.Namespace) -> int:
     wall = time.perf_counter()
     summaries, errors = _execute(tasks, len(todo), ns, out)
     wall = time.perf_counter() - wall
-    for name in kept:
-        kept[name] = _reanalyze(out / name, ns)
+    for p in prepared:
+        if p.point.name in kept:
+            kept[p.point.name] = _reanalyze(out / p.point.name, p, ns.plots)
     rows = _rows(prepared, axes, {**kept, **summaries}, errors, ns.metric)
-    table = _write_results(rows, out, base, ns)
+    table = _write_results(rows, out, base, settings, ns)
     if not ns.quiet:
         print(table, end="")
     rate = f", {len(summaries) / wall * 60:.1f} runs/min" if summaries and wall > 0 else ""
@@ -247,7 +263,7 @@ def run_sweep(ns: argparse.Namespace) -> int:
           f"table: {out / RESULTS_CSV}, {out / RESULTS_MD}")
     for name, message in errors.items():
         print(f"sweep: {name} failed: {message}", file=sys.stderr)
-    return 1 if errors else 0
+    return 2 if errors else 0
 
 
 def _rows(prepared: list[PreparedPoint], axes: Axes, summaries: dict, errors: dict,
@@ -265,16 +281,18 @@ def _rows(prepared: list[PreparedPoint], axes: Axes, summaries: dict, errors: di
 
 def _sweep_json(base: ExperimentConfig, axes: Axes, prepared: list[PreparedPoint]) -> dict[str, Any]:
     return {"schema": "nwn.sweep/1", "command_line": command_line(), "experiment": base.experiment,
-            "circuit": str(base.circuit), "body": base.body, "duration": base.duration, "axes": axes.columns(),
+            "circuit": str(base.circuit), "axes": axes.columns(),
             "points": [{"run": p.point.name, "point_hash": p.hash, **p.point.row(axes)} for p in prepared]}
 
 
-def _write_results(rows: list[dict[str, Any]], out: Path, base: ExperimentConfig, ns: argparse.Namespace) -> str:
+def _write_results(rows: list[dict[str, Any]], out: Path, base: ExperimentConfig, settings: RunSettings,
+                   ns: argparse.Namespace) -> str:
     write_csv(rows, out / RESULTS_CSV)
     table = markdown(rows)
     header = (f"# nwn sweep: {ns.experiment or 'no experiment'}\n\n"
               f"Command: `{shlex.join(command_line())}`\n\n"
               f"Circuit {base.circuit}; overlays: {', '.join(str(o) for o in base.overlays) or 'none'}; "
-              f"{ns.duration:g} s per run, body {base.body}. {_COLUMNS[base.body in OPEN_LOOP_BODIES]}\n\n")
+              f"{settings.duration:g} s per run, body {settings.body}. "
+              f"{_COLUMNS[settings.body in OPEN_LOOP_BODIES]}\n\n")
     (out / RESULTS_MD).write_text(header + table, encoding="utf-8")
     return table

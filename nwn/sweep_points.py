@@ -1,24 +1,28 @@
 """From a sweep point to the run configuration, and the hash that says a run is still valid.
 
 The point hash covers everything that determines a run: the content (SHA-256) of every circuit
-and overlay file, the parameter overrides, the velocity schedule, duration, seed, body,
-posture, physics step and recorded units. Paths are not part of it, so a sweep folder can be
-moved; editing any file the circuit reads invalidates the runs that read it.
+and overlay file, the parameter overrides, the resolved run settings (body, posture, velocity
+schedule, duration: from the command line or the ``run:`` blocks), seed, physics step and
+recorded units. Paths are not part of it, so a sweep folder can be moved; editing any file the
+circuit reads invalidates the runs that read it. The analysis window is not part of it: a kept
+run is re-summarised when the window changes.
 """
 
 from __future__ import annotations
 
 import hashlib
 import json
+from collections.abc import Callable
 from dataclasses import dataclass, replace
 from pathlib import Path
+from typing import Any
 
 import yaml
 
 from simulate.runner import Schedule
 
-from .experiment import ExperimentConfig
-from .rundir import file_digest
+from .config import ExperimentConfig
+from .manifest import file_digest
 from .sweep_axes import Axes, Point
 
 __all__ = ["PreparedPoint", "compile_key", "point_hash", "prepare_points"]
@@ -29,10 +33,11 @@ OVERLAY_DIR = "overlays"
 
 @dataclass(frozen=True)
 class PreparedPoint:
-    """A point with its run configuration, generated overlay (path → text) and hash."""
+    """A point with its run configuration, resolved settings, generated overlay (path → text) and hash."""
 
     point: Point
     config: ExperimentConfig
+    settings: Any
     generated: dict[str, str]
     hash: str
 
@@ -57,14 +62,13 @@ def _digest_text(text: str) -> str:
     return hashlib.sha256(text.encode("utf-8")).hexdigest()
 
 
-def point_hash(config: ExperimentConfig, circuit_digests: list[str], generated: dict[str, str]) -> str:
+def point_hash(config: ExperimentConfig, settings, circuit_digests: list[str], generated: dict[str, str]) -> str:
     """SHA-256 of the run-determining configuration (see the module docstring)."""
     overlays = [_digest_text(generated[str(o)]) if str(o) in generated else file_digest(o) for o in config.overlays]
     data = {
         "schema": SCHEMA, "circuit": circuit_digests, "overlays": overlays,
-        "params": sorted(config.params.items()),
-        "velocity": config.velocity.to_json() if config.velocity is not None else None,
-        "duration": config.duration, "seed": config.seed, "body": config.body, "posture": config.posture,
+        "params": sorted(config.params.items()), "velocity": settings.velocity.to_json(),
+        "duration": settings.duration, "seed": config.seed, "body": settings.body, "posture": settings.posture,
         "physics_dt": config.physics_dt, "record": list(config.record), "experiment": config.experiment,
     }
     return hashlib.sha256(json.dumps(data, sort_keys=True).encode()).hexdigest()
@@ -75,8 +79,13 @@ def compile_key(config: ExperimentConfig) -> tuple:
     return (str(config.circuit), tuple(str(o) for o in config.overlays), tuple(sorted(config.params.items())))
 
 
-def prepare_points(base: ExperimentConfig, axes: Axes, pts: list[Point], compiled, out: Path) -> list[PreparedPoint]:
-    """The run configuration and hash of every point (nothing is written: see ``generated``)."""
+def prepare_points(base: ExperimentConfig, axes: Axes, pts: list[Point], compiled, out: Path,
+                   resolve: Callable[[ExperimentConfig, tuple], Any]) -> list[PreparedPoint]:
+    """The run configuration, settings and hash of every point (nothing is written: see ``generated``).
+
+    ``resolve(config, overlays)`` gives a point's run settings: they depend on the ``run:`` blocks
+    of its overlays (the generated instance overlays have none, so they are left out).
+    """
     digests = [file_digest(f) for f in compiled.files]
     prepared = []
     for point in pts:
@@ -92,5 +101,7 @@ def prepare_points(base: ExperimentConfig, axes: Axes, pts: list[Point], compile
         config = replace(base, params=params, overlays=overlays,
                          velocity=Schedule.parse(point.velocity) if point.velocity is not None else base.velocity,
                          seed=point.seed if point.seed is not None else base.seed)
-        prepared.append(PreparedPoint(point, config, generated, point_hash(config, digests, generated)))
+        settings = resolve(config, tuple(o for o in overlays if str(o) not in generated))
+        prepared.append(PreparedPoint(point, config, settings, generated,
+                                      point_hash(config, settings, digests, generated)))
     return prepared

@@ -19,22 +19,20 @@ from collections.abc import Iterable, Mapping
 from pathlib import Path
 from typing import Any
 
+from analysis.run_dir import INCOMPLETE_NAME, MANIFEST_NAME, SUMMARY_NAME, TRACE_NAME, check_target
 from nwn_dsl.errors import CircuitError, Location
 
-from .rundir import MANIFEST_NAME, TRACE_NAME
-
-__all__ = ["SUMMARY_NAME", "SWEEP_FILE", "check_folder", "clean_stale", "kept_run", "write_json_atomic",
-           "write_run_files"]
+__all__ = ["SWEEP_FILE", "check_folder", "clean_stale", "kept_run", "write_json_atomic", "write_run_files"]
 
 _HERE = Location("nwn sweep")
 SWEEP_FILE = "sweep.json"
-SUMMARY_NAME = "summary.json"
 #: Folder entries that a sweep folder holds besides run directories.
 _SWEEP_ENTRIES = (SWEEP_FILE, "results.csv", "results.md", "overlays")
 
 
 def check_folder(out: Path, force: bool) -> None:
-    """A non-empty folder that is not a sweep folder is refused unless ``force``."""
+    """A non-empty folder that is not a sweep folder is refused unless ``force``; so is one that cannot be written."""
+    check_target(out, force=True)
     if not out.exists():
         return
     if not out.is_dir():
@@ -55,7 +53,8 @@ def kept_run(path: Path, point_hash: str) -> dict[str, Any] | None:
     except (OSError, ValueError):
         return None
     sweep = manifest.get("sweep") if isinstance(manifest, dict) else None
-    if not isinstance(sweep, dict) or sweep.get("point_hash") != point_hash or not (path / TRACE_NAME).is_file():
+    if not isinstance(sweep, dict) or sweep.get("point_hash") != point_hash or not (path / TRACE_NAME).is_file() \
+            or (path / INCOMPLETE_NAME).exists():
         return None
     return summary
 

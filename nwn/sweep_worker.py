@@ -21,15 +21,16 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from analysis.run_dir import SUMMARY_NAME, write_run_dir
 from nwn_dsl import compile_circuit
 from nwn_dsl.errors import CircuitError
 from simulate.batch_runner import BatchFloatingPointError, can_batch, run_open_loop_batch
 from simulate.runner import Runner
 
-from .experiment import VELOCITY_INPUT, ExperimentConfig, build_manifest, default_velocity, make_body
-from .rundir import write_run_dir
+from .config import VELOCITY_INPUT, ExperimentConfig
+from .experiment import RunSettings, make_body
+from .manifest import build_manifest
 from .sweep_points import compile_key
-from .sweep_store import SUMMARY_NAME
 
 __all__ = ["PointTask", "Task", "TaskResult", "analyse_run", "remember", "run_task"]
 
@@ -54,7 +55,6 @@ class Task:
 
     points: list[PointTask]
     batch: bool
-    t_start: float | None
     plots: bool
     command_line: list[str]
     generated: dict[str, str] = field(default_factory=dict)
@@ -91,11 +91,11 @@ def _materialize(generated: dict[str, str]) -> None:
             p.write_text(text, encoding="utf-8")
 
 
-def _runner(point: PointTask):
+def _runner(point: PointTask) -> tuple[Runner, RunSettings]:
     compiled = _compiled(point.config)
-    body = make_body(point.config)
-    velocity = point.config.velocity or default_velocity(compiled)
-    return Runner(compiled, body, {VELOCITY_INPUT: velocity}, record=point.config.record)
+    settings = RunSettings(compiled, point.config)
+    body = make_body(settings, point.config)
+    return Runner(compiled, body, {VELOCITY_INPUT: settings.velocity}, record=point.config.record), settings
 
 
 def analyse_run(path: Path, t_start: float | None, plots: bool) -> dict[str, Any]:
@@ -114,13 +114,14 @@ def analyse_run(path: Path, t_start: float | None, plots: bool) -> dict[str, Any
     return summary
 
 
-def _files(point: PointTask, task: Task, runner: Runner, result, started: str) -> dict[str, bytes]:
-    manifest = build_manifest(point.config, runner.compiled, runner.body, result, started)
+def _files(point: PointTask, task: Task, runner: Runner, settings: RunSettings, result,
+           started: str) -> dict[str, bytes]:
+    manifest = build_manifest(point.config, settings, runner.compiled, runner.body, result, started)
     manifest["command_line"] = list(task.command_line)
     manifest["sweep"] = dict(point.sweep)
     with tempfile.TemporaryDirectory(prefix="nwn-sweep-") as tmp:
         path = write_run_dir(Path(tmp) / point.name, manifest, result.trace,
-                             analyze=lambda run: analyse_run(run, task.t_start, task.plots))
+                             analyze=lambda run: analyse_run(run, settings.t_start, task.plots))
         files = {p.name: p.read_bytes() for p in sorted(path.iterdir()) if p.is_file()}
     summary = json.loads(files[SUMMARY_NAME])
     if isinstance(summary.get("run"), dict):
@@ -136,12 +137,12 @@ def _now() -> str:
 def _run_one(point: PointTask, task: Task, result: TaskResult) -> None:
     started = _now()
     try:
-        runner = _runner(point)
+        runner, settings = _runner(point)
         try:
-            run = runner.run(point.config.duration, seed=point.config.seed, quiet=True)
+            run = runner.run(settings.duration, seed=point.config.seed, quiet=True)
         finally:
             runner.body.close()
-        result.runs[point.name] = _files(point, task, runner, run, started)
+        result.runs[point.name] = _files(point, task, runner, settings, run, started)
     except (CircuitError, FloatingPointError, ValueError) as exc:
         result.errors[point.name] = str(exc)
 
@@ -149,18 +150,18 @@ def _run_one(point: PointTask, task: Task, result: TaskResult) -> None:
 def _run_batch(task: Task, result: TaskResult) -> bool:
     """Run the task's points as one batch; False if they cannot share one (or a copy failed)."""
     started = _now()
-    runners = [_runner(p) for p in task.points]
+    runners, settings = zip(*(_runner(p) for p in task.points))
     try:
-        if not can_batch(runners):
+        if not can_batch(runners) or len({s.duration for s in settings}) != 1:
             return False
-        runs = run_open_loop_batch(runners, task.points[0].config.duration, [p.config.seed for p in task.points])
+        runs = run_open_loop_batch(runners, settings[0].duration, [p.config.seed for p in task.points])
     except BatchFloatingPointError:
         return False
     finally:
         for r in runners:
             r.body.close()
-    for point, runner, run in zip(task.points, runners, runs):
-        result.runs[point.name] = _files(point, task, runner, run, started)
+    for point, runner, setting, run in zip(task.points, runners, settings, runs):
+        result.runs[point.name] = _files(point, task, runner, setting, run, started)
     result.batched = len(task.points)
     return True
 

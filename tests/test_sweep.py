@@ -11,6 +11,7 @@ from pathlib import Path
 
 import pytest
 import yaml
+from nwn_testing import hexapod_topology
 
 from nwn.cli import main
 from nwn.sweep import grid, parse_param
@@ -44,7 +45,10 @@ def test_grid_and_zip() -> None:
 def _summary(phases: dict[str, float], contra: dict[str, float], conc: float = 1.0) -> dict:
     legs = {leg: {"phase": ph, "phase_concentration": conc, "depressor": {"period_mean": 6.0}}
             for leg, ph in phases.items()}
-    return {"legs": legs, "contralateral_phase": contra, "legs_without_bursts": [], "all_in_phase": False}
+    ipsi = {f"{post}/{ant}": (phases[post] - phases[ant]) % 1.0
+            for ant, post in hexapod_topology().ipsilateral_pairs()}
+    return {"legs": legs, "contralateral_phase": contra, "ipsilateral_phase": ipsi, "legs_without_bursts": [],
+            "all_in_phase": False}
 
 
 def test_pattern_flags() -> None:

@@ -13,7 +13,7 @@ import numpy as np
 import pybullet as p
 
 from simulate.bodies.actuator import SeriesElasticDrives
-from simulate.bodies.description import RANDOM_POSTURE, BodyDescription, load_body_description
+from simulate.bodies.description import DEFAULT_PATH, RANDOM_POSTURE, BodyDescription, load_body_description
 from simulate.bodies.posture import angles_by_leg, base_posture, posture_angles
 from simulate.bodies.protocol import ClosesOnExit, joint_channel_names
 from simulate.bodies.urdf import BuiltBody, build_ground, build_multibody
@@ -38,6 +38,7 @@ class PyBulletHector(ClosesOnExit):
         seed: int | None = None,
     ) -> None:
         self.description: BodyDescription = load_body_description(description_path)
+        self.description_path = Path(description_path) if description_path is not None else DEFAULT_PATH
         self._base = base_posture(self.description, posture)
         self.posture = posture
         physics = self.description.physics
