@@ -50,8 +50,6 @@ __all__ = ["grid", "make_tasks", "parse_param", "run_sweep"]
 _HERE = Location("nwn sweep")
 RESULTS_CSV = "results.csv"
 RESULTS_MD = "results.md"
-#: Bodies that ignore their commands: their points can share an engine batch.
-OPEN_LOOP_BODIES = ("frozen",)
 #: What the table's columns are, for walks (False) and for frozen-body runs (True).
 _COLUMNS = {False: "Gait class, mean step period (s) and duty factor over the legs, net speed along the body "
                    "axis and whether the robot fell, over the analysis window.",
@@ -90,10 +88,17 @@ def _settings_resolver(base: ExperimentConfig, compiled) -> Callable[[Experiment
     return resolve
 
 
+def _open_loop(body: str) -> bool:
+    """Frozen bodies ignore their commands: their points can share an engine batch."""
+    from simulate.bodies.registry import FROZEN
+
+    return body.partition(":")[0] == FROZEN
+
+
 def _batch_key(p: PreparedPoint) -> tuple | None:
     """Points with equal keys can share an engine batch (None: never batched)."""
     s = p.settings
-    if s.body not in OPEN_LOOP_BODIES:
+    if not _open_loop(s.body):
         return None
     return (compile_key(p.config), s.duration, s.body, s.posture, p.config.physics_dt, tuple(p.config.record))
 
@@ -293,6 +298,6 @@ def _write_results(rows: list[dict[str, Any]], out: Path, base: ExperimentConfig
               f"Command: `{shlex.join(command_line())}`\n\n"
               f"Circuit {base.circuit}; overlays: {', '.join(str(o) for o in base.overlays) or 'none'}; "
               f"{settings.duration:g} s per run, body {settings.body}. "
-              f"{_COLUMNS[settings.body in OPEN_LOOP_BODIES]}\n\n")
+              f"{_COLUMNS[_open_loop(settings.body)]}\n\n")
     (out / RESULTS_MD).write_text(header + table, encoding="utf-8")
     return table

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import multiprocessing
 import os
+import re
 import sys
 from collections.abc import Iterator, Sequence
 
@@ -22,6 +23,7 @@ from .sweep_worker import Task, TaskResult, run_task
 __all__ = ["available_cores", "dask_workers", "run_tasks"]
 
 _HERE = Location("nwn sweep")
+_ADDRESS = re.compile(r"^(tcp|tls|ws|wss|ucx)://[^\s/:]+(:\d+)?/?$")
 #: Imported once by the fork server (not on Linux), so that pool workers start with the simulator loaded.
 _PRELOAD = ["nwn.sweep_worker", "analysis"]
 
@@ -59,13 +61,15 @@ def _pool(tasks: Sequence[Task], workers: int) -> Iterator[TaskResult]:
 
 
 def _client(scheduler: str):
+    if not _ADDRESS.match(scheduler):
+        raise CircuitError(f"--scheduler expects a Dask scheduler address like tcp://HOST:PORT, got '{scheduler}'",
+                           _HERE)
+    from .config import require
+
+    distributed = require("distributed", "dask", "--scheduler")
     try:
-        from distributed import Client
-    except ImportError:
-        raise CircuitError("--scheduler needs Dask: pip install 'nwn[dask]'", _HERE) from None
-    try:
-        return Client(scheduler, timeout="10s", set_as_default=False)
-    except OSError as exc:
+        return distributed.Client(scheduler, timeout="10s", set_as_default=False)
+    except (OSError, ValueError, TypeError) as exc:
         raise CircuitError(f"--scheduler {scheduler}: cannot connect ({exc})", _HERE) from None
 
 
