@@ -3,9 +3,9 @@
 Two measurements, each through the real command line (``python -m nwn sweep`` in a subprocess,
 so start-up, compilation, analysis and writing are included):
 
-- walks: ``WALKS`` PyBullet walks (a velocity axis) with ``--workers 1`` and ``--workers 2``;
-- frozen: a ``FROZEN_VALUES``-value velocity sweep of the deafferented experiment on the frozen
-  body, batched and with ``--no-batch`` (one worker each).
+- walks: four PyBullet walks (a velocity axis) with ``--workers 1`` and ``--workers 2``;
+- frozen: a 16-value velocity sweep of the circuit on the frozen body (joints held), batched
+  and with ``--no-batch`` (one worker each).
 
 Every sweep's run directories are compared byte for byte (``trace.npz``): the speed-up must not
 change a single bit. The machine's load average is reported with the numbers, because a shared
@@ -83,7 +83,7 @@ def run_sweep_benchmark(walk_duration: float = 30.0, frozen_duration: float = 30
                       ["--velocity", ",".join(map(str, WALK_VELOCITIES)), "--duration", f"{walk_duration:g}"],
                       ["--workers", "1"], ["--workers", "2"], len(WALK_VELOCITIES), repeats)
         frozen = _pair(folder, "frozen",
-                       ["--experiment", "knebel_meta", "--velocity", ",".join(map(str, FROZEN_VELOCITIES)),
+                       ["--body", "frozen", "--velocity", ",".join(map(str, FROZEN_VELOCITIES)),
                         "--duration", f"{frozen_duration:g}", "--workers", "1"],
                        ["--no-batch"], [], len(FROZEN_VELOCITIES), repeats)
     return {"cores": os.cpu_count(), "load_average_before": load0, "load_average_after": os.getloadavg(),
