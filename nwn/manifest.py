@@ -88,6 +88,7 @@ def build_manifest(config, settings, compiled, body, result, started: str) -> di
         "body": {
             "kind": settings.body,
             "posture": settings.posture,
+            "posture_angles": getattr(body, "posture_angles", None),
             "physics_dt": getattr(body, "physics_dt", None),
             "control_dt": body.control_dt,
             "description": str(description_path) if description_path else None,
