@@ -103,11 +103,15 @@ def analyze(
 ) -> dict[str, Any]:
     """Summarise the run in ``path``, write plots and summary.json there, return the summary.
 
+    ``t_start`` defaults to the window the run was made with (``manifest["analysis"]``, from
+    the experiment's ``run:`` block), else to :func:`analysis.window.default_t_start`.
     summary.json is written last, so its presence means the plots are complete.
     Plots show the whole run with a dashed line at the analysis-window start.
     Unless ``quiet``, the written files are listed on stderr.
     """
     run = load_run(path)
+    if t_start is None:
+        t_start = (run.manifest.get("analysis") or {}).get("t_start")
     summary = summarize(run, t_start=t_start)
     written: list[Path] = []
     mark = summary["window"]["t_start"]

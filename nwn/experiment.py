@@ -8,6 +8,7 @@ was produced. Settings are resolved as :mod:`nwn.config` describes.
 from __future__ import annotations
 
 import datetime as dt
+import warnings
 from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
@@ -17,7 +18,15 @@ from nwn_dsl import compile_circuit
 from nwn_dsl.errors import CircuitError, Location
 from nwn_dsl.loader import find_root
 
-from .config import VELOCITY_INPUT, ExperimentConfig, Setting, check_velocity, resolve_settings
+from .config import (
+    SOURCE_COMMAND_LINE,
+    VELOCITY_INPUT,
+    ExperimentConfig,
+    NwnWarning,
+    Setting,
+    check_velocity,
+    resolve_settings,
+)
 from .manifest import build_manifest
 
 __all__ = ["ExperimentConfig", "RunSettings", "VELOCITY_INPUT", "make_body", "resolve_run", "run_experiment"]
@@ -49,8 +58,13 @@ class RunSettings:
         t_start = self.all.get("analysis.t_start")
         self.t_start: float | None = None if t_start is None else float(t_start.value)
         if self.t_start is not None and not 0 <= self.t_start < self.duration:
-            raise CircuitError(f"analysis window start {self.t_start:g} s ({t_start.source}) is outside the "
-                               f"run (0 .. {self.duration:g} s)", _HERE)
+            where = f"analysis window start {self.t_start:g} s ({t_start.source}) is outside the run " \
+                    f"(0 .. {self.duration:g} s)"
+            if t_start.source == SOURCE_COMMAND_LINE:
+                raise CircuitError(where, _HERE)
+            warnings.warn(f"{where}: the run is analysed with the default window", NwnWarning, stacklevel=2)
+            self.t_start = None
+            self.all["analysis.t_start"] = Setting(None, f"default (the run is shorter than {t_start.source})")
 
     def to_json(self) -> dict[str, dict[str, Any]]:
         return {key: s.to_json() for key, s in self.all.items()}
