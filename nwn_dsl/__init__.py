@@ -12,7 +12,8 @@ from .api import circuit_graph, compile_circuit, load_circuit
 from .compiler import CompiledCircuit, compile_graph
 from .errors import CircuitError, Location, Problem
 from .graph import build_graph
-from .model import Circuit, validate
+from .model import Circuit
+from .validation import validate
 
 __all__ = [
     "Circuit",

@@ -8,11 +8,14 @@ from pathlib import Path
 import networkx as nx
 
 from .compiler import CompiledCircuit, compile_graph
+from .errors import CircuitError, Location, suggest
 from .graph import build_graph
 from .loader import load_raw_circuit
-from .model import Circuit, validate
+from .model import Circuit
 from .overlay import apply_overlay
+from .ranges import FINITE
 from .raw import Source, Value
+from .validation import validate
 
 
 def load_circuit(path: str | Path, overlays: Iterable[str | Path] = (),
@@ -25,15 +28,15 @@ def load_circuit(path: str | Path, overlays: Iterable[str | Path] = (),
     raw = load_raw_circuit(path)
     for overlay in overlays:
         apply_overlay(raw, overlay)
-    if params:
-        from .errors import CircuitError, Location, suggest
-
-        for name, value in params.items():
-            if name not in raw.scope.params:
-                raise CircuitError(f"--set {name}: no global param '{name}'{suggest(name, raw.scope.params)}",
-                                   Location("<command line>"))
-            old = raw.scope.params[name]
-            raw.scope.params[name] = Value(value, Source(old.source.doc, old.source.path))
+    for name, value in (params or {}).items():
+        if name not in raw.scope.params:
+            raise CircuitError(f"--set {name}: no global param '{name}'{suggest(name, raw.scope.params)}",
+                               Location("<command line>"))
+        problem = FINITE.problem(value)
+        if problem is not None:
+            raise CircuitError(f"--set {name}={value!r}: {problem}", Location("<command line>"))
+        old = raw.scope.params[name]
+        raw.scope.params[name] = Value(value, Source(old.source.doc, old.source.path))
     return validate(raw)
 
 

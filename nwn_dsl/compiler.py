@@ -18,14 +18,10 @@ import scipy.sparse as sp
 
 from . import bytecode as bc
 from . import expr as ex
-from .graph import PHASE_ORDER, Statement
-
-KIND_CODES = {"leaky": 0, "bandpass": 1, "population": 2, "input": 3, "constant": 4}
-PROGRAM_PHASES = ("pre", "before_clip", "after_clip", "outputs", "post", "after_injections")
-#: which graph statement phases end up in which program (in this order)
-_PHASE_PROGRAM = {"pre_units": "pre", "pre": "pre", "population": "pre", "weights": "pre",
-                  "before_clip": "before_clip", "after_clip": "after_clip", "outputs": "outputs", "post": "post",
-                  "after_injections": "after_injections"}
+from .errors import suggest
+from .graph import Action, Statement
+from .kinds import DYNAMIC_KINDS, KIND_CODES, PROGRAM_OF_PHASE, PROGRAM_PHASES, STATEMENT_PHASES
+from .raw import parse_synapse_key, synapse_key
 
 
 @dataclass
@@ -80,8 +76,6 @@ class CompiledCircuit:
         try:
             return self._index[name]
         except KeyError:
-            from .errors import suggest
-
             raise KeyError(f"no unit '{name}'{suggest(name, self._index)}") from None
 
     def indices(self, names: list[str]) -> np.ndarray:
@@ -213,16 +207,16 @@ def compile_graph(g: nx.MultiDiGraph) -> CompiledCircuit:
     output_index = {name: i for i, name in enumerate(outputs)}
     local = {name: (a.get("local") or name) for name, a in zip(names, nodes)}
     programs = {p: bc.Program() for p in PROGRAM_PHASES}
-    order = {phase: i for i, phase in enumerate(PHASE_ORDER)}
+    order = {phase: i for i, phase in enumerate(STATEMENT_PHASES)}
     statements.sort(key=lambda s: order[s.phase])  # stable: weights stay behind the graph's pre statements
     for group in _groups(statements):
-        program = programs[_PHASE_PROGRAM[group[0].phase]]
+        program = programs[PROGRAM_OF_PHASE[group[0].phase]]
         _compile_group(group, program, index, local, twins, dyn_id, output_index, g)
 
     inputs = [i for i, a in enumerate(nodes) if a["kind"] == "input"]
     return CompiledCircuit(
         name=g.graph["name"], names=names, kind=kind, init=init, iapp_init=iapp_init, cm=cm, vmax=vmax, unit_ref=refs,
-        dynamic_units=np.array([i for i, a in enumerate(nodes) if a["kind"] in ("leaky", "bandpass", "population")],
+        dynamic_units=np.array([i for i, a in enumerate(nodes) if a["kind"] in DYNAMIC_KINDS],
                                dtype=np.int64),
         bandpass_units=np.array(bp, dtype=np.int64),
         bandpass_rise=np.array([nodes[i]["rise"] for i in bp], dtype=np.float64),
@@ -235,7 +229,7 @@ def compile_graph(g: nx.MultiDiGraph) -> CompiledCircuit:
         dyn_post=np.array([index[post] for _, post, _, _ in dyn_edges], dtype=np.int64),
         dyn_pre=np.array([index[pre] for pre, _, _, _ in dyn_edges], dtype=np.int64),
         dyn_excitatory=np.array([d["sign"] == "excitatory" for *_, d in dyn_edges], dtype=np.bool_),
-        dyn_names=[f"{pre} {'->' if d['sign'] == 'excitatory' else '-|'} {post}" for pre, post, _, d in dyn_edges],
+        dyn_names=[synapse_key(pre, post, d["sign"]) for pre, post, _, d in dyn_edges],
         inj_source=np.array(inj_src, dtype=np.int64), inj_target=np.array(inj_tgt, dtype=np.int64),
         inj_gain=np.array(inj_gain, dtype=np.float64), inj_names=inj_names,
         reset_units=np.array(resets, dtype=np.int64),
@@ -317,8 +311,6 @@ def _scaled_edges(g: nx.MultiDiGraph, index: dict[str, int]) -> set:
 
 def _scale_targets(g: nx.MultiDiGraph, target: str) -> list[tuple[str, str, str]]:
     instance, key = target.split("|", 1)
-    from .raw import parse_synapse_key
-
     pre, post, _ = parse_synapse_key(key, None)
     prefix = f"{instance}." if instance else ""
     pre, post = prefix + pre, prefix + post
@@ -331,8 +323,6 @@ def _scale_targets(g: nx.MultiDiGraph, target: str) -> list[tuple[str, str, str]
 
 def _weight_statements(dyn_edges) -> list[Statement]:
     """One statement per modulated or scaled synapse, grouped over instances."""
-    from .graph import Action
-
     result = []
     for pre, post, key, d in dyn_edges:
         value = d["weight_expr"] if d["modulated"] else ex.Num(d["weight"])

@@ -57,6 +57,11 @@ class CircuitError(Exception):
         super().__init__("\n".join(str(p) for p in self.problems))
 
 
+def shorten(text: str, limit: int = 40) -> str:
+    """``text`` as it is, or its two ends when it is longer than ``limit`` (a 400-digit number)."""
+    return text if len(text) <= limit else f"{text[:limit // 2]}...{text[-8:]} ({len(text)} characters)"
+
+
 def suggest(name: str, candidates: Iterable[str]) -> str:
     """A ``" (did you mean 'x'?)"`` suffix for a misspelt name, or an empty string."""
     matches = difflib.get_close_matches(str(name), [str(c) for c in candidates], n=1, cutoff=0.6)

@@ -13,10 +13,13 @@ from __future__ import annotations
 
 import math
 import re
+import sys
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 
 import numpy as np
+
+from .errors import shorten
 
 
 class ExpressionError(ValueError):
@@ -218,7 +221,11 @@ class _Parser:
     def parse_atom(self) -> Node:
         tok = self.take()
         if tok.kind == "num":
-            return Num(float(tok.text), tok.pos)
+            value = float(tok.text)
+            if math.isinf(value):
+                raise ExpressionError(f"the number {shorten(tok.text)} is beyond the double range "
+                                      f"(finite numbers up to {sys.float_info.max:.4g})", tok.pos)
+            return Num(value, tok.pos)
         if tok.kind == "name":
             if self.peek().text == "(":
                 return self.parse_call(tok)
@@ -267,9 +274,13 @@ def parse(text: str | float | int) -> Node:
         raise ExpressionError("booleans are not expressions; write 1 or 0", 0)
     if isinstance(text, (int, float)):
         try:
-            return Num(float(text))
+            value = float(text)
         except OverflowError:
-            raise ExpressionError(f"the number {text} is too large", 0) from None
+            raise ExpressionError(f"the number {shorten(repr(text))} is beyond the double range "
+                                  f"(finite numbers up to {sys.float_info.max:.4g})", 0) from None
+        if not math.isfinite(value):
+            raise ExpressionError(f"{text!r} is not allowed: give a finite number", 0)
+        return Num(value)
     if not isinstance(text, str):
         raise ExpressionError(f"expected an expression, got {type(text).__name__}", 0)
     node = _CACHE.get(text)
@@ -309,6 +320,22 @@ def _depth(node: Node) -> int:
 def names(node: Node) -> list[Name]:
     """All name references in the expression (including ``iapp`` arguments), in order."""
     return [name for name, _ in names_in_context(node)]
+
+
+def non_finite(node: Node) -> Num | None:
+    """The first constant of the tree that is ``inf`` or ``nan`` (folding can make one), or ``None``."""
+    stack = [node]
+    while stack:
+        n = stack.pop()
+        if isinstance(n, Num) and not math.isfinite(n.value):
+            return n
+        if isinstance(n, Unary):
+            stack.append(n.operand)
+        elif isinstance(n, Binary):
+            stack += [n.right, n.left]
+        elif isinstance(n, Call):
+            stack += reversed(n.args)
+    return None
 
 
 def names_in_context(node: Node, in_iapp: bool = False):

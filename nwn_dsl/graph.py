@@ -16,13 +16,16 @@ Graph-level data (``G.graph``):
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 import networkx as nx
 
 from . import expr as ex
+from . import ranges as rg
 from .checks import Scope
 from .errors import CircuitError, Location
+from .kinds import STATEMENT_PHASES
 from .model import GLOBAL, Circuit, Expression, Instance, Module, Unit
 
 
@@ -48,8 +51,6 @@ class Statement:
     seq: tuple = ()  # (module position, declaration position): the execution order within a phase
 
 
-PHASE_ORDER = ("pre_units", "pre", "population", "weights", "before_clip", "after_clip", "outputs", "post",
-               "after_injections")
 
 
 def flat_name(instance: str, unit: str) -> str:
@@ -78,12 +79,20 @@ class _Resolver:
             if loc is not None and loc.line:
                 loc = Location(loc.file, loc.line, loc.column + exc.offset)
             raise CircuitError(f"{what} (instance {self.instance or 'global'}): {exc}", loc) from None
+        bad = ex.non_finite(node)
+        if bad is not None:
+            raise CircuitError(f"{what} (instance {self.instance or 'global'}): a constant part evaluates to "
+                               f"{bad.value} with these parameter values; allowed: finite numbers", loc)
         return ex.substitute(node, self._rename)
 
-    def constant(self, e: Expression, what: str) -> float:
+    def constant(self, e: Expression, what: str, allowed: rg.Range = rg.FINITE) -> float:
+        """The folded value of a constant field, inside its allowed range."""
         node = self.resolve(e, what)
         if not isinstance(node, ex.Num):
             raise CircuitError(f"{what} must be a constant (numbers and params), got '{e.text}'", e.loc)
+        problem = allowed.problem(node.value)
+        if problem is not None:
+            raise CircuitError(f"{what} (instance {self.instance or 'global'}) is {node.value!r}: {problem}", e.loc)
         return node.value
 
     def _param_value(self, name: ex.Name) -> float | None:
@@ -117,7 +126,7 @@ class _Resolver:
 
 def _unit_attributes(unit: Unit, r: _Resolver, module: Module, circuit: Circuit) -> dict:
     what = f"unit '{unit.name}'"
-    cm = r.constant(unit.cm, f"{what} cm") if unit.cm is not None else float(circuit.dynamics.cm)
+    cm = r.constant(unit.cm, f"{what} cm", rg.CM) if unit.cm is not None else float(circuit.dynamics.cm)
     attrs = dict(
         kind=unit.kind,
         module=module.name,
@@ -137,10 +146,8 @@ def _unit_attributes(unit: Unit, r: _Resolver, module: Module, circuit: Circuit)
         pop_index=unit.pop_index,
     )
     if unit.kind == "bandpass" and unit.rise is not None:
-        attrs["rise"] = r.constant(unit.rise, f"{what} bandpass rise")
-        attrs["fall"] = r.constant(unit.fall, f"{what} bandpass fall")
-    if cm == 0:
-        raise CircuitError(f"{what}: cm must not be 0", unit.loc)
+        attrs["rise"] = r.constant(unit.rise, f"{what} bandpass rise", rg.BANDPASS_RATE)
+        attrs["fall"] = r.constant(unit.fall, f"{what} bandpass fall", rg.BANDPASS_RATE)
     return attrs
 
 
@@ -182,7 +189,7 @@ def build_graph(circuit: Circuit) -> nx.MultiDiGraph:
             s.seq = (module_position[module.name],) + s.seq
     _copy_twin_inputs(g)
     _add_injections(g, circuit, scopes, resolvers)
-    order = {phase: i for i, phase in enumerate(PHASE_ORDER)}
+    order = {phase: i for i, phase in enumerate(STATEMENT_PHASES)}
     statements.sort(key=lambda s: (order[s.phase], s.seq))  # stable: instances stay in order
     g.graph.update(
         name=circuit.name,
@@ -212,6 +219,9 @@ def _add_synapses(g: nx.MultiDiGraph, module: Module, r: _Resolver) -> None:
             if node.value < 0:
                 raise CircuitError(f"synapse '{syn.key}' (instance {r.instance}): weight {node.value} is negative; "
                                    "weights are ≥ 0 and the arrow gives the sign", syn.loc)
+            if not math.isfinite(node.value):
+                raise CircuitError(f"synapse '{syn.key}' (instance {r.instance}): weight is {node.value}; "
+                                   f"allowed: {rg.NONNEGATIVE.describe()}", syn.loc)
             attrs.update(weight=node.value, modulated=False)
         else:
             attrs.update(weight=None, weight_expr=node, weight_text=syn.weight.text, modulated=True)

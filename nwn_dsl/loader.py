@@ -10,7 +10,17 @@ from pathlib import Path
 from typing import Any
 
 from .errors import CircuitError, Location, ProblemList, display_path, suggest
-from .raw import Item, RawCircuit, RawModule, RawSynapse, Source, Value, expand_templates, parse_synapse_key
+from .raw import (
+    Item,
+    RawCircuit,
+    RawModule,
+    RawSynapse,
+    Source,
+    Value,
+    expand_templates,
+    parse_synapse_key,
+    synapse_key,
+)
 from .yamlio import LocatedDocument, load_yaml
 
 FORMAT_VERSION = 1
@@ -116,7 +126,7 @@ def add_synapses(target: dict[str, RawSynapse], entries: Any, source: Source, pr
             if syn.key in target:
                 problems.add(loc, f"synapse '{syn.key}' is declared twice (first at {target[syn.key].locate()})")
                 continue
-            opposite = f"{pre} {'-|' if sign == 'excitatory' else '->'} {post}"
+            opposite = synapse_key(pre, post, "inhibitory" if sign == "excitatory" else "excitatory")
             if opposite in target:
                 problems.add(loc, f"synapse '{syn.key}' contradicts '{opposite}' (at {target[opposite].locate()}): "
                                   "a pair of units has one synapse")

@@ -12,7 +12,7 @@ from typing import Any
 
 from .errors import CircuitError, ProblemList, display_path, suggest
 from .loader import add_items, add_synapses, add_values, read_document
-from .raw import Item, RawCircuit, RawModule, RawSynapse, Source, Value, parse_synapse_key
+from .raw import Item, RawCircuit, RawModule, RawSynapse, Source, Value, parse_synapse_key, synapse_key
 
 _PATCH_KEYS = {"add", "remove", "override"}
 
@@ -129,7 +129,7 @@ def _patch_synapses(synapses: dict[str, RawSynapse], section: Any, src: Source, 
         except CircuitError as exc:
             problems.problems.extend(exc.problems)
             return None
-        return f"{pre} {'->' if sign == 'excitatory' else '-|'} {post}"
+        return synapse_key(pre, post, sign)
 
     remove = section.get("remove") or []
     if not isinstance(remove, list):

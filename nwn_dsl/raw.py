@@ -9,12 +9,14 @@ of its fields was written, so that validation errors can point at the right line
 from __future__ import annotations
 
 import itertools
+import math
 import re
 from dataclasses import dataclass, field
 from typing import Any
 
-from .errors import CircuitError, Location
+from .errors import CircuitError, Location, shorten
 from .expr import ExpressionError, constant_value
+from .ranges import TEMPLATE_INDEX
 from .yamlio import LocatedDocument
 
 
@@ -71,7 +73,7 @@ class RawSynapse:
 
     @property
     def key(self) -> str:
-        return f"{self.pre} {'->' if self.sign == 'excitatory' else '-|'} {self.post}"
+        return synapse_key(self.pre, self.post, self.sign)
 
     def locate(self) -> Location:
         return self.source.locate()
@@ -116,6 +118,11 @@ class RawCircuit:
 _SYNAPSE_KEY = re.compile(r"^\s*(?P<pre>\S+)\s*(?P<arrow>->|-\|)\s*(?P<post>\S+)\s*$")
 
 
+def synapse_key(pre: str, post: str, sign: str) -> str:
+    """The written form of a synapse, ``'pre -> post'`` (excitatory) or ``'pre -| post'``."""
+    return f"{pre} {'->' if sign == 'excitatory' else '-|'} {post}"
+
+
 def parse_synapse_key(key: Any, location: Location) -> tuple[str, str, str]:
     """Split ``'a -> b'`` / ``'a -| b'`` into (pre, post, sign)."""
     if not isinstance(key, str):
@@ -146,6 +153,11 @@ def _parse_range(spec: Any, location: Location) -> list[int]:
         lo, hi = (int(x) for x in spec.split(".."))
     else:
         raise CircuitError(f"a 'for' range is 'LO..HI' or [LO, HI] with integers, got {spec!r}", location)
+    for bound in (lo, hi):
+        problem = TEMPLATE_INDEX.problem(bound)
+        if problem is not None:
+            raise CircuitError(f"'for' range {shorten(repr(spec), 60)}: {shorten(str(bound))} is {problem}",
+                               location)
     if hi < lo:
         raise CircuitError(f"empty 'for' range {spec!r}", location)
     if hi - lo + 1 > MAX_TEMPLATE_ENTRIES:
@@ -159,7 +171,7 @@ def _fill(text: str, env: dict[str, int], location: Location, is_expression: boo
             value = constant_value(m.group(1), {k: float(v) for k, v in env.items()})
         except ExpressionError as exc:
             raise CircuitError(f"template placeholder '{{{m.group(1)}}}': {exc}", location) from None
-        if value != int(value):
+        if not math.isfinite(value) or value != int(value):
             raise CircuitError(f"template placeholder '{{{m.group(1)}}}' is not an integer ({value})", location)
         return str(int(value))
 
@@ -191,7 +203,7 @@ def _integer(text: str, location: Location, key: str) -> int:
         value = constant_value(text, {})
     except ExpressionError as exc:
         raise CircuitError(f"'{key}' in a template must be an integer expression: {exc}", location) from None
-    if value != int(value):
+    if not math.isfinite(value) or value != int(value):
         raise CircuitError(f"'{key}' in a template must be an integer, got {value}", location)
     return int(value)
 

@@ -2,19 +2,41 @@
 
 Each model validates one item (a unit, a condition, ...) after includes, templates and
 overlays have been resolved. Unknown keys are errors; numbers and expressions are kept
-as written (expressions are parsed and checked later, with their location).
+as written (expressions are parsed and checked later, with their location). Every number
+carries its allowed :class:`~nwn_dsl.ranges.Range` (``tests/test_language_ranges.py`` walks
+the fields and fails on a numeric field without one).
 """
 
 from __future__ import annotations
 
-from typing import Literal
+from typing import Annotated
 
-from pydantic import BaseModel, ConfigDict, Field, StrictFloat, StrictInt, StrictStr, field_validator
+from pydantic import BaseModel, ConfigDict, Field, StrictFloat, StrictInt, StrictStr, field_validator, model_validator
 
-Expr = StrictInt | StrictFloat | StrictStr
+from . import ranges as rg
+from .kinds import CONDITION_PHASES, UNIT_KINDS, ConditionPhase, Sign, UnitKind
 
-UNIT_KINDS = ("leaky", "bandpass", "input", "population", "constant")
-PHASES = ("pre", "before_clip", "after_clip", "post", "after_injections")
+__all__ = [
+    "CONDITION_PHASES",
+    "UNIT_KINDS",
+    "Bandpass",
+    "ConditionSpec",
+    "CouplingSpec",
+    "DynamicsSpec",
+    "InjectionSpec",
+    "InstancesSpec",
+    "OutputSpec",
+    "RelationSpec",
+    "UnitSpec",
+    "check_name",
+]
+
+Number = StrictInt | StrictFloat
+#: a number or an expression; a number must be finite
+Expr = Annotated[StrictInt | StrictFloat | StrictStr, rg.FINITE]
+#: a constant of band-pass dynamics (a number or a parameter expression)
+Rate = Annotated[StrictInt | StrictFloat | StrictStr, rg.BANDPASS_RATE]
+Positive = Annotated[StrictInt | StrictFloat | StrictStr, rg.CM]
 
 
 class _Strict(BaseModel):
@@ -22,25 +44,25 @@ class _Strict(BaseModel):
 
 
 class Bandpass(_Strict):
-    rise: Expr
-    fall: Expr
+    rise: Rate
+    fall: Rate
 
 
 class UnitSpec(_Strict):
     name: StrictStr
-    kind: Literal["leaky", "bandpass", "input", "population", "constant"] = "leaky"
-    sign: Literal["excitatory", "inhibitory"] | None = None
+    kind: UnitKind = "leaky"
+    sign: Sign | None = None
     init: Expr = 0
-    cm: Expr | None = None
+    cm: Positive | None = None
     max: Expr | None = None
     iapp: Expr | None = None
     clamp: Expr | None = None
     bandpass: Bandpass | None = None
-    size: StrictInt | None = Field(default=None, ge=1, le=100_000)
+    size: Annotated[StrictInt, rg.POPULATION_SIZE] | None = None
     driver: Expr | None = None
     sensor: StrictStr | None = None
     twin_of: StrictStr | None = None
-    ref: StrictInt | None = None
+    ref: Annotated[StrictInt, rg.REF] | None = None
     group: StrictStr | None = None
     label: StrictStr | None = None
     colour: StrictStr | None = None
@@ -49,12 +71,19 @@ class UnitSpec(_Strict):
     @field_validator("name")
     @classmethod
     def _plain_name(cls, v: str) -> str:
-        return _check_name(v)
+        return check_name(v)
+
+    @model_validator(mode="after")
+    def _refs_of_a_population(self) -> UnitSpec:
+        if self.ref is not None and self.size is not None and self.ref + self.size - 1 > rg.REF.hi:
+            raise ValueError(f"a population of size {self.size} numbers its elements from ref {self.ref} to "
+                             f"{self.ref + self.size - 1}; allowed: {rg.REF.describe()}")
+        return self
 
 
 class ConditionSpec(_Strict):
     name: StrictStr
-    phase: Literal["pre", "before_clip", "after_clip", "post", "after_injections"]
+    phase: ConditionPhase
     when: Expr = 1
     set: dict[StrictStr, Expr] | None = None
     iapp: dict[StrictStr, Expr] | None = None
@@ -104,38 +133,40 @@ class InstancesSpec(_Strict):
     params: dict[StrictStr, Expr | list[Expr]] = {}
 
 
+Bound = Annotated[Number, rg.FINITE]
+
+
+def _ordered(pair: tuple[float, float] | None, what: str) -> tuple[float, float] | None:
+    if pair is not None and not pair[0] < pair[1]:
+        raise ValueError(f"{what} [{pair[0]}, {pair[1]}] needs its lower bound below its upper bound")
+    return pair
+
+
 class DynamicsSpec(_Strict):
-    dt: StrictFloat | StrictInt = Field(default=0.001, gt=0)
-    steps_per_tick: StrictInt = Field(default=1, ge=1)
-    cm: StrictFloat | StrictInt = Field(default=1.0, gt=0)
-    range: tuple[StrictFloat | StrictInt, StrictFloat | StrictInt] | None = None
-    output_range: tuple[StrictFloat | StrictInt, StrictFloat | StrictInt] | None = None
-    input_cap: StrictFloat | StrictInt | None = Field(default=None, gt=0)
+    dt: Annotated[Number, rg.DT] = 0.001
+    steps_per_tick: Annotated[StrictInt, rg.STEPS_PER_TICK] = 1
+    cm: Annotated[Number, rg.CM] = 1.0
+    range: tuple[Bound, Bound] | None = None
+    output_range: tuple[Bound, Bound] | None = None
+    input_cap: Annotated[Number, rg.INPUT_CAP] | None = None
 
-
-class SynapseSpec(_Strict):
-    pre: StrictStr
-    post: StrictStr
-    sign: Literal["excitatory", "inhibitory"]
-    weight: Expr
-
-    @property
-    def key(self) -> str:
-        return synapse_key(self.pre, self.post, self.sign)
-
-
-def synapse_key(pre: str, post: str, sign: str) -> str:
-    return f"{pre} {'->' if sign == 'excitatory' else '-|'} {post}"
+    @field_validator("range", "output_range")
+    @classmethod
+    def _lower_below_upper(cls, v, info):
+        return _ordered(v, info.field_name)
 
 
 _NAME_CHARS = set("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_.")
+_RESERVED = ("and", "or", "not", "step", "t", "min", "max", "abs", "clip", "sin", "cos", "where", "iapp")
 
 
-def _check_name(v: str) -> str:
+def check_name(v: str) -> str:
+    """Return ``v`` if it is a valid unit, parameter or instance name; else raise ValueError."""
     if not v or not set(v) <= _NAME_CHARS or v[0] in "0123456789." or v.endswith(".") or ".." in v:
+        shown = v if len(v) <= 60 else v[:40] + f"... ({len(v)} characters)"
         raise ValueError(
-            f"'{v}' is not a valid name: use letters, digits, '_' and '.', starting with a letter"
+            f"{shown!r} is not a valid name: use letters, digits, '_' and '.', starting with a letter"
         )
-    if v in ("and", "or", "not", "step", "t") or v in ("min", "max", "abs", "clip", "sin", "cos", "where", "iapp"):
+    if v in _RESERVED:
         raise ValueError(f"'{v}' is a reserved word and cannot name a unit")
     return v

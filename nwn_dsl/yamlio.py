@@ -4,10 +4,15 @@ PyYAML's safe loader never constructs Python objects, but it silently keeps the 
 duplicate keys and accepts ``!!`` tags it knows. We compose the node tree ourselves,
 reject duplicates and every explicit tag, and return plain data plus an index from the
 path of each value (a tuple of keys and list positions) to its location.
+
+Parsed documents are cached by file name and content, so that a sweep or a fuzzing round
+that compiles many variants of one tree parses each unchanged file once. A document is
+therefore read-only: the loader and the overlays copy every mapping they change.
 """
 
 from __future__ import annotations
 
+from collections import OrderedDict
 from pathlib import Path
 from typing import Any
 
@@ -97,12 +102,34 @@ def load_yaml(path: str | Path) -> LocatedDocument:
     path = Path(path)
     file = display_path(path)
     try:
-        text = path.read_text(encoding="utf-8")
+        data = path.read_bytes()
     except FileNotFoundError:
         raise CircuitError(f"file not found: {file}", Location(file)) from None
-    except (OSError, UnicodeDecodeError, ValueError) as exc:
+    except (OSError, ValueError) as exc:
         raise CircuitError(f"cannot read file: {exc}", Location(file)) from None
-    return parse_yaml(text, file)
+    key = (file, data)
+    cached = _DOCUMENTS.get(key)
+    if cached is not None:
+        _DOCUMENTS.move_to_end(key)
+        return cached
+    try:
+        text = data.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        before = data[:exc.start]
+        line, column = before.count(b"\n") + 1, exc.start - (before.rfind(b"\n") + 1) + 1
+        raise CircuitError(f"the file is not UTF-8 text: byte 0x{data[exc.start]:02x} cannot be decoded "
+                           f"({exc.reason}); circuit files are UTF-8", Location(file, line, column)) from None
+    doc = parse_yaml(text, file)
+    if len(data) <= _CACHE_MAX_BYTES:
+        _DOCUMENTS[key] = doc
+        if len(_DOCUMENTS) > _CACHE_ENTRIES:
+            _DOCUMENTS.popitem(last=False)
+    return doc
+
+
+_DOCUMENTS: OrderedDict[tuple[str, bytes], LocatedDocument] = OrderedDict()
+_CACHE_ENTRIES = 128
+_CACHE_MAX_BYTES = 256 * 1024
 
 
 _SCAN_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)  # only scans tokens; fast when libyaml is present
@@ -134,7 +161,7 @@ def parse_yaml(text: str, file: str = "<string>") -> LocatedDocument:
     """Parse YAML text (one document) into a :class:`LocatedDocument`."""
     try:
         _reject_tags_and_aliases(text, file)
-        loader = yaml.SafeLoader(text)
+        loader = _SCAN_LOADER(text)
         try:
             node = loader.get_single_node()
             if node is None:

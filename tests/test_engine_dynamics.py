@@ -305,10 +305,13 @@ def test_step_and_t_builtins_count_from_one(tmp_path, steps_per_tick):
 
 
 def test_input_and_constant_units_keep_infinite_values(tmp_path):
+    # A document cannot write an infinity (validation refuses it); the values overflow at run time.
     c = compile_module(tmp_path, """
         units:
-          - {name: k, kind: constant, init: .inf}
-          - {name: i, kind: input, init: -.inf}
+          - {name: k, kind: constant, init: 1e308}
+          - {name: i, kind: input, init: -1e308}
+        conditions:
+          - {name: overflow, phase: pre, set: {k: k * 10, i: i * 10}}
         """)
     traj = simulate(c, 2)
     assert traj["A.k"].tolist() == [np.inf, np.inf]
@@ -328,11 +331,13 @@ def test_an_input_set_to_negative_zero_keeps_its_sign(tmp_path):
 def test_an_infinite_unit_does_not_reach_units_it_has_no_synapse_to(tmp_path):
     c = compile_module(tmp_path, """
         units:
-          - {name: big, kind: input, init: .inf}
+          - {name: big, kind: input, init: 1e308}
           - {name: a, kind: constant, init: 1}
           - {name: y}
         synapses:
           a -> y: 1
+        conditions:
+          - {name: overflow, phase: pre, set: {big: big * 10}}
         """)
     assert simulate(c, 2)["A.y"].tolist() == [1.0, 1.0]
 

@@ -163,15 +163,15 @@ def test_division_by_zero_at_run_time_follows_ieee(tmp_path):
 
 def test_sine_and_cosine_of_infinity_are_nan_when_folded_and_at_run_time(tmp_path):
     for func in ("sin", "cos"):
-        assert np.isnan(ex.constant_value(f"{func}(1e999)", {}))
-        assert np.isnan(ex.constant_value(f"{func}(-1e999)", {}))
+        assert np.isnan(ex.constant_value(f"{func}(big * 10)", {"big": 1e308}))
+        assert np.isnan(ex.constant_value(f"{func}(-big * 10)", {"big": 1e308}))
     c = compile_module(tmp_path, """
         units:
-          - {name: inf, kind: input, init: 1e999}
+          - {name: big, kind: input, init: 1e308}
           - {name: s, kind: input}
           - {name: k, kind: input}
         conditions:
-          - {name: trig, phase: after_clip, set: {s: sin(inf), k: cos(inf)}}
+          - {name: trig, phase: after_clip, set: {s: sin(big * 10), k: cos(big * 10)}}
         """)
     traj = simulate(c, 1)
     assert np.isnan(traj["A.s"][0]) and np.isnan(traj["A.k"][0])
@@ -240,8 +240,10 @@ def test_non_expression_values_are_rejected(value, message):
 
 
 def test_a_number_too_large_for_a_float_is_rejected():
-    with pytest.raises(ex.ExpressionError, match="too large"):
+    with pytest.raises(ex.ExpressionError, match="beyond the double range"):
         ex.parse(10 ** 400)
+    with pytest.raises(ex.ExpressionError, match="the number 1e999 is beyond the double range"):
+        ex.parse("x + 1e999")
 
 
 def test_iapp_of_a_parameter_is_rejected(tmp_path):

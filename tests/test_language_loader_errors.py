@@ -225,10 +225,10 @@ def test_document_header_errors(tmp_path, header, message, line, col):
     assert_problem(err, message, "part.yaml", line, col)
 
 
-def test_unreadable_file_names_the_file(tmp_path):
+def test_a_file_that_is_not_utf8_names_the_line_and_column_of_the_bad_byte(tmp_path):
     (tmp_path / "part.yaml").write_bytes(b"nwn: 1\nmodule: m\ndescription: \xff\xfe\n")
     err = errors_of(make_circuit(tmp_path, "include: [part.yaml]\nunits: [{name: a}]\n"))
-    assert_problem(err, r"cannot read file", "part.yaml")
+    assert_problem(err, r"not UTF-8 text: byte 0xff cannot be decoded", "part.yaml", 3, 14)
 
 
 @pytest.mark.parametrize("body, message, line, col", [
@@ -239,7 +239,8 @@ def test_unreadable_file_names_the_file(tmp_path):
     ("units: [{name: 'a b'}]\n", r"unit 'a b': field 'name': 'a b' is not a valid name", 3, 17),
     ("units: [{name: step}]\n", r"'step' is a reserved word", 3, 16),
     ("units: [{name: a, kind: leaky2}]\n", r"unit 'a': field 'kind': Input should be", 3, 25),
-    ("units: [{name: a, kind: population, size: 0, driver: 1}]\n", r"field 'size': Input should be greater", 3, 43),
+    ("units: [{name: a, kind: population, size: 0, driver: 1}]\n",
+     r"field 'size': out of range; allowed: integers in \[1, 100000\] \(got 0\)", 3, 43),
     ("units: [{name: a, kind: bandpass}]\n", r"a bandpass unit declares bandpass: \{rise", 3, 25),
     ("units: [{name: a, kind: input, iapp: 3}]\n", r"an input unit has no dynamics, so no 'iapp'", 3, 38),
     ("units: [{name: a, sensor: s}]\n", r"only input units bind a sensor", 3, 27),
@@ -257,7 +258,8 @@ def test_unreadable_file_names_the_file(tmp_path):
     ("units: [{name: a, iapp: p}]\naliases: {p: q, q: p}\n", r"alias 'p' refers to itself \(p -> q -> p\)", 4, 14),
     ("units: [{for: {i: 0..x}, name: 'u{i}'}]\n", r"a 'for' range is 'LO\.\.HI'", 3, 10),
     ("units: [{for: {i: 0..2}, name: 'u{j}'}]\n", r"template placeholder '\{j\}': unknown name 'j'", 3, 10),
-    ("units: [{name: a, init: 1" + "0" * 400 + "}]\n", r"init: the number 1000.* is too large", 3, 25),
+    ("units: [{name: a, init: 1" + "0" * 400 + "}]\n",
+     r"field 'init': beyond the double range; allowed: finite numbers \(got 1000", 3, 25),
 ])
 def test_structural_errors_are_located(tmp_path, body, message, line, col):
     err = errors_of(make_circuit(tmp_path, body))
@@ -351,7 +353,7 @@ def test_recordings_module_must_be_a_name(tmp_path):
     ("units:\n  - {for: {i: 0..1000000000}, name: 'u{i}'}\n", r"'for' range '0\.\.1000000000' has 1000000001 values"),
     ("units:\n  - {for: {i: 0..999, j: 0..999}, name: 'u{i}.{j}'}\n", r"'for' expands to more than 100000 entries"),
     ("units:\n  - {name: code, kind: population, size: 1000000000, driver: 1}\n",
-     r"field 'size': Input should be less than or equal to 100000"),
+     r"field 'size': out of range; allowed: integers in \[1, 100000\]"),
 ])
 def test_huge_expansions_are_rejected_quickly(tmp_path, body, message):
     import time

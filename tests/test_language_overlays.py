@@ -214,3 +214,14 @@ def test_an_instance_overlay_on_a_base_with_malformed_instance_params_is_a_locat
     err = errors_of(base, [o])
     assert_problem(err, r"cannot set instance param 'k': the base's instance 'params' at .*c\.yaml:8:\d+ "
                    r"is not a mapping", "o.yaml", 3)
+
+
+def test_overlays_leave_the_cached_documents_of_the_base_unchanged():
+    # Parsed files are cached by content (nwn_dsl.yamlio); an overlay must patch copies only.
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parents[1] / "circuits" / "neurowalknet"
+    before = compile_circuit(root / "hexapod.yaml").content_hash()
+    for overlay in ("experiments/borgmann.yaml", "experiments/backward.yaml", "hypotheses/knebel_symmetry_break.yaml"):
+        assert compile_circuit(root / "hexapod.yaml", [root / overlay]).content_hash() != before
+    assert compile_circuit(root / "hexapod.yaml").content_hash() == before

@@ -1,0 +1,81 @@
+"""Turning raw items into schema records and parsed expressions, with located problems.
+
+Pydantic reports a bad field by a path that mixes the keys of the data with the names of
+the union members it tried (``('init', 'function-after[...]', 'int')``). The path is walked
+against the item's own data, so the problem points at the value as written, whatever keys a
+document uses.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+from pydantic import BaseModel, ValidationError
+
+from . import expr as ex
+from .errors import Location, ProblemList, shorten, suggest
+from .model import Expression
+from .raw import Item
+
+__all__ = ["parse_expression", "validate_spec"]
+
+
+def _data_path(data: Any, loc: tuple) -> tuple[tuple, list[str]]:
+    """The part of a pydantic error path that exists in ``data``, and the field names after it."""
+    path: list = []
+    node = data
+    rest: list[str] = []
+    for p in loc:
+        if isinstance(node, dict) and p in node:
+            path.append(p)
+            node = node[p]
+        elif isinstance(node, (list, tuple)) and isinstance(p, int) and 0 <= p < len(node):
+            path.append(p)
+            node = node[p]
+        elif isinstance(p, str) and p.isidentifier() and p not in _TYPE_TAGS:
+            rest.append(p)
+    return tuple(path), rest
+
+
+_TYPE_TAGS = {"str", "int", "float", "bool", "none", "list", "dict", "tuple"}
+
+
+def _shown(value: Any) -> str:
+    if isinstance(value, (dict, list)) or value is None:
+        return ""
+    return f" (got {shorten(repr(value), 60)})"
+
+
+def validate_spec(model: type[BaseModel], item: Item, kind: str, problems: ProblemList):
+    """``model`` validated from ``item.data``, or ``None`` after adding every problem, located."""
+    try:
+        return model.model_validate(item.data)
+    except ValidationError as err:
+        name = item.data.get("name") if isinstance(item.data, dict) else None
+        what = f"{kind} '{shorten(name, 60)}'" if isinstance(name, str) and name else kind
+        for e in err.errors():
+            path, rest = _data_path(item.data, e["loc"])
+            field_name = ".".join(str(p) for p in path + tuple(rest))
+            if e["type"] == "extra_forbidden" and path:
+                allowed = list(model.model_fields) + [f.alias for f in model.model_fields.values() if f.alias]
+                problems.add(item.locate(*path, "<key>"),
+                             f"{what}: unknown key '{shorten(str(path[-1]), 60)}'{suggest(str(path[-1]), allowed)}")
+            elif e["type"] == "missing":
+                problems.add(item.locate(*path), f"{what}: missing required field '{field_name}'")
+            else:
+                msg = e["msg"].removeprefix("Value error, ")
+                where = f"field '{field_name}': " if field_name else ""
+                problems.add(item.locate(*path), f"{what}: {where}{msg}{_shown(e.get('input'))}")
+        return None
+
+
+def parse_expression(value: Any, loc: Location, what: str, problems: ProblemList) -> Expression | None:
+    """``value`` parsed as an :class:`Expression`, or ``None`` after adding the located problem."""
+    try:
+        node = ex.parse(value)
+    except ex.ExpressionError as exc:
+        col = loc.column + exc.offset if isinstance(value, str) and loc.line else loc.column
+        shown = shorten(value if isinstance(value, str) else repr(value), 80)
+        problems.add(Location(loc.file, loc.line, col), f"{what}: {exc} in '{shown}'")
+        return None
+    return Expression(node, str(value), loc)
