@@ -20,7 +20,7 @@ import pytest
 from nwn_testing import assert_problem, errors_of, make_circuit
 from pydantic import BaseModel, TypeAdapter, ValidationError
 
-from nwn_dsl import CircuitError, compile_circuit, load_circuit, schema
+from nwn_dsl import CircuitError, load_circuit, schema
 from nwn_dsl.ranges import Range
 
 REPO = Path(__file__).resolve().parents[1]
