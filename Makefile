@@ -6,7 +6,7 @@ PIP := $(VENV)/bin/pip
 STAMP := $(VENV)/.installed
 TEST_STAMP := $(VENV)/.installed-test
 
-.PHONY: demo test fuzz venv lint bench clean
+.PHONY: demo test fuzz fuzz-long venv lint bench clean
 
 $(PY):
 	$(PYTHON) -m venv $(VENV)
@@ -31,6 +31,10 @@ test: $(TEST_STAMP)
 # Property tests with fresh random examples (the suite itself is derandomized).
 fuzz: $(TEST_STAMP)
 	HYPOTHESIS_PROFILE=explore $(PY) -m pytest -q tests/test_language_fuzz.py tests/test_engine_differential.py tests/test_analysis.py
+
+# 10,000 mutated documents of the real circuits and overlays, fresh seed (see tests/nwn_fuzz.py).
+fuzz-long: $(TEST_STAMP)
+	$(PY) tests/nwn_fuzz.py --documents 10000
 
 lint: $(TEST_STAMP)
 	$(VENV)/bin/ruff check nwn_dsl simulate analysis tests benchmarks

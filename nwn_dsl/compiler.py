@@ -164,36 +164,9 @@ def compile_graph(g: nx.MultiDiGraph) -> CompiledCircuit:
         if a.get("twin_of"):
             twins.setdefault(index[a["twin_of"]], []).append(i)
 
-    # static and modulated synapses
-    scaled = _scaled_edges(g, index)
-    rows = {"excitatory": ([], [], []), "inhibitory": ([], [], [])}
-    dyn_edges = []
-    for pre, post, key, d in g.edges(keys=True, data=True):
-        if d["kind"] != "synapse":
-            continue
-        if d["modulated"] or (pre, post, key) in scaled:
-            dyn_edges.append((pre, post, key, d))
-        else:
-            r, c, v = rows[d["sign"]]
-            r.append(index[post])
-            c.append(index[pre])
-            v.append(d["weight"])
-    we = _csr(rows["excitatory"], n)
-    wi = _csr(rows["inhibitory"], n)
+    we, wi, dyn_edges = _synapses(g, index, n)
     dyn_id = {(pre, post, key): k for k, (pre, post, key, _) in enumerate(dyn_edges)}
-
-    # injections in their exact order
-    injections = sorted(((d["order"], u, v, d) for u, v, d in g.edges(data=True) if d["kind"] == "injection"),
-                        key=lambda t: t[0])
-    inj_src, inj_tgt, inj_gain, inj_names, resets = [], [], [], [], []
-    for _, u, v, d in injections:
-        for target in [index[v]] + twins.get(index[v], []):
-            inj_src.append(index[u])
-            inj_tgt.append(target)
-            inj_gain.append(d["gain"])
-            inj_names.append(f"{d['rule']}: {u} -> {names[target]}")
-            if d["reset"] and target not in resets:
-                resets.append(target)
+    inj_src, inj_tgt, inj_gain, inj_names, resets = _injections(g, index, names, twins)
 
     # programs
     statements, iapp_init = _constant_currents(list(g.graph["statements"]), index, twins, n)
@@ -237,6 +210,40 @@ def compile_graph(g: nx.MultiDiGraph) -> CompiledCircuit:
         recordings=g.graph.get("recordings", {}), files=g.graph.get("files", []),
         overlays=g.graph.get("overlays", []), params=g.graph.get("params", {}), _index=index,
     )
+
+
+def _synapses(g: nx.MultiDiGraph, index: dict[str, int], n: int):
+    """Static excitatory and inhibitory CSR matrices, and the modulated or scaled edges apart."""
+    scaled = _scaled_edges(g, index)
+    rows = {"excitatory": ([], [], []), "inhibitory": ([], [], [])}
+    dyn_edges = []
+    for pre, post, key, d in g.edges(keys=True, data=True):
+        if d["kind"] != "synapse":
+            continue
+        if d["modulated"] or (pre, post, key) in scaled:
+            dyn_edges.append((pre, post, key, d))
+        else:
+            r, c, v = rows[d["sign"]]
+            r.append(index[post])
+            c.append(index[pre])
+            v.append(d["weight"])
+    return _csr(rows["excitatory"], n), _csr(rows["inhibitory"], n), dyn_edges
+
+
+def _injections(g: nx.MultiDiGraph, index: dict[str, int], names: list[str], twins: dict[int, list[int]]):
+    """Injection sources, targets (twins included), gains, labels and reset units, in their exact order."""
+    injections = sorted(((d["order"], u, v, d) for u, v, d in g.edges(data=True) if d["kind"] == "injection"),
+                        key=lambda t: t[0])
+    inj_src, inj_tgt, inj_gain, inj_names, resets = [], [], [], [], []
+    for _, u, v, d in injections:
+        for target in [index[v]] + twins.get(index[v], []):
+            inj_src.append(index[u])
+            inj_tgt.append(target)
+            inj_gain.append(d["gain"])
+            inj_names.append(f"{d['rule']}: {u} -> {names[target]}")
+            if d["reset"] and target not in resets:
+                resets.append(target)
+    return inj_src, inj_tgt, inj_gain, inj_names, resets
 
 
 def _constant_currents(statements: list[Statement], index, twins, n: int) -> tuple[list[Statement], np.ndarray]:
