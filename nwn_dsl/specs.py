@@ -46,6 +46,34 @@ def _shown(value: Any) -> str:
     return f" (got {shorten(repr(value), 60)})"
 
 
+_EXPECTED = {"int_type": "an integer", "float_type": "a number", "string_type": "a string (an expression or a name)",
+             "dict_type": "a mapping", "list_type": "a list", "tuple_type": "a list", "bool_type": "true or false"}
+
+
+def _merged(errors: list[dict], data: Any) -> list[tuple[tuple, list[str], dict]]:
+    """Pydantic errors with data paths; the type errors of one union become one ``expected ...`` error.
+
+    A union reports every member it tried. When one member got further (an error deeper in the
+    value), the members that failed on the type say nothing useful and are dropped.
+    """
+    located = [(*_data_path(data, e["loc"]), e) for e in errors]
+    deeper = [path for path, _, e in located if e["type"] not in _EXPECTED]
+    result: list[tuple[tuple, list[str], dict]] = []
+    expected: dict[tuple, tuple[list[str], dict, list[str]]] = {}
+    for path, rest, e in located:
+        if e["type"] not in _EXPECTED:
+            result.append((path, rest, e))
+        elif not any(d[:len(path)] == path for d in deeper):
+            _, _, words = expected.setdefault(path, (rest, e, []))
+            if _EXPECTED[e["type"]] not in words:
+                words.append(_EXPECTED[e["type"]])
+    for path, (rest, e, words) in expected.items():
+        if "a number" in words and "an integer" in words:
+            words.remove("an integer")
+        result.append((path, rest, {**e, "type": "expected", "msg": "expected " + " or ".join(words)}))
+    return result
+
+
 def validate_spec(model: type[BaseModel], item: Item, kind: str, problems: ProblemList):
     """``model`` validated from ``item.data``, or ``None`` after adding every problem, located."""
     try:
@@ -53,8 +81,7 @@ def validate_spec(model: type[BaseModel], item: Item, kind: str, problems: Probl
     except ValidationError as err:
         name = item.data.get("name") if isinstance(item.data, dict) else None
         what = f"{kind} '{shorten(name, 60)}'" if isinstance(name, str) and name else kind
-        for e in err.errors():
-            path, rest = _data_path(item.data, e["loc"])
+        for path, rest, e in _merged(err.errors(), item.data):
             field_name = ".".join(str(p) for p in path + tuple(rest))
             if e["type"] == "extra_forbidden" and path:
                 allowed = list(model.model_fields) + [f.alias for f in model.model_fields.values() if f.alias]

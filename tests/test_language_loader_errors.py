@@ -362,3 +362,16 @@ def test_huge_expansions_are_rejected_quickly(tmp_path, body, message):
     err = errors_of(make_circuit(tmp_path, body))
     assert time.perf_counter() - start < 5
     assert_problem(err, message, "m.yaml", 4)
+
+
+def test_a_value_of_the_wrong_type_is_one_problem_saying_what_the_field_takes(tmp_path):
+    err = errors_of(make_circuit(tmp_path, "units: [{name: a, init: [1]}, {name: int, cm: {int: 2}}]\n"))
+    init = [p for p in err.problems if "field 'init'" in p.message]
+    assert len(init) == 1 and "expected a number or a string (an expression or a name)" in init[0].message
+    assert_problem(err, r"unit 'int': field 'cm': expected a number or a string", "m.yaml", 3)
+
+
+def test_a_key_named_like_a_type_is_located(tmp_path):
+    # pydantic's error paths mix type names ('int', 'str') with keys; a key of that name is still found.
+    err = errors_of(make_circuit(tmp_path, "units: [{name: a}]\n", dynamics="{int: 0.001}"))
+    assert_problem(err, r"dynamics: unknown key 'int'", "c.yaml", 3)
