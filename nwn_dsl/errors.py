@@ -23,6 +23,8 @@ class Location:
 
 
 UNKNOWN = Location("<unknown>")
+#: a message quoting a 100,000-character name is cut to its two ends
+MAX_MESSAGE = 600
 
 
 def display_path(path: str | Path) -> str:
@@ -50,16 +52,16 @@ class CircuitError(Exception):
 
     def __init__(self, problems: Iterable[Problem] | Problem | str, location: Location | None = None):
         if isinstance(problems, str):
-            problems = [Problem(location or UNKNOWN, problems)]
+            problems = [Problem(location or UNKNOWN, shorten(problems, MAX_MESSAGE, MAX_MESSAGE // 3))]
         elif isinstance(problems, Problem):
             problems = [problems]
         self.problems: list[Problem] = list(problems)
         super().__init__("\n".join(str(p) for p in self.problems))
 
 
-def shorten(text: str, limit: int = 40) -> str:
+def shorten(text: str, limit: int = 40, tail: int = 8) -> str:
     """``text`` as it is, or its two ends when it is longer than ``limit`` (a 400-digit number)."""
-    return text if len(text) <= limit else f"{text[:limit // 2]}...{text[-8:]} ({len(text)} characters)"
+    return text if len(text) <= limit else f"{text[:limit // 2]}...{text[-tail:]} ({len(text)} characters)"
 
 
 def suggest(name: str, candidates: Iterable[str]) -> str:
@@ -75,7 +77,7 @@ class ProblemList:
         self.problems: list[Problem] = []
 
     def add(self, location: Location | None, message: str) -> None:
-        self.problems.append(Problem(location or UNKNOWN, message))
+        self.problems.append(Problem(location or UNKNOWN, shorten(message, MAX_MESSAGE, MAX_MESSAGE // 3)))
 
     def raise_if_any(self) -> None:
         if self.problems:

@@ -40,7 +40,7 @@ class Action:
 class Statement:
     """A resolved, per-instance piece of the step program."""
 
-    phase: str  # "pre_units", "pre", "population", "weights", "before_clip", "after_clip", "outputs", "post", ...
+    phase: str  # one of nwn_dsl.kinds.STATEMENT_PHASES
     group: tuple  # statements of one declaration share a group; the compiler vectorizes over it
     instance: str
     when: ex.Node | None

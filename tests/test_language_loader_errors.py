@@ -375,3 +375,10 @@ def test_a_key_named_like_a_type_is_located(tmp_path):
     # pydantic's error paths mix type names ('int', 'str') with keys; a key of that name is still found.
     err = errors_of(make_circuit(tmp_path, "units: [{name: a}]\n", dynamics="{int: 0.001}"))
     assert_problem(err, r"dynamics: unknown key 'int'", "c.yaml", 3)
+
+
+def test_a_very_long_name_is_cut_in_the_message_but_keeps_its_location_and_hint(tmp_path):
+    name = "x" * 100_000
+    err = errors_of(make_circuit(tmp_path, f"units: [{{name: a, sign: inhibitory, twin_of: {name}}}]\n"))
+    assert_problem(err, r"unit 'a': twin_of 'x+\.\.\.x+' is not a unit of this module \(\d+ characters\)", "m.yaml", 3)
+    assert all(len(p.message) < 1000 for p in err.problems)
