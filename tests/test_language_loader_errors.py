@@ -382,3 +382,27 @@ def test_a_very_long_name_is_cut_in_the_message_but_keeps_its_location_and_hint(
     err = errors_of(make_circuit(tmp_path, f"units: [{{name: a, sign: inhibitory, twin_of: {name}}}]\n"))
     assert_problem(err, r"unit 'a': twin_of 'x+\.\.\.x+' is not a unit of this module \(\d+ characters\)", "m.yaml", 3)
     assert all(len(p.message) < 1000 for p in err.problems)
+
+
+@pytest.mark.parametrize("text, outcome", [
+    ("\ufeffnwn: 1\nmodule: m\nunits: [{name: a}]\n", 1),                       # a BOM at the start is allowed
+    ("nwn: 1\nmodule: m\nunits: [{name: a},\ufeff {name: b}]\n", (3, 21)),      # ... not inside a line
+    ("nwn: 1\r\nmodule: m\r\nunits:\r\n  - {name: a}\r\n  - {name: b}\r\n", 2),  # CRLF line ends
+    ("nwn: 1\rmodule: m\runits:\r  - {name: a}\r", 1),                           # lone CRs
+    ("nwn: 1\nmodule: m\nunits: [{name: a}]\u2028", 1),                          # a Unicode line separator
+    ("nwn: 1\nmodule: m\nunits:\n\t- {name: a}\n", (4, 1)),                      # a tab as indentation
+    ("nwn: 1\nmodule: m\nunits: [{name:\ta}]\n", 1),                             # a tab as a separator
+    ("nwn: 1\nmodule: m\nunits: [{name: a\x07}]\n", (3, 17)),                   # a control character
+    ("nwn: 1\nmodule: m\nunits: [{name: é}]\n", (3, 16)),                        # a non-ASCII name
+    ("nwn: 1\nmodule: m\nunits: [" + ", ".join(f"{{name: u{i}}}" for i in range(3000)) + "]\n", 3000),
+    ("", (1, 1)), ("\n\n", (1, 1)), ("# a comment\n", (1, 1)), ("---\n...\n", (2, 1)),
+])
+def test_text_level_mutations_of_the_fuzzer_compile_or_are_located(tmp_path, text, outcome):
+    path = make_circuit(tmp_path, "")
+    (tmp_path / "m.yaml").write_text(text, encoding="utf-8", newline="")
+    if isinstance(outcome, int):
+        assert compile_circuit(path).n_units == outcome
+    else:
+        err = errors_of(path)
+        assert (err.problems[0].location.line, err.problems[0].location.column) == outcome, str(err)
+        assert err.problems[0].location.file.endswith("m.yaml")
