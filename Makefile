@@ -37,10 +37,10 @@ fuzz-long: $(TEST_STAMP)
 	$(PY) tests/nwn_fuzz.py --documents 10000
 
 lint: $(TEST_STAMP)
-	$(VENV)/bin/ruff check nwn_dsl simulate analysis tests benchmarks
+	$(VENV)/bin/ruff check nwn nwn_dsl simulate analysis tests benchmarks
 
 bench: $(STAMP)
 	$(VENV)/bin/nwn bench
 
 clean:
-	rm -rf $(VENV) demo_out
+	rm -rf $(VENV) demo_out build dist

@@ -205,7 +205,7 @@ def build_recordings(raw: RawCircuit, modules: dict[str, Module], problems: Prob
     elif module is not None and module not in modules:
         problems.add(item.locate("module"), f"recordings: no module '{module}'{suggest(str(module), modules)}")
         module = None
-    signals: dict[str, Expression | list[str]] = {}
+    signals: dict[str, Expression | list[str] | dict[str, str]] = {}
     for key, value in item.data.items():
         if key == "module":
             continue
@@ -214,6 +214,11 @@ def build_recordings(raw: RawCircuit, modules: dict[str, Module], problems: Prob
                 problems.add(item.locate(key), f"recording '{key}': a list of unit names")
                 continue
             signals[key] = list(value)
+        elif isinstance(value, dict):
+            if not all(isinstance(k, str) and isinstance(v, str) for k, v in value.items()) or not value:
+                problems.add(item.locate(key), f"recording '{key}': a mapping of channel names to unit names")
+                continue
+            signals[key] = dict(value)
         else:
             e = parse_expression(value, item.locate(key), f"recording '{key}'", problems)
             if e:

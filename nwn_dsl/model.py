@@ -152,7 +152,8 @@ class Coupling:
 @dataclass
 class Recordings:
     module: str | None
-    signals: dict[str, Expression | list[str]]
+    #: per signal: an expression, a list of units, or a mapping channel name -> unit
+    signals: dict[str, Expression | list[str] | dict[str, str]]
     loc: Location
 
 
@@ -173,6 +174,8 @@ class Circuit:
     couplings: list[Coupling]
     recordings: Recordings | None
     loc: Location
+    #: The merged ``run:`` blocks: ``{key: {"value": v, "source": "file:line:col"}}`` (nwn_dsl.run_block).
+    run: dict = field(default_factory=dict)
 
     def instance(self, name: str) -> Instance:
         for inst in self.instances:

@@ -42,6 +42,7 @@ def validate(raw: RawCircuit) -> Circuit:
         name=raw.name, description=raw.description, files=list(raw.files), overlays=list(raw.overlays),
         dynamics=dynamics, params=global_params, scope=scope, modules=modules, instances=instances,
         relations=relations, couplings=couplings, recordings=recordings, loc=raw.source.locate(),
+        run={key: {"value": v.value, "source": str(v.locate())} for key, v in raw.run.items()},
     )
     check_circuit(circuit, problems)
     problems.raise_if_any()

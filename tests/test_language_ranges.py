@@ -1,11 +1,11 @@
 """Every number a circuit can hold has an allowed range, checked at validation with its location.
 
-The first tests walk the schema: every integer or float that a field of a schema model can
-hold (inside unions, lists, tuples and mappings) must carry a :class:`nwn_dsl.ranges.Range`,
-and a value outside it must fail with a message that states the range. A numeric field added
-without a range fails here. The other tests cover the numbers outside the schema (parameters,
-synapse weights, template ranges, folded constants, ``--set``) and the crash that started it:
-an integer beyond 64 bits as a ``ref:`` of the real circuit.
+The first tests walk the schema (``nwn_dsl.schema`` and the ``run:`` block): every integer or
+float that a field can hold (inside unions, lists, tuples and mappings) must carry a
+:class:`nwn_dsl.ranges.Range`, and a value outside it must fail with a message that states
+the range. A numeric field added without a range fails here. The other tests cover the numbers
+outside the schema (parameters, synapse weights, template ranges, folded constants, ``--set``)
+and the crash that started it: an integer beyond 64 bits as a ``ref:`` of the real circuit.
 """
 
 from __future__ import annotations
@@ -20,13 +20,13 @@ import pytest
 from nwn_testing import assert_problem, errors_of, make_circuit
 from pydantic import BaseModel, TypeAdapter, ValidationError
 
-from nwn_dsl import CircuitError, load_circuit, schema
+from nwn_dsl import CircuitError, load_circuit, run_block, schema
 from nwn_dsl.ranges import Range
 
 REPO = Path(__file__).resolve().parents[1]
 
-MODELS = [obj for obj in vars(schema).values()
-          if isinstance(obj, type) and issubclass(obj, BaseModel) and obj.__module__ == schema.__name__
+MODELS = [obj for module in (schema, run_block) for obj in vars(module).values()
+          if isinstance(obj, type) and issubclass(obj, BaseModel) and obj.__module__ == module.__name__
           and not obj.__name__.startswith("_")]
 
 
@@ -65,7 +65,7 @@ def test_the_walk_sees_the_numeric_fields_of_the_schema():
     names = {f"{m.__name__}.{n}" for m, n, _, _ in FIELDS}
     assert {"UnitSpec.ref", "UnitSpec.size", "UnitSpec.init", "Bandpass.rise", "DynamicsSpec.dt",
             "DynamicsSpec.steps_per_tick", "DynamicsSpec.range", "InstancesSpec.params", "CouplingSpec.gain",
-            "ConditionSpec.set"} <= names
+            "ConditionSpec.set", "RunBlock.duration", "AnalysisBlock.t_start"} <= names
     assert len(FIELDS) >= 25
 
 
