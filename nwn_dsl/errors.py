@@ -23,8 +23,8 @@ class Location:
 
 
 UNKNOWN = Location("<unknown>")
-#: a message quoting a 100,000-character name is cut to its two ends
-MAX_MESSAGE = 600
+#: a validation message quoting a 100,000-character name is cut to its two ends
+MAX_MESSAGE = 1000
 
 
 def display_path(path: str | Path) -> str:
@@ -52,7 +52,7 @@ class CircuitError(Exception):
 
     def __init__(self, problems: Iterable[Problem] | Problem | str, location: Location | None = None):
         if isinstance(problems, str):
-            problems = [Problem(location or UNKNOWN, shorten(problems, MAX_MESSAGE, MAX_MESSAGE // 3))]
+            problems = [Problem(location or UNKNOWN, problems)]
         elif isinstance(problems, Problem):
             problems = [problems]
         self.problems: list[Problem] = list(problems)
