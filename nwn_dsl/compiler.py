@@ -18,14 +18,10 @@ import scipy.sparse as sp
 
 from . import bytecode as bc
 from . import expr as ex
-from .graph import PHASE_ORDER, Statement
-
-KIND_CODES = {"leaky": 0, "bandpass": 1, "population": 2, "input": 3, "constant": 4}
-PROGRAM_PHASES = ("pre", "before_clip", "after_clip", "outputs", "post", "after_injections")
-#: which graph statement phases end up in which program (in this order)
-_PHASE_PROGRAM = {"pre_units": "pre", "pre": "pre", "population": "pre", "weights": "pre",
-                  "before_clip": "before_clip", "after_clip": "after_clip", "outputs": "outputs", "post": "post",
-                  "after_injections": "after_injections"}
+from .errors import suggest
+from .graph import Action, Statement
+from .kinds import DYNAMIC_KINDS, KIND_CODES, PROGRAM_OF_PHASE, PROGRAM_PHASES, STATEMENT_PHASES
+from .raw import parse_synapse_key, synapse_key
 
 
 @dataclass
@@ -82,8 +78,6 @@ class CompiledCircuit:
         try:
             return self._index[name]
         except KeyError:
-            from .errors import suggest
-
             raise KeyError(f"no unit '{name}'{suggest(name, self._index)}") from None
 
     def indices(self, names: list[str]) -> np.ndarray:
@@ -172,36 +166,9 @@ def compile_graph(g: nx.MultiDiGraph) -> CompiledCircuit:
         if a.get("twin_of"):
             twins.setdefault(index[a["twin_of"]], []).append(i)
 
-    # static and modulated synapses
-    scaled = _scaled_edges(g, index)
-    rows = {"excitatory": ([], [], []), "inhibitory": ([], [], [])}
-    dyn_edges = []
-    for pre, post, key, d in g.edges(keys=True, data=True):
-        if d["kind"] != "synapse":
-            continue
-        if d["modulated"] or (pre, post, key) in scaled:
-            dyn_edges.append((pre, post, key, d))
-        else:
-            r, c, v = rows[d["sign"]]
-            r.append(index[post])
-            c.append(index[pre])
-            v.append(d["weight"])
-    we = _csr(rows["excitatory"], n)
-    wi = _csr(rows["inhibitory"], n)
+    we, wi, dyn_edges = _synapses(g, index, n)
     dyn_id = {(pre, post, key): k for k, (pre, post, key, _) in enumerate(dyn_edges)}
-
-    # injections in their exact order
-    injections = sorted(((d["order"], u, v, d) for u, v, d in g.edges(data=True) if d["kind"] == "injection"),
-                        key=lambda t: t[0])
-    inj_src, inj_tgt, inj_gain, inj_names, resets = [], [], [], [], []
-    for _, u, v, d in injections:
-        for target in [index[v]] + twins.get(index[v], []):
-            inj_src.append(index[u])
-            inj_tgt.append(target)
-            inj_gain.append(d["gain"])
-            inj_names.append(f"{d['rule']}: {u} -> {names[target]}")
-            if d["reset"] and target not in resets:
-                resets.append(target)
+    inj_src, inj_tgt, inj_gain, inj_names, resets = _injections(g, index, names, twins)
 
     # programs
     statements, iapp_init = _constant_currents(list(g.graph["statements"]), index, twins, n)
@@ -215,16 +182,16 @@ def compile_graph(g: nx.MultiDiGraph) -> CompiledCircuit:
     output_index = {name: i for i, name in enumerate(outputs)}
     local = {name: (a.get("local") or name) for name, a in zip(names, nodes)}
     programs = {p: bc.Program() for p in PROGRAM_PHASES}
-    order = {phase: i for i, phase in enumerate(PHASE_ORDER)}
+    order = {phase: i for i, phase in enumerate(STATEMENT_PHASES)}
     statements.sort(key=lambda s: order[s.phase])  # stable: weights stay behind the graph's pre statements
     for group in _groups(statements):
-        program = programs[_PHASE_PROGRAM[group[0].phase]]
+        program = programs[PROGRAM_OF_PHASE[group[0].phase]]
         _compile_group(group, program, index, local, twins, dyn_id, output_index, g)
 
     inputs = [i for i, a in enumerate(nodes) if a["kind"] == "input"]
     return CompiledCircuit(
         name=g.graph["name"], names=names, kind=kind, init=init, iapp_init=iapp_init, cm=cm, vmax=vmax, unit_ref=refs,
-        dynamic_units=np.array([i for i, a in enumerate(nodes) if a["kind"] in ("leaky", "bandpass", "population")],
+        dynamic_units=np.array([i for i, a in enumerate(nodes) if a["kind"] in DYNAMIC_KINDS],
                                dtype=np.int64),
         bandpass_units=np.array(bp, dtype=np.int64),
         bandpass_rise=np.array([nodes[i]["rise"] for i in bp], dtype=np.float64),
@@ -237,7 +204,7 @@ def compile_graph(g: nx.MultiDiGraph) -> CompiledCircuit:
         dyn_post=np.array([index[post] for _, post, _, _ in dyn_edges], dtype=np.int64),
         dyn_pre=np.array([index[pre] for pre, _, _, _ in dyn_edges], dtype=np.int64),
         dyn_excitatory=np.array([d["sign"] == "excitatory" for *_, d in dyn_edges], dtype=np.bool_),
-        dyn_names=[f"{pre} {'->' if d['sign'] == 'excitatory' else '-|'} {post}" for pre, post, _, d in dyn_edges],
+        dyn_names=[synapse_key(pre, post, d["sign"]) for pre, post, _, d in dyn_edges],
         inj_source=np.array(inj_src, dtype=np.int64), inj_target=np.array(inj_tgt, dtype=np.int64),
         inj_gain=np.array(inj_gain, dtype=np.float64), inj_names=inj_names,
         reset_units=np.array(resets, dtype=np.int64),
@@ -245,6 +212,40 @@ def compile_graph(g: nx.MultiDiGraph) -> CompiledCircuit:
         recordings=g.graph.get("recordings", {}), run_settings=g.graph.get("run", {}), files=g.graph.get("files", []),
         overlays=g.graph.get("overlays", []), params=g.graph.get("params", {}), _index=index,
     )
+
+
+def _synapses(g: nx.MultiDiGraph, index: dict[str, int], n: int):
+    """Static excitatory and inhibitory CSR matrices, and the modulated or scaled edges apart."""
+    scaled = _scaled_edges(g, index)
+    rows = {"excitatory": ([], [], []), "inhibitory": ([], [], [])}
+    dyn_edges = []
+    for pre, post, key, d in g.edges(keys=True, data=True):
+        if d["kind"] != "synapse":
+            continue
+        if d["modulated"] or (pre, post, key) in scaled:
+            dyn_edges.append((pre, post, key, d))
+        else:
+            r, c, v = rows[d["sign"]]
+            r.append(index[post])
+            c.append(index[pre])
+            v.append(d["weight"])
+    return _csr(rows["excitatory"], n), _csr(rows["inhibitory"], n), dyn_edges
+
+
+def _injections(g: nx.MultiDiGraph, index: dict[str, int], names: list[str], twins: dict[int, list[int]]):
+    """Injection sources, targets (twins included), gains, labels and reset units, in their exact order."""
+    injections = sorted(((d["order"], u, v, d) for u, v, d in g.edges(data=True) if d["kind"] == "injection"),
+                        key=lambda t: t[0])
+    inj_src, inj_tgt, inj_gain, inj_names, resets = [], [], [], [], []
+    for _, u, v, d in injections:
+        for target in [index[v]] + twins.get(index[v], []):
+            inj_src.append(index[u])
+            inj_tgt.append(target)
+            inj_gain.append(d["gain"])
+            inj_names.append(f"{d['rule']}: {u} -> {names[target]}")
+            if d["reset"] and target not in resets:
+                resets.append(target)
+    return inj_src, inj_tgt, inj_gain, inj_names, resets
 
 
 def _constant_currents(statements: list[Statement], index, twins, n: int) -> tuple[list[Statement], np.ndarray]:
@@ -319,8 +320,6 @@ def _scaled_edges(g: nx.MultiDiGraph, index: dict[str, int]) -> set:
 
 def _scale_targets(g: nx.MultiDiGraph, target: str) -> list[tuple[str, str, str]]:
     instance, key = target.split("|", 1)
-    from .raw import parse_synapse_key
-
     pre, post, _ = parse_synapse_key(key, None)
     prefix = f"{instance}." if instance else ""
     pre, post = prefix + pre, prefix + post
@@ -333,8 +332,6 @@ def _scale_targets(g: nx.MultiDiGraph, target: str) -> list[tuple[str, str, str]
 
 def _weight_statements(dyn_edges) -> list[Statement]:
     """One statement per modulated or scaled synapse, grouped over instances."""
-    from .graph import Action
-
     result = []
     for pre, post, key, d in dyn_edges:
         value = d["weight_expr"] if d["modulated"] else ex.Num(d["weight"])

@@ -23,6 +23,8 @@ class Location:
 
 
 UNKNOWN = Location("<unknown>")
+#: a validation message quoting a 100,000-character name is cut to its two ends
+MAX_MESSAGE = 1000
 
 
 def display_path(path: str | Path) -> str:
@@ -57,6 +59,11 @@ class CircuitError(Exception):
         super().__init__("\n".join(str(p) for p in self.problems))
 
 
+def shorten(text: str, limit: int = 40, tail: int = 8) -> str:
+    """``text`` as it is, or its two ends when it is longer than ``limit`` (a 400-digit number)."""
+    return text if len(text) <= limit else f"{text[:limit // 2]}...{text[-tail:]} ({len(text)} characters)"
+
+
 def suggest(name: str, candidates: Iterable[str]) -> str:
     """A ``" (did you mean 'x'?)"`` suffix for a misspelt name, or an empty string."""
     matches = difflib.get_close_matches(str(name), [str(c) for c in candidates], n=1, cutoff=0.6)
@@ -70,7 +77,7 @@ class ProblemList:
         self.problems: list[Problem] = []
 
     def add(self, location: Location | None, message: str) -> None:
-        self.problems.append(Problem(location or UNKNOWN, message))
+        self.problems.append(Problem(location or UNKNOWN, shorten(message, MAX_MESSAGE, MAX_MESSAGE // 3)))
 
     def raise_if_any(self) -> None:
         if self.problems:

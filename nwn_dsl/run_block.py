@@ -19,39 +19,35 @@ Example::
 
 from __future__ import annotations
 
-import math
-from typing import Any
+from typing import Annotated, Any
 
 from pydantic import BaseModel, ConfigDict, Field, StrictFloat, StrictInt, StrictStr, field_validator
 
 from .errors import ProblemList
-from .model import _validate_item
+from .ranges import FINITE, Range
 from .raw import Item, RawCircuit, Source, Value
+from .specs import validate_spec
 
 __all__ = ["RUN_KEYS", "AnalysisBlock", "RunBlock", "merge_run_block"]
 
 _Number = StrictInt | StrictFloat
 #: Longest run a ``run:`` block may ask for (s): a day of simulated walking.
 _MAX_DURATION = 86_400.0
+#: a time of the run in s, from its start
+_TIME = Range(lo=0, hi=_MAX_DURATION)
+#: a duration or an end time in s
+_SPAN = Range(lo=0, hi=_MAX_DURATION, lo_open=True)
 
 
 class _Strict(BaseModel):
     model_config = ConfigDict(extra="forbid", frozen=True)
 
 
-def _finite(value: float | None) -> float | None:
-    if value is not None and not math.isfinite(value):
-        raise ValueError("must be a finite number")
-    return value
-
-
 class AnalysisBlock(_Strict):
     """The analysis window of the run (absolute times in s)."""
 
-    t_start: _Number | None = Field(default=None, ge=0, le=_MAX_DURATION)
-    t_end: _Number | None = Field(default=None, gt=0, le=_MAX_DURATION)
-
-    _check = field_validator("t_start", "t_end")(_finite)
+    t_start: Annotated[_Number, _TIME] | None = None
+    t_end: Annotated[_Number, _SPAN] | None = None
 
 
 class RunBlock(_Strict):
@@ -59,20 +55,16 @@ class RunBlock(_Strict):
 
     body: StrictStr | None = Field(default=None, min_length=1, max_length=200)
     posture: StrictStr | None = Field(default=None, min_length=1, max_length=200)
-    velocity: _Number | StrictStr | None = None
-    duration: _Number | None = Field(default=None, gt=0, le=_MAX_DURATION)
+    velocity: Annotated[_Number | StrictStr, FINITE] | None = None
+    duration: Annotated[_Number, _SPAN] | None = None
     analysis: AnalysisBlock | None = None
 
     @field_validator("velocity")
     @classmethod
     def _velocity(cls, value: Any) -> Any:
-        if isinstance(value, str):
-            if not value.strip() or len(value) > 10_000:
-                raise ValueError("a value in mV, or steps 'T:V,T:V,...'")
-            return value
-        return _finite(value)
-
-    _check = field_validator("duration")(_finite)
+        if isinstance(value, str) and (not value.strip() or len(value) > 10_000):
+            raise ValueError("a value in mV, or steps 'T:V,T:V,...'")
+        return value
 
 
 #: The keys a ``run:`` block may hold.
@@ -86,7 +78,7 @@ def merge_run_block(circuit: RawCircuit, data: Any, src: Source, problems: Probl
     if not isinstance(data, dict):
         problems.add(src.locate(), "'run' is a mapping of run settings (" + ", ".join(RUN_KEYS) + ")")
         return
-    if _validate_item(RunBlock, Item(dict(data), src), "run", problems) is None:
+    if validate_spec(RunBlock, Item(dict(data), src), "run", problems) is None:
         return
     for key, value in data.items():
         if key == "analysis" and isinstance(value, dict):

@@ -225,10 +225,10 @@ def test_document_header_errors(tmp_path, header, message, line, col):
     assert_problem(err, message, "part.yaml", line, col)
 
 
-def test_unreadable_file_names_the_file(tmp_path):
+def test_a_file_that_is_not_utf8_names_the_line_and_column_of_the_bad_byte(tmp_path):
     (tmp_path / "part.yaml").write_bytes(b"nwn: 1\nmodule: m\ndescription: \xff\xfe\n")
     err = errors_of(make_circuit(tmp_path, "include: [part.yaml]\nunits: [{name: a}]\n"))
-    assert_problem(err, r"cannot read file", "part.yaml")
+    assert_problem(err, r"not UTF-8 text: byte 0xff cannot be decoded", "part.yaml", 3, 14)
 
 
 @pytest.mark.parametrize("body, message, line, col", [
@@ -239,7 +239,8 @@ def test_unreadable_file_names_the_file(tmp_path):
     ("units: [{name: 'a b'}]\n", r"unit 'a b': field 'name': 'a b' is not a valid name", 3, 17),
     ("units: [{name: step}]\n", r"'step' is a reserved word", 3, 16),
     ("units: [{name: a, kind: leaky2}]\n", r"unit 'a': field 'kind': Input should be", 3, 25),
-    ("units: [{name: a, kind: population, size: 0, driver: 1}]\n", r"field 'size': Input should be greater", 3, 43),
+    ("units: [{name: a, kind: population, size: 0, driver: 1}]\n",
+     r"field 'size': out of range; allowed: integers in \[1, 100000\] \(got 0\)", 3, 43),
     ("units: [{name: a, kind: bandpass}]\n", r"a bandpass unit declares bandpass: \{rise", 3, 25),
     ("units: [{name: a, kind: input, iapp: 3}]\n", r"an input unit has no dynamics, so no 'iapp'", 3, 38),
     ("units: [{name: a, sensor: s}]\n", r"only input units bind a sensor", 3, 27),
@@ -257,7 +258,8 @@ def test_unreadable_file_names_the_file(tmp_path):
     ("units: [{name: a, iapp: p}]\naliases: {p: q, q: p}\n", r"alias 'p' refers to itself \(p -> q -> p\)", 4, 14),
     ("units: [{for: {i: 0..x}, name: 'u{i}'}]\n", r"a 'for' range is 'LO\.\.HI'", 3, 10),
     ("units: [{for: {i: 0..2}, name: 'u{j}'}]\n", r"template placeholder '\{j\}': unknown name 'j'", 3, 10),
-    ("units: [{name: a, init: 1" + "0" * 400 + "}]\n", r"init: the number 1000.* is too large", 3, 25),
+    ("units: [{name: a, init: 1" + "0" * 400 + "}]\n",
+     r"field 'init': beyond the double range; allowed: finite numbers \(got 1000", 3, 25),
 ])
 def test_structural_errors_are_located(tmp_path, body, message, line, col):
     err = errors_of(make_circuit(tmp_path, body))
@@ -351,7 +353,7 @@ def test_recordings_module_must_be_a_name(tmp_path):
     ("units:\n  - {for: {i: 0..1000000000}, name: 'u{i}'}\n", r"'for' range '0\.\.1000000000' has 1000000001 values"),
     ("units:\n  - {for: {i: 0..999, j: 0..999}, name: 'u{i}.{j}'}\n", r"'for' expands to more than 100000 entries"),
     ("units:\n  - {name: code, kind: population, size: 1000000000, driver: 1}\n",
-     r"field 'size': Input should be less than or equal to 100000"),
+     r"field 'size': out of range; allowed: integers in \[1, 100000\]"),
 ])
 def test_huge_expansions_are_rejected_quickly(tmp_path, body, message):
     import time
@@ -360,3 +362,47 @@ def test_huge_expansions_are_rejected_quickly(tmp_path, body, message):
     err = errors_of(make_circuit(tmp_path, body))
     assert time.perf_counter() - start < 5
     assert_problem(err, message, "m.yaml", 4)
+
+
+def test_a_value_of_the_wrong_type_is_one_problem_saying_what_the_field_takes(tmp_path):
+    err = errors_of(make_circuit(tmp_path, "units: [{name: a, init: [1]}, {name: int, cm: {int: 2}}]\n"))
+    init = [p for p in err.problems if "field 'init'" in p.message]
+    assert len(init) == 1 and "expected a number or a string (an expression or a name)" in init[0].message
+    assert_problem(err, r"unit 'int': field 'cm': expected a number or a string", "m.yaml", 3)
+
+
+def test_a_key_named_like_a_type_is_located(tmp_path):
+    # pydantic's error paths mix type names ('int', 'str') with keys; a key of that name is still found.
+    err = errors_of(make_circuit(tmp_path, "units: [{name: a}]\n", dynamics="{int: 0.001}"))
+    assert_problem(err, r"dynamics: unknown key 'int'", "c.yaml", 3)
+
+
+def test_a_very_long_name_is_cut_in_the_message_but_keeps_its_location_and_hint(tmp_path):
+    name = "x" * 100_000
+    err = errors_of(make_circuit(tmp_path, f"units: [{{name: a, sign: inhibitory, twin_of: {name}}}]\n"))
+    assert_problem(err, r"unit 'a': twin_of 'x+\.\.\.x+' is not a unit of this module \(\d+ characters\)", "m.yaml", 3)
+    assert all(len(p.message) < 1000 for p in err.problems)
+
+
+@pytest.mark.parametrize("text, outcome", [
+    ("\ufeffnwn: 1\nmodule: m\nunits: [{name: a}]\n", 1),                       # a BOM at the start is allowed
+    ("nwn: 1\nmodule: m\nunits: [{name: a},\ufeff {name: b}]\n", (3, 21)),      # ... not inside a line
+    ("nwn: 1\r\nmodule: m\r\nunits:\r\n  - {name: a}\r\n  - {name: b}\r\n", 2),  # CRLF line ends
+    ("nwn: 1\rmodule: m\runits:\r  - {name: a}\r", 1),                           # lone CRs
+    ("nwn: 1\nmodule: m\nunits: [{name: a}]\u2028", 1),                          # a Unicode line separator
+    ("nwn: 1\nmodule: m\nunits:\n\t- {name: a}\n", (4, 1)),                      # a tab as indentation
+    ("nwn: 1\nmodule: m\nunits: [{name:\ta}]\n", 1),                             # a tab as a separator
+    ("nwn: 1\nmodule: m\nunits: [{name: a\x07}]\n", (3, 17)),                   # a control character
+    ("nwn: 1\nmodule: m\nunits: [{name: é}]\n", (3, 16)),                        # a non-ASCII name
+    ("nwn: 1\nmodule: m\nunits: [" + ", ".join(f"{{name: u{i}}}" for i in range(3000)) + "]\n", 3000),
+    ("", (1, 1)), ("\n\n", (1, 1)), ("# a comment\n", (1, 1)), ("---\n...\n", (2, 1)),
+])
+def test_text_level_mutations_of_the_fuzzer_compile_or_are_located(tmp_path, text, outcome):
+    path = make_circuit(tmp_path, "")
+    (tmp_path / "m.yaml").write_text(text, encoding="utf-8", newline="")
+    if isinstance(outcome, int):
+        assert compile_circuit(path).n_units == outcome
+    else:
+        err = errors_of(path)
+        assert (err.problems[0].location.line, err.problems[0].location.column) == outcome, str(err)
+        assert err.problems[0].location.file.endswith("m.yaml")

@@ -48,7 +48,7 @@ def test_run_blocks_merge_in_order_with_their_sources(tmp_path) -> None:
 
 @pytest.mark.parametrize("block, pattern", [
     ("run: {bodie: frozen}", r"run: unknown key 'bodie' \(did you mean 'body'\?\)"),
-    ("run: {duration: -1}", r"field 'duration': Input should be greater than 0"),
+    ("run: {duration: -1}", r"field 'duration': out of range; allowed: finite numbers in \(0, 86400\]"),
     ("run: {duration: .nan}", r"field 'duration'"),
     ("run: {velocity: [1, 2]}", r"field 'velocity'"),
     ("run: {analysis: {t_begin: 1}}", r"unknown key 't_begin'"),
