@@ -1,0 +1,49 @@
+"""``nwn figures``: regenerate the paper's figures, their claims table and the gallery page."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from nwn_dsl.errors import CircuitError, Location
+
+_HERE = Location("nwn figures")
+
+
+def _ids(text: str) -> list[str]:
+    ids = [part.strip() for part in text.split(",") if part.strip()]
+    if not ids:
+        raise argparse.ArgumentTypeError("expects figure ids, e.g. fig3,fig6")
+    return ids
+
+
+def cmd_figures(ns: argparse.Namespace) -> int:
+    from nwn.figures.build import build_figures
+
+    if ns.workers is not None and ns.workers < 1:
+        raise CircuitError(f"--workers must be at least 1, got {ns.workers}", _HERE)
+    circuit = Path(ns.circuit) if ns.circuit else None
+    if circuit is not None and not circuit.is_file():
+        raise CircuitError(f"circuit file {circuit} does not exist", _HERE)
+    data = build_figures(Path(ns.out), only=ns.only, workers=ns.workers, quick=ns.quick, circuit=circuit,
+                         quiet=ns.quiet)
+    claims = [c for fig in data["figures"].values() for c in fig["claims"]]
+    held = sum(c["holds"] for c in claims)
+    print(f"figures: {len(data['figures'])} in {ns.out}; claims {held}/{len(claims)} hold"
+          f"{' (quick runs: not the paper comparison)' if ns.quick else ''}; gallery {Path(ns.out) / 'index.html'}")
+    return 0
+
+
+def register(sub) -> None:
+    """Add ``figures`` to the ``nwn`` subcommands."""
+    p = sub.add_parser("figures", help="regenerate the paper's figures, figures.json and index.html")
+    p.add_argument("circuit", nargs="?", default=None, help="circuit file (default: the neuroWalknet hexapod; "
+                   "its folder holds figures.yaml)")
+    p.add_argument("--only", type=_ids, default=None, metavar="IDS",
+                   help="comma-separated figure ids (fig3 fig4 fig5 fig6 fig7 fig8 fig9 fig10 s2 s3 s4)")
+    p.add_argument("--out", default="figures_out", metavar="DIR", help="output folder (default figures_out)")
+    p.add_argument("--workers", type=int, default=None, metavar="N",
+                   help="runs in parallel processes (default: the number of cores)")
+    p.add_argument("--quick", action="store_true", help="short runs for a smoke test; every claim is marked quick")
+    p.add_argument("--quiet", action="store_true", help="no progress output, only the result line")
+    p.set_defaults(func=cmd_figures)

@@ -1,0 +1,166 @@
+"""What every figure family shares: the claim record, the figure's view of its runs, the result.
+
+A family (``walking``, ``motor``, ...) receives a :class:`FigureContext` — the figure's catalogue
+entry, its loaded runs and their analysis windows — and returns a :class:`FigureResult`: the
+files it drew, the numbers it measured and its claims, each compared with the paper.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from analysis.run_dir import Run, RunDirectoryError, load_run
+
+from .catalog import Catalog, FigureEntry, RunEntry
+from .runs import RunOutcome, run_dir
+
+__all__ = ["Claim", "FigureContext", "FigureResult", "FigureRun", "claim_value", "rounded"]
+
+
+@dataclass
+class Claim:
+    """One statement of the paper, its value there, ours, the tolerance and whether it holds."""
+
+    claim: str
+    paper: Any
+    measured: Any
+    tolerance: Any
+    holds: bool
+    note: str = ""
+    quick: bool = False
+
+    def to_dict(self) -> dict[str, Any]:
+        out = asdict(self)
+        out["holds"] = bool(self.holds)
+        if not self.note:
+            del out["note"]
+        return out
+
+
+@dataclass
+class FigureResult:
+    """A built figure: files written (names in DIR), measured numbers and claims."""
+
+    files: list[str] = field(default_factory=list)
+    measured: dict[str, Any] = field(default_factory=dict)
+    claims: list[Claim] = field(default_factory=list)
+
+
+@dataclass(frozen=True)
+class FigureRun:
+    """One of a figure's runs as it stands: the figure's entry, the entry it resolves to (the
+    same unless it is a ``ref``), the loaded run or why there is none."""
+
+    entry: RunEntry
+    source: RunEntry
+    key: str
+    run: Run | None
+    problem: str = ""
+
+    @property
+    def label(self) -> str:
+        """The panel label: the figure's own, else the shared run's, else the name."""
+        return self.entry.label or self.source.label or self.entry.name
+
+    @property
+    def short(self) -> str:
+        """A short name for claims: the velocity in mV when the run sets one, else the name."""
+        velocity, experiment = self.source.velocity, self.source.experiment
+        if isinstance(velocity, (int, float)):
+            return f"{experiment}, {velocity:g} mV" if experiment else f"{velocity:g} mV"
+        return self.entry.name
+
+
+def rounded(value: Any, digits: int = 3) -> Any:
+    """Numbers rounded for figures.json (NaN becomes None); containers recursively."""
+    if isinstance(value, dict):
+        return {k: rounded(v, digits) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [rounded(v, digits) for v in value]
+    if isinstance(value, (bool, np.bool_)):
+        return bool(value)
+    if isinstance(value, (int, np.integer)):
+        return int(value)
+    if isinstance(value, (float, np.floating)):
+        return round(float(value), digits) if np.isfinite(value) else None
+    return value
+
+
+def claim_value(claims: dict[str, Any], key: str, fig_id: str) -> Any:
+    """A claim parameter from the catalogue, or a clear error naming the figure and key."""
+    from nwn_dsl.errors import CircuitError, Location
+
+    if key not in claims:
+        raise CircuitError(f"figure {fig_id}: claims.{key} is missing in the figure catalogue",
+                           Location("figures.yaml"))
+    return claims[key]
+
+
+@dataclass
+class FigureContext:
+    """The figure being built: its id, entry, output folder, quick flag and runs."""
+
+    fig_id: str
+    entry: FigureEntry
+    catalog: Catalog
+    out: Path
+    quick: bool
+    outcomes: dict[str, RunOutcome]
+
+    def runs(self) -> list[FigureRun]:
+        """The figure's runs in catalogue order (shared runs loaded from their owner's folder)."""
+        found = []
+        for ref in self.entry.runs:
+            owner, entry = self.catalog.run(self.fig_id, ref.name)
+            key = f"{owner}/{entry.name}"
+            outcome = self.outcomes.get(key)
+            if outcome is not None and outcome.status in ("missing", "failed"):
+                found.append(FigureRun(ref, entry, key, None, f"{outcome.status}: {outcome.message}"))
+                continue
+            try:
+                found.append(FigureRun(ref, entry, key, load_run(run_dir(self.out, owner, entry.name))))
+            except RunDirectoryError as exc:
+                found.append(FigureRun(ref, entry, key, None, str(exc)))
+        return found
+
+    def by_name(self) -> dict[str, FigureRun]:
+        return {r.entry.name: r for r in self.runs()}
+
+    def claims(self) -> dict[str, Any]:
+        return self.entry.claims
+
+    def param(self, key: str) -> Any:
+        return claim_value(self.entry.claims, key, self.fig_id)
+
+    def window(self, run: Run) -> slice:
+        """The analysed samples: the last ``window_last`` s (quick runs: their second half)."""
+        return _last(run.t, None if self.quick else self.entry.window_last)
+
+    def shown(self, run: Run) -> tuple[float, float]:
+        """The plotted time span: the last ``show_last`` s of the run (all of it if unset)."""
+        t = run.t
+        span = self.entry.show_last
+        lo = float(t[0]) if span is None else max(float(t[0]), float(t[-1]) - span)
+        return lo, float(t[-1]) + run.dt
+
+    def claim(self, claim: str, paper: Any, measured: Any, tolerance: Any, holds: bool, note: str = "") -> Claim:
+        """A claim of this figure, marked quick in a smoke-test build."""
+        return Claim(claim, rounded(paper), rounded(measured), rounded(tolerance), bool(holds), note, self.quick)
+
+    def missing_claim(self, claim: str, paper: Any, runs: Sequence[FigureRun]) -> Claim:
+        """A claim that cannot be checked because runs are absent: it does not hold, and says why."""
+        why = "; ".join(f"{r.key}: {r.problem}" for r in runs if r.run is None)
+        return self.claim(claim, paper, None, None, False, f"not measured: {why}")
+
+
+def _last(t: np.ndarray, seconds: float | None) -> slice:
+    if seconds is None:
+        start = float(t[0]) + 0.5 * float(t[-1] - t[0])
+    else:
+        start = max(float(t[0]), float(t[-1]) - seconds)
+    return slice(int(np.searchsorted(t, start, side="left")), t.size)

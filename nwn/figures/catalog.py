@@ -1,0 +1,120 @@
+"""The figure catalogue: which runs each paper figure needs and what its claims expect, as data.
+
+``circuits/neurowalknet/figures.yaml`` lists, per figure id, its title and caption, the family
+that draws and checks it, its runs (experiment, velocity, duration, body, or a reference to
+another figure's run) and the paper's values its claims compare against. This module validates
+that file strictly (unknown keys and bad values are located errors) and resolves references.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator
+
+from nwn_dsl.errors import CircuitError, Location, Problem, display_path
+from nwn_dsl.yamlio import load_yaml
+
+__all__ = ["Catalog", "FigureEntry", "RunEntry", "catalog_path", "load_catalog"]
+
+CATALOG_NAME = "figures.yaml"
+
+
+class _Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+
+class RunEntry(_Strict):
+    """One run of a figure, or ``ref: <figure>/<run>`` to share another figure's run."""
+
+    name: str
+    ref: str | None = None
+    experiment: str | None = None
+    velocity: float | str | None = None
+    duration: float | None = Field(default=None, gt=0)
+    quick_duration: float | None = Field(default=None, gt=0)
+    body: str | None = None
+    posture: str | None = None
+    set: dict[str, float] = Field(default_factory=dict)
+    overlays: list[str] = Field(default_factory=list)
+    label: str | None = None
+
+    @field_validator("ref")
+    @classmethod
+    def _ref_form(cls, value: str | None) -> str | None:
+        if value is not None and value.count("/") != 1:
+            raise ValueError(f"ref must be '<figure>/<run>', got '{value}'")
+        return value
+
+
+class FigureEntry(_Strict):
+    """One figure: the family that builds it, its runs and its claim parameters."""
+
+    title: str
+    caption: str
+    family: str
+    runs: list[RunEntry]
+    window_last: float | None = Field(default=None, gt=0)
+    show_last: float | None = Field(default=None, gt=0)
+    claims: dict[str, Any] = Field(default_factory=dict)
+    notes: str | None = None
+
+
+class Catalog(_Strict):
+    """The whole catalogue (figures in file order)."""
+
+    nwn_figures: int
+    description: str
+    quick_duration: float = Field(gt=0)
+    figures: dict[str, FigureEntry]
+
+    def run(self, figure: str, name: str) -> tuple[str, RunEntry]:
+        """The owning figure and entry of a run, following one ``ref``."""
+        entry = self._find(figure, name)
+        if entry.ref is None:
+            return figure, entry
+        owner, target = entry.ref.split("/")
+        found = self._find(owner, target)
+        if found.ref is not None:
+            raise CircuitError(f"{figure}/{name}: ref {entry.ref} points at another ref", Location(CATALOG_NAME))
+        return owner, found
+
+    def _find(self, figure: str, name: str) -> RunEntry:
+        fig = self.figures.get(figure)
+        run = next((r for r in fig.runs if r.name == name), None) if fig else None
+        if run is None:
+            raise CircuitError(f"unknown run {figure}/{name} in the figure catalogue", Location(CATALOG_NAME))
+        return run
+
+
+def catalog_path(circuit: Path) -> Path:
+    """``figures.yaml`` next to the circuit file."""
+    return circuit.parent / CATALOG_NAME
+
+
+def load_catalog(path: Path) -> Catalog:
+    """Read and validate the catalogue; every problem is reported with its file:line:col."""
+    doc = load_yaml(path)
+    try:
+        catalog = Catalog.model_validate(doc.data)
+    except ValidationError as exc:
+        problems = [Problem(doc.locate(tuple(err["loc"])), f"{'.'.join(map(str, err['loc']))}: {err['msg']}")
+                    for err in exc.errors()]
+        raise CircuitError(problems) from None
+    problems = []
+    for fig_id, fig in catalog.figures.items():
+        for i, run in enumerate(fig.runs):
+            where = doc.locate(("figures", fig_id, "runs", i))
+            if run.ref is not None:
+                try:
+                    catalog.run(fig_id, run.name)
+                except CircuitError as exc:
+                    problems += [Problem(where, p.message) for p in exc.problems]
+            elif run.duration is None:
+                problems.append(Problem(where, f"{fig_id}/{run.name}: a run needs a duration (or a ref)"))
+    if problems:
+        raise CircuitError(problems)
+    if not catalog.figures:
+        raise CircuitError(f"{display_path(path)}: no figures", Location(str(path)))
+    return catalog

@@ -1,0 +1,235 @@
+"""Motor-neuron figures (Figs 8-10, S4): black bars where a channel exceeds the legend's threshold.
+
+* ``build_deafferented`` (Fig 8): depressor bursts of the frozen, pilocarpine-driven legs;
+  in-phase runs, the anti-phase run of Fig 8D, period and levator : depressor ratio.
+* ``build_borgmann`` (Fig 9, S4): one walking leg, the others deafferented; the ipsilateral legs'
+  retractor bursts against the walking leg's stance, the contralateral legs among themselves.
+* ``build_saxler`` (Fig 10): standing legs of a walking robot; phase to a walking neighbour's
+  stance, bursts per step cycle, and standing legs in phase with each other.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import Any
+
+import numpy as np
+
+from analysis.coordination import LockStat, bursts_per_cycle, lock_to_reference, stance_onsets
+from analysis.deafferented import activity, deafferented_metrics
+from analysis.events import circular_distance, relative_phase, rising_edges
+from analysis.figure_plots import BarPanel, bar_panels
+from analysis.gait import IPSILATERAL_PAIRS
+from analysis.plots import FOOTFALL_ORDER, save_figure
+from analysis.run_dir import Run
+
+from .base import FigureContext, FigureResult, FigureRun
+
+__all__ = ["build_borgmann", "build_deafferented", "build_saxler", "draw_activity"]
+
+
+def _active(ctx: FigureContext, run: Run) -> np.ndarray:
+    """[T, legs] activity of the figure's channel above its threshold (float32 comparison)."""
+    mn = run.get("mn")
+    return activity(mn, float(ctx.param("threshold")))[:, :, run.channel_index(str(ctx.param("channel")))]
+
+
+def draw_activity(ctx: FigureContext, runs: Sequence[FigureRun]) -> list[str]:
+    """Panels of the figure's motor-neuron channel, black above the threshold."""
+    panels, legs = [], ()
+    for r in runs:
+        if r.run is None or r.run.get("mn") is None:
+            continue
+        panels.append(BarPanel(r.label, r.run.t, _active(ctx, r.run), ctx.shown(r.run)))
+        legs = r.run.legs
+    if not panels:
+        return []
+    title = f"{ctx.entry.title} ({ctx.param('channel')} > {float(ctx.param('threshold')):g} mV)"
+    fig = bar_panels(panels, legs, FOOTFALL_ORDER, title)
+    return [p.name for p in save_figure(fig, ctx.out / ctx.fig_id)]
+
+
+def _onsets(ctx: FigureContext, run: Run, window: slice) -> dict[str, np.ndarray]:
+    act = _active(ctx, run)[window]
+    t = run.t[window]
+    return {leg: t[rising_edges(act[:, i])] for i, leg in enumerate(run.legs)}
+
+
+def _lock_dict(stat: LockStat) -> dict[str, float]:
+    return {"phase": stat.phase, "concentration": stat.concentration, "period_ratio": stat.period_ratio}
+
+
+# -- Fig 8 ------------------------------------------------------------------------------------
+
+
+def build_deafferented(ctx: FigureContext) -> FigureResult:
+    """Depressor panels and the Knebel claims (in phase, Fig 8D anti-phase, period, lev:dep)."""
+    runs = ctx.runs()
+    result = FigureResult(files=draw_activity(ctx, runs))
+    tol = float(ctx.param("phase_tolerance"))
+    by_name = {r.entry.name: r for r in runs}
+    reports = {}
+    for r in runs:
+        if r.run is None:
+            continue
+        w = ctx.window(r.run)
+        reports[r.entry.name] = deafferented_metrics(r.run.get("mn")[w], r.run.t[w], r.run.legs, r.run.mn_channels,
+                                                     threshold=float(ctx.param("threshold")),
+                                                     phase_channel=str(ctx.param("channel")))
+    result.measured = {name: _knebel_numbers(rep, ctx) for name, rep in reports.items()}
+    for name in ctx.param("in_phase"):
+        text = f"{name}: all six hemiganglia burst in phase"
+        if name not in reports:
+            result.claims.append(ctx.missing_claim(text, "in phase", [by_name[name]]))
+            continue
+        phases = {leg: lb.phase.mean for leg, lb in reports[name].legs.items()}
+        result.claims.append(ctx.claim(text, "in phase", phases, f"every leg within {tol:g} cycle of FL",
+                                       reports[name].all_in_phase(tol)))
+    result.claims.append(_antiphase_claim(ctx, by_name[str(ctx.param("antiphase"))], reports, tol))
+    result.claims += _period_claims(ctx, runs, reports)
+    return result
+
+
+def _knebel_numbers(report, ctx: FigureContext) -> dict[str, Any]:
+    channel = str(ctx.param("channel"))
+    return {
+        "period": {leg: lb.channels[channel].period_mean for leg, lb in report.legs.items()},
+        "phase": {leg: lb.phase.mean for leg, lb in report.legs.items()},
+        "contralateral_phase": {k: v.mean for k, v in report.contralateral_phase.items()},
+        "lev_dep": {leg: lb.levator_depressor_ratio for leg, lb in report.legs.items()},
+    }
+
+
+def _antiphase_claim(ctx: FigureContext, r: FigureRun, reports: dict, tol: float):
+    text = f"{r.entry.name}: ipsilateral legs in phase, contralateral legs in anti-phase (Fig 8D)"
+    if r.entry.name not in reports:
+        return ctx.missing_claim(text, "ipsi 0, contra 0.5", [r])
+    rep = reports[r.entry.name]
+    w = ctx.window(r.run)
+    onsets = _onsets(ctx, r.run, w)
+    ipsi = {f"{a}/{b}": relative_phase(onsets[b], onsets[a]).mean for a, b in IPSILATERAL_PAIRS}
+    contra = {k: v.mean for k, v in rep.contralateral_phase.items()}
+    ok = all(np.isfinite(v) and circular_distance(v, 0.0) <= tol for v in ipsi.values()) and \
+        all(np.isfinite(v) and abs(v - 0.5) <= tol for v in contra.values())
+    note = "" if ok else (ctx.entry.notes or "")
+    return ctx.claim(text, {"ipsilateral": 0.0, "contralateral": 0.5}, {"ipsilateral": ipsi, "contralateral": contra},
+                     tol, ok, note)
+
+
+def _period_claims(ctx: FigureContext, runs: Sequence[FigureRun], reports: dict) -> list:
+    channel = str(ctx.param("channel"))
+    if len(reports) < len(runs):
+        return [ctx.missing_claim("burst period about 5 s", ctx.param("period"), runs)]
+    periods = [lb.channels[channel].period_mean for rep in reports.values() for lb in rep.legs.values()]
+    ratios = [lb.levator_depressor_ratio for rep in reports.values() for lb in rep.legs.values()]
+    period, ptol = float(ctx.param("period")), float(ctx.param("period_tolerance"))
+    ratio, rtol = float(ctx.param("lev_dep")), float(ctx.param("lev_dep_tolerance"))
+    lo, hi = float(np.nanmin(periods)), float(np.nanmax(periods))
+    lo_r, hi_r = float(np.nanmin(ratios)), float(np.nanmax(ratios))
+    return [
+        ctx.claim(f"{channel} burst period about {period:g} s", period, {"min": lo, "max": hi}, ptol,
+                  abs(lo - period) <= ptol and abs(hi - period) <= ptol,
+                  "" if abs(hi - period) <= ptol else "documented in docs/experiments.md: 6.5-6.8 s"),
+        ctx.claim("levator : depressor duration about 1 : 2", ratio, {"min": lo_r, "max": hi_r}, rtol,
+                  abs(lo_r - ratio) <= rtol and abs(hi_r - ratio) <= rtol),
+    ]
+
+
+# -- Fig 9 and S4 -----------------------------------------------------------------------------
+
+
+def build_borgmann(ctx: FigureContext) -> FigureResult:
+    """Retractor panels; per run the ipsilateral lock to the walking leg and contralateral sync."""
+    runs = ctx.runs()
+    result = FigureResult(files=draw_activity(ctx, runs))
+    walking = str(ctx.param("walking_leg"))
+    ipsi, contra = list(ctx.param("ipsilateral")), list(ctx.param("contralateral"))
+    tol, ptol = float(ctx.param("phase_tolerance")), float(ctx.param("period_tolerance"))
+    for r in runs:
+        text_i = f"{r.short}: {', '.join(ipsi)} retractors in phase with {walking} stance, at its period"
+        text_c = f"{r.short}: contralateral {', '.join(contra)} retractors in phase with each other"
+        if r.run is None:
+            result.claims += [ctx.missing_claim(text_i, "in phase", [r]), ctx.missing_claim(text_c, "in phase", [r])]
+            continue
+        w = ctx.window(r.run)
+        ref = stance_onsets(r.run.get("swing")[w][:, r.run.leg_index(walking)], r.run.t[w])
+        onsets = _onsets(ctx, r.run, w)
+        locks = {leg: lock_to_reference(ref, onsets[leg]) for leg in r.run.legs if leg != walking}
+        among = {f"{leg}/{contra[0]}": relative_phase(onsets[contra[0]], onsets[leg]) for leg in contra[1:]}
+        result.measured[r.entry.name] = {
+            f"{walking}_period": float(np.mean(np.diff(ref))) if ref.size > 1 else float("nan"),
+            "lock_to_stance": {leg: _lock_dict(s) for leg, s in locks.items()},
+            "contralateral": {k: {"phase": v.mean, "concentration": v.concentration} for k, v in among.items()},
+        }
+        result.claims.append(ctx.claim(text_i, "in phase, same period",
+                                       {leg: _lock_dict(locks[leg]) for leg in ipsi},
+                                       {"phase": tol, "period": ptol},
+                                       all(locks[leg].in_phase(tol, ptol) for leg in ipsi)))
+        ok = all(np.isfinite(v.mean) and circular_distance(v.mean, 0.0) <= tol and v.concentration >= 0.8
+                 for v in among.values())
+        result.claims.append(ctx.claim(text_c, "in phase", {k: v.mean for k, v in among.items()}, tol, ok))
+        weakest = ctx.claims().get("weakest")
+        if weakest:
+            conc = {leg: s.concentration for leg, s in locks.items()}
+            finite = {k: v for k, v in conc.items() if np.isfinite(v)}
+            found = min(finite, key=finite.get) if finite else None
+            result.claims.append(ctx.claim(f"{r.short}: {weakest} is the leg least coupled to {walking}", weakest,
+                                           {"least": found, "concentration": conc}, "lowest phase concentration",
+                                           found == weakest))
+    return result
+
+
+# -- Fig 10 -----------------------------------------------------------------------------------
+
+
+def build_saxler(ctx: FigureContext) -> FigureResult:
+    """Retractor panels (> 7 mV) and the three standing-leg claims of the catalogue."""
+    runs = ctx.runs()
+    by_name = {r.entry.name: r for r in runs}
+    result = FigureResult(files=draw_activity(ctx, runs))
+    tol = float(ctx.param("phase_tolerance"))
+    for name, pairs in (ctx.claims().get("with_stance") or {}).items():
+        r = by_name[name]
+        text = f"{name}: standing " + ", ".join(f"{a} in phase with the stance of {b}" for a, b in pairs)
+        if r.run is None:
+            result.claims.append(ctx.missing_claim(text, "in phase", [r]))
+            continue
+        w = ctx.window(r.run)
+        onsets = _onsets(ctx, r.run, w)
+        swing = r.run.get("swing")[w]
+        locks = {f"{a}/{b}": lock_to_reference(stance_onsets(swing[:, r.run.leg_index(b)], r.run.t[w]), onsets[a])
+                 for a, b in pairs}
+        result.measured[name] = {k: _lock_dict(v) for k, v in locks.items()}
+        ok = all(np.isfinite(v.phase) and circular_distance(v.phase, 0.0) <= tol and v.concentration >= 0.8
+                 for v in locks.values())
+        result.claims.append(ctx.claim(text, "in phase", result.measured[name], tol, ok))
+    target = float(ctx.claims().get("bursts_per_cycle", 2))
+    btol = float(ctx.claims().get("bursts_tolerance", 0.5))
+    for name, spec in (ctx.claims().get("bimodal") or {}).items():
+        r = by_name[name]
+        ref_leg, legs = str(spec["reference"]), list(spec["legs"])
+        text = f"{name}: standing {', '.join(legs)} burst twice per step of {ref_leg} (two maxima)"
+        if r.run is None:
+            result.claims.append(ctx.missing_claim(text, target, [r]))
+            continue
+        w = ctx.window(r.run)
+        ref = stance_onsets(r.run.get("swing")[w][:, r.run.leg_index(ref_leg)], r.run.t[w])
+        act = _active(ctx, r.run)[w]
+        counts = {leg: bursts_per_cycle(ref, act[:, r.run.leg_index(leg)], r.run.t[w]) for leg in legs}
+        result.measured[name] = {"bursts_per_cycle": counts}
+        ok = all(np.isfinite(c) and abs(c - target) <= btol for c in counts.values())
+        result.claims.append(ctx.claim(text, target, counts, btol, ok))
+    for name, pairs in (ctx.claims().get("together") or {}).items():
+        r = by_name[name]
+        text = f"{name}: standing " + ", ".join(f"{a} and {b}" for a, b in pairs) + " burst strongly in phase"
+        if r.run is None:
+            result.claims.append(ctx.missing_claim(text, "in phase", [r]))
+            continue
+        onsets = _onsets(ctx, r.run, ctx.window(r.run))
+        stats = {f"{a}/{b}": relative_phase(onsets[b], onsets[a]) for a, b in pairs}
+        result.measured.setdefault(name, {})["phase"] = {k: {"phase": v.mean, "concentration": v.concentration}
+                                                         for k, v in stats.items()}
+        ok = all(np.isfinite(v.mean) and circular_distance(v.mean, 0.0) <= tol and v.concentration >= 0.8
+                 for v in stats.values())
+        result.claims.append(ctx.claim(text, "in phase", {k: v.mean for k, v in stats.items()}, tol, ok))
+    return result

@@ -1,0 +1,205 @@
+"""The runs behind the figures: configuration, reuse of matching run directories, parallel execution.
+
+Every run goes through :func:`nwn.experiment.run_experiment`, so its directory is an ordinary
+run directory (manifest, trace, summary). A directory is reused when its manifest records the
+same circuit hash, overlay files, parameter overrides, velocity, duration, seed and body as the
+run would now have; otherwise it is simulated again. Runs execute in worker processes.
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+import time
+from collections.abc import Callable, Sequence
+from concurrent.futures import ProcessPoolExecutor, as_completed
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from nwn.experiment import ExperimentConfig
+from nwn.rundir import file_digest
+from nwn_dsl.errors import CircuitError, Location
+
+from .catalog import Catalog, RunEntry
+
+__all__ = ["RunOutcome", "RunPlan", "describe", "execute", "matches", "plan_runs", "run_dir"]
+
+_HERE = Location("nwn figures")
+RUNS_DIR = "runs"
+
+
+@dataclass(frozen=True)
+class RunPlan:
+    """One run to have on disk: its owner figure, name, configuration and whether it can run."""
+
+    figure: str
+    name: str
+    config: ExperimentConfig | None
+    missing: str | None = None
+
+    @property
+    def key(self) -> str:
+        return f"{self.figure}/{self.name}"
+
+
+@dataclass(frozen=True)
+class RunOutcome:
+    """What happened to a run: ``ran``, ``reused``, ``missing`` (cannot be run) or ``failed``."""
+
+    key: str
+    status: str
+    seconds: float = 0.0
+    message: str = ""
+
+
+def run_dir(out: Path, figure: str, name: str) -> Path:
+    """``DIR/runs/<figure>/<run>``."""
+    return out / RUNS_DIR / figure / name
+
+
+def _config(circuit: Path, entry: RunEntry, duration: float) -> tuple[ExperimentConfig | None, str | None]:
+    from nwn.cli.common import FROZEN_EXPERIMENT_PREFIXES
+    from simulate.runner import Schedule
+
+    overlays: list[Path] = []
+    if entry.experiment:
+        path = circuit.parent / "experiments" / f"{entry.experiment}.yaml"
+        if not path.is_file():
+            return None, f"experiment '{entry.experiment}' does not exist ({path} is absent)"
+        overlays.append(path)
+    overlays += [circuit.parent / o for o in entry.overlays]
+    frozen = bool(entry.experiment and entry.experiment.startswith(FROZEN_EXPERIMENT_PREFIXES))
+    body = entry.body or ("frozen" if frozen else "hector")
+    posture = entry.posture or ("default" if body == "frozen" else "start")
+    velocity = None if entry.velocity is None else Schedule.from_text(str(entry.velocity))
+    return ExperimentConfig(circuit=circuit, overlays=overlays, params=dict(entry.set), velocity=velocity,
+                            duration=duration, seed=0, body=body, posture=posture,
+                            experiment=entry.experiment), None
+
+
+def plan_runs(catalog: Catalog, circuit: Path, figures: Sequence[str], quick: bool) -> list[RunPlan]:
+    """The distinct runs the chosen figures need (shared runs once, under their owner)."""
+    plans: dict[str, RunPlan] = {}
+    for fig_id in figures:
+        for ref in catalog.figures[fig_id].runs:
+            owner, entry = catalog.run(fig_id, ref.name)
+            if f"{owner}/{entry.name}" in plans:
+                continue
+            assert entry.duration is not None  # the catalogue guarantees it for non-ref runs
+            duration = min(entry.duration, entry.quick_duration or catalog.quick_duration) if quick else entry.duration
+            config, missing = _config(circuit, entry, duration)
+            plan = RunPlan(owner, entry.name, config, missing)
+            plans[plan.key] = plan
+    return list(plans.values())
+
+
+def _expected(config: ExperimentConfig, compiled) -> dict[str, Any]:
+    from nwn.experiment import default_velocity
+
+    velocity = config.velocity or default_velocity(compiled)
+    return {
+        "circuit_hash": compiled.content_hash(),
+        "overlays": [file_digest(o) for o in config.overlays],
+        "param_overrides": {k: float(v) for k, v in config.params.items()},
+        "velocity_schedule": velocity.to_json(),
+        "duration": float(config.duration),
+        "seed": config.seed,
+        "body": (config.body, config.posture),
+    }
+
+
+def _recorded(manifest: dict[str, Any]) -> dict[str, Any]:
+    body = manifest.get("body") or {}
+    return {
+        "circuit_hash": manifest.get("circuit_hash"),
+        "overlays": [o.get("sha256") for o in (manifest.get("circuit") or {}).get("overlays", [])],
+        "param_overrides": {k: float(v) for k, v in (manifest.get("param_overrides") or {}).items()},
+        "velocity_schedule": manifest.get("velocity_schedule"),
+        "duration": float(manifest.get("duration") or 0.0),
+        "seed": manifest.get("seed"),
+        "body": (body.get("kind"), body.get("posture")),
+    }
+
+
+def matches(path: Path, config: ExperimentConfig) -> bool:
+    """True when ``path`` is a complete run directory of exactly this configuration."""
+    import json
+
+    from nwn_dsl import compile_circuit
+
+    manifest_file = path / "manifest.json"
+    if not manifest_file.is_file() or not (path / "summary.json").is_file():
+        return False
+    try:
+        manifest = json.loads(manifest_file.read_text(encoding="utf-8"))
+    except (OSError, ValueError):
+        return False
+    compiled = compile_circuit(config.circuit, [str(o) for o in config.overlays], config.params or None)
+    return _recorded(manifest) == _expected(config, compiled)
+
+
+def _run_one(plan: RunPlan, out: Path) -> RunOutcome:
+    """Worker: reuse or simulate one run (raises nothing; failures become an outcome)."""
+    from nwn.experiment import run_experiment
+
+    start = time.perf_counter()
+    target = run_dir(out, plan.figure, plan.name)
+    if plan.config is None:
+        return RunOutcome(plan.key, "missing", 0.0, plan.missing or "")
+    try:
+        if matches(target, plan.config):
+            return RunOutcome(plan.key, "reused", time.perf_counter() - start)
+        run_experiment(plan.config, target, force=True, quiet=True)
+    except (CircuitError, FloatingPointError, OSError) as exc:
+        return RunOutcome(plan.key, "failed", time.perf_counter() - start, str(exc).splitlines()[0])
+    return RunOutcome(plan.key, "ran", time.perf_counter() - start)
+
+
+def default_workers() -> int:
+    return os.cpu_count() or 1
+
+
+def execute(plans: Sequence[RunPlan], out: Path, workers: int | None = None, quiet: bool = False,
+            report: Callable[[RunOutcome], None] | None = None) -> dict[str, RunOutcome]:
+    """Run (or reuse) every plan, ``workers`` at a time; longest first, so the pool stays busy."""
+    if workers is not None and workers < 1:
+        raise CircuitError(f"--workers must be at least 1, got {workers}", _HERE)
+    n = workers or default_workers()
+    order = sorted(plans, key=lambda p: -(p.config.duration if p.config else 0.0))
+    outcomes: dict[str, RunOutcome] = {}
+    bar = None if quiet else _bar(len(order))
+    try:
+        if n == 1:
+            for plan in order:
+                _done(_run_one(plan, out), outcomes, bar, report)
+        else:
+            with ProcessPoolExecutor(max_workers=n) as pool:
+                futures = [pool.submit(_run_one, plan, out) for plan in order]
+                for future in as_completed(futures):
+                    _done(future.result(), outcomes, bar, report)
+    finally:
+        if bar is not None:
+            bar.close()
+    return outcomes
+
+
+def describe(outcome: RunOutcome) -> str:
+    """One progress line: ``fig3/v50: ran (41.2 s)``."""
+    text = f"{outcome.key}: {outcome.status} ({outcome.seconds:.1f} s)"
+    return f"{text}: {outcome.message}" if outcome.message else text
+
+
+def _done(outcome: RunOutcome, outcomes: dict[str, RunOutcome], bar, report) -> None:
+    outcomes[outcome.key] = outcome
+    if bar is not None:
+        bar.write(describe(outcome), file=sys.stderr)
+        bar.update(1)
+    if report is not None:
+        report(outcome)
+
+
+def _bar(total: int):
+    from tqdm import tqdm
+
+    return tqdm(total=total, unit="run", desc="figure runs", file=sys.stderr, leave=False)
