@@ -21,7 +21,7 @@ figures:
       faster with the velocity input. The 10 and 8 mV panels are the ends of the 240-s runs of
       S3.
     family: walking
-    window_last: 40
+    window_last: 40     # the slow walks (10, 8 mV) step too rarely for 40 s: 120 s
     show_last: 80
     runs:
       - {name: v50, velocity: 50, duration: 80, label: "A  50 mV"}
@@ -30,8 +30,8 @@ figures:
       - {name: v25, velocity: 25, duration: 80, label: "D  25 mV"}
       - {name: v20, velocity: 20, duration: 80, label: "E  20 mV"}
       - {name: v15, velocity: 15, duration: 80, label: "F  15 mV"}
-      - {name: v10, ref: s3/v10, label: "G  10 mV (last 80 s of 240 s)"}
-      - {name: v8, ref: s3/v8, label: "H  8 mV (last 80 s of 240 s)"}
+      - {name: v10, ref: s3/v10, label: "G  10 mV (last 80 s of 240 s)", window_last: 120}
+      - {name: v8, ref: s3/v8, label: "H  8 mV (last 80 s of 240 s)", window_last: 120}
     claims:
       gait: {v50: tripod, v40: tripod, v30: tetrapod, v25: tetrapod, v20: tetrapod, v15: tetrapod,
              v10: pentapod, v8: pentapod}
@@ -78,8 +78,8 @@ figures:
       - {name: v20, ref: fig3/v20}
       - {name: v15, ref: fig3/v15}
       - {name: v12.5, ref: s2/v12.5}
-      - {name: v10, ref: s3/v10}
-      - {name: v8, ref: s3/v8}
+      - {name: v10, ref: s3/v10, window_last: 120}
+      - {name: v8, ref: s3/v8, window_last: 120}
     claims:
       min_spearman: 0.9
 
@@ -206,6 +206,8 @@ figures:
       bursts_tolerance: 0.5
       # C: standing legs bursting in phase with each other
       together: {saxler_c: [[FR, FL]]}
+      # bursts of a standing leg closer than this (s) are one maximum (threshold chatter)
+      merge_gap: 0.2
 
   s2:
     title: "S2 Fig: five more forward velocities"

@@ -137,9 +137,11 @@ class FigureContext:
     def param(self, key: str) -> Any:
         return claim_value(self.entry.claims, key, self.fig_id)
 
-    def window(self, run: Run) -> slice:
-        """The analysed samples: the last ``window_last`` s (quick runs: their second half)."""
-        return _last(run.t, None if self.quick else self.entry.window_last)
+    def window(self, r: FigureRun) -> slice:
+        """The analysed samples of a run: its entry's (else the figure's) ``window_last`` seconds
+        at the end; quick runs: their second half."""
+        seconds = r.entry.window_last or r.source.window_last or self.entry.window_last
+        return _last(r.run.t, None if self.quick else seconds)
 
     def shown(self, run: Run) -> tuple[float, float]:
         """The plotted time span: the last ``show_last`` s of the run (all of it if unset)."""

@@ -39,6 +39,7 @@ class RunEntry(_Strict):
     set: dict[str, float] = Field(default_factory=dict)
     overlays: list[str] = Field(default_factory=list)
     label: str | None = None
+    window_last: float | None = Field(default=None, gt=0)
 
     @field_validator("ref")
     @classmethod

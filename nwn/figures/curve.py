@@ -62,7 +62,7 @@ def build(ctx: FigureContext) -> FigureResult:
         curve_feet = stance_feet(run, span, kin)
         straight_feet = {}
         if straight.run is not None:
-            straight_feet = stance_feet(straight.run, ctx.window(straight.run), kin)
+            straight_feet = stance_feet(straight.run, ctx.window(straight), kin)
         bases = kin.leg_bases()
     fig = curve_figure(pos[:, :2], curve_feet, straight_feet, bases,
                        BarPanel(curve.label, t, run.get("swing"), ctx.shown(run)), run.legs, FOOTFALL_ORDER,

@@ -21,7 +21,7 @@ def build(ctx: FigureContext) -> FigureResult:
     for r in runs:
         if r.run is None or not isinstance(r.source.velocity, (int, float)):
             continue
-        m = walk_metrics(r.run, ctx.window(r.run))
+        m = walk_metrics(r.run, ctx.window(r))
         points.append((float(r.source.velocity), m["period_mean"], m["lag_3L1"]))
     points.sort(key=lambda p: p[1] if np.isfinite(p[1]) else np.inf)
     result = FigureResult(measured={f"{v:g} mV": {"period": p, "lag_3L1": lag} for v, p, lag in points})

@@ -18,7 +18,7 @@ __all__ = ["build", "version_of"]
 def version_of(r: FigureRun, ctx: FigureContext, names: list[str]) -> dict[str, Any]:
     """The walked version (its name or None), the per-version scores and contralateral phases."""
     run = r.run
-    window = ctx.window(run)
+    window = ctx.window(r)
     swing = run.get("swing")[window]
     index, scores = tetrapod_version(swing, run.legs, TETRAPOD_PAIRINGS)
     phases = gait_metrics(swing, run.t[window], run.legs)["contralateral_phase"]

@@ -28,10 +28,12 @@ from .base import FigureContext, FigureResult, FigureRun
 __all__ = ["build_borgmann", "build_deafferented", "build_saxler", "draw_activity"]
 
 
-def _active(ctx: FigureContext, run: Run) -> np.ndarray:
-    """[T, legs] activity of the figure's channel above its threshold (float32 comparison)."""
+def _active(ctx: FigureContext, run: Run, merge_gap: float = 0.0) -> np.ndarray:
+    """[T, legs] activity of the figure's channel above its threshold (float32 comparison);
+    gaps shorter than ``merge_gap`` s are closed (one burst, not threshold chatter)."""
     mn = run.get("mn")
-    return activity(mn, float(ctx.param("threshold")))[:, :, run.channel_index(str(ctx.param("channel")))]
+    gap = int(round(merge_gap / run.dt))
+    return activity(mn, float(ctx.param("threshold")), min_gap=gap)[:, :, run.channel_index(str(ctx.param("channel")))]
 
 
 def draw_activity(ctx: FigureContext, runs: Sequence[FigureRun]) -> list[str]:
@@ -72,7 +74,7 @@ def build_deafferented(ctx: FigureContext) -> FigureResult:
     for r in runs:
         if r.run is None:
             continue
-        w = ctx.window(r.run)
+        w = ctx.window(r)
         reports[r.entry.name] = deafferented_metrics(r.run.get("mn")[w], r.run.t[w], r.run.legs, r.run.mn_channels,
                                                      threshold=float(ctx.param("threshold")),
                                                      phase_channel=str(ctx.param("channel")))
@@ -105,7 +107,7 @@ def _antiphase_claim(ctx: FigureContext, r: FigureRun, reports: dict, tol: float
     if r.entry.name not in reports:
         return ctx.missing_claim(text, "ipsi 0, contra 0.5", [r])
     rep = reports[r.entry.name]
-    w = ctx.window(r.run)
+    w = ctx.window(r)
     onsets = _onsets(ctx, r.run, w)
     ipsi = {f"{a}/{b}": relative_phase(onsets[b], onsets[a]).mean for a, b in IPSILATERAL_PAIRS}
     contra = {k: v.mean for k, v in rep.contralateral_phase.items()}
@@ -151,7 +153,7 @@ def build_borgmann(ctx: FigureContext) -> FigureResult:
         if r.run is None:
             result.claims += [ctx.missing_claim(text_i, "in phase", [r]), ctx.missing_claim(text_c, "in phase", [r])]
             continue
-        w = ctx.window(r.run)
+        w = ctx.window(r)
         ref = stance_onsets(r.run.get("swing")[w][:, r.run.leg_index(walking)], r.run.t[w])
         onsets = _onsets(ctx, r.run, w)
         locks = {leg: lock_to_reference(ref, onsets[leg]) for leg in r.run.legs if leg != walking}
@@ -171,11 +173,12 @@ def build_borgmann(ctx: FigureContext) -> FigureResult:
         weakest = ctx.claims().get("weakest")
         if weakest:
             conc = {leg: s.concentration for leg, s in locks.items()}
-            finite = {k: v for k, v in conc.items() if np.isfinite(v)}
-            found = min(finite, key=finite.get) if finite else None
+            others = [v for k, v in conc.items() if k != weakest]
+            least = bool(np.isfinite(conc.get(weakest, np.nan)) and all(conc[weakest] < v - 0.01 for v in others))
+            tied = [k for k, v in conc.items() if k != weakest and abs(v - conc.get(weakest, np.nan)) <= 0.01]
             result.claims.append(ctx.claim(f"{r.short}: {weakest} is the leg least coupled to {walking}", weakest,
-                                           {"least": found, "concentration": conc}, "lowest phase concentration",
-                                           found == weakest))
+                                           conc, "phase concentration lower than every other leg's by > 0.01",
+                                           least, f"as weakly coupled: {', '.join(tied)}" if tied else ""))
     return result
 
 
@@ -194,7 +197,7 @@ def build_saxler(ctx: FigureContext) -> FigureResult:
         if r.run is None:
             result.claims.append(ctx.missing_claim(text, "in phase", [r]))
             continue
-        w = ctx.window(r.run)
+        w = ctx.window(r)
         onsets = _onsets(ctx, r.run, w)
         swing = r.run.get("swing")[w]
         locks = {f"{a}/{b}": lock_to_reference(stance_onsets(swing[:, r.run.leg_index(b)], r.run.t[w]), onsets[a])
@@ -212,9 +215,9 @@ def build_saxler(ctx: FigureContext) -> FigureResult:
         if r.run is None:
             result.claims.append(ctx.missing_claim(text, target, [r]))
             continue
-        w = ctx.window(r.run)
+        w = ctx.window(r)
         ref = stance_onsets(r.run.get("swing")[w][:, r.run.leg_index(ref_leg)], r.run.t[w])
-        act = _active(ctx, r.run)[w]
+        act = _active(ctx, r.run, float(ctx.claims().get("merge_gap", 0.0)))[w]
         counts = {leg: bursts_per_cycle(ref, act[:, r.run.leg_index(leg)], r.run.t[w]) for leg in legs}
         result.measured[name] = {"bursts_per_cycle": counts}
         ok = all(np.isfinite(c) and abs(c - target) <= btol for c in counts.values())
@@ -225,7 +228,7 @@ def build_saxler(ctx: FigureContext) -> FigureResult:
         if r.run is None:
             result.claims.append(ctx.missing_claim(text, "in phase", [r]))
             continue
-        onsets = _onsets(ctx, r.run, ctx.window(r.run))
+        onsets = _onsets(ctx, r.run, ctx.window(r))
         stats = {f"{a}/{b}": relative_phase(onsets[b], onsets[a]) for a, b in pairs}
         result.measured.setdefault(name, {})["phase"] = {k: {"phase": v.mean, "concentration": v.concentration}
                                                          for k, v in stats.items()}

@@ -53,10 +53,10 @@ def walk_metrics(run: Run, window: slice) -> dict[str, Any]:
     out: dict[str, Any] = {
         "gait_class": gait["gait_class"],
         "ground_class": gait["ground_class"],
-        "period_mean": float(np.nanmean(periods)) if np.isfinite(periods).any() else float("nan"),
+        "period_mean": _nanmean(periods),
         "period_cv_max": float(np.nanmax(cvs)) if np.isfinite(cvs).any() else float("nan"),
         "min_steps": int(min(leg["n_steps"] for leg in gait["legs"].values())),
-        "duty_mean": float(np.nanmean([leg["duty_factor"] for leg in gait["legs"].values()])),
+        "duty_mean": _nanmean([leg["duty_factor"] for leg in gait["legs"].values()]),
         "contralateral_phase": gait["contralateral_phase"],
         "lag_3L1": gait["lag_3L1"]["mean"],
         "pair_synchrony": gait["gait_evidence"].get("pair_synchrony"),
@@ -72,6 +72,11 @@ def walk_metrics(run: Run, window: slice) -> dict[str, Any]:
     out["sequence_span"] = {"-".join(c): sequence_span([onsets[leg] for leg in c])
                             for c in chains(IPSILATERAL_PAIRS) if all(leg in onsets for leg in c)}
     return out
+
+
+def _nanmean(values: Sequence[float]) -> float:
+    arr = np.asarray(values, dtype=float)
+    return float(np.mean(arr[np.isfinite(arr)])) if np.isfinite(arr).any() else float("nan")
 
 
 def settle_time(run: Run, final: str, width: float = SETTLE_WIDTH, step: float = SETTLE_STEP) -> float:
@@ -113,7 +118,7 @@ def build(ctx: FigureContext) -> FigureResult:
     """Draw the footfall panels and check the figure's walking claims."""
     runs = ctx.runs()
     result = FigureResult(files=draw_footfall(ctx, runs))
-    metrics = {r.entry.name: walk_metrics(r.run, ctx.window(r.run)) for r in runs if r.run is not None}
+    metrics = {r.entry.name: walk_metrics(r.run, ctx.window(r)) for r in runs if r.run is not None}
     by_name = {r.entry.name: r for r in runs}
     result.measured = metrics
     claims = ctx.claims()
