@@ -109,5 +109,6 @@ def _claims(ctx: FigureContext, m: dict[str, Any], texts: list[tuple[str, Any]])
                   f"not stepping: {', '.join(silent)}" if silent else ""),
         ctx.claim(t_inner, p_inner, {"inner": dict(zip(m["inner_legs"], inner, strict=True)),
                                      "outer_mean": float(np.mean(outer)) if outer else None},
-                  "mean inner period > mean outer period", inner_ok),
+                  "mean inner period > mean outer period", inner_ok,
+                  "" if inner_ok or not silent else f"no period for {', '.join(silent)} (not stepping)"),
     ]

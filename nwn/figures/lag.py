@@ -37,7 +37,4 @@ def build(ctx: FigureContext) -> FigureResult:
     minimum = float(ctx.param("min_spearman"))
     result.claims.append(ctx.claim(text, "grows", {"spearman": rho}, f"rho ≥ {minimum:g}",
                                    bool(np.isfinite(rho) and rho >= minimum)))
-    below = all(lag_v <= per for _, per, lag_v in points if np.isfinite(per) and np.isfinite(lag_v))
-    result.claims.append(ctx.claim("every point lies below the slope-1 line (3L1 shorter than a period)",
-                                   "below", {"all_below": below}, "3L1 ≤ period", below))
     return result

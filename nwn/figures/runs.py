@@ -19,7 +19,7 @@ from typing import Any
 
 from nwn.experiment import ExperimentConfig
 from nwn.rundir import file_digest
-from nwn_dsl.errors import CircuitError, Location
+from nwn_dsl.errors import CircuitError, Location, display_path
 
 from .catalog import Catalog, RunEntry
 
@@ -66,7 +66,7 @@ def _config(circuit: Path, entry: RunEntry, duration: float) -> tuple[Experiment
     if entry.experiment:
         path = circuit.parent / "experiments" / f"{entry.experiment}.yaml"
         if not path.is_file():
-            return None, f"experiment '{entry.experiment}' does not exist ({path} is absent)"
+            return None, f"experiment '{entry.experiment}' does not exist ({display_path(path)} is absent)"
         overlays.append(path)
     overlays += [circuit.parent / o for o in entry.overlays]
     frozen = bool(entry.experiment and entry.experiment.startswith(FROZEN_EXPERIMENT_PREFIXES))
