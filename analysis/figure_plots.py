@@ -94,8 +94,10 @@ def lag_period_figure(velocity: Sequence[float], period: Sequence[float], lag: S
     top = float(max(np.nanmax(p[ok]) if ok.any() else 1.0, np.nanmax(lag_arr[ok]) if ok.any() else 1.0)) * 1.1
     ax.plot([0, top], [0, top], linestyle=(0, (2, 3)), color="0.4", linewidth=0.8, label="slope 1")
     ax.scatter(p[ok], lag_arr[ok], color="red", s=22, zorder=3)
-    for vi, pi, li in zip(v[ok], p[ok], lag_arr[ok], strict=True):
-        ax.annotate(f"{vi:g}", (pi, li), textcoords="offset points", xytext=(4, -9), fontsize=7)
+    for k, (vi, pi, li) in enumerate(zip(v[ok], p[ok], lag_arr[ok], strict=True)):
+        # alternate below-right and above-left so that labels of neighbouring points do not collide
+        offset = (4, -9) if k % 2 == 0 else (-14, 5)
+        ax.annotate(f"{vi:g}", (pi, li), textcoords="offset points", xytext=offset, fontsize=7)
     ax.set_xlim(0, top)
     ax.set_ylim(0, top)
     ax.set_xlabel("period (s)")
@@ -113,7 +115,7 @@ def _stance_axes(ax, feet: Mapping[str, np.ndarray], bases: Mapping[str, np.ndar
     """Foot points during stance in the body frame, rotated so the front points up."""
     for leg, xy in feet.items():
         if xy.size:
-            ax.plot(-xy[:, 1], xy[:, 0], ".", markersize=1.2, color="black")
+            ax.plot(-xy[:, 1], xy[:, 0], ".", markersize=1.2, color="black", rasterized=True)
         base = bases.get(leg)
         if base is not None:
             ax.plot(-base[1], base[0], "o", markersize=4, color="tab:red")
