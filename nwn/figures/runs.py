@@ -2,8 +2,9 @@
 
 Every run goes through :func:`nwn.experiment.run_experiment`, so its directory is an ordinary
 run directory (manifest, trace, summary). A directory is reused when its manifest records the
-same circuit hash, overlay files, parameter overrides, velocity, duration, seed and body as the
-run would now have; otherwise it is simulated again. Runs execute in worker processes.
+same circuit hash, overlay files, parameter overrides, velocity, duration, seed and body (kind,
+posture and description file) as the run would now have; otherwise it is simulated again.
+Runs execute in worker processes.
 """
 
 from __future__ import annotations
@@ -96,6 +97,7 @@ def plan_runs(catalog: Catalog, circuit: Path, figures: Sequence[str], quick: bo
 
 def _expected(config: ExperimentConfig, compiled) -> dict[str, Any]:
     from nwn.experiment import default_velocity
+    from simulate.bodies.description import DEFAULT_PATH
 
     velocity = config.velocity or default_velocity(compiled)
     return {
@@ -105,7 +107,7 @@ def _expected(config: ExperimentConfig, compiled) -> dict[str, Any]:
         "velocity_schedule": velocity.to_json(),
         "duration": float(config.duration),
         "seed": config.seed,
-        "body": (config.body, config.posture),
+        "body": (config.body, config.posture, file_digest(DEFAULT_PATH)),
     }
 
 
@@ -118,7 +120,7 @@ def _recorded(manifest: dict[str, Any]) -> dict[str, Any]:
         "velocity_schedule": manifest.get("velocity_schedule"),
         "duration": float(manifest.get("duration") or 0.0),
         "seed": manifest.get("seed"),
-        "body": (body.get("kind"), body.get("posture")),
+        "body": (body.get("kind"), body.get("posture"), body.get("description_sha256")),
     }
 
 
