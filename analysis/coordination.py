@@ -14,7 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .events import circular_distance, falling_edges, relative_phase, rising_edges
+from .events import circular_distance, relative_phase, rising_edges
 from .gait import group_synchrony
 
 __all__ = [
@@ -105,7 +105,7 @@ def lock_to_reference(ref_onsets: np.ndarray, onsets: np.ndarray) -> LockStat:
 
 def stance_onsets(swing_leg: np.ndarray, t: np.ndarray) -> np.ndarray:
     """Times at which a leg ends its swing (touch-down, the start of stance)."""
-    return np.asarray(t)[falling_edges(np.asarray(swing_leg, dtype=bool))]
+    return np.asarray(t)[rising_edges(~np.asarray(swing_leg, dtype=bool))]
 
 
 def bursts_per_cycle(ref_onsets: np.ndarray, active: np.ndarray, t: np.ndarray) -> float:

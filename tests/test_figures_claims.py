@@ -22,10 +22,16 @@ from analysis.coordination import (
     stance_onsets,
     tetrapod_version,
 )
-from analysis.gait import IPSILATERAL_PAIRS, TETRAPOD_PAIRINGS, classify_gait, swing_onsets
+from analysis.gait import classify_gait, swing_onsets
+from analysis.topology import Topology
 from nwn.figures.walking import chains
 
 LEGS = ("FL", "FR", "ML", "MR", "HL", "HR")
+TOPOLOGY = Topology(LEGS, {leg: "left" if leg[1] == "L" else "right" for leg in LEGS},
+                    {leg: {"F": "front", "M": "middle", "H": "hind"}[leg[0]] for leg in LEGS},
+                    ("left", "right"), ("front", "middle", "hind"))
+#: The two mirror versions' diagonal pairs: D1+D2 (left) and D3+D4 (right).
+VERSIONS = [pairs for pairs, _ in TOPOLOGY.tetrapod_versions().values()]
 PERIOD = 4.0
 DT = 0.01
 
@@ -58,13 +64,13 @@ def reverse(phases: dict[str, float]) -> dict[str, float]:
                                             ("tetrapod D3+D4", "tetrapod"), ("pentapod", "pentapod")])
 def test_gait_class_of_each_pattern(name, expected):
     swing, _ = pattern(*PATTERNS[name])
-    assert classify_gait(swing, LEGS).name == expected
+    assert classify_gait(swing, TOPOLOGY).name == expected
 
 
 @pytest.mark.parametrize("name, version", [("tetrapod D1+D2", 0), ("tetrapod D3+D4", 1), ("pentapod", None)])
 def test_tetrapod_version(name, version):
     swing, _ = pattern(*PATTERNS[name])
-    index, scores = tetrapod_version(swing, LEGS, TETRAPOD_PAIRINGS)
+    index, scores = tetrapod_version(swing, LEGS, VERSIONS)
     assert index == version
     if version is not None:
         assert scores[version] == pytest.approx(1.0)
@@ -74,12 +80,12 @@ def test_tetrapod_version(name, version):
 def test_a_tripod_satisfies_both_versions_pairs():
     """In a tripod every diagonal pair swings together: both versions score 1 (the gait class tells them apart)."""
     swing, _ = pattern(*PATTERNS["tripod"])
-    _, scores = tetrapod_version(swing, LEGS, TETRAPOD_PAIRINGS)
+    _, scores = tetrapod_version(swing, LEGS, VERSIONS)
     assert scores == pytest.approx([1.0, 1.0])
 
 
 def test_chains_run_hind_to_front():
-    assert sorted(chains(IPSILATERAL_PAIRS)) == [("HL", "ML", "FL"), ("HR", "MR", "FR")]
+    assert sorted(chains(TOPOLOGY)) == [("HL", "ML", "FL"), ("HR", "MR", "FR")]
 
 
 @pytest.mark.parametrize("name", list(PATTERNS))
@@ -87,13 +93,13 @@ def test_sequence_span_hind_middle_front(name):
     phases, swing_frac = PATTERNS[name]
     swing, t = pattern(phases, swing_frac)
     onsets = dict(zip(LEGS, swing_onsets(swing, t), strict=True))
-    spans = [sequence_span([onsets[leg] for leg in chain]) for chain in chains(IPSILATERAL_PAIRS)]
+    spans = [sequence_span([onsets[leg] for leg in chain]) for chain in chains(TOPOLOGY)]
     expected = {"tripod": 1.0, "tetrapod D1+D2": 2 / 3, "tetrapod D3+D4": 2 / 3, "pentapod": 1 / 3}[name]
     assert spans == pytest.approx([expected, expected], abs=0.01)
     if name != "tripod":  # the reversed wave runs front to back: one pass wraps past a cycle
         swing, t = pattern(reverse(phases), swing_frac)
         onsets = dict(zip(LEGS, swing_onsets(swing, t), strict=True))
-        assert all(sequence_span([onsets[leg] for leg in c]) > 1.1 for c in chains(IPSILATERAL_PAIRS))
+        assert all(sequence_span([onsets[leg] for leg in c]) > 1.1 for c in chains(TOPOLOGY))
 
 
 def test_lock_to_stance_of_a_tetrapod():

@@ -8,8 +8,8 @@ import numpy as np
 
 from analysis.coordination import fit_circle, heading_crossing_time
 from analysis.figure_plots import BarPanel, curve_figure
-from analysis.gait import CONTRALATERAL_PAIRS, leg_steps
-from analysis.plots import FOOTFALL_ORDER, save_figure
+from analysis.gait import leg_steps
+from analysis.plots import save_figure
 from analysis.run_dir import Run
 
 from .base import FigureContext, FigureResult
@@ -54,18 +54,19 @@ def build(ctx: FigureContext) -> FigureResult:
     turn = heading_crossing_time(t, yaw, np.deg2rad(float(ctx.param("turn_deg"))))
     heading = float(np.unwrap(yaw)[-1] - yaw[0])
     steps = {leg: leg_steps(run.get("swing")[span][:, i], t[span], leg) for i, leg in enumerate(run.legs)}
-    right = [pair[0] for pair in CONTRALATERAL_PAIRS]
-    left = [pair[1] for pair in CONTRALATERAL_PAIRS]
-    inner, outer = (right, left) if heading < 0 else (left, right)
-    with FootKinematics(str((run.manifest.get("body") or {}).get("posture") or "start")) as kin:
+    body = run.manifest.get("body") or {}
+    with FootKinematics(str(body.get("posture") or "start"), body.get("description")) as kin:
         body_length = kin.body_length
         curve_feet = stance_feet(run, span, kin)
         straight_feet = {}
         if straight.run is not None:
             straight_feet = stance_feet(straight.run, ctx.window(straight), kin)
         bases = kin.leg_bases()
+    # the inner legs sit on the side the body turns to (body frame: y to the left; heading > 0 turns left)
+    inner = [leg for leg in run.legs if np.sign(bases[leg][1]) == np.sign(heading)]
     fig = curve_figure(pos[:, :2], curve_feet, straight_feet, bases,
-                       BarPanel(curve.label, t, run.get("swing"), ctx.shown(run)), run.legs, FOOTFALL_ORDER,
+                       BarPanel(curve.label, t, run.get("swing"), ctx.shown(run)), run.legs,
+                       run.topology.plot_order(),
                        (circle.cx, circle.cy, circle.radius), ctx.entry.title)
     result.files = [p.name for p in save_figure(fig, ctx.out / ctx.fig_id)]
     periods = {leg: s.period_mean for leg, s in steps.items()}

@@ -7,7 +7,7 @@ from typing import Any
 import numpy as np
 
 from analysis.coordination import tetrapod_version
-from analysis.gait import CONTRALATERAL_PAIRS, TETRAPOD_PAIRINGS, gait_metrics
+from analysis.gait import gait_metrics
 
 from .base import FigureContext, FigureResult, FigureRun
 from .walking import draw_footfall
@@ -20,9 +20,10 @@ def version_of(r: FigureRun, ctx: FigureContext, names: list[str]) -> dict[str, 
     run = r.run
     window = ctx.window(r)
     swing = run.get("swing")[window]
-    index, scores = tetrapod_version(swing, run.legs, TETRAPOD_PAIRINGS)
-    phases = gait_metrics(swing, run.t[window], run.legs)["contralateral_phase"]
-    contra = [phases.get(f"{leg}/{ref}") for leg, ref in CONTRALATERAL_PAIRS]
+    versions = [pairs for pairs, _ in run.topology.tetrapod_versions().values()]
+    index, scores = tetrapod_version(swing, run.legs, versions)
+    phases = gait_metrics(swing, run.t[window], run.topology)["contralateral_phase"]
+    contra = [phases.get(f"{b}/{a}") for a, b in run.topology.contralateral_pairs()]
     return {"version": names[index] if index is not None else None,
             "scores": dict(zip(names, scores, strict=True)),
             "contralateral_phase": float(np.nanmean([c for c in contra if c is not None]))
@@ -36,8 +37,10 @@ def build(ctx: FigureContext) -> FigureResult:
     result = FigureResult(files=draw_footfall(ctx, runs))
     found = {r.entry.name: version_of(r, ctx, names) for r in runs if r.run is not None}
     result.measured = found
+    topology = next((r.run.topology for r in runs if r.run is not None), None)
+    pairings = [pairs for pairs, _ in topology.tetrapod_versions().values()] if topology else []
     text = "both mirror versions at 15 mV: " + " and ".join(
-        f"{n} ({' + '.join('+'.join(p) for p in pairs)})" for n, pairs in zip(names, TETRAPOD_PAIRINGS, strict=True))
+        f"{n} ({' + '.join('+'.join(p) for p in pairs)})" for n, pairs in zip(names, pairings, strict=False))
     if len(found) < len(runs):
         result.claims.append(ctx.missing_claim(text, names, runs))
     else:

@@ -19,8 +19,7 @@ from analysis.coordination import LockStat, bursts_per_cycle, lock_to_reference,
 from analysis.deafferented import activity, deafferented_metrics
 from analysis.events import circular_distance, relative_phase, rising_edges
 from analysis.figure_plots import BarPanel, bar_panels
-from analysis.gait import IPSILATERAL_PAIRS
-from analysis.plots import FOOTFALL_ORDER, save_figure
+from analysis.plots import save_figure
 from analysis.run_dir import Run
 
 from .base import FigureContext, FigureResult, FigureRun
@@ -38,16 +37,16 @@ def _active(ctx: FigureContext, run: Run, merge_gap: float = 0.0) -> np.ndarray:
 
 def draw_activity(ctx: FigureContext, runs: Sequence[FigureRun]) -> list[str]:
     """Panels of the figure's motor-neuron channel, black above the threshold."""
-    panels, legs = [], ()
+    panels, legs, order = [], (), ()
     for r in runs:
         if r.run is None or r.run.get("mn") is None:
             continue
         panels.append(BarPanel(r.label, r.run.t, _active(ctx, r.run), ctx.shown(r.run)))
-        legs = r.run.legs
+        legs, order = r.run.legs, r.run.topology.plot_order()
     if not panels:
         return []
     title = f"{ctx.entry.title} ({ctx.param('channel')} > {float(ctx.param('threshold')):g} mV)"
-    fig = bar_panels(panels, legs, FOOTFALL_ORDER, title)
+    fig = bar_panels(panels, legs, order, title)
     return [p.name for p in save_figure(fig, ctx.out / ctx.fig_id)]
 
 
@@ -75,7 +74,7 @@ def build_deafferented(ctx: FigureContext) -> FigureResult:
         if r.run is None:
             continue
         w = ctx.window(r)
-        reports[r.entry.name] = deafferented_metrics(r.run.get("mn")[w], r.run.t[w], r.run.legs, r.run.mn_channels,
+        reports[r.entry.name] = deafferented_metrics(r.run.get("mn")[w], r.run.t[w], r.run.topology,
                                                      threshold=float(ctx.param("threshold")),
                                                      phase_channel=str(ctx.param("channel")))
     result.measured = {name: _knebel_numbers(rep, ctx) for name, rep in reports.items()}
@@ -109,7 +108,8 @@ def _antiphase_claim(ctx: FigureContext, r: FigureRun, reports: dict, tol: float
     rep = reports[r.entry.name]
     w = ctx.window(r)
     onsets = _onsets(ctx, r.run, w)
-    ipsi = {f"{a}/{b}": relative_phase(onsets[b], onsets[a]).mean for a, b in IPSILATERAL_PAIRS}
+    ipsi = {f"{post}/{ant}": relative_phase(onsets[ant], onsets[post]).mean
+            for ant, post in r.run.topology.ipsilateral_pairs()}
     contra = {k: v.mean for k, v in rep.contralateral_phase.items()}
     ok = all(np.isfinite(v) and circular_distance(v, 0.0) <= tol for v in ipsi.values()) and \
         all(np.isfinite(v) and abs(v - 0.5) <= tol for v in contra.values())

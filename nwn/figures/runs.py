@@ -2,8 +2,9 @@
 
 Every run goes through :func:`nwn.experiment.run_experiment`, so its directory is an ordinary
 run directory (manifest, trace, summary). A directory is reused when its manifest records the
-same circuit hash, overlay files, parameter overrides, velocity, duration, seed and body (kind,
-posture and description file) as the run would now have; otherwise it is simulated again.
+same circuit hash, overlay files, parameter overrides, resolved settings (body, posture,
+velocity, duration, analysis window) and seed as the run would now have, and its body
+description file is unchanged; otherwise it is simulated again.
 Runs execute in worker processes.
 """
 
@@ -18,8 +19,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from nwn.experiment import ExperimentConfig
-from nwn.rundir import file_digest
+from nwn.config import ExperimentConfig
+from nwn.manifest import file_digest
 from nwn_dsl.errors import CircuitError, Location, display_path
 
 from .catalog import Catalog, RunEntry
@@ -60,7 +61,6 @@ def run_dir(out: Path, figure: str, name: str) -> Path:
 
 
 def _config(circuit: Path, entry: RunEntry, duration: float) -> tuple[ExperimentConfig | None, str | None]:
-    from nwn.cli.common import FROZEN_EXPERIMENT_PREFIXES
     from simulate.runner import Schedule
 
     overlays: list[Path] = []
@@ -70,12 +70,9 @@ def _config(circuit: Path, entry: RunEntry, duration: float) -> tuple[Experiment
             return None, f"experiment '{entry.experiment}' does not exist ({display_path(path)} is absent)"
         overlays.append(path)
     overlays += [circuit.parent / o for o in entry.overlays]
-    frozen = bool(entry.experiment and entry.experiment.startswith(FROZEN_EXPERIMENT_PREFIXES))
-    body = entry.body or ("frozen" if frozen else "hector")
-    posture = entry.posture or ("default" if body == "frozen" else "start")
     velocity = None if entry.velocity is None else Schedule.from_text(str(entry.velocity))
     return ExperimentConfig(circuit=circuit, overlays=overlays, params=dict(entry.set), velocity=velocity,
-                            duration=duration, seed=0, body=body, posture=posture,
+                            duration=duration, seed=0, body=entry.body, posture=entry.posture,
                             experiment=entry.experiment), None
 
 
@@ -95,40 +92,42 @@ def plan_runs(catalog: Catalog, circuit: Path, figures: Sequence[str], quick: bo
     return list(plans.values())
 
 
-def _expected(config: ExperimentConfig, compiled) -> dict[str, Any]:
-    from nwn.experiment import default_velocity
-    from simulate.bodies.description import DEFAULT_PATH
+def _expected(config: ExperimentConfig) -> dict[str, Any]:
+    """What the manifest of this configuration would record now (compiles the circuit)."""
+    from nwn.experiment import resolve_run
 
-    velocity = config.velocity or default_velocity(compiled)
+    compiled, settings = resolve_run(config)
     return {
         "circuit_hash": compiled.content_hash(),
         "overlays": [file_digest(o) for o in config.overlays],
         "param_overrides": {k: float(v) for k, v in config.params.items()},
-        "velocity_schedule": velocity.to_json(),
-        "duration": float(config.duration),
+        "settings": settings.to_json(),
         "seed": config.seed,
-        "body": (config.body, config.posture, file_digest(DEFAULT_PATH)),
     }
 
 
 def _recorded(manifest: dict[str, Any]) -> dict[str, Any]:
-    body = manifest.get("body") or {}
     return {
         "circuit_hash": manifest.get("circuit_hash"),
         "overlays": [o.get("sha256") for o in (manifest.get("circuit") or {}).get("overlays", [])],
         "param_overrides": {k: float(v) for k, v in (manifest.get("param_overrides") or {}).items()},
-        "velocity_schedule": manifest.get("velocity_schedule"),
-        "duration": float(manifest.get("duration") or 0.0),
+        "settings": manifest.get("settings"),
         "seed": manifest.get("seed"),
-        "body": (body.get("kind"), body.get("posture"), body.get("description_sha256")),
     }
+
+
+def _body_unchanged(manifest: dict[str, Any]) -> bool:
+    """The body description the run used still has the recorded SHA-256 (or the body has none)."""
+    body = manifest.get("body") or {}
+    path, digest = body.get("description"), body.get("description_sha256")
+    if not path:
+        return True
+    return Path(path).is_file() and file_digest(path) == digest
 
 
 def matches(path: Path, config: ExperimentConfig) -> bool:
     """True when ``path`` is a complete run directory of exactly this configuration."""
     import json
-
-    from nwn_dsl import compile_circuit
 
     manifest_file = path / "manifest.json"
     if not manifest_file.is_file() or not (path / "summary.json").is_file():
@@ -137,8 +136,9 @@ def matches(path: Path, config: ExperimentConfig) -> bool:
         manifest = json.loads(manifest_file.read_text(encoding="utf-8"))
     except (OSError, ValueError):
         return False
-    compiled = compile_circuit(config.circuit, [str(o) for o in config.overlays], config.params or None)
-    return _recorded(manifest) == _expected(config, compiled)
+    if manifest.get("completed") is False or not _body_unchanged(manifest):
+        return False
+    return _recorded(manifest) == _expected(config)
 
 
 def _run_one(plan: RunPlan, out: Path) -> RunOutcome:

@@ -16,9 +16,10 @@ import numpy as np
 from analysis.body import body_metrics
 from analysis.coordination import increasing, sequence_span
 from analysis.figure_plots import BarPanel, bar_panels
-from analysis.gait import IPSILATERAL_PAIRS, classify_gait, gait_metrics, swing_onsets
-from analysis.plots import FOOTFALL_ORDER, save_figure
+from analysis.gait import classify_gait, gait_metrics, swing_onsets
+from analysis.plots import save_figure
 from analysis.run_dir import Run
+from analysis.topology import Topology
 
 from .base import Claim, FigureContext, FigureResult, FigureRun
 
@@ -29,24 +30,16 @@ SETTLE_WIDTH = 80.0
 SETTLE_STEP = 10.0
 
 
-def chains(pairs: Sequence[tuple[str, str]]) -> list[tuple[str, ...]]:
-    """Ipsilateral chains rear → front from (rear, front) neighbour pairs, e.g. HL, ML, FL."""
-    front_of = dict(pairs)
-    fronts = set(front_of.values())
-    out = []
-    for start in (rear for rear in front_of if rear not in fronts):
-        chain = [start]
-        while chain[-1] in front_of:
-            chain.append(front_of[chain[-1]])
-        out.append(tuple(chain))
-    return out
+def chains(topology: Topology) -> list[tuple[str, ...]]:
+    """Each side's legs from the back to the front (hind, middle, front), the claimed swing order."""
+    return [tuple(reversed(topology.chain(side))) for side in topology.sides]
 
 
 def walk_metrics(run: Run, window: slice) -> dict[str, Any]:
     """Gait, periods, speed, contralateral phases, 3L1 and sequence spans over ``window``."""
     t = run.t[window]
     swing = run.get("swing")[window]
-    gait = gait_metrics(swing, t, run.legs)
+    gait = gait_metrics(swing, t, run.topology)
     periods = [leg["period_mean"] for leg in gait["legs"].values()]
     cvs = [leg["period_std"] / leg["period_mean"] if leg["period_mean"] else float("nan")
            for leg in gait["legs"].values()]
@@ -70,7 +63,7 @@ def walk_metrics(run: Run, window: slice) -> dict[str, Any]:
         out["fell"] = body.fell
     onsets = dict(zip(run.legs, swing_onsets(swing, t), strict=True))
     out["sequence_span"] = {"-".join(c): sequence_span([onsets[leg] for leg in c])
-                            for c in chains(IPSILATERAL_PAIRS) if all(leg in onsets for leg in c)}
+                            for c in chains(run.topology) if len(c) > 1}
     return out
 
 
@@ -90,7 +83,7 @@ def settle_time(run: Run, final: str, width: float = SETTLE_WIDTH, step: float =
     classes = []
     for s in starts:
         w = slice(int(np.searchsorted(t, s)), int(np.searchsorted(t, s + width)))
-        classes.append(classify_gait(swing[w], run.legs).name)
+        classes.append(classify_gait(swing[w], run.topology).name)
     if not classes or classes[-1] != final:
         return float("nan")
     first = len(classes) - 1
@@ -103,14 +96,15 @@ def draw_footfall(ctx: FigureContext, runs: Sequence[FigureRun]) -> list[str]:
     """The figure's footfall panels (black = swing), the shown span of each run."""
     panels = []
     legs: Sequence[str] = ()
+    order: Sequence[str] = ()
     for r in runs:
         if r.run is None or r.run.get("swing") is None:
             continue
         panels.append(BarPanel(r.label, r.run.t, r.run.get("swing"), ctx.shown(r.run)))
-        legs = r.run.legs
+        legs, order = r.run.legs, r.run.topology.plot_order()
     if not panels:
         return []
-    fig = bar_panels(panels, legs, FOOTFALL_ORDER, ctx.entry.title)
+    fig = bar_panels(panels, legs, order, ctx.entry.title)
     return [p.name for p in save_figure(fig, ctx.out / ctx.fig_id)]
 
 
