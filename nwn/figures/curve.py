@@ -81,6 +81,10 @@ def build(ctx: FigureContext) -> FigureResult:
     return result
 
 
+def _mean(values: list[float]) -> float | None:
+    return float(np.mean(values)) if values and np.all(np.isfinite(values)) else None
+
+
 def _texts(ctx: FigureContext) -> list[tuple[str, Any]]:
     return [
         (f"a {float(ctx.param('turn_deg')):g} deg turn takes about {float(ctx.param('turn_time')):g} s",
@@ -99,7 +103,8 @@ def _claims(ctx: FigureContext, m: dict[str, Any], texts: list[tuple[str, Any]])
     inner = [m["period"][leg] for leg in m["inner_legs"]]
     outer = [m["period"][leg] for leg in m["period"] if leg not in m["inner_legs"]]
     silent = [leg for leg, n in m["steps"].items() if n < min_steps]
-    inner_ok = bool(np.all(np.isfinite(inner)) and np.all(np.isfinite(outer)) and np.mean(inner) > np.mean(outer))
+    inner_ok = bool(inner and outer and np.all(np.isfinite(inner)) and np.all(np.isfinite(outer))
+                    and np.mean(inner) > np.mean(outer))
     return [
         ctx.claim(t_turn, p_turn, m["turn_time_s"], tol_turn,
                   bool(np.isfinite(m["turn_time_s"]) and abs(m["turn_time_s"] - p_turn) <= tol_turn)),
@@ -109,7 +114,7 @@ def _claims(ctx: FigureContext, m: dict[str, Any], texts: list[tuple[str, Any]])
         ctx.claim(t_step, p_step, m["steps"], f"≥ {min_steps} swings per leg in the window", not silent,
                   f"not stepping: {', '.join(silent)}" if silent else ""),
         ctx.claim(t_inner, p_inner, {"inner": dict(zip(m["inner_legs"], inner, strict=True)),
-                                     "outer_mean": float(np.mean(outer)) if outer else None},
+                                     "outer_mean": _mean(outer)},
                   "mean inner period > mean outer period", inner_ok,
                   "" if inner_ok or not silent else f"no period for {', '.join(silent)} (not stepping)"),
     ]

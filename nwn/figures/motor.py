@@ -126,8 +126,8 @@ def _period_claims(ctx: FigureContext, runs: Sequence[FigureRun], reports: dict)
     ratios = [lb.levator_depressor_ratio for rep in reports.values() for lb in rep.legs.values()]
     period, ptol = float(ctx.param("period")), float(ctx.param("period_tolerance"))
     ratio, rtol = float(ctx.param("lev_dep")), float(ctx.param("lev_dep_tolerance"))
-    lo, hi = float(np.nanmin(periods)), float(np.nanmax(periods))
-    lo_r, hi_r = float(np.nanmin(ratios)), float(np.nanmax(ratios))
+    lo, hi = _range(periods)
+    lo_r, hi_r = _range(ratios)
     return [
         ctx.claim(f"{channel} burst period about {period:g} s", period, {"min": lo, "max": hi}, ptol,
                   abs(lo - period) <= ptol and abs(hi - period) <= ptol,
@@ -135,6 +135,13 @@ def _period_claims(ctx: FigureContext, runs: Sequence[FigureRun], reports: dict)
         ctx.claim("levator : depressor duration about 1 : 2", ratio, {"min": lo_r, "max": hi_r}, rtol,
                   abs(lo_r - ratio) <= rtol and abs(hi_r - ratio) <= rtol),
     ]
+
+
+def _range(values: Sequence[float]) -> tuple[float, float]:
+    """Smallest and largest finite value (NaN, NaN when there is none)."""
+    arr = np.asarray(values, dtype=float)
+    arr = arr[np.isfinite(arr)]
+    return (float(arr.min()), float(arr.max())) if arr.size else (float("nan"), float("nan"))
 
 
 # -- Fig 9 and S4 -----------------------------------------------------------------------------
