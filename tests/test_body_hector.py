@@ -9,6 +9,7 @@ from scipy.spatial.transform import Rotation
 
 from simulate.bodies import Body, FrozenBody, PyBulletHector, load_body_description
 from simulate.bodies.actuator import SeriesElasticDrives
+from simulate.bodies.bus import Bus
 from simulate.bodies.description import BodyDescriptionError
 from simulate.bodies.posture import foot_position, posture_angles
 from simulate.bodies.urdf import build_multibody, link_name
@@ -285,3 +286,34 @@ def test_frozen_body_holds_the_same_random_posture() -> None:
     assert frozen.posture_angles == drawn
     frozen.reset(7)
     assert frozen.posture_angles != drawn
+
+
+# -- bus encoding ---------------------------------------------------------------------------
+
+
+def test_bus_reads_half_a_count_high_and_floors_commands() -> None:
+    """Hector's bus by hand: the drive rounds to 2π/16384 counts, the host maps −8192..8191
+    linearly onto −π..π (so a count n reads (2n + 1)·π/16383), and a command u goes out as
+    round(u·16383/2π − 0.5) counts, i.e. floored."""
+    spec = load_body_description().bus_encoding
+    bus = Bus(spec)
+    low, high = spec.client_range
+    n = np.array([-1043.0, 0.0, 5.0])
+    angles = n * 2 * np.pi / spec.counts_per_turn
+    per_count = (spec.host_range[1] - spec.host_range[0]) / (high - low)
+    np.testing.assert_allclose(bus.read(angles), spec.host_range[0] + (n - low) * per_count, rtol=0, atol=1e-15)
+    assert bus.read(np.array([0.0]))[0] == pytest.approx(np.pi / 16383)  # zero reads half a count high
+    one_count = 2 * np.pi / spec.counts_per_turn
+    sent = bus.send(np.array([0.0, 1.45e-4, -1.45e-4, 10.0, -10.0]))
+    np.testing.assert_allclose(sent, np.array([-1, 0, -1, high, low]) * one_count, rtol=0, atol=1e-15)
+
+
+def test_bus_is_applied_to_the_angles_the_controller_reads() -> None:
+    with PyBulletHector(posture="start", bus_encoding=True) as with_bus, \
+            PyBulletHector(posture="start", bus_encoding=False) as without:
+        a, b = with_bus.reset(), without.reset()
+        kinds = np.arange(a.size) % 3
+        angles = kinds < 2
+        np.testing.assert_allclose(a[angles], with_bus.bus.read(b[angles]), rtol=0, atol=1e-15)
+        np.testing.assert_array_equal(a[~angles], b[~angles])  # speeds are not on the controller's bus
+        assert without.bus is None

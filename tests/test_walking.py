@@ -152,3 +152,41 @@ def test_random_start_posture_through_the_cli(tmp_path) -> None:
     for angles, _, run in runs.values():
         assert run.arrays["contact"][0].all()
         assert set(angles) == set(start) and all(set(angles[leg]) == set(start[leg].joints) for leg in start)
+
+
+def _fr_swing_onsets(tmp_path, bus: bool, reference_threshold: bool, duration: float = 16.0) -> tuple[int, float]:
+    """Curve walking (45 mV) on Hector from ``start``: swing onsets of the inner front leg FR
+    and the final heading. ``reference_threshold`` undoes curve.yaml's body compensation."""
+    from nwn.cli.common import experiment_overlay
+    from nwn_dsl import compile_circuit
+    from simulate.bodies import PyBulletHector
+    from simulate.runner import Runner
+
+    circuit = default_circuit()
+    overlays = [str(experiment_overlay(circuit, "curve"))]
+    if reference_threshold:
+        reference = compile_circuit(circuit).graph.graph["instance_params"]
+        legs = list(reference)
+        row = ", ".join(f"{reference[leg]['curve_aepload']:g}" for leg in legs)
+        undo = tmp_path / f"reference_threshold_{int(bus)}.yaml"
+        undo.write_text(f"nwn: 1\noverlay: undo\ninstances:\n  params:\n    curve_aepload: [{row}]\n")
+        overlays.append(str(undo))
+    compiled = compile_circuit(circuit, overlays)
+    with PyBulletHector(posture="start", bus_encoding=bus) as body:
+        velocity = Schedule.parse(float(compiled.init[compiled.index("velocity")]))
+        trace = Runner(compiled, body, {"velocity": velocity}).run(duration).trace
+    legs = [str(leg) for leg in trace["legs"]]
+    swing = trace["swing"][:, legs.index("FR")]
+    return int(np.sum(swing[1:] & ~swing[:-1])), float(trace["body_rpy"][-1, 2])
+
+
+def test_curve_inner_front_leg_steps_and_why(tmp_path) -> None:
+    """docs/body.md, deviation 12: with float sensors and the reference's threshold (20 mV, the
+    set point itself) FR makes its first swing and never ends it; the authors' 14-bit bus, or
+    curve.yaml's one-count-lower threshold on our float body, let it step."""
+    stalled, _ = _fr_swing_onsets(tmp_path, bus=False, reference_threshold=True)
+    compensated, heading = _fr_swing_onsets(tmp_path, bus=False, reference_threshold=False)
+    with_bus, _ = _fr_swing_onsets(tmp_path, bus=True, reference_threshold=True)
+    assert stalled == 1
+    assert compensated >= 2 and with_bus >= 2  # FR ends its first swing and steps again
+    assert heading < -0.3  # turning right (clockwise), about 3 degrees per second

@@ -66,6 +66,19 @@ actuator:
   max_torque: 15.0            # N*m
   command_limit: 3.141592653589793   # rad/s
 
+# The bus between controller and drives. The drive sends every angle as round(angle/2pi * 16384)
+# counts and reads a command count as count * 2pi/16384 (RadToEnc14Bit / Enc14BitToRad); the
+# host maps counts -8192..8191 linearly onto -pi..pi both ways (Attribute.cpp with the protocol
+# XMLs' ranges), rounding and clipping what it sends. Effect: the controller reads every angle
+# about half a count (1.9e-4 rad) high, commands are floored to whole counts, and a reading
+# never sits exactly on a set point (docs/body.md, "Bus encoding", and deviation 12).
+bus_encoding:
+  source: "RobotSim BioFlexRotatory.cpp RadToEnc14Bit/Enc14BitToRad; CommunicationInterface Attribute.cpp CreateTransmit/HandleRequestReply; BIOFLEX_ROTATORY_1_PROT.xml inputPosition/outputPosition and BIOFLEX_ROTATORY_CONTROL_1_PROT.xml desiredValue_ISC: float host -pi..pi, int16 client -8192..8191, limit true"
+  enabled: false
+  counts_per_turn: 16384
+  client_range: [-8192, 8191]
+  host_range: [-3.141592653589793, 3.141592653589793]
+
 main_body:
   source: "Hector.xml RigidBody MainBody (mass, COM, inertia; RobotF.py agrees on mass and COM). The three trimesh parts are replaced by their axis-aligned bounding box; the six alpha motor housings are the XML's own cylinders."
   frame: {position: [0, 0, 0.2], rotation: [[1, 0, 0], [0, 1, 0], [0, 0, 1]]}

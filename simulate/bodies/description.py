@@ -185,6 +185,28 @@ class RandomPosture(_Strict):
         return self
 
 
+class BusEncoding(_Strict):
+    """Fixed-point transport of angles and commands between controller and drives.
+
+    The drive side counts ``counts_per_turn`` per full turn (rad, or rad/s for commands); the
+    host side maps counts in ``client_range`` linearly onto ``host_range`` (see
+    :mod:`simulate.bodies.bus`). ``enabled`` is the default; ``PyBulletHector(bus_encoding=...)``
+    overrides it.
+    """
+
+    source: str
+    enabled: bool
+    counts_per_turn: int = Field(gt=1)
+    client_range: tuple[int, int]
+    host_range: tuple[float, float]
+
+    @model_validator(mode="after")
+    def _check(self) -> BusEncoding:
+        if self.client_range[0] >= self.client_range[1] or self.host_range[0] >= self.host_range[1]:
+            raise ValueError("bus_encoding: client_range and host_range must be increasing pairs")
+        return self
+
+
 class BodyDescription(_Strict):
     """A whole robot: main body, legs, drives and the physics it was tuned for."""
 
@@ -193,6 +215,7 @@ class BodyDescription(_Strict):
     postures: list[str] = Field(min_length=1)
     physics: Physics
     actuator: Actuator
+    bus_encoding: BusEncoding | None = None
     main_body: MainBody
     legs: dict[str, Leg] = Field(min_length=1)
     random_posture: RandomPosture | None = None

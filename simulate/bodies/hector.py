@@ -13,6 +13,7 @@ import numpy as np
 import pybullet as p
 
 from simulate.bodies.actuator import SeriesElasticDrives
+from simulate.bodies.bus import Bus
 from simulate.bodies.description import RANDOM_POSTURE, BodyDescription, load_body_description
 from simulate.bodies.posture import angles_by_leg, base_posture, posture_angles
 from simulate.bodies.protocol import ClosesOnExit, joint_channel_names
@@ -36,8 +37,16 @@ class PyBulletHector(ClosesOnExit):
         physics_dt: float | None = None,
         gui: bool = False,
         seed: int | None = None,
+        bus_encoding: bool | None = None,
     ) -> None:
         self.description: BodyDescription = load_body_description(description_path)
+        spec = self.description.bus_encoding
+        if bus_encoding and spec is None:
+            raise ValueError(f"body {self.description.name} has no bus_encoding block")
+        if bus_encoding is None:
+            bus_encoding = spec is not None and spec.enabled
+        #: The controller-drive bus (``None``: angles and commands pass as floats).
+        self.bus: Bus | None = Bus(spec) if bus_encoding else None
         self._base = base_posture(self.description, posture)
         self.posture = posture
         physics = self.description.physics
@@ -115,6 +124,8 @@ class PyBulletHector(ClosesOnExit):
         client = self._client
         indices = self._indices
         dt = self.physics_dt
+        if self.bus is not None:
+            commands = self.bus.send(commands)
         self.drives.set_command(commands)
         for _ in range(self.steps_per_tick):
             tau = self.drives.torque(self._angle, self._speed, dt)
@@ -168,5 +179,8 @@ class PyBulletHector(ClosesOnExit):
         self._speed = np.array(speeds)
 
     def _sensors(self) -> np.ndarray:
-        return np.stack([self.drives.motor, self._angle, self._speed], axis=1).reshape(-1)
+        motor, angle = self.drives.motor, self._angle
+        if self.bus is not None:
+            motor, angle = self.bus.read(motor), self.bus.read(angle)
+        return np.stack([motor, angle, self._speed], axis=1).reshape(-1)
 
