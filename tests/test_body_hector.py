@@ -317,3 +317,21 @@ def test_bus_is_applied_to_the_angles_the_controller_reads() -> None:
         np.testing.assert_allclose(a[angles], with_bus.bus.read(b[angles]), rtol=0, atol=1e-15)
         np.testing.assert_array_equal(a[~angles], b[~angles])  # speeds are not on the controller's bus
         assert without.bus is None
+
+
+@pytest.mark.parametrize(("old", "new", "message"), [
+    ("  around: start\n", "  around: crouch\n", "around: unknown posture 'crouch'"),
+    ("  half_width: {alpha: 0.2, gamma: 0.1}\n", "  half_width: {alpha: 0.2, beta: 0.1}\n", "solved"),
+    ("  level: beta\n", "  level: knee\n", "no joint 'knee'"),
+    ("postures: [default, start]\n", "postures: [default, start, random]\n", "reserved"),
+    ("  client_range: [-8192, 8191]\n", "  client_range: [8191, -8192]\n", "increasing"),
+])
+def test_random_posture_and_bus_blocks_are_validated(tmp_path, old: str, new: str, message: str) -> None:
+    from simulate.bodies.description import DEFAULT_PATH
+
+    text = DEFAULT_PATH.read_text()
+    assert old in text
+    bad = tmp_path / "hector.yaml"
+    bad.write_text(text.replace(old, new, 1))
+    with pytest.raises(BodyDescriptionError, match=message):
+        load_body_description(bad)
