@@ -11,7 +11,7 @@ from pathlib import Path
 
 import numpy as np
 
-from simulate.bodies.description import RANDOM_POSTURE, load_body_description
+from simulate.bodies.description import DEFAULT_PATH, RANDOM_POSTURE, load_body_description
 from simulate.bodies.posture import angles_by_leg, base_posture, posture_angles
 from simulate.bodies.protocol import SENSOR_KINDS, ClosesOnExit, joint_channel_names
 
@@ -28,6 +28,7 @@ class FrozenBody(ClosesOnExit):
     def __init__(self, description_path: str | Path | None = None, posture: str = "default",
                  seed: int | None = None) -> None:
         self.description = load_body_description(description_path)
+        self.description_path = Path(description_path) if description_path is not None else DEFAULT_PATH
         base_posture(self.description, posture)
         self.posture = posture
         self.control_dt = self.description.physics.control_dt

@@ -14,7 +14,7 @@ import pybullet as p
 
 from simulate.bodies.actuator import SeriesElasticDrives
 from simulate.bodies.bus import Bus
-from simulate.bodies.description import RANDOM_POSTURE, BodyDescription, load_body_description
+from simulate.bodies.description import DEFAULT_PATH, RANDOM_POSTURE, BodyDescription, load_body_description
 from simulate.bodies.posture import angles_by_leg, base_posture, posture_angles
 from simulate.bodies.protocol import ClosesOnExit, joint_channel_names
 from simulate.bodies.urdf import BuiltBody, build_ground, build_multibody
@@ -40,6 +40,7 @@ class PyBulletHector(ClosesOnExit):
         bus_encoding: bool | None = None,
     ) -> None:
         self.description: BodyDescription = load_body_description(description_path)
+        self.description_path = Path(description_path) if description_path is not None else DEFAULT_PATH
         spec = self.description.bus_encoding
         if bus_encoding and spec is None:
             raise ValueError(f"body {self.description.name} has no bus_encoding block")

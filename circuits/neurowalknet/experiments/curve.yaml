@@ -23,3 +23,5 @@ units:
 instances:
   params:            # FL FR ML MR HL HR
     curve_aepload: [38, 19.98, 32, 32, 20, 32]
+run:
+  duration: 100       # Fig 6: the first 90 degree turn after about 30 s
