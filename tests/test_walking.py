@@ -8,12 +8,18 @@ short versions that keep the suite fast.
 
 from __future__ import annotations
 
+import json
+import subprocess
+import sys
+from pathlib import Path
+
 import numpy as np
 import pytest
 
 from analysis import analyze, load_run
 from nwn.cli.common import default_circuit
 from nwn.experiment import ExperimentConfig, run_experiment
+from simulate.bodies import load_body_description
 from simulate.runner import Schedule
 
 
@@ -124,3 +130,63 @@ def test_start_and_stop(tmp_path_factory) -> None:
     assert np.ptp(x[settled]) < 0.002
     summary = analyze(run.path, t_start=start, quiet=True)
     assert summary["body"]["fell"] is False
+
+
+def test_random_start_posture_through_the_cli(tmp_path) -> None:
+    """``nwn run --posture random --seed K``: same seed, same bytes; another seed, another
+    posture; the manifest records the drawn angles and every foot is loaded at the first tick."""
+    nwn = str(Path(sys.executable).with_name("nwn"))
+    runs = {}
+    for name, seed in (("a", 3), ("a_again", 3), ("b", 4)):
+        out = tmp_path / name
+        proc = subprocess.run([nwn, "run", "--posture", "random", "--seed", str(seed), "--velocity", "30",
+                               "--duration", "1", "--quiet", "--out", str(out)],
+                              capture_output=True, text=True, timeout=300)
+        assert proc.returncode == 0, proc.stderr
+        manifest = json.loads((out / "manifest.json").read_text())
+        assert manifest["body"]["posture"] == "random" and manifest["seed"] == seed
+        runs[name] = (manifest["body"]["posture_angles"], (out / "trace.npz").read_bytes(), load_run(out))
+    assert runs["a"][0] == runs["a_again"][0] and runs["a"][1] == runs["a_again"][1]
+    assert runs["a"][0] != runs["b"][0]
+    start = load_body_description().legs
+    for angles, _, run in runs.values():
+        assert run.arrays["contact"][0].all()
+        assert set(angles) == set(start) and all(set(angles[leg]) == set(start[leg].joints) for leg in start)
+
+
+def _fr_swing_onsets(tmp_path, bus: bool, reference_threshold: bool, duration: float = 16.0) -> tuple[int, float]:
+    """Curve walking (45 mV) on Hector from ``start``: swing onsets of the inner front leg FR
+    and the final heading. ``reference_threshold`` undoes curve.yaml's body compensation."""
+    from nwn.cli.common import experiment_overlay
+    from nwn_dsl import compile_circuit
+    from simulate.bodies import PyBulletHector
+    from simulate.runner import Runner
+
+    circuit = default_circuit()
+    overlays = [str(experiment_overlay(circuit, "curve"))]
+    if reference_threshold:
+        reference = compile_circuit(circuit).graph.graph["instance_params"]
+        legs = list(reference)
+        row = ", ".join(f"{reference[leg]['curve_aepload']:g}" for leg in legs)
+        undo = tmp_path / f"reference_threshold_{int(bus)}.yaml"
+        undo.write_text(f"nwn: 1\noverlay: undo\ninstances:\n  params:\n    curve_aepload: [{row}]\n")
+        overlays.append(str(undo))
+    compiled = compile_circuit(circuit, overlays)
+    with PyBulletHector(posture="start", bus_encoding=bus) as body:
+        velocity = Schedule.parse(float(compiled.init[compiled.index("velocity")]))
+        trace = Runner(compiled, body, {"velocity": velocity}).run(duration).trace
+    legs = [str(leg) for leg in trace["legs"]]
+    swing = trace["swing"][:, legs.index("FR")]
+    return int(np.sum(swing[1:] & ~swing[:-1])), float(trace["body_rpy"][-1, 2])
+
+
+def test_curve_inner_front_leg_steps_and_why(tmp_path) -> None:
+    """docs/body.md, deviation 12: with float sensors and the reference's threshold (20 mV, the
+    set point itself) FR makes its first swing and never ends it; the authors' 14-bit bus, or
+    curve.yaml's one-count-lower threshold on our float body, let it step."""
+    stalled, _ = _fr_swing_onsets(tmp_path, bus=False, reference_threshold=True)
+    compensated, heading = _fr_swing_onsets(tmp_path, bus=False, reference_threshold=False)
+    with_bus, _ = _fr_swing_onsets(tmp_path, bus=True, reference_threshold=True)
+    assert stalled == 1
+    assert compensated >= 2 and with_bus >= 2  # FR ends its first swing and steps again
+    assert heading < -0.3  # turning right (clockwise), about 3 degrees per second

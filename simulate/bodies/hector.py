@@ -13,7 +13,9 @@ import numpy as np
 import pybullet as p
 
 from simulate.bodies.actuator import SeriesElasticDrives
-from simulate.bodies.description import DEFAULT_PATH, BodyDescription, load_body_description
+from simulate.bodies.bus import Bus
+from simulate.bodies.description import DEFAULT_PATH, RANDOM_POSTURE, BodyDescription, load_body_description
+from simulate.bodies.posture import angles_by_leg, base_posture, posture_angles
 from simulate.bodies.protocol import ClosesOnExit, joint_channel_names
 from simulate.bodies.urdf import BuiltBody, build_ground, build_multibody
 
@@ -35,11 +37,18 @@ class PyBulletHector(ClosesOnExit):
         physics_dt: float | None = None,
         gui: bool = False,
         seed: int | None = None,
+        bus_encoding: bool | None = None,
     ) -> None:
         self.description: BodyDescription = load_body_description(description_path)
         self.description_path = Path(description_path) if description_path is not None else DEFAULT_PATH
-        if posture not in self.description.postures:
-            raise ValueError(f"unknown posture {posture!r}; choose one of {self.description.postures}")
+        spec = self.description.bus_encoding
+        if bus_encoding and spec is None:
+            raise ValueError(f"body {self.description.name} has no bus_encoding block")
+        if bus_encoding is None:
+            bus_encoding = spec is not None and spec.enabled
+        #: The controller-drive bus (``None``: angles and commands pass as floats).
+        self.bus: Bus | None = Bus(spec) if bus_encoding else None
+        self._base = base_posture(self.description, posture)
         self.posture = posture
         physics = self.description.physics
         self.control_dt = physics.control_dt
@@ -61,24 +70,37 @@ class PyBulletHector(ClosesOnExit):
         self._body: BuiltBody | None = None
         self._ground = -1
         self.time = 0.0
-        self.reset(seed)
+        try:
+            self.reset(seed)
+        except ValueError:
+            self.close()
+            raise
 
     # -- protocol -------------------------------------------------------------------------
 
     def reset(self, seed: int | None = None) -> np.ndarray:
-        """Rebuild the world in the chosen posture, drives at zero torsion; ``seed`` is unused
-        because the body is deterministic."""
+        """Rebuild the world in the chosen posture, drives at zero torsion.
+
+        The physics is deterministic; ``seed`` only matters for ``posture="random"``, where it
+        draws the start angles (then the robot stands ``random_posture.settle`` seconds on its
+        drives, and the clock restarts at 0).
+        """
         self.seed = seed
+        angles = posture_angles(self.description, self.posture, seed)
+        #: The start posture's joint angles {leg: {joint: rad}} (drawn ones for ``random``).
+        self.posture_angles = angles_by_leg(self.description, angles)
         client = self._client
         p.resetSimulation(physicsClientId=client)
         physics = self.description.physics
         p.setGravity(*physics.gravity, physicsClientId=client)
         p.setTimeStep(self.physics_dt, physicsClientId=client)
         self._ground = build_ground(self.description, client)
-        body = build_multibody(self.description, self.posture, client)
+        body = build_multibody(self.description, self._base, client)
         self._body = body
         self._indices = list(body.joint_indices)
         self._offsets = body.angle_offsets
+        for index, q in zip(self._indices, angles - self._offsets):
+            p.resetJointState(body.body_id, index, float(q), physicsClientId=client)
         p.setJointMotorControlArray(
             body.body_id,
             self._indices,
@@ -89,8 +111,13 @@ class PyBulletHector(ClosesOnExit):
         )
         self._read_joints()
         self.drives.reset(self._angle)
+        sensors = self._sensors()
+        if self.posture == RANDOM_POSTURE:
+            rest = np.zeros(self.n_joints)
+            for _ in range(round(self.description.random_posture.settle / self.control_dt)):
+                sensors = self.step(rest)
         self.time = 0.0
-        return self._sensors()
+        return sensors
 
     def step(self, commands: np.ndarray) -> np.ndarray:
         """Hold ``commands`` for one control tick, applying the drive law every physics step."""
@@ -98,6 +125,8 @@ class PyBulletHector(ClosesOnExit):
         client = self._client
         indices = self._indices
         dt = self.physics_dt
+        if self.bus is not None:
+            commands = self.bus.send(commands)
         self.drives.set_command(commands)
         for _ in range(self.steps_per_tick):
             tau = self.drives.torque(self._angle, self._speed, dt)
@@ -151,5 +180,8 @@ class PyBulletHector(ClosesOnExit):
         self._speed = np.array(speeds)
 
     def _sensors(self) -> np.ndarray:
-        return np.stack([self.drives.motor, self._angle, self._speed], axis=1).reshape(-1)
+        motor, angle = self.drives.motor, self._angle
+        if self.bus is not None:
+            motor, angle = self.bus.read(motor), self.bus.read(angle)
+        return np.stack([motor, angle, self._speed], axis=1).reshape(-1)
 
