@@ -1,7 +1,7 @@
 """Coordination checks behind the paper's figure claims, computed from swing or burst patterns.
 
 Each function answers one question a figure legend or the Results text asks of a pattern —
-which mirror version of the tetrapod is walked, whether swings run hind → middle → front,
+whether swings run hind → middle → front,
 whether bursting legs keep in phase with a reference at its period, how a walked path curves.
 They take legs, pairs and chains as arguments (the run's topology), never a leg table of their
 own, so they are testable on synthetic patterns whose answer is known.
@@ -15,7 +15,6 @@ from dataclasses import dataclass
 import numpy as np
 
 from .events import circular_distance, relative_phase, rising_edges
-from .gait import group_synchrony
 
 __all__ = [
     "CircleFit",
@@ -28,32 +27,7 @@ __all__ = [
     "sequence_span",
     "spearman",
     "stance_onsets",
-    "tetrapod_version",
 ]
-
-
-def tetrapod_version(
-    swing: np.ndarray,
-    legs: Sequence[str],
-    versions: Sequence[Sequence[Sequence[str]]],
-    min_synchrony: float = 0.7,
-) -> tuple[int | None, list[float]]:
-    """Which mirror version of the tetrapod the pattern walks, by its synchronous pairs.
-
-    ``versions`` lists, per version, the leg pairs that swing together in it (the paper's
-    D1+D2 or D3+D4). A version's score is its worst pair's synchrony (fraction of swings that
-    overlap the partner's, :func:`analysis.gait.group_synchrony`). Returns the index of the
-    best version whose score reaches ``min_synchrony`` (None if none does) and every score.
-    """
-    swing = np.asarray(swing, dtype=bool)
-    names = list(legs)
-    scores: list[float] = []
-    for pairs in versions:
-        values = [group_synchrony(swing, [names.index(leg) for leg in pair]) for pair in pairs]
-        arr = np.asarray(values, dtype=float)
-        scores.append(float(arr.min()) if arr.size and np.all(np.isfinite(arr)) else float("nan"))
-    finite = [(s, i) for i, s in enumerate(scores) if np.isfinite(s) and s >= min_synchrony]
-    return (max(finite)[1] if finite else None), scores
 
 
 def sequence_span(onsets: Sequence[np.ndarray]) -> float:

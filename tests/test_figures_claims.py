@@ -20,9 +20,9 @@ from analysis.coordination import (
     sequence_span,
     spearman,
     stance_onsets,
-    tetrapod_version,
 )
 from analysis.gait import classify_gait, swing_onsets
+from analysis.tetrapod_version import name_versions, tetrapod_pairings, tetrapod_version
 from analysis.topology import Topology
 from nwn.figures.walking import chains
 
@@ -30,8 +30,8 @@ LEGS = ("FL", "FR", "ML", "MR", "HL", "HR")
 TOPOLOGY = Topology(LEGS, {leg: "left" if leg[1] == "L" else "right" for leg in LEGS},
                     {leg: {"F": "front", "M": "middle", "H": "hind"}[leg[0]] for leg in LEGS},
                     ("left", "right"), ("front", "middle", "hind"))
-#: The two mirror versions' diagonal pairs: D1+D2 (left) and D3+D4 (right).
-VERSIONS = [pairs for pairs, _ in TOPOLOGY.tetrapod_versions().values()]
+#: The two mirror versions by name: D1+D2 (HL+MR, ML+FR) and D3+D4 (HR+ML, MR+FL).
+VERSIONS = name_versions(tetrapod_pairings(TOPOLOGY))
 PERIOD = 4.0
 DT = 0.01
 
@@ -67,21 +67,12 @@ def test_gait_class_of_each_pattern(name, expected):
     assert classify_gait(swing, TOPOLOGY).name == expected
 
 
-@pytest.mark.parametrize("name, version", [("tetrapod D1+D2", 0), ("tetrapod D3+D4", 1), ("pentapod", None)])
-def test_tetrapod_version(name, version):
+@pytest.mark.parametrize("name, version", [("tetrapod D1+D2", "D1+D2"), ("tetrapod D3+D4", "D3+D4"),
+                                           ("pentapod", "none"), ("tripod", "both")])
+def test_tetrapod_version_names_the_pattern(name, version):
+    """The version Fig 4's claim reads (a tripod satisfies both versions' pairs, a pentapod neither)."""
     swing, _ = pattern(*PATTERNS[name])
-    index, scores = tetrapod_version(swing, LEGS, VERSIONS)
-    assert index == version
-    if version is not None:
-        assert scores[version] == pytest.approx(1.0)
-        assert scores[1 - version] < 0.7
-
-
-def test_a_tripod_satisfies_both_versions_pairs():
-    """In a tripod every diagonal pair swings together: both versions score 1 (the gait class tells them apart)."""
-    swing, _ = pattern(*PATTERNS["tripod"])
-    _, scores = tetrapod_version(swing, LEGS, VERSIONS)
-    assert scores == pytest.approx([1.0, 1.0])
+    assert tetrapod_version(swing, LEGS, VERSIONS).version == version
 
 
 def test_chains_run_hind_to_front():

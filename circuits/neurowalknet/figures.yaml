@@ -30,7 +30,8 @@ figures:
       - {name: v25, velocity: 25, duration: 80, label: "D  25 mV"}
       - {name: v20, velocity: 20, duration: 80, label: "E  20 mV"}
       - {name: v15, velocity: 15, duration: 80, label: "F  15 mV"}
-      - {name: v10, ref: s3/v10, label: "G  10 mV (last 80 s of 240 s)", window_last: 120}
+      - {name: v10, experiment: fig3_10mV, duration: 80, window_last: 60,
+         label: "G  10 mV, the first MR swing prolonged by 3 s"}
       - {name: v8, ref: s3/v8, label: "H  8 mV (last 80 s of 240 s)", window_last: 120}
     claims:
       gait: {v50: tripod, v40: tripod, v30: tetrapod, v25: tetrapod, v20: tetrapod, v15: tetrapod,
@@ -41,17 +42,18 @@ figures:
     title: "Fig 4: the two mirror-image tetrapods at 15 mV"
     caption: >-
       Footfall patterns at 15 mV. Upper: the undisturbed walk of Fig 3F. Lower: the same start
-      with the swing of the right middle leg prolonged after about 15 s, which should end in the
-      mirror-image tetrapod. In one version the diagonal pairs HL+MR and ML+FR swing together
+      with one swing prolonged, ending in the mirror-image tetrapod (the paper prolongs a swing
+      of the right middle leg after about 15 s; in this model only a held hind-leg swing
+      switches the version, see docs/experiments.md). In one version the diagonal pairs HL+MR and ML+FR swing together
       (D1+D2), in the other HR+ML and MR+FL (D3+D4); the contralateral phase differs from 0.5
       (about 0.3 or 0.7), mirrored between the versions.
     family: mirror
     window_last: 40
-    show_last: 80
+    show_last: 120
     runs:
       - {name: undisturbed, ref: fig3/v15, label: "A  15 mV, undisturbed"}
-      - {name: mirror, experiment: mirror_tetrapod, velocity: 15, duration: 80,
-         label: "A  15 mV, MR swing prolonged after about 15 s"}
+      - {name: mirror, experiment: mirror_tetrapod, duration: 120,
+         label: "A  15 mV, HL swing held for 7 s after 14 s (mirror_tetrapod)"}
     claims:
       versions: ["D1+D2", "D3+D4"]
       contralateral_sum: 1.0
