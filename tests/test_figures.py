@@ -56,7 +56,7 @@ figures:
   motor:
     title: "motor test"
     caption: "stored run with motor neurons"
-    family: borgmann
+    family: one_leg_walking
     runs:
       - {name: short, ref: walk/short}
     claims: {channel: retractor, threshold: 0, walking_leg: FL, ipsilateral: [ML, HL],

@@ -93,10 +93,10 @@ figures:
       (front up) from 50 to 100 s; right: the same for straight walking at 45 mV. Below: the
       footfall pattern. The paper: a 90 deg turn takes about 30 s, the radius is about 0.8 body
       lengths, every leg steps and the inner legs step with longer periods.
-    family: curve
+    family: turning
     show_last: 100
     runs:
-      - {name: curve, experiment: curve, duration: 100, label: "B  curve walking, 45 mV"}
+      - {name: turn, experiment: curve, duration: 100, label: "B  curve walking, 45 mV"}
       - {name: straight, ref: s2/v45}
     claims:
       window: [50, 100]
@@ -133,7 +133,7 @@ figures:
       the mesothoracic; D: only the metathoracic. The paper: in A-C all six hemiganglia burst in
       phase, in D ipsilateral legs stay in phase and contralateral ones burst in anti-phase;
       period about 5 s, levator : depressor duration about 1 : 2.
-    family: motor
+    family: deafferented
     window_last: 75
     show_last: 75
     runs:
@@ -163,7 +163,7 @@ figures:
       driven with pilocarpine; black: retractor motor neurons above 0 mV, last 40 s of 60 s.
       The paper: the ipsilateral legs burst in phase with the stance of the walking leg and at
       its period; the contralateral legs burst in phase with each other.
-    family: borgmann
+    family: one_leg_walking
     window_last: 40
     show_last: 40
     runs:
@@ -186,7 +186,7 @@ figures:
       hind legs walk. The paper: in A the standing hind legs push in phase with the retraction
       of the ipsilateral middle leg; in B the standing right front and middle legs show two
       maxima per step cycle; in C the two standing front legs are strongly coupled in phase.
-    family: saxler
+    family: standing_legs
     window_last: 40
     show_last: 40
     runs:
@@ -252,7 +252,7 @@ figures:
     caption: >-
       As Fig 9, with the walking left front leg at 40 mV (A) and 20 mV (B). The paper: the same
       coupling as at 30 mV; the right hind leg is the least strongly coupled to the walking leg.
-    family: borgmann
+    family: one_leg_walking
     window_last: 40
     show_last: 40
     runs:

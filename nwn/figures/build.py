@@ -34,10 +34,10 @@ FAMILIES: dict[str, Callable[[FigureContext], FigureResult]] = {
     "walking": walking.build,
     "mirror": mirror.build,
     "lag": lag.build,
-    "curve": curve.build,
-    "motor": motor.build_deafferented,
-    "borgmann": motor.build_borgmann,
-    "saxler": motor.build_saxler,
+    "turning": curve.build,
+    "deafferented": motor.build_deafferented,
+    "one_leg_walking": motor.build_borgmann,
+    "standing_legs": motor.build_saxler,
 }
 
 

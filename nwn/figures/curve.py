@@ -40,7 +40,7 @@ def stance_feet(run: Run, span: slice, kin: FootKinematics) -> dict[str, np.ndar
 def build(ctx: FigureContext) -> FigureResult:
     """Draw Fig 6 and check the turn time, radius, stepping of every leg and inner-leg periods."""
     runs = ctx.by_name()
-    curve, straight = runs["curve"], runs["straight"]
+    curve, straight = runs["turn"], runs["straight"]
     result = FigureResult()
     texts = _texts(ctx)
     if curve.run is None:
