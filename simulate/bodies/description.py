@@ -190,6 +190,28 @@ class RandomPosture(_Strict):
         return self
 
 
+class BusEncoding(_Strict):
+    """Fixed-point transport of angles and commands between controller and drives.
+
+    The drive side counts ``counts_per_turn`` per full turn (rad, or rad/s for commands); the
+    host side maps counts in ``client_range`` linearly onto ``host_range`` (see
+    :mod:`simulate.bodies.bus`). ``enabled`` is the default; ``PyBulletHector(bus_encoding=...)``
+    overrides it.
+    """
+
+    source: str
+    enabled: bool
+    counts_per_turn: int = Field(gt=1)
+    client_range: tuple[int, int]
+    host_range: tuple[float, float]
+
+    @model_validator(mode="after")
+    def _check(self) -> BusEncoding:
+        if self.client_range[0] >= self.client_range[1] or self.host_range[0] >= self.host_range[1]:
+            raise ValueError("bus_encoding: client_range and host_range must be increasing pairs")
+        return self
+
+
 class Layout(_Strict):
     """Where the legs sit: the side names, the segments from front to back, the plot order."""
 
@@ -207,6 +229,7 @@ class BodyDescription(_Strict):
     layout: Layout
     physics: Physics
     actuator: Actuator
+    bus_encoding: BusEncoding | None = None
     main_body: MainBody
     legs: dict[str, Leg] = Field(min_length=1)
     random_posture: RandomPosture | None = None
