@@ -23,10 +23,11 @@ from .deafferented import (
     DEFAULT_THRESHOLD,
     deafferented_metrics,
 )
-from .gait import DEFAULT_GAIT_TOLERANCES, GaitTolerances, gait_metrics
+from .gait import DEFAULT_GAIT_TOLERANCES, GaitTolerances, gait_metrics, swing_onsets
 from .jsonable import jsonable
 from .plots import footfall, motor_bursts
 from .run_dir import SUMMARY_NAME, Run, load_run
+from .sequence import ipsilateral_chains, ipsilateral_sequence
 from .window import analysis_window
 
 #: Version tag of the summary.json layout.
@@ -78,6 +79,9 @@ def summarize(
     }
     if swing is not None and swing.any():
         out["gait"] = gait_metrics(swing[sl], t, run.topology, gait_tolerances)
+        out["gait"]["ipsilateral_sequence"] = ipsilateral_sequence(
+            swing_onsets(swing[sl], t), run.legs, ipsilateral_chains(run.topology)
+        )
     if walking:
         rpy = run.get("body_rpy")
         body = body_metrics(t, pos[sl], None if rpy is None else rpy[sl], fall_criteria)

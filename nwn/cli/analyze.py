@@ -69,6 +69,8 @@ def format_table(summary: dict[str, Any]) -> str:
                 f"{leg:<4}{st['n_steps']:>6}{_num(st['period_mean']):>10}"
                 f"{_num(st['duty_factor'], '.2f'):>7}{_num(gait['phase'].get(leg), '.2f'):>7}"
             )
+    if gait:
+        lines += format_sequences(gait.get("ipsilateral_sequence") or {})
     deaff = summary.get("deafferented")
     if deaff:
         ch = deaff["phase_channel"]
@@ -91,6 +93,19 @@ def format_table(summary: dict[str, Any]) -> str:
             )
         lines.append("(phase shown in -0.5..0.5: a leg slightly ahead of FL reads -0.01, not 0.99)")
     return "\n".join(lines)
+
+
+def format_sequences(sequences: dict[str, Any]) -> list[str]:
+    """One line per ipsilateral chain: the fraction of cycles in each swing order."""
+    lines = []
+    for label, seq in sequences.items():
+        reverse = ">".join(reversed(seq["chain"]))
+        lines.append(
+            f"ipsilateral sequence {label} {_num(seq.get(label), '.2f')}, {reverse} "
+            f"{_num(seq.get(reverse), '.2f')}, undecided {_num(seq.get('undecided'), '.2f')} "
+            f"({seq['n_cycles']} cycles of {seq['chain'][0]})"
+        )
+    return lines
 
 
 def _signed_phase(phase: float | None) -> float | None:
