@@ -49,6 +49,23 @@ physics:
   parts: {friction: 1.0, restitution: 0.0, linear_damping: 0.0, angular_damping: 0.0}
   self_collision: false
 
+# `--posture random --seed K`: a start posture drawn per seed (not the authors'; nwn's test of
+# the paper's claim that the patterns do not depend on the start). Alpha (protraction) and gamma
+# (knee) are drawn uniformly around the walking posture `start`, then each leg's beta is solved
+# so that its foot point (0.30 m down the tibia, on the ground in both postures) is back on the
+# ground; the robot then stands `settle` seconds on its drives before the controller starts
+# (2 s: the sag of the springs and the foot forces are still changing at 1 s).
+# Ranges: alpha +-0.2 rad (11 deg) and gamma +-0.1 rad (6 deg)
+# (docs/body.md, "Random start postures").
+random_posture:
+  source: "nwn: ranges chosen around StartingPosture.xml, see docs/body.md"
+  around: start
+  half_width: {alpha: 0.2, gamma: 0.1}
+  level: beta
+  level_range: 0.5
+  foot: {segment: tibia, point: [0, -0.30, 0]}
+  settle: 2.0
+
 actuator:
   source: "BioFlexRotatory.cpp PostSimulationStepUpdate: quadratic series-elastic drive; spring coefficient is the literal 855, damping and max torque the member defaults (the XML spring/damping values and the beta spring constants the controller sends are not used). Commands are 14-bit encoded in -pi..pi on the bus."
   model: series_elastic
@@ -56,6 +73,19 @@ actuator:
   damping: 0.4                # N*m*s/rad
   max_torque: 15.0            # N*m
   command_limit: 3.141592653589793   # rad/s
+
+# The bus between controller and drives. The drive sends every angle as round(angle/2pi * 16384)
+# counts and reads a command count as count * 2pi/16384 (RadToEnc14Bit / Enc14BitToRad); the
+# host maps counts -8192..8191 linearly onto -pi..pi both ways (Attribute.cpp with the protocol
+# XMLs' ranges), rounding and clipping what it sends. Effect: the controller reads every angle
+# about half a count (1.9e-4 rad) high, commands are floored to whole counts, and a reading
+# never sits exactly on a set point (docs/body.md, "Bus encoding", and deviation 12).
+bus_encoding:
+  source: "RobotSim BioFlexRotatory.cpp RadToEnc14Bit/Enc14BitToRad; CommunicationInterface Attribute.cpp CreateTransmit/HandleRequestReply; BIOFLEX_ROTATORY_1_PROT.xml inputPosition/outputPosition and BIOFLEX_ROTATORY_CONTROL_1_PROT.xml desiredValue_ISC: float host -pi..pi, int16 client -8192..8191, limit true"
+  enabled: false
+  counts_per_turn: 16384
+  client_range: [-8192, 8191]
+  host_range: [-3.141592653589793, 3.141592653589793]
 
 main_body:
   source: "Hector.xml RigidBody MainBody (mass, COM, inertia; RobotF.py agrees on mass and COM). The three trimesh parts are replaced by their axis-aligned bounding box; the six alpha motor housings are the XML's own cylinders."

@@ -67,10 +67,12 @@ def add_setting_arguments(p: argparse.ArgumentParser) -> None:
                    help="body: a description of circuits/bodies (hector) or frozen (joints held); "
                    "default: the run: blocks")
     p.add_argument("--posture", default=None, metavar="NAME",
-                   help="start posture of the body description (default, start); default: the run: blocks")
+                   help="start posture of the body description (default, start), or random (drawn from --seed); "
+                   "default: the run: blocks")
     p.add_argument("--t-start", type=float, default=None, metavar="S",
                    help="analysis window start in s (default: the run: blocks, else skip min(25%%, 10 s))")
-    p.add_argument("--seed", type=int, default=0, help="seed of the run, recorded in the manifest (default 0)")
+    p.add_argument("--seed", type=int, default=0,
+                   help="seed of the run (draws --posture random), recorded in the manifest (default 0)")
 
 
 def config_from_args(ns: argparse.Namespace) -> ExperimentConfig:
