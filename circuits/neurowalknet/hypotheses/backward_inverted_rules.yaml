@@ -54,3 +54,6 @@ couplings:
     - {name: rule1a_inv, relation: ipsilateral, from: anterior, to: posterior, source: rule1a.out, target: coord.stance_in, gain: R1a_inv * backward, reset: true}
     - {name: rule1b_inv, relation: ipsilateral, from: anterior, to: posterior, source: rule1b.out, target: coord.stance_in, gain: R1b_inv * backward, reset: true}
     - {name: rule2i_inv, relation: ipsilateral, from: anterior, to: posterior, source: rule2i_inv.out, target: coord.swing_in, gain: R2i_inv * backward, reset: true}
+run:
+  velocity: 30        # front-middle-hind at 20-40 mV; at 50 mV the order degenerates (docs/experiments.md)
+  duration: 50
