@@ -58,8 +58,8 @@ def sequence_fractions(
     Returns
     -------
     dict
-        ``n_cycles`` (complete cycles of the first leg), ``forward`` (fraction following the
-        chain order), ``reverse`` (the opposite order) and ``undecided`` (the rest); fractions
+        ``n_cycles`` (complete cycles of the first leg), ``along`` (fraction following the
+        chain order), ``against`` (the opposite order) and ``undecided`` (the rest); fractions
         are NaN when there is no complete cycle.
     """
     if len(onsets) < 3:
@@ -67,9 +67,9 @@ def sequence_fractions(
     first = np.asarray(onsets[0], dtype=float)
     n = max(first.size - 1, 0)
     k = len(onsets)
-    forward_order = list(range(k))
-    reverse_order = [0, *range(k - 1, 0, -1)]
-    counts = {"forward": 0, "reverse": 0}
+    along_order = list(range(k))
+    against_order = [0, *range(k - 1, 0, -1)]
+    counts = {"along": 0, "against": 0}
     for start, end in zip(first[:-1], first[1:], strict=True):
         pos = [0.0]
         for other in onsets[1:]:
@@ -82,14 +82,14 @@ def sequence_fractions(
             order = sorted(range(k), key=pos.__getitem__)
             ranked = np.array([pos[i] for i in order] + [1.0])
             if np.all(np.diff(ranked) > tie_fraction):
-                if order == forward_order:
-                    counts["forward"] += 1
-                elif order == reverse_order:
-                    counts["reverse"] += 1
+                if order == along_order:
+                    counts["along"] += 1
+                elif order == against_order:
+                    counts["against"] += 1
     if n == 0:
-        return {"n_cycles": 0, "forward": float("nan"), "reverse": float("nan"), "undecided": float("nan")}
-    rest = n - counts["forward"] - counts["reverse"]
-    return {"n_cycles": n, "forward": counts["forward"] / n, "reverse": counts["reverse"] / n, "undecided": rest / n}
+        return {"n_cycles": 0, "along": float("nan"), "against": float("nan"), "undecided": float("nan")}
+    rest = n - counts["along"] - counts["against"]
+    return {"n_cycles": n, "along": counts["along"] / n, "against": counts["against"] / n, "undecided": rest / n}
 
 
 def ipsilateral_sequence(
@@ -128,12 +128,12 @@ def ipsilateral_sequence(
         fwd, rev = chain_label(chain), chain_label(list(reversed(chain)))
         dominant = None
         if fr["n_cycles"]:
-            dominant = fwd if fr["forward"] > 0.5 else rev if fr["reverse"] > 0.5 else None
+            dominant = fwd if fr["along"] > 0.5 else rev if fr["against"] > 0.5 else None
         out[fwd] = {
             "chain": list(chain),
             "n_cycles": fr["n_cycles"],
-            fwd: fr["forward"],
-            rev: fr["reverse"],
+            fwd: fr["along"],
+            rev: fr["against"],
             "undecided": fr["undecided"],
             "dominant": dominant,
         }

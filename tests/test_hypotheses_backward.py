@@ -49,15 +49,15 @@ def _onsets(period: float, offsets: list[float], n: int = 8) -> list[np.ndarray]
 
 
 @pytest.mark.parametrize(("offsets", "expected"), [
-    ([0.0, 0.3, 0.6], "forward"),          # hind, middle, front: a wave running forward
-    ([0.0, 0.6, 0.3], "reverse"),          # hind, front, middle = front, middle, hind
+    ([0.0, 0.3, 0.6], "along"),          # hind, middle, front: a wave running forward
+    ([0.0, 0.6, 0.3], "against"),          # hind, front, middle = front, middle, hind
     ([0.0, 0.5, 0.0], "undecided"),        # tripod: front and hind together
 ])
 def test_sequence_fractions_of_synthetic_waves(offsets, expected):
     fractions = sequence_fractions(_onsets(1.0, offsets))
     assert fractions["n_cycles"] == 7
     assert fractions[expected] == 1.0
-    assert sum(fractions[k] for k in ("forward", "reverse", "undecided")) == pytest.approx(1.0)
+    assert sum(fractions[k] for k in ("along", "against", "undecided")) == pytest.approx(1.0)
 
 
 def test_ipsilateral_sequence_per_chain_of_the_topology():

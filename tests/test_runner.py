@@ -15,7 +15,7 @@ import pytest
 from nwn_testing import hexapod_topology
 
 from analysis import load_run
-from analysis.run_dir import MANIFEST_SCHEMA, write_run_dir
+from analysis.run_dir import MANIFEST_SCHEMA, RunDirectoryError, write_run_dir
 from nwn.cli.common import default_circuit
 from nwn.experiment import ExperimentConfig, run_experiment
 from nwn_dsl import compile_circuit
@@ -180,7 +180,7 @@ def test_existing_directory_needs_force(tmp_path) -> None:
     out = tmp_path / "run"
     out.mkdir()
     (out / "keep").write_text("x")
-    with pytest.raises(CircuitError, match="--force"):
+    with pytest.raises(RunDirectoryError, match="--force"):
         run_experiment(frozen_config(0.5), out, quiet=True)
     assert (out / "keep").exists()
     run_experiment(frozen_config(0.5), out, force=True, quiet=True)
