@@ -25,6 +25,8 @@ from . import expr as ex
 LOAD_STEP, LOAD_TIME = 4, 5
 ADD, SUB, MUL, DIV, MIN, MAX, LT, LE, GT, GE, EQ, NE, AND, OR = range(10, 24)
 NEG, ABS, NOT, SIN, COS = range(30, 35)
+#: Only in lowered programs (simulate.lowering): copy an operand into a register.
+COPY = 35
 WHERE, CLIP = 40, 41
 STORE_V, STORE_IAPP, SCALE_W, STORE_W, ACC = 50, 51, 52, 53, 54
 

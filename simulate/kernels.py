@@ -1,15 +1,31 @@
 """Compiled kernels of the engine (numba, nopython).
 
 One call advances a whole batch of circuit copies by any number of control ticks. The
-step follows docs/language.md ("One step, exactly"); the bytecode interpreter executes
-each instruction over all its lanes (instances) and all batch copies in one loop, so the
-cost of dispatch is paid once per instruction, not once per unit.
+step follows docs/language.md ("One step, exactly").
+
+The engine hands the kernels typed records (:class:`Units`, :class:`Synapses`,
+:class:`Stages`, :class:`Program`, :class:`State`, :class:`Io`); numba compiles against
+the record types, so a field is named where it is used.
+
+Memory. Every per-copy quantity the programs read or write (unit values, applied
+currents, modulated weights and their scales, output accumulators, constants, registers)
+lives in one flat array ``mem``; an item occupies ``padded`` consecutive slots, one per
+copy. The programs are *lowered* per circuit (:mod:`simulate.lowering`): each instruction
+holds, per lane, the slot addresses of its destination and operands, so the interpreter
+does no operand-mode dispatch and gathers nothing into scratch rows.
+
+Batches. Copies are processed in tiles of :data:`TILE` (one copy: a tile of one). A tile
+runs all ticks of a call before the next tile starts, so its working set stays in the
+cache; the inner loop over the tile's copies has a constant trip count and vectorizes.
+One copy runs the membrane update vectorized over units instead.
 
 Floating-point order is part of the semantics (bit-exact reproduction of reference
 implementations): sums run in the compiled order, and no fast-math contraction is used.
 """
 
 from __future__ import annotations
+
+from typing import NamedTuple
 
 import numba as nb
 import numpy as np
@@ -18,14 +34,15 @@ from nwn_dsl import bytecode as bc
 
 _JIT = dict(cache=True, error_model="numpy", boundscheck=False, nogil=True)
 
+#: Largest tile: copies processed together (a larger batch is padded to a multiple of it).
+TILE = 32
+
 LOAD_STEP, LOAD_TIME = bc.LOAD_STEP, bc.LOAD_TIME
 ADD, SUB, MUL, DIV, MIN, MAX = bc.ADD, bc.SUB, bc.MUL, bc.DIV, bc.MIN, bc.MAX
 LT, LE, GT, GE, EQ, NE, AND, OR = bc.LT, bc.LE, bc.GT, bc.GE, bc.EQ, bc.NE, bc.AND, bc.OR
-NEG, ABS, NOT, SIN, COS, WHERE, CLIP = bc.NEG, bc.ABS, bc.NOT, bc.SIN, bc.COS, bc.WHERE, bc.CLIP
-STORE_V, STORE_IAPP, SCALE_W, STORE_W, ACC = bc.STORE_V, bc.STORE_IAPP, bc.SCALE_W, bc.STORE_W, bc.ACC
-REG, VALUE, CONST = bc.REG, bc.VALUE, bc.CONST
-#: From this many values per instruction on, arithmetic runs on array views (vectorized loops).
-VIEW_MIN = 64
+NEG, ABS, NOT, SIN, COS, COPY = bc.NEG, bc.ABS, bc.NOT, bc.SIN, bc.COS, bc.COPY
+WHERE, CLIP = bc.WHERE, bc.CLIP
+STORE_V, SCALE_W, STORE_W, ACC = bc.STORE_V, bc.SCALE_W, bc.STORE_W, bc.ACC
 #: Smallest normal float64. Decaying states end up a few units of the last place above zero,
 #: where ``x - x / cm`` rounds back to ``x`` forever; such subnormal numbers cost about a
 #: hundred times a normal operation on x86, so state updates flush them to a zero of the
@@ -33,393 +50,517 @@ VIEW_MIN = 64
 TINY = float(np.finfo(np.float64).tiny)
 
 
+class Units(NamedTuple):
+    """Per-unit constants of the membrane update (see :func:`run_ticks` for the clip folding)."""
+
+    dynamic: np.ndarray  # bool [N]: leaky, band-pass and population units
+    cm: np.ndarray
+    floor: np.ndarray  # lower bound of the update (range low; -inf for non-dynamic units)
+    vmax: np.ndarray  # upper bound of the update (unit max, folded with the range high where allowed)
+    lo: np.ndarray  # range clip of step 6
+    hi: np.ndarray
+    late_clip: np.ndarray  # units clipped after the before_clip program
+    early_bp: np.ndarray  # band-pass units clipped right after their stage
+    out_lo: float  # presynaptic output range
+    out_hi: float
+    cap: float  # input cap of each of the two synaptic sums
+
+
+class Synapses(NamedTuple):
+    """Static synapses (CSR, row = postsynaptic unit) and the modulated ones, by sign."""
+
+    we_ptr: np.ndarray
+    we_idx: np.ndarray
+    we_val: np.ndarray
+    wi_ptr: np.ndarray
+    wi_idx: np.ndarray
+    wi_val: np.ndarray
+    de_ptr: np.ndarray  # modulated excitatory: row pointers, weight numbers, presynaptic units
+    de_k: np.ndarray
+    de_pre: np.ndarray
+    di_ptr: np.ndarray
+    di_k: np.ndarray
+    di_pre: np.ndarray
+    je_rows: np.ndarray  # the static synapses again, jagged-diagonal (see simulate.lowering.jagged)
+    je_ptr: np.ndarray
+    je_idx: np.ndarray
+    je_val: np.ndarray
+    ji_rows: np.ndarray
+    ji_ptr: np.ndarray
+    ji_idx: np.ndarray
+    ji_val: np.ndarray
+    d_post: np.ndarray  # modulated synapses sorted by postsynaptic unit (stable)
+    d_k: np.ndarray
+    d_pre: np.ndarray
+    d_exc: np.ndarray
+
+
+class Stages(NamedTuple):
+    """The fixed stages between programs: band-pass, resets, injections."""
+
+    bp_idx: np.ndarray
+    bp_rise: np.ndarray
+    bp_fall: np.ndarray
+    reset_idx: np.ndarray
+    inj_src: np.ndarray
+    inj_tgt: np.ndarray
+    inj_gain: np.ndarray
+
+
+class Program(NamedTuple):
+    """Lowered instructions: ``ops[k]`` over ``lanes[k]`` lanes; ``addr[tab[k] + s * lanes[k] + l]``
+    is slot ``s`` (0 destination, 1-3 operands, -1 absent) of lane ``l``."""
+
+    ops: np.ndarray
+    lanes: np.ndarray
+    tab: np.ndarray
+    addr: np.ndarray
+    bounds: np.ndarray  # start of each phase program plus the end (see PROGRAM_PHASES)
+
+
+class Layout(NamedTuple):
+    """Where the items live in ``mem`` and the sizes of a step."""
+
+    n_units: int
+    batch: int  # real copies
+    padded: int  # slots per item (batch rounded up to whole tiles)
+    width: int  # copies per tile
+    v0: int  # first slot of the unit values
+    i0: int  # applied currents
+    wd0: int  # modulated weights
+    ws0: int  # their scales
+    acc0: int  # output accumulators
+    n_w: int
+    n_out: int
+    steps_per_tick: int
+    dt: float
+
+
+class State(NamedTuple):
+    """Mutable arrays: ``mem`` (all per-copy slots), band-pass state and tile scratch."""
+
+    mem: np.ndarray
+    aux: np.ndarray  # band-pass integrator [n_bp * padded]
+    bout: np.ndarray  # band-pass output before rectification
+    g: np.ndarray  # presynaptic outputs of one tile [N, width]
+    es: np.ndarray  # excitatory sums (one copy: of every unit; a tile: of one unit at a time)
+    si: np.ndarray  # inhibitory sums
+    acc: np.ndarray  # one copy: row sums in jagged-diagonal order [N]
+
+
+class Io(NamedTuple):
+    """Inputs written each tick, outputs and recordings (``[tick or step, item, copy]``)."""
+
+    input_idx: np.ndarray
+    inputs: np.ndarray
+    set_inputs: bool
+    outputs: np.ndarray
+    rec_step_idx: np.ndarray
+    rec_step: np.ndarray
+    rec_tick_idx: np.ndarray
+    rec_tick: np.ndarray
+
+
 @nb.njit(inline="always", **_JIT)
 def _flush(x):
     """``x``, or a zero of its sign when ``x`` is subnormal."""
-    return x * 0.0 if -TINY < x < TINY else x
+    return x * 0.0 if abs(x) < TINY else x
 
 
 @nb.njit(inline="always", **_JIT)
-def _binary(op, out, oo, x, xo, y, yo, n):
-    """``out[oo:] = x[xo:] OP y[yo:]`` for ``n`` elements."""
-    if op == ADD:
-        for e in range(n):
-            out[oo + e] = x[xo + e] + y[yo + e]
-    elif op == SUB:
-        for e in range(n):
-            out[oo + e] = x[xo + e] - y[yo + e]
-    elif op == MUL:
-        for e in range(n):
-            out[oo + e] = x[xo + e] * y[yo + e]
-    elif op == DIV:
-        for e in range(n):
-            out[oo + e] = x[xo + e] / y[yo + e]
-    elif op == MIN:
-        for e in range(n):
-            out[oo + e] = y[yo + e] if y[yo + e] < x[xo + e] else x[xo + e]
-    elif op == MAX:
-        for e in range(n):
-            out[oo + e] = y[yo + e] if y[yo + e] > x[xo + e] else x[xo + e]
-    elif op == LT:
-        for e in range(n):
-            out[oo + e] = 1.0 if x[xo + e] < y[yo + e] else 0.0
-    elif op == LE:
-        for e in range(n):
-            out[oo + e] = 1.0 if x[xo + e] <= y[yo + e] else 0.0
-    elif op == GT:
-        for e in range(n):
-            out[oo + e] = 1.0 if x[xo + e] > y[yo + e] else 0.0
-    elif op == GE:
-        for e in range(n):
-            out[oo + e] = 1.0 if x[xo + e] >= y[yo + e] else 0.0
-    elif op == EQ:
-        for e in range(n):
-            out[oo + e] = 1.0 if x[xo + e] == y[yo + e] else 0.0
-    elif op == NE:
-        for e in range(n):
-            out[oo + e] = 1.0 if x[xo + e] != y[yo + e] else 0.0
-    elif op == AND:
-        for e in range(n):
-            out[oo + e] = 1.0 if (x[xo + e] != 0.0 and y[yo + e] != 0.0) else 0.0
-    else:
-        for e in range(n):
-            out[oo + e] = 1.0 if (x[xo + e] != 0.0 or y[yo + e] != 0.0) else 0.0
-
-
-@nb.njit(inline="always", **_JIT)
-def _unary(op, out, oo, x, xo, n):
-    if op == NEG:
-        for e in range(n):
-            out[oo + e] = -x[xo + e]
-    elif op == ABS:
-        for e in range(n):
-            out[oo + e] = abs(x[xo + e])
-    elif op == NOT:
-        for e in range(n):
-            out[oo + e] = 1.0 if x[xo + e] == 0.0 else 0.0
-    elif op == SIN:
-        for e in range(n):
-            out[oo + e] = np.sin(x[xo + e])
-    else:
-        for e in range(n):
-            out[oo + e] = np.cos(x[xo + e])
-
-
-@nb.njit(**_JIT)
-def _arithmetic_on_views(op, regs, o, ao, bo, n):
-    """Arithmetic on distinct array views, which the compiler vectorizes (worth a call for long rows)."""
-    out = regs[o:o + n]
+def _lane(op, mem, d, a, b, c, mask, w, x):
+    """One lane of one instruction over ``w`` copies; ``d, a, b, c`` are slot addresses (unsigned,
+    so the loops index without wrap-around and vectorize), ``x`` the value of step or time."""
     if op < 30:
-        _binary(op, out, 0, regs[ao:ao + n], 0, regs[bo:bo + n], 0, n)
+        if op == ADD:
+            for e in range(w):
+                mem[d + e] = mem[a + e] + mem[b + e]
+        elif op == SUB:
+            for e in range(w):
+                mem[d + e] = mem[a + e] - mem[b + e]
+        elif op == MUL:
+            for e in range(w):
+                mem[d + e] = mem[a + e] * mem[b + e]
+        elif op == DIV:
+            for e in range(w):
+                mem[d + e] = mem[a + e] / mem[b + e]
+        elif op == MIN:
+            for e in range(w):
+                mem[d + e] = mem[b + e] if mem[b + e] < mem[a + e] else mem[a + e]
+        elif op == MAX:
+            for e in range(w):
+                mem[d + e] = mem[b + e] if mem[b + e] > mem[a + e] else mem[a + e]
+        elif op == LT:
+            for e in range(w):
+                mem[d + e] = 1.0 if mem[a + e] < mem[b + e] else 0.0
+        elif op == LE:
+            for e in range(w):
+                mem[d + e] = 1.0 if mem[a + e] <= mem[b + e] else 0.0
+        elif op == GT:
+            for e in range(w):
+                mem[d + e] = 1.0 if mem[a + e] > mem[b + e] else 0.0
+        elif op == GE:
+            for e in range(w):
+                mem[d + e] = 1.0 if mem[a + e] >= mem[b + e] else 0.0
+        elif op == EQ:
+            for e in range(w):
+                mem[d + e] = 1.0 if mem[a + e] == mem[b + e] else 0.0
+        elif op == NE:
+            for e in range(w):
+                mem[d + e] = 1.0 if mem[a + e] != mem[b + e] else 0.0
+        elif op == AND:
+            for e in range(w):
+                mem[d + e] = 1.0 if (mem[a + e] != 0.0 and mem[b + e] != 0.0) else 0.0
+        elif op == OR:
+            for e in range(w):
+                mem[d + e] = 1.0 if (mem[a + e] != 0.0 or mem[b + e] != 0.0) else 0.0
+        else:  # LOAD_STEP, LOAD_TIME
+            for e in range(w):
+                mem[d + e] = x
+    elif op < 40:
+        if op == NEG:
+            for e in range(w):
+                mem[d + e] = -mem[a + e]
+        elif op == ABS:
+            for e in range(w):
+                mem[d + e] = abs(mem[a + e])
+        elif op == NOT:
+            for e in range(w):
+                mem[d + e] = 1.0 if mem[a + e] == 0.0 else 0.0
+        elif op == SIN:
+            for e in range(w):
+                mem[d + e] = np.sin(mem[a + e])
+        elif op == COS:
+            for e in range(w):
+                mem[d + e] = np.cos(mem[a + e])
+        else:
+            for e in range(w):
+                mem[d + e] = mem[a + e]
+    elif op == WHERE:
+        for e in range(w):
+            mem[d + e] = mem[b + e] if mem[a + e] != 0.0 else mem[c + e]
+    elif op == CLIP:
+        for e in range(w):
+            y = mem[a + e]
+            lo = mem[b + e]
+            hi = mem[c + e]
+            y = lo if lo > y else y
+            mem[d + e] = hi if hi < y else y
+    elif mask < 0:  # stores: a = value, mask = condition slot (absent: -1), c = scale of a weight
+        if op == STORE_V:
+            for e in range(w):
+                mem[d + e] = mem[a + e]
+        elif op == SCALE_W:
+            for e in range(w):
+                mem[d + e] = mem[d + e] * mem[a + e]
+        elif op == STORE_W:
+            for e in range(w):
+                mem[d + e] = mem[a + e] * mem[c + e]
+        else:
+            for e in range(w):
+                mem[d + e] = mem[d + e] + mem[a + e]
     else:
-        _unary(op, out, 0, regs[ao:ao + n], 0, n)
-
-
-@nb.njit(**_JIT)
-def execute(ctx, start, stop, v, step):
-    """Run instructions ``start:stop`` for every lane and batch copy.
-
-    State arrays are flat and unit-major (``unit * nb_ + copy``). The register file is flat
-    too: within a statement (whose instructions all have the same lanes) register ``r`` holds
-    ``lanes * nb_`` values from ``r * lanes * nb_`` on, lane-major, so every arithmetic
-    instruction is one loop over a contiguous range and a statement's registers lie together.
-    Operands that are unit values, applied currents or constants are first gathered into the
-    rows ``scratch + slot``. (All of
-    this is written out in one function: calls between compiled functions cost more than the
-    arithmetic of a small instruction.)
-
-    ctx = (code, idx, consts, iapp, wdyn, wscale, acc, regs, scratch, dt, nb_, offsets)
-    """
-    code, idx, consts, iapp, wdyn, wscale, acc, regs, scratch, dt, nb_, offs = ctx
-    for k in range(start, stop):
-        op = code[k, 0]
-        lanes = code[k, 5]
-        n = lanes * nb_
-        rs = n
-        o = code[k, 1] * rs
-        if op == LOAD_STEP or op == LOAD_TIME:
-            x = float(step) if op == LOAD_STEP else step * dt
-            for e in range(n):
-                regs[o + e] = x
-            continue
-        if op < 30:
-            n_operands = 2
-        elif op < 40 or op >= STORE_V:
-            n_operands = 1
-        else:
-            n_operands = 3
-        for slot in range(n_operands):
-            mode = code[k, 7 + slot]
-            ref = code[k, 2 + slot]
-            if mode == REG:
-                offs[slot] = ref * rs
+        m = np.uint64(mask)
+        for e in range(w):
+            if mem[m + e] == 0.0:
                 continue
-            row = (scratch + slot) * rs
-            offs[slot] = row
-            if mode == CONST:
-                for lane in range(lanes):
-                    x = consts[ref + lane]
-                    base = row + lane * nb_
-                    for b in range(nb_):
-                        regs[base + b] = x
-            elif mode == VALUE:
-                for lane in range(lanes):
-                    j = idx[ref + lane] * nb_
-                    base = row + lane * nb_
-                    for b in range(nb_):
-                        regs[base + b] = v[j + b]
+            if op == STORE_V:
+                mem[d + e] = mem[a + e]
+            elif op == SCALE_W:
+                mem[d + e] = mem[d + e] * mem[a + e]
+            elif op == STORE_W:
+                mem[d + e] = mem[a + e] * mem[c + e]
             else:
-                for lane in range(lanes):
-                    j = idx[ref + lane] * nb_
-                    base = row + lane * nb_
-                    for b in range(nb_):
-                        regs[base + b] = iapp[j + b]
-        ao = offs[0]
-        if op < 40 and n >= VIEW_MIN:
-            _arithmetic_on_views(op, regs, o, ao, offs[1], n)
-        elif op < 30:
-            _binary(op, regs, o, regs, ao, regs, offs[1], n)
-        elif op < 40:
-            _unary(op, regs, o, regs, ao, n)
-        elif op == WHERE:
-            bo = offs[1]
-            co = offs[2]
-            for e in range(n):
-                regs[o + e] = regs[bo + e] if regs[ao + e] != 0.0 else regs[co + e]
-        elif op == CLIP:
-            bo = offs[1]
-            co = offs[2]
-            for e in range(n):
-                x = regs[ao + e]
-                lo = regs[bo + e]
-                hi = regs[co + e]
-                x = lo if lo > x else x
-                regs[o + e] = hi if hi < x else x
-        else:
-            # stores: operand 0 = value, code[k, 3] = mask register (-1: unconditional)
-            masked = code[k, 3] >= 0
-            mo = code[k, 3] * rs
-            off = code[k, 6]
-            for lane in range(lanes):
-                j = idx[off + lane] * nb_
-                base = lane * nb_
-                for b in range(nb_):
-                    if masked and regs[mo + base + b] == 0.0:
-                        continue
-                    x = regs[ao + base + b]
-                    if op == STORE_V:
-                        v[j + b] = x
-                    elif op == STORE_IAPP:
-                        iapp[j + b] = x
-                    elif op == SCALE_W:
-                        wscale[j + b] = wscale[j + b] * x
-                    elif op == STORE_W:
-                        wdyn[j + b] = x * wscale[j + b]
-                    else:
-                        acc[j + b] = acc[j + b] + x
+                mem[d + e] = mem[d + e] + mem[a + e]
 
 
 @nb.njit(**_JIT)
-def _membrane(v, vnext, iapp, seb, sib, we_ptr, we_idx, we_val, wi_ptr, wi_idx, wi_val, dyn_ptr, dyn_order,
-              dyn_pre, dyn_exc, wdyn, dynamic_u, cm_u, floor_u, vmax_u, olo, ohi, cap, n_units, nb_):
-    """Synaptic sums and membrane update of every unit, from ``v`` into ``vnext``.
+def execute(p, mem, start, stop, off, w, step, dt):
+    """Run instructions ``start:stop`` for every lane and the ``w`` copies of a tile from ``off``.
+
+    A store's operands are registers (the lowering copies unit values into one first), so
+    no lane of a store reads what another lane of it writes. One copy (``w == 1``) gets its
+    own instance of the lane code, without loops over copies.
+    """
+    ops, lanes, tab, addr = p.ops, p.lanes, p.tab, p.addr
+    uoff = np.uint64(off)
+    uw = np.uint64(w)
+    one = np.uint64(1)
+    for k in range(start, stop):
+        op = ops[k]
+        n = lanes[k]
+        t = tab[k]
+        x = float(step) if op == LOAD_STEP else step * dt
+        for lane in range(n):
+            d = np.uint64(addr[t + lane]) + uoff
+            a = np.uint64(addr[t + n + lane]) + uoff
+            b = np.uint64(addr[t + 2 * n + lane]) + uoff
+            c = np.uint64(addr[t + 3 * n + lane]) + uoff
+            mask = addr[t + 2 * n + lane]
+            if mask >= 0:
+                mask += off
+            if w == 1:
+                _lane(op, mem, d, a, b, c, mask, one, x)
+            else:
+                _lane(op, mem, d, a, b, c, mask, uw, x)
+
+
+@nb.njit(inline="always", **_JIT)
+def _jagged_sums(rows, ptr, idx, val, g, acc, out):
+    """Row sums of a jagged-diagonal matrix into ``out`` (rows without synapses: 0).
+
+    Pass ``k`` adds the ``k``-th synapse of every row that has one; rows are sorted by
+    length, so a pass covers a prefix of ``acc`` and each row still sums in column order.
+    """
+    n_rows = rows.shape[0]
+    for r in range(n_rows):
+        acc[r] = 0.0
+    for k in range(ptr.shape[0] - 1):
+        start = ptr[k]
+        for r in range(ptr[k + 1] - start):
+            acc[r] += val[start + r] * g[idx[start + r]]
+    for i in range(out.shape[0]):
+        out[i] = 0.0
+    for r in range(n_rows):
+        out[rows[r]] = acc[r]
+
+
+@nb.njit(**_JIT)
+def _membrane_single(u, s, v, iapp, wdyn, g, es, si, acc):
+    """One copy: synaptic sums and membrane update of every unit, vectorized over units.
 
     Each row sums its static synapses in stored (column) order, then its modulated ones,
-    over presynaptic outputs clipped to the output range; the two sums are capped
-    separately. Units without dynamics (inputs, constants) are copied unchanged.
+    over presynaptic outputs clipped to the output range (``g``, taken before any unit
+    changes: the update is synchronous); the two sums are capped separately. Units without
+    dynamics (inputs, constants) keep their value.
     """
-    if nb_ == 1:
-        for i in range(n_units):
-            if not dynamic_u[i]:
-                vnext[i] = v[i]
-                continue
-            e_sum = 0.0
-            for k in range(we_ptr[i], we_ptr[i + 1]):
-                x = v[we_idx[k]]
-                x = olo if olo > x else x
-                e_sum += we_val[k] * (ohi if ohi < x else x)
-            i_sum = 0.0
-            for k in range(wi_ptr[i], wi_ptr[i + 1]):
-                x = v[wi_idx[k]]
-                x = olo if olo > x else x
-                i_sum += wi_val[k] * (ohi if ohi < x else x)
-            for kk in range(dyn_ptr[i], dyn_ptr[i + 1]):
-                k = dyn_order[kk]
-                x = v[dyn_pre[k]]
-                x = olo if olo > x else x
-                x = ohi if ohi < x else x
-                if dyn_exc[k]:
-                    e_sum += wdyn[k] * x
-                else:
-                    i_sum += wdyn[k] * x
-            e_sum = cap if cap < e_sum else e_sum
-            i_sum = cap if cap < i_sum else i_sum
-            x = v[i]
-            x = _flush(x + (((-x) + (e_sum + (-i_sum))) + iapp[i]) / cm_u[i])
-            x = floor_u[i] if floor_u[i] > x else x
-            vnext[i] = vmax_u[i] if vmax_u[i] < x else x
-        return
-    for i in range(n_units):
-        if not dynamic_u[i]:
-            for b in range(i * nb_, (i + 1) * nb_):
-                vnext[b] = v[b]
-            continue
-        for b in range(nb_):
-            seb[b] = 0.0
-            sib[b] = 0.0
-        for k in range(we_ptr[i], we_ptr[i + 1]):
-            j = we_idx[k] * nb_
-            w = we_val[k]
-            for b in range(nb_):
-                x = v[j + b]
-                x = olo if olo > x else x
-                seb[b] += w * (ohi if ohi < x else x)
-        for k in range(wi_ptr[i], wi_ptr[i + 1]):
-            j = wi_idx[k] * nb_
-            w = wi_val[k]
-            for b in range(nb_):
-                x = v[j + b]
-                x = olo if olo > x else x
-                sib[b] += w * (ohi if ohi < x else x)
-        for kk in range(dyn_ptr[i], dyn_ptr[i + 1]):
-            k = dyn_order[kk]
-            j = dyn_pre[k] * nb_
-            wk = k * nb_
-            for b in range(nb_):
-                x = v[j + b]
-                x = olo if olo > x else x
-                x = ohi if ohi < x else x
-                if dyn_exc[k]:
-                    seb[b] += wdyn[wk + b] * x
-                else:
-                    sib[b] += wdyn[wk + b] * x
-        c = cm_u[i]
-        lo = floor_u[i]
-        hi = vmax_u[i]
-        base = i * nb_
-        for b in range(nb_):
-            e_sum = seb[b]
-            e_sum = cap if cap < e_sum else e_sum
-            i_sum = sib[b]
-            i_sum = cap if cap < i_sum else i_sum
-            x = v[base + b]
-            x = _flush(x + (((-x) + (e_sum + (-i_sum))) + iapp[base + b]) / c)
-            x = lo if lo > x else x
-            vnext[base + b] = hi if hi < x else x
+    n = v.shape[0]
+    olo, ohi, cap = u.out_lo, u.out_hi, u.cap
+    for i in range(n):
+        x = v[i]
+        x = olo if olo > x else x
+        g[i] = ohi if ohi < x else x
+    _jagged_sums(s.je_rows, s.je_ptr, s.je_idx, s.je_val, g, acc, es)
+    _jagged_sums(s.ji_rows, s.ji_ptr, s.ji_idx, s.ji_val, g, acc, si)
+    for m in range(s.d_post.shape[0]):
+        x = wdyn[s.d_k[m]] * g[s.d_pre[m]]
+        if s.d_exc[m]:
+            es[s.d_post[m]] += x
+        else:
+            si[s.d_post[m]] += x
+    dynamic, cm, floor, vmax = u.dynamic, u.cm, u.floor, u.vmax
+    for i in range(n):
+        e_sum = es[i]
+        e_sum = cap if cap < e_sum else e_sum
+        i_sum = si[i]
+        i_sum = cap if cap < i_sum else i_sum
+        x = v[i]
+        y = _flush(x + (((-x) + (e_sum + (-i_sum))) + iapp[i]) / cm[i])
+        y = floor[i] if floor[i] > y else y
+        y = vmax[i] if vmax[i] < y else y
+        v[i] = y if dynamic[i] else x
 
 
 @nb.njit(**_JIT)
-def _clip(v, units, lo_u, hi_u, nb_):
+def _membrane_tile(u, s, mem, lay, off, w, g, es, si):
+    """The membrane update of one tile of ``w`` copies (as :func:`_membrane_single`).
+
+    Copies are the inner loop; it runs over array views so that it vectorizes. The outputs
+    ``g`` are taken for all units first (the update is synchronous); then each unit's sums
+    (in the first row of ``es`` and ``si``, which stays in the cache) and its update follow.
+    """
+    n = lay.n_units
+    pb = lay.padded
+    v0, i0, wd0 = lay.v0 + off, lay.i0 + off, lay.wd0 + off
+    olo, ohi, cap = u.out_lo, u.out_hi, u.cap
+    for i in range(n):
+        vr = mem[v0 + i * pb:v0 + i * pb + w]
+        gr = g[i]
+        for e in range(w):
+            x = vr[e]
+            x = olo if olo > x else x
+            gr[e] = ohi if ohi < x else x
+    dynamic = u.dynamic
+    er = es[0]
+    ir = si[0]
+    for i in range(n):
+        if not dynamic[i]:
+            continue
+        for e in range(w):
+            er[e] = 0.0
+            ir[e] = 0.0
+        for k in range(s.we_ptr[i], s.we_ptr[i + 1]):
+            gj = g[s.we_idx[k]]
+            wk = s.we_val[k]
+            for e in range(w):
+                er[e] += wk * gj[e]
+        for k in range(s.de_ptr[i], s.de_ptr[i + 1]):
+            gj = g[s.de_pre[k]]
+            wr = mem[wd0 + s.de_k[k] * pb:wd0 + s.de_k[k] * pb + w]
+            for e in range(w):
+                er[e] += wr[e] * gj[e]
+        for k in range(s.wi_ptr[i], s.wi_ptr[i + 1]):
+            gj = g[s.wi_idx[k]]
+            wk = s.wi_val[k]
+            for e in range(w):
+                ir[e] += wk * gj[e]
+        for k in range(s.di_ptr[i], s.di_ptr[i + 1]):
+            gj = g[s.di_pre[k]]
+            wr = mem[wd0 + s.di_k[k] * pb:wd0 + s.di_k[k] * pb + w]
+            for e in range(w):
+                ir[e] += wr[e] * gj[e]
+        c = u.cm[i]
+        lo = u.floor[i]
+        hi = u.vmax[i]
+        vr = mem[v0 + i * pb:v0 + i * pb + w]
+        cr = mem[i0 + i * pb:i0 + i * pb + w]
+        for e in range(w):
+            e_sum = er[e]
+            e_sum = cap if cap < e_sum else e_sum
+            i_sum = ir[e]
+            i_sum = cap if cap < i_sum else i_sum
+            x = vr[e]
+            y = _flush(x + (((-x) + (e_sum + (-i_sum))) + cr[e]) / c)
+            y = lo if lo > y else y
+            vr[e] = hi if hi < y else y
+
+
+@nb.njit(**_JIT)
+def _clip(mem, units, lo_u, hi_u, base, pb, w):
     """Clip the listed units to their range."""
     for m in range(units.shape[0]):
         i = units[m]
         lo = lo_u[i]
         hi = hi_u[i]
-        base = i * nb_
-        for b in range(nb_):
-            x = v[base + b]
+        vr = mem[base + i * pb:base + i * pb + w]
+        for e in range(w):
+            x = vr[e]
             x = lo if lo > x else x
-            v[base + b] = hi if hi < x else x
+            vr[e] = hi if hi < x else x
 
 
 @nb.njit(**_JIT)
-def run_ticks(n_ticks, step, cur, state, circuit, program, io):
-    """Advance ``n_ticks`` control ticks; return ``(step count, current buffer)``.
+def _bandpass(st, stages, mem, base, pb, off, w):
+    """Band-pass stage of step 4 on the tile's copies."""
+    for m in range(stages.bp_idx.shape[0]):
+        j = base + stages.bp_idx[m] * pb
+        vr = mem[j:j + w]
+        ar = st.aux[m * pb + off:m * pb + off + w]
+        br = st.bout[m * pb + off:m * pb + off + w]
+        rise = stages.bp_rise[m]
+        fall = stages.bp_fall[m]
+        for e in range(w):
+            a_prev = ar[e]
+            a_new = _flush(a_prev + br[e])
+            k_leak = rise if a_new > a_prev else fall
+            y = _flush(vr[e] - k_leak * a_new)
+            ar[e] = a_new
+            br[e] = y
+            vr[e] = y if y > 0.0 else 0.0
 
-    state   = (vbuf[2, units*B], iapp, bp_aux, bp_out, wdyn, wscale, acc, seb[B], sib[B], regs)
-    circuit = (dynamic_u, cm_u, floor_u, vmax_u, lo_u, hi_u, late_clip, early_bp, limits,
-               we_ptr, we_idx, we_val, wi_ptr, wi_idx, wi_val, dyn_ptr, dyn_order, dyn_pre, dyn_exc,
-               bp_idx, bp_rise, bp_fall, inj_src, inj_tgt, inj_gain, reset_idx, steps_per_tick, dt, batch)
-    program = (code, idx, consts, bounds, scratch)   bounds: phase starts plus the end; scratch: the first
-              of the three operand rows
-    io      = (input_idx, inputs, set_inputs, outputs, rec_step_idx, rec_step, rec_tick_idx, rec_tick)
 
-    Unit values are double-buffered: the membrane update reads ``vbuf[cur]`` (the previous
-    state, for a synchronous update) and writes the other buffer, which then becomes current.
+@nb.njit(**_JIT)
+def _injections(stages, mem, base, pb, w):
+    """Resets, then the injections in their exact order (steps 10-11)."""
+    for m in range(stages.reset_idx.shape[0]):
+        j = base + stages.reset_idx[m] * pb
+        vr = mem[j:j + w]
+        for e in range(w):
+            vr[e] = 0.0
+    for m in range(stages.inj_src.shape[0]):
+        j = base + stages.inj_src[m] * pb
+        src = mem[j:j + w]
+        j = base + stages.inj_tgt[m] * pb
+        tgt = mem[j:j + w]
+        gain = stages.inj_gain[m]
+        for e in range(w):
+            tgt[e] = tgt[e] + gain * src[e]
 
-    The range clip of step 6 is folded into the membrane update (``vmax_u`` already holds the
+
+@nb.njit(**_JIT)
+def _run_tile(n_ticks, step, off, w, u, s, stages, prog, lay, st, io):
+    """All ticks of one tile (copies ``off .. off + w - 1``); returns the step count."""
+    mem = st.mem
+    pb = lay.padded
+    v0 = lay.v0
+    bounds = prog.bounds
+    live = min(w, lay.batch - off)  # copies of the tile that are real (not padding)
+    single = lay.padded == 1
+    n = lay.n_units
+    v_single = mem[v0:v0 + n]
+    i_single = mem[lay.i0:lay.i0 + n]
+    wd_single = mem[lay.wd0:lay.wd0 + lay.n_w]
+    g_single, es_single, si_single = st.g.reshape(st.g.size), st.es.reshape(st.g.size), st.si.reshape(st.g.size)
+    step_record = 0
+    for tick in range(n_ticks):
+        if io.set_inputs:
+            for m in range(io.input_idx.shape[0]):
+                j = v0 + io.input_idx[m] * pb + off
+                for e in range(live):
+                    mem[j + e] = io.inputs[tick, m, off + e]
+        for _sub in range(lay.steps_per_tick):
+            step += 1
+            # 1-2: pre phase (currents, clamps, conditions, population codes, weights)
+            for k in range(lay.n_w):
+                j = lay.ws0 + k * pb + off
+                for e in range(w):
+                    mem[j + e] = 1.0
+            if bounds[1] > bounds[0]:
+                execute(prog, mem, bounds[0], bounds[1], off, w, step, lay.dt)
+            # 3-4: synaptic sums, membrane update, floor and unit bound, band-pass stage
+            if single:
+                _membrane_single(u, s, v_single, i_single, wd_single, g_single, es_single, si_single, st.acc)
+            else:
+                _membrane_tile(u, s, mem, lay, off, w, st.g, st.es, st.si)
+            _bandpass(st, stages, mem, v0 + off, pb, off, w)
+            # 5-7: before_clip, range clip, after_clip
+            _clip(mem, u.early_bp, u.lo, u.hi, v0 + off, pb, w)
+            if bounds[2] > bounds[1]:
+                execute(prog, mem, bounds[1], bounds[2], off, w, step, lay.dt)
+            _clip(mem, u.late_clip, u.lo, u.hi, v0 + off, pb, w)
+            # after_clip, outputs, post
+            if bounds[5] > bounds[2]:
+                execute(prog, mem, bounds[2], bounds[5], off, w, step, lay.dt)
+            # 10-11: injections in their exact order, then after_injections
+            _injections(stages, mem, v0 + off, pb, w)
+            if bounds[6] > bounds[5]:
+                execute(prog, mem, bounds[5], bounds[6], off, w, step, lay.dt)
+            if io.rec_step.shape[0] > 0:
+                for m in range(io.rec_step_idx.shape[0]):
+                    j = v0 + io.rec_step_idx[m] * pb + off
+                    for e in range(live):
+                        io.rec_step[step_record, m, off + e] = mem[j + e]
+                step_record += 1
+        for o in range(lay.n_out):
+            j = lay.acc0 + o * pb + off
+            for e in range(live):
+                io.outputs[tick, o, off + e] = mem[j + e]
+            for e in range(w):
+                mem[j + e] = 0.0
+        if io.rec_tick.shape[0] > 0:
+            for m in range(io.rec_tick_idx.shape[0]):
+                j = v0 + io.rec_tick_idx[m] * pb + off
+                for e in range(live):
+                    io.rec_tick[tick, m, off + e] = mem[j + e]
+    return step
+
+
+@nb.njit(**_JIT)
+def run_ticks(n_ticks, step, u, s, stages, prog, lay, st, io):
+    """Advance every copy by ``n_ticks`` control ticks; return the new step count.
+
+    The range clip of step 6 is folded into the membrane update (``u.vmax`` already holds the
     smaller of the unit bound and the range) for every unit that neither passes the band-pass
     stage nor is written or read by a before_clip condition; the other band-pass units
     (``early_bp``) are clipped right after their stage, and the ``late_clip`` units after the
-    before_clip conditions. The result
-    is the same as clipping every unit after the before_clip phase.
+    before_clip conditions. The result is the same as clipping every unit after the
+    before_clip phase.
     """
-    vbuf, iapp, aux, bout, wdyn, wscale, acc, seb, sib, regs = state
-    (dynamic_u, cm_u, floor_u, vmax_u, lo_u, hi_u, late_clip, early_bp, limits,
-     we_ptr, we_idx, we_val, wi_ptr, wi_idx, wi_val, dyn_ptr, dyn_order, dyn_pre, dyn_exc,
-     bp_idx, bp_rise, bp_fall, inj_src, inj_tgt, inj_gain, reset_idx, spt, dt, nb_) = circuit
-    code, idx, consts, bounds, scratch = program
-    input_idx, inputs, set_inputs, outputs, rec_step_idx, rec_step, rec_tick_idx, rec_tick = io
-    olo, ohi, cap = limits[0], limits[1], limits[2]
-    ctx = (code, idx, consts, iapp, wdyn, wscale, acc, regs, scratch, dt, nb_, np.zeros(3, dtype=np.int64))
-    n_units = cm_u.shape[0]
-    n_w = dyn_pre.shape[0]
-    step_record = 0
-    for tick in range(n_ticks):
-        v = vbuf[cur]
-        if set_inputs:
-            for m in range(input_idx.shape[0]):
-                j = input_idx[m] * nb_
-                for b in range(nb_):
-                    v[j + b] = inputs[tick, m, b]
-        for _sub in range(spt):
-            step += 1
-            v = vbuf[cur]
-            # 1-2: pre phase (currents, clamps, conditions, population codes, weights)
-            for e in range(n_w * nb_):
-                wscale[e] = 1.0
-            execute(ctx, bounds[0], bounds[1], v, step)
-            # 3-4: synaptic sums, membrane update, floor and unit bound, band-pass stage
-            cur = 1 - cur
-            vn = vbuf[cur]
-            _membrane(v, vn, iapp, seb, sib, we_ptr, we_idx, we_val, wi_ptr, wi_idx, wi_val, dyn_ptr, dyn_order,
-                      dyn_pre, dyn_exc, wdyn, dynamic_u, cm_u, floor_u, vmax_u, olo, ohi, cap, n_units, nb_)
-            v = vn
-            for m in range(bp_idx.shape[0]):
-                i = bp_idx[m] * nb_
-                for b in range(nb_):
-                    s_ = m * nb_ + b
-                    a_prev = aux[s_]
-                    a_new = _flush(a_prev + bout[s_])
-                    k_leak = bp_rise[m] if a_new > a_prev else bp_fall[m]
-                    y = _flush(v[i + b] - k_leak * a_new)
-                    aux[s_] = a_new
-                    bout[s_] = y
-                    v[i + b] = y if y > 0.0 else 0.0
-            # 5-7: before_clip, range clip, after_clip
-            _clip(v, early_bp, lo_u, hi_u, nb_)
-            execute(ctx, bounds[1], bounds[2], v, step)
-            _clip(v, late_clip, lo_u, hi_u, nb_)
-            execute(ctx, bounds[2], bounds[3], v, step)
-            # 8-9: outputs, post
-            execute(ctx, bounds[3], bounds[5], v, step)
-            # 10-11: injections in their exact order, then after_injections
-            for m in range(reset_idx.shape[0]):
-                j = reset_idx[m] * nb_
-                for b in range(nb_):
-                    v[j + b] = 0.0
-            for m in range(inj_src.shape[0]):
-                s_ = inj_src[m] * nb_
-                t_ = inj_tgt[m] * nb_
-                w = inj_gain[m]
-                for b in range(nb_):
-                    v[t_ + b] = v[t_ + b] + w * v[s_ + b]
-            execute(ctx, bounds[5], bounds[6], v, step)
-            if rec_step.shape[0] > 0:
-                for m in range(rec_step_idx.shape[0]):
-                    j = rec_step_idx[m] * nb_
-                    for b in range(nb_):
-                        rec_step[step_record, m, b] = v[j + b]
-                step_record += 1
-        n_out = acc.shape[0] // nb_
-        for o in range(n_out):
-            for b in range(nb_):
-                outputs[tick, o, b] = acc[o * nb_ + b]
-                acc[o * nb_ + b] = 0.0
-        if rec_tick.shape[0] > 0:
-            v = vbuf[cur]
-            for m in range(rec_tick_idx.shape[0]):
-                j = rec_tick_idx[m] * nb_
-                for b in range(nb_):
-                    rec_tick[tick, m, b] = v[j + b]
-    return step, cur
+    end = step
+    for off in range(0, lay.padded, lay.width):
+        end = _run_tile(n_ticks, step, off, lay.width, u, s, stages, prog, lay, st, io)
+    return end
+
+
+__all__ = ["Io", "Layout", "Program", "Stages", "State", "Synapses", "TILE", "TINY", "Units", "execute",
+           "run_ticks"]

@@ -1,0 +1,227 @@
+"""Specialise a compiled circuit for the kernels: memory layout, addressed programs, records.
+
+The bytecode of :mod:`nwn_dsl.bytecode` names its operands by mode (register, unit value,
+applied current, constant) and per-lane table offsets. Lowering resolves all of that once per
+circuit and batch size into slot addresses of the engine's flat memory (see
+:mod:`simulate.kernels`), concatenates the phase programs, drops the load of constant
+currents and skips empty phases, so a step spends its time on arithmetic, not on decoding.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from nwn_dsl import bytecode as bc
+from nwn_dsl.compiler import PROGRAM_PHASES, CompiledCircuit
+
+from .kernels import TILE, Layout, Program, Stages, Synapses, Units
+
+#: Lowered opcode of each bytecode store: unit values and currents are both plain stores.
+_STORE_OP = {bc.STORE_V: bc.STORE_V, bc.STORE_IAPP: bc.STORE_V, bc.SCALE_W: bc.SCALE_W,
+             bc.STORE_W: bc.STORE_W, bc.ACC: bc.ACC}
+
+
+def tile_width(batch: int) -> int:
+    """Copies per tile: the whole batch, or :data:`~simulate.kernels.TILE` for larger ones."""
+    return min(batch, TILE)
+
+
+def padded_batch(batch: int) -> int:
+    """Slots per item: the batch rounded up to whole tiles."""
+    width = tile_width(batch)
+    return -(-batch // width) * width
+
+
+def _n_operands(op: int) -> int:
+    if op in (bc.LOAD_STEP, bc.LOAD_TIME):
+        return 0
+    if op < 30:
+        return 2
+    if op < 40:
+        return 1
+    return 3
+
+
+def _reads_a_write(dest: list[int], value: list[int]) -> bool:
+    """Whether a lane of a store would read a slot that an earlier lane of it wrote."""
+    first_write = {}
+    for lane, d in enumerate(dest):
+        first_write.setdefault(d, lane)
+    return any(first_write.get(v, lane) < lane for lane, v in enumerate(value))
+
+
+@dataclass
+class Lowered:
+    """Everything :func:`simulate.kernels.run_ticks` needs about one circuit at one batch size."""
+
+    layout: Layout
+    units: Units
+    synapses: Synapses
+    stages: Stages
+    program: Program
+    mem_size: int
+    const_slots: tuple[int, np.ndarray]  # (first slot, values) of the replicated constants
+
+
+class _Emitter:
+    """Collects lowered instructions."""
+
+    def __init__(self) -> None:
+        self.ops: list[int] = []
+        self.lanes: list[int] = []
+        self.tab: list[int] = []
+        self.addr: list[int] = []
+
+    def emit(self, op: int, slots: list[list[int]]) -> None:
+        """``slots``: four lists (destination, operands 1-3) of one address per lane, or ``[]``."""
+        n = len(slots[0])
+        self.ops.append(op)
+        self.lanes.append(n)
+        self.tab.append(len(self.addr))
+        for column in slots:
+            self.addr.extend(column if column else [-1] * n)
+
+    def __len__(self) -> int:
+        return len(self.ops)
+
+
+def lower_program(circuit: CompiledCircuit, pb: int) -> tuple[Program, int, np.ndarray, dict]:
+    """Lower the phase programs for ``pb`` slots per item; returns the program, the total memory
+    size, the constants and the region starts."""
+    n, n_w, n_out = circuit.n_units, len(circuit.dyn_post), len(circuit.output_names)
+    progs = [circuit.programs[phase] for phase in PROGRAM_PHASES]
+    n_const = sum(len(p.consts) for p in progs)
+    max_lanes = max([p.max_lanes for p in progs] + [1])
+    spare = max([p.max_registers for p in progs] + [1])  # the register COPY writes
+    base = {"v": 0, "i": n * pb, "wd": 2 * n * pb}
+    base["ws"] = base["wd"] + n_w * pb
+    base["acc"] = base["ws"] + n_w * pb
+    base["c"] = base["acc"] + n_out * pb
+    base["r"] = base["c"] + n_const * pb
+    size = base["r"] + (spare + 1) * max_lanes * pb
+
+    def reg(r: int, lanes: int) -> list[int]:
+        return [base["r"] + (r * max_lanes + lane) * pb for lane in range(lanes)]
+
+    out = _Emitter()
+    bounds = [0]
+    consts: list[float] = []
+    for prog in progs:
+        code, idx, cst = prog.arrays()
+        cbase = len(consts)
+        consts.extend(cst.tolist())
+
+        def operand(mode: int, ref: int, lanes: int) -> list[int]:
+            if mode == bc.REG:
+                return reg(ref, lanes)
+            if mode == bc.CONST:
+                return [base["c"] + (cbase + ref + lane) * pb for lane in range(lanes)]
+            region = base["v"] if mode == bc.VALUE else base["i"]
+            return [region + int(idx[ref + lane]) * pb for lane in range(lanes)]
+
+        for op, dst, a, b, c, lanes, offset, ma, mb, mc in code.tolist():
+            if op < bc.STORE_V:
+                refs = [(ma, a), (mb, b), (mc, c)][:_n_operands(op)]
+                slots = [reg(dst, lanes)] + [operand(m, r, lanes) for m, r in refs]
+                out.emit(op, slots + [[]] * (4 - len(slots)))
+                continue
+            value = operand(ma, a, lanes)
+            targets = [int(t) for t in idx[offset:offset + lanes]]
+            region = {bc.STORE_V: "v", bc.STORE_IAPP: "i", bc.SCALE_W: "ws", bc.STORE_W: "wd", bc.ACC: "acc"}[op]
+            dest = [base[region] + t * pb for t in targets]
+            if _reads_a_write(dest, value):  # every lane reads before any lane writes
+                out.emit(bc.COPY, [reg(spare, lanes), value, [], []])
+                value = reg(spare, lanes)
+            mask = reg(b, lanes) if b >= 0 else []
+            scale = [base["ws"] + t * pb for t in targets] if op == bc.STORE_W else []
+            out.emit(_STORE_OP[op], [dest, value, mask, scale])
+        bounds.append(len(out))
+    program = Program(np.asarray(out.ops, dtype=np.int64), np.asarray(out.lanes, dtype=np.int64),
+                      np.asarray(out.tab, dtype=np.int64), np.asarray(out.addr, dtype=np.int64),
+                      np.asarray(bounds, dtype=np.int64))
+    return program, size, np.asarray(consts, dtype=np.float64), base
+
+
+def _split_dynamic(circuit: CompiledCircuit, excitatory: bool) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Row pointers, weight numbers and presynaptic units of the modulated synapses of one sign,
+    each row in the order of the synapse list."""
+    n = circuit.n_units
+    ks = np.flatnonzero(circuit.dyn_excitatory == excitatory)
+    order = ks[np.argsort(circuit.dyn_post[ks], kind="stable")]
+    ptr = np.zeros(n + 1, dtype=np.int64)
+    np.add.at(ptr, circuit.dyn_post[order] + 1, 1)
+    return np.cumsum(ptr), order.astype(np.int64), circuit.dyn_pre[order].astype(np.int64)
+
+
+def jagged(matrix) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """A CSR matrix in jagged-diagonal form: ``(rows, ptr, idx, val)``.
+
+    ``rows`` are the non-empty rows by decreasing length (stable); pass ``k`` holds the
+    ``k``-th stored entry of each row that has more than ``k``, at ``ptr[k]:ptr[k + 1]`` in
+    ``rows`` order. Summing pass by pass adds every row's entries in their stored order. Unit
+    numbers are unsigned: the kernels index with them without wrap-around checks.
+    """
+    lengths = np.diff(matrix.indptr)
+    rows = np.argsort(-lengths, kind="stable")
+    rows = rows[lengths[rows] > 0]
+    n_pass = int(lengths.max()) if len(rows) else 0
+    idx, val, ptr = [], [], [0]
+    for k in range(n_pass):
+        live = rows[lengths[rows] > k]
+        pos = matrix.indptr[live] + k
+        idx.append(matrix.indices[pos])
+        val.append(matrix.data[pos])
+        ptr.append(ptr[-1] + len(live))
+    cat = (lambda parts, dt: np.concatenate(parts).astype(dt) if parts else np.zeros(0, dtype=dt))
+    return (rows.astype(np.uint64), np.asarray(ptr, dtype=np.int64), cat(idx, np.uint64), cat(val, np.float64))
+
+
+def lower(circuit: CompiledCircuit, batch: int) -> Lowered:
+    """Specialise ``circuit`` for ``batch`` copies."""
+    pb = padded_batch(batch)
+    n = circuit.n_units
+    dyn = circuit.dynamics
+    rng = dyn.get("range") or (-np.inf, np.inf)
+    out = dyn.get("output_range") or (-np.inf, np.inf)
+    cap = dyn.get("input_cap") or np.inf
+    dynamic = np.zeros(n, dtype=bool)
+    dynamic[circuit.dynamic_units] = True
+    late = np.zeros(n, dtype=bool)
+    late[circuit.late_clip_units] = True
+    clip_early = dynamic & ~late
+    clip_early[circuit.bandpass_units] = False
+    units = Units(
+        dynamic=dynamic,
+        cm=np.where(dynamic, circuit.cm, np.inf).astype(np.float64),
+        floor=np.where(dynamic, rng[0], -np.inf).astype(np.float64),
+        vmax=np.where(clip_early, np.minimum(circuit.vmax, rng[1]), np.where(dynamic, circuit.vmax, np.inf))
+        .astype(np.float64),
+        lo=np.where(dynamic, rng[0], -np.inf).astype(np.float64),
+        hi=np.where(dynamic, rng[1], np.inf).astype(np.float64),
+        late_clip=circuit.late_clip_units.astype(np.int64),
+        early_bp=np.array([i for i in circuit.bandpass_units if not late[i]], dtype=np.int64),
+        out_lo=float(out[0]), out_hi=float(out[1]), cap=float(cap),
+    )
+    dyn_order = np.argsort(circuit.dyn_post, kind="stable")
+    synapses = Synapses(
+        circuit.we.indptr.astype(np.int64), circuit.we.indices.astype(np.int64), circuit.we.data.astype(np.float64),
+        circuit.wi.indptr.astype(np.int64), circuit.wi.indices.astype(np.int64), circuit.wi.data.astype(np.float64),
+        *_split_dynamic(circuit, True), *_split_dynamic(circuit, False),
+        *jagged(circuit.we), *jagged(circuit.wi),
+        circuit.dyn_post[dyn_order].astype(np.int64), dyn_order.astype(np.int64),
+        circuit.dyn_pre[dyn_order].astype(np.int64), circuit.dyn_excitatory[dyn_order].astype(np.bool_),
+    )
+    stages = Stages(circuit.bandpass_units.astype(np.int64), circuit.bandpass_rise.astype(np.float64),
+                    circuit.bandpass_fall.astype(np.float64), circuit.reset_units.astype(np.int64),
+                    circuit.inj_source.astype(np.int64), circuit.inj_target.astype(np.int64),
+                    circuit.inj_gain.astype(np.float64))
+    program, size, consts, base = lower_program(circuit, pb)
+    layout = Layout(n_units=n, batch=batch, padded=pb, width=tile_width(batch), v0=base["v"], i0=base["i"],
+                    wd0=base["wd"], ws0=base["ws"], acc0=base["acc"], n_w=len(circuit.dyn_post),
+                    n_out=len(circuit.output_names), steps_per_tick=circuit.steps_per_tick, dt=circuit.dt)
+    return Lowered(layout, units, synapses, stages, program, size, (base["c"], consts))
+
+
+__all__ = ["Lowered", "jagged", "lower", "lower_program", "padded_batch", "tile_width"]
