@@ -14,6 +14,9 @@ import time
 from dataclasses import dataclass
 from pathlib import Path
 
+__all__ = ["TARGETS", "SyntheticShape", "benchmark_circuit", "figures", "format_figures", "format_results",
+           "run_benchmarks", "synthetic_circuit_text", "write_synthetic_circuit"]
+
 import numpy as np
 
 INSTANCES = ("L1", "R1", "L2", "R2", "L3", "R3")
@@ -99,13 +102,15 @@ def write_synthetic_circuit(folder: Path, shape: SyntheticShape = SyntheticShape
     return path
 
 
-def _time_per_step(run, steps_per_call: int, repeats: int) -> float:
+def _time_per_step(run, steps_per_call: int, repeats: int, clock=time.perf_counter) -> float:
+    """Best of ``repeats`` calls; ``clock`` is wall time, or ``time.process_time`` for the CPU
+    time of this process (robust on a shared machine, for single-threaded work)."""
     run(1)
     best = np.inf
     for _ in range(repeats):
-        start = time.perf_counter()
+        start = clock()
         run(steps_per_call)
-        best = min(best, time.perf_counter() - start)
+        best = min(best, clock() - start)
     return best / steps_per_call
 
 
@@ -132,6 +137,7 @@ def benchmark_circuit(compiled, ticks: int = 200, batches: tuple[int, ...] = (16
         "bandpass": int(len(compiled.bandpass_units)),
         "identical_steps_checked": identical_steps,
         "single_us": 1e6 * _time_per_step(fast.run, ticks, repeats) / spt,
+        "single_us_cpu": 1e6 * _time_per_step(fast.run, ticks, repeats, time.process_time) / spt,
         "naive_us": 1e6 * _time_per_step(lambda n: [naive.tick() for _ in range(n)], max(2, naive_ticks // 4),
                                          2) / spt,
         "batch_us_per_copy": {},
@@ -141,6 +147,8 @@ def benchmark_circuit(compiled, ticks: int = 200, batches: tuple[int, ...] = (16
         engine = Engine(compiled, batch=b)
         per_step = _time_per_step(engine.run, max(10, ticks // 4), repeats) / spt
         result["batch_us_per_copy"][b] = 1e6 * per_step / b
+        per_step = _time_per_step(engine.run, max(10, ticks // 4), repeats, time.process_time) / spt
+        result.setdefault("batch_us_per_copy_cpu", {})[b] = 1e6 * per_step / b
         parallel = ParallelEngine(compiled, batch=b)
         check = Engine(compiled, batch=b)
         if not np.array_equal(parallel.run(5)[0], check.run(5)[0]) or not np.array_equal(parallel.v, check.v):
@@ -157,14 +165,67 @@ def run_benchmarks(circuit_paths: list[Path] = (), ticks: int = 200, shape: Synt
                    ) -> dict:
     """Benchmark the synthetic circuit and any given circuit files."""
     from nwn_dsl import compile_circuit
+    from nwn_dsl.cache import compile_cached
 
     results = {}
     with tempfile.TemporaryDirectory() as tmp:
         path = write_synthetic_circuit(Path(tmp), shape)
         results["synthetic"] = benchmark_circuit(compile_circuit(path), ticks=ticks)
     for p in circuit_paths:
-        results[str(p)] = benchmark_circuit(compile_circuit(p), ticks=ticks)
+        results[str(p)] = benchmark_circuit(compile_cached(p), ticks=ticks)
     return results
+
+
+#: The speed targets of issue 11 (µs per step, real-time factor, seconds).
+TARGETS = {"neural_single_us": 8.0, "neural_b64_us_per_copy": 1.0, "closed_loop_rtf": 20.0, "cli_overhead_s": 1.0}
+
+
+def figures(engine: dict, loops: list[dict] | None = None, cli: dict | None = None) -> dict:
+    """The headline figures: neuroWalknet single copy and B=64 per copy, closed-loop real-time
+    factors per physics step, CLI overhead of a short run; each with its target."""
+    hexapod = next((r for name, r in engine.items() if name != "synthetic"), None)
+    out: dict = {"targets": TARGETS}
+    if hexapod is not None:
+        out["neural_single_us"] = hexapod["single_us"]
+        out["neural_single_us_cpu"] = hexapod["single_us_cpu"]
+        out["neural_b64_us_per_copy_cpu"] = hexapod["batch_us_per_copy_cpu"].get(64)
+        out["neural_b64_us_per_copy"] = hexapod["batch_us_per_copy"].get(64)
+        out["neural_b64_us_per_copy_threads"] = hexapod["parallel_us_per_copy"].get(64)
+    for t in loops or []:
+        key = f"{t['physics_dt'] * 1e3:g}ms"
+        out[f"closed_loop_rtf_{key}"] = t["real_time_factor"]
+        out[f"closed_loop_rtf_cpu_{key}"] = t["real_time_factor_cpu"]
+    if cli is not None:
+        out["cli_overhead_s"] = cli["warm"]["overhead_s"]
+        out["cli_overhead_cold_s"] = cli["cold"]["overhead_s"]
+    return out
+
+
+def format_figures(f: dict) -> str:
+    rows = [("neural engine, one copy (µs/step, wall)", f.get("neural_single_us"), "<=",
+             TARGETS["neural_single_us"]),
+            ("neural engine, one copy (µs/step, CPU)", f.get("neural_single_us_cpu"), "<=",
+             TARGETS["neural_single_us"]),
+            ("neural engine, B=64 (µs/step/copy, wall)", f.get("neural_b64_us_per_copy"), "<=",
+             TARGETS["neural_b64_us_per_copy"]),
+            ("neural engine, B=64 (µs/step/copy, CPU)", f.get("neural_b64_us_per_copy_cpu"), "<=",
+             TARGETS["neural_b64_us_per_copy"]),
+            ("  the same on all cores", f.get("neural_b64_us_per_copy_threads"), "<=",
+             TARGETS["neural_b64_us_per_copy"])]
+    for key in sorted(k for k in f if k.startswith("closed_loop_rtf_") and "_cpu_" not in k):
+        step = key.rsplit("_", 1)[1]
+        rows.append((f"closed loop {step} physics (x real time, wall)", f[key], ">=", TARGETS["closed_loop_rtf"]))
+        rows.append((f"closed loop {step} physics (x real time, CPU)", f[f"closed_loop_rtf_cpu_{step}"], ">=",
+                     TARGETS["closed_loop_rtf"]))
+    if "cli_overhead_s" in f:
+        rows.append(("CLI overhead of a 3 s run (s)", f["cli_overhead_s"], "<=", TARGETS["cli_overhead_s"]))
+    lines = []
+    for label, value, sense, target in rows:
+        if value is None:
+            continue
+        met = value <= target if sense == "<=" else value >= target
+        lines.append(f"  {label:<44} {value:>8.2f}   target {sense} {target:g}   {'met' if met else 'NOT met'}")
+    return "figures:\n" + "\n".join(lines)
 
 
 def format_results(results: dict) -> str:

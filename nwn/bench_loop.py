@@ -2,8 +2,12 @@
 
 Simulated seconds per wall second and the shares of physics (body step + observation), neural
 engine (one compiled tick per control tick) and bookkeeping (binding, recording, trace). No run
-directory is written: this measures the loop, not the disk. ``nwn bench --closed-loop`` and
-``benchmarks/closed_loop.py`` both call :func:`measure`.
+directory is written: this measures the loop, not the disk. ``nwn bench`` (``--closed-loop``)
+and ``benchmarks/closed_loop.py`` call :func:`measure`.
+
+On a shared machine the wall clock also counts the time other processes hold the cores, so
+the result also gives the real-time factor over this process's CPU time
+(``real_time_factor_cpu``), which is what the loop itself costs.
 """
 
 from __future__ import annotations
@@ -11,27 +15,31 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import time
 
-TARGET = 10.0
+TARGET = 20.0
 DURATION = 80.0
 VELOCITY = 30.0
 
 
 def measure(duration: float = DURATION, velocity: float = VELOCITY, physics_dt: float | None = None,
             posture: str = "start") -> dict:
-    from nwn_dsl import compile_circuit
+    from nwn_dsl.cache import compile_cached
     from simulate.bodies import PyBulletHector
     from simulate.runner import Runner
 
     from .cli.common import default_circuit
 
-    compiled = compile_circuit(default_circuit())
+    compiled = compile_cached(default_circuit())
     with PyBulletHector(posture=posture, physics_dt=physics_dt) as body:
         runner = Runner(compiled, body, {"velocity": velocity})
         runner.run(0.1)  # load the compiled kernels before timing
+        cpu = time.process_time()
         result = runner.run(duration)
+        cpu = time.process_time() - cpu
         timing = result.timing.to_dict(result.duration)
         timing["physics_dt"] = body.physics_dt
+    timing.update(cpu_s=cpu, real_time_factor_cpu=result.duration / cpu if cpu > 0 else float("inf"))
     timing.update(duration=duration, velocity=velocity, posture=posture, load_average=os.getloadavg()[0])
     return timing
 
@@ -39,7 +47,8 @@ def measure(duration: float = DURATION, velocity: float = VELOCITY, physics_dt: 
 def format_timing(t: dict) -> str:
     share = t["share"]
     return (f"closed loop, {t['duration']:g} s at {t['velocity']:g} mV, physics step {t['physics_dt'] * 1e3:g} ms: "
-            f"{t['total_s']:.2f} s wall, {t['real_time_factor']:.1f}x real time (target {TARGET:g}x)\n"
+            f"{t['total_s']:.2f} s wall, {t['real_time_factor']:.1f}x real time "
+            f"({t['real_time_factor_cpu']:.1f}x over CPU time; target {TARGET:g}x)\n"
             f"  physics {t['physics_s']:.2f} s ({share['physics']:.0%}), neural engine {t['neural_s']:.2f} s "
             f"({share['neural']:.0%}), bookkeeping {t['bookkeeping_s']:.2f} s ({share['bookkeeping']:.0%}); "
             f"load average {t['load_average']:.2f}")

@@ -12,7 +12,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from nwn_dsl import compile_circuit
+from nwn_dsl.cache import compile_cached
 from nwn_dsl.errors import CircuitError, Location
 from simulate.runner import Runner, RunResult, Schedule, TickHook
 
@@ -120,7 +120,7 @@ def run_experiment(config: ExperimentConfig, out: str | Path, force: bool = Fals
 
     check_target(out, force)
     started = dt.datetime.now(dt.UTC).isoformat(timespec="seconds")
-    compiled = compile_circuit(config.circuit, [str(o) for o in config.overlays], config.params or None)
+    compiled = compile_cached(config.circuit, [str(o) for o in config.overlays], config.params or None)
     body = make_body(config)
     try:
         velocity = config.velocity or default_velocity(compiled)

@@ -61,6 +61,9 @@ class Engine:
         self._empty3 = np.zeros((0, 0, batch))
         self._empty_idx = np.zeros(0, dtype=np.int64)
         self._no_inputs = np.zeros((0, len(circuit.input_units), batch))
+        self._tick_io = kernels.Io(circuit.input_units, np.zeros((1, len(circuit.input_units), batch)), True,
+                                   np.zeros((1, len(circuit.output_names), batch)), self._empty_idx, self._empty3,
+                                   self._empty_idx, self._empty3)
         self.reset()
 
     # -- state ---------------------------------------------------------------------------------
@@ -111,9 +114,20 @@ class Engine:
 
     # -- stepping ------------------------------------------------------------------------------
     def tick(self, inputs: np.ndarray | None = None) -> np.ndarray:
-        """One control tick; returns the accumulated outputs ``[B, n_outputs]``."""
-        outputs, _ = self.run(1, inputs=None if inputs is None else np.asarray(inputs)[None])
-        return outputs[0]
+        """One control tick; returns the accumulated outputs ``[B, n_outputs]``.
+
+        The closed loop calls this 100 times per simulated second, so it reuses one set of
+        one-tick buffers instead of allocating them (same result as ``run(1, ...)``).
+        """
+        io = self._tick_io
+        if inputs is None:
+            io = io._replace(set_inputs=False)
+        else:
+            io.inputs[0] = np.asarray(inputs, dtype=np.float64).reshape(self.batch, -1).T
+        low = self._lowered
+        self.step_count = int(kernels.run_ticks(1, self.step_count, low.units, low.synapses, low.stages, low.program,
+                                                low.layout, self._state, io))
+        return io.outputs[0].T.copy()
 
     def run(self, n_ticks: int, inputs: np.ndarray | None = None, record: list[str] | None = None,
             every: str = "tick") -> tuple[np.ndarray, Recording | None]:

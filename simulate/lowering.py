@@ -113,7 +113,7 @@ def lower_program(circuit: CompiledCircuit, pb: int) -> tuple[Program, int, np.n
         cbase = len(consts)
         consts.extend(cst.tolist())
 
-        def operand(mode: int, ref: int, lanes: int) -> list[int]:
+        def operand(mode: int, ref: int, lanes: int, idx=idx, cbase=cbase) -> list[int]:
             if mode == bc.REG:
                 return reg(ref, lanes)
             if mode == bc.CONST:
@@ -174,8 +174,11 @@ def jagged(matrix) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         idx.append(matrix.indices[pos])
         val.append(matrix.data[pos])
         ptr.append(ptr[-1] + len(live))
-    cat = (lambda parts, dt: np.concatenate(parts).astype(dt) if parts else np.zeros(0, dtype=dt))
-    return (rows.astype(np.uint64), np.asarray(ptr, dtype=np.int64), cat(idx, np.uint64), cat(val, np.float64))
+    return (rows.astype(np.uint64), np.asarray(ptr, dtype=np.int64), _concat(idx, np.uint64), _concat(val, np.float64))
+
+
+def _concat(parts: list[np.ndarray], dtype) -> np.ndarray:
+    return np.concatenate(parts).astype(dtype) if parts else np.zeros(0, dtype=dtype)
 
 
 def lower(circuit: CompiledCircuit, batch: int) -> Lowered:

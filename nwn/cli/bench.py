@@ -1,4 +1,9 @@
-"""``nwn bench``: engine speed, and with ``--closed-loop`` the real-time factor of the walking loop."""
+"""``nwn bench``: engine speed, closed-loop real-time factor and the CLI overhead of a run.
+
+Without options every figure of issue 11 is measured: the engine table (synthetic circuit and
+neuroWalknet, fast against naive, single copy and batches), the closed loop at the body's
+physics step and at the authors' reference step, and the overhead of a 3 s ``nwn run``.
+"""
 
 from __future__ import annotations
 
@@ -10,7 +15,7 @@ from .common import default_circuit
 
 
 def cmd_bench(ns: argparse.Namespace) -> int:
-    from nwn.bench import format_results, run_benchmarks
+    from nwn.bench import figures, format_figures, format_results, run_benchmarks
 
     if ns.closed_loop:
         from nwn.bench_loop import run_closed_loop_benchmark
@@ -19,18 +24,33 @@ def cmd_bench(ns: argparse.Namespace) -> int:
     circuits = list(ns.circuit or [])
     if not circuits and not ns.synthetic_only:
         circuits.append(default_circuit())
-    results = run_benchmarks([Path(c) for c in circuits], ticks=ns.ticks)
-    print(json.dumps(results, indent=2) if ns.json else format_results(results))
+    engine = run_benchmarks([Path(c) for c in circuits], ticks=ns.ticks)
+    if ns.engine or ns.synthetic_only:
+        print(json.dumps(engine, indent=2) if ns.json else format_results(engine))
+        return 0
+    from nwn.bench_cli import format_cli, measure_cli
+    from nwn.bench_loop import format_timing, measure, physics_steps
+
+    loops = [measure(ns.duration, physics_dt=dt) for dt in physics_steps()]
+    cli = measure_cli()
+    summary = figures(engine, loops, cli)
+    if ns.json:
+        print(json.dumps({"figures": summary, "engine": engine, "closed_loop": loops, "cli": cli}, indent=2))
+    else:
+        print("\n".join([format_results(engine), *(format_timing(t) for t in loops), format_cli(cli),
+                         format_figures(summary)]))
     return 0
 
 
 def register(sub) -> None:
     """Add ``bench`` to the ``nwn`` subcommands."""
-    p = sub.add_parser("bench", help="engine speed: synthetic six-leg circuit and neuroWalknet, fast vs naive")
+    p = sub.add_parser("bench", help="speed: neural engine (fast vs naive), closed loop, CLI overhead of a run")
     p.add_argument("--circuit", action="append", help="also benchmark this circuit file (repeatable)")
-    p.add_argument("--synthetic-only", action="store_true", help="only the synthetic circuit")
-    p.add_argument("--ticks", type=int, default=200, help="control ticks per timing (default 200)")
+    p.add_argument("--synthetic-only", action="store_true", help="only the engine table of the synthetic circuit")
+    p.add_argument("--engine", action="store_true", help="only the engine table")
+    p.add_argument("--ticks", type=int, default=200, help="control ticks per engine timing (default 200)")
+    p.add_argument("--duration", type=float, default=80.0, metavar="S",
+                   help="simulated seconds of the closed-loop walk (default 80)")
     p.add_argument("--json", action="store_true", help="machine-readable output")
-    p.add_argument("--closed-loop", action="store_true", help="closed-loop real-time factor with the robot")
+    p.add_argument("--closed-loop", action="store_true", help="only the closed-loop real-time factor")
     p.set_defaults(func=cmd_bench)
-
