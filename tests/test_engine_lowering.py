@@ -1,0 +1,123 @@
+"""The lowered engine: tiles and padding of large batches, jagged sums, store ordering, cache."""
+
+from __future__ import annotations
+
+import pickle
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+import scipy.sparse as sp
+from nwn_testing import assert_bitwise_equal, write_rich
+
+from nwn.bench_cli import import_times
+from nwn_dsl import compile_circuit
+from nwn_dsl.cache import cache_dir, compile_cached
+from simulate import Engine
+from simulate.kernels import TILE
+from simulate.lowering import _reads_a_write, jagged, padded_batch
+
+
+def test_jagged_form_keeps_every_row_in_stored_order():
+    rng = np.random.default_rng(3)
+    m = sp.random(40, 40, density=0.08, random_state=rng, format="csr")
+    rows, ptr, idx, val = jagged(m)
+    per_row: dict[int, list[tuple[int, float]]] = {}
+    for k in range(len(ptr) - 1):
+        for r in range(ptr[k + 1] - ptr[k]):
+            per_row.setdefault(int(rows[r]), []).append((int(idx[ptr[k] + r]), float(val[ptr[k] + r])))
+    for i in range(40):
+        stored = list(zip(m.indices[m.indptr[i]:m.indptr[i + 1]].tolist(), m.data[m.indptr[i]:m.indptr[i + 1]]))
+        assert per_row.get(i, []) == stored
+
+
+def test_a_store_copies_its_value_only_when_a_lane_reads_an_earlier_lanes_target():
+    assert _reads_a_write([10, 20], [20, 30]) is False  # lane 0 reads 20 before lane 1 writes it
+    assert _reads_a_write([10, 20], [30, 10]) is True  # lane 1 would read what lane 0 wrote
+    assert _reads_a_write([10, 20], [10, 20]) is False  # each lane reads its own target first
+
+
+@pytest.mark.parametrize("batch", [TILE + 5, 2 * TILE])
+def test_batches_of_several_tiles_equal_single_copies(tmp_path, batch):
+    c = compile_circuit(write_rich(tmp_path), [tmp_path / "o.yaml"])
+    assert padded_batch(batch) % TILE == 0 and padded_batch(batch) >= batch
+    rng = np.random.default_rng(1)
+    inputs = rng.uniform(0.0, 60.0, size=(25, batch, len(c.input_units)))
+    engine = Engine(c, batch=batch)
+    out, rec = engine.run(25, inputs=inputs, record=list(c.names), every="tick")
+    for k in (0, TILE - 1, TILE, batch - 1):
+        single = Engine(c)
+        s_out, s_rec = single.run(25, inputs=inputs[:, k:k + 1], record=list(c.names), every="tick")
+        assert_bitwise_equal(out[:, k], s_out[:, 0], f"copy {k} outputs")
+        assert_bitwise_equal(rec.values[:, k], s_rec.values[:, 0], f"copy {k} states")
+        assert_bitwise_equal(engine.v[k], single.v[0], f"copy {k} final state")
+    assert engine.v.shape == (batch, c.n_units)
+
+
+def test_state_views_write_through_to_the_engine(tmp_path):
+    c = compile_circuit(write_rich(tmp_path))
+    engine = Engine(c, batch=TILE + 3)
+    engine.v[TILE + 1] = c.init + 3.0
+    assert np.array_equal(engine.v[TILE + 1], c.init + 3.0)
+    engine.iapp[2] = 7.0
+    assert np.all(engine.iapp[2] == 7.0) and not np.all(engine.iapp[1] == 7.0)
+
+
+# ----------------------------------------------------------------------------- compiled-circuit cache
+
+
+@pytest.fixture
+def cache(tmp_path, monkeypatch):
+    monkeypatch.setenv("NWN_CACHE_DIR", str(tmp_path / "cache"))
+    monkeypatch.delenv("NWN_NO_CACHE", raising=False)
+    return cache_dir()
+
+
+def _entries(folder):
+    return sorted(folder.glob("*.pkl")) if folder.exists() else []
+
+
+def test_cache_returns_the_same_circuit_and_notices_an_edited_include(tmp_path, cache):
+    path = write_rich(tmp_path / "c")
+    first = compile_cached(path, [tmp_path / "c" / "o.yaml"])
+    assert len(_entries(cache)) == 1
+    again = compile_cached(path, [tmp_path / "c" / "o.yaml"])
+    assert again.content_hash() == first.content_hash() == compile_circuit(path, [tmp_path / "c" / "o.yaml"]
+                                                                            ).content_hash()
+    included = [f for f in first.files if not f.endswith("c.yaml")][0]
+    text = open(included).read()
+    edited = text.replace("cm: 4", "cm: 5") if "cm: 4" in text else text + "\n# edited\n"
+    open(included, "w").write(edited)
+    fresh = compile_cached(path, [tmp_path / "c" / "o.yaml"])
+    assert fresh.content_hash() == compile_circuit(path, [tmp_path / "c" / "o.yaml"]).content_hash()
+
+
+def test_cache_keys_include_params_and_overlays(tmp_path, cache):
+    path = write_rich(tmp_path / "c")
+    compile_cached(path)
+    compile_cached(path, [tmp_path / "c" / "o.yaml"])
+    assert len(_entries(cache)) == 2
+
+
+def test_corrupt_cache_entry_is_recompiled_and_rewritten(tmp_path, cache):
+    path = write_rich(tmp_path / "c")
+    good = compile_cached(path)
+    [entry] = _entries(cache)
+    entry.write_bytes(b"not a pickle")
+    again = compile_cached(path)
+    assert again.content_hash() == good.content_hash()
+    sources, compiled = pickle.loads(entry.read_bytes())
+    assert compiled.content_hash() == good.content_hash() and str(path.resolve()) in sources
+
+
+def test_cache_can_be_turned_off(tmp_path, cache, monkeypatch):
+    monkeypatch.setenv("NWN_NO_CACHE", "1")
+    compile_cached(write_rich(tmp_path / "c"))
+    assert _entries(cache) == []
+
+
+def test_import_times_are_read_from_python_importtime():
+    proc = subprocess.run([sys.executable, "-X", "importtime", "-c", "import yaml"], capture_output=True, text=True)
+    times = import_times(proc.stderr)
+    assert "yaml" in times and times["yaml"] > 0
