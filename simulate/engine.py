@@ -14,7 +14,7 @@ import numpy as np
 
 from nwn_dsl.compiler import KIND_CODES, CompiledCircuit
 
-from . import kernels
+from . import codegen, kernels
 from .lowering import lower
 
 #: Kind code of input units (the only units :meth:`Engine.set_input` writes).
@@ -39,15 +39,22 @@ class Engine:
         The compiled circuit.
     batch:
         Number of independent copies (state ``[batch, n_units]``).
+    specialise:
+        Use straight-line code generated for the circuit where it pays (one copy of a large
+        circuit, see :mod:`simulate.codegen`); False always interprets. Results are identical.
     """
 
-    def __init__(self, circuit: CompiledCircuit, batch: int = 1):
+    def __init__(self, circuit: CompiledCircuit, batch: int = 1, specialise: bool = True):
         if batch < 1:
             raise ValueError("batch must be at least 1")
         self.circuit = circuit
         self.batch = batch
         low = lower(circuit, batch)
         self._lowered = low
+        #: The compiled stepping function: straight-line code generated for this circuit's
+        #: program (one copy of a large circuit), else the interpreter.
+        self._run_ticks = (codegen.generated_run_ticks(low.program, batch) if specialise else None) \
+            or kernels.run_ticks
         lay = low.layout
         pb, n = lay.padded, circuit.n_units
         self._mem = np.zeros(low.mem_size)
@@ -125,7 +132,7 @@ class Engine:
         else:
             io.inputs[0] = np.asarray(inputs, dtype=np.float64).reshape(self.batch, -1).T
         low = self._lowered
-        self.step_count = int(kernels.run_ticks(1, self.step_count, low.units, low.synapses, low.stages, low.program,
+        self.step_count = int(self._run_ticks(1, self.step_count, low.units, low.synapses, low.stages, low.program,
                                                 low.layout, self._state, io))
         return io.outputs[0].T.copy()
 
@@ -164,7 +171,7 @@ class Engine:
         low = self._lowered
         io = kernels.Io(self.circuit.input_units, inputs_arr, inputs is not None, outputs, rec_idx, rec_step, rec_idx,
                         rec_tick)
-        step = kernels.run_ticks(n_ticks, self.step_count, low.units, low.synapses, low.stages, low.program,
+        step = self._run_ticks(n_ticks, self.step_count, low.units, low.synapses, low.stages, low.program,
                                  low.layout, self._state, io)
         self.step_count = int(step)
         recording = None

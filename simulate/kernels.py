@@ -161,6 +161,12 @@ class Io(NamedTuple):
     rec_tick: np.ndarray
 
 
+@nb.njit(**_JIT)
+def pick(c, x, y):
+    """``x if c else y``: a call, so generated straight-line code has no branches to compile."""
+    return x if c else y
+
+
 @nb.njit(inline="always", **_JIT)
 def _flush(x):
     """``x``, or a zero of its sign when ``x`` is subnormal."""
@@ -303,6 +309,27 @@ def execute(p, mem, start, stop, off, w, step, dt):
                 _lane(op, mem, d, a, b, c, mask, one, x)
             else:
                 _lane(op, mem, d, a, b, c, mask, uw, x)
+
+
+#: Program ranges run between the fixed stages: (first, end) phase of PROGRAM_PHASES.
+PHASE_GROUPS = ((0, 1), (1, 2), (2, 5), (5, 6))
+
+
+@nb.njit(**_JIT)
+def _phase(group, p, mem, off, w, step, dt):
+    """Run phase group ``group`` (see :data:`PHASE_GROUPS`) by interpretation.
+
+    :mod:`simulate.codegen` compiles the tile loop again against straight-line versions of
+    this function; the loop itself is written once, here.
+    """
+    if group == 0:
+        execute(p, mem, p.bounds[0], p.bounds[1], off, w, step, dt)
+    elif group == 1:
+        execute(p, mem, p.bounds[1], p.bounds[2], off, w, step, dt)
+    elif group == 2:
+        execute(p, mem, p.bounds[2], p.bounds[5], off, w, step, dt)
+    else:
+        execute(p, mem, p.bounds[5], p.bounds[6], off, w, step, dt)
 
 
 @nb.njit(inline="always", **_JIT)
@@ -506,7 +533,7 @@ def _run_tile(n_ticks, step, off, w, u, s, stages, prog, lay, st, io):
                 for e in range(w):
                     mem[j + e] = 1.0
             if bounds[1] > bounds[0]:
-                execute(prog, mem, bounds[0], bounds[1], off, w, step, lay.dt)
+                _phase(0, prog, mem, off, w, step, lay.dt)
             # 3-4: synaptic sums, membrane update, floor and unit bound, band-pass stage
             if single:
                 _membrane_single(u, s, v_single, i_single, wd_single, g_single, es_single, si_single, st.acc)
@@ -516,15 +543,15 @@ def _run_tile(n_ticks, step, off, w, u, s, stages, prog, lay, st, io):
             # 5-7: before_clip, range clip, after_clip
             _clip(mem, u.early_bp, u.lo, u.hi, v0 + off, pb, w)
             if bounds[2] > bounds[1]:
-                execute(prog, mem, bounds[1], bounds[2], off, w, step, lay.dt)
+                _phase(1, prog, mem, off, w, step, lay.dt)
             _clip(mem, u.late_clip, u.lo, u.hi, v0 + off, pb, w)
             # after_clip, outputs, post
             if bounds[5] > bounds[2]:
-                execute(prog, mem, bounds[2], bounds[5], off, w, step, lay.dt)
+                _phase(2, prog, mem, off, w, step, lay.dt)
             # 10-11: injections in their exact order, then after_injections
             _injections(stages, mem, v0 + off, pb, w)
             if bounds[6] > bounds[5]:
-                execute(prog, mem, bounds[5], bounds[6], off, w, step, lay.dt)
+                _phase(3, prog, mem, off, w, step, lay.dt)
             if io.rec_step.shape[0] > 0:
                 for m in range(io.rec_step_idx.shape[0]):
                     j = v0 + io.rec_step_idx[m] * pb + off
