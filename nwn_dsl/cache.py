@@ -52,8 +52,9 @@ def cache_dir() -> Path:
 def _code_fingerprint() -> str:
     """Hash of this package's sources: a changed compiler never reads an old entry."""
     h = hashlib.sha256()
-    for path in sorted(Path(__file__).parent.glob("*.py")):
-        h.update(path.name.encode())
+    root = Path(__file__).parent
+    for path in sorted(root.rglob("*.py")):
+        h.update(str(path.relative_to(root)).encode())
         h.update(path.read_bytes())
     return h.hexdigest()
 
