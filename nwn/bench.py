@@ -122,12 +122,15 @@ def benchmark_circuit(compiled, ticks: int = 200, batches: tuple[int, ...] = (16
     from simulate.parallel import ParallelEngine
 
     spt = compiled.steps_per_tick
-    fast = Engine(compiled, batch=1)
+    fast = Engine(compiled, batch=1, specialise=False)
+    special = Engine(compiled, batch=1, specialise=True)
     naive = NaiveEngine(compiled)
     for _ in range(naive_ticks):
         out_fast = fast.tick()[0]
         out_naive = naive.tick()
-        if not (np.array_equal(fast.v[0], naive.v) and np.array_equal(out_fast, out_naive)):
+        out_special = special.tick()[0]
+        if not (np.array_equal(fast.v[0], naive.v) and np.array_equal(out_fast, out_naive)
+                and np.array_equal(special.v[0], naive.v) and np.array_equal(out_special, out_naive)):
             raise AssertionError("fast and naive engines disagree; the benchmark is invalid")
     identical_steps = naive_ticks * spt
     result = {
@@ -138,6 +141,9 @@ def benchmark_circuit(compiled, ticks: int = 200, batches: tuple[int, ...] = (16
         "identical_steps_checked": identical_steps,
         "single_us": 1e6 * _time_per_step(fast.run, ticks, repeats) / spt,
         "single_us_cpu": 1e6 * _time_per_step(fast.run, ticks, repeats, time.process_time) / spt,
+        "single_generated": special._run_ticks is not fast._run_ticks,
+        "single_us_generated": 1e6 * _time_per_step(special.run, ticks, repeats) / spt,
+        "single_us_generated_cpu": 1e6 * _time_per_step(special.run, ticks, repeats, time.process_time) / spt,
         "naive_us": 1e6 * _time_per_step(lambda n: [naive.tick() for _ in range(n)], max(2, naive_ticks // 4),
                                          2) / spt,
         "batch_us_per_copy": {},
@@ -188,6 +194,9 @@ def figures(engine: dict, loops: list[dict] | None = None, cli: dict | None = No
     if hexapod is not None:
         out["neural_single_us"] = hexapod["single_us"]
         out["neural_single_us_cpu"] = hexapod["single_us_cpu"]
+        if hexapod["single_generated"]:
+            out["neural_single_us_generated"] = hexapod["single_us_generated"]
+            out["neural_single_us_generated_cpu"] = hexapod["single_us_generated_cpu"]
         out["neural_b64_us_per_copy_cpu"] = hexapod["batch_us_per_copy_cpu"].get(64)
         out["neural_b64_us_per_copy"] = hexapod["batch_us_per_copy"].get(64)
         out["neural_b64_us_per_copy_threads"] = hexapod["parallel_us_per_copy"].get(64)
@@ -205,6 +214,10 @@ def format_figures(f: dict) -> str:
     rows = [("neural engine, one copy (µs/step, wall)", f.get("neural_single_us"), "<=",
              TARGETS["neural_single_us"]),
             ("neural engine, one copy (µs/step, CPU)", f.get("neural_single_us_cpu"), "<=",
+             TARGETS["neural_single_us"]),
+            ("  generated kernels (NWN_SPECIALISE=1), wall", f.get("neural_single_us_generated"), "<=",
+             TARGETS["neural_single_us"]),
+            ("  generated kernels (NWN_SPECIALISE=1), CPU", f.get("neural_single_us_generated_cpu"), "<=",
              TARGETS["neural_single_us"]),
             ("neural engine, B=64 (µs/step/copy, wall)", f.get("neural_b64_us_per_copy"), "<=",
              TARGETS["neural_b64_us_per_copy"]),
@@ -232,11 +245,14 @@ def format_results(results: dict) -> str:
     first = next(iter(results.values()))
     batches = list(first["batch_us_per_copy"])
     head = [f"B={b} µs/copy" for b in batches] + [f"B={b} {first['threads']} thr" for b in batches]
-    lines = [f"{'circuit':<24} {'units':>6} {'single µs/step':>15} {'naive µs/step':>14} {'ratio':>7} "
+    lines = [f"{'circuit':<24} {'units':>6} {'single µs/step':>15} {'generated':>10} {'naive µs/step':>14} "
+             f"{'ratio':>7} "
              + " ".join(f"{h:>14}" for h in head)]
     for name, r in results.items():
         cells = list(r["batch_us_per_copy"].values()) + list(r["parallel_us_per_copy"].values())
-        lines.append(f"{Path(name).name:<24} {r['units']:>6} {r['single_us']:>15.1f} {r['naive_us']:>14.0f} "
+        generated = f"{r['single_us_generated']:.1f}" if r["single_generated"] else "-"
+        lines.append(f"{Path(name).name:<24} {r['units']:>6} {r['single_us']:>15.1f} {generated:>10} "
+                     f"{r['naive_us']:>14.0f} "
                      f"{r['speedup_single']:>6.0f}x " + " ".join(f"{v:>14.2f}" for v in cells))
     lines.append(f"(fast and naive engines checked bit-identical over {first['identical_steps_checked']} steps, "
                  "and the threaded batches against the single-thread engine, before timing)")

@@ -8,6 +8,7 @@ contiguous dimension of every loop. The circuit is lowered once per engine
 
 from __future__ import annotations
 
+import os
 from dataclasses import dataclass
 
 import numpy as np
@@ -17,6 +18,8 @@ from nwn_dsl.compiler import KIND_CODES, CompiledCircuit
 from . import codegen, kernels
 from .lowering import lower
 
+#: Environment variable that turns on generated straight-line kernels by default.
+SPECIALISE_ENV = "NWN_SPECIALISE"
 #: Kind code of input units (the only units :meth:`Engine.set_input` writes).
 INPUT = KIND_CODES["input"]
 
@@ -41,10 +44,12 @@ class Engine:
         Number of independent copies (state ``[batch, n_units]``).
     specialise:
         Use straight-line code generated for the circuit where it pays (one copy of a large
-        circuit, see :mod:`simulate.codegen`); False always interprets. Results are identical.
+        circuit, see :mod:`simulate.codegen`): about 1.7x faster per step, but a new program
+        structure first compiles for 10-30 s. ``None`` (default) follows the environment
+        variable ``NWN_SPECIALISE`` (``1``: on). Results are identical either way.
     """
 
-    def __init__(self, circuit: CompiledCircuit, batch: int = 1, specialise: bool = True):
+    def __init__(self, circuit: CompiledCircuit, batch: int = 1, specialise: bool | None = None):
         if batch < 1:
             raise ValueError("batch must be at least 1")
         self.circuit = circuit
@@ -53,6 +58,8 @@ class Engine:
         self._lowered = low
         #: The compiled stepping function: straight-line code generated for this circuit's
         #: program (one copy of a large circuit), else the interpreter.
+        if specialise is None:
+            specialise = os.environ.get(SPECIALISE_ENV, "") not in ("", "0")
         self._run_ticks = (codegen.generated_run_ticks(low.program, batch) if specialise else None) \
             or kernels.run_ticks
         lay = low.layout

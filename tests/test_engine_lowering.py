@@ -121,3 +121,42 @@ def test_import_times_are_read_from_python_importtime():
     proc = subprocess.run([sys.executable, "-X", "importtime", "-c", "import yaml"], capture_output=True, text=True)
     times = import_times(proc.stderr)
     assert "yaml" in times and times["yaml"] > 0
+
+
+# ----------------------------------------------------------------------------- generated kernels
+
+
+def test_generated_kernels_equal_the_interpreter_on_the_rich_circuit(tmp_path, monkeypatch):
+    """Every instruction kind of the rich circuit, straight-line against interpreted, bit for bit."""
+    from simulate import codegen, kernels
+
+    monkeypatch.setattr(codegen, "MIN_LANE_OPS", 0)
+    c = compile_circuit(write_rich(tmp_path), [tmp_path / "o.yaml"])
+    rng = np.random.default_rng(2)
+    inputs = rng.uniform(0.0, 60.0, size=(40, 1, len(c.input_units)))
+    generated = Engine(c, specialise=True)
+    assert generated._run_ticks is not kernels.run_ticks
+    out_g, rec_g = generated.run(40, inputs=inputs, record=list(c.names), every="step")
+    out_i, rec_i = Engine(c, specialise=False).run(40, inputs=inputs, record=list(c.names), every="step")
+    assert_bitwise_equal(out_g, out_i, "outputs")
+    assert_bitwise_equal(rec_g.values, rec_i.values, "states")
+
+
+def test_generated_kernels_equal_the_naive_engine_on_the_hexapod():
+    from nwn_dsl.library import library_path
+    from simulate import kernels
+    from simulate.naive import NaiveEngine
+
+    c = compile_cached(library_path("neurowalknet/hexapod.yaml"))
+    generated = Engine(c, specialise=True)
+    assert generated._run_ticks is not kernels.run_ticks
+    naive = NaiveEngine(c)
+    for t in range(3):
+        assert_bitwise_equal(generated.tick()[0], naive.tick(), f"outputs of tick {t}")
+        assert_bitwise_equal(generated.v[0], naive.v, f"state after tick {t}")
+    interpreted = Engine(c, specialise=False)
+    interpreted.run(3)
+    out_g, _ = generated.run(60)
+    out_i, _ = interpreted.run(60)
+    assert_bitwise_equal(out_g, out_i, "outputs over 60 ticks")
+    assert_bitwise_equal(generated.v, interpreted.v, "state after 63 ticks")
