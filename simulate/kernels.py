@@ -35,7 +35,7 @@ from nwn_dsl import bytecode as bc
 _JIT = dict(cache=True, error_model="numpy", boundscheck=False, nogil=True)
 
 #: Largest tile: copies processed together (a larger batch is padded to a multiple of it).
-TILE = 32
+TILE = 4 * 8  # four 64-byte cache lines of float64 per unit and tile
 
 LOAD_STEP, LOAD_TIME = bc.LOAD_STEP, bc.LOAD_TIME
 ADD, SUB, MUL, DIV, MIN, MAX = bc.ADD, bc.SUB, bc.MUL, bc.DIV, bc.MIN, bc.MAX
