@@ -3,6 +3,7 @@
 Without options every figure of issue 11 is measured: the engine table (synthetic circuit and
 neuroWalknet, fast against naive, single copy and batches), the closed loop at the body's
 physics step and at the authors' reference step, and the overhead of a 3 s ``nwn run``.
+``--sweep`` measures sweep throughput (nwn.sweep_bench).
 """
 
 from __future__ import annotations
@@ -17,6 +18,8 @@ from .common import default_circuit
 def cmd_bench(ns: argparse.Namespace) -> int:
     from nwn.bench import figures, format_figures, format_results, run_benchmarks
 
+    if ns.sweep:
+        return cmd_bench_sweep(ns)
     if ns.closed_loop:
         from nwn.bench_loop import run_closed_loop_benchmark
 
@@ -42,6 +45,15 @@ def cmd_bench(ns: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_bench_sweep(ns: argparse.Namespace) -> int:
+    """``nwn bench --sweep``: sweep throughput (see nwn.sweep_bench)."""
+    from nwn.sweep_bench import format_sweep_results, run_sweep_benchmark
+
+    results = run_sweep_benchmark(ns.sweep_duration, ns.sweep_duration, ns.sweep_repeats)
+    print(json.dumps(results, indent=2) if ns.json else format_sweep_results(results))
+    return 0
+
+
 def register(sub) -> None:
     """Add ``bench`` to the ``nwn`` subcommands."""
     p = sub.add_parser("bench", help="speed: neural engine (fast vs naive), closed loop, CLI overhead of a run")
@@ -53,4 +65,10 @@ def register(sub) -> None:
                    help="simulated seconds of the closed-loop walk (default 80)")
     p.add_argument("--json", action="store_true", help="machine-readable output")
     p.add_argument("--closed-loop", action="store_true", help="only the closed-loop real-time factor")
+    p.add_argument("--sweep", action="store_true",
+                   help="sweep throughput: runs/min of 4 walks with 1 and 2 workers, 16 frozen points batched or not")
+    p.add_argument("--sweep-duration", type=float, default=30.0, metavar="S",
+                   help="simulated seconds per run of --sweep (default 30)")
+    p.add_argument("--sweep-repeats", type=int, default=2, metavar="N",
+                   help="times each sweep of --sweep runs, alternating (default 2)")
     p.set_defaults(func=cmd_bench)
