@@ -14,7 +14,7 @@ from pathlib import Path
 from typing import Any
 
 from analysis.run_dir import MANIFEST_SCHEMA, check_target, write_run_dir
-from nwn_dsl import compile_circuit
+from nwn_dsl.cache import compile_cached
 from nwn_dsl.errors import CircuitError, Location
 from nwn_dsl.loader import find_root
 
@@ -113,7 +113,7 @@ def _stopped(exc, config: ExperimentConfig, settings: RunSettings, compiled, out
 
 def resolve_run(config: ExperimentConfig):
     """Compile the circuit and resolve its settings: ``(compiled, settings)``, before any simulation."""
-    compiled = compile_circuit(config.circuit, [str(o) for o in config.overlays], config.params or None)
+    compiled = compile_cached(config.circuit, [str(o) for o in config.overlays], config.params or None)
     return compiled, RunSettings(compiled, config)
 
 
