@@ -292,26 +292,20 @@ def write_npz(path: Path, arrays: dict[str, np.ndarray]) -> None:
             zf.writestr(info, buf.getvalue())
 
 
-def write_run_dir(out: str | Path, manifest: dict[str, Any], trace: dict[str, np.ndarray], force: bool = False,
-                  analyze: Callable[[Path], Any] | None = None) -> Path:
-    """Write a complete run directory at ``out`` atomically; return its path.
+def publish_run_dir(target: Path, fill: Callable[[Path], Any]) -> Path:
+    """Build a run directory in a hidden temporary folder beside ``target``, then rename it into place.
 
-    ``analyze(tmp_dir)`` runs inside the temporary folder before the rename (the summary is
-    part of the run). An existing ``out`` is replaced only with ``force``.
+    ``fill(tmp)`` writes the files. An existing ``target`` is replaced only once the new one is
+    complete; on any failure (a full disk, Ctrl-C) the temporary folder is removed and the old
+    directory, if any, is put back, so nothing half-written ever has the run's name.
     """
-    target = check_target(out, force)
     target.parent.mkdir(parents=True, exist_ok=True)
     tag = uuid.uuid4().hex[:8]
     tmp = target.parent / f".{target.name}.tmp-{tag}"
     old = target.parent / f".{target.name}.old-{tag}"
     try:
         tmp.mkdir()
-        (tmp / MANIFEST_NAME).write_text(json.dumps(jsonable(manifest), indent=2, allow_nan=False) + "\n",
-                                         encoding="utf-8")
-        write_npz(tmp / TRACE_NAME, trace)
-        if analyze is not None:
-            analyze(tmp)
-            _fix_summary_path(tmp, target)
+        fill(tmp)
         if target.exists():
             os.replace(target, old)
         os.replace(tmp, target)
@@ -324,26 +318,38 @@ def write_run_dir(out: str | Path, manifest: dict[str, Any], trace: dict[str, np
     return target
 
 
+def _write_manifest(folder: Path, manifest: dict[str, Any]) -> None:
+    (folder / MANIFEST_NAME).write_text(json.dumps(jsonable(manifest), indent=2, allow_nan=False) + "\n",
+                                        encoding="utf-8")
+
+
+def write_run_dir(out: str | Path, manifest: dict[str, Any], trace: dict[str, np.ndarray], force: bool = False,
+                  analyze: Callable[[Path], Any] | None = None) -> Path:
+    """Write a complete run directory at ``out`` atomically; return its path.
+
+    ``analyze(tmp_dir)`` runs inside the temporary folder before the rename (the summary is
+    part of the run). An existing ``out`` is replaced only with ``force``.
+    """
+    target = check_target(out, force)
+
+    def fill(tmp: Path) -> None:
+        _write_manifest(tmp, manifest)
+        write_npz(tmp / TRACE_NAME, trace)
+        if analyze is not None:
+            analyze(tmp)
+            _fix_summary_path(tmp, target)
+
+    return publish_run_dir(target, fill)
+
+
 def write_incomplete_run_dir(out: str | Path, manifest: dict[str, Any], reason: str, force: bool = False) -> Path:
     """Write a run directory that says it is incomplete: a manifest with ``completed: false`` and
     the reason, and no trace, so no reader mistakes it for a finished run."""
-    target = check_target(out, force)
-    target.parent.mkdir(parents=True, exist_ok=True)
-    tag = uuid.uuid4().hex[:8]
-    tmp = target.parent / f".{target.name}.tmp-{tag}"
-    try:
-        tmp.mkdir()
-        data = {**manifest, "completed": False, "stop_reason": reason}
+    def fill(tmp: Path) -> None:
         (tmp / INCOMPLETE_NAME).write_text(reason + "\n", encoding="utf-8")
-        (tmp / MANIFEST_NAME).write_text(json.dumps(jsonable(data), indent=2, allow_nan=False) + "\n",
-                                         encoding="utf-8")
-        if target.exists():
-            shutil.rmtree(target)
-        os.replace(tmp, target)
-    except BaseException:
-        shutil.rmtree(tmp, ignore_errors=True)
-        raise
-    return target
+        _write_manifest(tmp, {**manifest, "completed": False, "stop_reason": reason})
+
+    return publish_run_dir(check_target(out, force), fill)
 
 
 def _fix_summary_path(tmp: Path, target: Path) -> None:

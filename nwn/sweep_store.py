@@ -19,7 +19,7 @@ from collections.abc import Iterable, Mapping
 from pathlib import Path
 from typing import Any
 
-from analysis.run_dir import INCOMPLETE_NAME, MANIFEST_NAME, SUMMARY_NAME, TRACE_NAME, check_target
+from analysis.run_dir import INCOMPLETE_NAME, MANIFEST_NAME, SUMMARY_NAME, TRACE_NAME, check_target, publish_run_dir
 from nwn_dsl.errors import CircuitError, Location
 
 __all__ = ["SWEEP_FILE", "check_folder", "clean_stale", "kept_run", "write_json_atomic", "write_run_files"]
@@ -74,24 +74,11 @@ def clean_stale(out: Path, names: Iterable[str]) -> int:
 
 def write_run_files(target: Path, files: Mapping[str, bytes]) -> Path:
     """Write a run directory from its files' contents atomically (manifest last, then one rename)."""
-    target.parent.mkdir(parents=True, exist_ok=True)
-    tag = uuid.uuid4().hex[:8]
-    tmp = target.parent / f".{target.name}.tmp-{tag}"
-    old = target.parent / f".{target.name}.old-{tag}"
-    try:
-        tmp.mkdir()
+    def fill(tmp: Path) -> None:
         for name in sorted(files, key=lambda n: n == MANIFEST_NAME):
             (tmp / name).write_bytes(files[name])
-        if target.exists():
-            os.replace(target, old)
-        os.replace(tmp, target)
-    except BaseException:
-        shutil.rmtree(tmp, ignore_errors=True)
-        if old.exists() and not target.exists():
-            os.replace(old, target)
-        raise
-    shutil.rmtree(old, ignore_errors=True)
-    return target
+
+    return publish_run_dir(target, fill)
 
 
 def write_json_atomic(path: Path, data: Any) -> None:
