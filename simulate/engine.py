@@ -13,7 +13,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from nwn_dsl.compiler import KIND_CODES, CompiledCircuit
+from nwn_dsl.compiler import CompiledCircuit
+from nwn_dsl.kinds import INPUT
 
 from . import codegen, kernels
 from .lowering import lower
@@ -21,7 +22,6 @@ from .lowering import lower
 #: Environment variable that turns on generated straight-line kernels by default.
 SPECIALISE_ENV = "NWN_SPECIALISE"
 #: Kind code of input units (the only units :meth:`Engine.set_input` writes).
-INPUT = KIND_CODES["input"]
 
 
 @dataclass

@@ -14,7 +14,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from nwn_dsl import bytecode as bc
-from nwn_dsl.compiler import PROGRAM_PHASES, CompiledCircuit
+from nwn_dsl.compiler import CompiledCircuit
+from nwn_dsl.kinds import PROGRAM_PHASES
 
 from .kernels import TILE, Layout, Program, Stages, Synapses, Units
 

@@ -12,8 +12,9 @@ from __future__ import annotations
 import numpy as np
 
 from nwn_dsl import expr as ex
-from nwn_dsl.compiler import KIND_CODES, CompiledCircuit
+from nwn_dsl.compiler import CompiledCircuit
 from nwn_dsl.graph import Statement
+from nwn_dsl.kinds import DYNAMIC_KINDS, KIND_CODES
 
 from .kernels import TINY
 
@@ -57,7 +58,7 @@ class NaiveEngine:
         self.range = dyn.get("range") or (-np.inf, np.inf)
         self.out_range = dyn.get("output_range") or (-np.inf, np.inf)
         self.cap = dyn.get("input_cap") or np.inf
-        self.dynamic = np.isin(circuit.kind, [KIND_CODES["leaky"], KIND_CODES["bandpass"], KIND_CODES["population"]])
+        self.dynamic = np.isin(circuit.kind, [KIND_CODES[k] for k in DYNAMIC_KINDS])
         self.dyn_edges = []
         for pre_i, post_i in zip(circuit.dyn_pre, circuit.dyn_post):
             pre, post = circuit.names[pre_i], circuit.names[post_i]
