@@ -27,11 +27,49 @@ def cmd_figures(ns: argparse.Namespace) -> int:
         raise CircuitError(f"circuit file {circuit} does not exist", _HERE)
     data = build_figures(Path(ns.out), only=ns.only, workers=ns.workers, quick=ns.quick, circuit=circuit,
                          quiet=ns.quiet)
+    if ns.attractors:
+        _attractor_map(circuit, Path(ns.out), ns.workers)
     claims = [c for fig in data["figures"].values() for c in fig["claims"]]
     held = sum(c["holds"] for c in claims)
     print(f"figures: {len(data['figures'])} in {ns.out}; claims {held}/{len(claims)} hold"
           f"{' (quick runs: not the paper comparison)' if ns.quick else ''}; gallery {Path(ns.out) / 'index.html'}")
     return 0
+
+
+#: The map's grid, beside the circuit (data: velocities, legs, onsets, durations, run length).
+ATTRACTOR_MAP = "attractor_map.yaml"
+_MAP_KEYS = {"velocities", "legs", "onsets", "durations", "run_duration", "cycles", "posture"}
+
+
+def _attractor_map(circuit: Path | None, out: Path, workers: int | None) -> None:
+    """Run (or reuse) the attractor map of ``attractor_map.yaml``; draw ``OUT/attractors.png``/``.svg``."""
+    import os
+
+    import yaml
+
+    from analysis.attractor_plot import plot_attractor_map
+    from nwn.attractors import MapSpec, run_map
+    from nwn.config import ExperimentConfig
+
+    from .common import default_circuit
+
+    circuit = circuit or default_circuit()
+    grid_file = circuit.parent / ATTRACTOR_MAP
+    try:
+        grid = yaml.safe_load(grid_file.read_text(encoding="utf-8"))
+    except (OSError, yaml.YAMLError) as exc:
+        raise CircuitError(f"cannot read the attractor map grid: {exc}", Location(str(grid_file))) from None
+    if not isinstance(grid, dict) or set(grid) != _MAP_KEYS:
+        raise CircuitError(f"the attractor map grid needs exactly the keys {sorted(_MAP_KEYS)}",
+                           Location(str(grid_file)))
+    spec = MapSpec(velocities=tuple(map(float, grid["velocities"])), legs=tuple(map(str, grid["legs"])),
+                   onsets=tuple(map(float, grid["onsets"])), durations=tuple(map(float, grid["durations"])),
+                   base=ExperimentConfig(circuit=circuit, posture=str(grid["posture"])),
+                   run_duration=float(grid["run_duration"]), cycles=float(grid["cycles"]))
+    result = run_map(spec, out / "runs" / "attractors", workers=workers or os.cpu_count() or 1)
+    files = plot_attractor_map(result["records"], out / "attractors", baseline=result["baseline"],
+                               leg_order=result.get("leg_order"))
+    print(f"attractor map: {result['n_runs']} runs; {', '.join(str(f) for f in files)}")
 
 
 def register(sub) -> None:
@@ -45,5 +83,8 @@ def register(sub) -> None:
     p.add_argument("--workers", type=int, default=None, metavar="N",
                    help="runs in parallel processes (default: the number of cores)")
     p.add_argument("--quick", action="store_true", help="short runs for a smoke test; every claim is marked quick")
+    p.add_argument("--attractors", action="store_true",
+                   help=f"also run the tetrapod attractor map of {ATTRACTOR_MAP} (about 5 min on 2 cores) and "
+                   "draw DIR/attractors.png")
     p.add_argument("--quiet", action="store_true", help="no progress output, only the result line")
     p.set_defaults(func=cmd_figures)
