@@ -4,7 +4,7 @@ PyBullet Hector, and the physics-free frozen and replay bodies.
 Submodules load on first use: the frozen body never imports PyBullet.
 """
 
-from importlib import import_module
+from simulate._lazy import lazy_attributes
 
 _LAZY = {
     "Body": "protocol",
@@ -20,10 +20,4 @@ _LAZY = {
 
 __all__ = sorted(_LAZY)
 
-
-def __getattr__(name: str):
-    if name in _LAZY:
-        value = getattr(import_module(f".{_LAZY[name]}", __name__), name)
-        globals()[name] = value
-        return value
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+__getattr__, __dir__ = lazy_attributes(__name__, _LAZY)

@@ -1,0 +1,25 @@
+"""Package attributes that import their submodule on first use (PEP 562).
+
+The engine pulls in numba and the robot PyBullet: importing ``simulate`` for one name must not
+load both, and the command line's start-up must not load either.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping
+from importlib import import_module
+
+
+def lazy_attributes(package: str, names: Mapping[str, str]) -> tuple[Callable[[str], object], Callable[[], list[str]]]:
+    """``__getattr__`` and ``__dir__`` for ``package`` whose public ``names`` live in the given submodules."""
+    def getattr_(name: str) -> object:
+        if name in names:
+            value = getattr(import_module(f".{names[name]}", package), name)
+            import_module(package).__dict__[name] = value
+            return value
+        raise AttributeError(f"module {package!r} has no attribute {name!r}")
+
+    def dir_() -> list[str]:
+        return sorted(names)
+
+    return getattr_, dir_
