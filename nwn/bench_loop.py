@@ -28,7 +28,7 @@ def measure(duration: float = DURATION, velocity: float = VELOCITY, physics_dt: 
     from simulate.bodies import PyBulletHector
     from simulate.runner import Runner
 
-    from .cli.common import default_circuit
+    from .config import default_circuit
 
     compiled = compile_cached(default_circuit())
     with PyBulletHector(posture=posture, physics_dt=physics_dt) as body:

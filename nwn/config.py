@@ -23,9 +23,11 @@ from typing import Any
 
 from nwn_dsl.errors import CircuitError, Location
 
-__all__ = ["DEFAULTS", "ExperimentConfig", "MissingDependency", "NwnWarning", "Setting", "VELOCITY_INPUT",
-           "parse_assignments", "require", "resolve_settings"]
+__all__ = ["DEFAULTS", "DEFAULT_CIRCUIT", "ExperimentConfig", "MissingDependency", "NwnWarning", "Setting",
+           "VELOCITY_INPUT", "default_circuit", "parse_assignments", "require", "resolve_settings"]
 
+#: The circuit every command uses when none is given, relative to the packaged library.
+DEFAULT_CIRCUIT = "neurowalknet/hexapod.yaml"
 #: Global input driven by the velocity setting.
 VELOCITY_INPUT = "velocity"
 #: Generic defaults used when neither the circuit nor the command line says otherwise.
@@ -33,6 +35,13 @@ DEFAULTS: dict[str, Any] = {"duration": 30.0, "posture": "default"}
 SOURCE_DEFAULT = "default"
 SOURCE_COMMAND_LINE = "command line"
 _HERE = Location("nwn run")
+
+
+def default_circuit() -> Path:
+    """The packaged neuroWalknet hexapod (``nwn circuits`` lists every packaged circuit)."""
+    from nwn_dsl.library import library_path
+
+    return library_path(DEFAULT_CIRCUIT)
 
 
 class MissingDependency(ImportError):

@@ -7,9 +7,10 @@ import json
 import textwrap
 from pathlib import Path
 
+from nwn.config import DEFAULT_CIRCUIT
 from nwn_dsl.errors import CircuitError, Location
 
-from .common import DEFAULT_CIRCUIT, add_circuit_argument, circuit_path, parse_assignments
+from .common import add_circuit_argument, circuit_path, parse_assignments
 
 
 def _add_circuit_arguments(p: argparse.ArgumentParser) -> None:

@@ -9,23 +9,13 @@ import argparse
 import os
 from pathlib import Path
 
-from nwn.config import ExperimentConfig, parse_assignments
+from nwn.config import ExperimentConfig, default_circuit, parse_assignments
 from nwn_dsl.errors import CircuitError, Location
-from nwn_dsl.library import library_path
 
 __all__ = ["add_circuit_argument", "add_setting_arguments", "config_from_args", "default_circuit",
            "experiment_overlay", "parse_assignments"]
 
 _HERE = Location("nwn run")
-#: The circuit every command uses when none is given.
-DEFAULT_CIRCUIT = "neurowalknet/hexapod.yaml"
-
-
-def default_circuit() -> Path:
-    """The packaged neuroWalknet hexapod (``nwn circuits`` lists every packaged circuit)."""
-    return library_path(DEFAULT_CIRCUIT)
-
-
 def add_circuit_argument(p: argparse.ArgumentParser) -> None:
     """The optional circuit file positional, defaulting to the packaged neuroWalknet."""
     p.add_argument("circuit", nargs="?", default=None,

@@ -7,6 +7,8 @@ from pathlib import Path
 
 from nwn_dsl.errors import CircuitError, Location
 
+from .common import circuit_path
+
 _HERE = Location("nwn figures")
 
 
@@ -22,9 +24,7 @@ def cmd_figures(ns: argparse.Namespace) -> int:
 
     if ns.workers is not None and ns.workers < 1:
         raise CircuitError(f"--workers must be at least 1, got {ns.workers}", _HERE)
-    circuit = Path(ns.circuit) if ns.circuit else None
-    if circuit is not None and not circuit.is_file():
-        raise CircuitError(f"circuit file {circuit} does not exist", _HERE)
+    circuit = circuit_path(ns.circuit)
     data = build_figures(Path(ns.out), only=ns.only, workers=ns.workers, quick=ns.quick, circuit=circuit,
                          quiet=ns.quiet)
     if ns.attractors:
@@ -41,7 +41,7 @@ ATTRACTOR_MAP = "attractor_map.yaml"
 _MAP_KEYS = {"velocities", "legs", "onsets", "durations", "run_duration", "cycles", "posture"}
 
 
-def _attractor_map(circuit: Path | None, out: Path, workers: int | None) -> None:
+def _attractor_map(circuit: Path, out: Path, workers: int | None) -> None:
     """Run (or reuse) the attractor map of ``attractor_map.yaml``; draw ``OUT/attractors.png``/``.svg``."""
     import os
 
@@ -51,9 +51,6 @@ def _attractor_map(circuit: Path | None, out: Path, workers: int | None) -> None
     from nwn.attractors import MapSpec, run_map
     from nwn.config import ExperimentConfig
 
-    from .common import default_circuit
-
-    circuit = circuit or default_circuit()
     grid_file = circuit.parent / ATTRACTOR_MAP
     try:
         grid = yaml.safe_load(grid_file.read_text(encoding="utf-8"))
