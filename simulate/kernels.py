@@ -32,10 +32,33 @@ import numpy as np
 
 from nwn_dsl import bytecode as bc
 
+from .simd import (
+    vabs,
+    vadd,
+    vand,
+    vdiv,
+    veq,
+    vge,
+    vgt,
+    vle,
+    vload,
+    vlt,
+    vmul,
+    vne,
+    vneg,
+    vor,
+    vselect,
+    vsplat,
+    vstore,
+    vsub,
+)
+
 _JIT = dict(cache=True, error_model="numpy", boundscheck=False, nogil=True)
 
-#: Largest tile: copies processed together (a larger batch is padded to a multiple of it).
-TILE = 4 * 8  # four 64-byte cache lines of float64 per unit and tile
+#: Tile widths of batches (copies processed together, a compile-time vector width each).
+WIDTHS = (4, 8, 16, 32)
+#: Largest tile (four 64-byte cache lines of float64 per item).
+TILE = WIDTHS[-1]
 
 LOAD_STEP, LOAD_TIME = bc.LOAD_STEP, bc.LOAD_TIME
 ADD, SUB, MUL, DIV, MIN, MAX = bc.ADD, bc.SUB, bc.MUL, bc.DIV, bc.MIN, bc.MAX
@@ -134,6 +157,7 @@ class Layout(NamedTuple):
     n_out: int
     steps_per_tick: int
     dt: float
+    token: tuple  # ``width`` floats: its type tells the kernels the tile width (simulate.simd)
 
 
 class State(NamedTuple):
@@ -174,141 +198,376 @@ def _flush(x):
 
 
 @nb.njit(inline="always", **_JIT)
-def _lane(op, mem, d, a, b, c, mask, w, x):
-    """One lane of one instruction over ``w`` copies; ``d, a, b, c`` are slot addresses (unsigned,
-    so the loops index without wrap-around and vectorize), ``x`` the value of step or time."""
+def _slot(addr, t, off):
+    """Slot address ``addr[t]`` of copy ``off`` (unsigned: the loops index without wrap-around)."""
+    return np.uint64(addr[t]) + off
+
+
+@nb.njit(inline="always", **_JIT)
+def _instruction(op, mem, addr, t, n, off, w, x):
+    """One instruction over its ``n`` lanes and ``w`` copies from ``off``; ``addr[t + s * n + l]``
+    is slot ``s`` of lane ``l`` and ``x`` the value of step or time.
+
+    The opcode is dispatched once per instruction; each branch loops over lanes and, inside,
+    over copies (a constant ``w`` unrolls that loop, ``w == 1`` drops it).
+    """
+    a0, b0, c0 = t + n, t + 2 * n, t + 3 * n
     if op < 30:
         if op == ADD:
-            for e in range(w):
-                mem[d + e] = mem[a + e] + mem[b + e]
+            for lane in range(n):
+                d, a, b = _slot(addr, t + lane, off), _slot(addr, a0 + lane, off), _slot(addr, b0 + lane, off)
+                for e in range(w):
+                    mem[d + e] = mem[a + e] + mem[b + e]
         elif op == SUB:
-            for e in range(w):
-                mem[d + e] = mem[a + e] - mem[b + e]
+            for lane in range(n):
+                d, a, b = _slot(addr, t + lane, off), _slot(addr, a0 + lane, off), _slot(addr, b0 + lane, off)
+                for e in range(w):
+                    mem[d + e] = mem[a + e] - mem[b + e]
         elif op == MUL:
-            for e in range(w):
-                mem[d + e] = mem[a + e] * mem[b + e]
+            for lane in range(n):
+                d, a, b = _slot(addr, t + lane, off), _slot(addr, a0 + lane, off), _slot(addr, b0 + lane, off)
+                for e in range(w):
+                    mem[d + e] = mem[a + e] * mem[b + e]
         elif op == DIV:
-            for e in range(w):
-                mem[d + e] = mem[a + e] / mem[b + e]
+            for lane in range(n):
+                d, a, b = _slot(addr, t + lane, off), _slot(addr, a0 + lane, off), _slot(addr, b0 + lane, off)
+                for e in range(w):
+                    mem[d + e] = mem[a + e] / mem[b + e]
         elif op == MIN:
-            for e in range(w):
-                mem[d + e] = mem[b + e] if mem[b + e] < mem[a + e] else mem[a + e]
+            for lane in range(n):
+                d, a, b = _slot(addr, t + lane, off), _slot(addr, a0 + lane, off), _slot(addr, b0 + lane, off)
+                for e in range(w):
+                    mem[d + e] = mem[b + e] if mem[b + e] < mem[a + e] else mem[a + e]
         elif op == MAX:
-            for e in range(w):
-                mem[d + e] = mem[b + e] if mem[b + e] > mem[a + e] else mem[a + e]
+            for lane in range(n):
+                d, a, b = _slot(addr, t + lane, off), _slot(addr, a0 + lane, off), _slot(addr, b0 + lane, off)
+                for e in range(w):
+                    mem[d + e] = mem[b + e] if mem[b + e] > mem[a + e] else mem[a + e]
         elif op == LT:
-            for e in range(w):
-                mem[d + e] = 1.0 if mem[a + e] < mem[b + e] else 0.0
+            for lane in range(n):
+                d, a, b = _slot(addr, t + lane, off), _slot(addr, a0 + lane, off), _slot(addr, b0 + lane, off)
+                for e in range(w):
+                    mem[d + e] = 1.0 if mem[a + e] < mem[b + e] else 0.0
         elif op == LE:
-            for e in range(w):
-                mem[d + e] = 1.0 if mem[a + e] <= mem[b + e] else 0.0
+            for lane in range(n):
+                d, a, b = _slot(addr, t + lane, off), _slot(addr, a0 + lane, off), _slot(addr, b0 + lane, off)
+                for e in range(w):
+                    mem[d + e] = 1.0 if mem[a + e] <= mem[b + e] else 0.0
         elif op == GT:
-            for e in range(w):
-                mem[d + e] = 1.0 if mem[a + e] > mem[b + e] else 0.0
+            for lane in range(n):
+                d, a, b = _slot(addr, t + lane, off), _slot(addr, a0 + lane, off), _slot(addr, b0 + lane, off)
+                for e in range(w):
+                    mem[d + e] = 1.0 if mem[a + e] > mem[b + e] else 0.0
         elif op == GE:
-            for e in range(w):
-                mem[d + e] = 1.0 if mem[a + e] >= mem[b + e] else 0.0
+            for lane in range(n):
+                d, a, b = _slot(addr, t + lane, off), _slot(addr, a0 + lane, off), _slot(addr, b0 + lane, off)
+                for e in range(w):
+                    mem[d + e] = 1.0 if mem[a + e] >= mem[b + e] else 0.0
         elif op == EQ:
-            for e in range(w):
-                mem[d + e] = 1.0 if mem[a + e] == mem[b + e] else 0.0
+            for lane in range(n):
+                d, a, b = _slot(addr, t + lane, off), _slot(addr, a0 + lane, off), _slot(addr, b0 + lane, off)
+                for e in range(w):
+                    mem[d + e] = 1.0 if mem[a + e] == mem[b + e] else 0.0
         elif op == NE:
-            for e in range(w):
-                mem[d + e] = 1.0 if mem[a + e] != mem[b + e] else 0.0
+            for lane in range(n):
+                d, a, b = _slot(addr, t + lane, off), _slot(addr, a0 + lane, off), _slot(addr, b0 + lane, off)
+                for e in range(w):
+                    mem[d + e] = 1.0 if mem[a + e] != mem[b + e] else 0.0
         elif op == AND:
-            for e in range(w):
-                mem[d + e] = 1.0 if (mem[a + e] != 0.0 and mem[b + e] != 0.0) else 0.0
+            for lane in range(n):
+                d, a, b = _slot(addr, t + lane, off), _slot(addr, a0 + lane, off), _slot(addr, b0 + lane, off)
+                for e in range(w):
+                    mem[d + e] = 1.0 if (mem[a + e] != 0.0 and mem[b + e] != 0.0) else 0.0
         elif op == OR:
-            for e in range(w):
-                mem[d + e] = 1.0 if (mem[a + e] != 0.0 or mem[b + e] != 0.0) else 0.0
+            for lane in range(n):
+                d, a, b = _slot(addr, t + lane, off), _slot(addr, a0 + lane, off), _slot(addr, b0 + lane, off)
+                for e in range(w):
+                    mem[d + e] = 1.0 if (mem[a + e] != 0.0 or mem[b + e] != 0.0) else 0.0
         else:  # LOAD_STEP, LOAD_TIME
-            for e in range(w):
-                mem[d + e] = x
+            for lane in range(n):
+                d = _slot(addr, t + lane, off)
+                for e in range(w):
+                    mem[d + e] = x
     elif op < 40:
         if op == NEG:
-            for e in range(w):
-                mem[d + e] = -mem[a + e]
+            for lane in range(n):
+                d, a = _slot(addr, t + lane, off), _slot(addr, a0 + lane, off)
+                for e in range(w):
+                    mem[d + e] = -mem[a + e]
         elif op == ABS:
-            for e in range(w):
-                mem[d + e] = abs(mem[a + e])
+            for lane in range(n):
+                d, a = _slot(addr, t + lane, off), _slot(addr, a0 + lane, off)
+                for e in range(w):
+                    mem[d + e] = abs(mem[a + e])
         elif op == NOT:
-            for e in range(w):
-                mem[d + e] = 1.0 if mem[a + e] == 0.0 else 0.0
+            for lane in range(n):
+                d, a = _slot(addr, t + lane, off), _slot(addr, a0 + lane, off)
+                for e in range(w):
+                    mem[d + e] = 1.0 if mem[a + e] == 0.0 else 0.0
         elif op == SIN:
-            for e in range(w):
-                mem[d + e] = np.sin(mem[a + e])
+            for lane in range(n):
+                d, a = _slot(addr, t + lane, off), _slot(addr, a0 + lane, off)
+                for e in range(w):
+                    mem[d + e] = np.sin(mem[a + e])
         elif op == COS:
-            for e in range(w):
-                mem[d + e] = np.cos(mem[a + e])
-        else:
-            for e in range(w):
-                mem[d + e] = mem[a + e]
+            for lane in range(n):
+                d, a = _slot(addr, t + lane, off), _slot(addr, a0 + lane, off)
+                for e in range(w):
+                    mem[d + e] = np.cos(mem[a + e])
+        else:  # COPY
+            for lane in range(n):
+                d, a = _slot(addr, t + lane, off), _slot(addr, a0 + lane, off)
+                for e in range(w):
+                    mem[d + e] = mem[a + e]
     elif op == WHERE:
-        for e in range(w):
-            mem[d + e] = mem[b + e] if mem[a + e] != 0.0 else mem[c + e]
+        for lane in range(n):
+            d, a, b = _slot(addr, t + lane, off), _slot(addr, a0 + lane, off), _slot(addr, b0 + lane, off)
+            c = _slot(addr, c0 + lane, off)
+            for e in range(w):
+                mem[d + e] = mem[b + e] if mem[a + e] != 0.0 else mem[c + e]
     elif op == CLIP:
-        for e in range(w):
-            y = mem[a + e]
-            lo = mem[b + e]
-            hi = mem[c + e]
-            y = lo if lo > y else y
-            mem[d + e] = hi if hi < y else y
-    elif mask < 0:  # stores: a = value, mask = condition slot (absent: -1), c = scale of a weight
+        for lane in range(n):
+            d, a, b = _slot(addr, t + lane, off), _slot(addr, a0 + lane, off), _slot(addr, b0 + lane, off)
+            c = _slot(addr, c0 + lane, off)
+            for e in range(w):
+                y = mem[a + e]
+                lo = mem[b + e]
+                hi = mem[c + e]
+                y = lo if lo > y else y
+                mem[d + e] = hi if hi < y else y
+    elif addr[b0] < 0:  # unconditional stores: a = value, c = scale of a weight
         if op == STORE_V:
-            for e in range(w):
-                mem[d + e] = mem[a + e]
+            for lane in range(n):
+                d, a = _slot(addr, t + lane, off), _slot(addr, a0 + lane, off)
+                for e in range(w):
+                    mem[d + e] = mem[a + e]
         elif op == SCALE_W:
-            for e in range(w):
-                mem[d + e] = mem[d + e] * mem[a + e]
+            for lane in range(n):
+                d, a = _slot(addr, t + lane, off), _slot(addr, a0 + lane, off)
+                for e in range(w):
+                    mem[d + e] = mem[d + e] * mem[a + e]
         elif op == STORE_W:
-            for e in range(w):
-                mem[d + e] = mem[a + e] * mem[c + e]
-        else:
-            for e in range(w):
-                mem[d + e] = mem[d + e] + mem[a + e]
-    else:
-        m = np.uint64(mask)
-        for e in range(w):
-            if mem[m + e] == 0.0:
-                continue
-            if op == STORE_V:
-                mem[d + e] = mem[a + e]
-            elif op == SCALE_W:
-                mem[d + e] = mem[d + e] * mem[a + e]
-            elif op == STORE_W:
-                mem[d + e] = mem[a + e] * mem[c + e]
-            else:
-                mem[d + e] = mem[d + e] + mem[a + e]
+            for lane in range(n):
+                d, a, c = _slot(addr, t + lane, off), _slot(addr, a0 + lane, off), _slot(addr, c0 + lane, off)
+                for e in range(w):
+                    mem[d + e] = mem[a + e] * mem[c + e]
+        else:  # ACC
+            for lane in range(n):
+                d, a = _slot(addr, t + lane, off), _slot(addr, a0 + lane, off)
+                for e in range(w):
+                    mem[d + e] = mem[d + e] + mem[a + e]
+    else:  # conditional stores: b = condition slot, the store happens where it is not 0
+        if op == STORE_V:
+            for lane in range(n):
+                d, a, b = _slot(addr, t + lane, off), _slot(addr, a0 + lane, off), _slot(addr, b0 + lane, off)
+                for e in range(w):
+                    mem[d + e] = mem[a + e] if mem[b + e] != 0.0 else mem[d + e]
+        elif op == SCALE_W:
+            for lane in range(n):
+                d, a, b = _slot(addr, t + lane, off), _slot(addr, a0 + lane, off), _slot(addr, b0 + lane, off)
+                for e in range(w):
+                    mem[d + e] = mem[d + e] * mem[a + e] if mem[b + e] != 0.0 else mem[d + e]
+        elif op == STORE_W:
+            for lane in range(n):
+                d, a, b = _slot(addr, t + lane, off), _slot(addr, a0 + lane, off), _slot(addr, b0 + lane, off)
+                c = _slot(addr, c0 + lane, off)
+                for e in range(w):
+                    mem[d + e] = mem[a + e] * mem[c + e] if mem[b + e] != 0.0 else mem[d + e]
+        else:  # ACC
+            for lane in range(n):
+                d, a, b = _slot(addr, t + lane, off), _slot(addr, a0 + lane, off), _slot(addr, b0 + lane, off)
+                for e in range(w):
+                    mem[d + e] = mem[d + e] + mem[a + e] if mem[b + e] != 0.0 else mem[d + e]
+
+
+@nb.njit(inline="always", **_JIT)
+def _compared(m, tok):
+    """1.0 where ``m``, else 0.0."""
+    return vselect(m, vsplat(1.0, tok), vsplat(0.0, tok))
+
+
+@nb.njit(inline="always", **_JIT)
+def _above(lo, y):
+    """``lo if lo > y else y`` per element."""
+    return vselect(vgt(lo, y), lo, y)
+
+
+@nb.njit(inline="always", **_JIT)
+def _below(hi, y):
+    """``hi if hi < y else y`` per element."""
+    return vselect(vlt(hi, y), hi, y)
+
+
+@nb.njit(inline="always", **_JIT)
+def _vflush(x, tok):
+    """:func:`_flush` per element."""
+    return vselect(vlt(vabs(x), vsplat(TINY, tok)), vmul(x, vsplat(0.0, tok)), x)
+
+
+@nb.njit(inline="always", **_JIT)
+def _instruction_tile(op, mem, addr, t, n, off, tok, x):
+    """:func:`_instruction` for a tile of ``W = len(tok)`` copies, on vectors of ``W`` slots."""
+    a0, b0, c0 = t + n, t + 2 * n, t + 3 * n
+    zero = vsplat(0.0, tok)
+    if op < 30:
+        if op == ADD:
+            for lane in range(n):
+                d, a, b = _slot(addr, t + lane, off), _slot(addr, a0 + lane, off), _slot(addr, b0 + lane, off)
+                vstore(mem, d, vadd(vload(mem, a, tok), vload(mem, b, tok)))
+        elif op == SUB:
+            for lane in range(n):
+                d, a, b = _slot(addr, t + lane, off), _slot(addr, a0 + lane, off), _slot(addr, b0 + lane, off)
+                vstore(mem, d, vsub(vload(mem, a, tok), vload(mem, b, tok)))
+        elif op == MUL:
+            for lane in range(n):
+                d, a, b = _slot(addr, t + lane, off), _slot(addr, a0 + lane, off), _slot(addr, b0 + lane, off)
+                vstore(mem, d, vmul(vload(mem, a, tok), vload(mem, b, tok)))
+        elif op == DIV:
+            for lane in range(n):
+                d, a, b = _slot(addr, t + lane, off), _slot(addr, a0 + lane, off), _slot(addr, b0 + lane, off)
+                vstore(mem, d, vdiv(vload(mem, a, tok), vload(mem, b, tok)))
+        elif op == MIN:
+            for lane in range(n):
+                d, a, b = _slot(addr, t + lane, off), _slot(addr, a0 + lane, off), _slot(addr, b0 + lane, off)
+                va, vb = vload(mem, a, tok), vload(mem, b, tok)
+                vstore(mem, d, vselect(vlt(vb, va), vb, va))
+        elif op == MAX:
+            for lane in range(n):
+                d, a, b = _slot(addr, t + lane, off), _slot(addr, a0 + lane, off), _slot(addr, b0 + lane, off)
+                va, vb = vload(mem, a, tok), vload(mem, b, tok)
+                vstore(mem, d, vselect(vgt(vb, va), vb, va))
+        elif op == LT:
+            for lane in range(n):
+                d, a, b = _slot(addr, t + lane, off), _slot(addr, a0 + lane, off), _slot(addr, b0 + lane, off)
+                vstore(mem, d, _compared(vlt(vload(mem, a, tok), vload(mem, b, tok)), tok))
+        elif op == LE:
+            for lane in range(n):
+                d, a, b = _slot(addr, t + lane, off), _slot(addr, a0 + lane, off), _slot(addr, b0 + lane, off)
+                vstore(mem, d, _compared(vle(vload(mem, a, tok), vload(mem, b, tok)), tok))
+        elif op == GT:
+            for lane in range(n):
+                d, a, b = _slot(addr, t + lane, off), _slot(addr, a0 + lane, off), _slot(addr, b0 + lane, off)
+                vstore(mem, d, _compared(vgt(vload(mem, a, tok), vload(mem, b, tok)), tok))
+        elif op == GE:
+            for lane in range(n):
+                d, a, b = _slot(addr, t + lane, off), _slot(addr, a0 + lane, off), _slot(addr, b0 + lane, off)
+                vstore(mem, d, _compared(vge(vload(mem, a, tok), vload(mem, b, tok)), tok))
+        elif op == EQ:
+            for lane in range(n):
+                d, a, b = _slot(addr, t + lane, off), _slot(addr, a0 + lane, off), _slot(addr, b0 + lane, off)
+                vstore(mem, d, _compared(veq(vload(mem, a, tok), vload(mem, b, tok)), tok))
+        elif op == NE:
+            for lane in range(n):
+                d, a, b = _slot(addr, t + lane, off), _slot(addr, a0 + lane, off), _slot(addr, b0 + lane, off)
+                vstore(mem, d, _compared(vne(vload(mem, a, tok), vload(mem, b, tok)), tok))
+        elif op == AND:
+            for lane in range(n):
+                d, a, b = _slot(addr, t + lane, off), _slot(addr, a0 + lane, off), _slot(addr, b0 + lane, off)
+                both = vand(vne(vload(mem, a, tok), zero), vne(vload(mem, b, tok), zero))
+                vstore(mem, d, _compared(both, tok))
+        elif op == OR:
+            for lane in range(n):
+                d, a, b = _slot(addr, t + lane, off), _slot(addr, a0 + lane, off), _slot(addr, b0 + lane, off)
+                either = vor(vne(vload(mem, a, tok), zero), vne(vload(mem, b, tok), zero))
+                vstore(mem, d, _compared(either, tok))
+        else:  # LOAD_STEP, LOAD_TIME
+            for lane in range(n):
+                vstore(mem, _slot(addr, t + lane, off), vsplat(x, tok))
+    elif op < 40:
+        if op == NEG:
+            for lane in range(n):
+                d, a = _slot(addr, t + lane, off), _slot(addr, a0 + lane, off)
+                vstore(mem, d, vneg(vload(mem, a, tok)))
+        elif op == ABS:
+            for lane in range(n):
+                d, a = _slot(addr, t + lane, off), _slot(addr, a0 + lane, off)
+                vstore(mem, d, vabs(vload(mem, a, tok)))
+        elif op == NOT:
+            for lane in range(n):
+                d, a = _slot(addr, t + lane, off), _slot(addr, a0 + lane, off)
+                vstore(mem, d, _compared(veq(vload(mem, a, tok), zero), tok))
+        elif op == SIN:
+            for lane in range(n):
+                d, a = _slot(addr, t + lane, off), _slot(addr, a0 + lane, off)
+                for e in range(len(tok)):
+                    mem[d + e] = np.sin(mem[a + e])
+        elif op == COS:
+            for lane in range(n):
+                d, a = _slot(addr, t + lane, off), _slot(addr, a0 + lane, off)
+                for e in range(len(tok)):
+                    mem[d + e] = np.cos(mem[a + e])
+        else:  # COPY
+            for lane in range(n):
+                d, a = _slot(addr, t + lane, off), _slot(addr, a0 + lane, off)
+                vstore(mem, d, vload(mem, a, tok))
+    elif op == WHERE:
+        for lane in range(n):
+            d, a, b = _slot(addr, t + lane, off), _slot(addr, a0 + lane, off), _slot(addr, b0 + lane, off)
+            c = _slot(addr, c0 + lane, off)
+            vstore(mem, d, vselect(vne(vload(mem, a, tok), zero), vload(mem, b, tok), vload(mem, c, tok)))
+    elif op == CLIP:
+        for lane in range(n):
+            d, a, b = _slot(addr, t + lane, off), _slot(addr, a0 + lane, off), _slot(addr, b0 + lane, off)
+            c = _slot(addr, c0 + lane, off)
+            vstore(mem, d, _below(vload(mem, c, tok), _above(vload(mem, b, tok), vload(mem, a, tok))))
+    elif addr[b0] < 0:  # unconditional stores: a = value, c = scale of a weight
+        if op == STORE_V:
+            for lane in range(n):
+                d, a = _slot(addr, t + lane, off), _slot(addr, a0 + lane, off)
+                vstore(mem, d, vload(mem, a, tok))
+        elif op == SCALE_W:
+            for lane in range(n):
+                d, a = _slot(addr, t + lane, off), _slot(addr, a0 + lane, off)
+                vstore(mem, d, vmul(vload(mem, d, tok), vload(mem, a, tok)))
+        elif op == STORE_W:
+            for lane in range(n):
+                d, a, c = _slot(addr, t + lane, off), _slot(addr, a0 + lane, off), _slot(addr, c0 + lane, off)
+                vstore(mem, d, vmul(vload(mem, a, tok), vload(mem, c, tok)))
+        else:  # ACC
+            for lane in range(n):
+                d, a = _slot(addr, t + lane, off), _slot(addr, a0 + lane, off)
+                vstore(mem, d, vadd(vload(mem, d, tok), vload(mem, a, tok)))
+    else:  # conditional stores: b = condition slot, the store happens where it is not 0
+        if op == STORE_V:
+            for lane in range(n):
+                d, a, b = _slot(addr, t + lane, off), _slot(addr, a0 + lane, off), _slot(addr, b0 + lane, off)
+                vstore(mem, d, vselect(vne(vload(mem, b, tok), zero), vload(mem, a, tok), vload(mem, d, tok)))
+        elif op == SCALE_W:
+            for lane in range(n):
+                d, a, b = _slot(addr, t + lane, off), _slot(addr, a0 + lane, off), _slot(addr, b0 + lane, off)
+                old = vload(mem, d, tok)
+                vstore(mem, d, vselect(vne(vload(mem, b, tok), zero), vmul(old, vload(mem, a, tok)), old))
+        elif op == STORE_W:
+            for lane in range(n):
+                d, a, b = _slot(addr, t + lane, off), _slot(addr, a0 + lane, off), _slot(addr, b0 + lane, off)
+                c = _slot(addr, c0 + lane, off)
+                new = vmul(vload(mem, a, tok), vload(mem, c, tok))
+                vstore(mem, d, vselect(vne(vload(mem, b, tok), zero), new, vload(mem, d, tok)))
+        else:  # ACC
+            for lane in range(n):
+                d, a, b = _slot(addr, t + lane, off), _slot(addr, a0 + lane, off), _slot(addr, b0 + lane, off)
+                old = vload(mem, d, tok)
+                vstore(mem, d, vselect(vne(vload(mem, b, tok), zero), vadd(old, vload(mem, a, tok)), old))
 
 
 @nb.njit(**_JIT)
-def execute(p, mem, start, stop, off, w, step, dt):
-    """Run instructions ``start:stop`` for every lane and the ``w`` copies of a tile from ``off``.
+def execute(p, mem, start, stop, off, tok, step, dt):
+    """Run instructions ``start:stop`` for every lane and the copies of a tile from ``off``.
 
-    A store's operands are registers (the lowering copies unit values into one first), so
-    no lane of a store reads what another lane of it writes. One copy (``w == 1``) gets its
-    own instance of the lane code, without loops over copies.
+    The tile width is ``len(tok)`` (see :func:`simulate.simd.width_token`), a compile-time
+    constant: one copy runs scalar lane code, a tile vector code. A store's operands are
+    registers (the lowering copies unit values into one first), so no lane of a store reads
+    what another lane of it writes.
     """
     ops, lanes, tab, addr = p.ops, p.lanes, p.tab, p.addr
     uoff = np.uint64(off)
-    uw = np.uint64(w)
-    one = np.uint64(1)
     for k in range(start, stop):
         op = ops[k]
-        n = lanes[k]
-        t = tab[k]
         x = float(step) if op == LOAD_STEP else step * dt
-        for lane in range(n):
-            d = np.uint64(addr[t + lane]) + uoff
-            a = np.uint64(addr[t + n + lane]) + uoff
-            b = np.uint64(addr[t + 2 * n + lane]) + uoff
-            c = np.uint64(addr[t + 3 * n + lane]) + uoff
-            mask = addr[t + 2 * n + lane]
-            if mask >= 0:
-                mask += off
-            if w == 1:
-                _lane(op, mem, d, a, b, c, mask, one, x)
-            else:
-                _lane(op, mem, d, a, b, c, mask, uw, x)
+        if len(tok) == 1:
+            _instruction(op, mem, addr, tab[k], lanes[k], uoff, np.uint64(1), x)
+        else:
+            _instruction_tile(op, mem, addr, tab[k], lanes[k], uoff, tok, x)
 
 
 #: Program ranges run between the fixed stages: (first, end) phase of PROGRAM_PHASES.
@@ -316,20 +575,20 @@ PHASE_GROUPS = ((0, 1), (1, 2), (2, 5), (5, 6))
 
 
 @nb.njit(**_JIT)
-def _phase(group, p, mem, off, w, step, dt):
+def _phase(group, p, mem, off, tok, step, dt):
     """Run phase group ``group`` (see :data:`PHASE_GROUPS`) by interpretation.
 
     :mod:`simulate.codegen` compiles the tile loop again against straight-line versions of
     this function; the loop itself is written once, here.
     """
     if group == 0:
-        execute(p, mem, p.bounds[0], p.bounds[1], off, w, step, dt)
+        execute(p, mem, p.bounds[0], p.bounds[1], off, tok, step, dt)
     elif group == 1:
-        execute(p, mem, p.bounds[1], p.bounds[2], off, w, step, dt)
+        execute(p, mem, p.bounds[1], p.bounds[2], off, tok, step, dt)
     elif group == 2:
-        execute(p, mem, p.bounds[2], p.bounds[5], off, w, step, dt)
+        execute(p, mem, p.bounds[2], p.bounds[5], off, tok, step, dt)
     else:
-        execute(p, mem, p.bounds[5], p.bounds[6], off, w, step, dt)
+        execute(p, mem, p.bounds[5], p.bounds[6], off, tok, step, dt)
 
 
 @nb.njit(inline="always", **_JIT)
@@ -389,135 +648,124 @@ def _membrane_single(u, s, v, iapp, wdyn, g, es, si, acc):
 
 
 @nb.njit(**_JIT)
-def _membrane_tile(u, s, mem, lay, off, w, g, es, si):
-    """The membrane update of one tile of ``w`` copies (as :func:`_membrane_single`).
+def _membrane_tile(u, s, mem, lay, off, tok, g):
+    """The membrane update of one tile of ``W = len(tok)`` copies (as :func:`_membrane_single`).
 
-    Copies are the inner loop; it runs over array views so that it vectorizes. The outputs
-    ``g`` are taken for all units first (the update is synchronous); then each unit's sums
-    (in the first row of ``es`` and ``si``, which stays in the cache) and its update follow.
+    The outputs ``g`` (``[N * W]``) are taken for all units first (the update is
+    synchronous); then each unit sums its synapses into two vector accumulators, which stay
+    in registers, and is updated, ``W`` copies at a time.
     """
+    w = len(tok)
     n = lay.n_units
     pb = lay.padded
     v0, i0, wd0 = lay.v0 + off, lay.i0 + off, lay.wd0 + off
-    olo, ohi, cap = u.out_lo, u.out_hi, u.cap
+    olo, ohi, cap = vsplat(u.out_lo, tok), vsplat(u.out_hi, tok), vsplat(u.cap, tok)
     for i in range(n):
-        vr = mem[v0 + i * pb:v0 + i * pb + w]
-        gr = g[i]
-        for e in range(w):
-            x = vr[e]
-            x = olo if olo > x else x
-            gr[e] = ohi if ohi < x else x
+        vstore(g, i * w, _below(ohi, _above(olo, vload(mem, v0 + i * pb, tok))))
     dynamic = u.dynamic
-    er = es[0]
-    ir = si[0]
+    zero = vsplat(0.0, tok)
     for i in range(n):
         if not dynamic[i]:
             continue
-        for e in range(w):
-            er[e] = 0.0
-            ir[e] = 0.0
+        er = zero
         for k in range(s.we_ptr[i], s.we_ptr[i + 1]):
-            gj = g[s.we_idx[k]]
-            wk = s.we_val[k]
-            for e in range(w):
-                er[e] += wk * gj[e]
+            er = vadd(er, vmul(vsplat(s.we_val[k], tok), vload(g, s.we_idx[k] * w, tok)))
         for k in range(s.de_ptr[i], s.de_ptr[i + 1]):
-            gj = g[s.de_pre[k]]
-            wr = mem[wd0 + s.de_k[k] * pb:wd0 + s.de_k[k] * pb + w]
-            for e in range(w):
-                er[e] += wr[e] * gj[e]
+            er = vadd(er, vmul(vload(mem, wd0 + s.de_k[k] * pb, tok), vload(g, s.de_pre[k] * w, tok)))
+        ir = zero
         for k in range(s.wi_ptr[i], s.wi_ptr[i + 1]):
-            gj = g[s.wi_idx[k]]
-            wk = s.wi_val[k]
-            for e in range(w):
-                ir[e] += wk * gj[e]
+            ir = vadd(ir, vmul(vsplat(s.wi_val[k], tok), vload(g, s.wi_idx[k] * w, tok)))
         for k in range(s.di_ptr[i], s.di_ptr[i + 1]):
-            gj = g[s.di_pre[k]]
-            wr = mem[wd0 + s.di_k[k] * pb:wd0 + s.di_k[k] * pb + w]
-            for e in range(w):
-                ir[e] += wr[e] * gj[e]
-        c = u.cm[i]
-        lo = u.floor[i]
-        hi = u.vmax[i]
-        vr = mem[v0 + i * pb:v0 + i * pb + w]
-        cr = mem[i0 + i * pb:i0 + i * pb + w]
-        for e in range(w):
-            e_sum = er[e]
-            e_sum = cap if cap < e_sum else e_sum
-            i_sum = ir[e]
-            i_sum = cap if cap < i_sum else i_sum
-            x = vr[e]
-            y = _flush(x + (((-x) + (e_sum + (-i_sum))) + cr[e]) / c)
-            y = lo if lo > y else y
-            vr[e] = hi if hi < y else y
+            ir = vadd(ir, vmul(vload(mem, wd0 + s.di_k[k] * pb, tok), vload(g, s.di_pre[k] * w, tok)))
+        x = vload(mem, v0 + i * pb, tok)
+        drive = vadd(vadd(vneg(x), vadd(_below(cap, er), vneg(_below(cap, ir)))), vload(mem, i0 + i * pb, tok))
+        y = _vflush(vadd(x, vdiv(drive, vsplat(u.cm[i], tok))), tok)
+        vstore(mem, v0 + i * pb, _below(vsplat(u.vmax[i], tok), _above(vsplat(u.floor[i], tok), y)))
 
 
 @nb.njit(**_JIT)
-def _clip(mem, units, lo_u, hi_u, base, pb, w):
+def _clip(mem, units, lo_u, hi_u, base, pb, tok):
     """Clip the listed units to their range."""
     for m in range(units.shape[0]):
         i = units[m]
-        lo = lo_u[i]
-        hi = hi_u[i]
-        vr = mem[base + i * pb:base + i * pb + w]
-        for e in range(w):
-            x = vr[e]
-            x = lo if lo > x else x
-            vr[e] = hi if hi < x else x
+        if len(tok) == 1:
+            x = mem[base + i * pb]
+            x = lo_u[i] if lo_u[i] > x else x
+            mem[base + i * pb] = hi_u[i] if hi_u[i] < x else x
+        else:
+            x = _above(vsplat(lo_u[i], tok), vload(mem, base + i * pb, tok))
+            vstore(mem, base + i * pb, _below(vsplat(hi_u[i], tok), x))
 
 
 @nb.njit(**_JIT)
-def _bandpass(st, stages, mem, base, pb, off, w):
+def _bandpass(st, stages, mem, base, pb, off, tok):
     """Band-pass stage of step 4 on the tile's copies."""
     for m in range(stages.bp_idx.shape[0]):
         j = base + stages.bp_idx[m] * pb
-        vr = mem[j:j + w]
-        ar = st.aux[m * pb + off:m * pb + off + w]
-        br = st.bout[m * pb + off:m * pb + off + w]
         rise = stages.bp_rise[m]
         fall = stages.bp_fall[m]
-        for e in range(w):
-            a_prev = ar[e]
-            a_new = _flush(a_prev + br[e])
+        if len(tok) == 1:
+            a_prev = st.aux[m]
+            a_new = _flush(a_prev + st.bout[m])
             k_leak = rise if a_new > a_prev else fall
-            y = _flush(vr[e] - k_leak * a_new)
-            ar[e] = a_new
-            br[e] = y
-            vr[e] = y if y > 0.0 else 0.0
+            y = _flush(mem[j] - k_leak * a_new)
+            st.aux[m] = a_new
+            st.bout[m] = y
+            mem[j] = y if y > 0.0 else 0.0
+        else:
+            q = m * pb + off
+            a_prev = vload(st.aux, q, tok)
+            a_new = _vflush(vadd(a_prev, vload(st.bout, q, tok)), tok)
+            k_leak = vselect(vgt(a_new, a_prev), vsplat(rise, tok), vsplat(fall, tok))
+            y = _vflush(vsub(vload(mem, j, tok), vmul(k_leak, a_new)), tok)
+            vstore(st.aux, q, a_new)
+            vstore(st.bout, q, y)
+            vstore(mem, j, vselect(vgt(y, vsplat(0.0, tok)), y, vsplat(0.0, tok)))
 
 
 @nb.njit(**_JIT)
-def _injections(stages, mem, base, pb, w):
+def _injections(stages, mem, base, pb, tok):
     """Resets, then the injections in their exact order (steps 10-11)."""
     for m in range(stages.reset_idx.shape[0]):
         j = base + stages.reset_idx[m] * pb
-        vr = mem[j:j + w]
-        for e in range(w):
-            vr[e] = 0.0
+        if len(tok) == 1:
+            mem[j] = 0.0
+        else:
+            vstore(mem, j, vsplat(0.0, tok))
     for m in range(stages.inj_src.shape[0]):
-        j = base + stages.inj_src[m] * pb
-        src = mem[j:j + w]
-        j = base + stages.inj_tgt[m] * pb
-        tgt = mem[j:j + w]
+        src = base + stages.inj_src[m] * pb
+        tgt = base + stages.inj_tgt[m] * pb
         gain = stages.inj_gain[m]
-        for e in range(w):
-            tgt[e] = tgt[e] + gain * src[e]
+        if len(tok) == 1:
+            mem[tgt] = mem[tgt] + gain * mem[src]
+        else:
+            vstore(mem, tgt, vadd(vload(mem, tgt, tok), vmul(vsplat(gain, tok), vload(mem, src, tok))))
 
 
 @nb.njit(**_JIT)
-def _run_tile(n_ticks, step, off, w, u, s, stages, prog, lay, st, io):
-    """All ticks of one tile (copies ``off .. off + w - 1``); returns the step count."""
+def _fill(mem, start, count, pb, off, value, tok):
+    """Set ``count`` items from slot ``start`` to ``value`` in the tile's copies."""
+    for k in range(count):
+        j = start + k * pb + off
+        if len(tok) == 1:
+            mem[j] = value
+        else:
+            vstore(mem, j, vsplat(value, tok))
+
+
+@nb.njit(**_JIT)
+def _run_tile(n_ticks, step, off, tok, u, s, stages, prog, lay, st, io):
+    """All ticks of one tile (copies ``off .. off + len(tok) - 1``); returns the step count."""
     mem = st.mem
     pb = lay.padded
     v0 = lay.v0
     bounds = prog.bounds
-    live = min(w, lay.batch - off)  # copies of the tile that are real (not padding)
-    single = lay.padded == 1
+    live = min(len(tok), lay.batch - off)  # copies of the tile that are real (not padding)
     n = lay.n_units
     v_single = mem[v0:v0 + n]
     i_single = mem[lay.i0:lay.i0 + n]
     wd_single = mem[lay.wd0:lay.wd0 + lay.n_w]
-    g_single, es_single, si_single = st.g.reshape(st.g.size), st.es.reshape(st.g.size), st.si.reshape(st.g.size)
+    g, es, si = st.g.reshape(st.g.size), st.es.reshape(st.es.size), st.si.reshape(st.si.size)
     step_record = 0
     for tick in range(n_ticks):
         if io.set_inputs:
@@ -528,30 +776,27 @@ def _run_tile(n_ticks, step, off, w, u, s, stages, prog, lay, st, io):
         for _sub in range(lay.steps_per_tick):
             step += 1
             # 1-2: pre phase (currents, clamps, conditions, population codes, weights)
-            for k in range(lay.n_w):
-                j = lay.ws0 + k * pb + off
-                for e in range(w):
-                    mem[j + e] = 1.0
+            _fill(mem, lay.ws0, lay.n_w, pb, off, 1.0, tok)
             if bounds[1] > bounds[0]:
-                _phase(0, prog, mem, off, w, step, lay.dt)
+                _phase(0, prog, mem, off, tok, step, lay.dt)
             # 3-4: synaptic sums, membrane update, floor and unit bound, band-pass stage
-            if single:
-                _membrane_single(u, s, v_single, i_single, wd_single, g_single, es_single, si_single, st.acc)
+            if len(tok) == 1:
+                _membrane_single(u, s, v_single, i_single, wd_single, g, es, si, st.acc)
             else:
-                _membrane_tile(u, s, mem, lay, off, w, st.g, st.es, st.si)
-            _bandpass(st, stages, mem, v0 + off, pb, off, w)
+                _membrane_tile(u, s, mem, lay, off, tok, g)
+            _bandpass(st, stages, mem, v0 + off, pb, off, tok)
             # 5-7: before_clip, range clip, after_clip
-            _clip(mem, u.early_bp, u.lo, u.hi, v0 + off, pb, w)
+            _clip(mem, u.early_bp, u.lo, u.hi, v0 + off, pb, tok)
             if bounds[2] > bounds[1]:
-                _phase(1, prog, mem, off, w, step, lay.dt)
-            _clip(mem, u.late_clip, u.lo, u.hi, v0 + off, pb, w)
+                _phase(1, prog, mem, off, tok, step, lay.dt)
+            _clip(mem, u.late_clip, u.lo, u.hi, v0 + off, pb, tok)
             # after_clip, outputs, post
             if bounds[5] > bounds[2]:
-                _phase(2, prog, mem, off, w, step, lay.dt)
+                _phase(2, prog, mem, off, tok, step, lay.dt)
             # 10-11: injections in their exact order, then after_injections
-            _injections(stages, mem, v0 + off, pb, w)
+            _injections(stages, mem, v0 + off, pb, tok)
             if bounds[6] > bounds[5]:
-                _phase(3, prog, mem, off, w, step, lay.dt)
+                _phase(3, prog, mem, off, tok, step, lay.dt)
             if io.rec_step.shape[0] > 0:
                 for m in range(io.rec_step_idx.shape[0]):
                     j = v0 + io.rec_step_idx[m] * pb + off
@@ -562,8 +807,7 @@ def _run_tile(n_ticks, step, off, w, u, s, stages, prog, lay, st, io):
             j = lay.acc0 + o * pb + off
             for e in range(live):
                 io.outputs[tick, o, off + e] = mem[j + e]
-            for e in range(w):
-                mem[j + e] = 0.0
+        _fill(mem, lay.acc0, lay.n_out, pb, off, 0.0, tok)
         if io.rec_tick.shape[0] > 0:
             for m in range(io.rec_tick_idx.shape[0]):
                 j = v0 + io.rec_tick_idx[m] * pb + off
@@ -584,10 +828,10 @@ def run_ticks(n_ticks, step, u, s, stages, prog, lay, st, io):
     before_clip phase.
     """
     end = step
-    for off in range(0, lay.padded, lay.width):
-        end = _run_tile(n_ticks, step, off, lay.width, u, s, stages, prog, lay, st, io)
+    for off in range(0, lay.padded, len(lay.token)):
+        end = _run_tile(n_ticks, step, off, lay.token, u, s, stages, prog, lay, st, io)
     return end
 
 
-__all__ = ["Io", "Layout", "Program", "Stages", "State", "Synapses", "TILE", "TINY", "Units", "execute",
+__all__ = ["Io", "Layout", "Program", "Stages", "State", "Synapses", "TILE", "TINY", "Units", "WIDTHS", "execute",
            "run_ticks"]

@@ -17,16 +17,25 @@ from nwn_dsl import bytecode as bc
 from nwn_dsl.compiler import CompiledCircuit
 from nwn_dsl.kinds import PROGRAM_PHASES
 
-from .kernels import TILE, Layout, Program, Stages, Synapses, Units
+from .kernels import WIDTHS, Layout, Program, Stages, Synapses, Units
+from .simd import width_token
 
 #: Lowered opcode of each bytecode store: unit values and currents are both plain stores.
 _STORE_OP = {bc.STORE_V: bc.STORE_V, bc.STORE_IAPP: bc.STORE_V, bc.SCALE_W: bc.SCALE_W,
              bc.STORE_W: bc.STORE_W, bc.ACC: bc.ACC}
 
 
+#: Cost of a tile in copy-equivalents beyond its copies (dispatch, loop and index overhead).
+_TILE_COST = 8
+
+
 def tile_width(batch: int) -> int:
-    """Copies per tile: the whole batch, or :data:`~simulate.kernels.TILE` for larger ones."""
-    return min(batch, TILE)
+    """Copies per tile: 1 for one copy, else the width of :data:`~simulate.kernels.WIDTHS` (at
+    most :data:`~simulate.kernels.TILE`) that needs the least work for the padded batch (a tile
+    costs its copies plus a fixed overhead; on a tie, the wider)."""
+    if batch == 1:
+        return 1
+    return min(WIDTHS, key=lambda w: (-(-batch // w) * (w + _TILE_COST), -w))
 
 
 def padded_batch(batch: int) -> int:
@@ -224,7 +233,8 @@ def lower(circuit: CompiledCircuit, batch: int) -> Lowered:
     program, size, consts, base = lower_program(circuit, pb)
     layout = Layout(n_units=n, batch=batch, padded=pb, width=tile_width(batch), v0=base["v"], i0=base["i"],
                     wd0=base["wd"], ws0=base["ws"], acc0=base["acc"], n_w=len(circuit.dyn_post),
-                    n_out=len(circuit.output_names), steps_per_tick=circuit.steps_per_tick, dt=circuit.dt)
+                    n_out=len(circuit.output_names), steps_per_tick=circuit.steps_per_tick, dt=circuit.dt,
+                    token=width_token(tile_width(batch)))
     return Lowered(layout, units, synapses, stages, program, size, (base["c"], consts))
 
 

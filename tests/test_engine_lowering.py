@@ -16,7 +16,7 @@ from nwn_dsl import compile_circuit
 from nwn_dsl.cache import cache_dir, compile_cached
 from simulate import Engine
 from simulate.kernels import TILE
-from simulate.lowering import _reads_a_write, jagged, padded_batch
+from simulate.lowering import _reads_a_write, jagged, padded_batch, tile_width
 
 
 def test_jagged_form_keeps_every_row_in_stored_order():
@@ -41,7 +41,7 @@ def test_a_store_copies_its_value_only_when_a_lane_reads_an_earlier_lanes_target
 @pytest.mark.parametrize("batch", [TILE + 5, 2 * TILE])
 def test_batches_of_several_tiles_equal_single_copies(tmp_path, batch):
     c = compile_circuit(write_rich(tmp_path), [tmp_path / "o.yaml"])
-    assert padded_batch(batch) % TILE == 0 and padded_batch(batch) >= batch
+    assert padded_batch(batch) % tile_width(batch) == 0 and padded_batch(batch) >= batch
     rng = np.random.default_rng(1)
     inputs = rng.uniform(0.0, 60.0, size=(25, batch, len(c.input_units)))
     engine = Engine(c, batch=batch)

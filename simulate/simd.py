@@ -1,0 +1,221 @@
+"""Fixed-width float64 vectors for the batch kernels (numba intrinsics on LLVM vector types).
+
+The batch kernels work on tiles of ``W`` copies whose values of one item lie in ``W``
+consecutive slots. Written as loops over copies, every such loop pays a run-time alias check
+(all items live in one array, so the compiler cannot prove that a destination does not overlap
+an operand) and a trip-count check; accumulators go through memory. These intrinsics load the
+``W`` slots of an item as one vector value, compute on vector values, and store them back: no
+alias analysis is needed (all loads of an operation happen before its store), accumulators
+stay in registers, and the width is a compile-time constant.
+
+The width is carried by a *token*, a tuple of ``W`` floats (``width_token(W)``), whose type
+fixes ``W``: kernels specialise per width, and numba caches each specialisation.
+
+Each operation is the IEEE operation the scalar code compiles to (numba's ``-x`` is
+``-0.0 - x``, ``!=`` the unordered comparison, the others ordered), element by element, with
+no fast-math flags: results are bit-identical to the scalar loops.
+"""
+
+from __future__ import annotations
+
+from llvmlite import ir
+from numba import types
+from numba.core import cgutils
+from numba.extending import intrinsic, models, register_model
+
+__all__ = ["Mask", "Vec", "vabs", "vadd", "vand", "vany", "vdiv", "veq", "vfma", "vge", "vgt", "vle", "vload",
+           "vlt", "vmul", "vne", "vneg", "vor", "vselect", "vsplat", "vstore", "vsub", "width_token"]
+
+
+def width_token(width: int) -> tuple[float, ...]:
+    """The value whose type tells the kernels the tile width."""
+    return (0.0,) * width
+
+
+class Vec(types.Type):
+    """``W`` float64 values (an LLVM ``<W x double>``)."""
+
+    def __init__(self, width: int):
+        self.width = width
+        super().__init__(name=f"Vec{width}")
+
+
+class Mask(types.Type):
+    """``W`` booleans (an LLVM ``<W x i1>``): the result of a comparison."""
+
+    def __init__(self, width: int):
+        self.width = width
+        super().__init__(name=f"Mask{width}")
+
+
+@register_model(Vec)
+class _VecModel(models.PrimitiveModel):
+    def __init__(self, dmm, fe_type):
+        super().__init__(dmm, fe_type, ir.VectorType(ir.DoubleType(), fe_type.width))
+
+
+@register_model(Mask)
+class _MaskModel(models.PrimitiveModel):
+    def __init__(self, dmm, fe_type):
+        super().__init__(dmm, fe_type, ir.VectorType(ir.IntType(1), fe_type.width))
+
+
+def _width(token) -> int | None:
+    if isinstance(token, types.UniTuple) and token.dtype == types.float64:
+        return token.count
+    return None
+
+
+def _vector_pointer(context, builder, arr_type, arr, start, width):
+    data = context.make_array(arr_type)(context, builder, value=arr).data
+    return builder.bitcast(builder.gep(data, [start]), ir.VectorType(ir.DoubleType(), width).as_pointer())
+
+
+@intrinsic
+def vload(typingctx, arr, start, token):
+    """The ``W`` values ``arr[start:start + W]`` (``arr``: contiguous float64, no bounds check)."""
+    width = _width(token)
+    if width is None or not isinstance(arr, types.Array) or arr.dtype != types.float64:
+        return None
+
+    def codegen(context, builder, sig, args):
+        return builder.load(_vector_pointer(context, builder, sig.args[0], args[0], args[1], width), align=8)
+
+    return Vec(width)(arr, start, token), codegen
+
+
+@intrinsic
+def vstore(typingctx, arr, start, value):
+    """Write ``value`` to ``arr[start:start + W]``."""
+    if not isinstance(value, Vec) or not isinstance(arr, types.Array) or arr.dtype != types.float64:
+        return None
+
+    def codegen(context, builder, sig, args):
+        builder.store(args[2], _vector_pointer(context, builder, sig.args[0], args[0], args[1], value.width), align=8)
+        return context.get_dummy_value()
+
+    return types.none(arr, start, value), codegen
+
+
+@intrinsic
+def vsplat(typingctx, x, token):
+    """``W`` copies of the float ``x``."""
+    width = _width(token)
+    if width is None or not isinstance(x, types.Float):
+        return None
+
+    def codegen(context, builder, sig, args):
+        value = context.cast(builder, args[0], sig.args[0], types.float64)
+        vec = ir.Constant(ir.VectorType(ir.DoubleType(), width), ir.Undefined)
+        vec = builder.insert_element(vec, value, ir.Constant(ir.IntType(32), 0))
+        return builder.shuffle_vector(vec, vec, ir.Constant(ir.VectorType(ir.IntType(32), width), [0] * width))
+
+    return Vec(width)(x, token), codegen
+
+
+def _binary(build):
+    def typer(typingctx, a, b):
+        if not (isinstance(a, Vec) and isinstance(b, Vec) and a.width == b.width):
+            return None
+        return a(a, b), lambda context, builder, sig, args: build(builder, *args)
+
+    return intrinsic(typer)
+
+
+def _compare(build):
+    def typer(typingctx, a, b):
+        if not (isinstance(a, Vec) and isinstance(b, Vec) and a.width == b.width):
+            return None
+        return Mask(a.width)(a, b), lambda context, builder, sig, args: build(builder, *args)
+
+    return intrinsic(typer)
+
+
+vadd = _binary(lambda b, x, y: b.fadd(x, y))
+vsub = _binary(lambda b, x, y: b.fsub(x, y))
+vmul = _binary(lambda b, x, y: b.fmul(x, y))
+vdiv = _binary(lambda b, x, y: b.fdiv(x, y))
+vlt = _compare(lambda b, x, y: b.fcmp_ordered("<", x, y))
+vle = _compare(lambda b, x, y: b.fcmp_ordered("<=", x, y))
+vgt = _compare(lambda b, x, y: b.fcmp_ordered(">", x, y))
+vge = _compare(lambda b, x, y: b.fcmp_ordered(">=", x, y))
+veq = _compare(lambda b, x, y: b.fcmp_ordered("==", x, y))
+vne = _compare(lambda b, x, y: b.fcmp_unordered("!=", x, y))
+
+
+@intrinsic
+def vneg(typingctx, a):
+    """``-a`` as numba negates a float: ``-0.0 - a``."""
+    if not isinstance(a, Vec):
+        return None
+
+    def codegen(context, builder, sig, args):
+        return builder.fsub(ir.Constant(args[0].type, [-0.0] * a.width), args[0])
+
+    return a(a), codegen
+
+
+@intrinsic
+def vabs(typingctx, a):
+    """``abs(a)`` (``llvm.fabs``, as numba's ``abs`` of a float)."""
+    if not isinstance(a, Vec):
+        return None
+
+    def codegen(context, builder, sig, args):
+        fn = cgutils.get_or_insert_function(builder.module, ir.FunctionType(args[0].type, [args[0].type]),
+                                            f"llvm.fabs.v{a.width}f64")
+        return builder.call(fn, [args[0]])
+
+    return a(a), codegen
+
+
+def _mask_binary(build):
+    def typer(typingctx, a, b):
+        if not (isinstance(a, Mask) and isinstance(b, Mask) and a.width == b.width):
+            return None
+        return a(a, b), lambda context, builder, sig, args: build(builder, *args)
+
+    return intrinsic(typer)
+
+
+vand = _mask_binary(lambda b, x, y: b.and_(x, y))
+vor = _mask_binary(lambda b, x, y: b.or_(x, y))
+
+
+@intrinsic
+def vselect(typingctx, mask, a, b):
+    """``a`` where ``mask``, else ``b`` (element by element)."""
+    if not (isinstance(mask, Mask) and isinstance(a, Vec) and a == b and mask.width == a.width):
+        return None
+
+    def codegen(context, builder, sig, args):
+        return builder.select(*args)
+
+    return a(mask, a, b), codegen
+
+
+@intrinsic
+def vfma(typingctx, a, b, c):
+    """``a * b + c`` rounded once (``llvm.fma``: an exact fused operation, not a contraction)."""
+    if not (isinstance(a, Vec) and a == b == c):
+        return None
+
+    def codegen(context, builder, sig, args):
+        fn = cgutils.get_or_insert_function(builder.module, ir.FunctionType(args[0].type, [args[0].type] * 3),
+                                            f"llvm.fma.v{a.width}f64")
+        return builder.call(fn, list(args))
+
+    return a(a, b, c), codegen
+
+
+@intrinsic
+def vany(typingctx, mask):
+    """Whether any element of ``mask`` is set."""
+    if not isinstance(mask, Mask):
+        return None
+
+    def codegen(context, builder, sig, args):
+        bits = builder.bitcast(args[0], ir.IntType(mask.width))
+        return builder.icmp_unsigned("!=", bits, ir.Constant(ir.IntType(mask.width), 0))
+
+    return types.boolean(mask), codegen
