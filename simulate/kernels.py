@@ -36,8 +36,10 @@ from .simd import (
     vabs,
     vadd,
     vand,
+    vany,
     vdiv,
     veq,
+    vfma,
     vge,
     vgt,
     vle,
@@ -78,6 +80,7 @@ class Units(NamedTuple):
 
     dynamic: np.ndarray  # bool [N]: leaky, band-pass and population units
     cm: np.ndarray
+    inv_cm: np.ndarray  # 1 / cm rounded, where the exact quotient of :func:`_quotient` holds; else 0
     floor: np.ndarray  # lower bound of the update (range low; -inf for non-dynamic units)
     vmax: np.ndarray  # upper bound of the update (unit max, folded with the range high where allowed)
     lo: np.ndarray  # range clip of step 6
@@ -404,6 +407,36 @@ def _vflush(x, tok):
     return vselect(vlt(vabs(x), vsplat(TINY, tok)), vmul(x, vsplat(0.0, tok)), x)
 
 
+#: Numerators outside ``[QUOTIENT_LO, QUOTIENT_HI]`` in magnitude (but not 0, inf or NaN) are
+#: divided; see :func:`_quotient`.
+QUOTIENT_LO, QUOTIENT_HI = 2.0 ** -900, 2.0 ** 900
+
+
+@nb.njit(inline="always", **_JIT)
+def _quotient(a, c, y, tok):
+    """``a / c`` correctly rounded, by a multiplication and two fused corrections.
+
+    Valid for a divisor ``c`` in ``[2**-60, 2**60]`` whose significand has at most 50
+    significant bits, with ``y`` = ``1 / c`` rounded (:func:`simulate.lowering.exact_inverse`
+    selects such divisors, e.g. 4.5 = 9 * 2**-1). Proof: ``q0 = RN(a y)`` is within
+    ``2**-52 |a / c|`` of the quotient; the remainder ``a - q0 c`` is then exact (its
+    granularity is at least ``2**(e(a) - 52 - s)`` for an ``s``-bit divisor), so
+    ``q0 + r y`` differs from ``a / c`` by at most ``2**-105 |a / c|``, while a quotient of an
+    ``s``-bit divisor is at least ``2**(e(q) - 53 - s)`` from any rounding midpoint: for
+    ``s <= 50`` both round to the same number. The proof needs normal operands, so zeros,
+    infinities and NaN take ``a y`` (the same value as ``a / c`` there), and any vector with
+    a numerator beyond ``2**+-900`` is divided.
+    """
+    q0 = vmul(a, y)
+    q1 = vfma(vfma(vneg(q0), c, a), y, q0)
+    mag = vabs(a)
+    zero = vsplat(0.0, tok)
+    lo, hi, inf = vsplat(QUOTIENT_LO, tok), vsplat(QUOTIENT_HI, tok), vsplat(np.inf, tok)
+    if vany(vor(vand(vgt(mag, zero), vlt(mag, lo)), vand(vgt(mag, hi), vlt(mag, inf)))):
+        return vdiv(a, c)
+    return vselect(vand(vge(mag, lo), vle(mag, hi)), q1, q0)
+
+
 @nb.njit(inline="always", **_JIT)
 def _instruction_tile(op, mem, addr, t, n, off, tok, x):
     """:func:`_instruction` for a tile of ``W = len(tok)`` copies, on vectors of ``W`` slots."""
@@ -679,7 +712,10 @@ def _membrane_tile(u, s, mem, lay, off, tok, g):
             ir = vadd(ir, vmul(vload(mem, wd0 + s.di_k[k] * pb, tok), vload(g, s.di_pre[k] * w, tok)))
         x = vload(mem, v0 + i * pb, tok)
         drive = vadd(vadd(vneg(x), vadd(_below(cap, er), vneg(_below(cap, ir)))), vload(mem, i0 + i * pb, tok))
-        y = _vflush(vadd(x, vdiv(drive, vsplat(u.cm[i], tok))), tok)
+        if u.inv_cm[i] != 0.0:
+            y = _vflush(vadd(x, _quotient(drive, vsplat(u.cm[i], tok), vsplat(u.inv_cm[i], tok), tok)), tok)
+        else:
+            y = _vflush(vadd(x, vdiv(drive, vsplat(u.cm[i], tok))), tok)
         vstore(mem, v0 + i * pb, _below(vsplat(u.vmax[i], tok), _above(vsplat(u.floor[i], tok), y)))
 
 

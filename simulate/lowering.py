@@ -9,6 +9,7 @@ currents and skips empty phases, so a step spends its time on arithmetic, not on
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -42,6 +43,17 @@ def padded_batch(batch: int) -> int:
     """Slots per item: the batch rounded up to whole tiles."""
     width = tile_width(batch)
     return -(-batch // width) * width
+
+
+def exact_inverse(c: float) -> float:
+    """``1 / c`` rounded, where :func:`simulate.kernels._quotient` divides by ``c`` exactly (``c``
+    in ``[2**-60, 2**60]`` with at most 50 significant bits); else 0 (divide)."""
+    if not (math.isfinite(c) and 2.0 ** -60 <= c <= 2.0 ** 60):
+        return 0.0
+    significand = int(math.frexp(c)[0] * 2 ** 53)
+    while significand % 2 == 0:
+        significand //= 2
+    return 1.0 / c if significand.bit_length() <= 50 else 0.0
 
 
 def _n_operands(op: int) -> int:
@@ -208,6 +220,7 @@ def lower(circuit: CompiledCircuit, batch: int) -> Lowered:
     units = Units(
         dynamic=dynamic,
         cm=np.where(dynamic, circuit.cm, np.inf).astype(np.float64),
+        inv_cm=np.array([exact_inverse(float(c)) if d else 0.0 for c, d in zip(circuit.cm, dynamic)]),
         floor=np.where(dynamic, rng[0], -np.inf).astype(np.float64),
         vmax=np.where(clip_early, np.minimum(circuit.vmax, rng[1]), np.where(dynamic, circuit.vmax, np.inf))
         .astype(np.float64),
@@ -238,4 +251,4 @@ def lower(circuit: CompiledCircuit, batch: int) -> Lowered:
     return Lowered(layout, units, synapses, stages, program, size, (base["c"], consts))
 
 
-__all__ = ["Lowered", "jagged", "lower", "lower_program", "padded_batch", "tile_width"]
+__all__ = ["Lowered", "exact_inverse", "jagged", "lower", "lower_program", "padded_batch", "tile_width"]
