@@ -160,8 +160,9 @@ def lower_program(circuit: CompiledCircuit, pb: int) -> tuple[Program, int, np.n
             scale = [base["ws"] + t * pb for t in targets] if op == bc.STORE_W else []
             out.emit(_STORE_OP[op], [dest, value, mask, scale])
         bounds.append(len(out))
+    slot_type = np.int32 if size < 2 ** 31 else np.int64  # small tables: one copy's stay in L1
     program = Program(np.asarray(out.ops, dtype=np.int64), np.asarray(out.lanes, dtype=np.int64),
-                      np.asarray(out.tab, dtype=np.int64), np.asarray(out.addr, dtype=np.int64),
+                      np.asarray(out.tab, dtype=np.int64), np.asarray(out.addr, dtype=slot_type),
                       np.asarray(bounds, dtype=np.int64))
     return program, size, np.asarray(consts, dtype=np.float64), base
 
@@ -196,7 +197,7 @@ def jagged(matrix) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         idx.append(matrix.indices[pos])
         val.append(matrix.data[pos])
         ptr.append(ptr[-1] + len(live))
-    return (rows.astype(np.uint64), np.asarray(ptr, dtype=np.int64), _concat(idx, np.uint64), _concat(val, np.float64))
+    return (rows.astype(np.uint64), np.asarray(ptr, dtype=np.int64), _concat(idx, np.uint32), _concat(val, np.float64))
 
 
 def _concat(parts: list[np.ndarray], dtype) -> np.ndarray:
