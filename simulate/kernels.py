@@ -697,19 +697,21 @@ def _membrane_tile(u, s, mem, lay, off, tok, g):
         vstore(g, i * w, _below(ohi, _above(olo, vload(mem, v0 + i * pb, tok))))
     dynamic = u.dynamic
     zero = vsplat(0.0, tok)
+    uw = np.uint64(w)
     for i in range(n):
         if not dynamic[i]:
             continue
         er = zero
-        for k in range(s.we_ptr[i], s.we_ptr[i + 1]):
-            er = vadd(er, vmul(vsplat(s.we_val[k], tok), vload(g, s.we_idx[k] * w, tok)))
-        for k in range(s.de_ptr[i], s.de_ptr[i + 1]):
-            er = vadd(er, vmul(vload(mem, wd0 + s.de_k[k] * pb, tok), vload(g, s.de_pre[k] * w, tok)))
+        for k in range(np.uint64(s.we_ptr[i]), np.uint64(s.we_ptr[i + 1])):
+            er = vadd(er, vmul(vsplat(s.we_val[k], tok), vload(g, s.we_idx[k] * uw, tok)))
         ir = zero
-        for k in range(s.wi_ptr[i], s.wi_ptr[i + 1]):
-            ir = vadd(ir, vmul(vsplat(s.wi_val[k], tok), vload(g, s.wi_idx[k] * w, tok)))
-        for k in range(s.di_ptr[i], s.di_ptr[i + 1]):
-            ir = vadd(ir, vmul(vload(mem, wd0 + s.di_k[k] * pb, tok), vload(g, s.di_pre[k] * w, tok)))
+        for k in range(np.uint64(s.wi_ptr[i]), np.uint64(s.wi_ptr[i + 1])):
+            ir = vadd(ir, vmul(vsplat(s.wi_val[k], tok), vload(g, s.wi_idx[k] * uw, tok)))
+        if s.de_ptr[i + 1] > s.de_ptr[i] or s.di_ptr[i + 1] > s.di_ptr[i]:  # rare: modulated synapses
+            for k in range(s.de_ptr[i], s.de_ptr[i + 1]):
+                er = vadd(er, vmul(vload(mem, wd0 + s.de_k[k] * pb, tok), vload(g, s.de_pre[k] * w, tok)))
+            for k in range(s.di_ptr[i], s.di_ptr[i + 1]):
+                ir = vadd(ir, vmul(vload(mem, wd0 + s.di_k[k] * pb, tok), vload(g, s.di_pre[k] * w, tok)))
         x = vload(mem, v0 + i * pb, tok)
         drive = vadd(vadd(vneg(x), vadd(_below(cap, er), vneg(_below(cap, ir)))), vload(mem, i0 + i * pb, tok))
         if u.inv_cm[i] != 0.0:

@@ -233,8 +233,8 @@ def lower(circuit: CompiledCircuit, batch: int) -> Lowered:
     )
     dyn_order = np.argsort(circuit.dyn_post, kind="stable")
     synapses = Synapses(
-        circuit.we.indptr.astype(np.int64), circuit.we.indices.astype(np.int64), circuit.we.data.astype(np.float64),
-        circuit.wi.indptr.astype(np.int64), circuit.wi.indices.astype(np.int64), circuit.wi.data.astype(np.float64),
+        circuit.we.indptr.astype(np.int64), circuit.we.indices.astype(np.uint32), circuit.we.data.astype(np.float64),
+        circuit.wi.indptr.astype(np.int64), circuit.wi.indices.astype(np.uint32), circuit.wi.data.astype(np.float64),
         *_split_dynamic(circuit, True), *_split_dynamic(circuit, False),
         *jagged(circuit.we), *jagged(circuit.wi),
         circuit.dyn_post[dyn_order].astype(np.int64), dyn_order.astype(np.int64),

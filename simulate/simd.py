@@ -66,6 +66,10 @@ def _width(token) -> int | None:
     return None
 
 
+def _float_array(arr) -> bool:
+    return isinstance(arr, types.Array) and arr.dtype == types.float64 and arr.ndim == 1
+
+
 def _vector_pointer(context, builder, arr_type, arr, start, width):
     data = context.make_array(arr_type)(context, builder, value=arr).data
     return builder.bitcast(builder.gep(data, [start]), ir.VectorType(ir.DoubleType(), width).as_pointer())
@@ -75,7 +79,7 @@ def _vector_pointer(context, builder, arr_type, arr, start, width):
 def vload(typingctx, arr, start, token):
     """The ``W`` values ``arr[start:start + W]`` (``arr``: contiguous float64, no bounds check)."""
     width = _width(token)
-    if width is None or not isinstance(arr, types.Array) or arr.dtype != types.float64:
+    if width is None or not _float_array(arr) or not isinstance(start, types.Integer):
         return None
 
     def codegen(context, builder, sig, args):
@@ -87,7 +91,7 @@ def vload(typingctx, arr, start, token):
 @intrinsic
 def vstore(typingctx, arr, start, value):
     """Write ``value`` to ``arr[start:start + W]``."""
-    if not isinstance(value, Vec) or not isinstance(arr, types.Array) or arr.dtype != types.float64:
+    if not isinstance(value, Vec) or not _float_array(arr) or not isinstance(start, types.Integer):
         return None
 
     def codegen(context, builder, sig, args):
