@@ -108,10 +108,12 @@ class Synapses(NamedTuple):
     di_k: np.ndarray
     di_pre: np.ndarray
     je_rows: np.ndarray  # the static synapses again, jagged-diagonal (see simulate.lowering.jagged)
+    je_empty: np.ndarray  # rows without synapses
     je_ptr: np.ndarray
     je_idx: np.ndarray
     je_val: np.ndarray
     ji_rows: np.ndarray
+    ji_empty: np.ndarray
     ji_ptr: np.ndarray
     ji_idx: np.ndarray
     ji_val: np.ndarray
@@ -625,22 +627,23 @@ def _phase(group, p, mem, off, tok, step, dt):
 
 
 @nb.njit(inline="always", **_JIT)
-def _jagged_sums(rows, ptr, idx, val, g, acc, out):
+def _jagged_sums(rows, empty, ptr, idx, val, g, acc, out):
     """Row sums of a jagged-diagonal matrix into ``out`` (rows without synapses: 0).
 
     Pass ``k`` adds the ``k``-th synapse of every row that has one; rows are sorted by
-    length, so a pass covers a prefix of ``acc`` and each row still sums in column order.
+    length, so a pass covers a prefix of ``acc`` and each row still sums in column order
+    (the first pass adds to 0.0, as a sum starting from zero does).
     """
-    n_rows = rows.shape[0]
-    for r in range(n_rows):
-        acc[r] = 0.0
-    for k in range(ptr.shape[0] - 1):
+    if ptr.shape[0] > 1:
+        for r in range(ptr[1]):
+            acc[r] = 0.0 + val[r] * g[idx[r]]
+    for k in range(1, ptr.shape[0] - 1):
         start = ptr[k]
         for r in range(ptr[k + 1] - start):
             acc[r] += val[start + r] * g[idx[start + r]]
-    for i in range(out.shape[0]):
-        out[i] = 0.0
-    for r in range(n_rows):
+    for m in range(empty.shape[0]):
+        out[empty[m]] = 0.0
+    for r in range(rows.shape[0]):
         out[rows[r]] = acc[r]
 
 
@@ -659,8 +662,8 @@ def _membrane_single(u, s, v, iapp, wdyn, g, es, si, acc):
         x = v[i]
         x = olo if olo > x else x
         g[i] = ohi if ohi < x else x
-    _jagged_sums(s.je_rows, s.je_ptr, s.je_idx, s.je_val, g, acc, es)
-    _jagged_sums(s.ji_rows, s.ji_ptr, s.ji_idx, s.ji_val, g, acc, si)
+    _jagged_sums(s.je_rows, s.je_empty, s.je_ptr, s.je_idx, s.je_val, g, acc, es)
+    _jagged_sums(s.ji_rows, s.ji_empty, s.ji_ptr, s.ji_idx, s.ji_val, g, acc, si)
     for m in range(s.d_post.shape[0]):
         x = wdyn[s.d_k[m]] * g[s.d_pre[m]]
         if s.d_exc[m]:

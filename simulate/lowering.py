@@ -178,10 +178,10 @@ def _split_dynamic(circuit: CompiledCircuit, excitatory: bool) -> tuple[np.ndarr
     return np.cumsum(ptr), order.astype(np.int64), circuit.dyn_pre[order].astype(np.int64)
 
 
-def jagged(matrix) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """A CSR matrix in jagged-diagonal form: ``(rows, ptr, idx, val)``.
+def jagged(matrix) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """A CSR matrix in jagged-diagonal form: ``(rows, empty, ptr, idx, val)``.
 
-    ``rows`` are the non-empty rows by decreasing length (stable); pass ``k`` holds the
+    ``rows`` are the non-empty rows by decreasing length (stable), ``empty`` the others; pass ``k`` holds the
     ``k``-th stored entry of each row that has more than ``k``, at ``ptr[k]:ptr[k + 1]`` in
     ``rows`` order. Summing pass by pass adds every row's entries in their stored order. Unit
     numbers are unsigned: the kernels index with them without wrap-around checks.
@@ -197,7 +197,9 @@ def jagged(matrix) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         idx.append(matrix.indices[pos])
         val.append(matrix.data[pos])
         ptr.append(ptr[-1] + len(live))
-    return (rows.astype(np.uint64), np.asarray(ptr, dtype=np.int64), _concat(idx, np.uint32), _concat(val, np.float64))
+    empty = np.flatnonzero(lengths == 0).astype(np.uint64)
+    return (rows.astype(np.uint64), empty, np.asarray(ptr, dtype=np.int64), _concat(idx, np.uint32),
+            _concat(val, np.float64))
 
 
 def _concat(parts: list[np.ndarray], dtype) -> np.ndarray:

@@ -22,7 +22,8 @@ from simulate.lowering import _reads_a_write, jagged, padded_batch, tile_width
 def test_jagged_form_keeps_every_row_in_stored_order():
     rng = np.random.default_rng(3)
     m = sp.random(40, 40, density=0.08, random_state=rng, format="csr")
-    rows, ptr, idx, val = jagged(m)
+    rows, empty, ptr, idx, val = jagged(m)
+    assert sorted(rows.tolist() + empty.tolist()) == list(range(40))
     per_row: dict[int, list[tuple[int, float]]] = {}
     for k in range(len(ptr) - 1):
         for r in range(ptr[k + 1] - ptr[k]):
