@@ -14,10 +14,22 @@ copy. The programs are *lowered* per circuit (:mod:`simulate.lowering`): each in
 holds, per lane, the slot addresses of its destination and operands, so the interpreter
 does no operand-mode dispatch and gathers nothing into scratch rows.
 
-Batches. Copies are processed in tiles of :data:`TILE` (one copy: a tile of one). A tile
-runs all ticks of a call before the next tile starts, so its working set stays in the
-cache; the inner loop over the tile's copies has a constant trip count and vectorizes.
-One copy runs the membrane update vectorized over units instead.
+Dispatch. The opcode of an instruction is decoded once; its branch loops over the lanes
+(and, in a tile, computes all copies of a lane as one vector).
+
+Batches. Copies are processed in tiles of a compile-time width ``W`` (one of
+:data:`WIDTHS`; a batch is padded to whole tiles, see :func:`simulate.lowering.tile_width`).
+The width travels as the type of ``Layout.token`` (a tuple of ``W`` floats), so each width
+compiles its own kernels. A tile computes on LLVM vectors of ``W`` float64
+(:mod:`simulate.simd`): an item's ``W`` slots are loaded as one value, so there are no loops
+over copies, no run-time alias checks, and synaptic accumulators stay in registers. A tile
+runs all ticks of a call before the next tile starts, so its working set stays in the cache.
+One copy (``W = 1``) runs scalar code over units (synaptic sums in jagged-diagonal passes).
+
+Division. The membrane update divides by the capacitance; where that divisor has a short
+significand (neuroWalknet's 4.5 = 9 / 2), tiles compute the correctly rounded quotient by a
+multiplication and two fused multiply-adds (:func:`_quotient`, with the proof), which costs
+less than a vector division and is bit-identical to it.
 
 Floating-point order is part of the semantics (bit-exact reproduction of reference
 implementations): sums run in the compiled order, and no fast-math contraction is used.
@@ -58,7 +70,7 @@ from .simd import (
 _JIT = dict(cache=True, error_model="numpy", boundscheck=False, nogil=True)
 
 #: Tile widths of batches (copies processed together, a compile-time vector width each).
-WIDTHS = (4, 8, 16, 32)
+WIDTHS = tuple(4 << k for k in range(4))  # 4, 8, 16 and 32: 32 to 256 bytes per item
 #: Largest tile (four 64-byte cache lines of float64 per item).
 TILE = WIDTHS[-1]
 
