@@ -151,6 +151,7 @@ def benchmark_circuit(compiled, ticks: int = 200, batches: tuple[int, ...] = (16
     result["parallel_us_per_copy"] = {}
     for b in batches:
         engine = Engine(compiled, batch=b)
+        result.setdefault("tile_width", {})[b] = engine._lowered.layout.width
         per_step = _time_per_step(engine.run, max(10, ticks // 4), repeats) / spt
         result["batch_us_per_copy"][b] = 1e6 * per_step / b
         per_step = _time_per_step(engine.run, max(10, ticks // 4), repeats, time.process_time) / spt
@@ -254,6 +255,8 @@ def format_results(results: dict) -> str:
         lines.append(f"{Path(name).name:<24} {r['units']:>6} {r['single_us']:>15.1f} {generated:>10} "
                      f"{r['naive_us']:>14.0f} "
                      f"{r['speedup_single']:>6.0f}x " + " ".join(f"{v:>14.2f}" for v in cells))
+    widths = ", ".join(f"B={b}: {w}" for b, w in first.get("tile_width", {}).items())
     lines.append(f"(fast and naive engines checked bit-identical over {first['identical_steps_checked']} steps, "
-                 "and the threaded batches against the single-thread engine, before timing)")
+                 "and the threaded batches against the single-thread engine, before timing; "
+                 f"copies per vector tile: {widths})")
     return "\n".join(lines)
