@@ -44,8 +44,8 @@ class Engine:
         Number of independent copies (state ``[batch, n_units]``).
     specialise:
         Use straight-line code generated for the circuit where it pays (one copy of a large
-        circuit, see :mod:`simulate.codegen`): about 1.7x faster per step, but a new program
-        structure first compiles for 10-30 s. ``None`` (default) follows the environment
+        circuit, see :mod:`simulate.codegen`): about 1.4x faster per step than the
+        interpreter, but a new program structure first compiles for 10-30 s. ``None`` (default) follows the environment
         variable ``NWN_SPECIALISE`` (``1``: on). Results are identical either way.
     """
 
