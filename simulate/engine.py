@@ -45,8 +45,9 @@ class Engine:
     specialise:
         Use straight-line code generated for the circuit where it pays (one copy of a large
         circuit, see :mod:`simulate.codegen`): about 1.4x faster per step than the
-        interpreter, but a new program structure first compiles for 10-30 s. ``None`` (default) follows the environment
-        variable ``NWN_SPECIALISE`` (``1``: on). Results are identical either way.
+        interpreter, but a new program structure first compiles for 10-30 s. ``None``
+        (default) follows the environment variable ``NWN_SPECIALISE`` (``1``: on). Results
+        are identical either way.
     """
 
     def __init__(self, circuit: CompiledCircuit, batch: int = 1, specialise: bool | None = None):
