@@ -27,9 +27,9 @@ from pathlib import Path
 
 __all__ = ["format_sweep_results", "run_sweep_benchmark"]
 
-#: Velocities (mV) of the walking sweep and of the frozen sweep.
+#: Velocities (mV) of the walking sweep and of the frozen sweep (16 values in the circuit's range).
 WALK_VELOCITIES = (50, 40, 30, 20)
-FROZEN_VELOCITIES = tuple(range(0, 80, 5))
+FROZEN_VELOCITIES = tuple(range(0, 48, 3))
 
 
 def _cpu() -> float:
