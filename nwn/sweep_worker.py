@@ -17,6 +17,7 @@ from __future__ import annotations
 import datetime as dt
 import json
 import tempfile
+import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -27,7 +28,7 @@ from nwn_dsl.errors import CircuitError
 from simulate.batch_runner import BatchFloatingPointError, can_batch, run_open_loop_batch
 from simulate.runner import Runner
 
-from .config import VELOCITY_INPUT, ExperimentConfig
+from .config import VELOCITY_INPUT, ExperimentConfig, NwnWarning
 from .experiment import RunSettings, make_body
 from .manifest import build_manifest
 from .sweep_points import compile_key
@@ -93,7 +94,10 @@ def _materialize(generated: dict[str, str]) -> None:
 
 def _runner(point: PointTask) -> tuple[Runner, RunSettings]:
     compiled = _compiled(point.config)
-    settings = RunSettings(compiled, point.config)
+    with warnings.catch_warnings():
+        # the client warned about these settings when it planned the sweep
+        warnings.simplefilter("ignore", NwnWarning)
+        settings = RunSettings(compiled, point.config)
     body = make_body(settings, point.config)
     return Runner(compiled, body, {VELOCITY_INPUT: settings.velocity}, record=point.config.record), settings
 

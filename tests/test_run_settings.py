@@ -157,3 +157,13 @@ def test_a_run_block_with_an_unknown_key_is_refused_by_nwn_run(tmp_path) -> None
     assert proc.returncode == 2 and "o.yaml:3:7: run: unknown key 'speed'" in proc.stderr, proc.stderr
 
 
+
+
+def test_a_sweep_warns_once_about_a_velocity_out_of_range(tmp_path) -> None:
+    for extra in ([], ["--no-batch", "--workers", "2"]):
+        proc = nwn("sweep", "--body", "frozen", "--velocity", "60,20", "--duration", "0.2", "--quiet", *extra,
+                   "--out", str(tmp_path / f"s{len(extra)}"))
+        assert proc.returncode == 0, proc.stderr
+        warnings = [line for line in proc.stderr.splitlines() if line.startswith("nwn: warning:")]
+        assert warnings == ["nwn: warning: velocity 60 mV is outside the circuit's range [0, 50]: the units that "
+                            "follow it clip it to 50"], proc.stderr
