@@ -37,6 +37,8 @@ INCOMPLETE_NAME = "INCOMPLETE"
 MANIFEST_SCHEMA = "nwn.run.manifest/2"
 #: Zip timestamp of every trace member (the zip epoch): bytes must not depend on the wall clock.
 _ZIP_EPOCH = (1980, 1, 1, 0, 0, 0)
+#: Deflate level of the trace members (see :func:`encode_npz`).
+_ZIP_LEVEL = 1
 
 #: Control interval assumed when neither ``t`` nor ``manifest['control_dt']`` exist.
 DEFAULT_CONTROL_DT = 0.01
@@ -201,7 +203,19 @@ def load_run(path: str | Path) -> Run:
     manifest = _read_manifest(root)
     if manifest.get("completed") is False:
         raise RunDirectoryError(f"{root}: the run did not finish ({manifest.get('stop_reason', 'no reason given')})")
-    arrays = _read_trace(root)
+    return make_run(root, manifest, _read_trace(root))
+
+
+def make_run(path: str | Path, manifest: dict[str, Any], trace: dict[str, np.ndarray]) -> Run:
+    """Validate a run given its manifest and trace arrays (as :func:`load_run` reads them).
+
+    A run still in memory (being written) is analysed through this without reading its files
+    back: the arrays are the ones written, and the manifest should be the parsed JSON text
+    that was written (:func:`encode_json`), so the result is the same as :func:`load_run`'s.
+    ``trace`` is not modified.
+    """
+    root = Path(path)
+    arrays = {name: np.asarray(value) for name, value in trace.items()}
     trace_file = root / TRACE_NAME
 
     try:
@@ -280,16 +294,33 @@ def check_target(out: str | Path, force: bool) -> Path:
     return target
 
 
-def write_npz(path: Path, arrays: dict[str, np.ndarray]) -> None:
-    """Deterministic, compressed ``.npz`` (members in the given order, fixed timestamps)."""
-    with zipfile.ZipFile(path, "w", compression=zipfile.ZIP_DEFLATED) as zf:
+def encode_npz(arrays: dict[str, np.ndarray]) -> bytes:
+    """The bytes of a deterministic, compressed ``.npz`` (members in the given order, fixed timestamps).
+
+    Members are deflated at level :data:`_ZIP_LEVEL`: traces are mostly runs of equal values,
+    which the fastest level already shrinks about 60-fold, at half the cost of the default level.
+    ``numpy.load`` reads the result like any ``np.savez_compressed`` file.
+    """
+    out = io.BytesIO()
+    with zipfile.ZipFile(out, "w", compression=zipfile.ZIP_DEFLATED, compresslevel=_ZIP_LEVEL) as zf:
         for name, value in arrays.items():
             buf = io.BytesIO()
             np.lib.format.write_array(buf, np.ascontiguousarray(value), allow_pickle=False)
             info = zipfile.ZipInfo(f"{name}.npy", date_time=_ZIP_EPOCH)
             info.compress_type = zipfile.ZIP_DEFLATED
             info.external_attr = 0o644 << 16
-            zf.writestr(info, buf.getvalue())
+            zf.writestr(info, buf.getbuffer(), compresslevel=_ZIP_LEVEL)
+    return out.getvalue()
+
+
+def write_npz(path: Path, arrays: dict[str, np.ndarray]) -> None:
+    """Write :func:`encode_npz` of ``arrays`` to ``path``."""
+    Path(path).write_bytes(encode_npz(arrays))
+
+
+def encode_json(data: Any) -> bytes:
+    """The bytes of a run directory's JSON file (manifest, summary): strict, indented, one final newline."""
+    return (json.dumps(jsonable(data), indent=2, allow_nan=False) + "\n").encode("utf-8")
 
 
 def publish_run_dir(target: Path, fill: Callable[[Path], Any]) -> Path:
@@ -319,25 +350,44 @@ def publish_run_dir(target: Path, fill: Callable[[Path], Any]) -> Path:
 
 
 def _write_manifest(folder: Path, manifest: dict[str, Any]) -> None:
-    (folder / MANIFEST_NAME).write_text(json.dumps(jsonable(manifest), indent=2, allow_nan=False) + "\n",
-                                        encoding="utf-8")
+    (folder / MANIFEST_NAME).write_bytes(encode_json(manifest))
+
+
+#: ``analyze(run, folder)`` of :func:`run_dir_files` and :func:`write_run_dir`: the summary of
+#: ``run``; it may write further files (plots) into ``folder`` and list them in ``files``.
+Analyze = Callable[[Run, Path], dict[str, Any]]
+
+
+def run_dir_files(target: str | Path, manifest: dict[str, Any], trace: dict[str, np.ndarray],
+                  analyze: Analyze | None = None, folder: Path | None = None) -> dict[str, bytes]:
+    """The files of a run directory, by name, as bytes: manifest, trace and (with ``analyze``) summary.
+
+    The summary is computed from the data in memory (nothing is read back from disk) for a run
+    whose final path is ``target``; ``folder`` is where ``analyze`` may write plots (those are
+    not among the returned files). The files are those :func:`write_run_dir` writes.
+    """
+    manifest_bytes = encode_json(manifest)
+    files = {MANIFEST_NAME: manifest_bytes, TRACE_NAME: encode_npz(trace)}
+    if analyze is not None:
+        run = make_run(target, json.loads(manifest_bytes), trace)
+        files[SUMMARY_NAME] = encode_json(analyze(run, Path(folder) if folder is not None else Path(target)))
+    return files
 
 
 def write_run_dir(out: str | Path, manifest: dict[str, Any], trace: dict[str, np.ndarray], force: bool = False,
-                  analyze: Callable[[Path], Any] | None = None) -> Path:
+                  analyze: Analyze | None = None) -> Path:
     """Write a complete run directory at ``out`` atomically; return its path.
 
-    ``analyze(tmp_dir)`` runs inside the temporary folder before the rename (the summary is
-    part of the run). An existing ``out`` is replaced only with ``force``.
+    ``analyze(run, tmp_dir)`` returns the summary (part of the run): it sees the run with its
+    final path, and writes any plots into the temporary folder before the rename; summary.json
+    is written last. An existing ``out`` is replaced only with ``force``.
     """
     target = check_target(out, force)
 
     def fill(tmp: Path) -> None:
-        _write_manifest(tmp, manifest)
-        write_npz(tmp / TRACE_NAME, trace)
-        if analyze is not None:
-            analyze(tmp)
-            _fix_summary_path(tmp, target)
+        files = run_dir_files(target, manifest, trace, analyze, folder=tmp)
+        for name in sorted(files, key=lambda n: n == SUMMARY_NAME):
+            (tmp / name).write_bytes(files[name])
 
     return publish_run_dir(target, fill)
 
@@ -350,15 +400,3 @@ def write_incomplete_run_dir(out: str | Path, manifest: dict[str, Any], reason: 
         _write_manifest(tmp, {**manifest, "completed": False, "stop_reason": reason})
 
     return publish_run_dir(check_target(out, force), fill)
-
-
-def _fix_summary_path(tmp: Path, target: Path) -> None:
-    """The analysis saw the temporary folder; the summary must name the final one."""
-    summary = tmp / SUMMARY_NAME
-    if summary.exists():
-        data = json.loads(summary.read_text(encoding="utf-8"))
-        if isinstance(data.get("run"), dict):
-            data["run"]["path"] = str(target)
-        summary.write_text(json.dumps(data, indent=2, allow_nan=False) + "\n", encoding="utf-8")
-
-

@@ -1,4 +1,4 @@
-"""Run summary: choose the applicable metrics, write summary.json and plots.
+"""Run summary: choose the applicable metrics, write summary.json and (when asked) plots.
 
 Sections are included by what the trace actually contains, so the same entry
 point serves walking and deafferented runs:
@@ -10,13 +10,12 @@ point serves walking and deafferented runs:
 
 from __future__ import annotations
 
-import json
 import sys
 from dataclasses import asdict
 from pathlib import Path
 from typing import Any
 
-from .atomic import atomic_write_text
+from .atomic import atomic_write
 from .body import DEFAULT_FALL_CRITERIA, FallCriteria, body_metrics
 from .deafferented import (
     DEFAULT_IN_PHASE_TOLERANCE,
@@ -25,8 +24,7 @@ from .deafferented import (
 )
 from .gait import DEFAULT_GAIT_TOLERANCES, GaitTolerances, gait_metrics, swing_onsets
 from .jsonable import jsonable
-from .plots import footfall, motor_bursts
-from .run_dir import SUMMARY_NAME, Run, load_run
+from .run_dir import SUMMARY_NAME, Run, encode_json, load_run
 from .sequence import ipsilateral_chains, ipsilateral_sequence
 from .tetrapod_version import tetrapod_pairings, version_report
 from .window import analysis_window
@@ -98,32 +96,63 @@ def summarize(
 
 def write_summary(summary: dict[str, Any], run_dir: str | Path) -> Path:
     """Write ``summary.json`` atomically (strict JSON: no NaN tokens)."""
-    text = json.dumps(jsonable(summary), indent=2, allow_nan=False) + "\n"
-    return atomic_write_text(Path(run_dir) / SUMMARY_NAME, text)
+    data = encode_json(summary)
+    return atomic_write(Path(run_dir) / SUMMARY_NAME, lambda fh: fh.write(data))
+
+
+def analyze_run(run: Run, folder: str | Path | None = None, *, t_start: float | None = None,
+                plots: bool = False) -> dict[str, Any]:
+    """The summary of ``run``; with ``plots`` also its footfall and burst plots, written into ``folder``.
+
+    Parameters
+    ----------
+    run:
+        The run (loaded, or still in memory: :func:`analysis.run_dir.make_run`).
+    folder:
+        Where the plots go (default: the run's own folder).
+    t_start:
+        Analysis-window start in s; None is the default window (as for :func:`summarize`).
+    plots:
+        Draw the plots. Only then is matplotlib imported: a run or a sweep point that asks for
+        no picture pays nothing for them.
+
+    Returns
+    -------
+    dict
+        The summary, with ``files`` listing the plot files written and ``summary.json`` (which
+        the caller writes, last, so that its presence means the plots are complete).
+        Plots show the whole run with a dashed line at the analysis-window start.
+    """
+    summary = summarize(run, t_start=t_start)
+    written: list[Path] = []
+    if plots:
+        from .plots import footfall, motor_bursts
+
+        where = Path(folder) if folder is not None else run.path
+        mark = summary["window"]["t_start"]
+        if run.get("swing") is not None:
+            written += footfall(run, where / FOOTFALL_STEM, t_mark=mark)
+        if run.get("mn") is not None:
+            written += motor_bursts(run, where / MOTOR_BURSTS_STEM, t_mark=mark)
+    summary["files"] = [p.name for p in written] + [SUMMARY_NAME]
+    return summary
 
 
 def analyze(
-    path: str | Path, *, t_start: float | None = None, quiet: bool = False
+    path: str | Path, *, t_start: float | None = None, quiet: bool = False, plots: bool = True
 ) -> dict[str, Any]:
     """Summarise the run in ``path``, write plots and summary.json there, return the summary.
 
     ``t_start`` defaults to the window the run was made with (``manifest["analysis"]``, from
     the experiment's ``run:`` block), else to :func:`analysis.window.default_t_start`.
-    summary.json is written last, so its presence means the plots are complete.
-    Plots show the whole run with a dashed line at the analysis-window start.
+    ``plots=False`` writes only summary.json (see :func:`analyze_run`).
     Unless ``quiet``, the written files are listed on stderr.
     """
     run = load_run(path)
     if t_start is None:
         t_start = (run.manifest.get("analysis") or {}).get("t_start")
-    summary = summarize(run, t_start=t_start)
-    written: list[Path] = []
-    mark = summary["window"]["t_start"]
-    if run.get("swing") is not None:
-        written += footfall(run, run.path / FOOTFALL_STEM, t_mark=mark)
-    if run.get("mn") is not None:
-        written += motor_bursts(run, run.path / MOTOR_BURSTS_STEM, t_mark=mark)
-    summary["files"] = [p.name for p in written] + [SUMMARY_NAME]
+    summary = analyze_run(run, run.path, t_start=t_start, plots=plots)
+    written = [run.path / name for name in summary["files"][:-1]]
     written.append(write_summary(summary, run.path))
     if not quiet:
         print(f"analysis: wrote {', '.join(str(p) for p in written)}", file=sys.stderr)

@@ -207,6 +207,8 @@ def figures(engine: dict, loops: list[dict] | None = None, cli: dict | None = No
     if cli is not None:
         out["cli_overhead_s"] = cli["warm"]["overhead_s"]
         out["cli_overhead_cold_s"] = cli["cold"]["overhead_s"]
+        if "fixed_s" in cli:
+            out["cli_fixed_s"] = cli["fixed_s"]
     return out
 
 
@@ -231,7 +233,10 @@ def format_figures(f: dict) -> str:
         rows.append((f"closed loop {step} physics (x real time, CPU)", f[f"closed_loop_rtf_cpu_{step}"], ">=",
                      TARGETS["closed_loop_rtf"]))
     if "cli_overhead_s" in f:
-        rows.append(("CLI overhead of a 3 s run (s)", f["cli_overhead_s"], "<=", TARGETS["cli_overhead_s"]))
+        rows.append(("CLI overhead of a 3 s run (s, wall - loop)", f["cli_overhead_s"], "<=",
+                     TARGETS["cli_overhead_s"]))
+    if "cli_fixed_s" in f:
+        rows.append(("  fixed cost, kernel loading included (s)", f["cli_fixed_s"], "<=", TARGETS["cli_overhead_s"]))
     lines = []
     for label, value, sense, target in rows:
         if value is None:

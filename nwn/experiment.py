@@ -16,7 +16,7 @@ from typing import Any
 from analysis.run_dir import MANIFEST_SCHEMA, check_target, write_run_dir
 from nwn_dsl.cache import compile_cached
 from nwn_dsl.errors import CircuitError, Location
-from nwn_dsl.loader import find_root
+from nwn_dsl.library import find_root
 
 from .config import (
     SOURCE_COMMAND_LINE,
@@ -118,12 +118,15 @@ def resolve_run(config: ExperimentConfig):
 
 
 def run_experiment(config: ExperimentConfig, out: str | Path, force: bool = False, quiet: bool = False,
-                   hooks: Sequence[Callable[[Any], Any]] = ()) -> tuple[Path, dict[str, Any], dict[str, Any]]:
+                   hooks: Sequence[Callable[[Any], Any]] = (),
+                   plots: bool = False) -> tuple[Path, dict[str, Any], dict[str, Any]]:
     """Run ``config`` and write the run directory ``out``; return (path, manifest, summary).
 
     ``hooks`` are factories called with the body, returning per-tick callbacks (video frames).
+    ``plots`` also draws the footfall and burst plots into the run directory (``nwn analyze``
+    draws them later as well); without it only the manifest, trace and summary are written.
     """
-    from analysis import analyze
+    from analysis.summary import analyze_run
     from simulate.runner import NonFiniteState, Runner
 
     check_target(out, force)
@@ -142,11 +145,10 @@ def run_experiment(config: ExperimentConfig, out: str | Path, force: bool = Fals
         body.close()
     summary: dict[str, Any] = {}
 
-    def _analyze(tmp: Path) -> None:
-        summary.update(analyze(tmp, t_start=settings.t_start, quiet=True))
+    def _analyze(run, folder: Path) -> dict[str, Any]:
+        summary.update(analyze_run(run, folder, t_start=settings.t_start, plots=plots))
+        return summary
 
     manifest = build_manifest(config, settings, compiled, body, result, started)
     path = write_run_dir(out, manifest, result.trace, force=force, analyze=_analyze)
-    if isinstance(summary.get("run"), dict):
-        summary["run"]["path"] = str(path)
     return path, manifest, summary

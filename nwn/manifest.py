@@ -10,6 +10,7 @@ from __future__ import annotations
 import hashlib
 import platform
 import sys
+from functools import lru_cache
 from importlib import metadata
 from pathlib import Path
 from typing import Any
@@ -27,7 +28,13 @@ MOTOR_SIGNAL = "mn"
 
 
 def versions() -> dict[str, str | None]:
-    """Python and package versions for the manifest."""
+    """Python and package versions for the manifest (a fresh copy; looked up once per process)."""
+    return dict(_versions())
+
+
+@lru_cache(maxsize=1)
+def _versions() -> dict[str, str | None]:
+    """Reading the installed distributions' metadata costs ~20 ms: a sweep worker does it once."""
     out: dict[str, str | None] = {"python": platform.python_version()}
     for name, distribution in _VERSIONED.items():
         try:

@@ -1,9 +1,9 @@
 """What a sweep worker does with one task: simulate its points and return the run directories.
 
 A task is one point, or a group of frozen-body points that share a compiled circuit and run as
-one engine batch. The worker writes each run directory (manifest, trace, summary) into its own
-temporary folder with the ordinary writer, reads the files back and returns their contents:
-the client writes them into the sweep folder (:mod:`nwn.sweep_store`). The same function runs
+one engine batch. The worker makes the files of each run directory (manifest, trace, summary)
+in memory with the ordinary writer's encoders (plots, when asked, in a scratch folder) and
+returns their contents: the client writes them into the sweep folder (:mod:`nwn.sweep_store`). The same function runs
 in the client process, in a process-pool worker or on a Dask worker, so the bytes are the same
 whichever way a sweep runs.
 
@@ -15,14 +15,13 @@ the task and are written where they are missing.
 from __future__ import annotations
 
 import datetime as dt
-import json
 import tempfile
 import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from analysis.run_dir import SUMMARY_NAME, write_run_dir
+from analysis.run_dir import run_dir_files
 from nwn_dsl import compile_circuit
 from nwn_dsl.errors import CircuitError
 from simulate.batch_runner import BatchFloatingPointError, can_batch, run_open_loop_batch
@@ -103,35 +102,35 @@ def _runner(point: PointTask) -> tuple[Runner, RunSettings]:
 
 
 def analyse_run(path: Path, t_start: float | None, plots: bool) -> dict[str, Any]:
-    """Write (and return) the run's summary.json; with ``plots`` also its footfall and burst plots.
+    """Write (and return) the summary.json of a stored run; with ``plots`` also its footfall and burst plots.
 
     A sweep of many runs wants the table first: each plot costs more than the summary.
     """
-    from analysis import analyze
-    from analysis.summary import load_run, summarize, write_summary
+    from analysis.summary import analyze_run, load_run, write_summary
 
-    if plots:
-        return analyze(path, t_start=t_start, quiet=True)
-    summary = summarize(load_run(path), t_start=t_start)
-    summary["files"] = [SUMMARY_NAME]
+    summary = analyze_run(load_run(path), path, t_start=t_start, plots=plots)
     write_summary(summary, path)
     return summary
 
 
 def _files(point: PointTask, task: Task, runner: Runner, settings: RunSettings, result,
            started: str) -> dict[str, bytes]:
+    """The run directory's files as bytes, made in memory; plots (if asked) need a scratch folder."""
+    from analysis.summary import analyze_run
+
     manifest = build_manifest(point.config, settings, runner.compiled, runner.body, result, started)
     manifest["command_line"] = list(task.command_line)
     manifest["sweep"] = dict(point.sweep)
+
+    def analyze(run, folder: Path) -> dict[str, Any]:
+        return analyze_run(run, folder, t_start=settings.t_start, plots=task.plots)
+
+    if not task.plots:
+        return run_dir_files(point.target, manifest, result.trace, analyze)
     with tempfile.TemporaryDirectory(prefix="nwn-sweep-") as tmp:
-        path = write_run_dir(Path(tmp) / point.name, manifest, result.trace,
-                             analyze=lambda run: analyse_run(run, settings.t_start, task.plots))
-        files = {p.name: p.read_bytes() for p in sorted(path.iterdir()) if p.is_file()}
-    summary = json.loads(files[SUMMARY_NAME])
-    if isinstance(summary.get("run"), dict):
-        summary["run"]["path"] = point.target
-    files[SUMMARY_NAME] = (json.dumps(summary, indent=2, allow_nan=False) + "\n").encode("utf-8")
-    return files
+        files = run_dir_files(point.target, manifest, result.trace, analyze, folder=Path(tmp))
+        files.update({p.name: p.read_bytes() for p in Path(tmp).iterdir() if p.is_file()})
+    return dict(sorted(files.items()))
 
 
 def _now() -> str:

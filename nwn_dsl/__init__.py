@@ -6,14 +6,28 @@ Typical use::
     circuit = compile_circuit("circuits/neurowalknet/hexapod.yaml",
                               overlays=["circuits/neurowalknet/experiments/backward.yaml"])
     circuit.index("FL.stance"), circuit.we, circuit.summary()
+
+The names below are imported on first use: ``from nwn_dsl.errors import CircuitError`` (what
+every command imports at start-up) or reading a cached compiled circuit does not build the
+pydantic schema or load the validation checks.
 """
 
-from .api import circuit_graph, compile_circuit, load_circuit
-from .compiler import CompiledCircuit, compile_graph
-from .errors import CircuitError, Location, Problem
-from .graph import build_graph
-from .model import Circuit
-from .validation import validate
+from importlib import import_module
+
+#: Public name → submodule that defines it.
+_LAZY = {
+    "Circuit": "model",
+    "CircuitError": "errors",
+    "CompiledCircuit": "compiler",
+    "Location": "errors",
+    "Problem": "errors",
+    "build_graph": "graph",
+    "circuit_graph": "api",
+    "compile_circuit": "api",
+    "compile_graph": "compiler",
+    "load_circuit": "api",
+    "validate": "validation",
+}
 
 __all__ = [
     "Circuit",
@@ -28,3 +42,13 @@ __all__ = [
     "load_circuit",
     "validate",
 ]
+
+
+def __getattr__(name: str):
+    if name not in _LAZY:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    return getattr(import_module(f".{_LAZY[name]}", __name__), name)
+
+
+def __dir__() -> list[str]:
+    return sorted(__all__)

@@ -23,7 +23,6 @@ from collections.abc import Iterable, Mapping
 from functools import lru_cache
 from pathlib import Path
 
-from .api import compile_circuit
 from .compiler import CompiledCircuit
 
 __all__ = ["CACHE_ENV", "DISABLE_ENV", "cache_dir", "compile_cached", "enabled"]
@@ -116,14 +115,17 @@ def compile_cached(path: str | Path, overlays: Iterable[str | Path] = (),
         are never stored.
     """
     overlays = [Path(o) for o in overlays]
-    if not enabled():
-        return compile_circuit(path, overlays, params)
-    path = Path(path).resolve()
-    overlays = [o.resolve() for o in overlays]
-    entry = cache_dir() / f"{_request_key(path, overlays, params)}.pkl"
-    compiled = _read(entry)
-    if compiled is not None:
-        return compiled
+    if enabled():
+        path = Path(path).resolve()
+        overlays = [o.resolve() for o in overlays]
+        entry = cache_dir() / f"{_request_key(path, overlays, params)}.pkl"
+        compiled = _read(entry)
+        if compiled is not None:
+            return compiled
+    from .api import compile_circuit  # the loader, the pydantic schema and the checks: only on a miss
+
     compiled = compile_circuit(path, overlays, params)
+    if not enabled():
+        return compiled
     _write(entry, compiled, dict.fromkeys([str(path), *map(str, overlays), *compiled.files, *compiled.overlays]))
     return compiled

@@ -19,9 +19,9 @@ import scipy.sparse as sp
 from . import bytecode as bc
 from . import expr as ex
 from .errors import suggest
-from .graph import Action, Statement
 from .kinds import DYNAMIC_KINDS, KIND_CODES, PROGRAM_OF_PHASE, PROGRAM_PHASES, STATEMENT_PHASES
 from .raw import parse_synapse_key, synapse_key
+from .statements import Action, Statement
 
 
 @dataclass

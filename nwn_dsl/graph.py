@@ -17,7 +17,6 @@ Graph-level data (``G.graph``):
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
 
 import networkx as nx
 
@@ -27,30 +26,7 @@ from .checks import Scope
 from .errors import CircuitError, Location
 from .kinds import STATEMENT_PHASES
 from .model import GLOBAL, Circuit, Expression, Instance, Module, Unit
-
-
-@dataclass
-class Action:
-    kind: str  # "set" | "iapp" | "scale" | "weight" | "acc"
-    target: str  # flat unit name, synapse edge id or output name
-    value: ex.Node
-
-
-@dataclass
-class Statement:
-    """A resolved, per-instance piece of the step program."""
-
-    phase: str  # one of nwn_dsl.kinds.STATEMENT_PHASES
-    group: tuple  # statements of one declaration share a group; the compiler vectorizes over it
-    instance: str
-    when: ex.Node | None
-    actions: list[Action]
-    loc: Location
-    label: str = ""
-    extra: dict = field(default_factory=dict)
-    seq: tuple = ()  # (module position, declaration position): the execution order within a phase
-
-
+from .statements import Action, Statement
 
 
 def flat_name(instance: str, unit: str) -> str:

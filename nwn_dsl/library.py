@@ -16,7 +16,7 @@ from pathlib import Path
 
 import yaml
 
-__all__ = ["LibraryCircuit", "PACKAGE", "copy_library", "library_circuits", "library_root", "library_path"]
+__all__ = ["LibraryCircuit", "PACKAGE", "copy_library", "find_root", "library_circuits", "library_root", "library_path"]
 
 #: Import name of the data package that holds the shipped circuits.
 PACKAGE = "nwn_circuits"
@@ -32,6 +32,17 @@ def library_root() -> Path:
 def library_path(relative: str) -> Path:
     """A file of the library by its path relative to the root, e.g. ``bodies/hector.yaml``."""
     return library_root() / relative
+
+
+def find_root(path: Path) -> Path:
+    """The circuits root of a top-level file: the nearest ancestor named ``circuits``, else its folder.
+
+    (Here rather than in the loader: a run finds its circuit's bodies without loading the schema.)
+    """
+    for parent in path.resolve().parents:
+        if parent.name == "circuits":
+            return parent
+    return path.resolve().parent
 
 
 @dataclass(frozen=True)

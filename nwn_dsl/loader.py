@@ -10,6 +10,7 @@ from pathlib import Path
 from typing import Any
 
 from .errors import CircuitError, Location, ProblemList, display_path, suggest
+from .library import find_root
 from .raw import (
     Item,
     RawCircuit,
@@ -32,14 +33,6 @@ MODULE_KEYS = {"nwn", "module", "description", "include", "params", "ports", "un
                "conditions", "injections", "outputs"}
 OVERLAY_KEYS = {"nwn", "overlay", "description", "params", "add_params", "dynamics", "instances", "units", "aliases",
                 "conditions", "outputs", "modules", "couplings", "relations", "recordings", "run"}
-
-
-def find_root(path: Path) -> Path:
-    """The circuits root of a top-level file: the nearest ancestor named ``circuits``, else its folder."""
-    for parent in path.resolve().parents:
-        if parent.name == "circuits":
-            return parent
-    return path.resolve().parent
 
 
 def read_document(path: Path) -> tuple[LocatedDocument, str]:

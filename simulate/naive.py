@@ -13,8 +13,8 @@ import numpy as np
 
 from nwn_dsl import expr as ex
 from nwn_dsl.compiler import CompiledCircuit
-from nwn_dsl.graph import Statement
 from nwn_dsl.kinds import DYNAMIC_KINDS, KIND_CODES
+from nwn_dsl.statements import Statement
 
 from .kernels import TINY
 

@@ -126,7 +126,7 @@ def test_cli_knebel_all(tmp_path: Path) -> None:
     out = tmp_path / "knebel_all"
     env = {**os.environ, "MPLBACKEND": "Agg"}
     proc = subprocess.run([sys.executable, "-m", "nwn", "run", "--experiment", "knebel_all",
-                           "--duration", str(DURATION), "--out", str(out), "--quiet"],
+                           "--duration", str(DURATION), "--out", str(out), "--quiet", "--plots"],
                           cwd=REPO, capture_output=True, text=True, env=env, timeout=120)
     assert proc.returncode == 0, proc.stderr
     deaff = json.loads((out / "summary.json").read_text())["deafferented"]

@@ -151,8 +151,10 @@ def frozen_config(duration: float = 2.0) -> ExperimentConfig:
 
 
 def test_run_directory_contents(tmp_path) -> None:
-    path, manifest, summary = run_experiment(frozen_config(), tmp_path / "run", quiet=True)
+    path, manifest, summary = run_experiment(frozen_config(), tmp_path / "run", quiet=True, plots=True)
     assert {p.name for p in path.iterdir()} >= {"manifest.json", "trace.npz", "summary.json", "footfall.png"}
+    assert summary["files"] == ["footfall.png", "footfall.svg", "motor_bursts.png", "motor_bursts.svg",
+                                "summary.json"]
     assert not [p for p in tmp_path.iterdir() if p.name.startswith(".")]
     m = json.loads((path / "manifest.json").read_text())
     assert m["circuit"]["hash"] == compile_circuit(CIRCUIT).content_hash()
@@ -188,17 +190,18 @@ def test_existing_directory_needs_force(tmp_path) -> None:
 
 
 def test_failed_write_leaves_nothing(tmp_path) -> None:
-    def broken(_tmp: Path) -> None:
+    def broken(_run, _folder: Path) -> dict:
         raise RuntimeError("analysis failed")
 
+    manifest = {"topology": hexapod_topology().to_json()}
     with pytest.raises(RuntimeError):
-        write_run_dir(tmp_path / "run", {"a": 1}, {"t": np.arange(3.0)}, analyze=broken)
+        write_run_dir(tmp_path / "run", manifest, {"t": np.arange(3.0)}, analyze=broken)
     assert list(tmp_path.iterdir()) == []
     old = tmp_path / "old"
     old.mkdir()
     (old / "keep").write_text("x")
     with pytest.raises(RuntimeError):
-        write_run_dir(old, {"a": 1}, {"t": np.arange(3.0)}, force=True, analyze=broken)
+        write_run_dir(old, manifest, {"t": np.arange(3.0)}, force=True, analyze=broken)
     assert [p.name for p in tmp_path.iterdir()] == ["old"] and (old / "keep").exists()
 
 
@@ -239,7 +242,7 @@ def test_identical_runs_give_identical_bytes(tmp_path) -> None:
 
 
 def test_cli_run_frozen_experiment(tmp_path) -> None:
-    proc = nwn("run", "--experiment", "knebel_all", "--duration", "5", "--out", str(tmp_path / "k"))
+    proc = nwn("run", "--experiment", "knebel_all", "--duration", "5", "--out", str(tmp_path / "k"), "--plots")
     assert proc.returncode == 0, proc.stderr
     assert f"run directory: {tmp_path / 'k'}" in proc.stdout and "footfall" in proc.stdout
     m = json.loads((tmp_path / "k" / "manifest.json").read_text())

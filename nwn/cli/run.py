@@ -72,6 +72,8 @@ def _report(path: Path, manifest: dict, summary: dict) -> None:
     footfall = path / "footfall.png"
     if footfall.exists():
         print(f"  footfall plot: {footfall}")
+    elif not summary or summary.get("files") == ["summary.json"]:
+        print(f"  plots: none asked for (--plots, or later: nwn analyze {path})")
 
 
 def cmd_run(ns: argparse.Namespace) -> int:
@@ -82,7 +84,8 @@ def cmd_run(ns: argparse.Namespace) -> int:
     out = Path(ns.out) if ns.out else default_out(config.experiment, config.velocity)
     hooks = _video_hooks(ns.video)
     try:
-        path, manifest, summary = run_experiment(config, out, force=ns.force, quiet=ns.quiet, hooks=hooks)
+        path, manifest, summary = run_experiment(config, out, force=ns.force, quiet=ns.quiet, hooks=hooks,
+                                                 plots=ns.plots)
     except FloatingPointError as exc:
         raise CircuitError(str(exc), _HERE) from None
     _report(path, manifest, summary)
@@ -113,7 +116,7 @@ def cmd_demo(ns: argparse.Namespace) -> int:
     ns_run = argparse.Namespace(circuit=str(circuit), overlay=[], experiment=None, velocity=str(ns.velocity),
                                 duration=ns.duration, seed=0, set_params=[])
     config = config_from_args(ns_run)
-    path, manifest, summary = run_experiment(config, out / "walk", force=True, quiet=ns.quiet)
+    path, manifest, summary = run_experiment(config, out / "walk", force=True, quiet=ns.quiet, plots=True)
     _report(path, manifest, summary)
     _write_page(path)
     return 0
@@ -139,7 +142,11 @@ def register(sub) -> None:
     """Add ``run`` and ``demo`` to the ``nwn`` subcommands."""
     p = sub.add_parser("run", help="run a circuit on a body and write a run directory")
     add_run_arguments(p)
-    p.add_argument("--report", action="store_true", help="also write RUN/report.html (see nwn report)")
+    p.add_argument("--plots", action="store_true", help="also draw the footfall and burst plots (png and svg) "
+                   "into the run directory; without it only the manifest, trace and summary are written "
+                   "(nwn analyze RUN draws them later)")
+    p.add_argument("--report", action="store_true", help="also write RUN/report.html (see nwn report; it "
+                   "draws its own figures)")
     p.set_defaults(func=cmd_run)
 
     p = sub.add_parser("demo", help="validate, draw one leg, walk 30 s at 30 mV, write report.html")
