@@ -1,0 +1,72 @@
+"""What a run pays for besides simulating: no plots unless asked, no schema on a cache hit,
+and run files made in memory that equal what the analysis reads back from disk."""
+
+from __future__ import annotations
+
+import io
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from analysis.run_dir import encode_npz
+from analysis.summary import analyze
+from nwn.config import ExperimentConfig, default_circuit
+from nwn.experiment import run_experiment
+from nwn_dsl.cache import compile_cached, enabled
+
+REPO = Path(__file__).resolve().parent.parent
+
+
+def _python(code: str) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, "-c", code], cwd=REPO, capture_output=True, text=True, timeout=300)
+
+
+def test_run_without_plots_writes_and_imports_no_plotting(tmp_path) -> None:
+    out = tmp_path / "run"
+    compile_cached(default_circuit())  # the run below is a cache hit
+    proc = _python("import sys\nfrom nwn.cli.main import main\n"
+                   f"rc = main(['run', '--body', 'frozen', '--duration', '1', '--out', {str(out)!r}, '--quiet'])\n"
+                   "print('matplotlib' in sys.modules, 'nwn_dsl.model' in sys.modules, rc)")
+    assert proc.returncode == 0, proc.stderr
+    assert proc.stdout.splitlines()[-1] == f"False {not enabled()} 0"
+    assert "--plots" in proc.stdout
+    assert sorted(p.name for p in out.iterdir()) == ["manifest.json", "summary.json", "trace.npz"]
+    assert json.loads((out / "summary.json").read_text())["files"] == ["summary.json"]
+
+
+@pytest.mark.skipif(not enabled(), reason="the compiled-circuit cache is turned off (NWN_NO_CACHE)")
+def test_cache_hit_builds_no_schema() -> None:
+    circuit = default_circuit()
+    compiled = compile_cached(circuit)
+    proc = _python("import sys\nfrom nwn_dsl.cache import compile_cached\n"
+                   f"c = compile_cached({str(circuit)!r})\n"
+                   "print(c.content_hash(), sorted(m for m in ('nwn_dsl.api', 'nwn_dsl.model', 'nwn_dsl.checks') "
+                   "if m in sys.modules))")
+    assert proc.returncode == 0, proc.stderr
+    assert proc.stdout.split(maxsplit=1) == [compiled.content_hash(), "[]\n"]
+
+
+def test_summary_made_in_memory_equals_the_one_read_from_the_files(tmp_path) -> None:
+    config = ExperimentConfig(circuit=default_circuit(), duration=2.0, body="frozen", record=["FL.state.swing"])
+    path, _, summary = run_experiment(config, tmp_path / "run", quiet=True)
+    written = (path / "summary.json").read_bytes()
+    assert json.loads(written) == summary and summary["run"]["path"] == str(path)
+    analyze(path, quiet=True, plots=False)
+    assert (path / "summary.json").read_bytes() == written
+
+
+def test_trace_bytes_are_deterministic_and_numpy_reads_them() -> None:
+    arrays = {"t": np.arange(500) * 0.01, "legs": np.array(["FL", "FR"]), "swing": np.zeros((500, 2), bool),
+              "mn": np.linspace(0, 1, 500 * 2 * 3).reshape(500, 2, 3)}
+    data = encode_npz(arrays)
+    assert encode_npz({k: v.copy() for k, v in arrays.items()}) == data
+    with np.load(io.BytesIO(data), allow_pickle=False) as npz:
+        assert npz.files == list(arrays)
+        for name, value in arrays.items():
+            np.testing.assert_array_equal(npz[name], value)
+            assert npz[name].dtype == value.dtype
+
