@@ -66,7 +66,6 @@ def run_topology(compiled, body) -> Topology:
 
 def build_manifest(config, settings, compiled, body, result, started: str) -> dict[str, Any]:
     """The manifest: what was run, with what, on which legs, and how fast."""
-    graph = compiled.graph.graph
     timing = result.timing.to_dict(result.duration)
     description_path = getattr(body, "description_path", None)
     topology = run_topology(compiled, body)
@@ -76,14 +75,14 @@ def build_manifest(config, settings, compiled, body, result, started: str) -> di
         "experiment": config.experiment,
         "circuit": {
             "path": str(config.circuit),
-            "name": graph.get("name"),
+            "name": compiled.name,
             "files": [{"path": f, "sha256": file_digest(f)} for f in compiled.files],
             "overlays": [{"path": str(f), "sha256": file_digest(f)} for f in compiled.overlays],
             "hash": compiled.content_hash(),
         },
         "circuit_hash": compiled.content_hash(),
-        "params": dict(graph.get("params", {})),
-        "instance_params": dict(graph.get("instance_params", {})),
+        "params": dict(compiled.params),
+        "instance_params": dict(compiled.instance_params),
         "param_overrides": dict(config.params),
         "settings": settings.to_json(),
         "analysis": {"t_start": settings.t_start},

@@ -10,9 +10,10 @@ from __future__ import annotations
 
 import hashlib
 import json
+import pickle
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Any
 
-import networkx as nx
 import numpy as np
 import scipy.sparse as sp
 
@@ -22,6 +23,9 @@ from .errors import suggest
 from .kinds import DYNAMIC_KINDS, KIND_CODES, PROGRAM_OF_PHASE, PROGRAM_PHASES, STATEMENT_PHASES
 from .raw import parse_synapse_key, synapse_key
 from .statements import Action, Statement
+
+if TYPE_CHECKING:
+    import networkx as nx
 
 
 @dataclass
@@ -66,7 +70,32 @@ class CompiledCircuit:
     files: list[str] = field(default_factory=list)
     overlays: list[str] = field(default_factory=list)
     params: dict = field(default_factory=dict)
+    #: Parameter values per instance (``instance_params`` of the graph), for the manifest.
+    instance_params: dict = field(default_factory=dict)
     _index: dict[str, int] = field(default_factory=dict, repr=False)
+
+    # -- pickling ------------------------------------------------------------------------------
+    # The graph (networkx, most of the pickle) travels as a pickle of its own and is unpickled
+    # on first use: a run that loads a cached circuit never needs it, nor networkx.
+    def __getstate__(self) -> dict[str, Any]:
+        state = dict(self.__dict__)
+        if "graph" in state:
+            state["graph"] = pickle.dumps(state["graph"], protocol=pickle.HIGHEST_PROTOCOL)
+        return state
+
+    def __setstate__(self, state: dict[str, Any]) -> None:
+        state = dict(state)
+        if "graph" in state:
+            state["_graph_pickle"] = state.pop("graph")
+        self.__dict__.update(state)
+
+    def __getattr__(self, name: str) -> Any:
+        pending = self.__dict__.get("_graph_pickle")
+        if name != "graph" or pending is None:
+            raise AttributeError(f"{type(self).__name__!r} object has no attribute {name!r}")
+        graph = self.__dict__["graph"] = pickle.loads(pending)
+        del self.__dict__["_graph_pickle"]
+        return graph
 
     # -- lookup --------------------------------------------------------------------------------
     @property
@@ -210,7 +239,8 @@ def compile_graph(g: nx.MultiDiGraph) -> CompiledCircuit:
         reset_units=np.array(resets, dtype=np.int64),
         output_names=outputs, output_commands=commands, programs=programs, dynamics=dict(dyn), graph=g,
         recordings=g.graph.get("recordings", {}), run_settings=g.graph.get("run", {}), files=g.graph.get("files", []),
-        overlays=g.graph.get("overlays", []), params=g.graph.get("params", {}), _index=index,
+        overlays=g.graph.get("overlays", []), params=g.graph.get("params", {}),
+        instance_params=g.graph.get("instance_params", {}), _index=index,
     )
 
 

@@ -39,15 +39,18 @@ def test_run_without_plots_writes_and_imports_no_plotting(tmp_path) -> None:
 
 
 @pytest.mark.skipif(not enabled(), reason="the compiled-circuit cache is turned off (NWN_NO_CACHE)")
-def test_cache_hit_builds_no_schema() -> None:
+def test_cache_hit_builds_no_schema_and_loads_the_graph_on_first_use() -> None:
     circuit = default_circuit()
     compiled = compile_cached(circuit)
+    heavy = ("nwn_dsl.api", "nwn_dsl.model", "nwn_dsl.checks", "networkx")
     proc = _python("import sys\nfrom nwn_dsl.cache import compile_cached\n"
                    f"c = compile_cached({str(circuit)!r})\n"
-                   "print(c.content_hash(), sorted(m for m in ('nwn_dsl.api', 'nwn_dsl.model', 'nwn_dsl.checks') "
-                   "if m in sys.modules))")
+                   f"print(c.content_hash(), [m for m in {heavy!r} if m in sys.modules])\n"
+                   "print(c.graph.number_of_nodes(), sorted(c.graph.graph['instances']), 'networkx' in sys.modules)")
     assert proc.returncode == 0, proc.stderr
-    assert proc.stdout.split(maxsplit=1) == [compiled.content_hash(), "[]\n"]
+    first, second = proc.stdout.splitlines()
+    assert first == f"{compiled.content_hash()} []"
+    assert second == f"{compiled.graph.number_of_nodes()} {sorted(compiled.graph.graph['instances'])} True"
 
 
 def test_summary_made_in_memory_equals_the_one_read_from_the_files(tmp_path) -> None:
