@@ -1,8 +1,10 @@
 """What ``nwn run`` costs besides the simulation: start-up, compilation, run directory, plots.
 
 A short walk is run through the real command in a fresh interpreter, a few times: the first
-run may fill the compiled-circuit and numba caches, the others show the steady cost. Two
-figures are reported, both from the best warm run:
+run may fill the compiled-circuit, numba and bytecode caches, the others show the steady cost
+(the child runs with Python's default bytecode caching even where ``PYTHONDONTWRITEBYTECODE``
+is set, as an installed package has its ``.pyc`` files). Two figures are reported, both from
+the best warm run:
 
 * **overhead**: the wall time of the command minus the loop time the run reports in its
   manifest (``timing.total_s``). This is what the target of issue 11 names (imports,
@@ -11,7 +13,8 @@ figures are reported, both from the best warm run:
   counted as simulation here.
 * **fixed cost**: the intercept of wall time against simulated time,
   ``2 * wall(D) - wall(2 D)``: everything that does not grow with the duration, kernel loading
-  included. It is the difference of two noisy walls, so read it as a range of ±0.1 s or so.
+  included. It is the difference of two noisy walls, so read it as a range of ±0.1 s or so;
+  the same intercept of the child's CPU time is less disturbed by other processes on the machine.
 
 ``nwn run`` draws no plots unless asked (``--plots``); one more warm run with ``--plots``
 shows what they cost, and one under ``python -X importtime`` gives the import cost of the
@@ -21,6 +24,7 @@ heavy packages (a package that is absent from the list was not imported).
 from __future__ import annotations
 
 import json
+import os
 import re
 import resource
 import subprocess
@@ -42,9 +46,10 @@ def _run_command(out: Path, duration: float, extra: list[str] | None = None,
     """Run ``nwn run`` once; returns (wall s, child CPU s, stderr)."""
     cmd = [sys.executable, *(extra or []), "-m", "nwn", "run", "--duration", f"{duration:g}", "--out", str(out),
            "--quiet", "--force", *(args or [])]
+    env = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
     start = time.perf_counter()
-    proc = subprocess.run(cmd, capture_output=True, text=True)
+    proc = subprocess.run(cmd, capture_output=True, text=True, env=env)
     wall = time.perf_counter() - start
     after = resource.getrusage(resource.RUSAGE_CHILDREN)
     if proc.returncode != 0:
@@ -87,8 +92,10 @@ def measure_cli(duration: float = DURATION, repeats: int = 3) -> dict:
     warm = min(runs[1:], key=lambda r: r["overhead_s"])
     best_long = min(longer, key=lambda r: r["wall_s"])
     best_wall = min(r["wall_s"] for r in runs[1:])
+    best_cpu = min(r["cpu_s"] for r in runs[1:])
     return {"duration": duration, "cold": runs[0], "warm": warm, "runs": runs, "double": best_long,
-            "fixed_s": 2 * best_wall - best_long["wall_s"], "plots": plotted,
+            "fixed_s": 2 * best_wall - best_long["wall_s"],
+            "fixed_cpu_s": 2 * best_cpu - min(r["cpu_s"] for r in longer), "plots": plotted,
             "plots_extra_s": plotted["overhead_s"] - warm["overhead_s"], "imports_s": import_times(stderr)}
 
 
@@ -100,6 +107,7 @@ def format_cli(r: dict) -> str:
              f"{cold['overhead_s']:.2f} s cold (target 1 s)"]
     if "fixed_s" in r:
         lines.append(f"  fixed cost (2 wall({r['duration']:g} s) - wall({2 * r['duration']:g} s), kernel loading "
-                     f"included): {r['fixed_s']:.2f} s; --plots adds {r['plots_extra_s']:.2f} s")
+                     f"included): {r['fixed_s']:.2f} s wall, {r['fixed_cpu_s']:.2f} s CPU; --plots adds "
+                     f"{r['plots_extra_s']:.2f} s")
     lines.append(f"  imports (s, cumulative): {imports}")
     return "\n".join(lines)
