@@ -14,6 +14,7 @@ import math
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
+from functools import cached_property
 
 import numpy as np
 
@@ -245,7 +246,11 @@ class Runner:
         self.extra_units = list(record)
         self.legs = list((compiled.recordings or {}).get("instances", []))
         self.hooks = list(hooks)
-        self.engine = Engine(compiled)
+
+    @cached_property
+    def engine(self) -> Engine:
+        """The runner's own one-copy engine, built on first use (a batch of runners shares one)."""
+        return Engine(self.compiled)
 
     def run(self, duration: float, seed: int | None = None, quiet: bool = True) -> RunResult:
         """Simulate ``duration`` seconds (rounded to whole control ticks)."""
