@@ -13,6 +13,11 @@ __all__ = ["jsonable"]
 
 def jsonable(obj: Any) -> Any:
     """Plain-JSON copy of ``obj``: numpy → Python, NaN/inf → None, tuples → lists."""
+    kind = type(obj)
+    if kind is str or kind is int or kind is bool or obj is None:  # most leaves of a manifest
+        return obj
+    if kind is float:
+        return obj if math.isfinite(obj) else None
     if isinstance(obj, dict):
         return {str(k): jsonable(v) for k, v in obj.items()}
     if isinstance(obj, (list, tuple)):

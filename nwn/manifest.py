@@ -69,6 +69,7 @@ def build_manifest(config, settings, compiled, body, result, started: str) -> di
     timing = result.timing.to_dict(result.duration)
     description_path = getattr(body, "description_path", None)
     topology = run_topology(compiled, body)
+    circuit_hash = compiled.content_hash()
     return {
         "schema": MANIFEST_SCHEMA,
         "completed": True,
@@ -78,9 +79,9 @@ def build_manifest(config, settings, compiled, body, result, started: str) -> di
             "name": compiled.name,
             "files": [{"path": f, "sha256": file_digest(f)} for f in compiled.files],
             "overlays": [{"path": str(f), "sha256": file_digest(f)} for f in compiled.overlays],
-            "hash": compiled.content_hash(),
+            "hash": circuit_hash,
         },
-        "circuit_hash": compiled.content_hash(),
+        "circuit_hash": circuit_hash,
         "params": dict(compiled.params),
         "instance_params": dict(compiled.instance_params),
         "param_overrides": dict(config.params),
