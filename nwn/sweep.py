@@ -76,13 +76,13 @@ def _base_config(ns: argparse.Namespace, axes: Axes) -> ExperimentConfig:
 
 def _settings_resolver(base: ExperimentConfig, compiled) -> Callable[[ExperimentConfig, tuple], RunSettings]:
     """Run settings of a point from its overlays' ``run:`` blocks (one compilation per overlay list) and flags."""
-    from nwn_dsl import compile_circuit
+    from nwn_dsl.cache import compile_cached
 
     circuits = {tuple(base.overlays): compiled}
 
     def resolve(config: ExperimentConfig, overlays: tuple) -> RunSettings:
         if overlays not in circuits:
-            circuits[overlays] = compile_circuit(config.circuit, [str(o) for o in overlays], base.params or None)
+            circuits[overlays] = compile_cached(config.circuit, [str(o) for o in overlays], base.params or None)
         return RunSettings(circuits[overlays], config)
 
     return resolve

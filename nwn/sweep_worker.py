@@ -22,7 +22,7 @@ from pathlib import Path
 from typing import Any
 
 from analysis.run_dir import run_dir_files
-from nwn_dsl import compile_circuit
+from nwn_dsl.cache import compile_cached
 from nwn_dsl.errors import CircuitError
 from simulate.batch_runner import BatchFloatingPointError, can_batch, run_open_loop_batch
 from simulate.runner import Runner
@@ -79,7 +79,7 @@ def remember(config: ExperimentConfig, compiled) -> None:
 def _compiled(config: ExperimentConfig):
     key = compile_key(config)
     if key not in _compiled_cache:
-        remember(config, compile_circuit(config.circuit, [str(o) for o in config.overlays], config.params or None))
+        remember(config, compile_cached(config.circuit, [str(o) for o in config.overlays], config.params or None))
     return _compiled_cache[key]
 
 
