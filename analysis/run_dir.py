@@ -297,9 +297,10 @@ def check_target(out: str | Path, force: bool) -> Path:
 def encode_npz(arrays: dict[str, np.ndarray]) -> bytes:
     """The bytes of a deterministic, compressed ``.npz`` (members in the given order, fixed timestamps).
 
-    Members are deflated at level :data:`_ZIP_LEVEL`: traces are mostly runs of equal values,
-    which the fastest level already shrinks about 60-fold, at half the cost of the default level.
-    ``numpy.load`` reads the result like any ``np.savez_compressed`` file.
+    Members are deflated at level :data:`_ZIP_LEVEL`, the fastest: a frozen-body trace is mostly
+    runs of equal values, which it shrinks about 60-fold (the default level: 100-fold, at twice
+    the cost); a walk's float arrays shrink by a quarter at any level. ``numpy.load`` reads the
+    result like any ``np.savez_compressed`` file.
     """
     out = io.BytesIO()
     with zipfile.ZipFile(out, "w", compression=zipfile.ZIP_DEFLATED, compresslevel=_ZIP_LEVEL) as zf:

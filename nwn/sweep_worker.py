@@ -106,7 +106,8 @@ def analyse_run(path: Path, t_start: float | None, plots: bool) -> dict[str, Any
 
     A sweep of many runs wants the table first: each plot costs more than the summary.
     """
-    from analysis.summary import analyze_run, load_run, write_summary
+    from analysis.run_dir import load_run
+    from analysis.summary import analyze_run, write_summary
 
     summary = analyze_run(load_run(path), path, t_start=t_start, plots=plots)
     write_summary(summary, path)
