@@ -9,8 +9,6 @@ frozen body and the PyBullet body draw exactly the same angles for a seed.
 from __future__ import annotations
 
 import numpy as np
-from scipy.optimize import brentq
-from scipy.spatial.transform import Rotation
 
 from simulate.bodies.description import MAIN_BODY, RANDOM_POSTURE, BodyDescription, Leg
 
@@ -50,6 +48,8 @@ def foot_position(description: BodyDescription, posture: str, leg_id: str, delta
     The main body stays where ``posture`` puts it. Distal joints turn first, about their axes in
     ``posture``; each proximal turn then carries everything below it.
     """
+    from scipy.spatial.transform import Rotation  # random postures only; 0.25 s to import
+
     leg = description.legs[leg_id]
     foot = description.random_posture.foot
     frame = leg.segments[foot.segment].frame[posture]
@@ -72,6 +72,8 @@ def _draw_leg(description: BodyDescription, leg_id: str, rng: np.random.Generato
 
     def misfit(level: float) -> float:
         return float(foot_position(description, spec.around, leg_id, {**deltas, spec.level: level})[2] - height)
+
+    from scipy.optimize import brentq  # only random postures need it (0.2-0.4 s to import)
 
     low, high = -spec.level_range, spec.level_range
     if misfit(low) * misfit(high) > 0:
