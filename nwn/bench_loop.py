@@ -1,7 +1,9 @@
 """Closed-loop real-time factor: the 80 s forward walk on PyBullet Hector, with its time split.
 
-Simulated seconds per wall second and the shares of physics (body step + observation), neural
-engine (one compiled tick per control tick) and bookkeeping (binding, recording, trace). No run
+Simulated seconds per wall second and the shares of PyBullet's own step, sensor reads
+(``getJointStates`` every physics step; base pose and contacts every tick), command writes (the
+drive law and ``setJointMotorControlArray`` every physics step), the neural engine (one
+compiled tick per control tick) and glue (the rest: binding, recording, the trace). No run
 directory is written: this measures the loop, not the disk. ``nwn bench`` (``--closed-loop``)
 and ``benchmarks/closed_loop.py`` call :func:`measure`.
 
@@ -18,6 +20,9 @@ import os
 import time
 
 TARGET = 20.0
+#: The reported split of a tick: keys of the runner's timing and their labels.
+SPLIT = (("physics_step", "PyBullet step"), ("sensors", "sensor reads"), ("commands", "command writes"),
+         ("neural", "neural engine"), ("glue", "glue"))
 DURATION = 80.0
 VELOCITY = 30.0
 
@@ -45,13 +50,15 @@ def measure(duration: float = DURATION, velocity: float = VELOCITY, physics_dt: 
 
 
 def format_timing(t: dict) -> str:
+    """Two lines: the real-time factor, then where the loop's wall time went."""
     share = t["share"]
-    return (f"closed loop, {t['duration']:g} s at {t['velocity']:g} mV, physics step {t['physics_dt'] * 1e3:g} ms: "
+    head = (f"closed loop, {t['duration']:g} s at {t['velocity']:g} mV, physics step {t['physics_dt'] * 1e3:g} ms: "
             f"{t['total_s']:.2f} s wall, {t['real_time_factor']:.1f}x real time "
-            f"({t['real_time_factor_cpu']:.1f}x over CPU time; target {TARGET:g}x)\n"
-            f"  physics {t['physics_s']:.2f} s ({share['physics']:.0%}), neural engine {t['neural_s']:.2f} s "
-            f"({share['neural']:.0%}), bookkeeping {t['bookkeeping_s']:.2f} s ({share['bookkeeping']:.0%}); "
-            f"load average {t['load_average']:.2f}")
+            f"({t['real_time_factor_cpu']:.1f}x over CPU time; target {TARGET:g}x)")
+    parts = SPLIT if "physics_step_s" in t else (("physics", "physics"), ("neural", "neural engine"),
+                                                 ("bookkeeping", "bookkeeping"))
+    split = ", ".join(f"{label} {t[key + '_s']:.2f} s ({share[key]:.0%})" for key, label in parts)
+    return f"{head}\n  {split}; load average {t['load_average']:.2f}"
 
 
 def physics_steps() -> list[float | None]:

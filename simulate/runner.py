@@ -21,6 +21,7 @@ from nwn_dsl.compiler import CompiledCircuit
 from nwn_dsl.errors import CircuitError, Location
 from nwn_dsl.expr import evaluate, names
 
+from .bodies.protocol import BodyTimeSplit
 from .engine import Engine
 
 #: Runs shorter than this (simulated s) get no progress bar.
@@ -194,19 +195,27 @@ def evaluate_signals(signals: list[Signal], unit_names: list[str], values: np.nd
 
 @dataclass
 class Timing:
-    """Wall time of a run and its split (s); bookkeeping is everything but physics and engine."""
+    """Wall time of a run and its split (s); bookkeeping is everything but physics and engine.
+
+    ``body`` is the split of ``physics`` into the physics engine's step, sensor reads and
+    command writes, for bodies that time themselves (``time_split``); ``None`` otherwise.
+    """
 
     physics: float = 0.0
     neural: float = 0.0
     bookkeeping: float = 0.0
     total: float = 0.0
+    body: BodyTimeSplit | None = None
 
     def to_dict(self, simulated: float) -> dict[str, float]:
         rtf = simulated / self.total if self.total > 0 else float("inf")
-        share = {k: (getattr(self, k) / self.total if self.total > 0 else 0.0)
-                 for k in ("physics", "neural", "bookkeeping")}
-        return {"total_s": self.total, "physics_s": self.physics, "neural_s": self.neural,
-                "bookkeeping_s": self.bookkeeping, "real_time_factor": rtf,
+        parts = {"physics": self.physics, "neural": self.neural, "bookkeeping": self.bookkeeping}
+        if self.body is not None:
+            parts.update(physics_step=self.body.step, sensors=self.body.sensors, commands=self.body.commands,
+                         glue=max(self.total - self.body.step - self.body.sensors - self.body.commands
+                                  - self.neural, 0.0))
+        share = {k: (v / self.total if self.total > 0 else 0.0) for k, v in parts.items()}
+        return {"total_s": self.total, **{f"{k}_s": v for k, v in parts.items()}, "real_time_factor": rtf,
                 "share": share}
 
 
@@ -273,6 +282,8 @@ class Runner:
         trace = self._assemble(n, dt, rec)
         timing.total = time.perf_counter() - wall0
         timing.bookkeeping = max(timing.total - timing.physics - timing.neural, 0.0)
+        split = getattr(self.body, "time_split", None)
+        timing.body = BodyTimeSplit(split.step, split.sensors, split.commands) if split is not None else None
         return RunResult(trace, timing, n, dt, self.schedules)
 
     # -- loops ------------------------------------------------------------------------------

@@ -290,3 +290,14 @@ def test_cli_video(tmp_path) -> None:
     reader = ffmpeg.read_frames(str(video))
     meta = next(reader)
     assert meta["size"] == (640, 360) and sum(1 for _ in reader) == 25
+
+
+def test_closed_loop_timing_splits_a_tick_into_physics_sensors_commands_neural_and_glue(compiled) -> None:
+    from simulate.bodies import PyBulletHector
+
+    with PyBulletHector() as hector:
+        timing = run_circuit(compiled, hector, 0.5, {"velocity": 30}).timing.to_dict(0.5)
+    parts = ("physics_step_s", "sensors_s", "commands_s", "neural_s", "glue_s")
+    assert all(timing[k] > 0 for k in parts)
+    assert sum(timing[k] for k in parts) == pytest.approx(timing["total_s"])
+    assert timing["physics_step_s"] + timing["sensors_s"] + timing["commands_s"] <= timing["physics_s"]

@@ -7,7 +7,9 @@ posture angle + PyBullet joint position.
 
 from __future__ import annotations
 
+from operator import itemgetter
 from pathlib import Path
+from time import perf_counter
 
 import numpy as np
 import pybullet as p
@@ -16,8 +18,11 @@ from simulate.bodies.actuator import SeriesElasticDrives
 from simulate.bodies.bus import Bus
 from simulate.bodies.description import DEFAULT_PATH, RANDOM_POSTURE, BodyDescription, load_body_description
 from simulate.bodies.posture import angles_by_leg, base_posture, posture_angles
-from simulate.bodies.protocol import ClosesOnExit, joint_channel_names
+from simulate.bodies.protocol import BodyTimeSplit, ClosesOnExit, joint_channel_names
 from simulate.bodies.urdf import BuiltBody, build_ground, build_multibody
+
+#: Fields of a ``getJointStates`` entry: joint position and joint speed.
+_POSITION, _SPEED = itemgetter(0), itemgetter(1)
 
 
 class PyBulletHector(ClosesOnExit):
@@ -70,6 +75,9 @@ class PyBulletHector(ClosesOnExit):
         self._body: BuiltBody | None = None
         self._ground = -1
         self.time = 0.0
+        #: Wall time spent in PyBullet's step, in sensor reads and in command writes since the
+        #: last reset (s); the runner reports it as the split of the physics time.
+        self.time_split = BodyTimeSplit()
         try:
             self.reset(seed)
         except ValueError:
@@ -94,11 +102,18 @@ class PyBulletHector(ClosesOnExit):
         physics = self.description.physics
         p.setGravity(*physics.gravity, physicsClientId=client)
         p.setTimeStep(self.physics_dt, physicsClientId=client)
+        solver = {"enableConeFriction": int(physics.friction == "cone")}
+        if physics.solver_iterations is not None:
+            solver["numSolverIterations"] = physics.solver_iterations
+        p.setPhysicsEngineParameter(**solver, physicsClientId=client)
         self._ground = build_ground(self.description, client)
-        body = build_multibody(self.description, self._base, client)
+        body = build_multibody(self.description, self._base, client, ground=self._ground)
         self._body = body
         self._indices = list(body.joint_indices)
         self._offsets = body.angle_offsets
+        # Contact forces are summed per link into a list whose entry 0 is the base (link -1).
+        self._n_link_slots = p.getNumJoints(body.body_id, physicsClientId=client) + 1
+        self._distal_slots = np.array(body.distal_links) + 1
         for index, q in zip(self._indices, angles - self._offsets):
             p.resetJointState(body.body_id, index, float(q), physicsClientId=client)
         p.setJointMotorControlArray(
@@ -117,26 +132,47 @@ class PyBulletHector(ClosesOnExit):
             for _ in range(round(self.description.random_posture.settle / self.control_dt)):
                 sensors = self.step(rest)
         self.time = 0.0
+        self.time_split = BodyTimeSplit()
         return sensors
 
     def step(self, commands: np.ndarray) -> np.ndarray:
-        """Hold ``commands`` for one control tick, applying the drive law every physics step."""
+        """Hold ``commands`` for one control tick, applying the drive law every physics step.
+
+        Per physics step: the drive law and one ``setJointMotorControlArray`` (command write),
+        PyBullet's step, one ``getJointStates`` (sensor read); each timed into
+        :attr:`time_split`.
+        """
         body_id = self._body.body_id
         client = self._client
         indices = self._indices
         dt = self.physics_dt
+        drives = self.drives
+        set_torques, step_physics, torque_control = p.setJointMotorControlArray, p.stepSimulation, p.TORQUE_CONTROL
+        clock = perf_counter
+        write = physics = read = 0.0
+        start = clock()
         if self.bus is not None:
             commands = self.bus.send(commands)
-        self.drives.set_command(commands)
+        drives.set_command(commands)
         for _ in range(self.steps_per_tick):
-            tau = self.drives.torque(self._angle, self._speed, dt)
-            p.setJointMotorControlArray(
-                body_id, indices, p.TORQUE_CONTROL, forces=tau.tolist(), physicsClientId=client
-            )
-            p.stepSimulation(physicsClientId=client)
+            forces = drives.torque(self._angle, self._speed, dt).tolist()
+            set_torques(body_id, indices, torque_control, forces=forces, physicsClientId=client)
+            t1 = clock()
+            step_physics(physicsClientId=client)
+            t2 = clock()
             self._read_joints()
+            t3 = clock()
+            write += t1 - start
+            physics += t2 - t1
+            read += t3 - t2
+            start = t3
         self.time += self.steps_per_tick * dt
-        return self._sensors()
+        sensors = self._sensors()
+        split = self.time_split
+        split.step += physics
+        split.commands += write
+        split.sensors += read + (clock() - start)
+        return sensors
 
     def observe(self) -> dict[str, np.ndarray]:
         """Pose and contacts for recording.
@@ -148,15 +184,16 @@ class PyBulletHector(ClosesOnExit):
         that force is positive (PyBullet also lists points a few mm before touch-down, with
         zero force; those do not count).
         """
+        start = perf_counter()
         body = self._body
         client = self._client
         shape = (len(self.leg_names), -1)
         position, orientation = p.getBasePositionAndOrientation(body.body_id, physicsClientId=client)
-        force_on_link: dict[int, float] = {}
+        force = [0.0] * self._n_link_slots
         for point in p.getContactPoints(bodyA=body.body_id, bodyB=self._ground, physicsClientId=client):
-            force_on_link[point[3]] = force_on_link.get(point[3], 0.0) + point[9]
-        foot_force = np.array([force_on_link.get(link, 0.0) for link in body.distal_links])
-        return {
+            force[point[3] + 1] += point[9]
+        foot_force = np.array(force)[self._distal_slots]
+        observation = {
             "joint_pos": self._angle.reshape(shape).copy(),
             "motor_pos": self.drives.motor.reshape(shape).copy(),
             "body_pos": np.array(position),
@@ -164,6 +201,8 @@ class PyBulletHector(ClosesOnExit):
             "foot_force": foot_force,
             "contact": foot_force > 0.0,
         }
+        self.time_split.sensors += perf_counter() - start
+        return observation
 
     def close(self) -> None:
         """Disconnect the physics client (safe to call twice)."""
@@ -175,13 +214,16 @@ class PyBulletHector(ClosesOnExit):
 
     def _read_joints(self) -> None:
         states = p.getJointStates(self._body.body_id, self._indices, physicsClientId=self._client)
-        positions, speeds, _, _ = zip(*states)
-        self._angle = self._offsets + np.array(positions)
-        self._speed = np.array(speeds)
+        n = self.n_joints
+        self._angle = self._offsets + np.fromiter(map(_POSITION, states), float, n)
+        self._speed = np.fromiter(map(_SPEED, states), float, n)
 
     def _sensors(self) -> np.ndarray:
         motor, angle = self.drives.motor, self._angle
         if self.bus is not None:
             motor, angle = self.bus.read(motor), self.bus.read(angle)
-        return np.stack([motor, angle, self._speed], axis=1).reshape(-1)
-
+        sensors = np.empty((self.n_joints, 3))
+        sensors[:, 0] = motor
+        sensors[:, 1] = angle
+        sensors[:, 2] = self._speed
+        return sensors.reshape(-1)

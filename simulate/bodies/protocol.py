@@ -9,6 +9,7 @@ unlike Gymnasium it knows nothing about rewards. The experiment runner calls
 from __future__ import annotations
 
 from collections.abc import Iterable
+from dataclasses import dataclass
 from types import TracebackType
 from typing import Protocol, Self, runtime_checkable
 
@@ -26,6 +27,19 @@ def joint_channel_names(joints: Iterable[tuple[str, str]]) -> tuple[tuple[str, .
     sensors = tuple(f"{leg}.{joint}.{kind}" for leg, joint in joints for kind in SENSOR_KINDS)
     commands = tuple(f"{leg}.{joint}.{COMMAND_KIND}" for leg, joint in joints)
     return sensors, commands
+
+
+@dataclass
+class BodyTimeSplit:
+    """Wall time (s) a physics body spent in its engine's step, reading sensors and writing commands.
+
+    A body that has one exposes it as ``time_split``; the runner reports it inside the physics
+    time, so that a benchmark can say where a tick's time goes.
+    """
+
+    step: float = 0.0
+    sensors: float = 0.0
+    commands: float = 0.0
 
 
 @runtime_checkable
