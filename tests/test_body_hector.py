@@ -325,6 +325,8 @@ def test_bus_is_applied_to_the_angles_the_controller_reads() -> None:
     ("  level: beta\n", "  level: knee\n", "no joint 'knee'"),
     ("postures: [default, start]\n", "postures: [default, start, random]\n", "reserved"),
     ("  client_range: [-8192, 8191]\n", "  client_range: [8191, -8192]\n", "increasing"),
+    ("  ground_contact: [main_body, tibia]\n", "  ground_contact: [main_body, foot]\n", "unknown part.*'foot'"),
+    ("  friction: pyramid\n", "  friction: square\n", "friction"),
 ])
 def test_random_posture_and_bus_blocks_are_validated(tmp_path, old: str, new: str, message: str) -> None:
     from simulate.bodies.description import DEFAULT_PATH
@@ -335,3 +337,29 @@ def test_random_posture_and_bus_blocks_are_validated(tmp_path, old: str, new: st
     bad.write_text(text.replace(old, new, 1))
     with pytest.raises(BodyDescriptionError, match=message):
         load_body_description(bad)
+
+
+def test_parts_left_out_of_ground_contact_pass_through_the_ground(tmp_path) -> None:
+    from simulate.bodies.description import DEFAULT_PATH
+
+    text = DEFAULT_PATH.read_text()
+    assert "  ground_contact: [main_body, tibia]\n" in text
+    no_feet = tmp_path / "hector.yaml"
+    no_feet.write_text(text.replace("  ground_contact: [main_body, tibia]\n", "  ground_contact: [main_body]\n"))
+    rest = np.zeros(18)
+    with PyBulletHector(posture="start") as standing, PyBulletHector(no_feet, posture="start") as sinking:
+        for _ in range(100):
+            standing.step(rest)
+            sinking.step(rest)
+        up, down = standing.observe(), sinking.observe()
+    assert up["contact"].all() and up["body_pos"][2] > 0.2
+    assert not down["contact"].any() and down["body_pos"][2] < 0.1  # the legs sink, the box lands
+
+
+def test_body_times_its_physics_step_sensor_reads_and_command_writes(hector: PyBulletHector) -> None:
+    hector.reset()
+    assert hector.time_split.step == hector.time_split.sensors == hector.time_split.commands == 0.0
+    hector.step(np.zeros(18))
+    hector.observe()
+    split = hector.time_split
+    assert split.step > 0 and split.sensors > 0 and split.commands > 0

@@ -48,6 +48,18 @@ physics:
   # too: the effective coefficient is the ODE one, 1.0.
   parts: {friction: 1.0, restitution: 0.0, linear_damping: 0.0, angular_damping: 0.0}
   self_collision: false
+  # Friction model of the contact solver: ODE's dContactApprox1 is the pyramid (two independent
+  # friction directions), not PyBullet's default cone; the pyramid also costs 10 % less solver
+  # work per physics step (docs/body.md, "Speed of the closed loop").
+  friction: pyramid
+  # At most 10 iterations of the contact solver per physics step (PyBullet's default: 50; ODE ran
+  # 20): 7 % less PyBullet work per step, no change to the eight-velocity table beyond its last
+  # digit (docs/body.md, "Speed of the closed loop").
+  solver_iterations: 10
+  # Parts that collide with the ground. Walking, only the tibias come within contact distance;
+  # the main body stays listed so that a falling robot lands on it. Leaving out the 12 coxa and
+  # femur pairs saves 8 % of PyBullet's work per step (docs/body.md, "Speed of the closed loop").
+  ground_contact: [main_body, tibia]
 
 # `--posture random --seed K`: a start posture drawn per seed (not the authors'; nwn's test of
 # the paper's claim that the patterns do not depend on the start). Alpha (protraction) and gamma

@@ -133,7 +133,11 @@ class Physics(_Strict):
     """Simulator settings; ``control_dt`` must be a whole number of ``physics_dt``.
 
     ``physics_dt`` is the default step; ``reference_physics_dt`` the step of the simulator the
-    body was taken from, where the two differ (benchmarks measure both).
+    body was taken from, where the two differ (benchmarks measure both). ``friction`` is the
+    solver's friction model: ``cone`` (PyBullet's default) or ``pyramid`` (two independent
+    directions, ODE's ``dContactApprox1``); ``solver_iterations`` its iteration limit per
+    physics step (``None``: PyBullet's 50). ``ground_contact`` names the parts (``main_body``
+    or segment names) that collide with the ground; ``None``: all of them.
     """
 
     source: str
@@ -144,6 +148,9 @@ class Physics(_Strict):
     ground: GroundContact
     parts: PartContact
     self_collision: bool
+    friction: Literal["cone", "pyramid"] = "cone"
+    solver_iterations: int | None = Field(default=None, ge=1)
+    ground_contact: list[str] | None = Field(default=None, min_length=1)
 
 
 class Actuator(_Strict):
@@ -269,6 +276,12 @@ class BodyDescription(_Strict):
             missing = set(leg.segments) - children
             if missing:
                 raise ValueError(f"{where}: segments without a joint: {sorted(missing)}")
+        contact = self.physics.ground_contact
+        if contact is not None:
+            parts = {MAIN_BODY} | {name for leg in self.legs.values() for name in leg.segments}
+            unknown = sorted(set(contact) - parts)
+            if unknown:
+                raise ValueError(f"physics.ground_contact: unknown part(s) {unknown}; have {sorted(parts)}")
         if self.layout.plot_order and sorted(self.layout.plot_order) != sorted(self.legs):
             raise ValueError(f"layout.plot_order {self.layout.plot_order} must list every leg once")
         for field in ("physics_dt", "reference_physics_dt"):

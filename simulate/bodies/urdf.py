@@ -144,8 +144,12 @@ def build_ground(description: BodyDescription, client: int) -> int:
     return ground
 
 
-def build_multibody(description: BodyDescription, posture: str, client: int) -> BuiltBody:
-    """Load the description into ``client`` in ``posture`` and set per-part contact dynamics."""
+def build_multibody(description: BodyDescription, posture: str, client: int, ground: int | None = None) -> BuiltBody:
+    """Load the description into ``client`` in ``posture`` and set per-part contact dynamics.
+
+    With a ``ground`` body, the parts not listed in ``physics.ground_contact`` get no contact
+    with it: Bullet then never tests those pairs.
+    """
     text = urdf_string(description, posture)
     flags = p.URDF_USE_INERTIA_FROM_FILE | p.URDF_MAINTAIN_LINK_ORDER
     if description.physics.self_collision:
@@ -186,6 +190,14 @@ def build_multibody(description: BodyDescription, posture: str, client: int) -> 
             frictionAnchor=int(name in anchored),
             physicsClientId=client,
         )
+
+    touching = description.physics.ground_contact
+    if ground is not None and touching is not None:
+        parts = {link_name(leg_id, name): name for leg_id, leg in description.legs.items() for name in leg.segments}
+        parts[MAIN_BODY] = MAIN_BODY
+        for name, link in index_of_link.items():
+            if parts[name] not in touching:
+                p.setCollisionFilterPair(body, ground, link, -1, 0, physicsClientId=client)
 
     names = tuple(joint_name(leg_id, j) for leg_id, leg in description.legs.items() for j in leg.joints)
     offsets = np.array([joint.angle[posture] for leg in description.legs.values() for joint in leg.joints.values()])
