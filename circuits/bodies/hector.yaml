@@ -48,17 +48,16 @@ physics:
   # too: the effective coefficient is the ODE one, 1.0.
   parts: {friction: 1.0, restitution: 0.0, linear_damping: 0.0, angular_damping: 0.0}
   self_collision: false
-  # Friction model of the contact solver: ODE's dContactApprox1 is the pyramid (two independent
-  # friction directions), not PyBullet's default cone; the pyramid also costs 10 % less solver
-  # work per physics step (docs/body.md, "Speed of the closed loop").
+  # Contact solver and ground contact, chosen for speed (docs/body.md, deviation 17 and "Speed of
+  # the closed loop"): together 21 % less PyBullet work per physics step, and the eight-velocity
+  # table is unchanged but for its last digit.
+  # Friction model: pyramid (two independent directions), as ODE's dContactApprox1; PyBullet's
+  # default is the cone.
   friction: pyramid
-  # At most 10 iterations of the contact solver per physics step (PyBullet's default: 50; ODE ran
-  # 20): 7 % less PyBullet work per step, no change to the eight-velocity table beyond its last
-  # digit (docs/body.md, "Speed of the closed loop").
+  # At most 10 solver iterations per physics step (PyBullet's default 50; ODE ran 20).
   solver_iterations: 10
-  # Parts that collide with the ground. Walking, only the tibias come within contact distance;
-  # the main body stays listed so that a falling robot lands on it. Leaving out the 12 coxa and
-  # femur pairs saves 8 % of PyBullet's work per step (docs/body.md, "Speed of the closed loop").
+  # Parts that collide with the ground. Walking, only the tibias ever come within contact
+  # distance; the main body stays listed so that a falling robot lands on it.
   ground_contact: [main_body, tibia]
 
 # `--posture random --seed K`: a start posture drawn per seed (not the authors'; nwn's test of
