@@ -10,6 +10,7 @@ from __future__ import annotations
 import hashlib
 import platform
 import sys
+from functools import lru_cache
 from importlib import metadata
 from pathlib import Path
 from typing import Any
@@ -27,7 +28,13 @@ MOTOR_SIGNAL = "mn"
 
 
 def versions() -> dict[str, str | None]:
-    """Python and package versions for the manifest."""
+    """Python and package versions for the manifest (a fresh copy; looked up once per process)."""
+    return dict(_versions())
+
+
+@lru_cache(maxsize=1)
+def _versions() -> dict[str, str | None]:
+    """Reading the installed distributions' metadata costs ~20 ms: a sweep worker does it once."""
     out: dict[str, str | None] = {"python": platform.python_version()}
     for name, distribution in _VERSIONED.items():
         try:
@@ -59,24 +66,24 @@ def run_topology(compiled, body) -> Topology:
 
 def build_manifest(config, settings, compiled, body, result, started: str) -> dict[str, Any]:
     """The manifest: what was run, with what, on which legs, and how fast."""
-    graph = compiled.graph.graph
     timing = result.timing.to_dict(result.duration)
     description_path = getattr(body, "description_path", None)
     topology = run_topology(compiled, body)
+    circuit_hash = compiled.content_hash()
     return {
         "schema": MANIFEST_SCHEMA,
         "completed": True,
         "experiment": config.experiment,
         "circuit": {
             "path": str(config.circuit),
-            "name": graph.get("name"),
+            "name": compiled.name,
             "files": [{"path": f, "sha256": file_digest(f)} for f in compiled.files],
             "overlays": [{"path": str(f), "sha256": file_digest(f)} for f in compiled.overlays],
-            "hash": compiled.content_hash(),
+            "hash": circuit_hash,
         },
-        "circuit_hash": compiled.content_hash(),
-        "params": dict(graph.get("params", {})),
-        "instance_params": dict(graph.get("instance_params", {})),
+        "circuit_hash": circuit_hash,
+        "params": dict(compiled.params),
+        "instance_params": dict(compiled.instance_params),
         "param_overrides": dict(config.params),
         "settings": settings.to_json(),
         "analysis": {"t_start": settings.t_start},

@@ -151,8 +151,10 @@ def frozen_config(duration: float = 2.0) -> ExperimentConfig:
 
 
 def test_run_directory_contents(tmp_path) -> None:
-    path, manifest, summary = run_experiment(frozen_config(), tmp_path / "run", quiet=True)
+    path, manifest, summary = run_experiment(frozen_config(), tmp_path / "run", quiet=True, plots=True)
     assert {p.name for p in path.iterdir()} >= {"manifest.json", "trace.npz", "summary.json", "footfall.png"}
+    assert summary["files"] == ["footfall.png", "footfall.svg", "motor_bursts.png", "motor_bursts.svg",
+                                "summary.json"]
     assert not [p for p in tmp_path.iterdir() if p.name.startswith(".")]
     m = json.loads((path / "manifest.json").read_text())
     assert m["circuit"]["hash"] == compile_circuit(CIRCUIT).content_hash()
@@ -188,17 +190,18 @@ def test_existing_directory_needs_force(tmp_path) -> None:
 
 
 def test_failed_write_leaves_nothing(tmp_path) -> None:
-    def broken(_tmp: Path) -> None:
+    def broken(_run, _folder: Path) -> dict:
         raise RuntimeError("analysis failed")
 
+    manifest = {"topology": hexapod_topology().to_json()}
     with pytest.raises(RuntimeError):
-        write_run_dir(tmp_path / "run", {"a": 1}, {"t": np.arange(3.0)}, analyze=broken)
+        write_run_dir(tmp_path / "run", manifest, {"t": np.arange(3.0)}, analyze=broken)
     assert list(tmp_path.iterdir()) == []
     old = tmp_path / "old"
     old.mkdir()
     (old / "keep").write_text("x")
     with pytest.raises(RuntimeError):
-        write_run_dir(old, {"a": 1}, {"t": np.arange(3.0)}, force=True, analyze=broken)
+        write_run_dir(old, manifest, {"t": np.arange(3.0)}, force=True, analyze=broken)
     assert [p.name for p in tmp_path.iterdir()] == ["old"] and (old / "keep").exists()
 
 
@@ -239,7 +242,7 @@ def test_identical_runs_give_identical_bytes(tmp_path) -> None:
 
 
 def test_cli_run_frozen_experiment(tmp_path) -> None:
-    proc = nwn("run", "--experiment", "knebel_all", "--duration", "5", "--out", str(tmp_path / "k"))
+    proc = nwn("run", "--experiment", "knebel_all", "--duration", "5", "--out", str(tmp_path / "k"), "--plots")
     assert proc.returncode == 0, proc.stderr
     assert f"run directory: {tmp_path / 'k'}" in proc.stdout and "footfall" in proc.stdout
     m = json.loads((tmp_path / "k" / "manifest.json").read_text())
@@ -290,3 +293,14 @@ def test_cli_video(tmp_path) -> None:
     reader = ffmpeg.read_frames(str(video))
     meta = next(reader)
     assert meta["size"] == (640, 360) and sum(1 for _ in reader) == 25
+
+
+def test_closed_loop_timing_splits_a_tick_into_physics_sensors_commands_neural_and_glue(compiled) -> None:
+    from simulate.bodies import PyBulletHector
+
+    with PyBulletHector() as hector:
+        timing = run_circuit(compiled, hector, 0.5, {"velocity": 30}).timing.to_dict(0.5)
+    parts = ("physics_step_s", "sensors_s", "commands_s", "neural_s", "glue_s")
+    assert all(timing[k] > 0 for k in parts)
+    assert sum(timing[k] for k in parts) == pytest.approx(timing["total_s"])
+    assert timing["physics_step_s"] + timing["sensors_s"] + timing["commands_s"] <= timing["physics_s"]
