@@ -325,8 +325,9 @@ def test_bus_is_applied_to_the_angles_the_controller_reads() -> None:
     ("  level: beta\n", "  level: knee\n", "no joint 'knee'"),
     ("postures: [default, start]\n", "postures: [default, start, random]\n", "reserved"),
     ("  client_range: [-8192, 8191]\n", "  client_range: [8191, -8192]\n", "increasing"),
-    ("  ground_contact: [main_body, tibia]\n", "  ground_contact: [main_body, foot]\n", "unknown part.*'foot'"),
-    ("  friction: pyramid\n", "  friction: square\n", "friction"),
+    ("  self_collision: false\n", "  self_collision: false\n  ground_contact: [main_body, foot]\n",
+     "unknown part.*'foot'"),
+    ("  self_collision: false\n", "  self_collision: false\n  friction: square\n", "friction"),
 ])
 def test_random_posture_and_bus_blocks_are_validated(tmp_path, old: str, new: str, message: str) -> None:
     from simulate.bodies.description import DEFAULT_PATH
@@ -343,11 +344,13 @@ def test_parts_left_out_of_ground_contact_pass_through_the_ground(tmp_path) -> N
     from simulate.bodies.description import DEFAULT_PATH
 
     text = DEFAULT_PATH.read_text()
-    assert "  ground_contact: [main_body, tibia]\n" in text
-    no_feet = tmp_path / "hector.yaml"
-    no_feet.write_text(text.replace("  ground_contact: [main_body, tibia]\n", "  ground_contact: [main_body]\n"))
+    physics = "  self_collision: false\n"
+    assert physics in text and "\n  ground_contact:" not in text  # Hector: every part collides
+    feet, no_feet = tmp_path / "feet.yaml", tmp_path / "no_feet.yaml"
+    feet.write_text(text.replace(physics, physics + "  ground_contact: [main_body, tibia]\n"))
+    no_feet.write_text(text.replace(physics, physics + "  ground_contact: [main_body]\n"))
     rest = np.zeros(18)
-    with PyBulletHector(posture="start") as standing, PyBulletHector(no_feet, posture="start") as sinking:
+    with PyBulletHector(feet, posture="start") as standing, PyBulletHector(no_feet, posture="start") as sinking:
         for _ in range(100):
             standing.step(rest)
             sinking.step(rest)

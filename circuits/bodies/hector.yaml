@@ -48,17 +48,10 @@ physics:
   # too: the effective coefficient is the ODE one, 1.0.
   parts: {friction: 1.0, restitution: 0.0, linear_damping: 0.0, angular_damping: 0.0}
   self_collision: false
-  # Contact solver and ground contact, chosen for speed (docs/body.md, deviation 17 and "Speed of
-  # the closed loop"): together 21 % less PyBullet work per physics step, and the eight-velocity
-  # table is unchanged but for its last digit.
-  # Friction model: pyramid (two independent directions), as ODE's dContactApprox1; PyBullet's
-  # default is the cone.
-  friction: pyramid
-  # At most 10 solver iterations per physics step (PyBullet's default 50; ODE ran 20).
-  solver_iterations: 10
-  # Parts that collide with the ground. Walking, only the tibias ever come within contact
-  # distance; the main body stays listed so that a falling robot lands on it.
-  ground_contact: [main_body, tibia]
+  # The contact solver keeps PyBullet's defaults (cone friction, 50 iterations, every part
+  # colliding with the ground). `friction: pyramid`, `solver_iterations: 10` and
+  # `ground_contact: [main_body, tibia]` cut 21 % of PyBullet's work per step but shift the
+  # borderline claims of Fig S2 (docs/body.md, "Speed of the closed loop"), so they stay off.
 
 # `--posture random --seed K`: a start posture drawn per seed (not the authors'; nwn's test of
 # the paper's claim that the patterns do not depend on the start). Alpha (protraction) and gamma
