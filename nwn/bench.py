@@ -202,7 +202,7 @@ def figures(engine: dict, loops: list[dict] | None = None, cli: dict | None = No
         out["neural_b64_us_per_copy"] = hexapod["batch_us_per_copy"].get(64)
         out["neural_b64_us_per_copy_threads"] = hexapod["parallel_us_per_copy"].get(64)
     for t in loops or []:
-        key = f"{t['physics_dt'] * 1e3:g}ms"
+        key = f"{t['physics_dt'] * 1e3:g}ms" + ("_generated" if t.get("generated_kernels") else "")
         out[f"closed_loop_rtf_{key}"] = t["real_time_factor"]
         out[f"closed_loop_rtf_cpu_{key}"] = t["real_time_factor_cpu"]
     if cli is not None:
@@ -229,10 +229,13 @@ def format_figures(f: dict) -> str:
             ("  the same on all cores", f.get("neural_b64_us_per_copy_threads"), "<=",
              TARGETS["neural_b64_us_per_copy"])]
     for key in sorted(k for k in f if k.startswith("closed_loop_rtf_") and "_cpu_" not in k):
-        step = key.rsplit("_", 1)[1]
-        rows.append((f"closed loop {step} physics (x real time, wall)", f[key], ">=", TARGETS["closed_loop_rtf"]))
-        rows.append((f"closed loop {step} physics (x real time, CPU)", f[f"closed_loop_rtf_cpu_{step}"], ">=",
-                     TARGETS["closed_loop_rtf"]))
+        variant = key.removeprefix("closed_loop_rtf_")
+        step, _, generated = variant.partition("_")
+        label = f"closed loop {step} physics" + (", generated kernels" if generated else "")
+        # the issue's target is for the 2 ms step; the authors' 1 ms step is reported beside it
+        target = TARGETS["closed_loop_rtf"] if step == "2ms" else None
+        rows.append((f"{label} (x real time, wall)", f[key], ">=", target))
+        rows.append((f"{label} (x real time, CPU)", f[f"closed_loop_rtf_cpu_{variant}"], ">=", target))
     if "cli_overhead_s" in f:
         rows.append(("CLI overhead of a 3 s run (s, wall - loop)", f["cli_overhead_s"], "<=",
                      TARGETS["cli_overhead_s"]))
@@ -242,8 +245,11 @@ def format_figures(f: dict) -> str:
     for label, value, sense, target in rows:
         if value is None:
             continue
+        if target is None:
+            lines.append(f"  {label:<56} {value:>8.2f}   (no target)")
+            continue
         met = value <= target if sense == "<=" else value >= target
-        lines.append(f"  {label:<44} {value:>8.2f}   target {sense} {target:g}   {'met' if met else 'NOT met'}")
+        lines.append(f"  {label:<56} {value:>8.2f}   target {sense} {target:g}   {'met' if met else 'NOT met'}")
     return "figures:\n" + "\n".join(lines)
 
 

@@ -28,9 +28,11 @@ VELOCITY = 30.0
 
 
 def measure(duration: float = DURATION, velocity: float = VELOCITY, physics_dt: float | None = None,
-            posture: str = "start") -> dict:
+            posture: str = "start", specialise: bool | None = None) -> dict:
+    """One timed walk; ``specialise`` as :class:`simulate.engine.Engine` (None: ``NWN_SPECIALISE``)."""
     from nwn_dsl.cache import compile_cached
     from simulate.bodies import PyBulletHector
+    from simulate.engine import Engine
     from simulate.runner import Runner
 
     from .config import default_circuit
@@ -38,12 +40,16 @@ def measure(duration: float = DURATION, velocity: float = VELOCITY, physics_dt: 
     compiled = compile_cached(default_circuit())
     with PyBulletHector(posture=posture, physics_dt=physics_dt) as body:
         runner = Runner(compiled, body, {"velocity": velocity})
+        runner.engine = Engine(compiled, specialise=specialise)
+        generated = runner.engine.specialised
         runner.run(0.1)  # load the compiled kernels before timing
         cpu = time.process_time()
         result = runner.run(duration)
         cpu = time.process_time() - cpu
         timing = result.timing.to_dict(result.duration)
         timing["physics_dt"] = body.physics_dt
+        timing["generated_kernels"] = generated
+        timing["default_step"] = physics_dt is None
     timing.update(cpu_s=cpu, real_time_factor_cpu=result.duration / cpu if cpu > 0 else float("inf"))
     timing.update(duration=duration, velocity=velocity, posture=posture, load_average=os.getloadavg()[0])
     return timing
@@ -52,13 +58,24 @@ def measure(duration: float = DURATION, velocity: float = VELOCITY, physics_dt: 
 def format_timing(t: dict) -> str:
     """Two lines: the real-time factor, then where the loop's wall time went."""
     share = t["share"]
-    head = (f"closed loop, {t['duration']:g} s at {t['velocity']:g} mV, physics step {t['physics_dt'] * 1e3:g} ms: "
+    kernels = ", generated kernels" if t.get("generated_kernels") else ""
+    head = (f"closed loop, {t['duration']:g} s at {t['velocity']:g} mV, physics step {t['physics_dt'] * 1e3:g} ms"
+            f"{kernels}: "
             f"{t['total_s']:.2f} s wall, {t['real_time_factor']:.1f}x real time "
-            f"({t['real_time_factor_cpu']:.1f}x over CPU time; target {TARGET:g}x)")
+            f"({t['real_time_factor_cpu']:.1f}x over CPU time"
+            + (f"; target {TARGET:g}x)" if t.get("default_step", True) else ")"))
     parts = SPLIT if "physics_step_s" in t else (("physics", "physics"), ("neural", "neural engine"),
                                                  ("bookkeeping", "bookkeeping"))
     split = ", ".join(f"{label} {t[key + '_s']:.2f} s ({share[key]:.0%})" for key, label in parts)
     return f"{head}\n  {split}; load average {t['load_average']:.2f}"
+
+
+def variants() -> list[dict]:
+    """What ``nwn bench`` measures: the default physics step with the default engine and with the
+    generated kernels (``NWN_SPECIALISE=1``), then the reference step, if it differs."""
+    steps = physics_steps()
+    return [{"physics_dt": steps[0]}, {"physics_dt": steps[0], "specialise": True}] + \
+        [{"physics_dt": dt} for dt in steps[1:]]
 
 
 def physics_steps() -> list[float | None]:
@@ -70,8 +87,8 @@ def physics_steps() -> list[float | None]:
 
 
 def run_closed_loop_benchmark(ns: argparse.Namespace) -> int:
-    """``nwn bench --closed-loop``: the default physics step and the authors' reference step."""
-    results = [measure(getattr(ns, "duration", None) or DURATION, physics_dt=dt) for dt in physics_steps()]
+    """``nwn bench --closed-loop``: the walks of :func:`variants`."""
+    results = [measure(getattr(ns, "duration", None) or DURATION, **variant) for variant in variants()]
     if getattr(ns, "json", False):
         print(json.dumps(results, indent=2))
     else:

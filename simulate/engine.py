@@ -63,6 +63,8 @@ class Engine:
             specialise = os.environ.get(SPECIALISE_ENV, "") not in ("", "0")
         self._run_ticks = (codegen.generated_run_ticks(low.program, batch) if specialise else None) \
             or kernels.run_ticks
+        #: True when the generated straight-line kernels run this engine (else the interpreter).
+        self.specialised = self._run_ticks is not kernels.run_ticks
         lay = low.layout
         pb, n = lay.padded, circuit.n_units
         self._mem = np.zeros(low.mem_size)

@@ -32,9 +32,9 @@ def cmd_bench(ns: argparse.Namespace) -> int:
         print(json.dumps(engine, indent=2) if ns.json else format_results(engine))
         return 0
     from nwn.bench_cli import format_cli, measure_cli
-    from nwn.bench_loop import format_timing, measure, physics_steps
+    from nwn.bench_loop import format_timing, measure, variants
 
-    loops = [measure(ns.duration, physics_dt=dt) for dt in physics_steps()]
+    loops = [measure(ns.duration, **variant) for variant in variants()]
     cli = measure_cli()
     summary = figures(engine, loops, cli)
     if ns.json:
