@@ -18,7 +18,7 @@ from collections.abc import Iterator, Sequence
 
 from nwn_dsl.errors import CircuitError, Location
 
-from .sweep_worker import Task, TaskResult, run_task
+from .sweep_worker import Task, TaskResult, run_task, warm_up
 
 __all__ = ["available_cores", "dask_workers", "run_tasks"]
 
@@ -43,6 +43,7 @@ def _local(tasks: Sequence[Task]) -> Iterator[TaskResult]:
 
 def _pool(tasks: Sequence[Task], workers: int) -> Iterator[TaskResult]:
     if sys.platform == "linux":
+        warm_up(tasks)
         ctx = multiprocessing.get_context("fork")
     else:
         ctx = multiprocessing.get_context("forkserver")

@@ -32,7 +32,7 @@ from .experiment import RunSettings, make_body
 from .manifest import build_manifest
 from .sweep_points import compile_key
 
-__all__ = ["PointTask", "Task", "TaskResult", "analyse_run", "remember", "run_task"]
+__all__ = ["PointTask", "Task", "TaskResult", "analyse_run", "remember", "run_task", "warm_up"]
 
 #: Compiled circuits kept per process (points with equal compile keys share one).
 _CACHE_SIZE = 8
@@ -168,6 +168,22 @@ def _run_batch(task: Task, result: TaskResult) -> bool:
         result.runs[point.name] = _files(point, task, runner, setting, run, started)
     result.batched = len(task.points)
     return True
+
+
+def warm_up(tasks: list[Task]) -> None:
+    """Load in this process what the tasks' first runs would load: the body's modules and the
+    engine's compiled kernels (from numba's disk cache) for each batch size of the tasks.
+
+    A process pool forked afterwards shares them, instead of every worker loading its own.
+    """
+    from simulate.engine import Engine
+
+    if tasks:
+        runner, _ = _runner(tasks[0].points[0])
+        runner.body.close()
+    sizes = {(compile_key(t.points[0].config), len(t.points) if t.batch else 1): t.points[0] for t in tasks}
+    for (_, size), point in sizes.items():
+        Engine(_compiled(point.config), batch=size).run(0)
 
 
 def run_task(task: Task) -> TaskResult:
