@@ -73,3 +73,27 @@ def test_trace_bytes_are_deterministic_and_numpy_reads_them() -> None:
             np.testing.assert_array_equal(npz[name], value)
             assert npz[name].dtype == value.dtype
 
+
+
+def test_the_generated_urdf_is_cached_and_equals_a_fresh_one(tmp_path, monkeypatch) -> None:
+    from simulate.bodies.description import load_body_description
+    from simulate.bodies.urdf import _rotation, urdf_and_orientation, urdf_string
+
+    monkeypatch.setenv("NWN_CACHE_DIR", str(tmp_path / "cache"))
+    monkeypatch.delenv("NWN_NO_CACHE", raising=False)
+    description = load_body_description()
+    first = urdf_and_orientation(description, "start")
+    assert len(list((tmp_path / "cache" / "urdf").glob("*.json"))) == 1
+    assert first == urdf_and_orientation(description, "start")  # read back from the entry
+    assert first[0] == urdf_string(description, "start")
+    assert first[1] == list(_rotation(description.main_body.frame.rotation).as_quat())
+    assert urdf_and_orientation(description, "default")[0] == urdf_string(description, "default")
+    code = ("import sys, os\n"
+            f"os.environ['NWN_CACHE_DIR'] = {str(tmp_path / 'cache')!r}\n"
+            "from simulate.bodies.description import load_body_description\n"
+            "from simulate.bodies.urdf import urdf_and_orientation\n"
+            "urdf_and_orientation(load_body_description(), 'start')\n"
+            "print('scipy.spatial' in sys.modules)")
+    proc = _python(code)
+    assert proc.returncode == 0, proc.stderr
+    assert proc.stdout.split()[-1] == "False"  # a cache hit needs no rotations

@@ -9,16 +9,21 @@ negated so that ``q`` still increases with the authors' angle.
 
 from __future__ import annotations
 
+import hashlib
+import json
 import os
 import tempfile
 import warnings
 from dataclasses import dataclass
+from functools import lru_cache
+from pathlib import Path
+from typing import TYPE_CHECKING
 from xml.sax.saxutils import quoteattr
 
 import numpy as np
 import pybullet as p
-from scipy.spatial.transform import Rotation
 
+from nwn_dsl.cache import cache_dir, enabled
 from simulate.bodies.description import (
     MAIN_BODY,
     BodyDescription,
@@ -27,6 +32,9 @@ from simulate.bodies.description import (
     Cylinder,
     Pose,
 )
+
+if TYPE_CHECKING:
+    from scipy.spatial.transform import Rotation
 
 
 @dataclass(frozen=True)
@@ -52,6 +60,8 @@ def joint_name(leg_id: str, joint: str) -> str:
 
 def _rotation(matrix) -> Rotation:
     """Rotation from a rounded 3x3 matrix (scipy projects it onto the nearest rotation)."""
+    from scipy.spatial.transform import Rotation  # 0.25 s to import: only when a URDF is generated
+
     return Rotation.from_matrix(np.asarray(matrix, dtype=float))
 
 
@@ -82,7 +92,7 @@ def _link(name: str, part) -> str:
     lines = [
         f"<link name={quoteattr(name)}>",
         "<inertial>",
-        _origin(part.com, Rotation.identity()),
+        _origin(part.com, _rotation(np.eye(3))),
         f'<mass value="{part.mass:.9g}"/>',
         f'<inertia ixx="{ixx:.9g}" iyy="{iyy:.9g}" izz="{izz:.9g}" ixy="0" ixz="0" iyz="0"/>',
         "</inertial>",
@@ -133,6 +143,40 @@ def urdf_string(description: BodyDescription, posture: str) -> str:
     return "\n".join(parts)
 
 
+@lru_cache(maxsize=1)
+def _code_digest() -> str:
+    return hashlib.sha256(Path(__file__).read_bytes()).hexdigest()[:16]
+
+
+def urdf_and_orientation(description: BodyDescription, posture: str) -> tuple[str, list[float]]:
+    """The URDF text of ``posture`` and the main body's start orientation (x, y, z, w).
+
+    Both are kept in the cache folder (:func:`nwn_dsl.cache.cache_dir`), keyed by the
+    description's content, the posture and this module's source, so that a run starts without
+    generating them (which needs scipy's rotations): the same text and the same floats.
+    """
+    key = hashlib.sha256("\0".join([description.model_dump_json(), posture, _code_digest()]).encode()).hexdigest()
+    path = cache_dir().parent / "urdf" / f"{key[:32]}.json"
+    if enabled():
+        try:
+            entry = json.loads(path.read_text(encoding="utf-8"))
+            return entry["urdf"], entry["orientation"]
+        except (OSError, ValueError, KeyError, TypeError):
+            pass
+    text = urdf_string(description, posture)
+    orientation = [float(x) for x in _rotation(description.main_body.frame.rotation).as_quat()]
+    if enabled():
+        try:
+            path.parent.mkdir(parents=True, exist_ok=True)
+            fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=".tmp-", suffix=".json")
+            with os.fdopen(fd, "w", encoding="utf-8") as handle:
+                json.dump({"urdf": text, "orientation": orientation}, handle)
+            os.replace(tmp, path)
+        except OSError:
+            pass
+    return text, orientation
+
+
 def build_ground(description: BodyDescription, client: int) -> int:
     """Static ground plane z = 0 with the description's contact coefficients."""
     shape = p.createCollisionShape(p.GEOM_PLANE, physicsClientId=client)
@@ -150,7 +194,7 @@ def build_multibody(description: BodyDescription, posture: str, client: int, gro
     With a ``ground`` body, the parts not listed in ``physics.ground_contact`` get no contact
     with it: Bullet then never tests those pairs.
     """
-    text = urdf_string(description, posture)
+    text, orientation = urdf_and_orientation(description, posture)
     flags = p.URDF_USE_INERTIA_FROM_FILE | p.URDF_MAINTAIN_LINK_ORDER
     if description.physics.self_collision:
         flags |= p.URDF_USE_SELF_COLLISION | p.URDF_USE_SELF_COLLISION_EXCLUDE_PARENT
@@ -159,7 +203,6 @@ def build_multibody(description: BodyDescription, posture: str, client: int, gro
         with os.fdopen(fd, "w") as handle:
             handle.write(text)
         frame = description.main_body.frame
-        orientation = _rotation(frame.rotation).as_quat()  # x, y, z, w as PyBullet expects
         body = p.loadURDF(path, frame.position, orientation, flags=flags, physicsClientId=client)
     finally:
         os.unlink(path)
