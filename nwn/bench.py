@@ -213,21 +213,19 @@ def figures(engine: dict, loops: list[dict] | None = None, cli: dict | None = No
     return out
 
 
+def _wall_and_cpu(label: str, f: dict, key: str, sense: str, target: float | None) -> list[tuple]:
+    """The rows of one figure measured as wall and as CPU time (``key`` and ``key + "_cpu"``)."""
+    return [(label.format(clock="wall"), f.get(key), sense, target),
+            (label.format(clock="CPU"), f.get(f"{key}_cpu"), sense, target)]
+
+
 def format_figures(f: dict) -> str:
-    rows = [("neural engine, one copy (µs/step, wall)", f.get("neural_single_us"), "<=",
-             TARGETS["neural_single_us"]),
-            ("neural engine, one copy (µs/step, CPU)", f.get("neural_single_us_cpu"), "<=",
-             TARGETS["neural_single_us"]),
-            ("  generated kernels (NWN_SPECIALISE=1), wall", f.get("neural_single_us_generated"), "<=",
-             TARGETS["neural_single_us"]),
-            ("  generated kernels (NWN_SPECIALISE=1), CPU", f.get("neural_single_us_generated_cpu"), "<=",
-             TARGETS["neural_single_us"]),
-            ("neural engine, B=64 (µs/step/copy, wall)", f.get("neural_b64_us_per_copy"), "<=",
-             TARGETS["neural_b64_us_per_copy"]),
-            ("neural engine, B=64 (µs/step/copy, CPU)", f.get("neural_b64_us_per_copy_cpu"), "<=",
-             TARGETS["neural_b64_us_per_copy"]),
-            ("  the same on all cores", f.get("neural_b64_us_per_copy_threads"), "<=",
-             TARGETS["neural_b64_us_per_copy"])]
+    single, batch = TARGETS["neural_single_us"], TARGETS["neural_b64_us_per_copy"]
+    rows = [*_wall_and_cpu("neural engine, one copy (µs/step, {clock})", f, "neural_single_us", "<=", single),
+            *_wall_and_cpu("  generated kernels (NWN_SPECIALISE=1), {clock}", f, "neural_single_us_generated", "<=",
+                           single),
+            *_wall_and_cpu("neural engine, B=64 (µs/step/copy, {clock})", f, "neural_b64_us_per_copy", "<=", batch),
+            ("  the same on all cores", f.get("neural_b64_us_per_copy_threads"), "<=", batch)]
     for key in sorted(k for k in f if k.startswith("closed_loop_rtf_") and "_cpu_" not in k):
         variant = key.removeprefix("closed_loop_rtf_")
         step, _, generated = variant.partition("_")
