@@ -19,6 +19,19 @@ from nwn_dsl.kinds import INPUT
 from . import codegen, kernels
 from .lowering import lower
 
+#: Alignment in bytes of the kernels' arrays: a tile's item of ``W`` floats then starts on a
+#: cache line (an unaligned 64-byte vector load touches two lines).
+ALIGN = 64
+
+
+def aligned_zeros(shape: int | tuple[int, ...]) -> np.ndarray:
+    """Zeros of float64 starting on an :data:`ALIGN`-byte boundary (NumPy only guarantees 16)."""
+    size = int(np.prod(shape))
+    raw = np.zeros(size + ALIGN // 8)
+    first = (-raw.ctypes.data % ALIGN) // 8
+    return raw[first:first + size].reshape(shape)
+
+
 #: Environment variable that turns on generated straight-line kernels by default.
 SPECIALISE_ENV = "NWN_SPECIALISE"
 #: Kind code of input units (the only units :meth:`Engine.set_input` writes).
@@ -67,12 +80,12 @@ class Engine:
         self.specialised = self._run_ticks is not kernels.run_ticks
         lay = low.layout
         pb, n = lay.padded, circuit.n_units
-        self._mem = np.zeros(low.mem_size)
-        self._aux = np.zeros(len(circuit.bandpass_units) * pb)
-        self._bout = np.zeros(len(circuit.bandpass_units) * pb)
+        self._mem = aligned_zeros(low.mem_size)
+        self._aux = aligned_zeros(len(circuit.bandpass_units) * pb)
+        self._bout = aligned_zeros(len(circuit.bandpass_units) * pb)
         width = lay.width
-        self._state = kernels.State(self._mem, self._aux, self._bout, np.zeros((n, width)), np.zeros((n, width)),
-                                    np.zeros((n, width)), np.zeros(n))
+        self._state = kernels.State(self._mem, self._aux, self._bout, aligned_zeros((n, width)),
+                                    np.zeros((n, width)), np.zeros((n, width)), np.zeros(n))
         self._v = self._mem[lay.v0:lay.v0 + n * pb].reshape(n, pb)
         self._i = self._mem[lay.i0:lay.i0 + n * pb].reshape(n, pb)
         self._empty3 = np.zeros((0, 0, batch))
