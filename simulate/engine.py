@@ -1,7 +1,7 @@
 """The engine: steps a compiled circuit, a batch of independent copies at a time.
 
 The public state is ``[B, N]`` (copy, unit); internally the arrays are unit-major
-(``[N, B']``, ``B'`` the batch padded to whole tiles) so that the batch is the innermost,
+(``[N, B']``, ``B'`` the batch padded to an odd number of whole tiles) so that the batch is the innermost,
 contiguous dimension of every loop. The circuit is lowered once per engine
 (:mod:`simulate.lowering`) and handed to the kernels as typed records.
 """

@@ -18,7 +18,8 @@ Dispatch. The opcode of an instruction is decoded once; its branch loops over th
 (and, in a tile, computes all copies of a lane as one vector).
 
 Batches. Copies are processed in tiles of a compile-time width ``W`` (one of
-:data:`WIDTHS`; a batch is padded to whole tiles, see :func:`simulate.lowering.tile_width`).
+:data:`WIDTHS`; a batch is padded to whole tiles, see :func:`simulate.lowering.tile_width`,
+and the item stride to an odd number of tiles, see :func:`simulate.lowering.padded_batch`).
 The width travels as the type of ``Layout.token`` (a tuple of ``W`` floats), so each width
 compiles its own kernels. A tile computes on LLVM vectors of ``W`` float64
 (:mod:`simulate.simd`): an item's ``W`` slots are loaded as one value, so there are no loops
@@ -163,7 +164,7 @@ class Layout(NamedTuple):
 
     n_units: int
     batch: int  # real copies
-    padded: int  # slots per item (batch rounded up to whole tiles)
+    padded: int  # slots per item (the batch rounded up to an odd number of tiles)
     width: int  # copies per tile
     v0: int  # first slot of the unit values
     i0: int  # applied currents
@@ -881,7 +882,7 @@ def run_ticks(n_ticks, step, u, s, stages, prog, lay, st, io):
     before_clip phase.
     """
     end = step
-    for off in range(0, lay.padded, len(lay.token)):
+    for off in range(0, lay.batch, len(lay.token)):
         end = _run_tile(n_ticks, step, off, lay.token, u, s, stages, prog, lay, st, io)
     return end
 

@@ -40,9 +40,15 @@ def tile_width(batch: int) -> int:
 
 
 def padded_batch(batch: int) -> int:
-    """Slots per item: the batch rounded up to whole tiles."""
+    """Slots per item: the batch rounded up to whole tiles, and to an odd number of tiles.
+
+    A tile reads ``W`` slots of every item, one item stride apart. A stride of an even
+    number of tiles (64 copies: 512 bytes) maps a tile's lines to a fraction of the cache's
+    sets, so its working set no longer fits; an odd number spreads them over all sets. The
+    slots of the extra tile are never computed.
+    """
     width = tile_width(batch)
-    return -(-batch // width) * width
+    return (-(-batch // width) | 1) * width
 
 
 def exact_inverse(c: float) -> float:
