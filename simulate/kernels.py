@@ -71,8 +71,9 @@ from .simd import (
 _JIT = dict(cache=True, error_model="numpy", boundscheck=False, nogil=True)
 
 #: Tile widths of batches (copies processed together, a compile-time vector width each).
-WIDTHS = tuple(4 << k for k in range(4))  # 4, 8, 16 and 32: 32 to 256 bytes per item
-#: Largest tile (four 64-byte cache lines of float64 per item).
+WIDTHS = tuple(4 << k for k in range(3))  # 4, 8 and 16: 32 to 128 bytes per item
+#: Largest tile (two 64-byte cache lines of float64 per item; a tile of 32 copies works on
+#: twice the data, about the whole 2 MB L2 cache of a core, and costs 1.3x more per copy).
 TILE = WIDTHS[-1]
 
 LOAD_STEP, LOAD_TIME = bc.LOAD_STEP, bc.LOAD_TIME
