@@ -66,6 +66,7 @@ from .simd import (
     vsplat,
     vstore,
     vsub,
+    vugt,
 )
 
 _JIT = dict(cache=True, error_model="numpy", boundscheck=False, nogil=True)
@@ -429,28 +430,29 @@ QUOTIENT_LO, QUOTIENT_HI = 2.0 ** -900, 2.0 ** 900
 
 
 @nb.njit(inline="always", **_JIT)
-def _quotient(a, c, y, tok):
+def _quotient(a, c, y, ny, tok):
     """``a / c`` correctly rounded, by a multiplication and two fused corrections.
 
     Valid for a divisor ``c`` in ``[2**-60, 2**60]`` whose significand has at most 50
-    significant bits, with ``y`` = ``1 / c`` rounded (:func:`simulate.lowering.exact_inverse`
-    selects such divisors, e.g. 4.5 = 9 * 2**-1). Proof: ``q0 = RN(a y)`` is within
-    ``2**-52 |a / c|`` of the quotient; the remainder ``a - q0 c`` is then exact (its
-    granularity is at least ``2**(e(a) - 52 - s)`` for an ``s``-bit divisor), so
-    ``q0 + r y`` differs from ``a / c`` by at most ``2**-105 |a / c|``, while a quotient of an
-    ``s``-bit divisor is at least ``2**(e(q) - 53 - s)`` from any rounding midpoint: for
-    ``s <= 50`` both round to the same number. The proof needs normal operands, so zeros,
-    infinities and NaN take ``a y`` (the same value as ``a / c`` there), and any vector with
-    a numerator beyond ``2**+-900`` is divided.
+    significant bits, with ``y`` = ``1 / c`` rounded and ``ny = -y``
+    (:func:`simulate.lowering.exact_inverse` selects such divisors, e.g. 4.5 = 9 * 2**-1).
+    Proof: ``q0 = RN(a y)`` is within ``2**-52 |a / c|`` of the quotient; the remainder
+    ``r = a - q0 c`` is then exact (its granularity is at least ``2**(e(a) - 52 - s)`` for an
+    ``s``-bit divisor), so ``RN(q0 + r y)`` differs from ``a / c`` by at most
+    ``2**-105 |a / c|`` before rounding, while a quotient of an ``s``-bit divisor is at least
+    ``2**(e(q) - 53 - s)`` from any rounding midpoint: for ``s <= 50`` both round to the same
+    number. The code forms ``-r`` (``q0 c - a``, exact as well) and adds ``(-r)(-y)``: the same
+    value, and a zero numerator keeps its sign (``-0 / c`` is ``-0``; ``q0 + r y`` gives ``+0``).
+    The proof needs normal operands, so a vector with a numerator of magnitude below
+    ``2**-900`` (other than zero), above ``2**900``, infinite or NaN is divided.
     """
     q0 = vmul(a, y)
-    q1 = vfma(vfma(vneg(q0), c, a), y, q0)
+    q1 = vfma(vfma(q0, c, vneg(a)), ny, q0)
     mag = vabs(a)
-    zero = vsplat(0.0, tok)
-    lo, hi, inf = vsplat(QUOTIENT_LO, tok), vsplat(QUOTIENT_HI, tok), vsplat(np.inf, tok)
-    if vany(vor(vand(vgt(mag, zero), vlt(mag, lo)), vand(vgt(mag, hi), vlt(mag, inf)))):
+    if vany(vor(vugt(mag, vsplat(QUOTIENT_HI, tok)),
+                vand(vlt(mag, vsplat(QUOTIENT_LO, tok)), vgt(mag, vsplat(0.0, tok))))):
         return vdiv(a, c)
-    return vselect(vand(vge(mag, lo), vle(mag, hi)), q1, q0)
+    return q1
 
 
 @nb.njit(inline="always", **_JIT)
@@ -732,7 +734,9 @@ def _membrane_tile(u, s, mem, lay, off, tok, g):
         x = vload(mem, v0 + i * pb, tok)
         drive = vadd(vadd(vneg(x), vadd(_below(cap, er), vneg(_below(cap, ir)))), vload(mem, i0 + i * pb, tok))
         if u.inv_cm[i] != 0.0:
-            y = _vflush(vadd(x, _quotient(drive, vsplat(u.cm[i], tok), vsplat(u.inv_cm[i], tok), tok)), tok)
+            inv = u.inv_cm[i]
+            q = _quotient(drive, vsplat(u.cm[i], tok), vsplat(inv, tok), vsplat(-inv, tok), tok)
+            y = _vflush(vadd(x, q), tok)
         else:
             y = _vflush(vadd(x, vdiv(drive, vsplat(u.cm[i], tok))), tok)
         vstore(mem, v0 + i * pb, _below(vsplat(u.vmax[i], tok), _above(vsplat(u.floor[i], tok), y)))

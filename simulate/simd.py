@@ -24,7 +24,7 @@ from numba.core import cgutils
 from numba.extending import intrinsic, models, register_model
 
 __all__ = ["Mask", "Vec", "vabs", "vadd", "vand", "vany", "vdiv", "veq", "vfma", "vge", "vgt", "vle", "vload",
-           "vlt", "vmul", "vne", "vneg", "vor", "vselect", "vsplat", "vstore", "vsub", "width_token"]
+           "vlt", "vmul", "vne", "vneg", "vor", "vselect", "vsplat", "vstore", "vsub", "vugt", "width_token"]
 
 
 def width_token(width: int) -> tuple[float, ...]:
@@ -145,6 +145,7 @@ vgt = _compare(lambda b, x, y: b.fcmp_ordered(">", x, y))
 vge = _compare(lambda b, x, y: b.fcmp_ordered(">=", x, y))
 veq = _compare(lambda b, x, y: b.fcmp_ordered("==", x, y))
 vne = _compare(lambda b, x, y: b.fcmp_unordered("!=", x, y))
+vugt = _compare(lambda b, x, y: b.fcmp_unordered(">", x, y))  # greater, or either is NaN
 
 
 @intrinsic

@@ -16,7 +16,7 @@ WIDTH = 8
 @nb.njit(error_model="numpy", boundscheck=False)
 def _quotients(a, c, y, out, tok):
     for i in range(0, a.size, len(tok)):
-        vstore(out, i, kernels._quotient(vload(a, i, tok), vsplat(c, tok), vsplat(y, tok), tok))
+        vstore(out, i, kernels._quotient(vload(a, i, tok), vsplat(c, tok), vsplat(y, tok), vsplat(-y, tok), tok))
 
 
 def _numerators(rng: np.random.Generator) -> np.ndarray:
@@ -24,6 +24,7 @@ def _numerators(rng: np.random.Generator) -> np.ndarray:
     parts = [rng.standard_normal(4000) * 10.0 ** e for e in (-310, -300, -280, -20, 0, 3, 20, 280, 300)]
     parts.append(rng.integers(0, 2 ** 63, 8000, dtype=np.int64).view(np.float64))
     parts.append(-rng.integers(0, 2 ** 63, 8000, dtype=np.int64).view(np.float64))
+    parts.append(np.array([0.0, -0.0, 1.0, -3.0, -0.0, 0.0, 7.5, -0.0]))  # zeros among normal numbers
     parts.append(np.array([0.0, -0.0, np.inf, -np.inf, np.nan, 5e-324, -5e-324, 2.0 ** -900, -2.0 ** -900,
                            2.0 ** 900, np.nextafter(2.0 ** 900, np.inf), np.nextafter(2.0 ** -900, 0.0),
                            np.finfo(np.float64).max, np.finfo(np.float64).tiny]))
