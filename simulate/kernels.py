@@ -101,6 +101,9 @@ class Units(NamedTuple):
     lo: np.ndarray  # range clip of step 6
     hi: np.ndarray
     late_clip: np.ndarray  # units clipped after the before_clip program
+    plain: np.ndarray  # int64 [P, 5] per plain unit (see _membrane_tile): slot offset, static row ranges
+    plain_f: np.ndarray  # float64 [P, 4] per plain unit: cm, inv_cm, floor, vmax
+    other: np.ndarray  # the other dynamic units (modulated synapses, or a divided quotient)
     early_bp: np.ndarray  # band-pass units clipped right after their stage
     out_lo: float  # presynaptic output range
     out_hi: float
@@ -705,40 +708,53 @@ def _membrane_tile(u, s, mem, lay, off, tok, g):
 
     The outputs ``g`` (``[N * W]``) are taken for all units first (the update is
     synchronous); then each unit sums its synapses into two vector accumulators, which stay
-    in registers, and is updated, ``W`` copies at a time.
+    in registers, and is updated, ``W`` copies at a time. Units are independent here, so
+    they run in two lists: the *plain* ones (only static synapses, an exact quotient; one
+    record of row ranges and one of constants each, no branches) and the few others.
     """
     w = len(tok)
-    n = lay.n_units
     pb = lay.padded
     v0, i0, wd0 = lay.v0 + off, lay.i0 + off, lay.wd0 + off
     olo, ohi, cap = vsplat(u.out_lo, tok), vsplat(u.out_hi, tok), vsplat(u.cap, tok)
-    for i in range(n):
+    for i in range(lay.n_units):
         vstore(g, i * w, _below(ohi, _above(olo, vload(mem, v0 + i * pb, tok))))
-    dynamic = u.dynamic
     zero = vsplat(0.0, tok)
     uw = np.uint64(w)
-    for i in range(n):
-        if not dynamic[i]:
-            continue
+    plain, pf = u.plain, u.plain_f
+    for m in range(plain.shape[0]):
+        j = plain[m, 0]
+        er = zero
+        for k in range(np.uint64(plain[m, 1]), np.uint64(plain[m, 2])):
+            er = vadd(er, vmul(vsplat(s.we_val[k], tok), vload(g, s.we_idx[k] * uw, tok)))
+        ir = zero
+        for k in range(np.uint64(plain[m, 3]), np.uint64(plain[m, 4])):
+            ir = vadd(ir, vmul(vsplat(s.wi_val[k], tok), vload(g, s.wi_idx[k] * uw, tok)))
+        x = vload(mem, v0 + j, tok)
+        drive = vadd(vadd(vneg(x), vadd(_below(cap, er), vneg(_below(cap, ir)))), vload(mem, i0 + j, tok))
+        inv = pf[m, 1]
+        q = _quotient(drive, vsplat(pf[m, 0], tok), vsplat(inv, tok), vsplat(-inv, tok), tok)
+        y = _vflush(vadd(x, q), tok)
+        vstore(mem, v0 + j, _below(vsplat(pf[m, 3], tok), _above(vsplat(pf[m, 2], tok), y)))
+    for m in range(u.other.shape[0]):
+        i = u.other[m]
         er = zero
         for k in range(np.uint64(s.we_ptr[i]), np.uint64(s.we_ptr[i + 1])):
             er = vadd(er, vmul(vsplat(s.we_val[k], tok), vload(g, s.we_idx[k] * uw, tok)))
+        for k in range(s.de_ptr[i], s.de_ptr[i + 1]):
+            er = vadd(er, vmul(vload(mem, wd0 + s.de_k[k] * pb, tok), vload(g, s.de_pre[k] * w, tok)))
         ir = zero
         for k in range(np.uint64(s.wi_ptr[i]), np.uint64(s.wi_ptr[i + 1])):
             ir = vadd(ir, vmul(vsplat(s.wi_val[k], tok), vload(g, s.wi_idx[k] * uw, tok)))
-        if s.de_ptr[i + 1] > s.de_ptr[i] or s.di_ptr[i + 1] > s.di_ptr[i]:  # rare: modulated synapses
-            for k in range(s.de_ptr[i], s.de_ptr[i + 1]):
-                er = vadd(er, vmul(vload(mem, wd0 + s.de_k[k] * pb, tok), vload(g, s.de_pre[k] * w, tok)))
-            for k in range(s.di_ptr[i], s.di_ptr[i + 1]):
-                ir = vadd(ir, vmul(vload(mem, wd0 + s.di_k[k] * pb, tok), vload(g, s.di_pre[k] * w, tok)))
+        for k in range(s.di_ptr[i], s.di_ptr[i + 1]):
+            ir = vadd(ir, vmul(vload(mem, wd0 + s.di_k[k] * pb, tok), vload(g, s.di_pre[k] * w, tok)))
         x = vload(mem, v0 + i * pb, tok)
         drive = vadd(vadd(vneg(x), vadd(_below(cap, er), vneg(_below(cap, ir)))), vload(mem, i0 + i * pb, tok))
-        if u.inv_cm[i] != 0.0:
-            inv = u.inv_cm[i]
+        inv = u.inv_cm[i]
+        if inv != 0.0:
             q = _quotient(drive, vsplat(u.cm[i], tok), vsplat(inv, tok), vsplat(-inv, tok), tok)
-            y = _vflush(vadd(x, q), tok)
         else:
-            y = _vflush(vadd(x, vdiv(drive, vsplat(u.cm[i], tok))), tok)
+            q = vdiv(drive, vsplat(u.cm[i], tok))
+        y = _vflush(vadd(x, q), tok)
         vstore(mem, v0 + i * pb, _below(vsplat(u.vmax[i], tok), _above(vsplat(u.floor[i], tok), y)))
 
 

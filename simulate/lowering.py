@@ -226,25 +226,33 @@ def lower(circuit: CompiledCircuit, batch: int) -> Lowered:
     late[circuit.late_clip_units] = True
     clip_early = dynamic & ~late
     clip_early[circuit.bandpass_units] = False
+    cm = np.where(dynamic, circuit.cm, np.inf).astype(np.float64)
+    inv_cm = np.array([exact_inverse(float(c)) if d else 0.0 for c, d in zip(circuit.cm, dynamic)])
+    floor = np.where(dynamic, rng[0], -np.inf).astype(np.float64)
+    vmax = np.where(clip_early, np.minimum(circuit.vmax, rng[1]), np.where(dynamic, circuit.vmax, np.inf)) \
+        .astype(np.float64)
+    de, di = _split_dynamic(circuit, True), _split_dynamic(circuit, False)
+    modulated = (np.diff(de[0]) > 0) | (np.diff(di[0]) > 0)
+    is_plain = dynamic & ~modulated & (inv_cm != 0.0)
+    plain = np.flatnonzero(is_plain)
+    we, wi = circuit.we.indptr.astype(np.int64), circuit.wi.indptr.astype(np.int64)
     units = Units(
-        dynamic=dynamic,
-        cm=np.where(dynamic, circuit.cm, np.inf).astype(np.float64),
-        inv_cm=np.array([exact_inverse(float(c)) if d else 0.0 for c, d in zip(circuit.cm, dynamic)]),
-        floor=np.where(dynamic, rng[0], -np.inf).astype(np.float64),
-        vmax=np.where(clip_early, np.minimum(circuit.vmax, rng[1]), np.where(dynamic, circuit.vmax, np.inf))
-        .astype(np.float64),
+        dynamic=dynamic, cm=cm, inv_cm=inv_cm, floor=floor, vmax=vmax,
         lo=np.where(dynamic, rng[0], -np.inf).astype(np.float64),
         hi=np.where(dynamic, rng[1], np.inf).astype(np.float64),
         late_clip=circuit.late_clip_units.astype(np.int64),
+        plain=np.ascontiguousarray(np.stack([plain * pb, we[plain], we[plain + 1], wi[plain], wi[plain + 1]], axis=1),
+                                   dtype=np.int64),
+        plain_f=np.ascontiguousarray(np.stack([cm[plain], inv_cm[plain], floor[plain], vmax[plain]], axis=1)),
+        other=np.flatnonzero(dynamic & ~is_plain).astype(np.int64),
         early_bp=np.array([i for i in circuit.bandpass_units if not late[i]], dtype=np.int64),
         out_lo=float(out[0]), out_hi=float(out[1]), cap=float(cap),
     )
     dyn_order = np.argsort(circuit.dyn_post, kind="stable")
     synapses = Synapses(
-        circuit.we.indptr.astype(np.int64), circuit.we.indices.astype(np.uint32), circuit.we.data.astype(np.float64),
-        circuit.wi.indptr.astype(np.int64), circuit.wi.indices.astype(np.uint32), circuit.wi.data.astype(np.float64),
-        *_split_dynamic(circuit, True), *_split_dynamic(circuit, False),
-        *jagged(circuit.we), *jagged(circuit.wi),
+        we, circuit.we.indices.astype(np.uint32), circuit.we.data.astype(np.float64),
+        wi, circuit.wi.indices.astype(np.uint32), circuit.wi.data.astype(np.float64),
+        *de, *di, *jagged(circuit.we), *jagged(circuit.wi),
         circuit.dyn_post[dyn_order].astype(np.int64), dyn_order.astype(np.int64),
         circuit.dyn_pre[dyn_order].astype(np.int64), circuit.dyn_excitatory[dyn_order].astype(np.bool_),
     )
