@@ -139,6 +139,7 @@ class Synapses(NamedTuple):
     d_k: np.ndarray
     d_pre: np.ndarray
     d_exc: np.ndarray
+    pre: np.ndarray  # units read by any synapse (a tile takes the outputs of these only)
 
 
 class Stages(NamedTuple):
@@ -706,7 +707,7 @@ def _membrane_single(u, s, v, iapp, wdyn, g, es, si, acc):
 def _membrane_tile(u, s, mem, lay, off, tok, g):
     """The membrane update of one tile of ``W = len(tok)`` copies (as :func:`_membrane_single`).
 
-    The outputs ``g`` (``[N * W]``) are taken for all units first (the update is
+    The outputs ``g`` (``[N * W]``) of the presynaptic units are taken first (the update is
     synchronous); then each unit sums its synapses into two vector accumulators, which stay
     in registers, and is updated, ``W`` copies at a time. Units are independent here, so
     they run in two lists: the *plain* ones (only static synapses, an exact quotient; one
@@ -716,7 +717,8 @@ def _membrane_tile(u, s, mem, lay, off, tok, g):
     pb = lay.padded
     v0, i0, wd0 = lay.v0 + off, lay.i0 + off, lay.wd0 + off
     olo, ohi, cap = vsplat(u.out_lo, tok), vsplat(u.out_hi, tok), vsplat(u.cap, tok)
-    for i in range(lay.n_units):
+    for m in range(s.pre.shape[0]):
+        i = s.pre[m]
         vstore(g, i * w, _below(ohi, _above(olo, vload(mem, v0 + i * pb, tok))))
     zero = vsplat(0.0, tok)
     uw = np.uint64(w)

@@ -255,6 +255,7 @@ def lower(circuit: CompiledCircuit, batch: int) -> Lowered:
         *de, *di, *jagged(circuit.we), *jagged(circuit.wi),
         circuit.dyn_post[dyn_order].astype(np.int64), dyn_order.astype(np.int64),
         circuit.dyn_pre[dyn_order].astype(np.int64), circuit.dyn_excitatory[dyn_order].astype(np.bool_),
+        np.unique(np.concatenate([circuit.we.indices, circuit.wi.indices, circuit.dyn_pre])).astype(np.int64),
     )
     stages = Stages(circuit.bandpass_units.astype(np.int64), circuit.bandpass_rise.astype(np.float64),
                     circuit.bandpass_fall.astype(np.float64), circuit.reset_units.astype(np.int64),
