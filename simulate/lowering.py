@@ -26,17 +26,18 @@ _STORE_OP = {bc.STORE_V: bc.STORE_V, bc.STORE_IAPP: bc.STORE_V, bc.SCALE_W: bc.S
              bc.STORE_W: bc.STORE_W, bc.ACC: bc.ACC}
 
 
-#: Cost of a tile in copy-equivalents beyond its copies (dispatch, loop and index overhead).
-_TILE_COST = 8
+#: Relative cost of one step of a tile, by width, as measured on the hexapod (aligned memory):
+#: 12.5, 14.2 and 24.1 us for 4, 8 and 16 copies (4 copies use half-width vectors).
+_TILE_COST = {4: 5, 8: 6, 16: 10}
 
 
 def tile_width(batch: int) -> int:
     """Copies per tile: 1 for one copy, else the width of :data:`~simulate.kernels.WIDTHS` (at
-    most :data:`~simulate.kernels.TILE`) that needs the least work for the padded batch (a tile
-    costs its copies plus a fixed overhead; on a tie, the wider)."""
+    most :data:`~simulate.kernels.TILE`) whose tiles cost least for the batch
+    (:data:`_TILE_COST`; on a tie, the wider)."""
     if batch == 1:
         return 1
-    return min(WIDTHS, key=lambda w: (-(-batch // w) * (w + _TILE_COST), -w))
+    return min(WIDTHS, key=lambda w: (-(-batch // w) * _TILE_COST[w], -w))
 
 
 def padded_batch(batch: int) -> int:
