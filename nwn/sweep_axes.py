@@ -140,7 +140,7 @@ def _overlay_label(path: Path | None) -> str:
 def check_params(params: list[SweepParam], compiled) -> None:
     """Every swept name must exist (global, or instance parameter with known legs); all problems at once."""
     problems: list[str] = []
-    instance_params = compiled.graph.graph.get("instance_params", {})
+    instance_params = compiled.instance_params
     instances = list(instance_params)
     columns = set(next(iter(instance_params.values()), {}))
     for p in params:

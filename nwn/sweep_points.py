@@ -45,7 +45,7 @@ class PreparedPoint:
 def instance_overlay(axes: Axes, point: Point, compiled) -> dict | None:
     """The overlay that sets the point's instance parameters (None if all swept params are global)."""
     columns: dict[str, list[float]] = {}
-    table = compiled.graph.graph.get("instance_params", {})
+    table = compiled.instance_params
     for p, value in zip(axes.params, point.values):
         if not p.legs:
             continue

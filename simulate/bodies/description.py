@@ -25,6 +25,9 @@ MAIN_BODY = "main_body"
 #: Posture name that draws a start posture from the description's ``random_posture`` block.
 RANDOM_POSTURE = "random"
 DEFAULT_PATH = library_path("bodies/hector.yaml")
+#: libyaml's safe loader where PyYAML has it (about 8x faster than the pure-Python one; a body
+#: description needs no source locations, its errors name the field).
+_YAML_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
 
 # Tolerance for consistency checks between redundant numbers (the sources round to ~5 digits).
 _GEOMETRY_TOL = 1e-3
@@ -345,7 +348,7 @@ def load_body_description(path: str | Path | None = None) -> BodyDescription:
 @functools.lru_cache(maxsize=8)
 def _load_version(path: Path, mtime_ns: int, size: int) -> BodyDescription:
     try:
-        raw = yaml.safe_load(path.read_text())
+        raw = yaml.load(path.read_text(), Loader=_YAML_LOADER)
     except OSError as exc:
         raise BodyDescriptionError(f"cannot read body description {path}: {exc}") from exc
     except yaml.YAMLError as exc:
