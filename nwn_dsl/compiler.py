@@ -158,7 +158,7 @@ class CompiledCircuit:
     def content_hash(self) -> str:
         """SHA-256 over everything that determines the dynamics (same inputs → same hash)."""
         h = hashlib.sha256()
-        for arr in (self.kind, self.init, self.cm, self.vmax, self.bandpass_units, self.bandpass_rise,
+        for arr in (self.kind, self.init, self.iapp_init, self.cm, self.vmax, self.bandpass_units, self.bandpass_rise,
                     self.bandpass_fall, self.input_units, self.we.indptr, self.we.indices, self.we.data,
                     self.wi.indptr, self.wi.indices, self.wi.data, self.dyn_post, self.dyn_pre, self.dyn_excitatory,
                     self.inj_source, self.inj_target, self.inj_gain, self.reset_units):

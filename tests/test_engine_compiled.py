@@ -76,6 +76,21 @@ def test_the_content_hash_is_stable_and_changes_with_the_dynamics(tmp_path):
     assert compile_circuit(path).content_hash() != compile_circuit(path, [tmp_path / "o.yaml"]).content_hash()
 
 
+def test_the_content_hash_changes_with_a_constant_current(tmp_path):
+    """A constant ``iapp:`` is folded into the initial currents, not into a program: the hash must see it."""
+    hashes = []
+    for current in (1.5, 2.5):
+        folder = tmp_path / str(current)
+        folder.mkdir()
+        c = compile_module(folder, f"""
+            units:
+              - {{name: x, iapp: {current}}}
+            """)
+        assert c.iapp_init.tolist() == [current]
+        hashes.append(c.content_hash())
+    assert hashes[0] != hashes[1]
+
+
 def _rich_inputs(c, n_ticks: int, batch: int = 1, seed: int = 0) -> np.ndarray:
     rng = np.random.default_rng(seed)
     return rng.uniform(0.0, 60.0, size=(n_ticks, batch, len(c.input_units)))
