@@ -33,7 +33,7 @@ from .config import ExperimentConfig
 from .experiment import RunSettings, resolve_run
 from .manifest import command_line
 from .sweep_axes import Axes, check_params, grid, parse_overlay_set, parse_param, parse_seeds, parse_velocities, points
-from .sweep_points import PreparedPoint, compile_key, prepare_points
+from .sweep_points import PreparedPoint, prepare_points
 from .sweep_store import (
     SWEEP_FILE,
     check_folder,
@@ -96,11 +96,18 @@ def _open_loop(body: str) -> bool:
 
 
 def _batch_key(p: PreparedPoint) -> tuple | None:
-    """Points with equal keys can share an engine batch (None: never batched)."""
+    """Points with equal keys may share an engine batch (None: never batched).
+
+    Swept parameters (global, or per leg through a generated overlay) are left out: they
+    usually change only numbers the engine keeps per copy. The worker compiles the points and
+    batches those whose circuits agree (:func:`simulate.batch_runner.batch_groups`).
+    """
     s = p.settings
     if not _open_loop(s.body):
         return None
-    return (compile_key(p.config), s.duration, s.body, s.posture, p.config.physics_dt, tuple(p.config.record))
+    overlays = tuple(str(o) for o in p.config.overlays if str(o) not in p.generated)
+    return (str(p.config.circuit), overlays, s.duration, s.body, s.posture, p.config.physics_dt,
+            tuple(p.config.record))
 
 
 def _chunks(items: list, parts: int) -> list[list]:
@@ -170,12 +177,14 @@ def _dry_run(prepared: list[PreparedPoint], kept: dict[str, Any], tasks: list[Ta
           f"in {len(tasks)} tasks; nothing written")
 
 
-def _execute(tasks: list[Task], total: int, ns: argparse.Namespace, out: Path) -> tuple[dict, dict]:
-    """Run the tasks, write every run as it arrives; return (summaries, errors) by run name."""
+def _execute(tasks: list[Task], total: int, ns: argparse.Namespace, out: Path) -> tuple[dict, dict, int]:
+    """Run the tasks, write every run as it arrives; return (summaries, errors) by run name and
+    how many runs the workers simulated in engine batches."""
     from .sweep_exec import run_tasks
 
     summaries: dict[str, Any] = {}
     errors: dict[str, str] = {}
+    batched = 0
     bar = None
     if not ns.quiet:
         from tqdm import tqdm
@@ -186,6 +195,7 @@ def _execute(tasks: list[Task], total: int, ns: argparse.Namespace, out: Path) -
     try:
         for result in results:
             _store(result, out, summaries, errors)
+            batched += result.batched
             if bar is not None:
                 bar.update(len(result.runs) + len(result.errors))
     except KeyboardInterrupt:
@@ -198,7 +208,7 @@ def _execute(tasks: list[Task], total: int, ns: argparse.Namespace, out: Path) -
     finally:
         if bar is not None:
             bar.close()
-    return summaries, errors
+    return summaries, errors, batched
 
 
 def _store(result: TaskResult, out: Path, summaries: dict, errors: dict) -> None:
@@ -254,7 +264,7 @@ def run_sweep(ns: argparse.Namespace) -> int:
     print(f"sweep: {len(prepared)} runs, {len(kept)} kept, {len(todo)} to run in {len(tasks)} tasks "
           f"({batched} in engine batches) on {where}", file=sys.stderr)
     wall = time.perf_counter()
-    summaries, errors = _execute(tasks, len(todo), ns, out)
+    summaries, errors, ran_batched = _execute(tasks, len(todo), ns, out)
     wall = time.perf_counter() - wall
     for p in prepared:
         if p.point.name in kept:
@@ -264,7 +274,9 @@ def run_sweep(ns: argparse.Namespace) -> int:
     if not ns.quiet:
         print(table, end="")
     rate = f", {len(summaries) / wall * 60:.1f} runs/min" if summaries and wall > 0 else ""
-    print(f"sweep: {len(rows)} runs in {out} ({len(summaries)} simulated in {wall:.1f} s{rate}, {len(kept)} kept); "
+    in_batches = f", {ran_batched} in engine batches" if ran_batched else ""
+    print(f"sweep: {len(rows)} runs in {out} ({len(summaries)} simulated in {wall:.1f} s{in_batches}{rate}, "
+          f"{len(kept)} kept); "
           f"table: {out / RESULTS_CSV}, {out / RESULTS_MD}")
     for name, message in errors.items():
         print(f"sweep: {name} failed: {message}", file=sys.stderr)

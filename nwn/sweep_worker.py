@@ -24,7 +24,7 @@ from typing import Any
 from analysis.run_dir import run_dir_files
 from nwn_dsl.cache import compile_cached
 from nwn_dsl.errors import CircuitError
-from simulate.batch_runner import BatchFloatingPointError, can_batch, run_open_loop_batch
+from simulate.batch_runner import BatchFloatingPointError, batch_groups, run_open_loop_batch
 from simulate.runner import Runner
 
 from .config import VELOCITY_INPUT, ExperimentConfig, NwnWarning
@@ -151,23 +151,32 @@ def _run_one(point: PointTask, task: Task, result: TaskResult) -> None:
         result.errors[point.name] = str(exc)
 
 
-def _run_batch(task: Task, result: TaskResult) -> bool:
-    """Run the task's points as one batch; False if they cannot share one (or a copy failed)."""
+def _run_batches(task: Task, result: TaskResult) -> list[PointTask]:
+    """Run the task's points in engine batches of points whose circuits allow one; return the
+    points left to run one by one (alone in their group, or in a batch where a copy failed)."""
     started = _now()
-    runners, settings = zip(*(_runner(p) for p in task.points))
+    built = [_runner(p) for p in task.points]
+    alone: list[PointTask] = []
     try:
-        if not can_batch(runners) or len({s.duration for s in settings}) != 1:
-            return False
-        runs = run_open_loop_batch(runners, settings[0].duration, [p.config.seed for p in task.points])
-    except BatchFloatingPointError:
-        return False
+        for group in batch_groups([runner for runner, _ in built]):
+            points = [task.points[k] for k in group]
+            runners = [built[k][0] for k in group]
+            settings = [built[k][1] for k in group]
+            if len(group) == 1 or len({s.duration for s in settings}) != 1:
+                alone += points
+                continue
+            try:
+                runs = run_open_loop_batch(runners, settings[0].duration, [p.config.seed for p in points])
+            except BatchFloatingPointError:
+                alone += points
+                continue
+            for point, runner, setting, run in zip(points, runners, settings, runs):
+                result.runs[point.name] = _files(point, task, runner, setting, run, started)
+            result.batched += len(group)
     finally:
-        for r in runners:
-            r.body.close()
-    for point, runner, setting, run in zip(task.points, runners, settings, runs):
-        result.runs[point.name] = _files(point, task, runner, setting, run, started)
-    result.batched = len(task.points)
-    return True
+        for runner, _ in built:
+            runner.body.close()
+    return alone
 
 
 def warm_up(tasks: list[Task]) -> None:
@@ -194,11 +203,12 @@ def run_task(task: Task) -> TaskResult:
     """
     _materialize(task.generated)
     result = TaskResult({}, {})
-    try:
-        if task.batch and len(task.points) > 1 and _run_batch(task, result):
-            return result
-    except (CircuitError, ValueError):
-        pass
-    for point in task.points:
+    singles = task.points
+    if task.batch and len(task.points) > 1:
+        try:
+            singles = _run_batches(task, result)
+        except (CircuitError, ValueError):
+            result = TaskResult({}, {})
+    for point in singles:
         _run_one(point, task, result)
     return result

@@ -25,7 +25,16 @@ from .raw import parse_synapse_key, synapse_key
 from .statements import Action, Statement
 
 if TYPE_CHECKING:
+    from collections.abc import Collection
+
     import networkx as nx
+
+#: The arrays :meth:`CompiledCircuit.content_hash` covers, in order (dotted: an attribute of one).
+HASHED_ARRAYS = ("kind", "init", "iapp_init", "cm", "vmax", "bandpass_units", "bandpass_rise", "bandpass_fall",
+                 "input_units", "we.indptr", "we.indices", "we.data", "wi.indptr", "wi.indices", "wi.data",
+                 "dyn_post", "dyn_pre", "dyn_excitatory", "inj_source", "inj_target", "inj_gain", "reset_units")
+#: The name that makes :meth:`CompiledCircuit.content_hash` leave out the programs' constants.
+PROGRAM_CONSTANTS = "program_constants"
 
 
 @dataclass
@@ -155,19 +164,30 @@ class CompiledCircuit:
             "hash": self.content_hash(),
         }
 
-    def content_hash(self) -> str:
-        """SHA-256 over everything that determines the dynamics (same inputs → same hash)."""
+    def content_hash(self, exclude: Collection[str] = ()) -> str:
+        """SHA-256 over everything that determines the dynamics (same inputs → same hash).
+
+        ``exclude`` leaves out arrays named in :data:`HASHED_ARRAYS` and, with
+        ``"program_constants"``, the constants of the programs: the engine batches copies whose
+        hashes agree without the numbers it keeps per copy.
+        """
+        unknown = set(exclude) - set(HASHED_ARRAYS) - {PROGRAM_CONSTANTS}
+        if unknown:
+            raise ValueError(f"content_hash: cannot exclude {sorted(unknown)}; choose from {HASHED_ARRAYS}")
         h = hashlib.sha256()
-        for arr in (self.kind, self.init, self.iapp_init, self.cm, self.vmax, self.bandpass_units, self.bandpass_rise,
-                    self.bandpass_fall, self.input_units, self.we.indptr, self.we.indices, self.we.data,
-                    self.wi.indptr, self.wi.indices, self.wi.data, self.dyn_post, self.dyn_pre, self.dyn_excitatory,
-                    self.inj_source, self.inj_target, self.inj_gain, self.reset_units):
-            a = np.ascontiguousarray(arr)
+        for name in HASHED_ARRAYS:
+            if name in exclude:
+                continue
+            value: Any = self
+            for part in name.split("."):
+                value = getattr(value, part)
+            a = np.ascontiguousarray(value)
             h.update(str(a.dtype).encode())
             h.update(str(a.shape).encode())
             h.update(a.tobytes())
         for phase in PROGRAM_PHASES:
-            for arr in self.programs[phase].arrays():
+            code, idx, consts = self.programs[phase].arrays()
+            for arr in (code, idx) if PROGRAM_CONSTANTS in exclude else (code, idx, consts):
                 h.update(np.ascontiguousarray(arr).tobytes())
         h.update(json.dumps([self.names, self.input_channels, self.output_commands, self.dynamics],
                             sort_keys=True, default=str).encode())
@@ -415,4 +435,4 @@ def _compile_group(group: list[Statement], program: bc.Program, index, local, tw
                     lc.store(kind, value, [twins[t][j] for t in targets], mask)
 
 
-__all__ = ["CompiledCircuit", "compile_graph", "KIND_CODES", "PROGRAM_PHASES"]
+__all__ = ["HASHED_ARRAYS", "PROGRAM_CONSTANTS", "CompiledCircuit", "compile_graph", "KIND_CODES", "PROGRAM_PHASES"]

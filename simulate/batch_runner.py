@@ -6,11 +6,11 @@ copies differing in their inputs (velocity schedules, body readings) and seeds. 
 trace is assembled by its own :class:`~simulate.runner.Runner`, so it is bit-identical to
 running that copy alone (tested).
 
-Copies whose compiled numbers differ (a swept parameter) cannot share a batch: the engine's
-weights, constants and gains are shared by all copies of a batch. Stacking them as extra
-lanes of one circuit was tried and measured: bit-identical, but only about 1.2x faster per
-copy than one run after another (the kernel's per-unit loops do not vectorize at batch 1),
-so such points run one by one until the engine takes per-copy parameter arrays.
+Copies may come from different compilations (a swept parameter) when they have one
+:func:`~simulate.engine.batch_key`: they differ only in start values, constant currents,
+injection gains or program constants, which the engine keeps per copy
+(:data:`~simulate.engine.PER_COPY`). Copies that differ in synaptic weights, capacitances or
+structure need engines of their own (:func:`batch_groups` sorts them).
 """
 
 from __future__ import annotations
@@ -20,10 +20,10 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from .engine import Engine
+from .engine import Engine, batch_key
 from .runner import OPEN_LOOP_CHUNK, Runner, RunResult, Timing, _Buffers
 
-__all__ = ["BatchFloatingPointError", "can_batch", "run_open_loop_batch"]
+__all__ = ["BatchFloatingPointError", "batch_groups", "can_batch", "run_open_loop_batch"]
 
 
 class BatchFloatingPointError(FloatingPointError):
@@ -34,14 +34,29 @@ class BatchFloatingPointError(FloatingPointError):
         self.copy = copy
 
 
+def _group_key(runner: Runner) -> tuple | None:
+    """Runners with equal keys can share a batch; None for a body that needs its commands."""
+    if not getattr(runner.body, "open_loop", False):
+        return None
+    return batch_key(runner.compiled), tuple(runner.rec_units), float(runner.body.control_dt)
+
+
 def can_batch(runners: Sequence[Runner]) -> bool:
-    """Open-loop bodies, one compiled circuit (same content hash), the same recording and control step."""
-    if not runners or not all(getattr(r.body, "open_loop", False) for r in runners):
+    """Open-loop bodies, circuits of one :func:`~simulate.engine.batch_key`, the same recording and control step."""
+    if not runners:
         return False
-    first = runners[0]
-    key = first.compiled.content_hash()
-    return all(r.rec_units == first.rec_units and r.body.control_dt == first.body.control_dt
-               and (r.compiled is first.compiled or r.compiled.content_hash() == key) for r in runners[1:])
+    key = _group_key(runners[0])
+    return key is not None and all(_group_key(r) == key for r in runners[1:])
+
+
+def batch_groups(runners: Sequence[Runner]) -> list[list[int]]:
+    """The runners' positions, grouped into batches that :func:`can_batch` accepts (a runner
+    that cannot share one is a group of its own), in order of first appearance."""
+    groups: dict[object, list[int]] = {}
+    for k, r in enumerate(runners):
+        key = _group_key(r)
+        groups.setdefault(("alone", k) if key is None else key, []).append(k)
+    return list(groups.values())
 
 
 def _scheduled_inputs(runner: Runner, n: int, dt: float) -> np.ndarray:
@@ -61,14 +76,14 @@ def run_open_loop_batch(runners: Sequence[Runner], duration: float,
     the copies in their timing.
     """
     if not can_batch(runners):
-        raise ValueError("run_open_loop_batch needs open-loop bodies and circuits of one structure")
+        raise ValueError("run_open_loop_batch needs open-loop bodies and circuits of one batch key")
     seeds = list(seeds) if seeds is not None else [None] * len(runners)
     wall0 = time.perf_counter()
     dt = float(runners[0].body.control_dt)
     n = int(round(duration / dt))
     if n < 1:
         raise ValueError(f"duration {duration} s is shorter than one control tick ({dt} s)")
-    engine = Engine(runners[0].compiled, batch=len(runners))
+    engine = Engine(runners[0].compiled, batch=len(runners), copies=[r.compiled for r in runners])
     record = list(runners[0].rec_units) or None
     scheds = [_scheduled_inputs(r, n, dt) for r in runners]
     for r, seed in zip(runners, seeds):

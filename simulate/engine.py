@@ -9,19 +9,28 @@ contiguous dimension of every loop. The circuit is lowered once per engine
 from __future__ import annotations
 
 import os
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
 
-from nwn_dsl.compiler import CompiledCircuit
+from nwn_dsl.compiler import PROGRAM_CONSTANTS, CompiledCircuit
 from nwn_dsl.kinds import INPUT
 
 from . import codegen, kernels
-from .lowering import lower
+from .lowering import lower, program_constants
 
 #: Environment variable that turns on generated straight-line kernels by default.
 SPECIALISE_ENV = "NWN_SPECIALISE"
-#: Kind code of input units (the only units :meth:`Engine.set_input` writes).
+#: The numbers that may differ between the copies of one engine (``Engine(copies=...)``): start
+#: values, constant currents, injection gains and the programs' constants. Parameters that reach
+#: only these (e.g. coordination-rule gains, a constant drive) can be swept in one batch.
+PER_COPY = ("init", "iapp_init", "inj_gain", PROGRAM_CONSTANTS)
+
+
+def batch_key(circuit: CompiledCircuit) -> str:
+    """Circuits with equal keys can be copies of one engine: they differ at most in :data:`PER_COPY`."""
+    return circuit.content_hash(exclude=PER_COPY)
 
 
 @dataclass
@@ -48,14 +57,22 @@ class Engine:
         interpreter, but a new program structure first compiles for 10-30 s. ``None``
         (default) follows the environment variable ``NWN_SPECIALISE`` (``1``: on). Results
         are identical either way.
+    copies:
+        One compiled circuit per copy (``None``: every copy is ``circuit``). They must have
+        ``circuit``'s :func:`batch_key`: they may differ only in the numbers of
+        :data:`PER_COPY`, which each copy then takes from its own circuit. Copy ``k`` behaves
+        exactly as a one-copy engine of ``copies[k]``.
     """
 
-    def __init__(self, circuit: CompiledCircuit, batch: int = 1, specialise: bool | None = None):
+    def __init__(self, circuit: CompiledCircuit, batch: int = 1, specialise: bool | None = None,
+                 copies: Sequence[CompiledCircuit] | None = None):
         if batch < 1:
             raise ValueError("batch must be at least 1")
         self.circuit = circuit
         self.batch = batch
         low = lower(circuit, batch)
+        self._per_copy = None if copies is None else _per_copy_numbers(circuit, list(copies), batch,
+                                                                       low.layout.padded)
         self._lowered = low
         #: The compiled stepping function: straight-line code generated for this circuit's
         #: program (one copy of a large circuit), else the interpreter.
@@ -88,10 +105,17 @@ class Engine:
         """Initial state: unit ``init`` values and constant currents; band-pass state and step count 0."""
         lay = self._lowered.layout
         self._mem[:] = 0.0
-        self._v[:] = self.circuit.init[:, None]
-        self._i[:] = self.circuit.iapp_init[:, None]
         first, consts = self._lowered.const_slots
-        self._mem[first:first + consts.size * lay.padded] = np.repeat(consts, lay.padded)
+        if self._per_copy is None:
+            self._v[:] = self.circuit.init[:, None]
+            self._i[:] = self.circuit.iapp_init[:, None]
+            self._mem[first:first + consts.size * lay.padded] = np.repeat(consts, lay.padded)
+        else:
+            init, iapp, copy_consts, gains = self._per_copy
+            self._v[:] = init
+            self._i[:] = iapp
+            self._mem[first:first + copy_consts.size] = copy_consts.ravel()
+            self._lowered.stages.inj_gain[:] = gains.ravel()
         self._aux[:] = 0.0
         self._bout[:] = 0.0
         self.step_count = 0
@@ -189,3 +213,25 @@ class Engine:
             data = rec_step if every == "step" else rec_tick
             recording = Recording(list(record), np.ascontiguousarray(data.transpose(0, 2, 1)), every)
         return np.ascontiguousarray(outputs.transpose(0, 2, 1)), recording
+
+
+def _per_copy_numbers(circuit: CompiledCircuit, copies: list[CompiledCircuit], batch: int,
+                      padded: int) -> tuple[np.ndarray, ...]:
+    """The :data:`PER_COPY` numbers as ``[item, slot]`` arrays (padding slots repeat copy 0)."""
+    if len(copies) != batch:
+        raise ValueError(f"copies: expected {batch} compiled circuits (one per copy), got {len(copies)}")
+    key = batch_key(circuit)
+    for k, c in enumerate(copies):
+        if c is not circuit and batch_key(c) != key:
+            raise ValueError(f"copies[{k}] differs from the engine's circuit in more than {', '.join(PER_COPY)}: "
+                             "it needs an engine of its own")
+    slots = copies + [copies[0]] * (padded - batch)
+
+    def stacked(numbers) -> np.ndarray:
+        return np.ascontiguousarray(np.stack([np.asarray(numbers(c), dtype=np.float64) for c in slots], axis=1))
+
+    return (stacked(lambda c: c.init), stacked(lambda c: c.iapp_init), stacked(program_constants),
+            stacked(lambda c: c.inj_gain))
+
+
+__all__ = ["PER_COPY", "Engine", "Recording", "batch_key"]

@@ -144,7 +144,7 @@ class Stages(NamedTuple):
     reset_idx: np.ndarray
     inj_src: np.ndarray
     inj_tgt: np.ndarray
-    inj_gain: np.ndarray
+    inj_gain: np.ndarray  # [n_inj * padded]: the gain of injection m in copy c at m * padded + c
 
 
 class Program(NamedTuple):
@@ -777,8 +777,8 @@ def _bandpass(st, stages, mem, base, pb, off, tok):
 
 
 @nb.njit(**_JIT)
-def _injections(stages, mem, base, pb, tok):
-    """Resets, then the injections in their exact order (steps 10-11)."""
+def _injections(stages, mem, base, pb, off, tok):
+    """Resets, then the injections in their exact order (steps 10-11); gains are per copy."""
     for m in range(stages.reset_idx.shape[0]):
         j = base + stages.reset_idx[m] * pb
         if len(tok) == 1:
@@ -788,11 +788,11 @@ def _injections(stages, mem, base, pb, tok):
     for m in range(stages.inj_src.shape[0]):
         src = base + stages.inj_src[m] * pb
         tgt = base + stages.inj_tgt[m] * pb
-        gain = stages.inj_gain[m]
         if len(tok) == 1:
-            mem[tgt] = mem[tgt] + gain * mem[src]
+            mem[tgt] = mem[tgt] + stages.inj_gain[m * pb + off] * mem[src]
         else:
-            vstore(mem, tgt, vadd(vload(mem, tgt, tok), vmul(vsplat(gain, tok), vload(mem, src, tok))))
+            gain = vload(stages.inj_gain, m * pb + off, tok)
+            vstore(mem, tgt, vadd(vload(mem, tgt, tok), vmul(gain, vload(mem, src, tok))))
 
 
 @nb.njit(**_JIT)
@@ -847,7 +847,7 @@ def _run_tile(n_ticks, step, off, tok, u, s, stages, prog, lay, st, io):
             if bounds[5] > bounds[2]:
                 _phase(2, prog, mem, off, tok, step, lay.dt)
             # 10-11: injections in their exact order, then after_injections
-            _injections(stages, mem, v0 + off, pb, tok)
+            _injections(stages, mem, v0 + off, pb, off, tok)
             if bounds[6] > bounds[5]:
                 _phase(3, prog, mem, off, tok, step, lay.dt)
             if io.rec_step.shape[0] > 0:

@@ -167,6 +167,12 @@ def lower_program(circuit: CompiledCircuit, pb: int) -> tuple[Program, int, np.n
     return program, size, np.asarray(consts, dtype=np.float64), base
 
 
+def program_constants(circuit: CompiledCircuit) -> np.ndarray:
+    """The constants of the phase programs in the order :func:`lower_program` gives them slots."""
+    parts = [circuit.programs[phase].arrays()[2] for phase in PROGRAM_PHASES]
+    return np.concatenate(parts).astype(np.float64) if parts else np.zeros(0)
+
+
 def _split_dynamic(circuit: CompiledCircuit, excitatory: bool) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Row pointers, weight numbers and presynaptic units of the modulated synapses of one sign,
     each row in the order of the synapse list."""
@@ -245,7 +251,7 @@ def lower(circuit: CompiledCircuit, batch: int) -> Lowered:
     stages = Stages(circuit.bandpass_units.astype(np.int64), circuit.bandpass_rise.astype(np.float64),
                     circuit.bandpass_fall.astype(np.float64), circuit.reset_units.astype(np.int64),
                     circuit.inj_source.astype(np.int64), circuit.inj_target.astype(np.int64),
-                    circuit.inj_gain.astype(np.float64))
+                    np.repeat(circuit.inj_gain.astype(np.float64), pb))
     program, size, consts, base = lower_program(circuit, pb)
     layout = Layout(n_units=n, batch=batch, padded=pb, width=tile_width(batch), v0=base["v"], i0=base["i"],
                     wd0=base["wd"], ws0=base["ws"], acc0=base["acc"], n_w=len(circuit.dyn_post),
@@ -254,4 +260,5 @@ def lower(circuit: CompiledCircuit, batch: int) -> Lowered:
     return Lowered(layout, units, synapses, stages, program, size, (base["c"], consts))
 
 
-__all__ = ["Lowered", "exact_inverse", "jagged", "lower", "lower_program", "padded_batch", "tile_width"]
+__all__ = ["Lowered", "exact_inverse", "jagged", "lower", "lower_program", "padded_batch", "program_constants",
+           "tile_width"]

@@ -10,6 +10,7 @@ independent, so the results are bit-identical to one :class:`Engine` with the wh
 from __future__ import annotations
 
 import os
+from collections.abc import Sequence
 from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
@@ -41,16 +42,21 @@ class ParallelEngine:
         Worker threads (default: one per core, at most one per group).
     group_size:
         Copies per group, at most (a batch of up to this size is one group on one thread).
+    copies:
+        One compiled circuit per copy, as for :class:`~simulate.engine.Engine`.
     """
 
     def __init__(self, circuit: CompiledCircuit, batch: int, threads: int | None = None,
-                 group_size: int = GROUP_SIZE):
+                 group_size: int = GROUP_SIZE, copies: Sequence[CompiledCircuit] | None = None):
         self.circuit = circuit
         self.batch = batch
         groups = max(1, -(-batch // group_size))
         self.threads = max(1, min(threads or os.cpu_count() or 1, groups))
         self.ranges = split_batch(batch, groups)
-        self.parts = [Engine(circuit, batch=hi - lo) for lo, hi in self.ranges]
+        if copies is not None and len(copies) != batch:
+            raise ValueError(f"copies: expected {batch} compiled circuits (one per copy), got {len(copies)}")
+        self.parts = [Engine(circuit, batch=hi - lo, copies=None if copies is None else copies[lo:hi])
+                      for lo, hi in self.ranges]
         self._pool = ThreadPoolExecutor(self.threads)
 
     @property

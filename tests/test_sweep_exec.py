@@ -194,3 +194,18 @@ def test_plots_on_request_and_window_change_resummarizes_kept_runs(tmp_path: Pat
     summary = json.loads((out / "00_seed=0" / "summary.json").read_text())
     assert summary["window"]["t_start"] == pytest.approx(1.5, abs=0.011)
     assert (out / "00_seed=0" / "motor_bursts.png").is_file()
+
+
+def test_parameter_points_batch_identically(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """Global and per-leg parameters that only reach per-copy numbers share a batch; ``run``
+    changes synaptic weights, so the worker splits the points into one batch per value."""
+    args = ["sweep", "--experiment", "knebel_meta", "--velocity", "25", "--param", "R5chD=0.1,0.65",
+            "--param", "run=0,1", "--param", "pep[FL,HR]=6,9", "--duration", "3", "--quiet", "--workers", "1"]
+    assert main([*args, "--out", str(tmp_path / "a")]) == 0
+    assert ", 8 in engine batches" in capsys.readouterr().out  # what the workers did, not the plan
+    assert main([*args, "--out", str(tmp_path / "b"), "--no-batch"]) == 0
+    assert "in engine batches" not in capsys.readouterr().out
+    a, b = _runs(tmp_path / "a"), _runs(tmp_path / "b")
+    assert a == b and len(a) == 8
+    mn = {name: np.load(tmp_path / "a" / name / "trace.npz")["mn"] for name in a}
+    assert not np.array_equal(mn["00_R5chD=0.1_run=0_pep.FL-HR=6"], mn["04_R5chD=0.65_run=0_pep.FL-HR=6"])
