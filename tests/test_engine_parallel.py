@@ -40,3 +40,30 @@ def test_parallel_equals_single_engine(tmp_path: Path, threads: int, group_size:
     assert np.array_equal(single.v, parallel.v)
     assert single.step_count == parallel.step_count == 30 * circuit.steps_per_tick
     assert len({tuple(row) for row in single.v}) > 1  # the copies really differ
+
+
+def _excite_injection_sources(engine) -> None:
+    for name in ("L1.u0", "L2.u0"):  # band-pass sources of injections: otherwise silent at the start
+        engine.set_value(name, 20.0)
+
+
+def test_copies_of_different_parameters_equal_their_own_engines(tmp_path: Path):
+    """``copies=``: each copy runs with its own compilation's per-copy numbers (here injection gains)."""
+    path = write_synthetic_circuit(tmp_path, SyntheticShape(units=300, synapses=400, conditions=24, bandpass=12,
+                                                            injections=14))
+    copies = [compile_circuit(path, params={"gain": g}) for g in (0.5, 0.9, 0.2, 1.3, 0.5)]
+    names = ["L1.u0", "R3.u31", "L2.u30"]
+    batched = Engine(copies[0], batch=len(copies), copies=copies)
+    parallel = ParallelEngine(copies[0], len(copies), threads=2, group_size=2, copies=copies)
+    for engine in (batched, parallel):
+        _excite_injection_sources(engine)
+    out_a, rec_a = batched.run(30, record=names, every="step")
+    out_b, rec_b = parallel.run(30, record=names, every="step")
+    parallel.close()
+    assert np.array_equal(out_a, out_b) and np.array_equal(rec_a.values, rec_b.values)
+    for k, circuit in enumerate(copies):
+        alone = Engine(circuit)
+        _excite_injection_sources(alone)
+        out, rec = alone.run(30, record=names, every="step")
+        assert np.array_equal(out[:, 0], out_a[:, k]) and np.array_equal(rec.values[:, 0], rec_a.values[:, k])
+    assert np.array_equal(batched.v[0], batched.v[4]) and not np.array_equal(batched.v[0], batched.v[1])
