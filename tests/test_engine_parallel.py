@@ -52,7 +52,7 @@ def test_copies_of_different_parameters_equal_their_own_engines(tmp_path: Path):
     path = write_synthetic_circuit(tmp_path, SyntheticShape(units=300, synapses=400, conditions=24, bandpass=12,
                                                             injections=14))
     copies = [compile_circuit(path, params={"gain": g}) for g in (0.5, 0.9, 0.2, 1.3, 0.5)]
-    names = ["L1.u0", "R3.u31", "L2.u30"]
+    names = ["L1.u1", "R3.u31", "L2.u30"]  # L1.u1: an injection target
     batched = Engine(copies[0], batch=len(copies), copies=copies)
     parallel = ParallelEngine(copies[0], len(copies), threads=2, group_size=2, copies=copies)
     for engine in (batched, parallel):
@@ -66,4 +66,5 @@ def test_copies_of_different_parameters_equal_their_own_engines(tmp_path: Path):
         _excite_injection_sources(alone)
         out, rec = alone.run(30, record=names, every="step")
         assert np.array_equal(out[:, 0], out_a[:, k]) and np.array_equal(rec.values[:, 0], rec_a.values[:, k])
-    assert np.array_equal(batched.v[0], batched.v[4]) and not np.array_equal(batched.v[0], batched.v[1])
+    assert np.array_equal(rec_a.values[:, 0], rec_a.values[:, 4])  # same gain, same trace
+    assert not np.array_equal(rec_a.values[:, 0], rec_a.values[:, 1])
