@@ -18,20 +18,7 @@ from nwn_dsl.compiler import PROGRAM_CONSTANTS, CompiledCircuit
 from nwn_dsl.kinds import INPUT
 
 from . import codegen, kernels
-from .lowering import lower, program_constants
-
-#: Alignment in bytes of the kernels' arrays: a tile's item of ``W`` floats then starts on a
-#: cache line (an unaligned 64-byte vector load touches two lines).
-ALIGN = 64
-
-
-def aligned_zeros(shape: int | tuple[int, ...]) -> np.ndarray:
-    """Zeros of float64 starting on an :data:`ALIGN`-byte boundary (NumPy only guarantees 16)."""
-    size = int(np.prod(shape))
-    raw = np.zeros(size + ALIGN // 8)
-    first = (-raw.ctypes.data % ALIGN) // 8
-    return raw[first:first + size].reshape(shape)
-
+from .lowering import aligned_zeros, lower, program_constants
 
 #: Environment variable that turns on generated straight-line kernels by default.
 SPECIALISE_ENV = "NWN_SPECIALISE"

@@ -26,6 +26,19 @@ _STORE_OP = {bc.STORE_V: bc.STORE_V, bc.STORE_IAPP: bc.STORE_V, bc.SCALE_W: bc.S
              bc.STORE_W: bc.STORE_W, bc.ACC: bc.ACC}
 
 
+#: Alignment in bytes of the kernels' arrays: a tile's item of ``W`` floats then starts on a
+#: cache line (an unaligned 64-byte vector load touches two lines).
+ALIGN = 64
+
+
+def aligned_zeros(shape: int | tuple[int, ...]) -> np.ndarray:
+    """Zeros of float64 starting on an :data:`ALIGN`-byte boundary (NumPy only guarantees 16)."""
+    size = int(np.prod(shape))
+    raw = np.zeros(size + ALIGN // 8)
+    first = (-raw.ctypes.data % ALIGN) // 8
+    return raw[first:first + size].reshape(shape)
+
+
 #: Relative cost of one step of a tile, by width, as measured on the hexapod (aligned memory):
 #: 12.5, 14.2 and 24.1 us for 4, 8 and 16 copies (4 copies use half-width vectors).
 _TILE_COST = {4: 5, 8: 6, 16: 10}
@@ -38,6 +51,13 @@ def tile_width(batch: int) -> int:
     if batch == 1:
         return 1
     return min(WIDTHS, key=lambda w: (-(-batch // w) * _TILE_COST[w], -w))
+
+
+def _aligned(values: np.ndarray) -> np.ndarray:
+    """``values`` (1-d) in :func:`aligned_zeros` memory."""
+    out = aligned_zeros(values.size)
+    out[:] = values
+    return out
 
 
 def padded_batch(batch: int) -> int:
@@ -267,7 +287,7 @@ def lower(circuit: CompiledCircuit, batch: int) -> Lowered:
     stages = Stages(circuit.bandpass_units.astype(np.int64), circuit.bandpass_rise.astype(np.float64),
                     circuit.bandpass_fall.astype(np.float64), circuit.reset_units.astype(np.int64),
                     circuit.inj_source.astype(np.int64), circuit.inj_target.astype(np.int64),
-                    np.repeat(circuit.inj_gain.astype(np.float64), pb))
+                    _aligned(np.repeat(circuit.inj_gain.astype(np.float64), pb)))
     program, size, consts, base = lower_program(circuit, pb)
     layout = Layout(n_units=n, batch=batch, padded=pb, width=tile_width(batch), v0=base["v"], i0=base["i"],
                     wd0=base["wd"], ws0=base["ws"], acc0=base["acc"], n_w=len(circuit.dyn_post),
@@ -276,5 +296,5 @@ def lower(circuit: CompiledCircuit, batch: int) -> Lowered:
     return Lowered(layout, units, synapses, stages, program, size, (base["c"], consts))
 
 
-__all__ = ["Lowered", "exact_inverse", "jagged", "lower", "lower_program", "padded_batch", "program_constants",
-           "tile_width"]
+__all__ = ["ALIGN", "Lowered", "aligned_zeros", "exact_inverse", "jagged", "lower", "lower_program", "padded_batch",
+           "program_constants", "tile_width"]
