@@ -217,3 +217,17 @@ def test_hexapod_batch_with_different_velocities_equals_single_runs():
         assert_bitwise_equal(out[:, k], s_out[:, 0], f"copy {k} outputs")
         assert_bitwise_equal(rec.values[:, k], s_rec.values[:, 0], f"copy {k} states")
     assert not np.array_equal(out[:, 0], out[:, 2])
+
+
+def test_a_tile_divides_where_the_capacitance_has_no_exact_inverse(tmp_path):
+    path = write_rich(tmp_path)
+    path.write_text(path.read_text().replace("  cm: 4.5", "  cm: 0.7"))  # 0.7: 53 significant bits
+    c = compile_circuit(path, [tmp_path / "o.yaml"])
+    batch = 16  # one tile of 16 copies: the tile's divided update, not the single-copy loop
+    inputs = _rich_inputs(c, 30, batch, seed=5)
+    fast, fast_out = run_fast(c, 30, inputs, batch=batch)
+    for k in (0, batch - 1):
+        naive, naive_out = run_naive(c, 30, inputs[:, k:k + 1])
+        assert_bitwise_equal(fast[:, k:k + 1], naive, f"copy {k} states")
+        assert_bitwise_equal(fast_out[:, k:k + 1], naive_out, f"copy {k} outputs")
+    assert np.ptp(fast, axis=0).max() > 1.0
