@@ -71,8 +71,8 @@ class Engine:
         self.circuit = circuit
         self.batch = batch
         low = lower(circuit, batch)
-        self._per_copy = None if copies is None else _per_copy_numbers(circuit, list(copies), batch,
-                                                                       low.layout.padded)
+        self._per_copy = _per_copy_numbers(circuit, [circuit] * batch if copies is None else list(copies), batch,
+                                           low.layout.padded)
         self._lowered = low
         #: The compiled stepping function: straight-line code generated for this circuit's
         #: program (one copy of a large circuit), else the interpreter.
@@ -103,19 +103,13 @@ class Engine:
     # -- state ---------------------------------------------------------------------------------
     def reset(self) -> None:
         """Initial state: unit ``init`` values and constant currents; band-pass state and step count 0."""
-        lay = self._lowered.layout
         self._mem[:] = 0.0
-        first, consts = self._lowered.const_slots
-        if self._per_copy is None:
-            self._v[:] = self.circuit.init[:, None]
-            self._i[:] = self.circuit.iapp_init[:, None]
-            self._mem[first:first + consts.size * lay.padded] = np.repeat(consts, lay.padded)
-        else:
-            init, iapp, copy_consts, gains = self._per_copy
-            self._v[:] = init
-            self._i[:] = iapp
-            self._mem[first:first + copy_consts.size] = copy_consts.ravel()
-            self._lowered.stages.inj_gain[:] = gains.ravel()
+        first = self._lowered.const_slots[0]
+        init, iapp, consts, gains = self._per_copy
+        self._v[:] = init
+        self._i[:] = iapp
+        self._mem[first:first + consts.size] = consts.ravel()
+        self._lowered.stages.inj_gain[:] = gains.ravel()
         self._aux[:] = 0.0
         self._bout[:] = 0.0
         self.step_count = 0
@@ -220,9 +214,10 @@ def _per_copy_numbers(circuit: CompiledCircuit, copies: list[CompiledCircuit], b
     """The :data:`PER_COPY` numbers as ``[item, slot]`` arrays (padding slots repeat copy 0)."""
     if len(copies) != batch:
         raise ValueError(f"copies: expected {batch} compiled circuits (one per copy), got {len(copies)}")
-    key = batch_key(circuit)
-    for k, c in enumerate(copies):
-        if c is not circuit and batch_key(c) != key:
+    others = [k for k, c in enumerate(copies) if c is not circuit]
+    key = batch_key(circuit) if others else None
+    for k in others:
+        if batch_key(copies[k]) != key:
             raise ValueError(f"copies[{k}] differs from the engine's circuit in more than {', '.join(PER_COPY)}: "
                              "it needs an engine of its own")
     slots = copies + [copies[0]] * (padded - batch)
