@@ -117,22 +117,25 @@ def vsplat(typingctx, x, token):
     return Vec(width)(x, token), codegen
 
 
-def _binary(build):
+def _elementwise(operand: type, result: type | None, build):
+    """An intrinsic of two operands of the type ``operand`` (equal widths) whose LLVM instruction
+    is ``build(builder, x, y)``; the result has the operands' type, or ``result`` of their width."""
+
     def typer(typingctx, a, b):
-        if not (isinstance(a, Vec) and isinstance(b, Vec) and a.width == b.width):
+        if not (isinstance(a, operand) and isinstance(b, operand) and a.width == b.width):
             return None
-        return a(a, b), lambda context, builder, sig, args: build(builder, *args)
+        out = a if result is None else result(a.width)
+        return out(a, b), lambda context, builder, sig, args: build(builder, *args)
 
     return intrinsic(typer)
+
+
+def _binary(build):
+    return _elementwise(Vec, None, build)
 
 
 def _compare(build):
-    def typer(typingctx, a, b):
-        if not (isinstance(a, Vec) and isinstance(b, Vec) and a.width == b.width):
-            return None
-        return Mask(a.width)(a, b), lambda context, builder, sig, args: build(builder, *args)
-
-    return intrinsic(typer)
+    return _elementwise(Vec, Mask, build)
 
 
 vadd = _binary(lambda b, x, y: b.fadd(x, y))
@@ -175,12 +178,7 @@ def vabs(typingctx, a):
 
 
 def _mask_binary(build):
-    def typer(typingctx, a, b):
-        if not (isinstance(a, Mask) and isinstance(b, Mask) and a.width == b.width):
-            return None
-        return a(a, b), lambda context, builder, sig, args: build(builder, *args)
-
-    return intrinsic(typer)
+    return _elementwise(Mask, None, build)
 
 
 vand = _mask_binary(lambda b, x, y: b.and_(x, y))
