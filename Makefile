@@ -37,7 +37,7 @@ fuzz-long: $(TEST_STAMP)
 	$(PY) tests/nwn_fuzz.py --documents 10000
 
 lint: $(TEST_STAMP)
-	$(VENV)/bin/ruff check nwn nwn_dsl simulate analysis tests benchmarks
+	$(VENV)/bin/ruff check nwn nwn_dsl simulate analysis tests benchmarks studies
 
 bench: $(STAMP)
 	$(VENV)/bin/nwn bench

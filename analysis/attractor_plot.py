@@ -5,7 +5,7 @@ each cell one square per onset time, coloured by the outcome of that run: the ve
 kept, switched to its mirror image, or left undecided (no single version in the last
 cycles). A cross marks a run in which the disturbance never took hold (the leg made no
 qualifying swing after the onset). Reads only the records, so it can redraw a stored map
-(``attractors.json`` of ``nwn.attractors.run_map``, whose ``leg_order`` gives the rows).
+(``attractors.json`` of ``nwn.figures.attractors.run_map``, whose ``leg_order`` gives the rows).
 """
 
 from __future__ import annotations

@@ -2,7 +2,7 @@
 
     .venv/bin/python benchmarks/closed_loop.py [--duration 80] [--velocity 30] [--physics-dt 0.001] [--json]
 
-The measurement itself is nwn.bench_loop (also behind ``nwn bench --closed-loop``).
+The measurement itself is nwn.bench.loop (also behind ``nwn bench --closed-loop``).
 """
 
 from __future__ import annotations
@@ -10,11 +10,8 @@ from __future__ import annotations
 import argparse
 import json
 import sys
-from pathlib import Path
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
-
-from nwn.bench_loop import DURATION, VELOCITY, format_timing, measure  # noqa: E402
+from nwn.bench.loop import DURATION, VELOCITY, format_timing, measure
 
 
 def main(argv: list[str] | None = None) -> int:

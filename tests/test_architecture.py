@@ -85,7 +85,7 @@ def test_the_layer_check_sees_function_level_and_relative_imports(tmp_path) -> N
     """The checker itself: a lazy import inside a function and a relative import are both found."""
     sample = ROOT / "nwn" / "cli" / "run.py"
     names = {name for _, name in imported_modules(sample)}
-    assert "nwn.experiment" in names  # imported inside cmd_run
+    assert "nwn.run.orchestrate" in names  # imported inside cmd_run
     assert "nwn.cli.common" in names  # "from .common import ..."
 
 

@@ -1,6 +1,6 @@
 """The figures table of ``nwn bench`` judges each figure against its own target only."""
 
-from nwn.bench import format_figures
+from nwn.bench.engine import format_figures
 
 
 def test_only_the_default_step_is_judged_against_the_closed_loop_target() -> None:

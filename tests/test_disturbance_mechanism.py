@@ -18,9 +18,9 @@ from nwn_testing import make_circuit, simulate
 
 from analysis.events import all_intervals
 from analysis.run_dir import load_run
-from nwn.attractors import leg_numbers, prolong_params
 from nwn.cli.common import default_circuit
-from nwn.experiment import ExperimentConfig, run_experiment
+from nwn.figures.attractors import leg_numbers, prolong_params
+from nwn.run.orchestrate import ExperimentConfig, run_experiment
 from nwn_dsl import compile_circuit
 from simulate.runner import Schedule
 

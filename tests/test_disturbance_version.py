@@ -21,8 +21,8 @@ from analysis.tetrapod_version import (
     version_report,
     version_timeline,
 )
-from nwn.attractors import outcome
 from nwn.cli.analyze import format_table
+from nwn.figures.attractors import outcome
 
 #: The mirror image of test_analysis.TETRAPOD: HR+ML, MR+FL (and FR+HL) swing together.
 MIRROR = {"HR": 0.0, "ML": 0.0, "MR": 0.3, "FL": 0.3, "FR": 0.6, "HL": 0.6}

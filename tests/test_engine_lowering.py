@@ -11,7 +11,7 @@ import pytest
 import scipy.sparse as sp
 from nwn_testing import assert_bitwise_equal, write_rich
 
-from nwn.bench_cli import import_times
+from nwn.bench.startup import import_times
 from nwn_dsl import compile_circuit
 from nwn_dsl.cache import cache_dir, compile_cached
 from simulate import Engine

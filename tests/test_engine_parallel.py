@@ -7,7 +7,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from nwn.bench import SyntheticShape, write_synthetic_circuit
+from nwn.bench.engine import SyntheticShape, write_synthetic_circuit
 from nwn_dsl import compile_circuit
 from simulate import Engine, ParallelEngine
 from simulate.parallel import split_batch

@@ -24,9 +24,9 @@ from nwn.figures.base import FigureContext
 from nwn.figures.build import select_figures
 from nwn.figures.catalog import catalog_path, load_catalog
 from nwn.figures.gallery import gallery_html
-from nwn.figures.kinematics import FootKinematics
 from nwn.figures.runs import RunOutcome, plan_runs, run_dir
 from nwn_dsl.errors import CircuitError
+from simulate.bodies.kinematics import FootKinematics
 
 ROOT = Path(__file__).resolve().parents[1]
 DATA = Path(__file__).resolve().parent / "data"

@@ -17,7 +17,7 @@ import numpy as np
 import pytest
 from matplotlib.figure import Figure
 
-from nwn import html
+from nwn.report import html
 
 MAX_PAGE_BYTES = 3 * 1024 * 1024
 BROWSERS = ("chromium", "chromium-browser", "google-chrome")

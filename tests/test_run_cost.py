@@ -14,8 +14,8 @@ import pytest
 
 from analysis.run_dir import encode_npz
 from analysis.summary import analyze
-from nwn.config import ExperimentConfig, default_circuit
-from nwn.experiment import run_experiment
+from nwn.run.orchestrate import run_experiment
+from nwn.run.settings import ExperimentConfig, default_circuit
 from nwn_dsl.cache import compile_cached, enabled
 
 REPO = Path(__file__).resolve().parent.parent

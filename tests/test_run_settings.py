@@ -12,8 +12,8 @@ import pytest
 from nwn_testing import assert_problem, errors_of, make_circuit, write
 
 from analysis import load_run
-from nwn.config import ExperimentConfig
-from nwn.experiment import resolve_run
+from nwn.run.orchestrate import resolve_run
+from nwn.run.settings import ExperimentConfig
 from nwn_dsl import compile_circuit
 from nwn_dsl.library import library_circuits, library_path
 from simulate.bodies.description import load_body_description

@@ -17,7 +17,7 @@ from nwn_testing import hexapod_topology
 from analysis import load_run
 from analysis.run_dir import MANIFEST_SCHEMA, RunDirectoryError, write_run_dir
 from nwn.cli.common import default_circuit
-from nwn.experiment import ExperimentConfig, run_experiment
+from nwn.run.orchestrate import ExperimentConfig, run_experiment
 from nwn_dsl import compile_circuit
 from nwn_dsl.errors import CircuitError
 from simulate.bodies.frozen import FrozenBody

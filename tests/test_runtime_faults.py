@@ -56,7 +56,7 @@ def global_params() -> list[str]:
 def test_every_global_parameter_at_an_extreme_value_finishes_or_stops_located() -> None:
     """Each global parameter at one of 1e308, -1e308, 0 and a denormal in turn, 2 s open loop.
 
-    ``benchmarks/extreme_params.py`` runs every parameter at every value, on either body.
+    ``studies/extreme_params.py`` runs every parameter at every value, on either body.
     """
     params = global_params()
     found = outcomes(params, lambda i: [EXTREMES[i % len(EXTREMES)]])

@@ -14,8 +14,8 @@ import yaml
 from nwn_testing import hexapod_topology
 
 from nwn.cli import main
-from nwn.sweep import grid, parse_param
-from nwn.sweep_table import markdown, pattern_flags, summary_row
+from nwn.sweep.core import grid, parse_param
+from nwn.sweep.table import markdown, pattern_flags, summary_row
 from nwn_dsl.errors import CircuitError
 
 REPO = Path(__file__).resolve().parents[1]

@@ -6,7 +6,7 @@ from pathlib import Path
 
 import pytest
 
-from nwn.sweep_axes import Axes, parse_overlay_set, parse_param, parse_seeds, parse_velocities, points
+from nwn.sweep.axes import Axes, parse_overlay_set, parse_param, parse_seeds, parse_velocities, points
 from nwn_dsl.errors import CircuitError
 
 

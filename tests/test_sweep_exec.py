@@ -18,7 +18,7 @@ import numpy as np
 import pytest
 
 from nwn.cli import main
-from nwn.manifest import command_line
+from nwn.run.manifest import command_line
 
 REPO = Path(__file__).resolve().parents[1]
 #: A small frozen-body sweep: three velocities of the deafferented experiment, 3 s each.

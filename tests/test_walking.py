@@ -2,7 +2,7 @@
 
 The body's default physics step (2 ms; docs/body.md shows the gait table does not change from
 the authors' 1 ms to 2 ms).
-The full eight-velocity sweep (80–300 s runs) is benchmarks/gait_sweep.py; these are the
+The full eight-velocity sweep (80–300 s runs) is studies/gait_sweep.py; these are the
 short versions that keep the suite fast.
 """
 
@@ -18,7 +18,7 @@ import pytest
 
 from analysis import analyze, load_run
 from nwn.cli.common import default_circuit
-from nwn.experiment import ExperimentConfig, run_experiment
+from nwn.run.orchestrate import ExperimentConfig, run_experiment
 from simulate.bodies import load_body_description
 from simulate.runner import Schedule
 

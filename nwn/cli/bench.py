@@ -3,7 +3,7 @@
 Without options every figure of issue 11 is measured: the engine table (synthetic circuit and
 neuroWalknet, fast against naive, single copy and batches), the closed loop at the body's
 physics step and at the authors' reference step, and the overhead of a 3 s ``nwn run``.
-``--sweep`` measures sweep throughput (nwn.sweep_bench).
+``--sweep`` measures sweep throughput (nwn.bench.sweep).
 """
 
 from __future__ import annotations
@@ -16,12 +16,12 @@ from .common import default_circuit
 
 
 def cmd_bench(ns: argparse.Namespace) -> int:
-    from nwn.bench import figures, format_figures, format_results, run_benchmarks
+    from nwn.bench.engine import figures, format_figures, format_results, run_benchmarks
 
     if ns.sweep:
         return cmd_bench_sweep(ns)
     if ns.closed_loop:
-        from nwn.bench_loop import run_closed_loop_benchmark
+        from nwn.bench.loop import run_closed_loop_benchmark
 
         return run_closed_loop_benchmark(ns)
     circuits = list(ns.circuit or [])
@@ -31,8 +31,8 @@ def cmd_bench(ns: argparse.Namespace) -> int:
     if ns.engine or ns.synthetic_only:
         print(json.dumps(engine, indent=2) if ns.json else format_results(engine))
         return 0
-    from nwn.bench_cli import format_cli, measure_cli
-    from nwn.bench_loop import format_timing, measure, variants
+    from nwn.bench.loop import format_timing, measure, variants
+    from nwn.bench.startup import format_cli, measure_cli
 
     loops = [measure(ns.duration, **variant) for variant in variants()]
     cli = measure_cli()
@@ -46,8 +46,8 @@ def cmd_bench(ns: argparse.Namespace) -> int:
 
 
 def cmd_bench_sweep(ns: argparse.Namespace) -> int:
-    """``nwn bench --sweep``: sweep throughput (see nwn.sweep_bench)."""
-    from nwn.sweep_bench import format_sweep_results, run_sweep_benchmark
+    """``nwn bench --sweep``: sweep throughput (see nwn.bench.sweep)."""
+    from nwn.bench.sweep import format_sweep_results, run_sweep_benchmark
 
     results = run_sweep_benchmark(ns.sweep_duration, ns.sweep_duration, ns.sweep_repeats)
     print(json.dumps(results, indent=2) if ns.json else format_sweep_results(results))

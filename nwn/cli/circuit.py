@@ -7,7 +7,7 @@ import json
 import textwrap
 from pathlib import Path
 
-from nwn.config import DEFAULT_CIRCUIT
+from nwn.run.settings import DEFAULT_CIRCUIT
 from nwn_dsl.errors import CircuitError, Location
 
 from .common import add_circuit_argument, circuit_path, parse_assignments

@@ -9,7 +9,7 @@ import argparse
 import os
 from pathlib import Path
 
-from nwn.config import ExperimentConfig, default_circuit, parse_assignments
+from nwn.run.settings import ExperimentConfig, default_circuit, parse_assignments
 from nwn_dsl.errors import CircuitError, Location
 
 __all__ = ["add_circuit_argument", "add_setting_arguments", "config_from_args", "default_circuit",

@@ -1,4 +1,4 @@
-"""``nwn compare A B [--out DIR]``: two runs or two ensembles side by side (logic in :mod:`nwn.compare`)."""
+"""``nwn compare A B [--out DIR]``: two runs or two ensembles side by side (logic in :mod:`nwn.compare.core`)."""
 
 from __future__ import annotations
 
@@ -13,7 +13,7 @@ def _default_out(a: str, b: str) -> Path:
 def cmd_compare(ns: argparse.Namespace) -> int:
     """Load both sides, print the table, write compare.json and the figure."""
     from analysis.compare import Bootstrap
-    from nwn.compare import compare, format_table, load_side, write_outputs
+    from nwn.compare.core import compare, format_table, load_side, write_outputs
     from nwn_dsl.errors import CircuitError, Location
 
     if ns.bootstrap < 100:

@@ -36,36 +36,10 @@ def cmd_figures(ns: argparse.Namespace) -> int:
     return 0
 
 
-#: The map's grid, beside the circuit (data: velocities, legs, onsets, durations, run length).
-ATTRACTOR_MAP = "attractor_map.yaml"
-_MAP_KEYS = {"velocities", "legs", "onsets", "durations", "run_duration", "cycles", "posture"}
-
-
 def _attractor_map(circuit: Path, out: Path, workers: int | None) -> None:
-    """Run (or reuse) the attractor map of ``attractor_map.yaml``; draw ``OUT/attractors.png``/``.svg``."""
-    import os
+    from nwn.figures.attractors import run_map_of_circuit
 
-    import yaml
-
-    from analysis.attractor_plot import plot_attractor_map
-    from nwn.attractors import MapSpec, run_map
-    from nwn.config import ExperimentConfig
-
-    grid_file = circuit.parent / ATTRACTOR_MAP
-    try:
-        grid = yaml.safe_load(grid_file.read_text(encoding="utf-8"))
-    except (OSError, yaml.YAMLError) as exc:
-        raise CircuitError(f"cannot read the attractor map grid: {exc}", Location(str(grid_file))) from None
-    if not isinstance(grid, dict) or set(grid) != _MAP_KEYS:
-        raise CircuitError(f"the attractor map grid needs exactly the keys {sorted(_MAP_KEYS)}",
-                           Location(str(grid_file)))
-    spec = MapSpec(velocities=tuple(map(float, grid["velocities"])), legs=tuple(map(str, grid["legs"])),
-                   onsets=tuple(map(float, grid["onsets"])), durations=tuple(map(float, grid["durations"])),
-                   base=ExperimentConfig(circuit=circuit, posture=str(grid["posture"])),
-                   run_duration=float(grid["run_duration"]), cycles=float(grid["cycles"]))
-    result = run_map(spec, out / "runs" / "attractors", workers=workers or os.cpu_count() or 1)
-    files = plot_attractor_map(result["records"], out / "attractors", baseline=result["baseline"],
-                               leg_order=result.get("leg_order"))
+    result, files = run_map_of_circuit(circuit, out, workers)
     print(f"attractor map: {result['n_runs']} runs; {', '.join(str(f) for f in files)}")
 
 
@@ -81,7 +55,7 @@ def register(sub) -> None:
                    help="runs in parallel processes (default: the number of cores)")
     p.add_argument("--quick", action="store_true", help="short runs for a smoke test; every claim is marked quick")
     p.add_argument("--attractors", action="store_true",
-                   help=f"also run the tetrapod attractor map of {ATTRACTOR_MAP} (about 5 min on 2 cores) and "
+                   help="also run the tetrapod attractor map of attractor_map.yaml (about 5 min on 2 cores) and "
                    "draw DIR/attractors.png")
     p.add_argument("--quiet", action="store_true", help="no progress output, only the result line")
     p.set_defaults(func=cmd_figures)

@@ -36,7 +36,7 @@ def _input_errors() -> tuple[type[Exception], ...]:
     """Errors of the other layers that mean bad input (imported only when one is handled)."""
     from analysis.run_dir import RunDirectoryError
     from analysis.window import AnalysisWindowError
-    from nwn.config import MissingDependency
+    from nwn.run.settings import MissingDependency
 
     return RunDirectoryError, AnalysisWindowError, MissingDependency
 

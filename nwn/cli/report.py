@@ -1,4 +1,4 @@
-"""``nwn report``: a self-contained HTML page for a run directory or a sweep folder (see nwn.report)."""
+"""``nwn report``: a self-contained HTML page for a run directory or a sweep folder (see nwn.report.pages)."""
 
 from __future__ import annotations
 
@@ -7,7 +7,7 @@ from pathlib import Path
 
 
 def cmd_report(ns: argparse.Namespace) -> int:
-    from nwn.report import write_report
+    from nwn.report.pages import write_report
 
     path = write_report(ns.run, ns.out, leg=ns.leg, embed_video=ns.embed_video)
     print(f"report: {path} ({Path(path).stat().st_size / 1024:.0f} KB)")

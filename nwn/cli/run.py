@@ -1,4 +1,4 @@
-"""``nwn run`` and ``nwn demo``: the simulation commands (``nwn bench --closed-loop`` is nwn.bench_loop).
+"""``nwn run`` and ``nwn demo``: the simulation commands (``nwn bench --closed-loop`` is nwn.bench.loop).
 
 ``nwn.cli.main`` builds the parser and calls :func:`register_commands`. Bad input raises
 ``CircuitError`` (one line on stderr, exit 2); run-time failures of the network raise
@@ -77,7 +77,7 @@ def _report(path: Path, manifest: dict, summary: dict) -> None:
 
 
 def cmd_run(ns: argparse.Namespace) -> int:
-    from nwn.experiment import run_experiment
+    from nwn.run.orchestrate import run_experiment
 
 
     config = config_from_args(ns)
@@ -97,13 +97,13 @@ def cmd_run(ns: argparse.Namespace) -> int:
 
 
 def _write_page(run_dir: Path, video: str | None = None) -> None:
-    from nwn.report import write_report
+    from nwn.report.pages import write_report
 
     print(f"  report: {write_report(run_dir, video=video)}")
 
 
 def cmd_demo(ns: argparse.Namespace) -> int:
-    from nwn.experiment import run_experiment
+    from nwn.run.orchestrate import run_experiment
     from nwn_dsl import compile_circuit
 
     out = Path(ns.out)

@@ -1,4 +1,4 @@
-"""``nwn sweep``: one experiment over velocities, parameters, seeds and overlays (the logic is :mod:`nwn.sweep`)."""
+"""``nwn sweep``: one experiment over velocities, parameters, seeds and overlays (logic: :mod:`nwn.sweep.core`)."""
 
 from __future__ import annotations
 
@@ -35,7 +35,7 @@ def add_sweep_arguments(p: argparse.ArgumentParser) -> None:
 
 
 def cmd_sweep(ns: argparse.Namespace) -> int:
-    from nwn.sweep import run_sweep
+    from nwn.sweep.core import run_sweep
 
     return run_sweep(ns)
 

@@ -2,10 +2,15 @@
 
 The catalogue (``circuits/neurowalknet/figures.yaml``) says what each figure runs and claims;
 :mod:`.runs` runs or reuses the run directories, one module per figure family draws and checks
-(:mod:`.walking`, :mod:`.mirror`, :mod:`.lag`, :mod:`.curve`, :mod:`.motor`; the catalogue names them by family), and
-:mod:`.build` writes ``figures.json`` and the gallery (:mod:`.gallery`).
+(:mod:`.walking`, :mod:`.mirror`, :mod:`.lag`, :mod:`.curve`, :mod:`.motor`; the catalogue names them by family),
+:mod:`.build` writes ``figures.json`` and the gallery (:mod:`.gallery`), and :mod:`.attractors` runs the
+attractor map of the tetrapod versions (``attractor_map.yaml`` beside the circuit).
 """
 
-from .build import build_figures
+from simulate._lazy import lazy_attributes
 
-__all__ = ["build_figures"]
+_LAZY = {"build_figures": "build"}
+
+__all__ = sorted(_LAZY)
+
+__getattr__, __dir__ = lazy_attributes(__name__, _LAZY)

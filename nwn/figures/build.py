@@ -80,7 +80,7 @@ def _previous(path: Path, quick: bool) -> dict[str, Any]:
 def build_figures(out: Path, only: Sequence[str] | None = None, workers: int | None = None, quick: bool = False,
                   circuit: Path | None = None, quiet: bool = False) -> dict[str, Any]:
     """Build the chosen figures into ``out``; return the figures.json content."""
-    from nwn.config import default_circuit
+    from nwn.run.settings import default_circuit
 
     wall0 = time.perf_counter()
     circuit = circuit or default_circuit()

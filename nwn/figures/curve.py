@@ -11,9 +11,9 @@ from analysis.figure_plots import BarPanel, curve_figure
 from analysis.gait import leg_steps
 from analysis.plots import save_figure
 from analysis.run_dir import Run
+from simulate.bodies.kinematics import FootKinematics
 
 from .base import FigureContext, FigureResult
-from .kinematics import FootKinematics
 
 __all__ = ["build", "stance_feet"]
 

@@ -1,6 +1,6 @@
 """``index.html``: every figure with its caption and its claims table, on one self-contained page.
 
-Built with :mod:`nwn.html` (inline CSS, the PNGs embedded as data URIs), with links to each
+Built with :mod:`nwn.report.html` (inline CSS, the PNGs embedded as data URIs), with links to each
 figure's PNG and SVG files next to the page.
 """
 
@@ -9,7 +9,7 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
-from nwn import html
+from nwn.report import html
 
 __all__ = ["GALLERY_NAME", "gallery_html", "readable", "write_gallery"]
 

@@ -1,6 +1,6 @@
 """The runs behind the figures: configuration, reuse of matching run directories, parallel execution.
 
-Every run goes through :func:`nwn.experiment.run_experiment`, so its directory is an ordinary
+Every run goes through :func:`nwn.run.orchestrate.run_experiment`, so its directory is an ordinary
 run directory (manifest, trace, summary). A directory is reused when its manifest records the
 same circuit hash, overlay files, parameter overrides, resolved settings (body, posture,
 velocity, duration, analysis window) and seed as the run would now have, and its body
@@ -19,8 +19,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from nwn.config import ExperimentConfig
-from nwn.manifest import file_digest
+from nwn.run.manifest import file_digest
+from nwn.run.settings import ExperimentConfig
 from nwn_dsl.errors import CircuitError, Location, display_path
 
 from .catalog import Catalog, RunEntry
@@ -94,7 +94,7 @@ def plan_runs(catalog: Catalog, circuit: Path, figures: Sequence[str], quick: bo
 
 def _expected(config: ExperimentConfig) -> dict[str, Any]:
     """What the manifest of this configuration would record now (compiles the circuit)."""
-    from nwn.experiment import resolve_run
+    from nwn.run.orchestrate import resolve_run
 
     compiled, settings = resolve_run(config)
     return {
@@ -143,7 +143,7 @@ def matches(path: Path, config: ExperimentConfig) -> bool:
 
 def _run_one(plan: RunPlan, out: Path) -> RunOutcome:
     """Worker: reuse or simulate one run (raises nothing; failures become an outcome)."""
-    from nwn.experiment import run_experiment
+    from nwn.run.orchestrate import run_experiment
 
     start = time.perf_counter()
     target = run_dir(out, plan.figure, plan.name)

@@ -1,5 +1,6 @@
 """Simulated bodies: the body protocol, body descriptions as data, the registry of body names,
-PyBullet Hector, and the physics-free frozen and replay bodies.
+PyBullet Hector, the physics-free frozen and replay bodies, and forward kinematics of a
+description (foot points from recorded joint angles).
 
 Submodules load on first use: the frozen body never imports PyBullet.
 """
@@ -11,6 +12,7 @@ _LAZY = {
     "BodyDescription": "description",
     "BodyDescriptionError": "description",
     "load_body_description": "description",
+    "FootKinematics": "kinematics",
     "FrozenBody": "frozen",
     "PyBulletHector": "hector",
     "ReplayBody": "replay",

@@ -3,7 +3,7 @@
 A task is one point, or a group of frozen-body points that share a compiled circuit and run as
 one engine batch. The worker makes the files of each run directory (manifest, trace, summary)
 in memory with the ordinary writer's encoders (plots, when asked, in a scratch folder) and
-returns their contents: the client writes them into the sweep folder (:mod:`nwn.sweep_store`). The same function runs
+returns their contents: the client writes them into the sweep folder (:mod:`nwn.sweep.store`). The same function runs
 in the client process, in a process-pool worker or on a Dask worker, so the bytes are the same
 whichever way a sweep runs.
 
@@ -22,15 +22,14 @@ from pathlib import Path
 from typing import Any
 
 from analysis.run_dir import run_dir_files
+from nwn.run.manifest import build_manifest
+from nwn.run.orchestrate import RunSettings, make_body
+from nwn.run.settings import VELOCITY_INPUT, ExperimentConfig, NwnWarning
+from nwn.sweep.points import compile_key
 from nwn_dsl.cache import compile_cached
 from nwn_dsl.errors import CircuitError
 from simulate.batch_runner import BatchFloatingPointError, batch_groups, run_open_loop_batch
 from simulate.runner import Runner
-
-from .config import VELOCITY_INPUT, ExperimentConfig, NwnWarning
-from .experiment import RunSettings, make_body
-from .manifest import build_manifest
-from .sweep_points import compile_key
 
 __all__ = ["PointTask", "Task", "TaskResult", "analyse_run", "remember", "run_task", "warm_up"]
 

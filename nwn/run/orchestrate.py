@@ -2,7 +2,7 @@
 
 The CLI, the demo, sweeps, figures, the benchmarks and the tests all go through
 :func:`run_experiment`, so a run directory always records the same manifest fields however it
-was produced. Settings are resolved as :mod:`nwn.config` describes.
+was produced. Settings are resolved as :mod:`nwn.run.settings` describes.
 """
 
 from __future__ import annotations
@@ -14,11 +14,8 @@ from pathlib import Path
 from typing import Any
 
 from analysis.run_dir import MANIFEST_SCHEMA, check_target, write_run_dir
-from nwn_dsl.cache import compile_cached
-from nwn_dsl.errors import CircuitError, Location
-from nwn_dsl.library import find_root
-
-from .config import (
+from nwn.run.manifest import build_manifest
+from nwn.run.settings import (
     SOURCE_COMMAND_LINE,
     VELOCITY_INPUT,
     ExperimentConfig,
@@ -27,7 +24,9 @@ from .config import (
     check_velocity,
     resolve_settings,
 )
-from .manifest import build_manifest
+from nwn_dsl.cache import compile_cached
+from nwn_dsl.errors import CircuitError, Location
+from nwn_dsl.library import find_root
 
 __all__ = ["ExperimentConfig", "RunSettings", "VELOCITY_INPUT", "make_body", "resolve_run", "run_experiment"]
 
@@ -35,7 +34,7 @@ _HERE = Location("nwn run")
 
 
 class RunSettings:
-    """The resolved settings of one run, with their sources (see :mod:`nwn.config`)."""
+    """The resolved settings of one run, with their sources (see :mod:`nwn.run.settings`)."""
 
     def __init__(self, compiled, config: ExperimentConfig) -> None:
         from simulate.runner import Schedule

@@ -3,7 +3,7 @@
 A run ends normally, or stops with a located message (the unit that became non-finite, where
 it is declared, the time and the parameters set); anything else is a failure of nwn. Usage:
 
-    .venv/bin/python benchmarks/extreme_params.py [--body hector|frozen] [--duration 2]
+    .venv/bin/python studies/extreme_params.py [--body hector|frozen] [--duration 2]
 """
 
 from __future__ import annotations
@@ -16,12 +16,10 @@ import time
 import warnings
 from pathlib import Path
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
-
-from nwn.cli.common import default_circuit, experiment_overlay  # noqa: E402
-from nwn.config import ExperimentConfig, NwnWarning  # noqa: E402
-from nwn.experiment import run_experiment  # noqa: E402
-from nwn_dsl import CircuitError, compile_circuit  # noqa: E402
+from nwn.cli.common import default_circuit, experiment_overlay
+from nwn.run.orchestrate import run_experiment
+from nwn.run.settings import ExperimentConfig, NwnWarning
+from nwn_dsl import CircuitError, compile_circuit
 
 EXTREMES = (1e308, -1e308, 0.0, 5e-324)
 

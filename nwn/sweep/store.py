@@ -6,7 +6,7 @@ into place once complete (the manifest is written last inside it, so even a copi
 half-synchronised folder without a manifest never looks complete). A killed sweep therefore
 leaves complete run directories and, at worst, hidden ``.NAME.tmp-*`` folders, which the next
 run of the sweep removes. A run directory is kept on resume only if its manifest records the
-point's configuration hash (:func:`nwn.sweep_points.point_hash`).
+point's configuration hash (:func:`nwn.sweep.points.point_hash`).
 """
 
 from __future__ import annotations

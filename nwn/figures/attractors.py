@@ -6,7 +6,7 @@ Each point of the map is one run with one slot of the circuit's swing prolongati
 time is held for a duration. Per velocity one undisturbed run gives the baseline version;
 a disturbed run whose last cycles walk in the other named version *switched* it. The
 records go to ``attractors.json``; :func:`analysis.attractor_plot.plot_attractor_map` draws
-them. ``benchmarks/attractor_map.py`` is the command line.
+them. ``studies/attractor_map.py`` is the command line.
 """
 
 from __future__ import annotations
@@ -19,25 +19,33 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
+from pydantic import BaseModel, ConfigDict, Field
+
+from nwn.run.orchestrate import ExperimentConfig, run_experiment
 from nwn_dsl.errors import CircuitError, Location
 
-from .experiment import ExperimentConfig, run_experiment
-
 __all__ = [
+    "ATTRACTOR_MAP",
     "LEG_NUMBER_PARAM",
+    "MapFile",
     "MapSpec",
     "leg_numbers",
+    "load_map_spec",
     "outcome",
     "prolong_params",
     "run_map",
+    "run_map_of_circuit",
 ]
+
+#: The map's grid, beside the circuit file.
+ATTRACTOR_MAP = "attractor_map.yaml"
 
 #: Instance parameter by which a prolongation slot names its leg.
 LEG_NUMBER_PARAM = "leg_number"
 #: Name of the latch unit of slot k (per leg): when the hold began, 0 if it never did.
 ONSET_UNIT = "prolong{slot}.onset"
 RESULTS_NAME = "attractors.json"
-SCHEMA = "nwn.attractors/1"
+SCHEMA = "nwn.figures.attractors/1"
 _HERE = Location("attractor map")
 
 
@@ -77,6 +85,49 @@ class MapSpec:
                        "params": dict(self.base.params), "body": self.base.body, "posture": self.base.posture,
                        "seed": self.base.seed, "physics_dt": self.base.physics_dt}
         return out
+
+
+class MapFile(BaseModel):
+    """``attractor_map.yaml``: the grid of the map and how long each run is."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+    velocities: list[float] = Field(min_length=1)
+    legs: list[str] = Field(min_length=1)
+    onsets: list[float] = Field(min_length=1)
+    durations: list[float] = Field(min_length=1)
+    run_duration: float = Field(gt=0)
+    cycles: float = Field(gt=0)
+    posture: str
+
+
+def load_map_spec(circuit: Path) -> MapSpec:
+    """The map of ``attractor_map.yaml`` beside ``circuit``.
+
+    Raises
+    ------
+    CircuitError
+        The file is missing or invalid (every problem located).
+    """
+    from nwn_dsl.documents import load_document
+
+    grid = load_document(circuit.parent / ATTRACTOR_MAP, MapFile, "attractor map grid")
+    return MapSpec(velocities=tuple(grid.velocities), legs=tuple(grid.legs), onsets=tuple(grid.onsets),
+                   durations=tuple(grid.durations), base=ExperimentConfig(circuit=circuit, posture=grid.posture),
+                   run_duration=grid.run_duration, cycles=grid.cycles)
+
+
+def run_map_of_circuit(circuit: Path, out: Path, workers: int | None = None) -> tuple[dict[str, Any], list[Path]]:
+    """Run (or reuse) the map of the circuit's ``attractor_map.yaml`` under ``out/runs/attractors``
+    and draw ``out/attractors.png``/``.svg``: ``(result, drawn files)``."""
+    import os
+
+    from analysis.attractor_plot import plot_attractor_map
+
+    result = run_map(load_map_spec(circuit), out / "runs" / "attractors", workers=workers or os.cpu_count() or 1)
+    files = plot_attractor_map(result["records"], out / "attractors", baseline=result["baseline"],
+                               leg_order=result.get("leg_order"))
+    return result, files
 
 
 def outcome(final: str, baseline: str, names: Sequence[str]) -> str:

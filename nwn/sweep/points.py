@@ -19,11 +19,10 @@ from typing import Any
 
 import yaml
 
+from nwn.run.manifest import file_digest
+from nwn.run.settings import ExperimentConfig
+from nwn.sweep.axes import Axes, Point
 from simulate.runner import Schedule
-
-from .config import ExperimentConfig
-from .manifest import file_digest
-from .sweep_axes import Axes, Point
 
 __all__ = ["PreparedPoint", "compile_key", "point_hash", "prepare_points"]
 

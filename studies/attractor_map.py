@@ -5,26 +5,23 @@ undisturbed run per velocity gives the baseline version. Writes OUT/attractors.j
 OUT/attractors.png/.svg and prints a markdown table (docs/experiments.md quotes it) and the
 wall time. Finished run directories are reused, so an interrupted map resumes.
 
-    .venv/bin/python benchmarks/attractor_map.py --out runs/attractors [--workers 2]
+    .venv/bin/python studies/attractor_map.py --out runs/attractors [--workers 2]
         [--velocities 15 20 25] [--legs FL FR ML MR HL HR] [--onsets 8 14] [--durations 1 2 4 7]
         [--duration 60] [--posture start] [-o OVERLAY] [--set NAME=VALUE]
-    .venv/bin/python benchmarks/attractor_map.py --combine runs/map15 runs/map2025 --out runs/attractors
+    .venv/bin/python studies/attractor_map.py --combine runs/map15 runs/map2025 --out runs/attractors
 """
 
 from __future__ import annotations
 
 import argparse
 import json
-import sys
 from collections import Counter
 from pathlib import Path
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
-
-from analysis.attractor_plot import load_attractor_records, plot_attractor_map  # noqa: E402
-from nwn.attractors import MapSpec, run_map  # noqa: E402
-from nwn.cli.common import default_circuit, parse_assignments  # noqa: E402
-from nwn.experiment import ExperimentConfig  # noqa: E402
+from analysis.attractor_plot import load_attractor_records, plot_attractor_map
+from nwn.cli.common import default_circuit, parse_assignments
+from nwn.figures.attractors import MapSpec, run_map
+from nwn.run.orchestrate import ExperimentConfig
 
 SYMBOLS = {"kept": "·", "switched": "**S**", "undecided": "?"}
 

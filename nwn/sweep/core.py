@@ -1,11 +1,11 @@
 """``nwn sweep``: one experiment over a grid of velocities, parameters, seeds and overlays, tabulated.
 
 A hypothesis is usually "what if this were different": the sweep runs the experiment once per
-point of the grid (:mod:`nwn.sweep_axes`), keeps every run directory (so each row can be
+point of the grid (:mod:`nwn.sweep.axes`), keeps every run directory (so each row can be
 re-analysed, compared and plotted), and writes ``results.csv`` / ``results.md`` with the per-leg
 burst periods and phases of each run and ``sweep.json`` with the points.
 
-- **Execution** (:mod:`nwn.sweep_exec`): ``--workers N`` processes (default: the cores), or a
+- **Execution** (:mod:`nwn.sweep.execution`): ``--workers N`` processes (default: the cores), or a
   Dask cluster with ``--scheduler tcp://HOST:PORT``. Workers stream each run directory back;
   only this process writes into the sweep folder.
 - **Batching**: frozen-body points that share a compiled circuit (they differ in velocity or
@@ -26,15 +26,22 @@ from pathlib import Path
 from typing import Any
 
 from analysis.run_dir import MANIFEST_NAME, SUMMARY_NAME
-from nwn_dsl.errors import CircuitError, Location
-
-from .cli.common import config_from_args
-from .config import ExperimentConfig
-from .experiment import RunSettings, resolve_run
-from .manifest import command_line
-from .sweep_axes import Axes, check_params, grid, parse_overlay_set, parse_param, parse_seeds, parse_velocities, points
-from .sweep_points import PreparedPoint, prepare_points
-from .sweep_store import (
+from nwn.cli.common import config_from_args
+from nwn.run.manifest import command_line
+from nwn.run.orchestrate import RunSettings, resolve_run
+from nwn.run.settings import ExperimentConfig
+from nwn.sweep.axes import (
+    Axes,
+    check_params,
+    grid,
+    parse_overlay_set,
+    parse_param,
+    parse_seeds,
+    parse_velocities,
+    points,
+)
+from nwn.sweep.points import PreparedPoint, prepare_points
+from nwn.sweep.store import (
     SWEEP_FILE,
     check_folder,
     clean_stale,
@@ -42,8 +49,9 @@ from .sweep_store import (
     write_json_atomic,
     write_run_files,
 )
-from .sweep_table import markdown, summary_row, write_csv
-from .sweep_worker import PointTask, Task, TaskResult, analyse_run, remember
+from nwn.sweep.table import markdown, summary_row, write_csv
+from nwn.sweep.worker import PointTask, Task, TaskResult, analyse_run, remember
+from nwn_dsl.errors import CircuitError, Location
 
 __all__ = ["grid", "make_tasks", "parse_param", "run_sweep"]
 
@@ -180,7 +188,7 @@ def _dry_run(prepared: list[PreparedPoint], kept: dict[str, Any], tasks: list[Ta
 def _execute(tasks: list[Task], total: int, ns: argparse.Namespace, out: Path) -> tuple[dict, dict, int]:
     """Run the tasks, write every run as it arrives; return (summaries, errors) by run name and
     how many runs the workers simulated in engine batches."""
-    from .sweep_exec import run_tasks
+    from nwn.sweep.execution import run_tasks
 
     summaries: dict[str, Any] = {}
     errors: dict[str, str] = {}
@@ -219,7 +227,7 @@ def _store(result: TaskResult, out: Path, summaries: dict, errors: dict) -> None
 
 
 def _workers(ns: argparse.Namespace) -> int:
-    from .sweep_exec import available_cores, dask_workers
+    from nwn.sweep.execution import available_cores, dask_workers
 
     if ns.scheduler is not None:
         return dask_workers(ns.scheduler)
@@ -297,7 +305,7 @@ def _rows(prepared: list[PreparedPoint], axes: Axes, summaries: dict, errors: di
 
 
 def _sweep_json(base: ExperimentConfig, axes: Axes, prepared: list[PreparedPoint]) -> dict[str, Any]:
-    return {"schema": "nwn.sweep/1", "command_line": command_line(), "experiment": base.experiment,
+    return {"schema": "nwn.sweep.core/1", "command_line": command_line(), "experiment": base.experiment,
             "circuit": str(base.circuit), "axes": axes.columns(),
             "points": [{"run": p.point.name, "point_hash": p.hash, **p.point.row(axes)} for p in prepared]}
 

@@ -5,7 +5,7 @@ fell) of the steady state, analysed from half the run on so the start-up transie
 count. docs/body.md quotes its output. Speed is net displacement per second (the path length of
 the COM also counts its sway).
 
-    .venv/bin/python benchmarks/gait_sweep.py --out runs/sweep [--posture default] [--physics-dt 0.002]
+    .venv/bin/python studies/gait_sweep.py --out runs/sweep [--posture default] [--physics-dt 0.002]
 """
 
 from __future__ import annotations
@@ -17,12 +17,10 @@ from pathlib import Path
 
 import numpy as np
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
-
-from analysis import analyze  # noqa: E402
-from nwn.cli.common import default_circuit  # noqa: E402
-from nwn.experiment import ExperimentConfig, run_experiment  # noqa: E402
-from simulate.runner import Schedule  # noqa: E402
+from analysis import analyze
+from nwn.cli.common import default_circuit
+from nwn.run.orchestrate import ExperimentConfig, run_experiment
+from simulate.runner import Schedule
 
 #: (velocity mV, duration s) of the acceptance runs.
 SWEEP = ((50, 80), (40, 80), (30, 80), (25, 80), (20, 80), (15, 80), (10, 150), (8, 300))

@@ -25,7 +25,7 @@ from nwn_dsl.errors import CircuitError, Location, display_path
 
 __all__ = ["SCHEMA", "Side", "compare", "format_table", "load_side"]
 
-SCHEMA = "nwn.compare/1"
+SCHEMA = "nwn.compare.core/1"
 COMPARE_JSON = "compare.json"
 COMPARE_STEM = "compare"
 _HERE = Location("nwn compare")

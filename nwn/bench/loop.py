@@ -30,12 +30,11 @@ VELOCITY = 30.0
 def measure(duration: float = DURATION, velocity: float = VELOCITY, physics_dt: float | None = None,
             posture: str = "start", specialise: bool | None = None) -> dict:
     """One timed walk; ``specialise`` as :class:`simulate.engine.Engine` (None: ``NWN_SPECIALISE``)."""
+    from nwn.run.settings import default_circuit
     from nwn_dsl.cache import compile_cached
     from simulate.bodies import PyBulletHector
     from simulate.engine import Engine
     from simulate.runner import Runner
-
-    from .config import default_circuit
 
     compiled = compile_cached(default_circuit())
     with PyBulletHector(posture=posture, physics_dt=physics_dt) as body:

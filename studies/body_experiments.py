@@ -2,11 +2,11 @@
 
     # curve walking (Fig 6): steps and periods per leg, first 90 degrees, radius of the COM path
     nwn run --experiment curve --duration 100 --posture default --out runs/curve
-    .venv/bin/python benchmarks/body_experiments.py curve runs/curve
+    .venv/bin/python studies/body_experiments.py curve runs/curve
 
     # treadmill / force platforms (Figs 9, 10): onsets, periods and phases of leg pairs
     nwn run --experiment borgmann --body hector --posture default --velocity 30 --duration 80 --out runs/bo
-    .venv/bin/python benchmarks/body_experiments.py pairs runs/bo ML:FL HL:FL FR:FL MR:ML HR:HL --threshold 0
+    .venv/bin/python studies/body_experiments.py pairs runs/bo ML:FL HL:FL FR:FL MR:ML HR:HL --threshold 0
 
 A leg that steps on the body is timed by its stance onsets (the beginning of retraction); one
 that does not, by the onsets of its retractor motor-neuron bursts above ``--threshold`` mV

@@ -9,7 +9,7 @@ without error; the page reads fine with scripts disabled.
 The API is a handful of functions that each return an HTML fragment (a ``str``); a page is
 the concatenation of fragments passed to :func:`page`::
 
-    from nwn import html
+    from nwn.report import html
     body = html.section("Gait", html.figure(fig, caption="Footfall"), html.table(rows))
     html.write_page("report.html", html.page("Run walk-30mV", body))
 

@@ -10,10 +10,9 @@ import tempfile
 from pathlib import Path
 from typing import Any
 
+from nwn.report import html
+from nwn.run.manifest import file_digest
 from nwn_dsl.errors import CircuitError
-
-from . import html
-from .manifest import file_digest
 
 __all__ = ["CircuitContext", "circuit_context", "diagram_fragment", "overlay_fragment"]
 

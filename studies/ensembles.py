@@ -9,7 +9,7 @@ Each condition folder is a sweep-like folder
 of run directories, so two of them can be compared with ``nwn compare``.  Existing runs are
 kept (delete a run directory to redo it), so an interrupted study resumes.
 
-    .venv/bin/python benchmarks/ensembles.py --out runs/ensembles [--seeds 16] [--only forward30 ...]
+    .venv/bin/python studies/ensembles.py --out runs/ensembles [--seeds 16] [--only forward30 ...]
 
 docs/experiments.md ("Hypotheses: start configurations and inverted backward rules") quotes
 its output.
@@ -28,14 +28,12 @@ from pathlib import Path
 
 import numpy as np
 
-ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT))
+from analysis.compare import run_metrics
+from analysis.convergence import convergence_time
+from analysis.run_dir import load_run
+from nwn_dsl.library import library_path
 
-from analysis.compare import run_metrics  # noqa: E402
-from analysis.convergence import convergence_time  # noqa: E402
-from analysis.run_dir import load_run  # noqa: E402
-
-INVERTED = ROOT / "circuits" / "neurowalknet" / "hypotheses" / "backward_inverted_rules.yaml"
+INVERTED = library_path("neurowalknet/hypotheses/backward_inverted_rules.yaml")
 #: Condition name → (nwn run arguments, simulated seconds).
 CONDITIONS: dict[str, tuple[list[str], float]] = {
     "forward50": (["--velocity", "50"], 40.0),

@@ -1,6 +1,6 @@
 """Where sweep tasks run: in the client, on a local process pool, or on a Dask cluster.
 
-Every executor calls :func:`nwn.sweep_worker.run_task` and yields the results as tasks finish;
+Every executor calls :func:`nwn.sweep.worker.run_task` and yields the results as tasks finish;
 the client alone writes the run directories. On Linux the pool forks its workers from the
 client, which has imported the simulator and compiled the base circuit by then (and runs no
 threads: the progress bar's monitor thread is off), so workers start at once and share that
@@ -16,16 +16,15 @@ import re
 import sys
 from collections.abc import Iterator, Sequence
 
+from nwn.sweep.worker import Task, TaskResult, run_task, warm_up
 from nwn_dsl.errors import CircuitError, Location
-
-from .sweep_worker import Task, TaskResult, run_task, warm_up
 
 __all__ = ["available_cores", "dask_workers", "run_tasks"]
 
 _HERE = Location("nwn sweep")
 _ADDRESS = re.compile(r"^(tcp|tls|ws|wss|ucx)://[^\s/:]+(:\d+)?/?$")
 #: Imported once by the fork server (not on Linux), so that pool workers start with the simulator loaded.
-_PRELOAD = ["nwn.sweep_worker", "analysis"]
+_PRELOAD = ["nwn.sweep.worker", "analysis"]
 
 
 def available_cores() -> int:
@@ -65,7 +64,7 @@ def _client(scheduler: str):
     if not _ADDRESS.match(scheduler):
         raise CircuitError(f"--scheduler expects a Dask scheduler address like tcp://HOST:PORT, got '{scheduler}'",
                            _HERE)
-    from .config import require
+    from nwn.run.settings import require
 
     distributed = require("distributed", "dask", "--scheduler")
     try:

@@ -5,7 +5,7 @@ velocity schedule, duration, seed, body, real-time factor, versions), the footfa
 neuron bursts for a frozen body), the gait per leg and per time window, phases over time, the
 body's path and attitude, one leg's joint angles and motor neurons, that leg's circuit
 diagram and the run's video. A sweep page has the results table and a small footfall per
-run. Pages are written with :mod:`nwn.html`: no network, figures inline.
+run. Pages are written with :mod:`nwn.report.html`: no network, figures inline.
 """
 
 from __future__ import annotations
@@ -15,9 +15,8 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
+from nwn.report import html
 from nwn_dsl.errors import CircuitError, Location
-
-from . import html
 
 __all__ = ["DEFAULT_NAME", "is_sweep", "run_page", "sweep_page", "write_report"]
 
@@ -208,8 +207,7 @@ def run_page(run_dir: str | Path, page: str | Path | None = None, leg: str | Non
     from analysis.report_plots import body_figure, leg_traces_figure
     from analysis.run_dir import SUMMARY_NAME
     from analysis.timeline import gait_windows
-
-    from .report_circuit import circuit_context, diagram_fragment, overlay_fragment
+    from nwn.report.circuit import circuit_context, diagram_fragment, overlay_fragment
 
     run_dir = Path(run_dir)
     page = Path(page) if page else run_dir / DEFAULT_NAME
