@@ -11,6 +11,7 @@ from collections.abc import Sequence
 from pathlib import Path
 
 import numpy as np
+from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 
 from .atomic import atomic_write
@@ -18,11 +19,14 @@ from .deafferented import DEFAULT_THRESHOLD, activity
 from .events import all_intervals
 from .run_dir import Run
 
+__all__ = ["FORMATS", "bar_figure", "draw_bars", "footfall", "motor_bursts", "save_figure"]
+
 #: File formats written for every plot.
 FORMATS: tuple[str, ...] = ("png", "svg")
 
 
-def bar_figure(
+def draw_bars(
+    ax: Axes,
     t: np.ndarray,
     active: np.ndarray,
     legs: Sequence[str],
@@ -30,16 +34,14 @@ def bar_figure(
     t_range: tuple[float, float] | None = None,
     t_mark: float | None = None,
     row_order: Sequence[str] | None = None,
-) -> Figure:
-    """Figure with one row of black bars per leg for ``active`` [T, n_legs].
+) -> Axes:
+    """Draw one row of black bars per leg for ``active`` [T, n_legs] on ``ax``; return ``ax``.
 
     ``row_order`` lists the legs from the top row down (default: ``legs``); ``t_mark`` draws a
     dashed grey line, e.g. where the analysis window starts.
     """
     dt = float(np.median(np.diff(t))) if t.size > 1 else 1.0
     order = [list(legs).index(leg) for leg in (legs if row_order is None else row_order)]
-    fig = Figure(figsize=(10.0, 0.35 * len(order) + 1.0), dpi=120)
-    ax = fig.add_subplot()
     for row, li in enumerate(order):
         starts, ends = all_intervals(active[:, li])
         bars = [
@@ -56,6 +58,22 @@ def bar_figure(
         ax.spines[side].set_visible(False)
     if title:
         ax.set_title(title)
+    return ax
+
+
+def bar_figure(
+    t: np.ndarray,
+    active: np.ndarray,
+    legs: Sequence[str],
+    title: str = "",
+    t_range: tuple[float, float] | None = None,
+    t_mark: float | None = None,
+    row_order: Sequence[str] | None = None,
+) -> Figure:
+    """A figure of :func:`draw_bars` (one row of black bars per leg), sized to the legs."""
+    rows = len(legs if row_order is None else row_order)
+    fig = Figure(figsize=(10.0, 0.35 * rows + 1.0), dpi=120)
+    draw_bars(fig.add_subplot(), t, active, legs, title, t_range, t_mark, row_order)
     fig.tight_layout()
     return fig
 

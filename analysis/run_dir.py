@@ -1,15 +1,18 @@
-"""The run-directory format: writing it atomically, and loading it back.
+"""The run-directory format: writing it atomically, and loading it back verified.
 
 Analysis never talks to the simulator: everything it knows about a run comes
 from ``manifest.json`` and ``trace.npz`` in the run directory.  This module is
 the single place that knows the file layout: it writes run directories (into a
 hidden temporary folder renamed into place only when complete, with fixed zip
-timestamps so identical runs give identical bytes), and it loads and validates
-them, so metric code can assume consistent ``[T, ...]`` arrays.
+timestamps so identical runs give identical bytes, the manifest last with the size
+and SHA-256 of every other file), and it loads them back only when every recorded
+file is there as written, so metric code can assume a complete run and consistent
+``[T, ...]`` arrays.
 """
 
 from __future__ import annotations
 
+import hashlib
 import io
 import json
 import os
@@ -25,7 +28,32 @@ from typing import Any
 import numpy as np
 
 from .jsonable import jsonable
+from .manifest import MANIFEST_SCHEMA, FileRecord, Manifest, ManifestError, StoppedManifest, parse_manifest
 from .topology import Topology, TopologyError
+
+__all__ = [
+    "INCOMPLETE_NAME",
+    "MANIFEST_NAME",
+    "MANIFEST_SCHEMA",
+    "SUMMARY_NAME",
+    "TRACE_NAME",
+    "Run",
+    "RunDirectoryError",
+    "check_target",
+    "encode_json",
+    "encode_npz",
+    "load_run",
+    "make_run",
+    "publish_run_dir",
+    "read_manifest",
+    "read_run_file",
+    "record_files",
+    "run_dir_files",
+    "write_files",
+    "write_incomplete_run_dir",
+    "write_npz",
+    "write_run_dir",
+]
 
 MANIFEST_NAME = "manifest.json"
 TRACE_NAME = "trace.npz"
@@ -33,15 +61,10 @@ SUMMARY_NAME = "summary.json"
 #: Written (with the reason) into a run directory whose run did not finish.
 INCOMPLETE_NAME = "INCOMPLETE"
 
-#: Schema of the manifests this version writes; version 1 (no topology) is still read.
-MANIFEST_SCHEMA = "nwn.run.manifest/2"
 #: Zip timestamp of every trace member (the zip epoch): bytes must not depend on the wall clock.
 _ZIP_EPOCH = (1980, 1, 1, 0, 0, 0)
 #: Deflate level of the trace members (see :func:`encode_npz`).
 _ZIP_LEVEL = 1
-
-#: Control interval assumed when neither ``t`` nor ``manifest['control_dt']`` exist.
-DEFAULT_CONTROL_DT = 0.01
 
 #: Arrays whose first axis is time and second axis (if any) is the leg.
 _PER_LEG_ARRAYS = ("swing", "joint_pos", "motor_pos", "cmd_vel", "contact", "mn")
@@ -57,7 +80,7 @@ class Run:
     """One run: its manifest and its control-rate trace arrays."""
 
     path: Path
-    manifest: dict[str, Any]
+    manifest: Manifest
     arrays: dict[str, np.ndarray]
     t: np.ndarray
     legs: tuple[str, ...]
@@ -75,7 +98,7 @@ class Run:
         rounded to 12 significant digits to drop float noise of ``k * dt`` axes."""
         if self.t.size >= 2:
             return float(f"{np.median(np.diff(self.t)):.12g}")
-        return float(self.manifest.get("control_dt", DEFAULT_CONTROL_DT))
+        return float(self.manifest.control_dt)
 
     @property
     def n_samples(self) -> int:
@@ -125,7 +148,7 @@ class Run:
         except ImportError as exc:  # pragma: no cover - depends on environment
             raise ImportError("Run.to_dataframe() needs pandas (pip install pandas)") from exc
         columns: dict[str, np.ndarray] = {}
-        joints = ("alpha", "beta", "gamma")
+        joints = self.topology.joint_names
         for name in _PER_LEG_ARRAYS:
             arr = self.get(name)
             if arr is None:
@@ -150,28 +173,122 @@ class Run:
         return pd.DataFrame(columns, index=pd.Index(self.t, name="t"))
 
 
-def _read_manifest(path: Path) -> dict[str, Any]:
-    file = path / MANIFEST_NAME
-    if not file.exists():
-        return {}
+def _read_json(file: Path) -> Any:
     try:
-        manifest = json.loads(file.read_text(encoding="utf-8"))
-    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
-        raise RunDirectoryError(f"{file}: unreadable manifest ({exc})") from exc
-    if not isinstance(manifest, dict):
-        raise RunDirectoryError(f"{file}: manifest is not a JSON object")
+        return json.loads(file.read_bytes())
+    except FileNotFoundError:
+        raise RunDirectoryError(f"{file.parent}: no {file.name} (not a run directory, or one still being written)") \
+            from None
+    except (OSError, UnicodeDecodeError, ValueError) as exc:
+        raise RunDirectoryError(f"{file}: unreadable ({exc})") from None
+
+
+def _digest(data: bytes) -> FileRecord:
+    return FileRecord(size=len(data), sha256=hashlib.sha256(data).hexdigest())
+
+
+def _check_name(root: Path, name: str) -> None:
+    if Path(name).name != name or name == MANIFEST_NAME:
+        raise RunDirectoryError(f"{root / MANIFEST_NAME}: files lists {name[:80]!r}, not a file of the run")
+
+
+def _mismatch(root: Path, name: str, size: int, record: FileRecord) -> RunDirectoryError:
+    return RunDirectoryError(f"{root}: {name} is not the file the run wrote ({size} bytes, recorded {record.size} "
+                             "with another SHA-256): the run directory is incomplete or was changed; run it again")
+
+
+def _missing(root: Path, name: str) -> RunDirectoryError:
+    return RunDirectoryError(f"{root}: {name} is missing (the run directory is incomplete; run it again)")
+
+
+def _verify(root: Path, manifest: Manifest) -> None:
+    """Every file the manifest records is a regular file of the recorded size and SHA-256."""
+    if (root / INCOMPLETE_NAME).exists():
+        raise RunDirectoryError(f"{root}: the run is marked incomplete ({INCOMPLETE_NAME}); run it again")
+    for name, record in manifest.files.items():
+        _check_name(root, name)
+        file = root / name
+        if file.is_symlink() or not file.is_file():
+            raise _missing(root, name)
+        size = file.stat().st_size
+        if size != record.size or _file_digest(file) != record.sha256:
+            raise _mismatch(root, name, size, record)
+
+
+def read_run_file(path: str | Path, name: str, manifest: Manifest) -> bytes:
+    """The bytes of one file of a complete run, checked against its record in ``manifest``.
+
+    Raises
+    ------
+    RunDirectoryError
+        The run is marked incomplete, or the file is not recorded, missing or changed.
+    """
+    root = Path(path)
+    if (root / INCOMPLETE_NAME).exists():
+        raise RunDirectoryError(f"{root}: the run is marked incomplete ({INCOMPLETE_NAME}); run it again")
+    record = manifest.files.get(name)
+    if record is None:
+        raise RunDirectoryError(f"{root}: the manifest records no {name} (not a complete run directory)")
+    _check_name(root, name)
+    file = root / name
+    if file.is_symlink() or not file.is_file():
+        raise _missing(root, name)
+    if file.stat().st_size != record.size:
+        raise _mismatch(root, name, file.stat().st_size, record)
+    data = file.read_bytes()
+    if len(data) != record.size or hashlib.sha256(data).hexdigest() != record.sha256:
+        raise _mismatch(root, name, len(data), record)
+    return data
+
+
+def _file_digest(file: Path) -> str:
+    sha = hashlib.sha256()
+    with open(file, "rb") as fh:
+        for block in iter(lambda: fh.read(1 << 20), b""):
+            sha.update(block)
+    return sha.hexdigest()
+
+
+def read_manifest(path: str | Path, verify: bool = True) -> Manifest | StoppedManifest:
+    """The manifest record of a run directory; with ``verify``, only if the run's files are as written.
+
+    Parameters
+    ----------
+    path
+        The run directory.
+    verify
+        Check that no ``INCOMPLETE`` marker is there and that every file the manifest records
+        has its recorded size and SHA-256 (a complete run only).
+
+    Returns
+    -------
+    Manifest or StoppedManifest
+        The record (:class:`StoppedManifest` for a run that did not finish).
+
+    Raises
+    ------
+    RunDirectoryError
+        No manifest, a manifest of another version or shape (the message names the field), or
+        a recorded file missing or changed.
+    """
+    root = Path(path)
+    file = root / MANIFEST_NAME
+    try:
+        manifest = parse_manifest(_read_json(file), str(file))
+    except ManifestError as exc:
+        raise RunDirectoryError(str(exc)) from None
+    if verify and isinstance(manifest, Manifest):
+        _verify(root, manifest)
     return manifest
 
 
-def _read_trace(path: Path) -> dict[str, np.ndarray]:
-    file = path / TRACE_NAME
-    if not file.is_file():
-        raise RunDirectoryError(f"{path}: no {TRACE_NAME} (not a run directory?)")
+def _read_trace(path: Path, manifest: Manifest) -> dict[str, np.ndarray]:
+    data = read_run_file(path, TRACE_NAME, manifest)
     try:
-        with np.load(file, allow_pickle=False) as npz:
+        with np.load(io.BytesIO(data), allow_pickle=False) as npz:
             return {name: np.asarray(npz[name]) for name in npz.files}
     except (OSError, ValueError, EOFError, zipfile.BadZipFile) as exc:
-        raise RunDirectoryError(f"{file}: corrupt trace ({exc})") from exc
+        raise RunDirectoryError(f"{path / TRACE_NAME}: corrupt trace ({exc})") from exc
 
 
 def _strings(arr: np.ndarray | None) -> tuple[str, ...] | None:
@@ -196,22 +313,50 @@ def _validate(arrays: dict[str, np.ndarray], n_t: int, n_legs: int, file: Path) 
 
 
 def load_run(path: str | Path) -> Run:
-    """Load and validate a run directory; raise RunDirectoryError if unusable."""
+    """Load a complete run directory, its trace verified against the manifest.
+
+    The trace (what the analysis reads) must have the size and SHA-256 the manifest records;
+    the derived files (summary, plots) are checked where they are read (:func:`read_run_file`),
+    and all of them by :func:`read_manifest`.
+
+    Parameters
+    ----------
+    path
+        The run directory (``manifest.json``, ``trace.npz``, ...).
+
+    Returns
+    -------
+    Run
+        The manifest record and the validated trace arrays.
+
+    Raises
+    ------
+    RunDirectoryError
+        The folder is not a complete run directory of this version: no manifest, a run that did
+        not finish, a file missing, truncated or changed since the run wrote it, or arrays that
+        disagree with the manifest's topology.
+
+    Examples
+    --------
+    >>> from analysis.run_dir import load_run
+    >>> run = load_run("tests/data/walk_small")
+    >>> run.legs, run.manifest.body.kind, run.get("swing").shape
+    (('FL', 'FR', 'ML', 'MR', 'HL', 'HR'), 'hector', (300, 6))
+    """
     root = Path(path)
     if not root.is_dir():
         raise RunDirectoryError(f"{root}: run directory does not exist")
-    manifest = _read_manifest(root)
-    if manifest.get("completed") is False:
-        raise RunDirectoryError(f"{root}: the run did not finish ({manifest.get('stop_reason', 'no reason given')})")
-    return make_run(root, manifest, _read_trace(root))
+    manifest = read_manifest(root, verify=False)
+    if isinstance(manifest, StoppedManifest):
+        raise RunDirectoryError(f"{root}: the run did not finish ({manifest.stop_reason})")
+    return make_run(root, manifest, _read_trace(root, manifest))
 
 
-def make_run(path: str | Path, manifest: dict[str, Any], trace: dict[str, np.ndarray]) -> Run:
+def make_run(path: str | Path, manifest: Manifest, trace: dict[str, np.ndarray]) -> Run:
     """Validate a run given its manifest and trace arrays (as :func:`load_run` reads them).
 
     A run still in memory (being written) is analysed through this without reading its files
-    back: the arrays are the ones written, and the manifest should be the parsed JSON text
-    that was written (:func:`encode_json`), so the result is the same as :func:`load_run`'s.
+    back: the arrays are the ones written, so the result is the same as :func:`load_run`'s.
     ``trace`` is not modified.
     """
     root = Path(path)
@@ -219,7 +364,7 @@ def make_run(path: str | Path, manifest: dict[str, Any], trace: dict[str, np.nda
     trace_file = root / TRACE_NAME
 
     try:
-        topology = Topology.from_json(manifest.get("topology"))
+        topology = manifest.topology.to_topology()
     except TopologyError as exc:
         raise RunDirectoryError(f"{root / MANIFEST_NAME}: {exc}") from None
     legs = _strings(arrays.pop("legs", None)) or topology.legs
@@ -237,8 +382,7 @@ def make_run(path: str | Path, manifest: dict[str, Any], trace: dict[str, np.nda
         lengths = {a.shape[0] for n, a in arrays.items() if n in _TIME_ARRAYS and a.ndim}
         if len(lengths) != 1:
             raise RunDirectoryError(f"{trace_file}: no time axis 't' and no consistent length")
-        dt = float(manifest.get("control_dt", DEFAULT_CONTROL_DT))
-        t = np.arange(lengths.pop()) * dt
+        t = np.arange(lengths.pop()) * float(manifest.control_dt)
     if t.size == 0:
         raise RunDirectoryError(f"{trace_file}: trace is empty")
     if t.size > 1 and not np.all(np.diff(t) > 0):
@@ -350,54 +494,91 @@ def publish_run_dir(target: Path, fill: Callable[[Path], Any]) -> Path:
     return target
 
 
-def _write_manifest(folder: Path, manifest: dict[str, Any]) -> None:
-    (folder / MANIFEST_NAME).write_bytes(encode_json(manifest))
-
-
 #: ``analyze(run, folder)`` of :func:`run_dir_files` and :func:`write_run_dir`: the summary of
 #: ``run``; it may write further files (plots) into ``folder`` and list them in ``files``.
 Analyze = Callable[[Run, Path], dict[str, Any]]
 
 
-def run_dir_files(target: str | Path, manifest: dict[str, Any], trace: dict[str, np.ndarray],
+def _with_files(manifest: Manifest, files: dict[str, bytes]) -> bytes:
+    """The manifest's bytes, recording the size and SHA-256 of ``files`` (every other file of the run)."""
+    record = {name: _digest(data) for name, data in sorted(files.items()) if name != MANIFEST_NAME}
+    return encode_json(manifest.model_copy(update={"files": record}).to_json())
+
+
+def run_dir_files(target: str | Path, manifest: Manifest, trace: dict[str, np.ndarray],
                   analyze: Analyze | None = None, folder: Path | None = None) -> dict[str, bytes]:
-    """The files of a run directory, by name, as bytes: manifest, trace and (with ``analyze``) summary.
+    """The files of a run directory, by name, as bytes; the manifest last, recording all the others.
 
     The summary is computed from the data in memory (nothing is read back from disk) for a run
-    whose final path is ``target``; ``folder`` is where ``analyze`` may write plots (those are
-    not among the returned files). The files are those :func:`write_run_dir` writes.
+    whose final path is ``target``; ``folder`` is a scratch folder where ``analyze`` may draw
+    plots, which are returned with the other files. The files are those :func:`write_run_dir`
+    writes.
     """
-    manifest_bytes = encode_json(manifest)
-    files = {MANIFEST_NAME: manifest_bytes, TRACE_NAME: encode_npz(trace)}
+    files = {TRACE_NAME: encode_npz(trace)}
     if analyze is not None:
-        run = make_run(target, json.loads(manifest_bytes), trace)
-        files[SUMMARY_NAME] = encode_json(analyze(run, Path(folder) if folder is not None else Path(target)))
+        run = make_run(target, manifest, trace)
+        scratch = Path(folder) if folder is not None else None
+        summary = analyze(run, scratch if scratch is not None else Path(target))
+        for name in summary.get("files", []):
+            if name != SUMMARY_NAME and scratch is not None and (scratch / name).is_file():
+                files[name] = (scratch / name).read_bytes()
+        files[SUMMARY_NAME] = encode_json(summary)
+    files[MANIFEST_NAME] = _with_files(manifest, files)
     return files
 
 
-def write_run_dir(out: str | Path, manifest: dict[str, Any], trace: dict[str, np.ndarray], force: bool = False,
+def write_run_dir(out: str | Path, manifest: Manifest, trace: dict[str, np.ndarray], force: bool = False,
                   analyze: Analyze | None = None) -> Path:
     """Write a complete run directory at ``out`` atomically; return its path.
 
     ``analyze(run, tmp_dir)`` returns the summary (part of the run): it sees the run with its
-    final path, and writes any plots into the temporary folder before the rename; summary.json
-    is written last. An existing ``out`` is replaced only with ``force``.
+    final path, and draws any plots into the temporary folder before the rename; the manifest is
+    written last and records every other file. An existing ``out`` is replaced only with ``force``.
     """
     target = check_target(out, force)
 
     def fill(tmp: Path) -> None:
-        files = run_dir_files(target, manifest, trace, analyze, folder=tmp)
-        for name in sorted(files, key=lambda n: n == SUMMARY_NAME):
-            (tmp / name).write_bytes(files[name])
+        write_files(tmp, run_dir_files(target, manifest, trace, analyze, folder=tmp))
 
     return publish_run_dir(target, fill)
 
 
-def write_incomplete_run_dir(out: str | Path, manifest: dict[str, Any], reason: str, force: bool = False) -> Path:
-    """Write a run directory that says it is incomplete: a manifest with ``completed: false`` and
-    the reason, and no trace, so no reader mistakes it for a finished run."""
+def write_files(folder: Path, files: dict[str, bytes]) -> None:
+    """Write a run directory's files into ``folder``, the manifest last."""
+    for name in sorted(files, key=lambda n: n == MANIFEST_NAME):
+        (folder / name).write_bytes(files[name])
+
+
+def record_files(path: str | Path, written: dict[str, bytes], manifest: Manifest | None = None) -> Manifest:
+    """Replace files of a complete run directory (a new summary, plots) and record them in its manifest.
+
+    ``manifest`` is the run's verified manifest (from :func:`load_run`; read and verified here
+    when None). Records of derived files that were deleted are dropped. The new files are written
+    first and the manifest last, each through a temporary file and a rename, so a reader sees
+    either the old run or the new one, or, after a crash between the two, a run whose files do
+    not match its manifest, which every reader treats as incomplete.
+    """
+    from .atomic import atomic_write
+
+    root = Path(path)
+    manifest = manifest if manifest is not None else load_run(root).manifest
+    for name, data in written.items():
+        if name == MANIFEST_NAME or Path(name).name != name:
+            raise ValueError(f"not a file of the run: {name!r}")
+        atomic_write(root / name, lambda fh, data=data: fh.write(data))
+    kept = {name: rec for name, rec in manifest.files.items() if (root / name).is_file()}
+    record = {**kept, **{name: _digest(data) for name, data in written.items()}}
+    updated = manifest.model_copy(update={"files": dict(sorted(record.items()))})
+    text = encode_json(updated.to_json())
+    atomic_write(root / MANIFEST_NAME, lambda fh: fh.write(text))
+    return updated
+
+
+def write_incomplete_run_dir(out: str | Path, manifest: StoppedManifest, force: bool = False) -> Path:
+    """Write a run directory that says it is incomplete: the stopped manifest (``completed: false``
+    and the reason), an ``INCOMPLETE`` marker, and no trace, so no reader mistakes it for a run."""
     def fill(tmp: Path) -> None:
-        (tmp / INCOMPLETE_NAME).write_text(reason + "\n", encoding="utf-8")
-        _write_manifest(tmp, {**manifest, "completed": False, "stop_reason": reason})
+        (tmp / INCOMPLETE_NAME).write_text(manifest.stop_reason + "\n", encoding="utf-8")
+        (tmp / MANIFEST_NAME).write_bytes(encode_json(manifest.to_json()))
 
     return publish_run_dir(check_target(out, force), fill)

@@ -11,11 +11,11 @@ point serves walking and deafferented runs:
 from __future__ import annotations
 
 import sys
+import tempfile
 from dataclasses import asdict
 from pathlib import Path
 from typing import Any
 
-from .atomic import atomic_write
 from .body import DEFAULT_FALL_CRITERIA, FallCriteria, body_metrics
 from .deafferented import (
     DEFAULT_IN_PHASE_TOLERANCE,
@@ -24,7 +24,7 @@ from .deafferented import (
 )
 from .gait import DEFAULT_GAIT_TOLERANCES, GaitTolerances, gait_metrics, swing_onsets
 from .jsonable import jsonable
-from .run_dir import SUMMARY_NAME, Run, encode_json, load_run
+from .run_dir import SUMMARY_NAME, Run, encode_json, load_run, record_files
 from .sequence import ipsilateral_chains, ipsilateral_sequence
 from .tetrapod_version import tetrapod_pairings, version_report
 from .window import analysis_window
@@ -44,9 +44,8 @@ def _run_info(run: Run) -> dict[str, Any]:
         "duration": run.duration,
         "legs": list(run.legs),
     }
-    for key in ("seed", "circuit_hash", "hash"):
-        if key in run.manifest:
-            info[key] = run.manifest[key]
+    info["seed"] = run.manifest.seed
+    info["circuit_hash"] = run.manifest.circuit_hash
     return info
 
 
@@ -95,9 +94,10 @@ def summarize(
 
 
 def write_summary(summary: dict[str, Any], run_dir: str | Path) -> Path:
-    """Write ``summary.json`` atomically (strict JSON: no NaN tokens)."""
-    data = encode_json(summary)
-    return atomic_write(Path(run_dir) / SUMMARY_NAME, lambda fh: fh.write(data))
+    """Write ``summary.json`` of a complete run atomically (strict JSON: no NaN tokens) and record it
+    in the run's manifest."""
+    record_files(run_dir, {SUMMARY_NAME: encode_json(summary)})
+    return Path(run_dir) / SUMMARY_NAME
 
 
 def analyze_run(run: Run, folder: str | Path | None = None, *, t_start: float | None = None,
@@ -150,10 +150,12 @@ def analyze(
     """
     run = load_run(path)
     if t_start is None:
-        t_start = (run.manifest.get("analysis") or {}).get("t_start")
-    summary = analyze_run(run, run.path, t_start=t_start, plots=plots)
-    written = [run.path / name for name in summary["files"][:-1]]
-    written.append(write_summary(summary, run.path))
+        t_start = run.manifest.analysis.t_start
+    with tempfile.TemporaryDirectory(prefix=".nwn-analyze-", dir=run.path) as scratch:
+        summary = analyze_run(run, scratch, t_start=t_start, plots=plots)
+        files = {name: (Path(scratch) / name).read_bytes() for name in summary["files"] if name != SUMMARY_NAME}
+    record_files(run.path, {**files, SUMMARY_NAME: encode_json(summary)}, run.manifest)
+    written = [run.path / name for name in summary["files"]]
     if not quiet:
         print(f"analysis: wrote {', '.join(str(p) for p in written)}", file=sys.stderr)
     return summary

@@ -36,6 +36,7 @@ class Topology:
     sides : the side names in the order plots list them (top first).
     segments : segment names from front to back.
     mn_channels : names of the motor-neuron channels, axis 2 of ``mn``.
+    joint_names : names of the joints, axis 2 of ``joint_pos`` and ``motor_pos``.
     plot_order_legs : the legs top to bottom in footfall plots, as the body description lists them
         (empty: side by side, front to back).
     """
@@ -47,6 +48,7 @@ class Topology:
     segments: tuple[str, ...]
     mn_channels: tuple[str, ...] = ()
     plot_order_legs: tuple[str, ...] = ()
+    joint_names: tuple[str, ...] = ()
 
     @classmethod
     def from_json(cls, data: Any) -> Topology:
@@ -60,7 +62,8 @@ class Topology:
             segment = {str(k): str(v) for k, v in data["segment"].items()}
             topology = cls(legs, side, segment, tuple(map(str, data["sides"])), tuple(map(str, data["segments"])),
                            tuple(str(c) for c in data.get("mn_channels") or ()),
-                           tuple(str(leg) for leg in data.get("plot_order") or ()))
+                           tuple(str(leg) for leg in data.get("plot_order") or ()),
+                           tuple(str(j) for j in data.get("joint_names") or ()))
         except (KeyError, TypeError, AttributeError) as exc:
             raise TopologyError(f"malformed manifest topology ({type(exc).__name__}: {exc})") from None
         topology.check()
@@ -78,7 +81,7 @@ class Topology:
         return {
             "legs": list(self.legs), "side": dict(self.side), "segment": dict(self.segment),
             "sides": list(self.sides), "segments": list(self.segments), "mn_channels": list(self.mn_channels),
-            "plot_order": self.plot_order(),
+            "joint_names": list(self.joint_names), "plot_order": self.plot_order(),
             "relations": {
                 "ipsilateral": [list(p) for p in self.ipsilateral_pairs()],
                 "contralateral": [list(p) for p in self.contralateral_pairs()],

@@ -1,7 +1,8 @@
 """The ``run:`` block: how a circuit or an experiment overlay asks to be run.
 
 A circuit document and every overlay may carry a ``run:`` block with the settings of a run:
-the body, its start posture, the default velocity input and duration, and the analysis window.
+the body, its start posture, the default velocity, the input it drives, the duration and the
+analysis window.
 The base circuit gives defaults, each overlay overrides the keys it names, in order; the
 application (``nwn run``) lets command-line flags override the result and records in the
 manifest where every setting came from. These settings do not change the network, so they are
@@ -13,6 +14,7 @@ Example::
       body: frozen          # a body description name (the application checks it exists)
       posture: default
       velocity: 30          # a value, or steps "T:V,T:V,..."
+      velocity_input: velocity   # the global input that the velocity setting drives
       duration: 60
       analysis: {t_start: 10}
 """
@@ -56,6 +58,7 @@ class RunBlock(_Strict):
     body: StrictStr | None = Field(default=None, min_length=1, max_length=200)
     posture: StrictStr | None = Field(default=None, min_length=1, max_length=200)
     velocity: Annotated[_Number | StrictStr, FINITE] | None = None
+    velocity_input: StrictStr | None = Field(default=None, min_length=1, max_length=200)
     duration: Annotated[_Number, _SPAN] | None = None
     analysis: AnalysisBlock | None = None
 

@@ -30,7 +30,7 @@ class VideoRecorder:
     """Per-tick hook rendering one frame every ``every`` ticks; the camera follows the body."""
 
     def __init__(self, body, path: str | Path, fps: int = FPS) -> None:
-        import pybullet as p
+        from simulate.bodies.pybullet_module import pybullet as p
 
         ffmpeg = require_ffmpeg()
         if not hasattr(body, "_client"):

@@ -19,9 +19,8 @@ from collections import Counter
 from pathlib import Path
 
 from analysis.attractor_plot import load_attractor_records, plot_attractor_map
-from nwn.cli.common import default_circuit, parse_assignments
 from nwn.figures.attractors import MapSpec, run_map
-from nwn.run.orchestrate import ExperimentConfig
+from nwn.run.settings import RunSpec, default_circuit, parse_assignments
 
 SYMBOLS = {"kept": "·", "switched": "**S**", "undecided": "?"}
 
@@ -84,7 +83,7 @@ def main(argv: list[str] | None = None) -> int:
         Path(ns.out).mkdir(parents=True, exist_ok=True)
         (Path(ns.out) / "attractors.json").write_text(json.dumps(result, indent=2) + "\n", encoding="utf-8")
         return report(result, ns.out)
-    base = ExperimentConfig(circuit=default_circuit(), overlays=[Path(o) for o in ns.overlay],
+    base = RunSpec(circuit=default_circuit(), overlays=[Path(o) for o in ns.overlay],
                             params=parse_assignments(ns.set_params), posture=ns.posture, seed=ns.seed,
                             physics_dt=ns.physics_dt)
     spec = MapSpec(velocities=tuple(ns.velocities), legs=tuple(ns.legs), onsets=tuple(ns.onsets),

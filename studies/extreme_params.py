@@ -16,9 +16,9 @@ import time
 import warnings
 from pathlib import Path
 
-from nwn.cli.common import default_circuit, experiment_overlay
+from nwn.run.experiments import experiment_path
 from nwn.run.orchestrate import run_experiment
-from nwn.run.settings import ExperimentConfig, NwnWarning
+from nwn.run.settings import NwnWarning, RunSpec, default_circuit
 from nwn_dsl import CircuitError, compile_circuit
 
 EXTREMES = (1e308, -1e308, 0.0, 5e-324)
@@ -30,14 +30,14 @@ def main() -> int:
     parser.add_argument("--duration", type=float, default=2.0)
     ns = parser.parse_args()
     circuit = default_circuit()
-    overlays = [experiment_overlay(circuit, "knebel_all")] if ns.body == "frozen" else []
+    overlays = [experiment_path(circuit, "knebel_all")] if ns.body == "frozen" else []
     params = sorted(compile_circuit(circuit, overlays).params)
     counts: collections.Counter[str] = collections.Counter()
     started = time.perf_counter()
     with tempfile.TemporaryDirectory() as tmp:
         for name in params:
             for value in EXTREMES:
-                config = ExperimentConfig(circuit, overlays, {name: value}, duration=ns.duration, body=ns.body)
+                config = RunSpec(circuit, overlays, {name: value}, duration=ns.duration, body=ns.body)
                 out = Path(tmp) / f"{name}={value:g}"
                 try:
                     with warnings.catch_warnings():

@@ -18,8 +18,8 @@ from pathlib import Path
 import numpy as np
 
 from analysis import analyze
-from nwn.cli.common import default_circuit
-from nwn.run.orchestrate import ExperimentConfig, run_experiment
+from nwn.run.orchestrate import run_experiment
+from nwn.run.settings import RunSpec, default_circuit
 from simulate.runner import Schedule
 
 #: (velocity mV, duration s) of the acceptance runs.
@@ -65,7 +65,7 @@ def main(argv: list[str] | None = None) -> int:
         if ns.reanalyze:
             rtf = json.loads((out / "manifest.json").read_text()).get("real_time_factor", float("nan"))
         else:
-            config = ExperimentConfig(circuit=default_circuit(), velocity=Schedule.parse(velocity),
+            config = RunSpec(circuit=default_circuit(), velocity=Schedule.parse(velocity),
                                       duration=duration, posture=ns.posture, physics_dt=ns.physics_dt)
             _, manifest, _ = run_experiment(config, out, force=True, quiet=True)
             rtf = manifest["real_time_factor"]

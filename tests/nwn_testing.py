@@ -232,4 +232,31 @@ def hexapod_topology():
     legs = tuple(body.legs)
     return Topology(legs, {leg: body.legs[leg].side for leg in legs}, {leg: body.legs[leg].segment for leg in legs},
                     tuple(body.layout.sides), tuple(body.layout.segments), tuple(recordings["mn"]),
-                    tuple(body.layout.plot_order))
+                    tuple(body.layout.plot_order), tuple(body.legs[legs[0]].joints))
+
+
+def synthetic_manifest(topology, *, control_dt: float = 0.01, n_ticks: int = 100, seed: int | None = 1, **fields):
+    """A complete manifest record for a run directory of synthetic arrays (no circuit was run)."""
+    from analysis.manifest import Manifest
+
+    data = {
+        "circuit": {"path": "synthetic.yaml", "name": "synthetic", "files": [], "hash": "0" * 64},
+        "params": {}, "instance_params": {}, "settings": {}, "inputs": {}, "duration": n_ticks * control_dt,
+        "n_ticks": n_ticks, "seed": seed,
+        "body": {"kind": "synthetic", "posture": "default", "control_dt": control_dt, "sensors": 0, "commands": 0},
+        "topology": topology.to_json(), "neural": {"dt": control_dt, "steps_per_tick": 1}, "versions": {},
+        "started": "2026-01-01T00:00:00+00:00",
+        "timing": {"total_s": 0.0, "physics_s": 0.0, "neural_s": 0.0, "bookkeeping_s": 0.0,
+                   "real_time_factor": 0.0, "share": {}},
+    }
+    data.update(fields)
+    return Manifest.model_validate(data)
+
+
+def write_synthetic_run(path: Path, arrays: dict, topology, **manifest_fields) -> Path:
+    """Write a complete, verifiable run directory of ``arrays`` (the manifest records its files)."""
+    from analysis.run_dir import write_run_dir
+
+    n_ticks = len(arrays["t"]) if "t" in arrays else len(next(a for a in arrays.values() if a.ndim))
+    manifest = synthetic_manifest(topology, n_ticks=max(n_ticks, 1), **manifest_fields)
+    return write_run_dir(path, manifest, arrays, force=True)

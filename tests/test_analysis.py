@@ -12,7 +12,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
-from nwn_testing import hexapod_topology
+from nwn_testing import hexapod_topology, write_synthetic_run
 
 from analysis import (
     GaitTolerances,
@@ -82,12 +82,9 @@ def walking_arrays(
     }
 
 
-def write_run(path: Path, arrays: dict[str, np.ndarray], manifest: dict | None = None) -> Path:
-    path.mkdir(parents=True, exist_ok=True)
-    np.savez(path / "trace.npz", **arrays)
-    (path / "manifest.json").write_text(json.dumps(manifest or {"control_dt": DT, "seed": 1,
-                                                              "topology": TOPOLOGY.to_json()}))
-    return path
+def write_run(path: Path, arrays: dict[str, np.ndarray], topology: Topology = TOPOLOGY, **fields) -> Path:
+    """A run directory of synthetic arrays, with a complete manifest (control step :data:`DT`)."""
+    return write_synthetic_run(path, arrays, topology, **{"control_dt": DT, **fields})
 
 
 def deafferented_mn(
@@ -357,12 +354,11 @@ def test_load_run_errors(tmp_path: Path) -> None:
     with pytest.raises(RunDirectoryError, match="does not exist"):
         load_run(tmp_path / "missing")
     (tmp_path / "empty").mkdir()
-    with pytest.raises(RunDirectoryError, match="trace.npz"):
+    with pytest.raises(RunDirectoryError, match="no manifest.json"):
         load_run(tmp_path / "empty")
-    bad = tmp_path / "bad"
-    bad.mkdir()
+    bad = write_run(tmp_path / "bad", walking_arrays(periodic_swing(100, 1.0, 0.5, TRIPOD)))
     (bad / "trace.npz").write_bytes(b"not a zip")
-    with pytest.raises(RunDirectoryError, match="corrupt"):
+    with pytest.raises(RunDirectoryError, match="trace.npz is not the file the run wrote"):
         load_run(bad)
     arrays = walking_arrays(periodic_swing(100, 1.0, 0.5, TRIPOD))
     arrays["swing"] = arrays["swing"][:50]
@@ -381,7 +377,7 @@ def test_load_run_errors(tmp_path: Path) -> None:
 def test_load_run_defaults(tmp_path: Path) -> None:
     arrays = walking_arrays(periodic_swing(100, 1.0, 0.5, TRIPOD))
     del arrays["t"], arrays["legs"]
-    run = load_run(write_run(tmp_path / "r", arrays, {"control_dt": 0.02, "topology": TOPOLOGY.to_json()}))
+    run = load_run(write_run(tmp_path / "r", arrays, control_dt=0.02))
     assert run.legs == LEGS
     assert run.dt == pytest.approx(0.02) and run.t[-1] == pytest.approx(99 * 0.02)
     assert run.get("swing").any() and run.has_body_motion
@@ -390,11 +386,16 @@ def test_load_run_defaults(tmp_path: Path) -> None:
 def test_a_run_without_topology_is_refused_with_the_reason(tmp_path: Path) -> None:
     """The analysis keeps no leg table: a manifest without the topology cannot be analysed."""
     arrays = walking_arrays(periodic_swing(100, 1.0, 0.5, TRIPOD))
-    with pytest.raises(RunDirectoryError, match="no 'topology'.*older nwn"):
-        load_run(write_run(tmp_path / "old", arrays, {"control_dt": DT}))
-    broken = {"control_dt": DT, "topology": {**TOPOLOGY.to_json(), "side": {"FL": "up"}}}
+    old = write_run(tmp_path / "old", arrays)
+    manifest = json.loads((old / "manifest.json").read_text())
+    del manifest["topology"]
+    (old / "manifest.json").write_text(json.dumps(manifest))
+    with pytest.raises(RunDirectoryError, match="field 'topology': Field required"):
+        load_run(old)
+    manifest["topology"] = {**TOPOLOGY.to_json(), "side": {"FL": "up"}}
+    (old / "manifest.json").write_text(json.dumps(manifest))
     with pytest.raises(RunDirectoryError, match="leg 'FL'"):
-        load_run(write_run(tmp_path / "bad", arrays, broken))
+        load_run(old)
 
 
 def test_topology_relations_follow_sides_and_segments() -> None:

@@ -88,7 +88,10 @@ def test_run_against_ensemble_is_allowed(runs, tmp_path):
 
 
 def _with_fewer_legs(src: Path, dst: Path, keep: int) -> Path:
-    shutil.copytree(src, dst)
+    """A copy of the run ``src`` with only its first ``keep`` legs (a complete run directory of its own)."""
+    from analysis.manifest import Manifest
+    from analysis.run_dir import write_run_dir
+
     with np.load(src / "trace.npz") as data:
         arrays = {k: data[k] for k in data.files}
     n_legs = arrays["legs"].size
@@ -97,15 +100,13 @@ def _with_fewer_legs(src: Path, dst: Path, keep: int) -> Path:
             arrays[key] = arr[:keep]
         elif arr.ndim >= 2 and arr.shape[1] == n_legs:
             arrays[key] = arr[:, :keep]
-    np.savez(dst / "trace.npz", **arrays)
     manifest = json.loads((src / "manifest.json").read_text())
     topo = manifest["topology"]
     kept = [str(leg) for leg in arrays["legs"]]
     topo.update(legs=kept, side={k: topo["side"][k] for k in kept}, segment={k: topo["segment"][k] for k in kept},
                 plot_order=[leg for leg in topo.get("plot_order", []) if leg in kept])
     topo.pop("relations", None)
-    (dst / "manifest.json").write_text(json.dumps(manifest))
-    return dst
+    return write_run_dir(dst, Manifest.model_validate(manifest), arrays)
 
 
 @pytest.mark.parametrize("case", ["missing", "not_a_run", "fewer_legs", "mixed_ensemble"])

@@ -18,9 +18,9 @@ from nwn_testing import make_circuit, simulate
 
 from analysis.events import all_intervals
 from analysis.run_dir import load_run
-from nwn.cli.common import default_circuit
 from nwn.figures.attractors import leg_numbers, prolong_params
-from nwn.run.orchestrate import ExperimentConfig, run_experiment
+from nwn.run.orchestrate import run_experiment
+from nwn.run.settings import RunSpec, default_circuit
 from nwn_dsl import compile_circuit
 from simulate.runner import Schedule
 
@@ -128,7 +128,7 @@ def test_closed_loop_run_prolongs_one_swing(tmp_path: Path) -> None:
                            "--velocity", "30", *sets, "--record", f"{leg}.prolong1.onset", "--out", str(out),
                            "--quiet"], capture_output=True, text=True, timeout=300, cwd=REPO)
     assert proc.returncode == 0, proc.stderr
-    run_experiment(ExperimentConfig(circuit=default_circuit(), velocity=Schedule.parse(30), duration=duration),
+    run_experiment(RunSpec(circuit=default_circuit(), velocity=Schedule.parse(30), duration=duration),
                    tmp_path / "plain", quiet=True)
     disturbed, plain = load_run(out), load_run(tmp_path / "plain")
     held_at = float(disturbed.get("units")[-1, 0])

@@ -63,7 +63,7 @@ def test_run_report_flag_writes_a_walking_page(runs):
     page = runs["walk"] / "report.html"
     text = assert_self_contained(page)
     manifest = json.loads((runs["walk"] / "manifest.json").read_text())
-    assert manifest["circuit_hash"] in text
+    assert manifest["circuit"]["hash"] in text
     for heading in ("Footfall", "Gait", "Phases over time", "Body", "Leg FL", "Circuit of FL"):
         assert f">{heading}</h2>" in text, heading
     assert "Motor-neuron bursts" not in text
@@ -113,7 +113,7 @@ def test_a_video_in_the_run_directory_is_linked_by_relative_path(runs, tmp_path)
 
 @pytest.mark.parametrize("args, message", [
     (["/no/such/run"], "is not a run directory"),
-    (["{empty}"], "no trace.npz"),
+    (["{empty}"], "no manifest.json"),
     (["{walk}", "--leg", "XX"], "--leg XX: not a leg of this run"),
 ])
 def test_bad_inputs_are_one_line_errors(runs, tmp_path, args, message):

@@ -15,7 +15,7 @@ import pytest
 from analysis.run_dir import encode_npz
 from analysis.summary import analyze
 from nwn.run.orchestrate import run_experiment
-from nwn.run.settings import ExperimentConfig, default_circuit
+from nwn.run.settings import RunSpec, default_circuit
 from nwn_dsl.cache import compile_cached, enabled
 
 REPO = Path(__file__).resolve().parent.parent
@@ -54,8 +54,9 @@ def test_cache_hit_builds_no_schema_and_loads_the_graph_on_first_use() -> None:
 
 
 def test_summary_made_in_memory_equals_the_one_read_from_the_files(tmp_path) -> None:
-    config = ExperimentConfig(circuit=default_circuit(), duration=2.0, body="frozen", record=["FL.state.swing"])
-    path, _, summary = run_experiment(config, tmp_path / "run", quiet=True)
+    config = RunSpec(circuit=default_circuit(), duration=2.0, body="frozen", record=["FL.state.swing"])
+    run = run_experiment(config, tmp_path / "run", quiet=True)
+    path, summary = run.path, run.summary
     written = (path / "summary.json").read_bytes()
     assert json.loads(written) == summary and summary["run"]["path"] == str(path)
     analyze(path, quiet=True, plots=False)

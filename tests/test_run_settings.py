@@ -13,7 +13,7 @@ from nwn_testing import assert_problem, errors_of, make_circuit, write
 
 from analysis import load_run
 from nwn.run.orchestrate import resolve_run
-from nwn.run.settings import ExperimentConfig
+from nwn.run.settings import RunSpec
 from nwn_dsl import compile_circuit
 from nwn_dsl.library import library_circuits, library_path
 from simulate.bodies.description import load_body_description
@@ -67,15 +67,15 @@ def test_run_settings_do_not_change_the_content_hash(tmp_path) -> None:
 
 
 def test_precedence_defaults_circuit_experiment_command_line() -> None:
-    base = ExperimentConfig(HEXAPOD)
+    base = RunSpec(HEXAPOD)
     _, settings = resolve_run(base)
     assert (settings.body, settings.posture, settings.duration) == ("hector", "start", 30.0)
     assert "hexapod.yaml:" in settings.all["body"].source and settings.all["duration"].source != "default"
-    knebel = ExperimentConfig(HEXAPOD, [EXPERIMENTS / "knebel_all.yaml"])
+    knebel = RunSpec(HEXAPOD, [EXPERIMENTS / "knebel_all.yaml"])
     _, settings = resolve_run(knebel)
     assert (settings.body, settings.posture, settings.duration) == ("frozen", "default", 60.0)
     assert "knebel_all.yaml" in settings.all["body"].source
-    flags = ExperimentConfig(HEXAPOD, [EXPERIMENTS / "knebel_all.yaml"], body="hector", duration=5.0)
+    flags = RunSpec(HEXAPOD, [EXPERIMENTS / "knebel_all.yaml"], body="hector", duration=5.0)
     _, settings = resolve_run(flags)
     assert (settings.body, settings.duration) == ("hector", 5.0)
     assert settings.all["body"].source == settings.all["duration"].source == "command line"
@@ -84,7 +84,7 @@ def test_precedence_defaults_circuit_experiment_command_line() -> None:
 
 def test_every_shipped_experiment_resolves_to_a_known_body_and_posture() -> None:
     for path in sorted(EXPERIMENTS.glob("*.yaml")):
-        compiled, settings = resolve_run(ExperimentConfig(HEXAPOD, [path]))
+        compiled, settings = resolve_run(RunSpec(HEXAPOD, [path]))
         spec = resolve_body(settings.body)
         assert settings.posture in load_body_description(spec.description_path).postures, path.name
     assert {"hector", "frozen", "frozen:hector"} <= set(body_names())
@@ -102,8 +102,8 @@ def test_borgmann_runs_on_hector_fl_steps_while_the_circuit_holds_the_others(tmp
     proc = nwn("run", "--experiment", "borgmann", "--duration", "20", "--out", str(out), "--quiet")
     assert proc.returncode == 0, proc.stderr
     run = load_run(out)
-    assert run.manifest["body"]["kind"] == "hector"
-    assert "borgmann.yaml" in run.manifest["settings"]["body"]["source"]
+    assert run.manifest.body.kind == "hector"
+    assert "borgmann.yaml" in run.manifest.settings["body"].source
     swing = run.get("swing")
     fl = run.legs.index("FL")
     assert np.count_nonzero(np.diff(swing[:, fl].astype(int)) == 1) >= 2, "FL must step"

@@ -12,12 +12,12 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from nwn_testing import hexapod_topology
+from nwn_testing import hexapod_topology, synthetic_manifest
 
 from analysis import load_run
 from analysis.run_dir import MANIFEST_SCHEMA, RunDirectoryError, write_run_dir
-from nwn.cli.common import default_circuit
-from nwn.run.orchestrate import ExperimentConfig, run_experiment
+from nwn.run.orchestrate import run_experiment
+from nwn.run.settings import RunSpec, default_circuit
 from nwn_dsl import compile_circuit
 from nwn_dsl.errors import CircuitError
 from simulate.bodies.frozen import FrozenBody
@@ -145,13 +145,14 @@ def test_replay_of_a_closed_loop_run_reproduces_its_commands(compiled) -> None:
 # -- run directories ------------------------------------------------------------------------
 
 
-def frozen_config(duration: float = 2.0) -> ExperimentConfig:
-    return ExperimentConfig(circuit=CIRCUIT, velocity=Schedule.parse(30), duration=duration, body="frozen",
+def frozen_config(duration: float = 2.0) -> RunSpec:
+    return RunSpec(circuit=CIRCUIT, velocity=Schedule.parse(30), duration=duration, body="frozen",
                             record=["FL.state.swing"])
 
 
 def test_run_directory_contents(tmp_path) -> None:
-    path, manifest, summary = run_experiment(frozen_config(), tmp_path / "run", quiet=True, plots=True)
+    result = run_experiment(frozen_config(), tmp_path / "run", quiet=True, plots=True)
+    path, summary = result.path, result.summary
     assert {p.name for p in path.iterdir()} >= {"manifest.json", "trace.npz", "summary.json", "footfall.png"}
     assert summary["files"] == ["footfall.png", "footfall.svg", "motor_bursts.png", "motor_bursts.svg",
                                 "summary.json"]
@@ -160,9 +161,15 @@ def test_run_directory_contents(tmp_path) -> None:
     assert m["circuit"]["hash"] == compile_circuit(CIRCUIT).content_hash()
     assert len(m["circuit"]["files"]) > 1 and all(len(f["sha256"]) == 64 for f in m["circuit"]["files"])
     assert m["params"]["R2ch"] == 3 and m["instance_params"]["HL"]["aep"] == 38
-    assert m["velocity_schedule"] == [[0.0, 30.0]] and m["seed"] == 0
+    assert m["inputs"]["velocity"] == [[0.0, 30.0]] and m["seed"] == 0
+    assert m["settings"]["velocity_input"]["value"] == "velocity"
     assert set(m["versions"]) >= {"python", "numpy", "scipy", "numba", "pybullet", "nwn"}
-    assert m["body"]["kind"] == "frozen" and m["control_dt"] == 0.01
+    assert m["body"]["kind"] == "frozen" and m["body"]["control_dt"] == 0.01
+    assert m["topology"]["joint_names"] == ["alpha", "beta", "gamma"]
+    assert set(m["files"]) == {"trace.npz", "summary.json", "footfall.png", "footfall.svg", "motor_bursts.png",
+                               "motor_bursts.svg"}
+    assert all(m["files"][name]["size"] == (path / name).stat().st_size for name in m["files"])
+    assert not {"circuit_hash", "control_dt", "mn_channels", "real_time_factor", "velocity_schedule"} & set(m)
     assert set(m["timing"]) >= {"total_s", "physics_s", "neural_s", "bookkeeping_s", "real_time_factor"}
     assert m["command_line"] and m["started"]
     run = load_run(path)
@@ -193,7 +200,7 @@ def test_failed_write_leaves_nothing(tmp_path) -> None:
     def broken(_run, _folder: Path) -> dict:
         raise RuntimeError("analysis failed")
 
-    manifest = {"topology": hexapod_topology().to_json()}
+    manifest = synthetic_manifest(hexapod_topology(), n_ticks=3)
     with pytest.raises(RuntimeError):
         write_run_dir(tmp_path / "run", manifest, {"t": np.arange(3.0)}, analyze=broken)
     assert list(tmp_path.iterdir()) == []
@@ -279,7 +286,7 @@ def test_stored_run_is_current(compiled) -> None:
     """The stored run is what the runner writes today (regenerate it when this fails)."""
     stored = load_run(STORED_RUN)
     assert set(stored.arrays) >= {"swing", "joint_pos", "motor_pos", "cmd_vel", "body_pos", "contact", "mn"}
-    assert stored.manifest["schema"] == MANIFEST_SCHEMA
+    assert stored.manifest.schema_ == MANIFEST_SCHEMA
     assert stored.topology == hexapod_topology()
 
 

@@ -12,7 +12,8 @@ from pathlib import Path
 import pytest
 
 from analysis.run_dir import RunDirectoryError, load_run
-from nwn.cli.common import default_circuit, experiment_overlay
+from nwn.run.experiments import experiment_path
+from nwn.run.settings import default_circuit
 from nwn_dsl import compile_circuit
 from simulate.bodies.frozen import FrozenBody
 from simulate.runner import NonFiniteState, Runner
@@ -37,7 +38,7 @@ def _outcome(compiled, duration: float = 2.0) -> str:
 def outcomes(params: list[str], values_of) -> dict[tuple[str, float], str]:
     """Run each parameter at each of ``values_of(index)`` for 2 s; the outcome of every run."""
     circuit = default_circuit()
-    overlay = experiment_overlay(circuit, "knebel_all")
+    overlay = experiment_path(circuit, "knebel_all")
     found = {}
     for i, name in enumerate(params):
         for value in values_of(i):
@@ -50,7 +51,7 @@ def outcomes(params: list[str], values_of) -> dict[tuple[str, float], str]:
 
 def global_params() -> list[str]:
     circuit = default_circuit()
-    return sorted(compile_circuit(circuit, [experiment_overlay(circuit, "knebel_all")]).params)
+    return sorted(compile_circuit(circuit, [experiment_path(circuit, "knebel_all")]).params)
 
 
 def test_every_global_parameter_at_an_extreme_value_finishes_or_stops_located() -> None:

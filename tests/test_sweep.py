@@ -14,7 +14,7 @@ import yaml
 from nwn_testing import hexapod_topology
 
 from nwn.cli import main
-from nwn.sweep.core import grid, parse_param
+from nwn.sweep.axes import grid, parse_param
 from nwn.sweep.table import markdown, pattern_flags, summary_row
 from nwn_dsl.errors import CircuitError
 

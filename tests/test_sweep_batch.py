@@ -5,7 +5,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from nwn.cli.common import default_circuit, experiment_overlay
+from nwn.run.experiments import experiment_path
+from nwn.run.settings import default_circuit
 from nwn_dsl import compile_circuit
 from simulate.batch_runner import batch_groups, can_batch, run_open_loop_batch
 from simulate.bodies.frozen import FrozenBody
@@ -15,7 +16,7 @@ from simulate.runner import Runner, Schedule
 @pytest.fixture(scope="module")
 def compiled():
     circuit = default_circuit()
-    return compile_circuit(circuit, [str(experiment_overlay(circuit, "knebel_meta"))])
+    return compile_circuit(circuit, [str(experiment_path(circuit, "knebel_meta"))])
 
 
 def _runner(compiled, velocity) -> Runner:
@@ -49,7 +50,7 @@ def test_only_open_loop_copies_of_one_batch_key_batch(compiled) -> None:
 
 def test_copies_differing_in_parameters_batch_and_equal_their_single_runs() -> None:
     """Rule gains (injection gains) and a constant drive (constant currents) are kept per copy."""
-    overlay = [str(experiment_overlay(default_circuit(), "knebel_meta"))]
+    overlay = [str(experiment_path(default_circuit(), "knebel_meta"))]
     params = [{}, {"R5chD": 0.65}, {"R5iD": 0.8, "ampl": 30.0}]
     variants = [compile_circuit(default_circuit(), overlay, p) for p in params]
     assert len({c.content_hash() for c in variants}) == len(params)

@@ -17,18 +17,18 @@ import numpy as np
 import pytest
 
 from analysis import analyze, load_run
-from nwn.cli.common import default_circuit
-from nwn.run.orchestrate import ExperimentConfig, run_experiment
+from nwn.run.orchestrate import run_experiment
+from nwn.run.settings import RunSpec, default_circuit
 from simulate.bodies import load_body_description
 from simulate.runner import Schedule
 
 
 def walk(tmp_path_factory, velocity, duration: float, posture: str = "start", physics_dt: float | None = None):
     out = tmp_path_factory.mktemp("walk") / "run"
-    config = ExperimentConfig(circuit=default_circuit(), velocity=Schedule.parse(velocity), duration=duration,
+    config = RunSpec(circuit=default_circuit(), velocity=Schedule.parse(velocity), duration=duration,
                               posture=posture, physics_dt=physics_dt)
-    path, _, summary = run_experiment(config, out, quiet=True)
-    return load_run(path), summary
+    run = run_experiment(config, out, quiet=True)
+    return load_run(run.path), run.summary
 
 
 @pytest.fixture(scope="module")
@@ -97,7 +97,7 @@ def test_the_default_physics_step_walks_like_the_authors_step(tmp_path_factory, 
     reference = load_body_description().physics.reference_physics_dt
     run, summary = walk(tmp_path_factory, 20, 30.0, physics_dt=reference)
     default_run, default_summary = slow
-    assert run.manifest["body"]["physics_dt"] == reference != default_run.manifest["body"]["physics_dt"]
+    assert run.manifest.body.physics_dt == reference != default_run.manifest.body.physics_dt
     agreement = (run.arrays["swing"] == default_run.arrays["swing"]).mean(axis=0)
     assert agreement.min() > 0.98, agreement
     travel = run.arrays["body_pos"][-1] - run.arrays["body_pos"][0]
@@ -157,13 +157,13 @@ def test_random_start_posture_through_the_cli(tmp_path) -> None:
 def _fr_swing_onsets(tmp_path, bus: bool, reference_threshold: bool, duration: float = 16.0) -> tuple[int, float]:
     """Curve walking (45 mV) on Hector from ``start``: swing onsets of the inner front leg FR
     and the final heading. ``reference_threshold`` undoes curve.yaml's body compensation."""
-    from nwn.cli.common import experiment_overlay
+    from nwn.run.experiments import experiment_path
     from nwn_dsl import compile_circuit
     from simulate.bodies import PyBulletHector
     from simulate.runner import Runner
 
     circuit = default_circuit()
-    overlays = [str(experiment_overlay(circuit, "curve"))]
+    overlays = [str(experiment_path(circuit, "curve"))]
     if reference_threshold:
         reference = compile_circuit(circuit).graph.graph["instance_params"]
         legs = list(reference)

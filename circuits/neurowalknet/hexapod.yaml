@@ -119,6 +119,7 @@ recordings:
     extensor: gamma.ext.mn
 
 run:
+  velocity_input: velocity   # the global input that --velocity (and a run's velocity setting) drives
   body: hector
   posture: start       # the paper's starting posture (docs/body.md, deviation 15)
   duration: 30

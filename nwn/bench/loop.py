@@ -14,10 +14,11 @@ the result also gives the real-time factor over this process's CPU time
 
 from __future__ import annotations
 
-import argparse
-import json
 import os
 import time
+
+__all__ = ["DURATION", "VELOCITY", "closed_loop_benchmarks", "format_timing", "measure", "physics_steps",
+           "variants"]
 
 TARGET = 20.0
 #: The reported split of a tick: keys of the runner's timing and their labels.
@@ -30,15 +31,15 @@ VELOCITY = 30.0
 def measure(duration: float = DURATION, velocity: float = VELOCITY, physics_dt: float | None = None,
             posture: str = "start", specialise: bool | None = None) -> dict:
     """One timed walk; ``specialise`` as :class:`simulate.engine.Engine` (None: ``NWN_SPECIALISE``)."""
-    from nwn.run.settings import default_circuit
-    from nwn_dsl.cache import compile_cached
-    from simulate.bodies import PyBulletHector
+    from nwn.run.orchestrate import make_body, resolve_run
+    from nwn.run.settings import make_spec
     from simulate.engine import Engine
     from simulate.runner import Runner
 
-    compiled = compile_cached(default_circuit())
-    with PyBulletHector(posture=posture, physics_dt=physics_dt) as body:
-        runner = Runner(compiled, body, {"velocity": velocity})
+    spec = make_spec(velocity=velocity, posture=posture, physics_dt=physics_dt)
+    compiled, settings = resolve_run(spec)
+    with make_body(settings, spec) as body:
+        runner = Runner(compiled, body, settings.inputs)
         runner.engine = Engine(compiled, specialise=specialise)
         generated = runner.engine.specialised
         runner.run(0.1)  # load the compiled kernels before timing
@@ -85,11 +86,6 @@ def physics_steps() -> list[float | None]:
     return [None] if reference is None else [None, reference]
 
 
-def run_closed_loop_benchmark(ns: argparse.Namespace) -> int:
-    """``nwn bench --closed-loop``: the walks of :func:`variants`."""
-    results = [measure(getattr(ns, "duration", None) or DURATION, **variant) for variant in variants()]
-    if getattr(ns, "json", False):
-        print(json.dumps(results, indent=2))
-    else:
-        print("\n".join(format_timing(t) for t in results))
-    return 0
+def closed_loop_benchmarks(duration: float = DURATION) -> list[dict]:
+    """``nwn bench --closed-loop``: one timed walk per :func:`variants`."""
+    return [measure(duration, **variant) for variant in variants()]

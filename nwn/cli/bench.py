@@ -21,9 +21,11 @@ def cmd_bench(ns: argparse.Namespace) -> int:
     if ns.sweep:
         return cmd_bench_sweep(ns)
     if ns.closed_loop:
-        from nwn.bench.loop import run_closed_loop_benchmark
+        from nwn.bench.loop import closed_loop_benchmarks, format_timing
 
-        return run_closed_loop_benchmark(ns)
+        results = closed_loop_benchmarks(ns.duration)
+        print(json.dumps(results, indent=2) if ns.json else "\n".join(format_timing(t) for t in results))
+        return 0
     circuits = list(ns.circuit or [])
     if not circuits and not ns.synthetic_only:
         circuits.append(default_circuit())

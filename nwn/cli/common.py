@@ -6,14 +6,14 @@ Nothing here imports the engine, the bodies or matplotlib: the CLI modules impor
 from __future__ import annotations
 
 import argparse
-import os
 from pathlib import Path
 
-from nwn.run.settings import ExperimentConfig, default_circuit, parse_assignments
+from nwn.errors import UsageError
+from nwn.run.settings import RunSpec, default_circuit, make_spec, parse_assignments
 from nwn_dsl.errors import CircuitError, Location
 
-__all__ = ["add_circuit_argument", "add_setting_arguments", "config_from_args", "default_circuit",
-           "experiment_overlay", "parse_assignments"]
+__all__ = ["add_circuit_argument", "add_setting_arguments", "circuit_path", "config_from_args", "default_circuit",
+           "parse_assignments"]
 
 _HERE = Location("nwn run")
 def add_circuit_argument(p: argparse.ArgumentParser) -> None:
@@ -28,17 +28,6 @@ def circuit_path(text: str | None) -> Path:
     if not circuit.is_file():
         raise CircuitError("file not found (a circuit file does not exist here)", Location(str(circuit)))
     return circuit
-
-
-def experiment_overlay(circuit: Path, name: str) -> Path:
-    """``<circuit dir>/experiments/NAME.yaml``, or an error listing the available names."""
-    folder = circuit.parent / "experiments"
-    path = folder / f"{name}.yaml"
-    if path.is_file():
-        return path
-    available = sorted(p.stem for p in folder.glob("*.yaml")) if folder.is_dir() else []
-    raise CircuitError(f"unknown experiment '{name}'; available: {', '.join(available) or 'none'} (in {folder})",
-                       _HERE)
 
 
 def add_setting_arguments(p: argparse.ArgumentParser) -> None:
@@ -65,37 +54,15 @@ def add_setting_arguments(p: argparse.ArgumentParser) -> None:
                    help="seed of the run (draws --posture random), recorded in the manifest (default 0)")
 
 
-def config_from_args(ns: argparse.Namespace) -> ExperimentConfig:
-    """The run configuration the arguments ask for; settings not given stay ``None`` (run blocks decide)."""
-    from simulate.runner import Schedule
-
+def config_from_args(ns: argparse.Namespace) -> RunSpec:
+    """The run spec the arguments ask for; settings not given stay ``None`` (run blocks decide)."""
     try:
         params = parse_assignments(ns.set_params)
     except CircuitError as exc:
-        raise CircuitError("; ".join(p.message for p in exc.problems), _HERE) from None
-    circuit = circuit_path(ns.circuit)
-    overlays: list[Path] = []
-    if ns.experiment:
-        overlays.append(experiment_overlay(circuit, ns.experiment))
-    overlays += [Path(o) for o in ns.overlay]
-    for overlay in overlays:
-        if not overlay.is_file():
-            raise CircuitError("file not found (an overlay file does not exist here)", Location(str(overlay)))
-    duration = getattr(ns, "duration", None)
-    if duration is not None and not 0 < duration < float("inf"):
-        raise CircuitError(f"--duration must be a positive number of seconds, got {duration}", _HERE)
-    physics_dt = getattr(ns, "physics_dt", None)
-    if physics_dt is not None and not 0 < physics_dt < float("inf"):
-        raise CircuitError(f"--physics-dt must be positive, got {physics_dt}", _HERE)
-    t_start = getattr(ns, "t_start", None)
-    if t_start is not None and not 0 <= t_start < float("inf"):
-        raise CircuitError(f"--t-start must be a time >= 0 in s, got {t_start}", _HERE)
-    if getattr(ns, "gui", False) and not os.environ.get("DISPLAY"):
-        raise CircuitError("--gui needs a display (DISPLAY is not set); without it use --video FILE.mp4", _HERE)
-    velocity = getattr(ns, "velocity", None)
-    return ExperimentConfig(
-        circuit=circuit, overlays=overlays, params=params,
-        velocity=Schedule.from_text(velocity) if velocity is not None else None,
-        duration=duration, seed=ns.seed, body=getattr(ns, "body", None), posture=getattr(ns, "posture", None),
-        physics_dt=physics_dt, record=list(getattr(ns, "record", [])), experiment=ns.experiment,
-        gui=getattr(ns, "gui", False), t_start=t_start)
+        raise UsageError("; ".join(p.message for p in exc.problems), _HERE) from None
+    return make_spec(ns.circuit, overlays=ns.overlay, experiment=ns.experiment,
+                     velocity=getattr(ns, "velocity", None), duration=getattr(ns, "duration", None),
+                     body=getattr(ns, "body", None), posture=getattr(ns, "posture", None), seed=ns.seed,
+                     params=params, physics_dt=getattr(ns, "physics_dt", None), record=getattr(ns, "record", []),
+                     t_start=getattr(ns, "t_start", None), gui=getattr(ns, "gui", False),
+                     video=getattr(ns, "video", None))

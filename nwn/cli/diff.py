@@ -18,7 +18,8 @@ import json
 import sys
 from pathlib import Path
 
-from nwn_dsl.errors import CircuitError, Location
+from nwn.errors import UsageError
+from nwn_dsl.errors import Location
 
 _HERE = Location("nwn diff")
 FORMATS = ("text", "json", "svg", "png")
@@ -36,7 +37,7 @@ def _check_files(ns: argparse.Namespace) -> None:
     for label, path in [("circuit", ns.circuit), ("--against circuit", ns.against)] + \
             [("overlay", o) for o in ns.overlays + ns.against_overlays]:
         if path is not None and not Path(path).is_file():
-            raise CircuitError(f"{label} file {path} does not exist", _HERE)
+            raise UsageError(f"{label} file {path} does not exist", _HERE)
 
 
 def _sides(ns: argparse.Namespace) -> dict:
@@ -82,9 +83,9 @@ def _draw(ns: argparse.Namespace, a, b, diff) -> None:
     instances = list(b.graph.get("instances", {})) or list(a.graph.get("instances", {}))
     instance = ns.instance or next(iter(diff.instances()), None) or next(iter(instances), None)
     if instance is None:
-        raise CircuitError("the circuit has no module instances to draw", _HERE)
+        raise UsageError("the circuit has no module instances to draw", _HERE)
     if instance not in instances and instance not in a.graph.get("instances", {}):
-        raise CircuitError(f"no instance '{instance}'; instances: {', '.join(instances)}", _HERE)
+        raise UsageError(f"no instance '{instance}'; instances: {', '.join(instances)}", _HERE)
     out = Path(ns.out or f"diff.{ns.format}")
     graph = highlight_graph(a, b, diff, instance)
     if ns.focus is not None:

@@ -5,7 +5,8 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from nwn_dsl.errors import CircuitError, Location
+from nwn.errors import UsageError
+from nwn_dsl.errors import Location
 
 from .common import circuit_path
 
@@ -23,7 +24,7 @@ def cmd_figures(ns: argparse.Namespace) -> int:
     from nwn.figures.build import build_figures
 
     if ns.workers is not None and ns.workers < 1:
-        raise CircuitError(f"--workers must be at least 1, got {ns.workers}", _HERE)
+        raise UsageError(f"--workers must be at least 1, got {ns.workers}", _HERE)
     circuit = circuit_path(ns.circuit)
     data = build_figures(Path(ns.out), only=ns.only, workers=ns.workers, quick=ns.quick, circuit=circuit,
                          quiet=ns.quiet)

@@ -12,6 +12,7 @@ import sys
 import traceback
 import warnings
 
+from nwn._version import __version__
 from nwn_dsl.errors import CircuitError
 
 EXIT_INPUT = 2
@@ -26,6 +27,7 @@ def build_parser() -> argparse.ArgumentParser:
     """The ``nwn`` parser with every command group registered."""
     parser = argparse.ArgumentParser(prog="nwn", description="Declarative neural circuits for insect walking.")
     parser.add_argument("--debug", action="store_true", help="show the Python traceback of an internal error")
+    parser.add_argument("--version", action="version", version=f"nwn {__version__}")
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
     for group in COMMAND_GROUPS:
         importlib.import_module(f"{__package__}.{group}").register(sub)
@@ -36,7 +38,7 @@ def _input_errors() -> tuple[type[Exception], ...]:
     """Errors of the other layers that mean bad input (imported only when one is handled)."""
     from analysis.run_dir import RunDirectoryError
     from analysis.window import AnalysisWindowError
-    from nwn.run.settings import MissingDependency
+    from nwn.errors import MissingDependency
 
     return RunDirectoryError, AnalysisWindowError, MissingDependency
 

@@ -11,7 +11,8 @@ import argparse
 import datetime as dt
 from pathlib import Path
 
-from nwn_dsl.errors import CircuitError, Location
+from nwn.errors import UsageError
+from nwn_dsl.errors import Location
 
 from .common import add_setting_arguments, config_from_args, default_circuit
 
@@ -55,15 +56,16 @@ def _video_hooks(path: str | None):
     return [lambda body: VideoRecorder(body, path)]
 
 
-def _report(path: Path, manifest: dict, summary: dict) -> None:
-    timing = manifest["timing"]
+def _report(run) -> None:
+    path, manifest, summary = run.path, run.manifest, run.summary
+    timing = manifest.timing
     print(f"run directory: {path}")
     files = ", ".join(summary.get("files", [])) if summary else "summary.json"
     print(f"  manifest.json, trace.npz, {files}")
     body = summary.get("body") or {}
     gait = summary.get("gait") or {}
-    parts = [f"{manifest['duration']:g} s simulated in {timing['total_s']:.1f} s "
-             f"({timing['real_time_factor']:.1f}x real time)"]
+    parts = [f"{manifest.duration:g} s simulated in {timing.total_s:.1f} s "
+             f"({timing.real_time_factor:.1f}x real time)"]
     if gait:
         parts.append(f"gait {gait.get('gait_class')}")
     if body:
@@ -84,15 +86,14 @@ def cmd_run(ns: argparse.Namespace) -> int:
     out = Path(ns.out) if ns.out else default_out(config.experiment, config.velocity)
     hooks = _video_hooks(ns.video)
     try:
-        path, manifest, summary = run_experiment(config, out, force=ns.force, quiet=ns.quiet, hooks=hooks,
-                                                 plots=ns.plots)
+        run = run_experiment(config, out, force=ns.force, quiet=ns.quiet, hooks=hooks, plots=ns.plots)
     except FloatingPointError as exc:
-        raise CircuitError(str(exc), _HERE) from None
-    _report(path, manifest, summary)
+        raise UsageError(str(exc), _HERE) from None
+    _report(run)
     if ns.video:
         print(f"  video: {ns.video}")
     if ns.report:
-        _write_page(path, ns.video)
+        _write_page(run.path, ns.video)
     return 0
 
 
@@ -104,6 +105,7 @@ def _write_page(run_dir: Path, video: str | None = None) -> None:
 
 def cmd_demo(ns: argparse.Namespace) -> int:
     from nwn.run.orchestrate import run_experiment
+    from nwn.run.settings import make_spec
     from nwn_dsl import compile_circuit
 
     out = Path(ns.out)
@@ -113,12 +115,10 @@ def cmd_demo(ns: argparse.Namespace) -> int:
     print(f"validated {circuit}: {s['units']} units, {s['synapses']} synapses, hash {s['hash'][:12]}")
     out.mkdir(parents=True, exist_ok=True)
     _demo_diagram(circuit, out, compiled)
-    ns_run = argparse.Namespace(circuit=str(circuit), overlay=[], experiment=None, velocity=str(ns.velocity),
-                                duration=ns.duration, seed=0, set_params=[])
-    config = config_from_args(ns_run)
-    path, manifest, summary = run_experiment(config, out / "walk", force=True, quiet=ns.quiet, plots=True)
-    _report(path, manifest, summary)
-    _write_page(path)
+    config = make_spec(circuit, velocity=ns.velocity, duration=ns.duration)
+    run = run_experiment(config, out / "walk", force=True, quiet=ns.quiet, plots=True)
+    _report(run)
+    _write_page(run.path)
     return 0
 
 

@@ -3,8 +3,13 @@
 from __future__ import annotations
 
 import argparse
+import sys
+from pathlib import Path
 
-from .common import add_setting_arguments
+from nwn.errors import UsageError
+from nwn_dsl.errors import CircuitError, Location
+
+from .common import add_setting_arguments, config_from_args
 
 
 def add_sweep_arguments(p: argparse.ArgumentParser) -> None:
@@ -34,10 +39,45 @@ def add_sweep_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--quiet", action="store_true", help="no progress bar and no table, only the result paths")
 
 
-def cmd_sweep(ns: argparse.Namespace) -> int:
-    from nwn.sweep.core import run_sweep
+def sweep_spec(ns: argparse.Namespace):
+    """The sweep the flags ask for (:class:`nwn.sweep.core.SweepSpec`)."""
+    from nwn.sweep.axes import Axes, parse_overlay_set, parse_param, parse_seeds, parse_velocities
+    from nwn.sweep.core import SweepSpec
 
-    return run_sweep(ns)
+    axes = Axes(params=tuple(parse_param(text) for text in ns.param), zipped=ns.zip,
+                velocities=parse_velocities(ns.velocity), seeds=parse_seeds(ns.seeds),
+                overlays=parse_overlay_set(ns.overlay_set))
+    fields = {"physics_dt": None, "record": [], "gui": False, **vars(ns)}
+    fields["velocity"] = None if axes.velocities is not None else ns.velocity
+    try:
+        base = config_from_args(argparse.Namespace(**fields))
+    except CircuitError as exc:
+        raise UsageError("; ".join(p.message for p in exc.problems), Location("nwn sweep")) from None
+    return SweepSpec(base=base, axes=axes, out=Path(ns.out), workers=ns.workers, scheduler=ns.scheduler,
+                     batch=not ns.no_batch, plots=ns.plots, force=ns.force, metrics=tuple(ns.metric),
+                     progress=not ns.quiet)
+
+
+def cmd_sweep(ns: argparse.Namespace) -> int:
+    from nwn.sweep.core import RESULTS_MD, plan_sweep, run_sweep
+    from nwn.sweep.record import RESULTS_CSV
+
+    plan = plan_sweep(sweep_spec(ns))
+    if ns.dry_run:
+        print(plan.table(), end="")
+        print(f"sweep (dry run): {len(plan.prepared)} points, {len(plan.kept)} kept, {len(plan.todo)} to run "
+              f"in {len(plan.tasks)} tasks; nothing written")
+        return 0
+    result = run_sweep(plan, log=lambda line: print(line, file=sys.stderr))
+    if not ns.quiet:
+        print(result.table(), end="")
+    rate = f", {result.simulated / result.wall_s * 60:.1f} runs/min" if result.simulated and result.wall_s > 0 else ""
+    in_batches = f", {result.batched} in engine batches" if result.batched else ""
+    print(f"sweep: {len(result.rows)} runs in {result.path} ({result.simulated} simulated in {result.wall_s:.1f} s"
+          f"{in_batches}{rate}, {result.kept} kept); table: {result.path / RESULTS_CSV}, {result.path / RESULTS_MD}")
+    for name, message in result.errors.items():
+        print(f"sweep: {name} failed: {message}", file=sys.stderr)
+    return 2 if result.errors else 0
 
 
 def register(sub) -> None:

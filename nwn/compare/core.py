@@ -21,11 +21,12 @@ from analysis.compare import DEFAULT_BOOTSTRAP, Bootstrap, RunMetrics, describe,
 from analysis.jsonable import jsonable
 from analysis.run_dir import MANIFEST_NAME, TRACE_NAME, Run, RunDirectoryError, load_run
 from analysis.window import AnalysisWindowError
-from nwn_dsl.errors import CircuitError, Location, display_path
+from nwn.errors import UsageError
+from nwn_dsl.errors import Location, display_path
 
 __all__ = ["SCHEMA", "Side", "compare", "format_table", "load_side"]
 
-SCHEMA = "nwn.compare.core/1"
+SCHEMA = "nwn.compare/1"
 COMPARE_JSON = "compare.json"
 COMPARE_STEM = "compare"
 _HERE = Location("nwn compare")
@@ -53,9 +54,9 @@ def _load(path: Path) -> Run:
     try:
         run = load_run(path)
     except RunDirectoryError as exc:
-        raise CircuitError(str(exc), _HERE) from None
+        raise UsageError(str(exc), _HERE) from None
     if run.get("swing") is None:
-        raise CircuitError(f"{display_path(path)}: run has no 'swing' array to compare", _HERE)
+        raise UsageError(f"{display_path(path)}: run has no 'swing' array to compare", _HERE)
     return run
 
 
@@ -67,24 +68,24 @@ def load_side(path: str | Path, t_start: float | None = None) -> Side:
     """
     p = Path(path)
     if not p.is_dir():
-        raise CircuitError(f"{display_path(p)}: no such run directory or sweep folder", _HERE)
+        raise UsageError(f"{display_path(p)}: no such run directory or sweep folder", _HERE)
     if _is_run(p):
         runs, kind = [_load(p)], "run"
     else:
         members = sorted(d for d in p.iterdir() if d.is_dir() and _is_run(d))
         if not members:
-            raise CircuitError(f"{display_path(p)}: neither a run directory (manifest.json + trace.npz) "
+            raise UsageError(f"{display_path(p)}: neither a run directory (manifest.json + trace.npz) "
                                f"nor a sweep folder of run directories", _HERE)
         runs, kind = [_load(d) for d in members], "ensemble"
         odd = [r for r in runs if r.legs != runs[0].legs]
         if odd:
-            raise CircuitError(f"{display_path(p)}: runs with different legs ({display_path(odd[0].path)}: "
-                               f"{', '.join(odd[0].legs)}; {display_path(runs[0].path)}: {', '.join(runs[0].legs)})",
-                               _HERE)
+            raise UsageError(f"{display_path(p)}: runs with different legs ({display_path(odd[0].path)}: "
+                             f"{', '.join(odd[0].legs)}; {display_path(runs[0].path)}: {', '.join(runs[0].legs)})",
+                             _HERE)
     try:
         metrics = [run_metrics(r, t_start) for r in runs]
     except AnalysisWindowError as exc:
-        raise CircuitError(f"{display_path(p)}: {exc}", _HERE) from None
+        raise UsageError(f"{display_path(p)}: {exc}", _HERE) from None
     return Side(path=p, kind=kind, runs=runs, metrics=metrics)
 
 
@@ -96,8 +97,7 @@ def _side_info(side: Side) -> dict[str, Any]:
 def compare(a: Side, b: Side, bootstrap: Bootstrap = DEFAULT_BOOTSTRAP) -> dict[str, Any]:
     """The comparison as a JSON-ready dict (``metrics``: one entry per metric, A, B, B − A)."""
     if a.legs != b.legs:
-        raise CircuitError(f"the two sides have different legs: A {', '.join(a.legs)}; B {', '.join(b.legs)}",
-                           _HERE)
+        raise UsageError(f"the two sides have different legs: A {', '.join(a.legs)}; B {', '.join(b.legs)}", _HERE)
     names = [m.name for m in a.metrics[0].metrics]
     kinds = {m.name: m for m in a.metrics[0].metrics}
     rows = []

@@ -21,8 +21,10 @@ from typing import Any
 
 from pydantic import BaseModel, ConfigDict, Field
 
-from nwn.run.orchestrate import ExperimentConfig, run_experiment
-from nwn_dsl.errors import CircuitError, Location
+from nwn.errors import UsageError
+from nwn.run.orchestrate import run_experiment
+from nwn.run.settings import RunSpec
+from nwn_dsl.errors import Location
 
 __all__ = [
     "ATTRACTOR_MAP",
@@ -60,7 +62,7 @@ def leg_numbers(compiled) -> dict[str, int]:
     table = compiled.graph.graph.get("instance_params", {})
     numbers = {leg: int(p[LEG_NUMBER_PARAM]) for leg, p in table.items() if LEG_NUMBER_PARAM in p}
     if not numbers:
-        raise CircuitError(f"the circuit has no instance parameter '{LEG_NUMBER_PARAM}'", _HERE)
+        raise UsageError(f"the circuit has no instance parameter '{LEG_NUMBER_PARAM}'", _HERE)
     return numbers
 
 
@@ -72,7 +74,7 @@ class MapSpec:
     legs: tuple[str, ...]
     onsets: tuple[float, ...]
     durations: tuple[float, ...]
-    base: ExperimentConfig
+    base: RunSpec
     run_duration: float = 60.0
     cycles: float = 1.5
     slot: int = 1
@@ -113,7 +115,7 @@ def load_map_spec(circuit: Path) -> MapSpec:
 
     grid = load_document(circuit.parent / ATTRACTOR_MAP, MapFile, "attractor map grid")
     return MapSpec(velocities=tuple(grid.velocities), legs=tuple(grid.legs), onsets=tuple(grid.onsets),
-                   durations=tuple(grid.durations), base=ExperimentConfig(circuit=circuit, posture=grid.posture),
+                   durations=tuple(grid.durations), base=RunSpec(circuit=circuit, posture=grid.posture),
                    run_duration=grid.run_duration, cycles=grid.cycles)
 
 
@@ -160,7 +162,7 @@ def _versions(run_path: Path, cycles: float) -> dict[str, Any]:
             "names": list(report["pairs"])}
 
 
-def _run_one(job: tuple[ExperimentConfig, str, float, bool]) -> tuple[str, dict[str, Any], float]:
+def _run_one(job: tuple[RunSpec, str, float, bool]) -> tuple[str, dict[str, Any], float]:
     config, path, cycles, force = job
     start = time.perf_counter()
     target = Path(path)
@@ -222,7 +224,7 @@ def run_map(spec: MapSpec, out: str | Path, workers: int = 1, force: bool = Fals
     numbers = leg_numbers(compiled)
     unknown = [leg for leg in spec.legs if leg not in numbers]
     if unknown:
-        raise CircuitError(f"unknown leg(s) {', '.join(unknown)}; legs: {', '.join(numbers)}", _HERE)
+        raise UsageError(f"unknown leg(s) {', '.join(unknown)}; legs: {', '.join(numbers)}", _HERE)
     jobs = _jobs(spec, out, numbers, force)
     started = time.perf_counter()
     results: dict[str, tuple[dict[str, Any], float]] = {}

@@ -15,7 +15,8 @@ from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
 
-from nwn_dsl.errors import CircuitError, Location
+from nwn.errors import UsageError
+from nwn_dsl.errors import Location
 
 from . import curve, lag, mirror, motor, walking
 from .base import FigureContext, FigureResult
@@ -48,7 +49,7 @@ def select_figures(catalog: Catalog, only: Sequence[str] | None) -> list[str]:
         return known
     unknown = [f for f in only if f not in catalog.figures]
     if unknown:
-        raise CircuitError(f"unknown figure(s) {', '.join(unknown)}; figures: {', '.join(known)}", _HERE)
+        raise UsageError(f"unknown figure(s) {', '.join(unknown)}; figures: {', '.join(known)}", _HERE)
     return [f for f in known if f in set(only)]
 
 
@@ -87,7 +88,7 @@ def build_figures(out: Path, only: Sequence[str] | None = None, workers: int | N
     catalog = load_catalog(catalog_path(circuit))
     for fig_id, entry in catalog.figures.items():
         if entry.family not in FAMILIES:
-            raise CircuitError(f"figure {fig_id}: unknown family '{entry.family}'; families: "
+            raise UsageError(f"figure {fig_id}: unknown family '{entry.family}'; families: "
                                f"{', '.join(FAMILIES)}", _HERE)
     ids = select_figures(catalog, only)
     out.mkdir(parents=True, exist_ok=True)

@@ -54,8 +54,8 @@ def build(ctx: FigureContext) -> FigureResult:
     turn = heading_crossing_time(t, yaw, np.deg2rad(float(ctx.param("turn_deg"))))
     heading = float(np.unwrap(yaw)[-1] - yaw[0])
     steps = {leg: leg_steps(run.get("swing")[span][:, i], t[span], leg) for i, leg in enumerate(run.legs)}
-    body = run.manifest.get("body") or {}
-    with FootKinematics(str(body.get("posture") or "start"), body.get("description")) as kin:
+    body = run.manifest.body
+    with FootKinematics(body.posture, body.description) as kin:
         body_length = kin.body_length
         curve_feet = stance_feet(run, span, kin)
         straight_feet = {}

@@ -19,8 +19,10 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from analysis.manifest import Manifest
+from nwn.errors import UsageError
 from nwn.run.manifest import file_digest
-from nwn.run.settings import ExperimentConfig
+from nwn.run.settings import RunSpec
 from nwn_dsl.errors import CircuitError, Location, display_path
 
 from .catalog import Catalog, RunEntry
@@ -37,7 +39,7 @@ class RunPlan:
 
     figure: str
     name: str
-    config: ExperimentConfig | None
+    config: RunSpec | None
     missing: str | None = None
 
     @property
@@ -60,7 +62,7 @@ def run_dir(out: Path, figure: str, name: str) -> Path:
     return out / RUNS_DIR / figure / name
 
 
-def _config(circuit: Path, entry: RunEntry, duration: float) -> tuple[ExperimentConfig | None, str | None]:
+def _config(circuit: Path, entry: RunEntry, duration: float) -> tuple[RunSpec | None, str | None]:
     from simulate.runner import Schedule
 
     overlays: list[Path] = []
@@ -71,7 +73,7 @@ def _config(circuit: Path, entry: RunEntry, duration: float) -> tuple[Experiment
         overlays.append(path)
     overlays += [circuit.parent / o for o in entry.overlays]
     velocity = None if entry.velocity is None else Schedule.from_text(str(entry.velocity))
-    return ExperimentConfig(circuit=circuit, overlays=overlays, params=dict(entry.set), velocity=velocity,
+    return RunSpec(circuit=circuit, overlays=overlays, params=dict(entry.set), velocity=velocity,
                             duration=duration, seed=0, body=entry.body, posture=entry.posture,
                             experiment=entry.experiment), None
 
@@ -92,7 +94,7 @@ def plan_runs(catalog: Catalog, circuit: Path, figures: Sequence[str], quick: bo
     return list(plans.values())
 
 
-def _expected(config: ExperimentConfig) -> dict[str, Any]:
+def _expected(config: RunSpec) -> dict[str, Any]:
     """What the manifest of this configuration would record now (compiles the circuit)."""
     from nwn.run.orchestrate import resolve_run
 
@@ -106,37 +108,33 @@ def _expected(config: ExperimentConfig) -> dict[str, Any]:
     }
 
 
-def _recorded(manifest: dict[str, Any]) -> dict[str, Any]:
+def _recorded(manifest: Manifest) -> dict[str, Any]:
     return {
-        "circuit_hash": manifest.get("circuit_hash"),
-        "overlays": [o.get("sha256") for o in (manifest.get("circuit") or {}).get("overlays", [])],
-        "param_overrides": {k: float(v) for k, v in (manifest.get("param_overrides") or {}).items()},
-        "settings": manifest.get("settings"),
-        "seed": manifest.get("seed"),
+        "circuit_hash": manifest.circuit_hash,
+        "overlays": [o.sha256 for o in manifest.circuit.overlays],
+        "param_overrides": dict(manifest.param_overrides),
+        "settings": manifest.to_json()["settings"],
+        "seed": manifest.seed,
     }
 
 
-def _body_unchanged(manifest: dict[str, Any]) -> bool:
+def _body_unchanged(manifest: Manifest) -> bool:
     """The body description the run used still has the recorded SHA-256 (or the body has none)."""
-    body = manifest.get("body") or {}
-    path, digest = body.get("description"), body.get("description_sha256")
+    path, digest = manifest.body.description, manifest.body.description_sha256
     if not path:
         return True
     return Path(path).is_file() and file_digest(path) == digest
 
 
-def matches(path: Path, config: ExperimentConfig) -> bool:
-    """True when ``path`` is a complete run directory of exactly this configuration."""
-    import json
+def matches(path: Path, config: RunSpec) -> bool:
+    """True when ``path`` is a complete, verified run directory of exactly this configuration."""
+    from analysis.run_dir import SUMMARY_NAME, RunDirectoryError, read_manifest
 
-    manifest_file = path / "manifest.json"
-    if not manifest_file.is_file() or not (path / "summary.json").is_file():
-        return False
     try:
-        manifest = json.loads(manifest_file.read_text(encoding="utf-8"))
-    except (OSError, ValueError):
+        manifest = read_manifest(path)
+    except RunDirectoryError:
         return False
-    if manifest.get("completed") is False or not _body_unchanged(manifest):
+    if not isinstance(manifest, Manifest) or SUMMARY_NAME not in manifest.files or not _body_unchanged(manifest):
         return False
     return _recorded(manifest) == _expected(config)
 
@@ -166,7 +164,7 @@ def execute(plans: Sequence[RunPlan], out: Path, workers: int | None = None, qui
             report: Callable[[RunOutcome], None] | None = None) -> dict[str, RunOutcome]:
     """Run (or reuse) every plan, ``workers`` at a time; longest first, so the pool stays busy."""
     if workers is not None and workers < 1:
-        raise CircuitError(f"--workers must be at least 1, got {workers}", _HERE)
+        raise UsageError(f"--workers must be at least 1, got {workers}", _HERE)
     n = workers or default_workers()
     order = sorted(plans, key=lambda p: -(p.config.duration if p.config else 0.0))
     outcomes: dict[str, RunOutcome] = {}

@@ -8,8 +8,8 @@ from __future__ import annotations
 
 import tempfile
 from pathlib import Path
-from typing import Any
 
+from analysis.manifest import Manifest
 from nwn.report import html
 from nwn.run.manifest import file_digest
 from nwn_dsl.errors import CircuitError
@@ -33,30 +33,28 @@ class CircuitContext:
         self.steps = [diff_graphs(a, b) for a, b in zip(graphs[:-1], graphs[1:], strict=True)]
 
 
-def _changed_files(manifest: dict[str, Any]) -> list[str]:
+def _changed_files(manifest: Manifest) -> list[str]:
     """Files of the run that are missing now or whose content differs from the recorded digest."""
-    circuit = manifest.get("circuit") or {}
     out = []
-    for entry in list(circuit.get("files") or []) + list(circuit.get("overlays") or []):
-        path = Path(entry.get("path", ""))
+    for entry in (*manifest.circuit.files, *manifest.circuit.overlays):
+        path = Path(entry.path)
         if not path.is_file():
             out.append(f"{path} (missing)")
-        elif entry.get("sha256") and file_digest(path) != entry["sha256"]:
+        elif file_digest(path) != entry.sha256:
             out.append(f"{path} (changed since the run)")
     return out
 
 
-def circuit_context(manifest: dict[str, Any]) -> tuple[CircuitContext | None, list[str]]:
+def circuit_context(manifest: Manifest) -> tuple[CircuitContext | None, list[str]]:
     """The context, or None with the reasons it could not be built (and file warnings)."""
-    circuit = manifest.get("circuit") or {}
     warnings = _changed_files(manifest)
-    path = Path(circuit.get("path") or "")
-    overlays = [Path(o["path"]) for o in circuit.get("overlays") or []]
+    path = Path(manifest.circuit.path)
+    overlays = [Path(o.path) for o in manifest.circuit.overlays]
     if not path.is_file() or any(not o.is_file() for o in overlays):
         return None, warnings + ["the circuit files are not available, so the overlay summary and the diagram "
                                  "are left out"]
     try:
-        return CircuitContext(path, overlays, dict(manifest.get("param_overrides") or {})), warnings
+        return CircuitContext(path, overlays, dict(manifest.param_overrides)), warnings
     except CircuitError as exc:
         return None, warnings + [f"the circuit no longer loads: {exc.problems[0]}"]
 
@@ -72,11 +70,11 @@ def _description(path: Path) -> str:
     return " ".join(str(text or "").split())
 
 
-def overlay_fragment(ctx: CircuitContext | None, manifest: dict[str, Any]) -> str:
+def overlay_fragment(ctx: CircuitContext | None, manifest: Manifest) -> str:
     """A table: each overlay, its description and what it changes on top of the ones before it;
     then the total against the base circuit, with the changed global parameters spelled out."""
-    overlays = [o["path"] for o in (manifest.get("circuit") or {}).get("overlays") or []]
-    overrides = manifest.get("param_overrides") or {}
+    overlays = [o.path for o in manifest.circuit.overlays]
+    overrides = manifest.param_overrides
     if not overlays and not overrides:
         return html.note("No overlays: the base circuit as it is.")
     parts = []

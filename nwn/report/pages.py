@@ -15,14 +15,13 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
+from nwn.errors import UsageError
 from nwn.report import html
-from nwn_dsl.errors import CircuitError, Location
+from nwn_dsl.errors import Location
 
-__all__ = ["DEFAULT_NAME", "is_sweep", "run_page", "sweep_page", "write_report"]
+__all__ = ["DEFAULT_NAME", "is_sweep", "run_header", "run_page", "sweep_page", "write_report"]
 
 DEFAULT_NAME = "report.html"
-#: Joint names of ``joint_pos[..., k]`` when the manifest does not name them (analysis.Run's order).
-DEFAULT_JOINTS = ("alpha", "beta", "gamma")
 #: Shortest window of the gait-class timeline (s), and its least number of step periods.
 GAIT_WINDOW = 5.0
 WINDOW_PERIODS = 3
@@ -48,7 +47,7 @@ def write_report(path: str | Path, out: str | Path | None = None, leg: str | Non
 
     path = Path(path)
     if not path.is_dir():
-        raise CircuitError(f"{path} is not a run directory or a sweep folder", _HERE)
+        raise UsageError(f"{path} is not a run directory or a sweep folder", _HERE)
     target = Path(out) if out else path / DEFAULT_NAME
     try:
         if is_sweep(path):
@@ -56,7 +55,7 @@ def write_report(path: str | Path, out: str | Path | None = None, leg: str | Non
         else:
             document = run_page(path, target, leg=leg, video=video, embed_video=embed_video)
     except RunDirectoryError as exc:
-        raise CircuitError(str(exc), _HERE) from None
+        raise UsageError(str(exc), _HERE) from None
     return html.write_page(target, document)
 
 
@@ -69,36 +68,35 @@ def _schedule_text(points: Sequence[Sequence[float]] | None) -> str:
     return ", ".join(f"{v:g} mV from {t:g} s" for t, v in points)
 
 
-def _header(run, summary: dict, manifest: dict) -> str:
-    body = manifest.get("body") or {}
-    circuit = manifest.get("circuit") or {}
-    timing = manifest.get("timing") or {}
-    versions = manifest.get("versions") or {}
-    rtf = manifest.get("real_time_factor")
+def _header(run, summary: dict, manifest) -> str:
+    body, circuit, timing = manifest.body, manifest.circuit, manifest.timing
+    velocity = manifest.settings.get("velocity")
     pairs = [
-        ("experiment", manifest.get("experiment") or "none (base circuit)"),
-        ("circuit", f"{circuit.get('name') or '?'} — {circuit.get('path') or '?'}"),
-        ("circuit hash", f"<code>{html.escape(manifest.get('circuit_hash') or circuit.get('hash') or '?')}</code>"),
-        ("overlays", ", ".join(Path(o["path"]).name for o in circuit.get("overlays") or []) or "none"),
-        ("velocity schedule", _schedule_text(manifest.get("velocity_schedule"))),
-        ("duration", f"{manifest.get('duration', run.duration):g} s ({run.n_samples} samples of {run.dt:g} s)"),
+        ("experiment", manifest.experiment or "none (base circuit)"),
+        ("circuit", f"{circuit.name} — {circuit.path}"),
+        ("circuit hash", f"<code>{html.escape(circuit.hash)}</code>"),
+        ("overlays", ", ".join(Path(o.path).name for o in circuit.overlays) or "none"),
+        ("velocity schedule", _schedule_text(velocity.value if velocity is not None else None)),
+        ("duration", f"{manifest.duration:g} s ({run.n_samples} samples of {run.dt:g} s)"),
         ("analysis window", f"{summary['window']['t_start']:g} – {summary['window']['t_end']:g} s"),
-        ("seed", manifest.get("seed")),
-        ("body", ", ".join(f"{k} {v}" for k, v in (("", body.get("kind")), ("posture", body.get("posture")),
-                                                    ("physics dt", body.get("physics_dt"))) if v is not None)
+        ("seed", manifest.seed),
+        ("body", ", ".join(f"{k} {v}" for k, v in (("", body.kind), ("posture", body.posture),
+                                                    ("physics dt", body.physics_dt)) if v is not None)
          .strip() or "—"),
-        ("real-time factor", f"{rtf:.2f}× ({timing.get('total_s', float('nan')):.1f} s wall clock)"
-         if isinstance(rtf, (int, float)) else "—"),
-        ("started", manifest.get("started") or "—"),
-        ("command", f"<code>{html.escape(' '.join(manifest.get('command_line') or []))}</code>"),
-        ("versions", ", ".join(f"{k} {v}" for k, v in versions.items() if v) or "—"),
+        ("real-time factor", f"{timing.real_time_factor:.2f}× ({timing.total_s:.1f} s wall clock)"),
+        ("started", manifest.started or "—"),
+        ("command", f"<code>{html.escape(' '.join(manifest.command_line))}</code>"),
+        ("versions", ", ".join(f"{k} {v}" for k, v in manifest.versions.items() if v) or "—"),
     ]
-    settings = manifest.get("settings") or {}
-    rows = [{"setting": k, "value": _schedule_text(v.get("value")) if k == "velocity" and isinstance(
-             v.get("value"), list) else v.get("value"), "from": v.get("source")}
-            for k, v in settings.items() if isinstance(v, dict)]
+    rows = [{"setting": k, "value": _schedule_text(v.value) if k == "velocity" and isinstance(v.value, list)
+             else v.value, "from": v.source} for k, v in manifest.settings.items()]
     return html.key_values(pairs) + (html.table(rows, caption="Run settings and where each came from") if rows
                                      else "")
+
+
+def run_header(run, summary: dict) -> str:
+    """The provenance of a run as an HTML fragment (the report's first section; ``Run._repr_html_``)."""
+    return html.key_values([("run", str(run.path))]) + _header(run, summary, run.manifest)
 
 
 def _window_width(summary: dict) -> float:
@@ -160,10 +158,10 @@ def _burst_tables(summary: dict) -> str:
     return "".join(parts)
 
 
-def _video_fragment(run_dir: Path, page: Path, manifest: dict, video: str | Path | None, embed: bool) -> str:
+def _video_fragment(run_dir: Path, page: Path, manifest, video: str | Path | None, embed: bool) -> str:
     candidates = [Path(video)] if video else []
-    if manifest.get("video"):
-        recorded = Path(manifest["video"])
+    if manifest.video:
+        recorded = Path(manifest.video)
         candidates.append(recorded if recorded.is_absolute() else run_dir / recorded)
     candidates += sorted(run_dir.glob("*.mp4"))
     found = next((c for c in candidates if c.is_file()), None)
@@ -215,10 +213,10 @@ def run_page(run_dir: str | Path, page: str | Path | None = None, leg: str | Non
     manifest = run.manifest
     leg = leg or run.legs[0]
     if leg not in run.legs:
-        raise CircuitError(f"--leg {leg}: not a leg of this run; legs: {', '.join(run.legs)}", _HERE)
+        raise UsageError(f"--leg {leg}: not a leg of this run; legs: {', '.join(run.legs)}", _HERE)
     saved = run_dir / SUMMARY_NAME
     t_start = json.loads(saved.read_text())["window"]["t_start"] if saved.is_file() \
-        else (manifest.get("analysis") or {}).get("t_start")
+        else manifest.analysis.t_start
     summary = summarize(run, t_start=t_start)
     mark = summary["window"]["t_start"]
     t_range = (float(run.t[0]), float(run.t[-1] + run.dt))
@@ -261,7 +259,7 @@ def run_page(run_dir: str | Path, page: str | Path | None = None, leg: str | Non
             html.key_values(facts) if facts else ""))
     li = run.leg_index(leg)
     joints = run.get("joint_pos")
-    joint_names = tuple(manifest.get("joint_names") or DEFAULT_JOINTS)
+    joint_names = run.topology.joint_names
     fig = leg_traces_figure(run.t, None if joints is None else joints[:, li, :], joint_names,
                             None if mn is None else mn[:, li, :], run.mn_channels, leg,
                             swing[:, li] if swing is not None and swing[:, li].any() else None, t_range)
@@ -270,9 +268,9 @@ def run_page(run_dir: str | Path, page: str | Path | None = None, leg: str | Non
     sections.append(html.section(f"Circuit of {leg}", diagram_fragment(ctx, leg)))
     sections.append(_video_fragment(run_dir, page, manifest, video, embed_video))
     gait = (summary.get("gait") or {}).get("gait_class")
-    subtitle = " · ".join(p for p in (manifest.get("experiment") or "base circuit",
-                                      f"{manifest.get('duration', run.duration):g} s",
-                                      f"body {(manifest.get('body') or {}).get('kind', '?')}",
+    subtitle = " · ".join(p for p in (manifest.experiment or "base circuit",
+                                      f"{manifest.duration:g} s",
+                                      f"body {manifest.body.kind}",
                                       f"gait {gait}" if gait else "") if p)
     return html.page(f"Run {run_dir.name}", "".join(sections), subtitle, toc=True)
 

@@ -2,7 +2,8 @@
 
 Besides what was run (circuit files and hashes, overlays, parameters, resolved settings with
 their sources, seed, versions), it records the run's topology (legs with side and segment, the
-motor-neuron channel names), which the analysis reads instead of keeping tables of its own.
+motor-neuron channel and joint names), which the analysis reads instead of keeping tables of its
+own. The record type, :class:`analysis.manifest.Manifest`, belongs to the run-directory format.
 """
 
 from __future__ import annotations
@@ -13,9 +14,8 @@ import sys
 from functools import lru_cache
 from importlib import metadata
 from pathlib import Path
-from typing import Any
 
-from analysis.run_dir import MANIFEST_SCHEMA
+from analysis.manifest import BodyRecord, CircuitFile, CircuitRecord, Manifest
 from analysis.topology import Topology
 
 __all__ = ["build_manifest", "command_line", "file_digest", "run_topology", "versions"]
@@ -60,57 +60,43 @@ def run_topology(compiled, body) -> Topology:
     description = body.description
     placed = {leg: description.legs[leg] for leg in legs if leg in description.legs}
     layout = description.layout
+    joints = next((tuple(d.joints) for d in placed.values()), ())
     return Topology(legs, {leg: d.side for leg, d in placed.items()}, {leg: d.segment for leg, d in placed.items()},
-                    tuple(layout.sides), tuple(layout.segments), channels, tuple(layout.plot_order))
+                    tuple(layout.sides), tuple(layout.segments), channels, tuple(layout.plot_order), joints)
 
 
-def build_manifest(config, settings, compiled, body, result, started: str) -> dict[str, Any]:
-    """The manifest: what was run, with what, on which legs, and how fast."""
-    timing = result.timing.to_dict(result.duration)
+def build_manifest(config, settings, compiled, body, result, started: str) -> Manifest:
+    """The manifest: what was run, with what, on which legs, and how fast (its ``files`` are
+    recorded when the run directory is written, :func:`analysis.run_dir.run_dir_files`)."""
     description_path = getattr(body, "description_path", None)
-    topology = run_topology(compiled, body)
-    circuit_hash = compiled.content_hash()
-    return {
-        "schema": MANIFEST_SCHEMA,
-        "completed": True,
-        "experiment": config.experiment,
-        "circuit": {
-            "path": str(config.circuit),
-            "name": compiled.name,
-            "files": [{"path": f, "sha256": file_digest(f)} for f in compiled.files],
-            "overlays": [{"path": str(f), "sha256": file_digest(f)} for f in compiled.overlays],
-            "hash": circuit_hash,
-        },
-        "circuit_hash": circuit_hash,
-        "params": dict(compiled.params),
-        "instance_params": dict(compiled.instance_params),
-        "param_overrides": dict(config.params),
-        "settings": settings.to_json(),
-        "analysis": {"t_start": settings.t_start},
-        "inputs": {name: s.to_json() for name, s in result.schedules.items()},
-        "velocity_schedule": settings.velocity.to_json(),
-        "duration": result.duration,
-        "n_ticks": result.n_ticks,
-        "seed": config.seed,
-        "body": {
-            "kind": settings.body,
-            "posture": settings.posture,
-            "posture_angles": getattr(body, "posture_angles", None),
-            "physics_dt": getattr(body, "physics_dt", None),
-            "control_dt": body.control_dt,
-            "description": str(description_path) if description_path else None,
-            "description_sha256": file_digest(description_path) if description_path else None,
-            "sensors": len(body.sensor_names),
-            "commands": len(body.command_names),
-        },
-        "topology": topology.to_json(),
-        "mn_channels": list(topology.mn_channels),
-        "control_dt": body.control_dt,
-        "neural": {"dt": compiled.dt, "steps_per_tick": compiled.steps_per_tick},
-        "recorded_units": list(config.record),
-        "versions": versions(),
-        "command_line": command_line(),
-        "started": started,
-        "timing": timing,
-        "real_time_factor": timing["real_time_factor"],
-    }
+    return Manifest(
+        experiment=config.experiment,
+        circuit=CircuitRecord(
+            path=str(config.circuit), name=compiled.name,
+            files=tuple(CircuitFile(path=f, sha256=file_digest(f)) for f in compiled.files),
+            overlays=tuple(CircuitFile(path=str(f), sha256=file_digest(f)) for f in compiled.overlays),
+            hash=compiled.content_hash()),
+        params=dict(compiled.params),
+        instance_params=dict(compiled.instance_params),
+        param_overrides=dict(config.params),
+        settings=settings.to_json(),
+        analysis={"t_start": settings.t_start},
+        inputs={name: s.to_json() for name, s in result.schedules.items()},
+        duration=result.duration,
+        n_ticks=result.n_ticks,
+        seed=config.seed,
+        body=BodyRecord(
+            kind=settings.body, posture=settings.posture, posture_angles=getattr(body, "posture_angles", None),
+            physics_dt=getattr(body, "physics_dt", None), control_dt=body.control_dt,
+            description=str(description_path) if description_path else None,
+            description_sha256=file_digest(description_path) if description_path else None,
+            sensors=len(body.sensor_names), commands=len(body.command_names)),
+        topology=run_topology(compiled, body).to_json(),
+        neural={"dt": compiled.dt, "steps_per_tick": compiled.steps_per_tick},
+        recorded_units=tuple(config.record),
+        versions=versions(),
+        command_line=tuple(command_line()),
+        started=started,
+        timing=result.timing.to_dict(result.duration),
+        video=config.video,
+    )

@@ -1,13 +1,14 @@
-"""What a run is asked to do, and where each of its settings came from.
+"""What a run is asked to do (:class:`RunSpec`), and where each of its settings came from.
 
 A run's settings (body, posture, velocity, duration, analysis window) are resolved in one
 order of precedence, lowest first:
 
 1. the application's generic defaults (:data:`DEFAULTS`; velocity: the circuit's own initial
-   value of its velocity input);
+   value of the input its ``run:`` block names as ``velocity_input``);
 2. the base circuit's ``run:`` block;
 3. each overlay's ``run:`` block, in the order the overlays are applied (the experiment first);
-4. command-line flags (``--body``, ``--posture``, ``--velocity``, ``--duration``, ``--t-start``).
+4. the caller: command-line flags (``--body``, ``--posture``, ``--velocity``, ``--duration``,
+   ``--t-start``) or the keyword arguments of :func:`nwn.run`.
 
 The manifest records every resolved setting with its source (``default``, ``file:line:col`` or
 ``command line``), so a run directory says why it ran the way it did.
@@ -16,22 +17,25 @@ The manifest records every resolved setting with its source (``default``, ``file
 from __future__ import annotations
 
 import math
+import os
 import warnings
+from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from nwn.errors import NwnWarning, UsageError
 from nwn_dsl.errors import CircuitError, Location
 
-__all__ = ["DEFAULTS", "DEFAULT_CIRCUIT", "ExperimentConfig", "MissingDependency", "NwnWarning", "Setting",
-           "VELOCITY_INPUT", "default_circuit", "parse_assignments", "require", "resolve_settings"]
+__all__ = ["DEFAULTS", "DEFAULT_CIRCUIT", "RunSettings", "RunSpec", "Setting", "default_circuit", "make_spec",
+           "parse_assignments", "resolve_settings"]
 
 #: The circuit every command uses when none is given, relative to the packaged library.
 DEFAULT_CIRCUIT = "neurowalknet/hexapod.yaml"
-#: Global input driven by the velocity setting.
-VELOCITY_INPUT = "velocity"
 #: Generic defaults used when neither the circuit nor the command line says otherwise.
 DEFAULTS: dict[str, Any] = {"duration": 30.0, "posture": "default"}
+#: The ``run:`` block key naming the global input that the velocity setting drives.
+VELOCITY_INPUT_KEY = "velocity_input"
 SOURCE_DEFAULT = "default"
 SOURCE_COMMAND_LINE = "command line"
 _HERE = Location("nwn run")
@@ -42,25 +46,6 @@ def default_circuit() -> Path:
     from nwn_dsl.library import library_path
 
     return library_path(DEFAULT_CIRCUIT)
-
-
-class MissingDependency(ImportError):
-    """An optional package a command needs is not installed; the message says how to install it."""
-
-
-def require(module: str, extra: str, what: str):
-    """Import ``module`` or raise :class:`MissingDependency` naming the extra that brings it."""
-    from importlib import import_module
-
-    try:
-        return import_module(module)
-    except ImportError:
-        raise MissingDependency(f"{what} needs the Python package '{module.split('.')[0]}': "
-                                f"pip install 'nwn-toolkit[{extra}]'") from None
-
-
-class NwnWarning(UserWarning):
-    """A setting that runs, but not as written (e.g. a clipped input)."""
 
 
 @dataclass(frozen=True)
@@ -74,9 +59,13 @@ class Setting:
         return {"value": self.value, "source": self.source}
 
 
-@dataclass
-class ExperimentConfig:
-    """Everything that determines a run; ``None`` means "as the circuit's run blocks say"."""
+@dataclass(frozen=True)
+class RunSpec:
+    """Everything that determines a run; ``None`` means "as the circuit's run blocks say".
+
+    The command line (``nwn run``) and :func:`nwn.run` both build one of these; every setting
+    left ``None`` is resolved by the precedence of :mod:`nwn.run.settings`.
+    """
 
     circuit: Path
     overlays: list[Path] = field(default_factory=list)
@@ -91,12 +80,113 @@ class ExperimentConfig:
     experiment: str | None = None
     gui: bool = False
     t_start: float | None = None
+    video: str | None = None
 
     def overrides(self) -> dict[str, Any]:
         """The settings given on the command line (or by the caller), by run-block key."""
         given = {"body": self.body, "posture": self.posture, "velocity": self.velocity,
                  "duration": self.duration, "analysis.t_start": self.t_start}
         return {key: value for key, value in given.items() if value is not None}
+
+
+def _positive(name: str, value: float | None) -> float | None:
+    if value is None:
+        return None
+    try:
+        number = float(value)
+    except (TypeError, ValueError):
+        raise UsageError(f"{name} must be a number, got {value!r}", _HERE) from None
+    if not 0 < number < float("inf"):
+        raise UsageError(f"{name} must be a positive number of seconds, got {value}", _HERE)
+    return number
+
+
+def _schedule(velocity: Any):
+    """A velocity as the caller gave it (a number, ``"T:V,..."`` text, ``[(t, v), ...]`` or a Schedule)."""
+    from simulate.runner import Schedule
+
+    if velocity is None or isinstance(velocity, Schedule):
+        return velocity
+    try:
+        return Schedule.from_text(velocity) if isinstance(velocity, str) else Schedule.parse(velocity)
+    except (TypeError, ValueError) as exc:
+        raise UsageError(f"--velocity: {exc}", _HERE) from None
+
+
+def make_spec(circuit: str | Path | None = None, *, overlays: Iterable[str | Path] = (), experiment: str | None = None,
+              velocity: Any = None, duration: float | None = None, body: str | None = None,
+              posture: str | None = None, seed: int | None = None, params: Mapping[str, float] | None = None,
+              physics_dt: float | None = None, record: Iterable[str] = (), t_start: float | None = None,
+              gui: bool = False, video: str | None = None) -> RunSpec:
+    """A checked :class:`RunSpec` from plain values, as :func:`nwn.run` and ``nwn run`` take them.
+
+    Parameters
+    ----------
+    circuit
+        The circuit file (default: the packaged neuroWalknet hexapod).
+    overlays
+        Overlay files applied after the experiment's, in order.
+    experiment
+        The name of an experiment of the circuit (``<circuit dir>/experiments/NAME.yaml``).
+    velocity
+        A value in mV, steps as text (``"0:0,2:30"``) or ``[(t, v), ...]``; None: the run blocks.
+    duration, body, posture, t_start
+        Run settings; None: as the circuit's and overlays' ``run:`` blocks say.
+    seed
+        The run's seed (draws ``posture="random"``); None is 0.
+    params
+        Global parameters to set, ``{"R3i": 0.5}`` (``--set R3i=0.5``).
+    physics_dt
+        The physics step in s (default: the body description's).
+    record
+        Flat unit names whose values are recorded as well (``FL.state.swing``).
+    gui, video
+        Open the PyBullet window; the video file the run renders (recorded in the manifest).
+
+    Returns
+    -------
+    RunSpec
+        With every given value checked; settings left None are resolved by the run blocks.
+
+    Raises
+    ------
+    UsageError
+        A value that cannot be run (a missing file, an unknown experiment, a negative duration).
+
+    Examples
+    --------
+    >>> spec = make_spec(experiment="backward", duration=5, params={"R3i": 0.5})
+    >>> spec.overlays[0].name, spec.duration, spec.params
+    ('backward.yaml', 5.0, {'R3i': 0.5})
+    >>> make_spec(duration=-1)
+    Traceback (most recent call last):
+    ...
+    nwn.errors.UsageError: nwn run: --duration must be a positive number of seconds, got -1
+    """
+    from nwn.run.experiments import experiment_path
+
+    path = Path(circuit) if circuit is not None else default_circuit()
+    if not path.is_file():
+        raise CircuitError("file not found (a circuit file does not exist here)", Location(str(path)))
+    files = [experiment_path(path, experiment)] if experiment else []
+    files += [Path(o) for o in overlays]
+    for overlay in files:
+        if not overlay.is_file():
+            raise CircuitError("file not found (an overlay file does not exist here)", Location(str(overlay)))
+    given = {}
+    for name, value in dict(params or {}).items():
+        try:
+            given[str(name)] = float(value)
+        except (TypeError, ValueError):
+            raise UsageError(f"--set {name}: {value!r} is not a number", _HERE) from None
+    if t_start is not None and not 0 <= float(t_start) < float("inf"):
+        raise UsageError(f"--t-start must be a time >= 0 in s, got {t_start}", _HERE)
+    if gui and not os.environ.get("DISPLAY"):
+        raise UsageError("--gui needs a display (DISPLAY is not set); without it use --video FILE.mp4", _HERE)
+    return RunSpec(circuit=path, overlays=files, params=given, velocity=_schedule(velocity),
+                   duration=_positive("--duration", duration), seed=0 if seed is None else int(seed), body=body,
+                   posture=posture, physics_dt=_positive("--physics-dt", physics_dt), record=list(record),
+                   experiment=experiment, gui=gui, t_start=None if t_start is None else float(t_start), video=video)
 
 
 def parse_assignments(items: list[str], option: str = "--set") -> dict[str, float]:
@@ -125,7 +215,7 @@ def check_velocity(points: list[tuple[float, float]], value_range: tuple[float, 
     """Reject non-finite velocities; warn once when a value lies outside the circuit's range."""
     values = [v for _, v in points]
     if not all(math.isfinite(x) for point in points for x in point):
-        raise CircuitError(f"--velocity must be finite, got {values}", _HERE)
+        raise UsageError(f"--velocity must be finite, got {values}", _HERE)
     if value_range is None:
         return
     low, high = value_range
@@ -133,3 +223,58 @@ def check_velocity(points: list[tuple[float, float]], value_range: tuple[float, 
     if outside:
         warnings.warn(f"velocity {outside[0]:g} mV is outside the circuit's range [{low:g}, {high:g}]: the units "
                       f"that follow it clip it to {min(max(outside[0], low), high):g}", NwnWarning, stacklevel=2)
+
+
+class RunSettings:
+    """The resolved settings of one run, with their sources (see :mod:`nwn.run.settings`)."""
+
+    def __init__(self, compiled, config: RunSpec) -> None:
+        from simulate.runner import Schedule
+
+        self.all: dict[str, Setting] = resolve_settings(compiled.run_settings, config.overrides())
+        if "body" not in self.all:
+            raise UsageError("no body to run on: the circuit's run: block names none; pass --body", _HERE)
+        driven = self.all.get(VELOCITY_INPUT_KEY)
+        if driven is None:
+            raise UsageError(f"the circuit's run: block names no '{VELOCITY_INPUT_KEY}' (the input that the "
+                             "velocity setting drives)", _HERE)
+        #: the global input the velocity setting drives
+        self.velocity_input: str = str(driven.value)
+        if self.velocity_input not in compiled.names:
+            raise UsageError(f"{VELOCITY_INPUT_KEY} '{self.velocity_input}' ({driven.source}) is not a unit of "
+                             "the circuit", _HERE)
+        velocity = self.all.get("velocity")
+        if velocity is None:
+            self.velocity = Schedule.parse(float(compiled.init[compiled.index(self.velocity_input)]))
+            self.all["velocity"] = Setting(self.velocity.to_json(), f"initial value of input '{self.velocity_input}'")
+        else:
+            value = velocity.value
+            self.velocity = Schedule.from_text(value) if isinstance(value, str) else Schedule.parse(value)
+            self.all["velocity"] = Setting(self.velocity.to_json(), velocity.source)
+        check_velocity(list(self.velocity.points), _value_range(compiled))
+        self.body: str = str(self.all["body"].value)
+        self.posture: str = str(self.all["posture"].value)
+        self.duration: float = float(self.all["duration"].value)
+        t_start = self.all.get("analysis.t_start")
+        self.t_start: float | None = None if t_start is None else float(t_start.value)
+        if self.t_start is not None and not 0 <= self.t_start < self.duration:
+            where = f"analysis window start {self.t_start:g} s ({t_start.source}) is outside the run " \
+                    f"(0 .. {self.duration:g} s)"
+            if t_start.source == SOURCE_COMMAND_LINE:
+                raise UsageError(where, _HERE)
+            warnings.warn(f"{where}: the run is analysed with the default window", NwnWarning, stacklevel=2)
+            self.t_start = None
+            self.all["analysis.t_start"] = Setting(None, f"default (the run is shorter than {t_start.source})")
+
+    @property
+    def inputs(self) -> dict[str, Any]:
+        """The input schedules the runner drives: ``{velocity_input: velocity}``."""
+        return {self.velocity_input: self.velocity}
+
+    def to_json(self) -> dict[str, dict[str, Any]]:
+        return {key: s.to_json() for key, s in self.all.items()}
+
+
+def _value_range(compiled) -> tuple[float, float] | None:
+    bounds = (compiled.dynamics or {}).get("range")
+    return (float(bounds[0]), float(bounds[1])) if bounds else None

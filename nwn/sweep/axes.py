@@ -18,13 +18,15 @@ from __future__ import annotations
 
 import itertools
 import re
+from collections.abc import Iterable
 from dataclasses import dataclass
 from pathlib import Path
 
-from nwn_dsl.errors import CircuitError, Location, suggest
+from nwn.errors import UsageError
+from nwn_dsl.errors import Location, suggest
 
-__all__ = ["Axes", "NO_OVERLAY", "Point", "SweepParam", "check_params", "grid", "parse_overlay_set",
-           "parse_param", "parse_seeds", "parse_velocities", "points"]
+__all__ = ["Axes", "NO_OVERLAY", "Point", "SweepParam", "check_params", "grid", "param_axis", "parse_overlay_set",
+           "parse_param", "parse_seeds", "parse_velocities", "points", "seed_axis"]
 
 _HERE = Location("nwn sweep")
 _PARAM = re.compile(r"^\s*(?P<name>[A-Za-z_][\w.]*)\s*(?:\[(?P<legs>[^\]]*)\])?\s*=(?P<values>.*)$")
@@ -58,27 +60,58 @@ def parse_param(text: str) -> SweepParam:
     """
     m = _PARAM.match(text)
     if not m:
-        raise CircuitError(f"--param expects NAME=V1,V2,... or NAME[LEG,...]=V1,..., got '{text}'", _HERE)
+        raise UsageError(f"--param expects NAME=V1,V2,... or NAME[LEG,...]=V1,..., got '{text}'", _HERE)
     legs = tuple(leg.strip() for leg in (m["legs"] or "").split(",") if leg.strip())
     if m["legs"] is not None and not legs:
-        raise CircuitError(f"--param {m['name']}: empty leg list in '{text}'", _HERE)
+        raise UsageError(f"--param {m['name']}: empty leg list in '{text}'", _HERE)
     values = _numbers(m["values"], f"--param {m['name']}")
     return SweepParam(m["name"], legs, values)
+
+
+def param_axis(label: str, values: Iterable[float]) -> SweepParam:
+    """A swept parameter from its label (``"R5chD"``, ``"pep[FL,HR]"``) and values, as :func:`nwn.sweep` takes it.
+
+    Examples
+    --------
+    >>> param_axis("pep[FL,HR]", [6, 9])
+    SweepParam(name='pep', legs=('FL', 'HR'), values=(6.0, 9.0))
+    """
+    try:
+        numbers = [repr(float(v)) for v in values]
+    except (TypeError, ValueError):
+        raise UsageError(f"params[{label!r}]: expects a list of numbers, got {values!r}", _HERE) from None
+    return parse_param(f"{label}={','.join(numbers)}")
+
+
+def seed_axis(seeds: Iterable[int] | str | None) -> tuple[int, ...] | None:
+    """The seeds of an ensemble axis: integers, or text as ``--seeds`` takes it (``"0-7"``).
+
+    Examples
+    --------
+    >>> seed_axis(range(3)), seed_axis("0-2,8")
+    ((0, 1, 2), (0, 1, 2, 8))
+    """
+    if seeds is None or isinstance(seeds, str):
+        return parse_seeds(seeds)
+    values = list(seeds)
+    if not values or any(isinstance(v, bool) or not isinstance(v, int) or v < 0 for v in values):
+        raise UsageError(f"seeds: expects non-negative integers, got {values!r}", _HERE)
+    return parse_seeds(",".join(map(str, values)))
 
 
 def _numbers(text: str, option: str) -> tuple[float, ...]:
     """Comma-separated distinct numbers (CircuitError naming ``option`` otherwise)."""
     items = [v.strip() for v in text.split(",")]
     if not items or any(not v for v in items):
-        raise CircuitError(f"{option}: empty value in '{text}'", _HERE)
+        raise UsageError(f"{option}: empty value in '{text}'", _HERE)
     values = []
     for item in items:
         try:
             values.append(float(item))
         except ValueError:
-            raise CircuitError(f"{option}: '{item}' is not a number", _HERE) from None
+            raise UsageError(f"{option}: '{item}' is not a number", _HERE) from None
     if len(set(values)) != len(values):
-        raise CircuitError(f"{option}: repeated value in '{text}'", _HERE)
+        raise UsageError(f"{option}: repeated value in '{text}'", _HERE)
     return tuple(values)
 
 
@@ -99,15 +132,14 @@ def parse_seeds(text: str | None) -> tuple[int, ...] | None:
         if span:
             lo, hi = int(span[1]), int(span[2])
             if hi < lo:
-                raise CircuitError(f"--seeds: empty range '{item.strip()}'", _HERE)
+                raise UsageError(f"--seeds: empty range '{item.strip()}'", _HERE)
             seeds += range(lo, hi + 1)
         elif item.strip().isdigit():
             seeds.append(int(item))
         else:
-            raise CircuitError(f"--seeds expects N-M or N,M,... (non-negative integers), got '{item.strip()}'",
-                               _HERE)
+            raise UsageError(f"--seeds expects N-M or N,M,... (non-negative integers), got '{item.strip()}'", _HERE)
     if len(set(seeds)) != len(seeds):
-        raise CircuitError(f"--seeds: repeated seed in '{text}'", _HERE)
+        raise UsageError(f"--seeds: repeated seed in '{text}'", _HERE)
     return tuple(seeds)
 
 
@@ -117,7 +149,7 @@ def parse_overlay_set(text: str | None) -> tuple[Path | None, ...] | None:
         return None
     items = [item.strip() for item in text.split(",")]
     if any(not item for item in items):
-        raise CircuitError(f"--overlay-set: empty entry in '{text}'", _HERE)
+        raise UsageError(f"--overlay-set: empty entry in '{text}'", _HERE)
     paths: list[Path | None] = []
     for item in items:
         if item == NO_OVERLAY:
@@ -125,11 +157,11 @@ def parse_overlay_set(text: str | None) -> tuple[Path | None, ...] | None:
             continue
         path = Path(item)
         if not path.is_file():
-            raise CircuitError(f"--overlay-set: overlay file {path} does not exist", _HERE)
+            raise UsageError(f"--overlay-set: overlay file {path} does not exist", _HERE)
         paths.append(path)
     stems = [_overlay_label(p) for p in paths]
     if len(set(stems)) != len(stems):
-        raise CircuitError(f"--overlay-set: two entries share the name {stems} (file names must differ)", _HERE)
+        raise UsageError(f"--overlay-set: two entries share the name {stems} (file names must differ)", _HERE)
     return tuple(paths)
 
 
@@ -157,7 +189,7 @@ def check_params(params: list[SweepParam], compiled) -> None:
     if len({p.label for p in params}) != len(params):
         problems.append("--param: the same parameter is swept twice")
     if problems:
-        raise CircuitError("; ".join(problems), _HERE)
+        raise UsageError("; ".join(problems), _HERE)
 
 
 def grid(params: list[SweepParam], zipped: bool) -> list[tuple[float, ...]]:
@@ -165,7 +197,7 @@ def grid(params: list[SweepParam], zipped: bool) -> list[tuple[float, ...]]:
     if zipped:
         lengths = {len(p.values) for p in params}
         if len(lengths) > 1:
-            raise CircuitError("--zip: every --param needs the same number of values", _HERE)
+            raise UsageError("--zip: every --param needs the same number of values", _HERE)
         return list(zip(*(p.values for p in params)))
     return list(itertools.product(*(p.values for p in params)))
 
@@ -182,8 +214,7 @@ class Axes:
 
     def __post_init__(self) -> None:
         if not self.params and self.velocities is None and self.seeds is None and self.overlays is None:
-            raise CircuitError("nothing to sweep: give --param, --velocity V1,V2,..., --seeds or --overlay-set",
-                               _HERE)
+            raise UsageError("nothing to sweep: give --param, --velocity V1,V2,..., --seeds or --overlay-set", _HERE)
 
     def columns(self) -> list[str]:
         """Column names of the axis values in the results table, in axis order."""

@@ -16,33 +16,28 @@ burst periods and phases of each run and ``sweep.json`` with the points.
 
 from __future__ import annotations
 
-import argparse
 import json
 import shlex
 import sys
 import time
 from collections.abc import Callable, Sequence
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from analysis.run_dir import MANIFEST_NAME, SUMMARY_NAME
-from nwn.cli.common import config_from_args
+from analysis.run_dir import SUMMARY_NAME, read_manifest
+from nwn.errors import UsageError
 from nwn.run.manifest import command_line
 from nwn.run.orchestrate import RunSettings, resolve_run
-from nwn.run.settings import ExperimentConfig
+from nwn.run.settings import RunSpec
 from nwn.sweep.axes import (
     Axes,
     check_params,
-    grid,
-    parse_overlay_set,
-    parse_param,
-    parse_seeds,
-    parse_velocities,
     points,
 )
 from nwn.sweep.points import PreparedPoint, prepare_points
+from nwn.sweep.record import RESULTS_CSV, SWEEP_FILE, Sweep
 from nwn.sweep.store import (
-    SWEEP_FILE,
     check_folder,
     clean_stale,
     kept_run,
@@ -51,12 +46,11 @@ from nwn.sweep.store import (
 )
 from nwn.sweep.table import markdown, summary_row, write_csv
 from nwn.sweep.worker import PointTask, Task, TaskResult, analyse_run, remember
-from nwn_dsl.errors import CircuitError, Location
+from nwn_dsl.errors import Location
 
-__all__ = ["grid", "make_tasks", "parse_param", "run_sweep"]
+__all__ = ["RESULTS_CSV", "RESULTS_MD", "SweepPlan", "SweepSpec", "make_tasks", "plan_sweep", "run_sweep"]
 
 _HERE = Location("nwn sweep")
-RESULTS_CSV = "results.csv"
 RESULTS_MD = "results.md"
 #: What the table's columns are, for walks (False) and for frozen-body runs (True).
 _COLUMNS = {False: "Gait class, mean step period (s) and duty factor over the legs, net speed along the body "
@@ -67,28 +61,85 @@ _COLUMNS = {False: "Gait class, mean step period (s) and duty factor over the le
 MAX_BATCH = 64
 
 
-def _axes(ns: argparse.Namespace) -> Axes:
-    return Axes(params=tuple(parse_param(text) for text in ns.param), zipped=ns.zip,
-                velocities=parse_velocities(ns.velocity), seeds=parse_seeds(ns.seeds),
-                overlays=parse_overlay_set(ns.overlay_set))
+@dataclass(frozen=True)
+class SweepSpec:
+    """Everything a sweep is asked to do: the base run, the axes, the folder and how to execute.
+
+    Attributes
+    ----------
+    base : RunSpec
+        The run every point starts from (its velocity is ignored when velocity is an axis).
+    axes : Axes
+        What varies (:mod:`nwn.sweep.axes`).
+    out : Path
+        The sweep folder (one run directory per point, ``results.csv``, ``results.md``, ``sweep.json``).
+    workers : int or None
+        Worker processes (None: the cores); ignored with ``scheduler``.
+    scheduler : str or None
+        A Dask scheduler address, ``tcp://HOST:PORT``.
+    batch : bool
+        Run frozen-body points that share a compiled circuit as one engine batch.
+    plots : bool
+        Also draw each run's footfall and burst plots.
+    force : bool
+        Redo every run (default: keep complete, matching runs).
+    metrics : tuple of str
+        Extra columns: dotted ``summary.json`` paths.
+    progress : bool
+        A progress bar while the runs arrive.
+    """
+
+    base: RunSpec
+    axes: Axes
+    out: Path
+    workers: int | None = None
+    scheduler: str | None = None
+    batch: bool = True
+    plots: bool = False
+    force: bool = False
+    metrics: tuple[str, ...] = ()
+    progress: bool = True
 
 
-def _base_config(ns: argparse.Namespace, axes: Axes) -> ExperimentConfig:
-    fields = {"physics_dt": None, "record": [], "gui": False, **vars(ns)}
-    fields["velocity"] = None if axes.velocities is not None else ns.velocity
-    try:
-        return config_from_args(argparse.Namespace(**fields))
-    except CircuitError as exc:
-        raise CircuitError("; ".join(p.message for p in exc.problems), _HERE) from None
+@dataclass(frozen=True)
+class SweepPlan:
+    """A sweep resolved before anything runs: its points, the runs it keeps and the tasks to run."""
+
+    spec: SweepSpec
+    settings: RunSettings
+    prepared: list[PreparedPoint]
+    kept: dict[str, Any]
+    tasks: list[Task]
+    workers: int
+
+    @property
+    def todo(self) -> list[PreparedPoint]:
+        return [p for p in self.prepared if p.point.name not in self.kept]
+
+    def table(self) -> str:
+        """The points as a markdown table: axis values, kept or to run, single or in a batch."""
+        mode = {pt.name: (f"batch of {len(t.points)}" if t.batch else "single") for t in self.tasks for pt in t.points}
+        rows = [{"run": p.point.name, **p.point.row(self.spec.axes),
+                 "status": "kept" if p.point.name in self.kept else "to run", "mode": mode.get(p.point.name, "-")}
+                for p in self.prepared]
+        return markdown(rows)
+
+    def describe(self) -> str:
+        """One line: how many points, kept, to run, in how many tasks, where."""
+        batched = sum(len(t.points) for t in self.tasks if t.batch)
+        where = f"Dask cluster {self.spec.scheduler}" if self.spec.scheduler else \
+            f"{min(self.workers, max(len(self.tasks), 1))} worker(s)"
+        return (f"{len(self.prepared)} runs, {len(self.kept)} kept, {len(self.todo)} to run in {len(self.tasks)} "
+                f"tasks ({batched} in engine batches) on {where}")
 
 
-def _settings_resolver(base: ExperimentConfig, compiled) -> Callable[[ExperimentConfig, tuple], RunSettings]:
+def _settings_resolver(base: RunSpec, compiled) -> Callable[[RunSpec, tuple], RunSettings]:
     """Run settings of a point from its overlays' ``run:`` blocks (one compilation per overlay list) and flags."""
     from nwn_dsl.cache import compile_cached
 
     circuits = {tuple(base.overlays): compiled}
 
-    def resolve(config: ExperimentConfig, overlays: tuple) -> RunSettings:
+    def resolve(config: RunSpec, overlays: tuple) -> RunSettings:
         if overlays not in circuits:
             circuits[overlays] = compile_cached(config.circuit, [str(o) for o in overlays], base.params or None)
         return RunSettings(circuits[overlays], config)
@@ -145,64 +196,52 @@ def make_tasks(todo: Sequence[PreparedPoint], batch: bool, workers: int,
     return [task for _, task in sorted(tasks, key=lambda t: t[0])]
 
 
-def _task_factory(ns: argparse.Namespace, axes: Axes, out: Path):
-    cmd = command_line()
-
+def _task_factory(spec: SweepSpec, cmd: list[str]):
     def make(prepared: list[PreparedPoint], batch: bool) -> Task:
-        pts = [PointTask(p.point.name, p.config, _sweep_block(p, axes, ns), str(out / p.point.name))
+        pts = [PointTask(p.point.name, p.config, _sweep_block(p, spec), str(spec.out / p.point.name))
                for p in prepared]
         generated = {k: v for p in prepared for k, v in p.generated.items()}
-        return Task(pts, batch, ns.plots, cmd, generated)
+        return Task(pts, batch, spec.plots, cmd, generated)
 
     return make
 
 
-def _sweep_block(p: PreparedPoint, axes: Axes, ns: argparse.Namespace) -> dict[str, Any]:
+def _sweep_block(p: PreparedPoint, spec: SweepSpec) -> dict[str, Any]:
     return {"name": p.point.name, "index": p.point.index, "point_hash": p.hash,
-            "values": p.point.row(axes), "plots": bool(ns.plots)}
+            "values": p.point.row(spec.axes), "plots": bool(spec.plots)}
 
 
 def _reanalyze(path: Path, p: PreparedPoint, plots: bool) -> dict[str, Any]:
     """The summary of a kept run, recomputed when this sweep asks for another window or for plots."""
-    manifest = json.loads((path / MANIFEST_NAME).read_text(encoding="utf-8"))
+    manifest = read_manifest(path)
     summary = json.loads((path / SUMMARY_NAME).read_text(encoding="utf-8"))
     asked = p.settings.t_start
-    window = (manifest.get("analysis") or {}).get("t_start")
-    if asked == window and (manifest.get("sweep", {}).get("plots") or not plots):
+    if asked == manifest.analysis.t_start and ((manifest.sweep is not None and manifest.sweep.plots) or not plots):
         return summary
     if asked is not None and asked == (summary.get("window") or {}).get("t_start") and not plots:
         return summary
     return analyse_run(path, asked, plots)
 
 
-def _dry_run(prepared: list[PreparedPoint], kept: dict[str, Any], tasks: list[Task], axes: Axes) -> None:
-    mode = {pt.name: (f"batch of {len(t.points)}" if t.batch else "single") for t in tasks for pt in t.points}
-    rows = [{"run": p.point.name, **p.point.row(axes),
-             "status": "kept" if p.point.name in kept else "to run", "mode": mode.get(p.point.name, "-")}
-            for p in prepared]
-    print(markdown(rows), end="")
-    print(f"sweep (dry run): {len(prepared)} points, {len(kept)} kept, {len(prepared) - len(kept)} to run "
-          f"in {len(tasks)} tasks; nothing written")
-
-
-def _execute(tasks: list[Task], total: int, ns: argparse.Namespace, out: Path) -> tuple[dict, dict, int]:
+def _execute(plan: SweepPlan, log: Callable[[str], None]) -> tuple[dict, dict, int]:
     """Run the tasks, write every run as it arrives; return (summaries, errors) by run name and
     how many runs the workers simulated in engine batches."""
     from nwn.sweep.execution import run_tasks
 
+    spec, total = plan.spec, len(plan.todo)
     summaries: dict[str, Any] = {}
     errors: dict[str, str] = {}
     batched = 0
     bar = None
-    if not ns.quiet:
+    if spec.progress:
         from tqdm import tqdm
 
         tqdm.monitor_interval = 0  # no monitor thread: the process pool forks this process
         bar = tqdm(total=total, unit="run", desc="sweep", dynamic_ncols=True, file=sys.stderr)
-    results = run_tasks(tasks, ns.workers, ns.scheduler)
+    results = run_tasks(plan.tasks, plan.workers, spec.scheduler)
     try:
         for result in results:
-            _store(result, out, summaries, errors)
+            _store(result, spec.out, summaries, errors)
             batched += result.batched
             if bar is not None:
                 bar.update(len(result.runs) + len(result.errors))
@@ -210,9 +249,9 @@ def _execute(tasks: list[Task], total: int, ns: argparse.Namespace, out: Path) -
         close = getattr(results, "close", None)
         if close is not None:
             close()
-        print(f"\nsweep: interrupted; {len(summaries)} runs of {total} written, the rest left no trace. "
-              "Run the same command again to continue.", file=sys.stderr)
-        raise SystemExit(130) from None
+        log(f"sweep: interrupted; {len(summaries)} runs of {total} written, the rest left no trace. "
+            "Run the same command again to continue.")
+        raise
     finally:
         if bar is not None:
             bar.close()
@@ -226,69 +265,88 @@ def _store(result: TaskResult, out: Path, summaries: dict, errors: dict) -> None
     errors.update(result.errors)
 
 
-def _workers(ns: argparse.Namespace) -> int:
+def _workers(spec: SweepSpec) -> int:
     from nwn.sweep.execution import available_cores, dask_workers
 
-    if ns.scheduler is not None:
-        return dask_workers(ns.scheduler)
-    if ns.workers is None:
-        ns.workers = available_cores()
-    if ns.workers < 1:
-        raise CircuitError(f"--workers must be at least 1, got {ns.workers}", _HERE)
-    return ns.workers
+    if spec.scheduler is not None:
+        return dask_workers(spec.scheduler)
+    workers = available_cores() if spec.workers is None else spec.workers
+    if workers < 1:
+        raise UsageError(f"--workers must be at least 1, got {workers}", _HERE)
+    return workers
 
 
-def run_sweep(ns: argparse.Namespace) -> int:
-    """Run (or continue) the sweep, write the run directories and the results table; print the table."""
-    axes = _axes(ns)
-    base = _base_config(ns, axes)
+def plan_sweep(spec: SweepSpec) -> SweepPlan:
+    """Resolve the sweep without running anything: compile, check the axes, find the kept runs, make tasks.
+
+    Raises
+    ------
+    UsageError
+        An axis that names an unknown parameter or leg, a folder that is not a sweep folder.
+    CircuitError
+        The circuit or an overlay is invalid.
+    """
+    base = spec.base
     compiled, settings = resolve_run(base)
-    check_params(list(axes.params), compiled)
+    check_params(list(spec.axes.params), compiled)
     remember(base, compiled)
-    out = Path(ns.out)
-    prepared = prepare_points(base, axes, points(axes), compiled, out, _settings_resolver(base, compiled))
-    check_folder(out, ns.force)
+    prepared = prepare_points(base, spec.axes, points(spec.axes), compiled, spec.out,
+                              _settings_resolver(base, compiled))
+    check_folder(spec.out, spec.force)
     kept: dict[str, Any] = {}
-    if not ns.force:
+    if not spec.force:
         for p in prepared:
-            summary = kept_run(out / p.point.name, p.hash)
+            summary = kept_run(spec.out / p.point.name, p.hash)
             if summary is not None:
                 kept[p.point.name] = summary
     todo = [p for p in prepared if p.point.name not in kept]
-    workers = _workers(ns)
-    tasks = make_tasks(todo, not ns.no_batch, workers, _task_factory(ns, axes, out))
-    if ns.dry_run:
-        _dry_run(prepared, kept, tasks, axes)
-        return 0
+    workers = _workers(spec)
+    tasks = make_tasks(todo, spec.batch, workers, _task_factory(spec, command_line()))
+    return SweepPlan(spec, settings, prepared, kept, tasks, workers)
+
+
+def run_sweep(spec: SweepSpec | SweepPlan, log: Callable[[str], None] | None = None) -> Sweep:
+    """Run (or continue) a sweep: write the run directories and the results table.
+
+    Parameters
+    ----------
+    spec
+        What to sweep, or its plan (:func:`plan_sweep`).
+    log
+        Called with one line before the runs start, and after an interruption.
+
+    Returns
+    -------
+    Sweep
+        The sweep folder's record: its rows (axes and metrics), the runs, the errors.
+
+    Raises
+    ------
+    UsageError, CircuitError
+        As :func:`plan_sweep`.
+    KeyboardInterrupt
+        Interrupted: the runs written so far stay, the next call continues.
+    """
+    plan = spec if isinstance(spec, SweepPlan) else plan_sweep(spec)
+    spec, log = plan.spec, log or (lambda line: None)
+    out = spec.out
     out.mkdir(parents=True, exist_ok=True)
-    clean_stale(out, [p.point.name for p in prepared])
-    for p in todo:
+    clean_stale(out, [p.point.name for p in plan.prepared])
+    for p in plan.todo:
         for path, text in p.generated.items():
             Path(path).parent.mkdir(parents=True, exist_ok=True)
             Path(path).write_text(text, encoding="utf-8")
-    write_json_atomic(out / SWEEP_FILE, _sweep_json(base, axes, prepared))
-    where = f"Dask cluster {ns.scheduler}" if ns.scheduler else f"{min(workers, max(len(tasks), 1))} worker(s)"
-    batched = sum(len(t.points) for t in tasks if t.batch)
-    print(f"sweep: {len(prepared)} runs, {len(kept)} kept, {len(todo)} to run in {len(tasks)} tasks "
-          f"({batched} in engine batches) on {where}", file=sys.stderr)
+    write_json_atomic(out / SWEEP_FILE, _sweep_json(spec.base, spec.axes, plan.prepared))
+    log(f"sweep: {plan.describe()}")
     wall = time.perf_counter()
-    summaries, errors, ran_batched = _execute(tasks, len(todo), ns, out)
+    summaries, errors, ran_batched = _execute(plan, log)
     wall = time.perf_counter() - wall
-    for p in prepared:
-        if p.point.name in kept:
-            kept[p.point.name] = _reanalyze(out / p.point.name, p, ns.plots)
-    rows = _rows(prepared, axes, {**kept, **summaries}, errors, ns.metric)
-    table = _write_results(rows, out, base, settings, ns)
-    if not ns.quiet:
-        print(table, end="")
-    rate = f", {len(summaries) / wall * 60:.1f} runs/min" if summaries and wall > 0 else ""
-    in_batches = f", {ran_batched} in engine batches" if ran_batched else ""
-    print(f"sweep: {len(rows)} runs in {out} ({len(summaries)} simulated in {wall:.1f} s{in_batches}{rate}, "
-          f"{len(kept)} kept); "
-          f"table: {out / RESULTS_CSV}, {out / RESULTS_MD}")
-    for name, message in errors.items():
-        print(f"sweep: {name} failed: {message}", file=sys.stderr)
-    return 2 if errors else 0
+    kept = {name: _reanalyze(out / name, p, spec.plots) for p in plan.prepared
+            if (name := p.point.name) in plan.kept}
+    rows = _rows(plan.prepared, spec.axes, {**kept, **summaries}, errors, spec.metrics)
+    _write_results(rows, out, spec.base, plan.settings)
+    return Sweep(out, tuple(rows), dict(errors), simulated=len(summaries), kept=len(kept), batched=ran_batched,
+                 wall_s=wall)
 
 
 def _rows(prepared: list[PreparedPoint], axes: Axes, summaries: dict, errors: dict,
@@ -304,20 +362,17 @@ def _rows(prepared: list[PreparedPoint], axes: Axes, summaries: dict, errors: di
     return rows
 
 
-def _sweep_json(base: ExperimentConfig, axes: Axes, prepared: list[PreparedPoint]) -> dict[str, Any]:
-    return {"schema": "nwn.sweep.core/1", "command_line": command_line(), "experiment": base.experiment,
+def _sweep_json(base: RunSpec, axes: Axes, prepared: list[PreparedPoint]) -> dict[str, Any]:
+    return {"schema": "nwn.sweep/1", "command_line": command_line(), "experiment": base.experiment,
             "circuit": str(base.circuit), "axes": axes.columns(),
             "points": [{"run": p.point.name, "point_hash": p.hash, **p.point.row(axes)} for p in prepared]}
 
 
-def _write_results(rows: list[dict[str, Any]], out: Path, base: ExperimentConfig, settings: RunSettings,
-                   ns: argparse.Namespace) -> str:
+def _write_results(rows: list[dict[str, Any]], out: Path, base: RunSpec, settings: RunSettings) -> None:
     write_csv(rows, out / RESULTS_CSV)
-    table = markdown(rows)
-    header = (f"# nwn sweep: {ns.experiment or 'no experiment'}\n\n"
+    header = (f"# nwn sweep: {base.experiment or 'no experiment'}\n\n"
               f"Command: `{shlex.join(command_line())}`\n\n"
               f"Circuit {base.circuit}; overlays: {', '.join(str(o) for o in base.overlays) or 'none'}; "
               f"{settings.duration:g} s per run, body {settings.body}. "
               f"{_COLUMNS[_open_loop(settings.body)]}\n\n")
-    (out / RESULTS_MD).write_text(header + table, encoding="utf-8")
-    return table
+    (out / RESULTS_MD).write_text(header + markdown(rows), encoding="utf-8")

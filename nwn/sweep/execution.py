@@ -16,8 +16,9 @@ import re
 import sys
 from collections.abc import Iterator, Sequence
 
+from nwn.errors import UsageError
 from nwn.sweep.worker import Task, TaskResult, run_task, warm_up
-from nwn_dsl.errors import CircuitError, Location
+from nwn_dsl.errors import Location
 
 __all__ = ["available_cores", "dask_workers", "run_tasks"]
 
@@ -62,15 +63,14 @@ def _pool(tasks: Sequence[Task], workers: int) -> Iterator[TaskResult]:
 
 def _client(scheduler: str):
     if not _ADDRESS.match(scheduler):
-        raise CircuitError(f"--scheduler expects a Dask scheduler address like tcp://HOST:PORT, got '{scheduler}'",
-                           _HERE)
-    from nwn.run.settings import require
+        raise UsageError(f"--scheduler expects a Dask scheduler address like tcp://HOST:PORT, got '{scheduler}'", _HERE)
+    from nwn.errors import require
 
     distributed = require("distributed", "dask", "--scheduler")
     try:
         return distributed.Client(scheduler, timeout="10s", set_as_default=False)
     except (OSError, ValueError, TypeError) as exc:
-        raise CircuitError(f"--scheduler {scheduler}: cannot connect ({exc})", _HERE) from None
+        raise UsageError(f"--scheduler {scheduler}: cannot connect ({exc})", _HERE) from None
 
 
 def dask_workers(scheduler: str) -> int:

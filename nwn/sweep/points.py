@@ -20,7 +20,7 @@ from typing import Any
 import yaml
 
 from nwn.run.manifest import file_digest
-from nwn.run.settings import ExperimentConfig
+from nwn.run.settings import RunSpec
 from nwn.sweep.axes import Axes, Point
 from simulate.runner import Schedule
 
@@ -35,7 +35,7 @@ class PreparedPoint:
     """A point with its run configuration, resolved settings, generated overlay (path → text) and hash."""
 
     point: Point
-    config: ExperimentConfig
+    config: RunSpec
     settings: Any
     generated: dict[str, str]
     hash: str
@@ -61,7 +61,7 @@ def _digest_text(text: str) -> str:
     return hashlib.sha256(text.encode("utf-8")).hexdigest()
 
 
-def point_hash(config: ExperimentConfig, settings, circuit_digests: list[str], generated: dict[str, str]) -> str:
+def point_hash(config: RunSpec, settings, circuit_digests: list[str], generated: dict[str, str]) -> str:
     """SHA-256 of the run-determining configuration (see the module docstring)."""
     overlays = [_digest_text(generated[str(o)]) if str(o) in generated else file_digest(o) for o in config.overlays]
     data = {
@@ -73,13 +73,13 @@ def point_hash(config: ExperimentConfig, settings, circuit_digests: list[str], g
     return hashlib.sha256(json.dumps(data, sort_keys=True).encode()).hexdigest()
 
 
-def compile_key(config: ExperimentConfig) -> tuple:
+def compile_key(config: RunSpec) -> tuple:
     """What the compiled circuit of a run depends on: points with equal keys share one compilation."""
     return (str(config.circuit), tuple(str(o) for o in config.overlays), tuple(sorted(config.params.items())))
 
 
-def prepare_points(base: ExperimentConfig, axes: Axes, pts: list[Point], compiled, out: Path,
-                   resolve: Callable[[ExperimentConfig, tuple], Any]) -> list[PreparedPoint]:
+def prepare_points(base: RunSpec, axes: Axes, pts: list[Point], compiled, out: Path,
+                   resolve: Callable[[RunSpec, tuple], Any]) -> list[PreparedPoint]:
     """The run configuration, settings and hash of every point (nothing is written: see ``generated``).
 
     ``resolve(config, overlays)`` gives a point's run settings: they depend on the ``run:`` blocks

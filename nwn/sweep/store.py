@@ -19,13 +19,23 @@ from collections.abc import Iterable, Mapping
 from pathlib import Path
 from typing import Any
 
-from analysis.run_dir import INCOMPLETE_NAME, MANIFEST_NAME, SUMMARY_NAME, TRACE_NAME, check_target, publish_run_dir
-from nwn_dsl.errors import CircuitError, Location
+from analysis.manifest import Manifest
+from analysis.run_dir import (
+    SUMMARY_NAME,
+    TRACE_NAME,
+    RunDirectoryError,
+    check_target,
+    publish_run_dir,
+    read_manifest,
+    write_files,
+)
+from nwn.errors import UsageError
+from nwn.sweep.record import SWEEP_FILE
+from nwn_dsl.errors import Location
 
 __all__ = ["SWEEP_FILE", "check_folder", "clean_stale", "kept_run", "write_json_atomic", "write_run_files"]
 
 _HERE = Location("nwn sweep")
-SWEEP_FILE = "sweep.json"
 #: Folder entries that a sweep folder holds besides run directories.
 _SWEEP_ENTRIES = (SWEEP_FILE, "results.csv", "results.md", "overlays")
 
@@ -36,27 +46,32 @@ def check_folder(out: Path, force: bool) -> None:
     if not out.exists():
         return
     if not out.is_dir():
-        raise CircuitError(f"{out} exists and is not a directory", _HERE)
+        raise UsageError(f"{out} exists and is not a directory", _HERE)
     if force or (out / SWEEP_FILE).is_file():
         return
     found = [p.name for p in out.iterdir() if p.name in _SWEEP_ENTRIES or not p.name.startswith(".")]
     if found:
-        raise CircuitError(f"{out} already exists and is not a sweep folder ({found[0]}; use --force to replace "
+        raise UsageError(f"{out} already exists and is not a sweep folder ({found[0]}; use --force to replace "
                            "its runs and results)", _HERE)
 
 
 def kept_run(path: Path, point_hash: str) -> dict[str, Any] | None:
-    """The summary of a complete run directory made for ``point_hash``, else None (redo it)."""
+    """The summary of a complete run directory made for ``point_hash``, else None (redo it).
+
+    Complete means verified: the manifest is this version's, no ``INCOMPLETE`` marker, and
+    every file it records (trace, summary, plots) has its recorded size and SHA-256.
+    """
     try:
-        manifest = json.loads((path / MANIFEST_NAME).read_text(encoding="utf-8"))
-        summary = json.loads((path / SUMMARY_NAME).read_text(encoding="utf-8"))
+        manifest = read_manifest(path)
+    except RunDirectoryError:
+        return None
+    if not isinstance(manifest, Manifest) or manifest.sweep is None or manifest.sweep.point_hash != point_hash \
+            or TRACE_NAME not in manifest.files or SUMMARY_NAME not in manifest.files:
+        return None
+    try:
+        return json.loads((path / SUMMARY_NAME).read_bytes())
     except (OSError, ValueError):
         return None
-    sweep = manifest.get("sweep") if isinstance(manifest, dict) else None
-    if not isinstance(sweep, dict) or sweep.get("point_hash") != point_hash or not (path / TRACE_NAME).is_file() \
-            or (path / INCOMPLETE_NAME).exists():
-        return None
-    return summary
 
 
 def clean_stale(out: Path, names: Iterable[str]) -> int:
@@ -74,11 +89,7 @@ def clean_stale(out: Path, names: Iterable[str]) -> int:
 
 def write_run_files(target: Path, files: Mapping[str, bytes]) -> Path:
     """Write a run directory from its files' contents atomically (manifest last, then one rename)."""
-    def fill(tmp: Path) -> None:
-        for name in sorted(files, key=lambda n: n == MANIFEST_NAME):
-            (tmp / name).write_bytes(files[name])
-
-    return publish_run_dir(target, fill)
+    return publish_run_dir(target, lambda tmp: write_files(tmp, dict(files)))
 
 
 def write_json_atomic(path: Path, data: Any) -> None:

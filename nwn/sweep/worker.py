@@ -21,10 +21,12 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from analysis.manifest import SweepRecord
 from analysis.run_dir import run_dir_files
+from nwn.errors import NwnWarning
 from nwn.run.manifest import build_manifest
-from nwn.run.orchestrate import RunSettings, make_body
-from nwn.run.settings import VELOCITY_INPUT, ExperimentConfig, NwnWarning
+from nwn.run.orchestrate import make_body
+from nwn.run.settings import RunSettings, RunSpec
 from nwn.sweep.points import compile_key
 from nwn_dsl.cache import compile_cached
 from nwn_dsl.errors import CircuitError
@@ -43,7 +45,7 @@ class PointTask:
     """One point to simulate: its run name, configuration and the manifest's ``sweep`` block."""
 
     name: str
-    config: ExperimentConfig
+    config: RunSpec
     sweep: dict[str, Any]
     target: str
 
@@ -68,14 +70,14 @@ class TaskResult:
     batched: int = 0
 
 
-def remember(config: ExperimentConfig, compiled) -> None:
+def remember(config: RunSpec, compiled) -> None:
     """Keep ``compiled`` as this process's compilation of ``config`` (the client's base circuit)."""
     if len(_compiled_cache) >= _CACHE_SIZE:
         _compiled_cache.pop(next(iter(_compiled_cache)))
     _compiled_cache[compile_key(config)] = compiled
 
 
-def _compiled(config: ExperimentConfig):
+def _compiled(config: RunSpec):
     key = compile_key(config)
     if key not in _compiled_cache:
         remember(config, compile_cached(config.circuit, [str(o) for o in config.overlays], config.params or None))
@@ -97,7 +99,7 @@ def _runner(point: PointTask) -> tuple[Runner, RunSettings]:
         warnings.simplefilter("ignore", NwnWarning)
         settings = RunSettings(compiled, point.config)
     body = make_body(settings, point.config)
-    return Runner(compiled, body, {VELOCITY_INPUT: settings.velocity}, record=point.config.record), settings
+    return Runner(compiled, body, settings.inputs, record=point.config.record), settings
 
 
 def analyse_run(path: Path, t_start: float | None, plots: bool) -> dict[str, Any]:
@@ -105,12 +107,9 @@ def analyse_run(path: Path, t_start: float | None, plots: bool) -> dict[str, Any
 
     A sweep of many runs wants the table first: each plot costs more than the summary.
     """
-    from analysis.run_dir import load_run
-    from analysis.summary import analyze_run, write_summary
+    from analysis.summary import analyze
 
-    summary = analyze_run(load_run(path), path, t_start=t_start, plots=plots)
-    write_summary(summary, path)
-    return summary
+    return analyze(path, t_start=t_start, quiet=True, plots=plots)
 
 
 def _files(point: PointTask, task: Task, runner: Runner, settings: RunSettings, result,
@@ -119,8 +118,8 @@ def _files(point: PointTask, task: Task, runner: Runner, settings: RunSettings, 
     from analysis.summary import analyze_run
 
     manifest = build_manifest(point.config, settings, runner.compiled, runner.body, result, started)
-    manifest["command_line"] = list(task.command_line)
-    manifest["sweep"] = dict(point.sweep)
+    manifest = manifest.model_copy(update={"command_line": tuple(task.command_line),
+                                           "sweep": SweepRecord(**point.sweep)})
 
     def analyze(run, folder: Path) -> dict[str, Any]:
         return analyze_run(run, folder, t_start=settings.t_start, plots=task.plots)
@@ -128,9 +127,7 @@ def _files(point: PointTask, task: Task, runner: Runner, settings: RunSettings, 
     if not task.plots:
         return run_dir_files(point.target, manifest, result.trace, analyze)
     with tempfile.TemporaryDirectory(prefix="nwn-sweep-") as tmp:
-        files = run_dir_files(point.target, manifest, result.trace, analyze, folder=Path(tmp))
-        files.update({p.name: p.read_bytes() for p in Path(tmp).iterdir() if p.is_file()})
-    return dict(sorted(files.items()))
+        return run_dir_files(point.target, manifest, result.trace, analyze, folder=Path(tmp))
 
 
 def _now() -> str:

@@ -12,13 +12,13 @@ from pathlib import Path
 from time import perf_counter
 
 import numpy as np
-import pybullet as p
 
 from simulate.bodies.actuator import SeriesElasticDrives
 from simulate.bodies.bus import Bus
 from simulate.bodies.description import DEFAULT_PATH, RANDOM_POSTURE, BodyDescription, load_body_description
 from simulate.bodies.posture import angles_by_leg, base_posture, posture_angles
 from simulate.bodies.protocol import BodyTimeSplit, ClosesOnExit, joint_channel_names
+from simulate.bodies.pybullet_module import pybullet as p
 from simulate.bodies.urdf import BuiltBody, build_ground, build_multibody
 
 #: Fields of a ``getJointStates`` entry: joint position and joint speed.

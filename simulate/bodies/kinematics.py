@@ -29,9 +29,8 @@ class FootKinematics:
     """Forward kinematics of a body description: joint angles → foot points in the body frame."""
 
     def __init__(self, posture: str, description_path=None) -> None:
-        import pybullet as p
-
         from simulate.bodies.description import load_body_description
+        from simulate.bodies.pybullet_module import pybullet as p
         from simulate.bodies.urdf import build_multibody
 
         self._p = p

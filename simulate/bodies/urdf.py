@@ -21,7 +21,6 @@ from typing import TYPE_CHECKING
 from xml.sax.saxutils import quoteattr
 
 import numpy as np
-import pybullet as p
 
 from nwn_dsl.cache import cache_dir, enabled
 from simulate.bodies.description import (
@@ -32,6 +31,7 @@ from simulate.bodies.description import (
     Cylinder,
     Pose,
 )
+from simulate.bodies.pybullet_module import pybullet as p
 
 if TYPE_CHECKING:
     from scipy.spatial.transform import Rotation

@@ -1,0 +1,5 @@
+"""The version of nwn (the one place it is written; ``pyproject.toml`` reads it from here)."""
+
+__all__ = ["__version__"]
+
+__version__ = "0.3.0"
