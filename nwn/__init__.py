@@ -21,7 +21,7 @@ directories); docs/architecture.md.
 # is the function even though ``nwn/run/`` is a package (a later ``import nwn.run.x`` does not
 # rebind the package attribute). Their modules import nothing heavy until called.
 from nwn._version import __version__
-from nwn.circuit_diff import diff
+from nwn.circuits import copy_circuits, diff
 from nwn.compare.api import compare
 from nwn.errors import MissingDependency, NwnWarning, UsageError
 from nwn.figures.api import figures
@@ -45,6 +45,7 @@ __all__ = [
     "UsageError",
     "__version__",
     "compare",
+    "copy_circuits",
     "diff",
     "figures",
     "load_run",

@@ -19,7 +19,7 @@ from collections import Counter
 from pathlib import Path
 
 from analysis.attractor_plot import load_attractor_records, plot_attractor_map
-from nwn.figures.attractors import MapSpec, run_map
+from nwn.figures.attractors import MapSpec, load_map_spec, run_map
 from nwn.run.settings import RunSpec, default_circuit, parse_assignments
 
 SYMBOLS = {"kept": "·", "switched": "**S**", "undecided": "?"}
@@ -63,9 +63,9 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--out", default="runs/attractors", help="folder for the runs and the results")
     ap.add_argument("--velocities", type=float, nargs="+", default=[15.0, 20.0, 25.0])
     ap.add_argument("--legs", nargs="+", default=["FL", "FR", "ML", "MR", "HL", "HR"])
-    ap.add_argument("--onsets", type=float, nargs="+", default=[8.0, 14.0], help="prolong{k}_after values (s)")
+    ap.add_argument("--onsets", type=float, nargs="+", default=[8.0, 14.0], help="onset times of the hold (s)")
     ap.add_argument("--durations", type=float, nargs="+", default=[1.0, 2.0, 4.0, 7.0],
-                    help="prolong{k}_by values (s)")
+                    help="hold durations (s)")
     ap.add_argument("--duration", type=float, default=60.0, help="simulated seconds per run (default 60)")
     ap.add_argument("--cycles", type=float, default=1.5, help="final version over the last CYCLES step periods")
     ap.add_argument("--posture", default="start", help="initial posture (default start, as nwn run)")
@@ -86,8 +86,10 @@ def main(argv: list[str] | None = None) -> int:
     base = RunSpec(circuit=default_circuit(), overlays=[Path(o) for o in ns.overlay],
                             params=parse_assignments(ns.set_params), posture=ns.posture, seed=ns.seed,
                             physics_dt=ns.physics_dt)
+    slot = load_map_spec(default_circuit()).disturbance
     spec = MapSpec(velocities=tuple(ns.velocities), legs=tuple(ns.legs), onsets=tuple(ns.onsets),
-                   durations=tuple(ns.durations), base=base, run_duration=ns.duration, cycles=ns.cycles)
+                   durations=tuple(ns.durations), base=base, disturbance=slot, run_duration=ns.duration,
+                   cycles=ns.cycles)
     return report(run_map(spec, ns.out, workers=ns.workers, force=ns.force), ns.out)
 
 

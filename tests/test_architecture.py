@@ -129,3 +129,36 @@ def test_light_commands_import_no_engine_physics_or_plotting(args) -> None:
     proc = subprocess.run([sys.executable, "-c", probe, *args], capture_output=True, text=True, cwd=ROOT, timeout=120)
     assert proc.returncode == 0, proc.stderr
     assert proc.stdout.strip().splitlines()[-1] == "[]", proc.stdout
+
+
+def cli_imports(files: list[Path]) -> list[str]:
+    """Import statements of ``argparse`` or ``nwn.cli`` in ``files`` outside ``nwn/cli/`` (and ``python -m nwn``)."""
+    hits = []
+    for path in files:
+        if path.is_relative_to(ROOT / "nwn" / "cli") or path == ROOT / "nwn" / "__main__.py":
+            continue
+        for line, name in imported_modules(path):
+            if name.split(".")[0] == "argparse" or name == "nwn.cli" or name.startswith("nwn.cli."):
+                hits.append(f"{path.relative_to(ROOT)}:{line} imports {name}")
+    return hits
+
+
+def test_the_python_api_does_not_depend_on_the_command_line() -> None:
+    """Only ``nwn/cli/`` knows argparse: every use case is callable from a script with plain values."""
+    assert not cli_imports(project_files())
+
+
+def test_the_command_line_check_finds_a_planted_import(tmp_path) -> None:
+    planted = ROOT / "nwn" / "_planted_for_test.py"
+    planted.write_text("def f():\n    import argparse\n    from nwn.cli.common import config_from_args\n")
+    try:
+        hits = cli_imports([planted])
+    finally:
+        planted.unlink()
+    assert [h.split(" imports ")[1] for h in hits] == ["argparse", "nwn.cli.common", "nwn.cli.common.config_from_args"]
+
+
+def test_no_flat_sweep_or_bench_modules_remain() -> None:
+    """The application is laid out by use case: sweeps in nwn/sweep/, benchmarks in nwn/bench/."""
+    flat = sorted(p.name for p in (ROOT / "nwn").glob("*.py") if p.stem.startswith(("sweep", "bench")))
+    assert not flat, f"move into nwn/sweep/ or nwn/bench/: {flat}"

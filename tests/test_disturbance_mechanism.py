@@ -18,7 +18,7 @@ from nwn_testing import make_circuit, simulate
 
 from analysis.events import all_intervals
 from analysis.run_dir import load_run
-from nwn.figures.attractors import leg_numbers, prolong_params
+from nwn.figures.attractors import Disturbance, load_map_spec
 from nwn.run.orchestrate import run_experiment
 from nwn.run.settings import RunSpec, default_circuit
 from nwn_dsl import compile_circuit
@@ -108,10 +108,12 @@ def test_real_circuit_dead_by_default_and_one_leg_when_selected() -> None:
     circuit = default_circuit()
     plain = compile_circuit(circuit)
     assert not plain.programs["after_clip"].code   # the reference's after-clip phase stays empty
-    numbers = leg_numbers(plain)
+    slot2 = Disturbance(leg_param="prolong2_leg", after_param="prolong2_after", by_param="prolong2_by",
+                        leg_number="leg_number", onset_unit="prolong2.onset")
+    numbers = slot2.leg_numbers(plain)
     assert sorted(numbers.values()) == list(range(1, len(numbers) + 1))
     leg = sorted(numbers)[0]
-    chosen = compile_circuit(circuit, params=prolong_params(numbers[leg], 3.0, 0.5, slot=2))
+    chosen = compile_circuit(circuit, params=slot2.params(numbers[leg], 3.0, 0.5))
     touched = {chosen.names[i].split(".")[0] for i in chosen.programs["after_clip"].index}
     assert touched == {leg}
     assert chosen.content_hash() != plain.content_hash()
@@ -120,12 +122,13 @@ def test_real_circuit_dead_by_default_and_one_leg_when_selected() -> None:
 def test_closed_loop_run_prolongs_one_swing(tmp_path: Path) -> None:
     """``nwn run --set`` holds ML's first swing after 0.5 s for 1 s; before that, the run is the
     undisturbed one sample for sample."""
-    numbers = leg_numbers(compile_circuit(default_circuit()))
+    slot = load_map_spec(default_circuit()).disturbance
+    numbers = slot.leg_numbers(compile_circuit(default_circuit()))
     leg, after, by, duration = "ML", 0.5, 1.0, 5.0
-    sets = [f"--set={k}={v:g}" for k, v in prolong_params(numbers[leg], after, by).items()]
+    sets = [f"--set={k}={v:g}" for k, v in slot.params(numbers[leg], after, by).items()]
     out = tmp_path / "disturbed"
     proc = subprocess.run([str(Path(sys.executable).with_name("nwn")), "run", "--duration", f"{duration:g}",
-                           "--velocity", "30", *sets, "--record", f"{leg}.prolong1.onset", "--out", str(out),
+                           "--velocity", "30", *sets, "--record", f"{leg}.{slot.onset_unit}", "--out", str(out),
                            "--quiet"], capture_output=True, text=True, timeout=300, cwd=REPO)
     assert proc.returncode == 0, proc.stderr
     run_experiment(RunSpec(circuit=default_circuit(), velocity=Schedule.parse(30), duration=duration),

@@ -9,3 +9,9 @@ durations: [1, 4, 7]              # s
 run_duration: 60                  # s per run
 cycles: 1.5                       # the final version is read over the last 1.5 step periods
 posture: start
+disturbance:                      # the swing-prolongation slot of swing_disturbance.yaml the map drives
+  leg_param: prolong1_leg         # global parameter: the disturbed leg, by its number
+  after_param: prolong1_after     # global parameter: the onset time (s)
+  by_param: prolong1_by           # global parameter: how long the swing is held (s)
+  leg_number: leg_number          # instance parameter that numbers the legs
+  onset_unit: prolong1.onset      # per-leg unit latching the time the hold began

@@ -47,7 +47,7 @@ def compare(a: Any, b: Any, *, t_start: float | None = None, bootstrap: int = 20
     --------
     >>> import nwn
     >>> c = nwn.compare("tests/data/walk_small", "tests/data/walk_small", bootstrap=200)
-    >>> float(c.to_dataframe().loc["net_speed", "difference"])
+    >>> float(c.to_dataframe().loc["net speed", "difference"])
     0.0
     """
     from analysis.compare import Bootstrap

@@ -1,8 +1,8 @@
 """Attractor map of the tetrapod versions: which swing prolongations switch the walk's version.
 
-Each point of the map is one run with one slot of the circuit's swing prolongation set
-(``prolong{k}_leg``, ``prolong{k}_after``, ``prolong{k}_by``, global parameters, see
-``circuits/neurowalknet/swing_disturbance.yaml``): the first swing of one leg after an onset
+Each point of the map is one run with one slot of the circuit's swing prolongation set (its
+global parameters, named by the ``disturbance:`` block of ``attractor_map.yaml``; the mechanism
+is ``circuits/neurowalknet/swing_disturbance.yaml``): the first swing of one leg after an onset
 time is held for a duration. Per velocity one undisturbed run gives the baseline version;
 a disturbed run whose last cycles walk in the other named version *switched* it. The
 records go to ``attractors.json``; :func:`analysis.attractor_plot.plot_attractor_map` draws
@@ -28,13 +28,11 @@ from nwn_dsl.errors import Location
 
 __all__ = [
     "ATTRACTOR_MAP",
-    "LEG_NUMBER_PARAM",
+    "Disturbance",
     "MapFile",
     "MapSpec",
-    "leg_numbers",
     "load_map_spec",
     "outcome",
-    "prolong_params",
     "run_map",
     "run_map_of_circuit",
 ]
@@ -42,28 +40,51 @@ __all__ = [
 #: The map's grid, beside the circuit file.
 ATTRACTOR_MAP = "attractor_map.yaml"
 
-#: Instance parameter by which a prolongation slot names its leg.
-LEG_NUMBER_PARAM = "leg_number"
-#: Name of the latch unit of slot k (per leg): when the hold began, 0 if it never did.
-ONSET_UNIT = "prolong{slot}.onset"
 RESULTS_NAME = "attractors.json"
 SCHEMA = "nwn.figures.attractors/1"
 _HERE = Location("attractor map")
 
 
-def prolong_params(leg_number: int, after: float, by: float, slot: int = 1) -> dict[str, float]:
-    """The global parameters of one prolongation slot (as ``--set`` would give them)."""
-    return {f"prolong{slot}_leg": float(leg_number), f"prolong{slot}_after": float(after),
-            f"prolong{slot}_by": float(by)}
+class Disturbance(BaseModel):
+    """The circuit's names for one swing-prolongation slot (``disturbance:`` of ``attractor_map.yaml``).
 
+    Attributes
+    ----------
+    leg_param, after_param, by_param : str
+        The global parameters that choose the leg (by its number), the onset time and the hold (s).
+    leg_number : str
+        The instance parameter that numbers the legs.
+    onset_unit : str
+        The unit of each leg that latches when the hold began (0: never).
+    """
 
-def leg_numbers(compiled) -> dict[str, int]:
-    """Leg name → its ``leg_number`` in the compiled circuit (how a slot selects it)."""
-    table = compiled.graph.graph.get("instance_params", {})
-    numbers = {leg: int(p[LEG_NUMBER_PARAM]) for leg, p in table.items() if LEG_NUMBER_PARAM in p}
-    if not numbers:
-        raise UsageError(f"the circuit has no instance parameter '{LEG_NUMBER_PARAM}'", _HERE)
-    return numbers
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+    leg_param: str
+    after_param: str
+    by_param: str
+    leg_number: str
+    onset_unit: str
+
+    def params(self, leg_number: int, after: float, by: float) -> dict[str, float]:
+        """The global parameters that hold the first swing of leg ``leg_number`` after ``after`` s for ``by`` s.
+
+        Examples
+        --------
+        >>> slot = Disturbance(leg_param="p_leg", after_param="p_after", by_param="p_by", leg_number="n",
+        ...                    onset_unit="p.onset")
+        >>> slot.params(3, 8, 1)
+        {'p_leg': 3.0, 'p_after': 8.0, 'p_by': 1.0}
+        """
+        return {self.leg_param: float(leg_number), self.after_param: float(after), self.by_param: float(by)}
+
+    def leg_numbers(self, compiled) -> dict[str, int]:
+        """Leg name → its number in the compiled circuit (how the slot selects a leg)."""
+        table = compiled.instance_params
+        numbers = {leg: int(p[self.leg_number]) for leg, p in table.items() if self.leg_number in p}
+        if not numbers:
+            raise UsageError(f"the circuit has no instance parameter '{self.leg_number}'", _HERE)
+        return numbers
 
 
 @dataclass(frozen=True)
@@ -75,14 +96,15 @@ class MapSpec:
     onsets: tuple[float, ...]
     durations: tuple[float, ...]
     base: RunSpec
+    disturbance: Disturbance
     run_duration: float = 60.0
     cycles: float = 1.5
-    slot: int = 1
 
     def to_dict(self) -> dict[str, Any]:
         out: dict[str, Any] = {"velocities": list(self.velocities), "legs": list(self.legs),
                                "onsets": list(self.onsets), "durations": list(self.durations),
-                               "run_duration": self.run_duration, "cycles": self.cycles, "slot": self.slot}
+                               "run_duration": self.run_duration, "cycles": self.cycles,
+                               "prolongation": self.disturbance.model_dump()}
         out["base"] = {"circuit": str(self.base.circuit), "overlays": [str(o) for o in self.base.overlays],
                        "params": dict(self.base.params), "body": self.base.body, "posture": self.base.posture,
                        "seed": self.base.seed, "physics_dt": self.base.physics_dt}
@@ -101,6 +123,7 @@ class MapFile(BaseModel):
     run_duration: float = Field(gt=0)
     cycles: float = Field(gt=0)
     posture: str
+    disturbance: Disturbance
 
 
 def load_map_spec(circuit: Path) -> MapSpec:
@@ -116,7 +139,7 @@ def load_map_spec(circuit: Path) -> MapSpec:
     grid = load_document(circuit.parent / ATTRACTOR_MAP, MapFile, "attractor map grid")
     return MapSpec(velocities=tuple(grid.velocities), legs=tuple(grid.legs), onsets=tuple(grid.onsets),
                    durations=tuple(grid.durations), base=RunSpec(circuit=circuit, posture=grid.posture),
-                   run_duration=grid.run_duration, cycles=grid.cycles)
+                   disturbance=grid.disturbance, run_duration=grid.run_duration, cycles=grid.cycles)
 
 
 def run_map_of_circuit(circuit: Path, out: Path, workers: int | None = None) -> tuple[dict[str, Any], list[Path]]:
@@ -162,11 +185,23 @@ def _versions(run_path: Path, cycles: float) -> dict[str, Any]:
             "names": list(report["pairs"])}
 
 
+def _complete(path: Path) -> bool:
+    """A run directory that is there and verifies against its manifest (summary included)."""
+    from analysis.manifest import Manifest
+    from analysis.run_dir import SUMMARY_NAME, RunDirectoryError, read_manifest
+
+    try:
+        manifest = read_manifest(path)
+    except RunDirectoryError:
+        return False
+    return isinstance(manifest, Manifest) and SUMMARY_NAME in manifest.files
+
+
 def _run_one(job: tuple[RunSpec, str, float, bool]) -> tuple[str, dict[str, Any], float]:
     config, path, cycles, force = job
     start = time.perf_counter()
     target = Path(path)
-    if force or not (target / "summary.json").is_file():
+    if force or not _complete(target):
         run_experiment(config, target, force=True, quiet=True)
     return path, _versions(target, cycles), time.perf_counter() - start
 
@@ -181,10 +216,10 @@ def _jobs(spec: MapSpec, out: Path, numbers: dict[str, int], force: bool) -> lis
         jobs.append(({"velocity": velocity, "leg": None, "onset": None, "duration": 0.0},
                      (base, str(path), spec.cycles, force)))
         for leg in spec.legs:
-            unit = f"{leg}.{ONSET_UNIT.format(slot=spec.slot)}"
+            unit = f"{leg}.{spec.disturbance.onset_unit}"
             for after in spec.onsets:
                 for by in spec.durations:
-                    params = {**base.params, **prolong_params(numbers[leg], after, by, spec.slot)}
+                    params = {**base.params, **spec.disturbance.params(numbers[leg], after, by)}
                     config = replace(base, params=params, record=[*base.record, unit])
                     path = _point_dir(out, velocity, leg, after, by)
                     jobs.append(({"velocity": velocity, "leg": leg, "onset": after, "duration": by},
@@ -221,7 +256,7 @@ def run_map(spec: MapSpec, out: str | Path, workers: int = 1, force: bool = Fals
 
     out = Path(out)
     compiled = compile_circuit(spec.base.circuit, [str(o) for o in spec.base.overlays], spec.base.params or None)
-    numbers = leg_numbers(compiled)
+    numbers = spec.disturbance.leg_numbers(compiled)
     unknown = [leg for leg in spec.legs if leg not in numbers]
     if unknown:
         raise UsageError(f"unknown leg(s) {', '.join(unknown)}; legs: {', '.join(numbers)}", _HERE)

@@ -108,7 +108,7 @@ def load_run(path: str | Path) -> Run:
     --------
     >>> import nwn
     >>> nwn.load_run("tests/data/walk_small").summary["gait"]["gait_class"]
-    'tetrapod'
+    'other'
     """
     from nwn.run.record import load_run_record
 

@@ -53,7 +53,7 @@ class Run:
     >>> run.manifest.body.kind, run.trace["swing"].dims
     ('hector', ('time', 'leg'))
     >>> run.to_dataframe().loc["FL", ["side", "segment"]].tolist()
-    ['L', 'front']
+    ['left', 'front']
     """
 
     path: Path

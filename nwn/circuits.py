@@ -1,4 +1,4 @@
-"""``nwn.diff``: what overlays (or a second circuit) change in the compiled circuit."""
+"""Circuit operations of the API: ``nwn.diff`` (what overlays change) and ``nwn.copy_circuits``."""
 
 from __future__ import annotations
 
@@ -9,7 +9,7 @@ from typing import TYPE_CHECKING
 if TYPE_CHECKING:
     from nwn_dsl.diff import CircuitDiff
 
-__all__ = ["diff"]
+__all__ = ["copy_circuits", "diff"]
 
 
 def diff(circuit: str | Path | None = None, overlays: Iterable[str | Path] = (), against: str | Path | None = None,
@@ -54,3 +54,41 @@ def diff(circuit: str | Path | None = None, overlays: Iterable[str | Path] = (),
         if path is not None and not Path(path).is_file():
             raise CircuitError("file not found", Location(str(path)))
     return diff_files(circuit, list(overlays), against, list(against_overlays))[2]
+
+
+def copy_circuits(destination: str | Path) -> list[Path]:
+    """Copy the packaged circuits, experiments, hypotheses and bodies out for editing (``nwn circuits --copy``).
+
+    The copy keeps the library's layout, so ``DESTINATION/neurowalknet/hexapod.yaml`` validates
+    and runs as it is, on the body descriptions of the copy.
+
+    Parameters
+    ----------
+    destination
+        A folder that does not hold any of the library's files yet.
+
+    Returns
+    -------
+    list of Path
+        The files written.
+
+    Raises
+    ------
+    UsageError
+        A file of the copy would replace one that is there already.
+
+    Examples
+    --------
+    >>> import nwn, tempfile, pathlib
+    >>> copies = nwn.copy_circuits(pathlib.Path(tempfile.mkdtemp()) / "circuits")
+    >>> any(p.name == "hexapod.yaml" for p in copies)
+    True
+    """
+    from nwn.errors import UsageError
+    from nwn_dsl.errors import Location
+    from nwn_dsl.library import copy_library
+
+    try:
+        return copy_library(destination)
+    except FileExistsError as exc:
+        raise UsageError(str(exc), Location("nwn circuits")) from None
