@@ -2,25 +2,20 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import MISSING, dataclass, field, fields, make_dataclass
 from pathlib import Path
 from typing import Any
 
+from nwn.figures.base import Claim as FigureClaim
+
 __all__ = ["Claim", "FigureSet"]
 
-
-@dataclass(frozen=True)
-class Claim:
-    """One claim of the paper about a figure: what the paper says, what nwn measured, whether it holds."""
-
-    figure: str
-    claim: str
-    paper: Any
-    measured: Any
-    tolerance: Any
-    holds: bool
-    note: str = ""
-    quick: bool = False
+#: One claim of the paper about a figure, as a frozen record: the figure's id, then the fields of
+#: :class:`nwn.figures.base.Claim` (what the paper says, what nwn measured, the tolerance, whether it holds).
+Claim = make_dataclass("Claim", [("figure", str)] + [
+    (f.name, f.type) if f.default is MISSING else (f.name, f.type, field(default=f.default))
+    for f in fields(FigureClaim)], frozen=True)
+Claim.__module__ = __name__
 
 
 @dataclass(frozen=True, eq=False)
@@ -41,7 +36,8 @@ class FigureSet:
     @property
     def claims(self) -> list[Claim]:
         """Every claim of every figure built, in catalogue order."""
-        return [Claim(figure=fig_id, **{k: v for k, v in claim.items() if k in Claim.__dataclass_fields__})
+        known = {f.name for f in fields(Claim)}
+        return [Claim(figure=fig_id, **{k: v for k, v in claim.items() if k in known})
                 for fig_id, fig in self.data["figures"].items() for claim in fig["claims"]]
 
     @property
