@@ -10,7 +10,6 @@ from __future__ import annotations
 
 import hashlib
 import json
-import pickle
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
 
@@ -83,27 +82,25 @@ class CompiledCircuit:
     instance_params: dict = field(default_factory=dict)
     _index: dict[str, int] = field(default_factory=dict, repr=False)
 
-    # -- pickling ------------------------------------------------------------------------------
-    # The graph (networkx, most of the pickle) travels as a pickle of its own and is unpickled
-    # on first use: a run that loads a cached circuit never needs it, nor networkx.
-    def __getstate__(self) -> dict[str, Any]:
-        state = dict(self.__dict__)
-        if "graph" in state:
-            state["graph"] = pickle.dumps(state["graph"], protocol=pickle.HIGHEST_PROTOCOL)
-        return state
-
-    def __setstate__(self, state: dict[str, Any]) -> None:
-        state = dict(state)
-        if "graph" in state:
-            state["_graph_pickle"] = state.pop("graph")
-        self.__dict__.update(state)
+    # -- the graph on first use ------------------------------------------------------------------
+    # A circuit read from the cache carries its graph packed (deflated JSON) and unpacks it when
+    # ``graph`` is first read: a run from the cache never needs it, nor networkx.
+    @classmethod
+    def with_lazy_graph(cls, fields: dict[str, Any], packed_graph: bytes) -> CompiledCircuit:
+        """A circuit from its field values and its packed graph (:func:`nwn_dsl.codec.pack_graph`)."""
+        circuit = cls.__new__(cls)
+        circuit.__dict__.update(fields)
+        circuit.__dict__["_packed_graph"] = packed_graph
+        return circuit
 
     def __getattr__(self, name: str) -> Any:
-        pending = self.__dict__.get("_graph_pickle")
+        pending = self.__dict__.get("_packed_graph")
         if name != "graph" or pending is None:
             raise AttributeError(f"{type(self).__name__!r} object has no attribute {name!r}")
-        graph = self.__dict__["graph"] = pickle.loads(pending)
-        del self.__dict__["_graph_pickle"]
+        from .codec import unpack_graph
+
+        graph = self.__dict__["graph"] = unpack_graph(pending)
+        del self.__dict__["_packed_graph"]
         return graph
 
     # -- lookup --------------------------------------------------------------------------------

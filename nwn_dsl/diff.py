@@ -28,13 +28,18 @@ from typing import Any
 import networkx as nx
 
 from . import expr as ex
+from .errors import printable
 
-__all__ = ["CATEGORIES", "Change", "CircuitDiff", "diff_files", "diff_graphs", "focus", "highlight_graph"]
+__all__ = ["CATEGORIES", "MAX_FOCUS_HOPS", "Change", "CircuitDiff", "diff_files", "diff_graphs", "focus",
+           "highlight_graph"]
 
 #: Categories in report order.
 CATEGORIES = ("params", "dynamics", "units", "synapses", "conditions", "outputs", "injections", "couplings",
               "relations")
 ACTIONS = ("added", "removed", "changed", "reweighted")
+#: The most connections :func:`focus` follows from the changed parts (``nwn diff --focus HOPS``);
+#: a few hops already reach most of a module.
+MAX_FOCUS_HOPS = 1000
 
 #: Node attributes that describe where a unit was declared, not what it does.
 _IGNORED_UNIT_FIELDS = frozenset({"loc"})
@@ -72,14 +77,20 @@ class Change:
         return d
 
     def text(self) -> str:
-        """One line: ``+ name (value)``, ``- name``, ``~ name: field old → new; ...``."""
+        """One line: ``+ name (value)``, ``- name``, ``~ name: field old → new; ...``.
+
+        Names and values come from circuit files: control characters are shown escaped
+        (:func:`~nwn_dsl.errors.printable`), so a label cannot act on the terminal or break the line.
+        """
         where = f" [{self.instance}]" if self.instance and not self.name.startswith(self.instance + ".") else ""
         if self.action == "added":
-            return f"+ {self.name}{where}" + (f" = {_short(self.value)}" if self.value is not None else "")
-        if self.action == "removed":
-            return f"- {self.name}{where}" + (f" (was {_short(self.value)})" if self.value is not None else "")
-        parts = "; ".join(f"{k}: {_pair_text(_short(o), _short(n))}" for k, (o, n) in self.fields.items())
-        return f"~ {self.name}{where}: {parts}"
+            line = f"+ {self.name}{where}" + (f" = {_short(self.value)}" if self.value is not None else "")
+        elif self.action == "removed":
+            line = f"- {self.name}{where}" + (f" (was {_short(self.value)})" if self.value is not None else "")
+        else:
+            parts = "; ".join(f"{k}: {_pair_text(_short(o), _short(n))}" for k, (o, n) in self.fields.items())
+            line = f"~ {self.name}{where}: {parts}"
+        return printable(line)
 
 
 @dataclass
@@ -408,14 +419,24 @@ def highlight_graph(a: nx.MultiDiGraph, b: nx.MultiDiGraph, diff: CircuitDiff, i
 
 def focus(H: nx.MultiDiGraph, hops: int = 1) -> nx.MultiDiGraph:
     """Only the marked parts of a :func:`highlight_graph` and the units within ``hops``
-    connections of them: a readable picture of a few changes in a large module."""
+    connections of them: a readable picture of a few changes in a large module.
+
+    Raises
+    ------
+    ValueError
+        ``hops`` is outside [0, :data:`MAX_FOCUS_HOPS`].
+    """
     from .diagram import _ordered_subgraph
 
+    if not 0 <= hops <= MAX_FOCUS_HOPS:
+        raise ValueError(f"focus: hops must be in [0, {MAX_FOCUS_HOPS}], got {hops}")
     keep = {n for n, d in H.nodes(data=True) if d.get("diff")}
     keep |= {n for u, v, d in H.edges(data=True) if d.get("diff") for n in (u, v)}
     frontier = set(keep)
-    for _ in range(max(0, hops)):
+    for _ in range(hops):
         frontier = {m for n in frontier for m in nx.all_neighbors(H, n)} - keep
+        if not frontier:
+            break
         keep |= frontier
     sub = _ordered_subgraph(H, keep)
     sub.graph["selection"] = f"{H.graph.get('selection', '')} (changed parts and {hops}-step neighbours)".strip()

@@ -1,4 +1,10 @@
-"""Errors of the circuit language: every one names a file, line and column."""
+"""Errors of the circuit language: every one names a file, line and column.
+
+Messages quote names, labels and values from files, so :func:`printable` escapes what a
+terminal would act on (escape sequences, carriage returns, bidirectional overrides): a problem
+is printed as text, one line, whatever the file contains. Every layer's command-line printing
+uses it for user-provided strings.
+"""
 
 from __future__ import annotations
 
@@ -6,6 +12,9 @@ import difflib
 from collections.abc import Iterable
 from dataclasses import dataclass
 from pathlib import Path
+
+__all__ = ["MAX_MESSAGE", "UNKNOWN", "CircuitError", "Location", "Problem", "ProblemList", "display_path",
+           "printable", "shorten", "suggest"]
 
 
 @dataclass(frozen=True)
@@ -28,12 +37,44 @@ MAX_MESSAGE = 1000
 
 
 def display_path(path: str | Path) -> str:
-    """A path relative to the working directory when possible, for readable messages."""
+    """A path relative to the working directory when possible, for readable messages.
+
+    A path that cannot be resolved (a symbolic link loop, a deleted working directory) is
+    shown as given: naming a bad file must not fail.
+    """
     p = Path(path)
     try:
         return str(p.resolve().relative_to(Path.cwd().resolve()))
-    except ValueError:
+    except (ValueError, OSError, RuntimeError):
         return str(p)
+
+
+def _escape(char: str) -> str:
+    code = ord(char)
+    if code < 0x100:
+        return f"\\x{code:02x}"
+    return f"\\u{code:04x}" if code < 0x10000 else f"\\U{code:08x}"
+
+
+def printable(text: object) -> str:
+    """``str(text)`` with every character Python does not call printable shown as an escape.
+
+    Control characters (ESC, BEL, carriage return, newline, ...), C1 controls, bidirectional
+    and zero-width format characters, unpaired surrogates of undecodable file names and
+    unassigned code points become ``\\x1b``, ``\\u202e``, ...: a label cannot clear the screen,
+    retitle the window or start a new line. Backslashes stay as they are. Idempotent.
+
+    Examples
+    --------
+    >>> printable("title\\x1b]0;pwned\\x07 and \\x1b[2J")
+    'title\\\\x1b]0;pwned\\\\x07 and \\\\x1b[2J'
+    >>> printable("FL.alpha.pro → 3.5 µm")
+    'FL.alpha.pro → 3.5 µm'
+    """
+    text = str(text)
+    if text.isprintable():
+        return text
+    return "".join(c if c.isprintable() else _escape(c) for c in text)
 
 
 @dataclass(frozen=True)
@@ -44,7 +85,7 @@ class Problem:
     message: str
 
     def __str__(self) -> str:
-        return f"{self.location}: {self.message}"
+        return printable(f"{self.location}: {self.message}")
 
 
 class CircuitError(Exception):

@@ -16,6 +16,8 @@ from pathlib import Path
 
 import yaml
 
+from .inputs import InputFileError, read_input_file
+
 __all__ = ["LibraryCircuit", "PACKAGE", "copy_library", "find_root", "library_circuits", "library_root", "library_path"]
 
 #: Import name of the data package that holds the shipped circuits.
@@ -58,8 +60,8 @@ class LibraryCircuit:
 
 def _top_level(path: Path) -> dict:
     try:
-        data = yaml.safe_load(path.read_text(encoding="utf-8"))
-    except (OSError, UnicodeDecodeError, yaml.YAMLError):
+        data = yaml.safe_load(read_input_file(path).decode("utf-8"))
+    except (InputFileError, UnicodeDecodeError, yaml.YAMLError):
         return {}
     return data if isinstance(data, dict) else {}
 

@@ -10,6 +10,7 @@ from pathlib import Path
 from typing import Any
 
 from .errors import CircuitError, Location, ProblemList, display_path, suggest
+from .inputs import input_file_problem
 from .library import find_root
 from .raw import (
     Item,
@@ -252,6 +253,9 @@ def _load_into(circuit: RawCircuit, path: Path, doc: LocatedDocument, kind: str,
         try:
             target = (path.parent / inc).resolve()
             target.is_file()
+        except RuntimeError:  # Path.resolve of a symbolic link loop (Python < 3.13)
+            problems.add(loc, f"include '{inc}': {input_file_problem(path.parent / inc)}")
+            continue
         except (ValueError, OSError) as exc:
             problems.add(loc, f"include {inc!r} is not a usable file path ({exc})")
             continue
@@ -264,8 +268,10 @@ def _load_into(circuit: RawCircuit, path: Path, doc: LocatedDocument, kind: str,
         if str(target) in circuit.files:
             problems.add(loc, f"'{inc}' is included twice")
             continue
-        if not target.is_file():
-            problems.add(loc, f"included file '{inc}' not found (looked at {display_path(target)})")
+        problem = input_file_problem(target)
+        if problem is not None:
+            problems.add(loc, f"included file '{inc}' not found (looked at {display_path(target)})" if problem.missing
+                         else f"include '{inc}': {problem}")
             continue
         try:
             sub_doc, sub_kind = read_document(target)

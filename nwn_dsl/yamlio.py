@@ -5,20 +5,29 @@ duplicate keys and accepts ``!!`` tags it knows. We compose the node tree oursel
 reject duplicates and every explicit tag, and return plain data plus an index from the
 path of each value (a tuple of keys and list positions) to its location.
 
-Parsed documents are cached by file name and content, so that a sweep or a fuzzing round
-that compiles many variants of one tree parses each unchanged file once. A document is
-therefore read-only: the loader and the overlays copy every mapping they change.
+Only a regular file below :data:`~nwn_dsl.inputs.MAX_INPUT_BYTES` is read (a pipe, a device
+or a symbolic link loop is refused before it is opened). Parsed documents are cached by file
+name and content, so that a sweep or a fuzzing round that compiles many variants of one tree
+parses each unchanged file once. A document is therefore read-only: the loader and the
+overlays copy every mapping they change. Inside :func:`recorded_reads` every file read is
+noted with the SHA-256 of the bytes parsed (the compiled-circuit cache keys on them).
 """
 
 from __future__ import annotations
 
+import hashlib
 from collections import OrderedDict
+from collections.abc import Iterator
+from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 
 import yaml
 
 from .errors import CircuitError, Location, display_path
+from .inputs import InputFileError, read_input_file
+
+__all__ = ["LocatedDocument", "load_yaml", "parse_yaml", "recorded_reads"]
 
 Path_ = tuple[Any, ...]
 
@@ -102,11 +111,10 @@ def load_yaml(path: str | Path) -> LocatedDocument:
     path = Path(path)
     file = display_path(path)
     try:
-        data = path.read_bytes()
-    except FileNotFoundError:
-        raise CircuitError(f"file not found: {file}", Location(file)) from None
-    except (OSError, ValueError) as exc:
-        raise CircuitError(f"cannot read file: {exc}", Location(file)) from None
+        data = read_input_file(path)
+    except InputFileError as exc:
+        raise CircuitError(f"file not found: {file}" if exc.missing else str(exc), Location(file)) from None
+    _record(path, data)
     key = (file, data)
     cached = _DOCUMENTS.get(key)
     if cached is not None:
@@ -130,6 +138,30 @@ def load_yaml(path: str | Path) -> LocatedDocument:
 _DOCUMENTS: OrderedDict[tuple[str, bytes], LocatedDocument] = OrderedDict()
 _CACHE_ENTRIES = 128
 _CACHE_MAX_BYTES = 256 * 1024
+_READ_LOGS: list[dict[str, str | None]] = []
+
+
+@contextmanager
+def recorded_reads() -> Iterator[dict[str, str | None]]:
+    """Note every file :func:`load_yaml` reads inside the block.
+
+    Yields a dict from the resolved path to the SHA-256 of the bytes that were parsed, or to
+    None when the file was read twice with different contents (it changed meanwhile).
+    """
+    log: dict[str, str | None] = {}
+    _READ_LOGS.append(log)
+    try:
+        yield log
+    finally:
+        _READ_LOGS.remove(log)
+
+
+def _record(path: Path, data: bytes) -> None:
+    if not _READ_LOGS:
+        return
+    name, digest = str(path.resolve()), hashlib.sha256(data).hexdigest()
+    for log in _READ_LOGS:
+        log[name] = digest if log.get(name, digest) == digest else None
 
 
 _SCAN_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)  # only scans tokens; fast when libyaml is present

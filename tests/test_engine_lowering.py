@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import pickle
 import subprocess
 import sys
 
@@ -76,7 +75,7 @@ def cache(tmp_path, monkeypatch):
 
 
 def _entries(folder):
-    return sorted(folder.glob("*.pkl")) if folder.exists() else []
+    return sorted(folder.glob("*.npz")) if folder.exists() else []
 
 
 def test_cache_returns_the_same_circuit_and_notices_an_edited_include(tmp_path, cache):
@@ -105,11 +104,12 @@ def test_corrupt_cache_entry_is_recompiled_and_rewritten(tmp_path, cache):
     path = write_rich(tmp_path / "c")
     good = compile_cached(path)
     [entry] = _entries(cache)
-    entry.write_bytes(b"not a pickle")
+    entry.write_bytes(b"not an entry")
     again = compile_cached(path)
     assert again.content_hash() == good.content_hash()
-    sources, compiled = pickle.loads(entry.read_bytes())
-    assert compiled.content_hash() == good.content_hash() and str(path.resolve()) in sources
+    with np.load(entry, allow_pickle=False) as npz:  # rewritten: plain arrays, readable without pickle
+        assert "meta" in npz.files
+    assert "_packed_graph" in compile_cached(path).__dict__  # and read back from the cache
 
 
 def test_cache_can_be_turned_off(tmp_path, cache, monkeypatch):

@@ -8,7 +8,7 @@ import textwrap
 from pathlib import Path
 
 from nwn.config import DEFAULT_CIRCUIT
-from nwn_dsl.errors import CircuitError, Location
+from nwn_dsl.errors import CircuitError, Location, printable
 
 from .common import add_circuit_argument, circuit_path, parse_assignments
 
@@ -28,6 +28,11 @@ def _compile(ns: argparse.Namespace):
     return compile_circuit(ns.circuit, ns.overlay, parse_assignments(ns.set_params) or None)
 
 
+def _say(text: str) -> None:
+    """Print a line that quotes names and descriptions from files (control characters escaped)."""
+    print(printable(text))
+
+
 # ----------------------------------------------------------------------------- commands
 
 
@@ -35,7 +40,7 @@ def cmd_validate(ns: argparse.Namespace) -> int:
     compiled = _compile(ns)
     s = compiled.summary()
     n_inst = len(s["instances"])
-    print(f"{ns.circuit}: ok — {s['units']} units ({n_inst} instances), {s['synapses']} synapses, "
+    _say(f"{ns.circuit}: ok — {s['units']} units ({n_inst} instances), {s['synapses']} synapses, "
           f"{s['conditions']} conditions, {s['injections']} injections, {s['outputs']} outputs; "
           f"hash {s['hash'][:12]}")
     return 0
@@ -50,18 +55,18 @@ def cmd_info(ns: argparse.Namespace) -> int:
         s["injection_order"] = compiled.inj_names
         print(json.dumps(s, indent=2))
         return 0
-    print(f"circuit {s['name']}  (hash {s['hash']})")
-    print(f"  files: {len(s['files'])}; overlays: {', '.join(s['overlays']) or 'none'}")
-    print(f"  units: {s['units']}  by kind: " + ", ".join(f"{k} {v}" for k, v in s["units_by_kind"].items() if v))
-    print("  by sign: " + ", ".join(f"{k} {v}" for k, v in s["units_by_sign"].items()))
-    print(f"  synapses: {s['synapses']} ({s['synapses_excitatory']} excitatory, {s['synapses_inhibitory']} "
+    _say(f"circuit {s['name']}  (hash {s['hash']})")
+    _say(f"  files: {len(s['files'])}; overlays: {', '.join(s['overlays']) or 'none'}")
+    _say(f"  units: {s['units']}  by kind: " + ", ".join(f"{k} {v}" for k, v in s["units_by_kind"].items() if v))
+    _say("  by sign: " + ", ".join(f"{k} {v}" for k, v in s["units_by_sign"].items()))
+    _say(f"  synapses: {s['synapses']} ({s['synapses_excitatory']} excitatory, {s['synapses_inhibitory']} "
           f"inhibitory, {s['modulated_synapses']} with per-step weights)")
-    print(f"  conditions: {s['conditions']} declared, {s['conditions_active']} active after parameter "
+    _say(f"  conditions: {s['conditions']} declared, {s['conditions_active']} active after parameter "
           f"switches, {s['condition_instances']} instance statements")
-    print(f"  injections: {s['injections']}; outputs: {s['outputs']}; inputs: {s['inputs']}")
-    print("  modules: " + ", ".join(f"{m} x{n}" for m, n in s["modules"].items()))
-    print("  instances: " + ", ".join(s["instances"]))
-    print("  bytecode per phase: " + ", ".join(f"{p} {n}" for p, n in s["instructions"].items()))
+    _say(f"  injections: {s['injections']}; outputs: {s['outputs']}; inputs: {s['inputs']}")
+    _say("  modules: " + ", ".join(f"{m} x{n}" for m, n in s["modules"].items()))
+    _say("  instances: " + ", ".join(s["instances"]))
+    _say("  bytecode per phase: " + ", ".join(f"{p} {n}" for p, n in s["instructions"].items()))
     return 0
 
 
@@ -73,7 +78,7 @@ def cmd_diagram(ns: argparse.Namespace) -> int:
                                         instance=ns.instance, overlays=ns.overlay)
     except ValueError as exc:
         raise CircuitError(str(exc)) from None
-    print(f"wrote {path} ({ns.format}, {renderer})")
+    _say(f"wrote {path} ({ns.format}, {renderer})")
     return 0
 
 
@@ -86,7 +91,7 @@ def cmd_circuits(ns: argparse.Namespace) -> int:
             copies = copy_library(ns.copy)
         except FileExistsError as exc:
             raise CircuitError(str(exc), Location("nwn circuits")) from None
-        print(f"copied {len(copies)} files of {library_root()} to {ns.copy}; validate the copy with "
+        _say(f"copied {len(copies)} files of {library_root()} to {ns.copy}; validate the copy with "
               f"`nwn validate {Path(ns.copy) / DEFAULT_CIRCUIT}`")
         return 0
     circuits = library_circuits()
@@ -96,12 +101,12 @@ def cmd_circuits(ns: argparse.Namespace) -> int:
                          indent=2))
         return 0
     root = library_root()
-    print(f"packaged circuits in {root}:")
+    _say(f"packaged circuits in {root}:")
     for c in circuits:
-        print(f"  {c.path.relative_to(root)}  (circuit {c.name})")
-        print(f"    {textwrap.shorten(c.description, 100)}")
-        print(f"    experiments ({len(c.experiments)}): {', '.join(c.experiments) or '-'}")
-        print(f"    hypotheses ({len(c.hypotheses)}): {', '.join(c.hypotheses) or '-'}")
+        _say(f"  {c.path.relative_to(root)}  (circuit {c.name})")
+        _say(f"    {textwrap.shorten(c.description, 100)}")
+        _say(f"    experiments ({len(c.experiments)}): {', '.join(c.experiments) or '-'}")
+        _say(f"    hypotheses ({len(c.hypotheses)}): {', '.join(c.hypotheses) or '-'}")
     print("copy them for editing with `nwn circuits --copy DIR`")
     return 0
 

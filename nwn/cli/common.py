@@ -11,6 +11,7 @@ from pathlib import Path
 
 from nwn.config import ExperimentConfig, default_circuit, parse_assignments
 from nwn_dsl.errors import CircuitError, Location
+from nwn_dsl.inputs import input_file_problem
 
 __all__ = ["add_circuit_argument", "add_setting_arguments", "config_from_args", "default_circuit",
            "experiment_overlay", "parse_assignments"]
@@ -22,11 +23,18 @@ def add_circuit_argument(p: argparse.ArgumentParser) -> None:
                    help="circuit file (the one with 'circuit: NAME'; default: the packaged neuroWalknet hexapod)")
 
 
+def _check_input(path: Path, what: str) -> None:
+    """A clear error unless ``path`` is a regular file nwn may read (a pipe or a device would block)."""
+    problem = input_file_problem(path)
+    if problem is not None:
+        raise CircuitError(f"file not found ({what} does not exist here)" if problem.missing else str(problem),
+                           Location(str(path)))
+
+
 def circuit_path(text: str | None) -> Path:
     """The circuit file named on the command line, or the default; a clear error if missing."""
     circuit = Path(text) if text else default_circuit()
-    if not circuit.is_file():
-        raise CircuitError("file not found (a circuit file does not exist here)", Location(str(circuit)))
+    _check_input(circuit, "a circuit file")
     return circuit
 
 
@@ -79,8 +87,7 @@ def config_from_args(ns: argparse.Namespace) -> ExperimentConfig:
         overlays.append(experiment_overlay(circuit, ns.experiment))
     overlays += [Path(o) for o in ns.overlay]
     for overlay in overlays:
-        if not overlay.is_file():
-            raise CircuitError("file not found (an overlay file does not exist here)", Location(str(overlay)))
+        _check_input(overlay, "an overlay file")
     duration = getattr(ns, "duration", None)
     if duration is not None and not 0 < duration < float("inf"):
         raise CircuitError(f"--duration must be a positive number of seconds, got {duration}", _HERE)
@@ -93,9 +100,14 @@ def config_from_args(ns: argparse.Namespace) -> ExperimentConfig:
     if getattr(ns, "gui", False) and not os.environ.get("DISPLAY"):
         raise CircuitError("--gui needs a display (DISPLAY is not set); without it use --video FILE.mp4", _HERE)
     velocity = getattr(ns, "velocity", None)
+    try:
+        schedule = Schedule.from_text(velocity) if velocity is not None else None
+    except CircuitError as exc:  # the schedule's own message names no option
+        message = "; ".join(p.message for p in exc.problems)
+        raise CircuitError(message if message.startswith("--velocity") else f"--velocity {velocity}: {message}",
+                           _HERE) from None
     return ExperimentConfig(
-        circuit=circuit, overlays=overlays, params=params,
-        velocity=Schedule.from_text(velocity) if velocity is not None else None,
+        circuit=circuit, overlays=overlays, params=params, velocity=schedule,
         duration=duration, seed=ns.seed, body=getattr(ns, "body", None), posture=getattr(ns, "posture", None),
         physics_dt=physics_dt, record=list(getattr(ns, "record", [])), experiment=ns.experiment,
         gui=getattr(ns, "gui", False), t_start=t_start)

@@ -18,7 +18,8 @@ import json
 import sys
 from pathlib import Path
 
-from nwn_dsl.errors import CircuitError, Location
+from nwn_dsl.errors import CircuitError, Location, printable
+from nwn_dsl.inputs import input_file_problem
 
 _HERE = Location("nwn diff")
 FORMATS = ("text", "json", "svg", "png")
@@ -32,11 +33,20 @@ class _SideOverlay(argparse.Action):
         getattr(namespace, dest).append(values)
 
 
-def _check_files(ns: argparse.Namespace) -> None:
+def _check_arguments(ns: argparse.Namespace) -> None:
+    """Counts within their limits and every file a readable regular file, before anything is read."""
+    from nwn_dsl.diff import MAX_FOCUS_HOPS
+
+    if ns.focus is not None and not 0 <= ns.focus <= MAX_FOCUS_HOPS:
+        raise CircuitError(f"--focus must be a number of hops from 0 to {MAX_FOCUS_HOPS}, got {ns.focus}", _HERE)
+    if ns.limit is not None and ns.limit < 0:
+        raise CircuitError(f"--limit must be a number of lines >= 0, got {ns.limit}", _HERE)
     for label, path in [("circuit", ns.circuit), ("--against circuit", ns.against)] + \
             [("overlay", o) for o in ns.overlays + ns.against_overlays]:
-        if path is not None and not Path(path).is_file():
-            raise CircuitError(f"{label} file {path} does not exist", _HERE)
+        problem = None if path is None else input_file_problem(path)
+        if problem is not None:
+            raise CircuitError(f"{label} file {path} does not exist" if problem.missing
+                               else f"{label} file {path}: {problem}", _HERE)
 
 
 def _sides(ns: argparse.Namespace) -> dict:
@@ -49,7 +59,7 @@ def _sides(ns: argparse.Namespace) -> dict:
 def cmd_diff(ns: argparse.Namespace) -> int:
     from nwn_dsl.diff import diff_files
 
-    _check_files(ns)
+    _check_arguments(ns)
     if ns.against is None and not ns.overlays:
         print("note: no overlays and no --against: the circuit is compared with itself", file=sys.stderr)
     a, b, diff = diff_files(ns.circuit, ns.overlays, ns.against, ns.against_overlays)
@@ -70,7 +80,7 @@ def cmd_diff(ns: argparse.Namespace) -> int:
 def _emit(text: str, out: str | None) -> None:
     if out:
         Path(out).write_text(text, encoding="utf-8")
-        print(f"wrote {out}", file=sys.stderr)
+        print(printable(f"wrote {out}"), file=sys.stderr)
     else:
         sys.stdout.write(text)
 
@@ -91,8 +101,8 @@ def _draw(ns: argparse.Namespace, a, b, diff) -> None:
         graph = focus(graph, ns.focus)
     renderer = diagram.render(graph, out, ns.format, ns.renderer)
     here = [c for c in diff.changes if c.instance == instance]
-    print(f"wrote {out} ({ns.format}, {renderer}): instance {instance}, {len(here)} of {len(diff)} changes; "
-          f"{diff.summary()}")
+    print(printable(f"wrote {out} ({ns.format}, {renderer}): instance {instance}, {len(here)} of {len(diff)} "
+                    f"changes; {diff.summary()}"))
 
 
 def register(sub) -> None:

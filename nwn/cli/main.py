@@ -2,6 +2,8 @@
 
 Every command turns bad input into one line per problem on stderr and exit status 2. An
 unexpected exception prints one line and exits 3; ``--debug`` shows its traceback instead.
+Messages quote file names and values from files, so control characters in them are printed
+escaped (:func:`nwn_dsl.errors.printable`).
 """
 
 from __future__ import annotations
@@ -12,7 +14,7 @@ import sys
 import traceback
 import warnings
 
-from nwn_dsl.errors import CircuitError
+from nwn_dsl.errors import CircuitError, printable
 
 EXIT_INPUT = 2
 EXIT_INTERNAL = 3
@@ -44,9 +46,14 @@ def _input_errors() -> tuple[type[Exception], ...]:
 def _one_line_warnings() -> None:
     """Warnings to the user are one line, ``nwn: warning: ...``, without the source line."""
     def show(message, category, filename, lineno, file=None, line=None) -> None:
-        print(f"nwn: warning: {message}", file=sys.stderr if file is None else file)
+        print(printable(f"nwn: warning: {message}"), file=sys.stderr if file is None else file)
 
     warnings.showwarning = show
+
+
+def _error(text: str) -> None:
+    """One message line on stderr, control characters escaped."""
+    print(printable(text), file=sys.stderr)
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -58,27 +65,26 @@ def main(argv: list[str] | None = None) -> int:
         return int(ns.func(ns) or 0)
     except CircuitError as exc:
         for problem in exc.problems:
-            print(str(problem), file=sys.stderr)
+            _error(str(problem))
         return EXIT_INPUT
     except ModuleNotFoundError as exc:
-        print(f"nwn {ns.command}: error: the Python package '{exc.name}' is not installed "
-              "(pip install nwn-toolkit brings everything nwn needs)", file=sys.stderr)
+        _error(f"nwn {ns.command}: error: the Python package '{exc.name}' is not installed "
+               "(pip install nwn-toolkit brings everything nwn needs)")
         return EXIT_INPUT
     except KeyboardInterrupt:
         print("interrupted", file=sys.stderr)
         return EXIT_INTERRUPTED
     except OSError as exc:
-        print(f"nwn: error: {exc}", file=sys.stderr)
+        _error(f"nwn: error: {exc}")
         return EXIT_INPUT
     except Exception as exc:  # the last line of defence: never a raw traceback unless asked
         if isinstance(exc, _input_errors()):
-            print(f"nwn {ns.command}: error: {exc}", file=sys.stderr)
+            _error(f"nwn {ns.command}: error: {exc}")
             return EXIT_INPUT
         if ns.debug:
             traceback.print_exc()
         else:
-            print(f"nwn: internal error: {type(exc).__name__}: {exc} (run with --debug for the traceback)",
-                  file=sys.stderr)
+            _error(f"nwn: internal error: {type(exc).__name__}: {exc} (run with --debug for the traceback)")
         return EXIT_INTERNAL
 
 
