@@ -243,7 +243,7 @@ def _decode(data: bytes, request: dict) -> CompiledCircuit | None:
         return None  # a file it was built from is gone or unreadable: compiling says which
     if meta["key"] != _key(request, files, _payload_digest(members)):
         return None
-    graph = _array(members.pop(_GRAPH)).tobytes()
+    packed_graph = _array(members.pop(_GRAPH)).tobytes()
     blobs = {name[len(_BLOB):]: _array(raw) for name, raw in members.items() if name.startswith(_BLOB)}
     if len(blobs) != len(members) or any(b.ndim != 1 or b.dtype.name != dtype for dtype, b in blobs.items()):
         return None
@@ -253,10 +253,11 @@ def _decode(data: bytes, request: dict) -> CompiledCircuit | None:
         if not 0 <= offset <= offset + size <= blobs[dtype].size:
             return None
         arrays[name] = blobs[dtype][offset:offset + size].reshape(shape).copy()
-    return _assemble(meta["layout"], arrays, graph)
+    return _assemble(meta["layout"], arrays, packed_graph)
 
 
-def _assemble(layout: dict, arrays: dict[str, np.ndarray], graph_json: bytes) -> CompiledCircuit | None:
+def _assemble(layout: dict, arrays: dict[str, np.ndarray], packed_graph: bytes) -> CompiledCircuit | None:
+    """The circuit from its arrays and plain values, or None unless they are exactly its fields."""
     parts: dict[str, Any] = {}
     for name, shape in layout["sparse"].items():
         data, indices, indptr = (arrays.pop(f"{name}.{part}") for part in ("data", "indices", "indptr"))
@@ -271,7 +272,7 @@ def _assemble(layout: dict, arrays: dict[str, np.ndarray], graph_json: bytes) ->
     parts["_index"] = {n: i for i, n in enumerate(parts["names"])}
     if set(parts) | {"graph"} != {f.name for f in dataclasses.fields(CompiledCircuit)}:
         return None
-    return CompiledCircuit.with_lazy_graph(parts, graph_json)
+    return CompiledCircuit.with_lazy_graph(parts, packed_graph)
 
 
 def _read(entry: Path, request: dict) -> CompiledCircuit | None:

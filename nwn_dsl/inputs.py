@@ -17,9 +17,10 @@ from pathlib import Path
 
 __all__ = ["MAX_INPUT_BYTES", "InputFileError", "input_file_problem", "read_input_file"]
 
-#: The largest input file nwn reads (bytes). neuroWalknet's largest file is about 30 kB; a
-#: circuit bigger than this is split into included files.
-MAX_INPUT_BYTES = 4 * 1024 * 1024
+#: The largest input file nwn reads (bytes): the largest file of circuits/ is about 27 kB, and
+#: parsing a 1 MiB document of the worst shape (a flat list of half a million numbers) takes about 6 s.
+#: A circuit bigger than this is split into included files.
+MAX_INPUT_BYTES = 1024 * 1024
 
 _KINDS = ((stat.S_ISDIR, "a folder"), (stat.S_ISFIFO, "a named pipe (FIFO)"),
           (stat.S_ISCHR, "a character device"), (stat.S_ISBLK, "a block device"), (stat.S_ISSOCK, "a socket"))
