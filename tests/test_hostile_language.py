@@ -9,6 +9,7 @@ retitle the terminal or clear the screen.
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import os
 import pickle
@@ -17,11 +18,14 @@ import subprocess
 import sys
 from pathlib import Path
 
+import networkx as nx
 import numpy as np
 import pytest
+import scipy.sparse as sp
 from nwn_testing import write, write_rich
 
-from nwn_dsl import CircuitError, compile_circuit
+from nwn_dsl import CircuitError, codec, compile_circuit
+from nwn_dsl import expr as ex
 from nwn_dsl.cache import cache_dir, compile_cached
 from nwn_dsl.diff import MAX_FOCUS_HOPS, focus
 from nwn_dsl.errors import printable
@@ -226,6 +230,47 @@ def test_a_pipe_in_place_of_an_entry_or_of_a_file_it_lists_does_not_block(tmp_pa
     proc = subprocess.run(run, env=env, capture_output=True, text=True, timeout=TIMEOUT, cwd=REPO)
     assert proc.returncode != 0, proc.stderr[-2000:]
     assert "include 'cell_more.yaml': cannot read a named pipe" in proc.stderr, proc.stderr[-2000:]
+
+
+def _assert_same(a, b, where: str) -> None:
+    assert type(a) is type(b), where
+    if isinstance(a, np.ndarray):
+        assert a.dtype == b.dtype and a.shape == b.shape and np.array_equal(a, b, equal_nan=True), where
+    elif sp.issparse(a):
+        for part in ("data", "indices", "indptr"):
+            _assert_same(getattr(a, part), getattr(b, part), f"{where}.{part}")
+    elif isinstance(a, nx.MultiDiGraph):
+        assert list(a.nodes(data=True)) == list(b.nodes(data=True)), where
+        assert list(a.edges(keys=True, data=True)) == list(b.edges(keys=True, data=True)), where
+        assert list(a.in_edges(keys=True, data=True)) == list(b.in_edges(keys=True, data=True)), where
+        assert a.graph == b.graph, where
+    else:
+        assert a == b, where
+
+
+def test_a_cache_hit_equals_a_fresh_compilation_field_by_field(tmp_path, cache):
+    """Every construct of the language (the rich circuit and its overlay) survives the entry:
+    arrays with their dtypes, matrices, programs, expressions, tuples, and the graph in the
+    order of its nodes, successors and predecessors."""
+    path = write_rich(tmp_path / "c")
+    overlays = [tmp_path / "c" / "o.yaml"]
+    compile_cached(path, overlays)
+    hit = compile_cached(path, overlays)
+    assert "_packed_graph" in hit.__dict__
+    fresh = compile_circuit(path.resolve(), [o.resolve() for o in overlays])
+    for f in dataclasses.fields(fresh):
+        _assert_same(getattr(fresh, f.name), getattr(hit, f.name), f.name)
+
+
+def test_the_codec_builds_only_its_own_classes():
+    value = {"t": (1, 2.5, None), "k": {3: "x"}, "$": "tagged key", "e": ex.Call("min", (ex.Name("a"), ex.Num(1.0)))}
+    assert codec.loads(codec.dumps(value)) == value
+    for forged in (b'{"$": "Popen", "args": ["sh"]}', b'{"$": "Num", "value": 1, "pos": 0, "extra": 1}',
+                   b'{"$": "tuple"}'):
+        with pytest.raises(ValueError):
+            codec.loads(forged)
+    with pytest.raises(TypeError):
+        codec.dumps({"x": object()})
 
 
 # ----------------------------------------------------------------------------- bounded, regular input files
