@@ -59,9 +59,10 @@ DISABLE_ENV = "NWN_NO_CACHE"
 MAX_ENTRY_BYTES = 256 * 1024 * 1024
 #: Bump when the entry layout changes.
 _FORMAT = 2
-_META = "meta"
-_GRAPH = "graph"
-_BLOB = "arrays-"
+#: The members of an entry: JSON, the deflated graph JSON and one ``arrays-DTYPE.npy`` per dtype.
+_META = "meta.json"
+_GRAPH = "graph.json.z"
+_BLOB, _NPY = "arrays-", ".npy"
 _MAX_MEMBERS = 4096
 #: Array kinds an entry may hold: booleans, integers and floats in the machine's byte order.
 _ARRAY_KINDS = frozenset("biuf")
@@ -181,15 +182,15 @@ def _pack(arrays: Mapping[str, np.ndarray]) -> tuple[dict[str, np.ndarray], dict
 def _encode(compiled: CompiledCircuit, request: dict, files: Mapping[str, str]) -> bytes:
     arrays, layout = _fields(compiled)
     blobs, layout["arrays"] = _pack(arrays)
-    members = {f"{_BLOB}{dtype}": _npy(blob) for dtype, blob in blobs.items()}
-    members[_GRAPH] = _npy(np.frombuffer(codec.pack_graph(compiled.graph), dtype=np.uint8))
+    members = {f"{_BLOB}{dtype}{_NPY}": _npy(blob) for dtype, blob in blobs.items()}
+    members[_GRAPH] = codec.pack_graph(compiled.graph)
     payload = _payload_digest(members)
     meta = {"format": _FORMAT, "key": _key(request, files, payload), "files": dict(files), "layout": layout}
-    members[_META] = _npy(np.frombuffer(codec.dumps(meta), dtype=np.uint8))
+    members[_META] = codec.dumps(meta)
     buf = io.BytesIO()
     with zipfile.ZipFile(buf, "w", zipfile.ZIP_STORED) as z:
         for name in sorted(members):
-            z.writestr(zipfile.ZipInfo(f"{name}.npy", date_time=(1980, 1, 1, 0, 0, 0)), members[name])
+            z.writestr(zipfile.ZipInfo(name, date_time=(1980, 1, 1, 0, 0, 0)), members[name])
     return buf.getvalue()
 
 
@@ -219,13 +220,15 @@ def _array(raw: bytes) -> np.ndarray:
 
 
 def _members(data: bytes) -> dict[str, bytes]:
-    """The stored bytes of every ``.npy`` member; ValueError unless all are plain, uncompressed members."""
-    with zipfile.ZipFile(io.BytesIO(data)) as z:
+    """The stored bytes of every member; ValueError unless they are an entry's, uncompressed."""
+    with zipfile.ZipFile(io.BytesIO(data), metadata_encoding="ascii") as z:  # names are ASCII: no cp437 codec
         infos = z.infolist()
-        if len(infos) > _MAX_MEMBERS or any(i.compress_type != zipfile.ZIP_STORED or i.file_size > len(data)
-                                            or not i.filename.endswith(".npy") for i in infos):
+        if len(infos) > _MAX_MEMBERS or any(
+                i.compress_type != zipfile.ZIP_STORED or i.file_size > len(data) or not (
+                    i.filename in (_META, _GRAPH) or i.filename.startswith(_BLOB) and i.filename.endswith(_NPY))
+                for i in infos):
             raise ValueError("not an entry of this cache")
-        members = {i.filename[:-4]: z.read(i) for i in infos}
+        members = {i.filename: z.read(i) for i in infos}
     if len(members) != len(infos):
         raise ValueError("a member is stored twice")
     return members
@@ -234,7 +237,7 @@ def _members(data: bytes) -> dict[str, bytes]:
 def _decode(data: bytes, request: dict) -> CompiledCircuit | None:
     """The circuit of an entry whose key matches ``request`` and the files as they are now, else None."""
     members = _members(data)
-    meta = codec.loads(_array(members.pop(_META)).tobytes())
+    meta = codec.loads(members.pop(_META))
     if not isinstance(meta, dict) or meta.get("format") != _FORMAT or not isinstance(meta.get("files"), dict):
         return None
     try:
@@ -243,9 +246,9 @@ def _decode(data: bytes, request: dict) -> CompiledCircuit | None:
         return None  # a file it was built from is gone or unreadable: compiling says which
     if meta["key"] != _key(request, files, _payload_digest(members)):
         return None
-    packed_graph = _array(members.pop(_GRAPH)).tobytes()
-    blobs = {name[len(_BLOB):]: _array(raw) for name, raw in members.items() if name.startswith(_BLOB)}
-    if len(blobs) != len(members) or any(b.ndim != 1 or b.dtype.name != dtype for dtype, b in blobs.items()):
+    packed_graph = members.pop(_GRAPH)
+    blobs = {name[len(_BLOB):-len(_NPY)]: _array(raw) for name, raw in members.items()}
+    if any(b.ndim != 1 or b.dtype.name != dtype for dtype, b in blobs.items()):
         return None
     arrays = {}
     for name, (dtype, offset, shape) in meta["layout"]["arrays"].items():

@@ -108,7 +108,7 @@ def test_corrupt_cache_entry_is_recompiled_and_rewritten(tmp_path, cache):
     again = compile_cached(path)
     assert again.content_hash() == good.content_hash()
     with np.load(entry, allow_pickle=False) as npz:  # rewritten: plain arrays, readable without pickle
-        assert "meta" in npz.files
+        assert "meta.json" in npz.files
     assert "_packed_graph" in compile_cached(path).__dict__  # and read back from the cache
 
 

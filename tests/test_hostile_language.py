@@ -10,12 +10,14 @@ retitle the terminal or clear the screen.
 from __future__ import annotations
 
 import dataclasses
+import io
 import json
 import os
 import pickle
 import shutil
 import subprocess
 import sys
+import zipfile
 from pathlib import Path
 
 import networkx as nx
@@ -101,7 +103,7 @@ def test_a_cache_file_that_runs_code_when_unpickled_is_never_run_by_nwn_run(tmp_
     assert proc.returncode == 0, proc.stderr[-2000:]
     assert not marker.exists()
     with np.load(entry, allow_pickle=False) as npz:  # rebuilt in place: plain arrays again
-        assert "meta" in npz.files
+        assert "meta.json" in npz.files
     assert _is_cache_hit(HEXAPOD)
 
 
@@ -154,17 +156,22 @@ def _flip_a_byte(entry: Path) -> None:
 
 
 def _edit_an_array_by_hand(entry: Path) -> None:
-    """What a standard tool does: load the arrays, change numbers, save a valid npz (the metadata kept)."""
+    """A valid npz again, with every member and the metadata kept but the float arrays doubled."""
+    with zipfile.ZipFile(entry) as z:
+        members = {name: z.read(name) for name in z.namelist()}
     with np.load(entry, allow_pickle=False) as npz:
-        members = {name: npz[name] for name in npz.files}
-    members["arrays-float64"] = members["arrays-float64"] * 2.0
-    with open(entry, "wb") as f:
-        np.savez(f, **members)
+        doubled = npz["arrays-float64"] * 2.0
+    buf = io.BytesIO()
+    np.lib.format.write_array(buf, doubled, allow_pickle=False)
+    members["arrays-float64.npy"] = buf.getvalue()
+    with zipfile.ZipFile(entry, "w") as z:
+        for name, data in members.items():
+            z.writestr(name, data)
 
 
 def _foreign_npz(entry: Path) -> None:
     with open(entry, "wb") as f:
-        np.savez(f, meta=np.frombuffer(b'{"format": 2}', dtype=np.uint8), x=np.arange(3))
+        np.savez(f, **{"meta.json": np.frombuffer(b'{"format": 2}', dtype=np.uint8), "arrays-int64": np.arange(3)})
 
 
 CORRUPTIONS = {
