@@ -138,7 +138,7 @@ def load_yaml(path: str | Path) -> LocatedDocument:
 _DOCUMENTS: OrderedDict[tuple[str, bytes], LocatedDocument] = OrderedDict()
 _CACHE_ENTRIES = 128
 _CACHE_MAX_BYTES = 256 * 1024
-_READ_LOGS: list[dict[str, str | None]] = []
+_READ_LOGS: dict[int, dict[str, str | None]] = {}  # by id: blocks may hold equal logs
 
 
 @contextmanager
@@ -146,21 +146,22 @@ def recorded_reads() -> Iterator[dict[str, str | None]]:
     """Note every file :func:`load_yaml` reads inside the block.
 
     Yields a dict from the resolved path to the SHA-256 of the bytes that were parsed, or to
-    None when the file was read twice with different contents (it changed meanwhile).
+    None when the file was read twice with different contents (it changed meanwhile). Blocks
+    may nest or run in several threads; each notes every read made while it is open.
     """
     log: dict[str, str | None] = {}
-    _READ_LOGS.append(log)
+    _READ_LOGS[id(log)] = log
     try:
         yield log
     finally:
-        _READ_LOGS.remove(log)
+        del _READ_LOGS[id(log)]
 
 
 def _record(path: Path, data: bytes) -> None:
     if not _READ_LOGS:
         return
     name, digest = str(path.resolve()), hashlib.sha256(data).hexdigest()
-    for log in _READ_LOGS:
+    for log in list(_READ_LOGS.values()):
         log[name] = digest if log.get(name, digest) == digest else None
 
 

@@ -10,6 +10,7 @@ retitle the terminal or clear the screen.
 from __future__ import annotations
 
 import dataclasses
+import hashlib
 import io
 import json
 import os
@@ -267,6 +268,22 @@ def test_a_cache_hit_equals_a_fresh_compilation_field_by_field(tmp_path, cache):
     fresh = compile_circuit(path.resolve(), [o.resolve() for o in overlays])
     for f in dataclasses.fields(fresh):
         _assert_same(getattr(fresh, f.name), getattr(hit, f.name), f.name)
+
+
+def test_the_cache_keys_on_the_bytes_each_compilation_read(tmp_path):
+    """Every file read inside a block is noted with the digest of the bytes parsed, also in
+    nested blocks whose logs are equal when the inner one closes."""
+    from nwn_dsl.yamlio import load_yaml, recorded_reads
+
+    path = write_rich(tmp_path)
+    with recorded_reads() as outer:
+        with recorded_reads() as inner:
+            compiled = compile_circuit(path)
+        assert inner == outer and sorted(inner) == sorted(compiled.files)
+        load_yaml(tmp_path / "o.yaml")
+    overlay = str((tmp_path / "o.yaml").resolve())
+    assert overlay in outer and overlay not in inner
+    assert outer[overlay] == hashlib.sha256((tmp_path / "o.yaml").read_bytes()).hexdigest()
 
 
 def test_the_codec_builds_only_its_own_classes():
