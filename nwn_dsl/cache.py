@@ -333,7 +333,7 @@ def compile_cached(path: str | Path, overlays: Iterable[str | Path] = (),
     if entry is not None and None not in reads.values():
         try:
             data = _encode(compiled, request, reads)
-        except (TypeError, ValueError):
-            return compiled  # something this layout cannot store exactly is compiled every time
+        except (TypeError, ValueError, RecursionError):
+            return compiled  # what this layout cannot store exactly (or nested too deeply) is compiled every time
         _write(entry, data)
     return compiled
