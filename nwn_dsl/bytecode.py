@@ -20,29 +20,28 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from . import expr as ex
+from . import opcodes
 
-# opcodes (kept in sync with simulate.kernels)
-LOAD_STEP, LOAD_TIME = 4, 5
-ADD, SUB, MUL, DIV, MIN, MAX, LT, LE, GT, GE, EQ, NE, AND, OR = range(10, 24)
-NEG, ABS, NOT, SIN, COS = range(30, 35)
-#: Only in lowered programs (simulate.lowering): copy an operand into a register.
-COPY = 35
-WHERE, CLIP = 40, 41
-STORE_V, STORE_IAPP, SCALE_W, STORE_W, ACC = 50, 51, 52, 53, 54
-
-BINARY_OPS = {"+": ADD, "-": SUB, "*": MUL, "/": DIV, "<": LT, "<=": LE, ">": GT, ">=": GE, "==": EQ, "!=": NE,
-              "and": AND, "or": OR}
-CALL_OPS = {"min": MIN, "max": MAX, "abs": ABS, "sin": SIN, "cos": COS, "where": WHERE, "clip": CLIP}
-UNARY_OPS = {"neg": NEG, "not": NOT}
-STORE_OPS = {"set": STORE_V, "iapp": STORE_IAPP, "scale": SCALE_W, "weight": STORE_W, "acc": ACC}
+# Opcodes and what they mean: nwn_dsl.opcodes (one table, read by every engine).
+BINARY_OPS = opcodes.by_spelling("infix")
+CALL_OPS = opcodes.by_spelling("call")
+UNARY_OPS = opcodes.by_spelling("prefix")
+LOAD_OPS = opcodes.by_spelling("name")
+STORE_OPS = opcodes.by_spelling("store")
+_CODE = {o.name: o.code for o in opcodes.OPERATIONS}
+LOAD_STEP, LOAD_TIME = _CODE["LOAD_STEP"], _CODE["LOAD_TIME"]
+ADD, SUB, MUL, DIV, MIN, MAX, LT, LE, GT, GE, EQ, NE, AND, OR = (_CODE[n] for n in (
+    "ADD", "SUB", "MUL", "DIV", "MIN", "MAX", "LT", "LE", "GT", "GE", "EQ", "NE", "AND", "OR"))
+NEG, ABS, NOT, SIN, COS, COPY, WHERE, CLIP = (_CODE[n] for n in ("NEG", "ABS", "NOT", "SIN", "COS", "COPY", "WHERE",
+                                                                  "CLIP"))
+STORE_V, STORE_IAPP, SCALE_W, STORE_W, ACC = (_CODE[n] for n in ("STORE_V", "STORE_IAPP", "SCALE_W", "STORE_W", "ACC"))
 
 # operand modes
 REG, VALUE, CONST, CURRENT = 0, 1, 2, 3
 MODE_NAMES = {REG: "r", VALUE: "v", CONST: "c", CURRENT: "i"}
 N_COLUMNS = 10
 
-OP_NAMES = {v: k for k, v in globals().items() if k.isupper() and isinstance(v, int) and not k.endswith("OPS")
-            and k not in ("REG", "VALUE", "CONST", "CURRENT", "N_COLUMNS")}
+OP_NAMES = {code: operation.name for code, operation in opcodes.BY_CODE.items()}
 
 
 def shape_of(node: ex.Node, local: dict[str, str]) -> str:
@@ -117,9 +116,9 @@ class LaneCompiler:
         if isinstance(first, ex.Num):
             return CONST, self._const_table([n.value for n in nodes])
         if isinstance(first, ex.Name):
-            if first.id in ("step", "t"):
+            if first.id in LOAD_OPS:
                 r = self._reg()
-                self._emit(LOAD_STEP if first.id == "step" else LOAD_TIME, r, lanes)
+                self._emit(LOAD_OPS[first.id], r, lanes)
                 return REG, r
             return VALUE, self._index_table([self.unit_index[n.id] for n in nodes])
         if isinstance(first, ex.Unary):
@@ -148,7 +147,7 @@ class LaneCompiler:
         if operand[0] == REG:
             return operand
         r = self._reg()
-        self._emit(NE, r, len(nodes), operand, (CONST, self._const_table([0.0] * len(nodes))))
+        self._emit(opcodes.NE, r, len(nodes), operand, (CONST, self._const_table([0.0] * len(nodes))))
         return REG, r
 
     def store(self, kind: str, value: Operand, targets: list[int], mask: Operand | None) -> None:

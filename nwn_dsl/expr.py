@@ -19,6 +19,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from . import opcodes
 from .errors import shorten
 
 
@@ -69,17 +70,15 @@ class Call:
 
 Node = Num | Name | Unary | Binary | Call
 
-#: function name -> (minimum, maximum) number of arguments
+#: Arguments a variadic function (``min``, ``max``) accepts at most.
+MAX_ARGUMENTS = 64
+#: function name -> (minimum, maximum) number of arguments: the operations of the opcode table
+#: spelled as calls, and ``iapp(unit)``, a reference to a unit's applied current
 FUNCTIONS: dict[str, tuple[int, int]] = {
-    "min": (2, 64),
-    "max": (2, 64),
-    "abs": (1, 1),
-    "clip": (3, 3),
-    "sin": (1, 1),
-    "cos": (1, 1),
-    "where": (3, 3),
+    **{o.spelling: (o.arity, MAX_ARGUMENTS if o.variadic else o.arity) for o in opcodes.OPERATIONS if o.form == "call"},
     "iapp": (1, 1),
 }
+_BINARY, _CALL, _UNARY = opcodes.by_spelling("infix"), opcodes.by_spelling("call"), opcodes.by_spelling("prefix")
 
 COMPARISONS = ("<=", ">=", "==", "!=", "<", ">")
 
@@ -390,56 +389,26 @@ def _truth(x: float) -> bool:
     return x != 0.0
 
 
-def scalar_binary(op: str, a: float, b: float) -> float:
-    """The scalar meaning of a binary operator (shared by folding and the engines)."""
-    if op == "+":
-        return a + b
-    if op == "-":
-        return a - b
-    if op == "*":
-        return a * b
-    if op == "/":
-        if b == 0.0:
-            raise ZeroDivisionError
-        return a / b
-    if op == "<":
-        return float(a < b)
-    if op == "<=":
-        return float(a <= b)
-    if op == ">":
-        return float(a > b)
-    if op == ">=":
-        return float(a >= b)
-    if op == "==":
-        return float(a == b)
-    if op == "!=":
-        return float(a != b)
-    if op == "and":
-        return float(_truth(a) and _truth(b))
-    if op == "or":
-        return float(_truth(a) or _truth(b))
-    raise ExpressionError(f"unknown operator {op}")
+def scalar_binary(operator: str, a: float, b: float) -> float:
+    """The value of a binary operator on two floats (the opcode table's; folding uses it).
+
+    Raises
+    ------
+    ZeroDivisionError
+        ``a / 0``.
+    ExpressionError
+        An unknown operator.
+    """
+    if operator not in _BINARY:
+        raise ExpressionError(f"unknown operator {operator}")
+    return opcodes.python_function(_BINARY[operator])(a, b)
 
 
 def scalar_call(func: str, args: list[float]) -> float:
-    if func == "min":
-        return args[1] if args[1] < args[0] else args[0]
-    if func == "max":
-        return args[1] if args[1] > args[0] else args[0]
-    if func == "abs":
-        return abs(args[0])
-    if func == "clip":
-        x = args[1] if args[1] > args[0] else args[0]
-        return args[2] if args[2] < x else x
-    if func in ("sin", "cos"):
-        # IEEE, as numpy and the kernels at run time: sin(±inf) is NaN (math.sin raises).
-        x = args[0]
-        if math.isinf(x):
-            return math.nan
-        return math.sin(x) if func == "sin" else math.cos(x)
-    if func == "where":
-        return args[1] if _truth(args[0]) else args[2]
-    raise ExpressionError(f"{func}() cannot be folded")
+    """The value of a function on floats (the opcode table's; ``iapp`` cannot be folded)."""
+    if func not in _CALL:
+        raise ExpressionError(f"{func}() cannot be folded")
+    return opcodes.python_function(_CALL[func])(*args)
 
 
 def fold(node: Node, lookup: Callable[[Name], float | None]) -> Node:
@@ -458,7 +427,7 @@ def fold(node: Node, lookup: Callable[[Name], float | None]) -> Node:
         if isinstance(n, Unary):
             x = walk(n.operand)
             if isinstance(x, Num):
-                return Num(-x.value if n.op == "neg" else float(not _truth(x.value)), n.pos)
+                return Num(opcodes.python_function(_UNARY[n.op])(x.value), n.pos)
             return Unary(n.op, x, n.pos)
         if isinstance(n, Binary):
             a, b = walk(n.left), walk(n.right)
@@ -505,65 +474,49 @@ def constant_value(text: str | float | int, values: Mapping[str, float]) -> floa
 
 def evaluate(node: Node, value_of: Callable[[Name], np.ndarray | float],
              iapp_of: Callable[[Name], np.ndarray] | None = None):
-    """Evaluate with numpy arrays (element-wise, same semantics as the engine)."""
+    """Evaluate with numpy, element-wise, with the opcode table's meaning of every operation.
+
+    Parameters
+    ----------
+    node:
+        A parsed (and usually folded) expression.
+    value_of:
+        The value of a name: an array or a number.
+    iapp_of:
+        The applied current of the unit named in ``iapp(...)``; ``None`` where there is none.
+
+    Returns
+    -------
+    numpy.ndarray or numpy.float64
+        The value; a division by zero gives ±inf or NaN, as in the engine.
+
+    Raises
+    ------
+    ExpressionError
+        ``iapp()`` without ``iapp_of``.
+
+    Examples
+    --------
+    >>> float(evaluate(parse("max(x, 1) / 0"), lambda n: 3.0))
+    inf
+    """
 
     def walk(n: Node):
         if isinstance(n, Num):
-            return n.value
+            return np.float64(n.value)
         if isinstance(n, Name):
-            return value_of(n)
+            return np.asarray(value_of(n), dtype=np.float64)
         if isinstance(n, Unary):
-            x = walk(n.operand)
-            return np.negative(x) if n.op == "neg" else np.where(np.asarray(x) != 0.0, 0.0, 1.0)
+            return opcodes.numpy_function(_UNARY[n.op])(walk(n.operand))
         if isinstance(n, Binary):
-            a, b = walk(n.left), walk(n.right)
-            return _NP_BINARY[n.op](a, b)
+            return opcodes.numpy_function(_BINARY[n.op])(walk(n.left), walk(n.right))
         if isinstance(n, Call):
             if n.func == "iapp":
                 if iapp_of is None:
                     raise ExpressionError("iapp() is not available here", n.pos)
-                return iapp_of(n.args[0])
-            args = [walk(a) for a in n.args]
-            return _NP_CALL[n.func](*args)
+                return np.asarray(iapp_of(n.args[0]), dtype=np.float64)
+            return opcodes.numpy_function(_CALL[n.func])(*[walk(a) for a in n.args])
         raise TypeError(n)
 
-    return walk(node)
-
-
-def _np_min(a, b):
-    return np.where(np.asarray(b) < np.asarray(a), b, a)
-
-
-def _np_max(a, b):
-    return np.where(np.asarray(b) > np.asarray(a), b, a)
-
-
-def _np_div(a, b):
     with np.errstate(divide="ignore", invalid="ignore"):
-        return np.divide(a, b)
-
-
-_NP_BINARY = {
-    "+": np.add,
-    "-": np.subtract,
-    "*": np.multiply,
-    "/": _np_div,
-    "<": lambda a, b: np.less(a, b).astype(float),
-    "<=": lambda a, b: np.less_equal(a, b).astype(float),
-    ">": lambda a, b: np.greater(a, b).astype(float),
-    ">=": lambda a, b: np.greater_equal(a, b).astype(float),
-    "==": lambda a, b: np.equal(a, b).astype(float),
-    "!=": lambda a, b: np.not_equal(a, b).astype(float),
-    "and": lambda a, b: np.logical_and(np.asarray(a) != 0, np.asarray(b) != 0).astype(float),
-    "or": lambda a, b: np.logical_or(np.asarray(a) != 0, np.asarray(b) != 0).astype(float),
-}
-
-_NP_CALL = {
-    "min": _np_min,
-    "max": _np_max,
-    "abs": np.abs,
-    "clip": lambda x, lo, hi: _np_min(_np_max(x, lo), hi),
-    "sin": np.sin,
-    "cos": np.cos,
-    "where": lambda c, a, b: np.where(np.asarray(c) != 0.0, a, b),
-}
+        return walk(node)

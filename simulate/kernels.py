@@ -44,6 +44,7 @@ import numba as nb
 import numpy as np
 
 from nwn_dsl import bytecode as bc
+from nwn_dsl import opcodes
 
 from .simd import (
     vabs,
@@ -83,11 +84,9 @@ LT, LE, GT, GE, EQ, NE, AND, OR = bc.LT, bc.LE, bc.GT, bc.GE, bc.EQ, bc.NE, bc.A
 NEG, ABS, NOT, SIN, COS, COPY = bc.NEG, bc.ABS, bc.NOT, bc.SIN, bc.COS, bc.COPY
 WHERE, CLIP = bc.WHERE, bc.CLIP
 STORE_V, SCALE_W, STORE_W, ACC = bc.STORE_V, bc.SCALE_W, bc.STORE_W, bc.ACC
-#: Smallest normal float64. Decaying states end up a few units of the last place above zero,
-#: where ``x - x / cm`` rounds back to ``x`` forever; such subnormal numbers cost about a
-#: hundred times a normal operation on x86, so state updates flush them to a zero of the
-#: same sign (as the CPU's flush-to-zero mode would, but portable and explicit).
-TINY = float(np.finfo(np.float64).tiny)
+#: Smallest normal float64: state updates flush subnormal numbers to a zero of their sign
+#: (see :data:`nwn_dsl.opcodes.TINY`).
+TINY = opcodes.TINY
 
 
 class Units(NamedTuple):

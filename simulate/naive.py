@@ -12,11 +12,15 @@ from __future__ import annotations
 import numpy as np
 
 from nwn_dsl import expr as ex
+from nwn_dsl import opcodes as op
 from nwn_dsl.compiler import CompiledCircuit
 from nwn_dsl.kinds import DYNAMIC_KINDS, KIND_CODES
 from nwn_dsl.statements import Statement
 
-from .kernels import TINY
+#: The meaning of the names the step defines (``step``, ``t``) and of the actions' stores.
+_LOADS = {name: op.numpy_function(code) for name, code in op.by_spelling("name").items()}
+_STORES = {kind: op.numpy_function(code) for kind, code in op.by_spelling("store").items()}
+_WEIGHT = op.numpy_function(op.STORE_W)
 
 _PHASES_BY_PROGRAM = {
     "pre": ("pre_units", "pre", "population"),
@@ -39,7 +43,7 @@ def _at_most(x, hi):
 
 def _flush(x):
     """Subnormal values become zeros of their sign, as in the kernels' state updates."""
-    return np.where(np.abs(x) < TINY, x * 0.0, x)
+    return np.where(np.abs(x) < op.TINY, x * 0.0, x)
 
 
 class NaiveEngine:
@@ -81,10 +85,8 @@ class NaiveEngine:
     # -- expression evaluation ------------------------------------------------------------------
     def _eval(self, node: ex.Node) -> float:
         def value_of(name: ex.Name) -> float:
-            if name.id == "step":
-                return float(self.step_count)
-            if name.id == "t":
-                return self.step_count * self.c.dt
+            if name.id in _LOADS:
+                return _LOADS[name.id](step=self.step_count, dt=self.c.dt)
             return self.v[self.index[name.id]]
 
         def iapp_of(name: ex.Name) -> float:
@@ -92,13 +94,20 @@ class NaiveEngine:
 
         return float(ex.evaluate(node, value_of, iapp_of))
 
-    def _write(self, kind: str, name: str, value: float) -> None:
-        i = self.index[name]
-        for j in [i] + self.twins.get(i, []):
-            if kind == "set":
-                self.v[j] = value
-            else:
-                self.iapp[j] = value
+    def _store(self, kind: str, target: str, value: float, scale: dict) -> None:
+        """One action: the opcode table's store of ``kind`` applied to its target's old value."""
+        write = _STORES[kind]
+        if kind in ("set", "iapp"):
+            values = self.v if kind == "set" else self.iapp
+            i = self.index[target]
+            for j in [i] + self.twins.get(i, []):
+                values[j] = write(value, d=values[j])
+        elif kind == "scale":
+            key = tuple(target.split("|", 1))
+            scale[key] = write(value, d=scale.get(key, 1.0))
+        elif kind == "acc":
+            o = self.output_index[target]
+            self.acc[o] = write(value, d=self.acc[o])
 
     def _run(self, phases: tuple[str, ...], scale: dict) -> None:
         for s in self.statements:
@@ -107,14 +116,7 @@ class NaiveEngine:
             if s.when is not None and self._eval(s.when) == 0.0:
                 continue
             for a in s.actions:
-                value = self._eval(a.value)
-                if a.kind in ("set", "iapp"):
-                    self._write(a.kind, a.target, value)
-                elif a.kind == "scale":
-                    instance, key = a.target.split("|", 1)
-                    scale[(instance, key)] = scale.get((instance, key), 1.0) * value
-                elif a.kind == "acc":
-                    self.acc[self.output_index[a.target]] += value
+                self._store(a.kind, a.target, self._eval(a.value), scale)
 
     def _population_codes(self) -> None:
         """Populations in order; each one's driver is read once, before its elements are written."""
@@ -125,7 +127,7 @@ class NaiveEngine:
         for members in groups.values():
             values = [self._eval(s.actions[0].value) for s in members]
             for s, value in zip(members, values):
-                self._write("set", s.actions[0].target, value)
+                self._store("set", s.actions[0].target, value, {})
 
     def _sums(self, w, dense: np.ndarray, g: np.ndarray) -> np.ndarray:
         """Each row's sum in column order, from 0 (as the docs define).
@@ -156,7 +158,7 @@ class NaiveEngine:
         for pre, post, d in self.dyn_edges:
             instance = self.c.graph.nodes[post]["instance"]
             w = self._eval(d["weight_expr"]) if d["modulated"] else d["weight"]
-            w = w * scale.get((instance, d["synapse"]), 1.0)
+            w = _WEIGHT(w, c=scale.get((instance, d["synapse"]), 1.0))
             if d["sign"] == "excitatory":
                 se[self.index[post]] += w * g[self.index[pre]]
             else:
