@@ -28,13 +28,6 @@ CALL_OPS = opcodes.by_spelling("call")
 UNARY_OPS = opcodes.by_spelling("prefix")
 LOAD_OPS = opcodes.by_spelling("name")
 STORE_OPS = opcodes.by_spelling("store")
-_CODE = {o.name: o.code for o in opcodes.OPERATIONS}
-LOAD_STEP, LOAD_TIME = _CODE["LOAD_STEP"], _CODE["LOAD_TIME"]
-ADD, SUB, MUL, DIV, MIN, MAX, LT, LE, GT, GE, EQ, NE, AND, OR = (_CODE[n] for n in (
-    "ADD", "SUB", "MUL", "DIV", "MIN", "MAX", "LT", "LE", "GT", "GE", "EQ", "NE", "AND", "OR"))
-NEG, ABS, NOT, SIN, COS, COPY, WHERE, CLIP = (_CODE[n] for n in ("NEG", "ABS", "NOT", "SIN", "COS", "COPY", "WHERE",
-                                                                  "CLIP"))
-STORE_V, STORE_IAPP, SCALE_W, STORE_W, ACC = (_CODE[n] for n in ("STORE_V", "STORE_IAPP", "SCALE_W", "STORE_W", "ACC"))
 
 # operand modes
 REG, VALUE, CONST, CURRENT = 0, 1, 2, 3

@@ -488,7 +488,8 @@ def evaluate(node: Node, value_of: Callable[[Name], np.ndarray | float],
     Returns
     -------
     numpy.ndarray or numpy.float64
-        The value; a division by zero gives ±inf or NaN, as in the engine.
+        The value; a division by zero or an overflow gives ±inf or NaN, as in the engine, without
+        a warning.
 
     Raises
     ------
@@ -518,5 +519,5 @@ def evaluate(node: Node, value_of: Callable[[Name], np.ndarray | float],
             return opcodes.numpy_function(_CALL[n.func])(*[walk(a) for a in n.args])
         raise TypeError(n)
 
-    with np.errstate(divide="ignore", invalid="ignore"):
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):  # IEEE values, as the engine's
         return walk(node)

@@ -38,29 +38,30 @@ implementations): sums run in the compiled order, and no fast-math contraction i
 
 from __future__ import annotations
 
+import hashlib
+from pathlib import Path
 from typing import NamedTuple
 
 import numba as nb
 import numpy as np
+from numba.core.dispatcher import Dispatcher
 
-from nwn_dsl import bytecode as bc
 from nwn_dsl import opcodes
 
+from . import dispatch, simd
 from .simd import (
     vabs,
     vadd,
     vand,
     vany,
     vdiv,
-    veq,
     vfma,
-    vge,
     vgt,
-    vle,
     vload,
     vlt,
+    vmax,
+    vmin,
     vmul,
-    vne,
     vneg,
     vor,
     vselect,
@@ -78,15 +79,23 @@ WIDTHS = tuple(4 << k for k in range(3))  # 4, 8 and 16: 32 to 128 bytes per ite
 #: twice the data, about the whole 2 MB L2 cache of a core, and costs 1.3x more per copy).
 TILE = WIDTHS[-1]
 
-LOAD_STEP, LOAD_TIME = bc.LOAD_STEP, bc.LOAD_TIME
-ADD, SUB, MUL, DIV, MIN, MAX = bc.ADD, bc.SUB, bc.MUL, bc.DIV, bc.MIN, bc.MAX
-LT, LE, GT, GE, EQ, NE, AND, OR = bc.LT, bc.LE, bc.GT, bc.GE, bc.EQ, bc.NE, bc.AND, bc.OR
-NEG, ABS, NOT, SIN, COS, COPY = bc.NEG, bc.ABS, bc.NOT, bc.SIN, bc.COS, bc.COPY
-WHERE, CLIP = bc.WHERE, bc.CLIP
-STORE_V, SCALE_W, STORE_W, ACC = bc.STORE_V, bc.SCALE_W, bc.STORE_W, bc.ACC
 #: Smallest normal float64: state updates flush subnormal numbers to a zero of their sign
 #: (see :data:`nwn_dsl.opcodes.TINY`).
 TINY = opcodes.TINY
+
+
+def _sources_key() -> int:
+    """60 bits of the hash of the sources compiled into these kernels (see :func:`_drop_stale_cache`)."""
+    h = hashlib.sha256()
+    for module in (opcodes, dispatch, simd):
+        h.update(Path(module.__file__).read_bytes())
+    h.update(Path(__file__).read_bytes())
+    return int(h.hexdigest()[:15], 16)
+
+
+#: Identity of the sources the kernels are compiled from: this file, the opcode table, the
+#: generated dispatch and the vector intrinsics (:mod:`simulate.codegen` writes it into its modules).
+SOURCES_KEY = _sources_key()
 
 
 class Units(NamedTuple):
@@ -215,6 +224,12 @@ def pick(c, x, y):
 
 
 @nb.njit(inline="always", **_JIT)
+def _pick(c, x, y):
+    """:func:`pick`, inlined (the interpreter's loops)."""
+    return x if c else y
+
+
+@nb.njit(inline="always", **_JIT)
 def _flush(x):
     """``x``, or a zero of its sign when ``x`` is subnormal."""
     return x * 0.0 if abs(x) < TINY else x
@@ -224,201 +239,6 @@ def _flush(x):
 def _slot(addr, t, off):
     """Slot address ``addr[t]`` of copy ``off`` (unsigned: the loops index without wrap-around)."""
     return np.uint64(addr[t]) + off
-
-
-@nb.njit(inline="always", **_JIT)
-def _instruction(op, mem, addr, t, n, off, w, x):
-    """One instruction over its ``n`` lanes and ``w`` copies from ``off``; ``addr[t + s * n + l]``
-    is slot ``s`` of lane ``l`` and ``x`` the value of step or time.
-
-    The opcode is dispatched once per instruction; each branch loops over lanes and, inside,
-    over copies (a constant ``w`` unrolls that loop, ``w == 1`` drops it).
-    """
-    a0, b0, c0 = t + n, t + 2 * n, t + 3 * n
-    if op < 30:
-        if op == ADD:
-            for lane in range(n):
-                d, a, b = _slot(addr, t + lane, off), _slot(addr, a0 + lane, off), _slot(addr, b0 + lane, off)
-                for e in range(w):
-                    mem[d + e] = mem[a + e] + mem[b + e]
-        elif op == SUB:
-            for lane in range(n):
-                d, a, b = _slot(addr, t + lane, off), _slot(addr, a0 + lane, off), _slot(addr, b0 + lane, off)
-                for e in range(w):
-                    mem[d + e] = mem[a + e] - mem[b + e]
-        elif op == MUL:
-            for lane in range(n):
-                d, a, b = _slot(addr, t + lane, off), _slot(addr, a0 + lane, off), _slot(addr, b0 + lane, off)
-                for e in range(w):
-                    mem[d + e] = mem[a + e] * mem[b + e]
-        elif op == DIV:
-            for lane in range(n):
-                d, a, b = _slot(addr, t + lane, off), _slot(addr, a0 + lane, off), _slot(addr, b0 + lane, off)
-                for e in range(w):
-                    mem[d + e] = mem[a + e] / mem[b + e]
-        elif op == MIN:
-            for lane in range(n):
-                d, a, b = _slot(addr, t + lane, off), _slot(addr, a0 + lane, off), _slot(addr, b0 + lane, off)
-                for e in range(w):
-                    mem[d + e] = mem[b + e] if mem[b + e] < mem[a + e] else mem[a + e]
-        elif op == MAX:
-            for lane in range(n):
-                d, a, b = _slot(addr, t + lane, off), _slot(addr, a0 + lane, off), _slot(addr, b0 + lane, off)
-                for e in range(w):
-                    mem[d + e] = mem[b + e] if mem[b + e] > mem[a + e] else mem[a + e]
-        elif op == LT:
-            for lane in range(n):
-                d, a, b = _slot(addr, t + lane, off), _slot(addr, a0 + lane, off), _slot(addr, b0 + lane, off)
-                for e in range(w):
-                    mem[d + e] = 1.0 if mem[a + e] < mem[b + e] else 0.0
-        elif op == LE:
-            for lane in range(n):
-                d, a, b = _slot(addr, t + lane, off), _slot(addr, a0 + lane, off), _slot(addr, b0 + lane, off)
-                for e in range(w):
-                    mem[d + e] = 1.0 if mem[a + e] <= mem[b + e] else 0.0
-        elif op == GT:
-            for lane in range(n):
-                d, a, b = _slot(addr, t + lane, off), _slot(addr, a0 + lane, off), _slot(addr, b0 + lane, off)
-                for e in range(w):
-                    mem[d + e] = 1.0 if mem[a + e] > mem[b + e] else 0.0
-        elif op == GE:
-            for lane in range(n):
-                d, a, b = _slot(addr, t + lane, off), _slot(addr, a0 + lane, off), _slot(addr, b0 + lane, off)
-                for e in range(w):
-                    mem[d + e] = 1.0 if mem[a + e] >= mem[b + e] else 0.0
-        elif op == EQ:
-            for lane in range(n):
-                d, a, b = _slot(addr, t + lane, off), _slot(addr, a0 + lane, off), _slot(addr, b0 + lane, off)
-                for e in range(w):
-                    mem[d + e] = 1.0 if mem[a + e] == mem[b + e] else 0.0
-        elif op == NE:
-            for lane in range(n):
-                d, a, b = _slot(addr, t + lane, off), _slot(addr, a0 + lane, off), _slot(addr, b0 + lane, off)
-                for e in range(w):
-                    mem[d + e] = 1.0 if mem[a + e] != mem[b + e] else 0.0
-        elif op == AND:
-            for lane in range(n):
-                d, a, b = _slot(addr, t + lane, off), _slot(addr, a0 + lane, off), _slot(addr, b0 + lane, off)
-                for e in range(w):
-                    mem[d + e] = 1.0 if (mem[a + e] != 0.0 and mem[b + e] != 0.0) else 0.0
-        elif op == OR:
-            for lane in range(n):
-                d, a, b = _slot(addr, t + lane, off), _slot(addr, a0 + lane, off), _slot(addr, b0 + lane, off)
-                for e in range(w):
-                    mem[d + e] = 1.0 if (mem[a + e] != 0.0 or mem[b + e] != 0.0) else 0.0
-        else:  # LOAD_STEP, LOAD_TIME
-            for lane in range(n):
-                d = _slot(addr, t + lane, off)
-                for e in range(w):
-                    mem[d + e] = x
-    elif op < 40:
-        if op == NEG:
-            for lane in range(n):
-                d, a = _slot(addr, t + lane, off), _slot(addr, a0 + lane, off)
-                for e in range(w):
-                    mem[d + e] = -mem[a + e]
-        elif op == ABS:
-            for lane in range(n):
-                d, a = _slot(addr, t + lane, off), _slot(addr, a0 + lane, off)
-                for e in range(w):
-                    mem[d + e] = abs(mem[a + e])
-        elif op == NOT:
-            for lane in range(n):
-                d, a = _slot(addr, t + lane, off), _slot(addr, a0 + lane, off)
-                for e in range(w):
-                    mem[d + e] = 1.0 if mem[a + e] == 0.0 else 0.0
-        elif op == SIN:
-            for lane in range(n):
-                d, a = _slot(addr, t + lane, off), _slot(addr, a0 + lane, off)
-                for e in range(w):
-                    mem[d + e] = np.sin(mem[a + e])
-        elif op == COS:
-            for lane in range(n):
-                d, a = _slot(addr, t + lane, off), _slot(addr, a0 + lane, off)
-                for e in range(w):
-                    mem[d + e] = np.cos(mem[a + e])
-        else:  # COPY
-            for lane in range(n):
-                d, a = _slot(addr, t + lane, off), _slot(addr, a0 + lane, off)
-                for e in range(w):
-                    mem[d + e] = mem[a + e]
-    elif op == WHERE:
-        for lane in range(n):
-            d, a, b = _slot(addr, t + lane, off), _slot(addr, a0 + lane, off), _slot(addr, b0 + lane, off)
-            c = _slot(addr, c0 + lane, off)
-            for e in range(w):
-                mem[d + e] = mem[b + e] if mem[a + e] != 0.0 else mem[c + e]
-    elif op == CLIP:
-        for lane in range(n):
-            d, a, b = _slot(addr, t + lane, off), _slot(addr, a0 + lane, off), _slot(addr, b0 + lane, off)
-            c = _slot(addr, c0 + lane, off)
-            for e in range(w):
-                y = mem[a + e]
-                lo = mem[b + e]
-                hi = mem[c + e]
-                y = lo if lo > y else y
-                mem[d + e] = hi if hi < y else y
-    elif addr[b0] < 0:  # unconditional stores: a = value, c = scale of a weight
-        if op == STORE_V:
-            for lane in range(n):
-                d, a = _slot(addr, t + lane, off), _slot(addr, a0 + lane, off)
-                for e in range(w):
-                    mem[d + e] = mem[a + e]
-        elif op == SCALE_W:
-            for lane in range(n):
-                d, a = _slot(addr, t + lane, off), _slot(addr, a0 + lane, off)
-                for e in range(w):
-                    mem[d + e] = mem[d + e] * mem[a + e]
-        elif op == STORE_W:
-            for lane in range(n):
-                d, a, c = _slot(addr, t + lane, off), _slot(addr, a0 + lane, off), _slot(addr, c0 + lane, off)
-                for e in range(w):
-                    mem[d + e] = mem[a + e] * mem[c + e]
-        else:  # ACC
-            for lane in range(n):
-                d, a = _slot(addr, t + lane, off), _slot(addr, a0 + lane, off)
-                for e in range(w):
-                    mem[d + e] = mem[d + e] + mem[a + e]
-    else:  # conditional stores: b = condition slot, the store happens where it is not 0
-        if op == STORE_V:
-            for lane in range(n):
-                d, a, b = _slot(addr, t + lane, off), _slot(addr, a0 + lane, off), _slot(addr, b0 + lane, off)
-                for e in range(w):
-                    mem[d + e] = mem[a + e] if mem[b + e] != 0.0 else mem[d + e]
-        elif op == SCALE_W:
-            for lane in range(n):
-                d, a, b = _slot(addr, t + lane, off), _slot(addr, a0 + lane, off), _slot(addr, b0 + lane, off)
-                for e in range(w):
-                    mem[d + e] = mem[d + e] * mem[a + e] if mem[b + e] != 0.0 else mem[d + e]
-        elif op == STORE_W:
-            for lane in range(n):
-                d, a, b = _slot(addr, t + lane, off), _slot(addr, a0 + lane, off), _slot(addr, b0 + lane, off)
-                c = _slot(addr, c0 + lane, off)
-                for e in range(w):
-                    mem[d + e] = mem[a + e] * mem[c + e] if mem[b + e] != 0.0 else mem[d + e]
-        else:  # ACC
-            for lane in range(n):
-                d, a, b = _slot(addr, t + lane, off), _slot(addr, a0 + lane, off), _slot(addr, b0 + lane, off)
-                for e in range(w):
-                    mem[d + e] = mem[d + e] + mem[a + e] if mem[b + e] != 0.0 else mem[d + e]
-
-
-@nb.njit(inline="always", **_JIT)
-def _compared(m, tok):
-    """1.0 where ``m``, else 0.0."""
-    return vselect(m, vsplat(1.0, tok), vsplat(0.0, tok))
-
-
-@nb.njit(inline="always", **_JIT)
-def _above(lo, y):
-    """``lo if lo > y else y`` per element."""
-    return vselect(vgt(lo, y), lo, y)
-
-
-@nb.njit(inline="always", **_JIT)
-def _below(hi, y):
-    """``hi if hi < y else y`` per element."""
-    return vselect(vlt(hi, y), hi, y)
 
 
 @nb.njit(inline="always", **_JIT)
@@ -458,150 +278,21 @@ def _quotient(a, c, y, ny, tok):
     return q1
 
 
-@nb.njit(inline="always", **_JIT)
-def _instruction_tile(op, mem, addr, t, n, off, tok, x):
-    """:func:`_instruction` for a tile of ``W = len(tok)`` copies, on vectors of ``W`` slots."""
-    a0, b0, c0 = t + n, t + 2 * n, t + 3 * n
-    zero = vsplat(0.0, tok)
-    if op < 30:
-        if op == ADD:
-            for lane in range(n):
-                d, a, b = _slot(addr, t + lane, off), _slot(addr, a0 + lane, off), _slot(addr, b0 + lane, off)
-                vstore(mem, d, vadd(vload(mem, a, tok), vload(mem, b, tok)))
-        elif op == SUB:
-            for lane in range(n):
-                d, a, b = _slot(addr, t + lane, off), _slot(addr, a0 + lane, off), _slot(addr, b0 + lane, off)
-                vstore(mem, d, vsub(vload(mem, a, tok), vload(mem, b, tok)))
-        elif op == MUL:
-            for lane in range(n):
-                d, a, b = _slot(addr, t + lane, off), _slot(addr, a0 + lane, off), _slot(addr, b0 + lane, off)
-                vstore(mem, d, vmul(vload(mem, a, tok), vload(mem, b, tok)))
-        elif op == DIV:
-            for lane in range(n):
-                d, a, b = _slot(addr, t + lane, off), _slot(addr, a0 + lane, off), _slot(addr, b0 + lane, off)
-                vstore(mem, d, vdiv(vload(mem, a, tok), vload(mem, b, tok)))
-        elif op == MIN:
-            for lane in range(n):
-                d, a, b = _slot(addr, t + lane, off), _slot(addr, a0 + lane, off), _slot(addr, b0 + lane, off)
-                va, vb = vload(mem, a, tok), vload(mem, b, tok)
-                vstore(mem, d, vselect(vlt(vb, va), vb, va))
-        elif op == MAX:
-            for lane in range(n):
-                d, a, b = _slot(addr, t + lane, off), _slot(addr, a0 + lane, off), _slot(addr, b0 + lane, off)
-                va, vb = vload(mem, a, tok), vload(mem, b, tok)
-                vstore(mem, d, vselect(vgt(vb, va), vb, va))
-        elif op == LT:
-            for lane in range(n):
-                d, a, b = _slot(addr, t + lane, off), _slot(addr, a0 + lane, off), _slot(addr, b0 + lane, off)
-                vstore(mem, d, _compared(vlt(vload(mem, a, tok), vload(mem, b, tok)), tok))
-        elif op == LE:
-            for lane in range(n):
-                d, a, b = _slot(addr, t + lane, off), _slot(addr, a0 + lane, off), _slot(addr, b0 + lane, off)
-                vstore(mem, d, _compared(vle(vload(mem, a, tok), vload(mem, b, tok)), tok))
-        elif op == GT:
-            for lane in range(n):
-                d, a, b = _slot(addr, t + lane, off), _slot(addr, a0 + lane, off), _slot(addr, b0 + lane, off)
-                vstore(mem, d, _compared(vgt(vload(mem, a, tok), vload(mem, b, tok)), tok))
-        elif op == GE:
-            for lane in range(n):
-                d, a, b = _slot(addr, t + lane, off), _slot(addr, a0 + lane, off), _slot(addr, b0 + lane, off)
-                vstore(mem, d, _compared(vge(vload(mem, a, tok), vload(mem, b, tok)), tok))
-        elif op == EQ:
-            for lane in range(n):
-                d, a, b = _slot(addr, t + lane, off), _slot(addr, a0 + lane, off), _slot(addr, b0 + lane, off)
-                vstore(mem, d, _compared(veq(vload(mem, a, tok), vload(mem, b, tok)), tok))
-        elif op == NE:
-            for lane in range(n):
-                d, a, b = _slot(addr, t + lane, off), _slot(addr, a0 + lane, off), _slot(addr, b0 + lane, off)
-                vstore(mem, d, _compared(vne(vload(mem, a, tok), vload(mem, b, tok)), tok))
-        elif op == AND:
-            for lane in range(n):
-                d, a, b = _slot(addr, t + lane, off), _slot(addr, a0 + lane, off), _slot(addr, b0 + lane, off)
-                both = vand(vne(vload(mem, a, tok), zero), vne(vload(mem, b, tok), zero))
-                vstore(mem, d, _compared(both, tok))
-        elif op == OR:
-            for lane in range(n):
-                d, a, b = _slot(addr, t + lane, off), _slot(addr, a0 + lane, off), _slot(addr, b0 + lane, off)
-                either = vor(vne(vload(mem, a, tok), zero), vne(vload(mem, b, tok), zero))
-                vstore(mem, d, _compared(either, tok))
-        else:  # LOAD_STEP, LOAD_TIME
-            for lane in range(n):
-                vstore(mem, _slot(addr, t + lane, off), vsplat(x, tok))
-    elif op < 40:
-        if op == NEG:
-            for lane in range(n):
-                d, a = _slot(addr, t + lane, off), _slot(addr, a0 + lane, off)
-                vstore(mem, d, vneg(vload(mem, a, tok)))
-        elif op == ABS:
-            for lane in range(n):
-                d, a = _slot(addr, t + lane, off), _slot(addr, a0 + lane, off)
-                vstore(mem, d, vabs(vload(mem, a, tok)))
-        elif op == NOT:
-            for lane in range(n):
-                d, a = _slot(addr, t + lane, off), _slot(addr, a0 + lane, off)
-                vstore(mem, d, _compared(veq(vload(mem, a, tok), zero), tok))
-        elif op == SIN:
-            for lane in range(n):
-                d, a = _slot(addr, t + lane, off), _slot(addr, a0 + lane, off)
-                for e in range(len(tok)):
-                    mem[d + e] = np.sin(mem[a + e])
-        elif op == COS:
-            for lane in range(n):
-                d, a = _slot(addr, t + lane, off), _slot(addr, a0 + lane, off)
-                for e in range(len(tok)):
-                    mem[d + e] = np.cos(mem[a + e])
-        else:  # COPY
-            for lane in range(n):
-                d, a = _slot(addr, t + lane, off), _slot(addr, a0 + lane, off)
-                vstore(mem, d, vload(mem, a, tok))
-    elif op == WHERE:
-        for lane in range(n):
-            d, a, b = _slot(addr, t + lane, off), _slot(addr, a0 + lane, off), _slot(addr, b0 + lane, off)
-            c = _slot(addr, c0 + lane, off)
-            vstore(mem, d, vselect(vne(vload(mem, a, tok), zero), vload(mem, b, tok), vload(mem, c, tok)))
-    elif op == CLIP:
-        for lane in range(n):
-            d, a, b = _slot(addr, t + lane, off), _slot(addr, a0 + lane, off), _slot(addr, b0 + lane, off)
-            c = _slot(addr, c0 + lane, off)
-            vstore(mem, d, _below(vload(mem, c, tok), _above(vload(mem, b, tok), vload(mem, a, tok))))
-    elif addr[b0] < 0:  # unconditional stores: a = value, c = scale of a weight
-        if op == STORE_V:
-            for lane in range(n):
-                d, a = _slot(addr, t + lane, off), _slot(addr, a0 + lane, off)
-                vstore(mem, d, vload(mem, a, tok))
-        elif op == SCALE_W:
-            for lane in range(n):
-                d, a = _slot(addr, t + lane, off), _slot(addr, a0 + lane, off)
-                vstore(mem, d, vmul(vload(mem, d, tok), vload(mem, a, tok)))
-        elif op == STORE_W:
-            for lane in range(n):
-                d, a, c = _slot(addr, t + lane, off), _slot(addr, a0 + lane, off), _slot(addr, c0 + lane, off)
-                vstore(mem, d, vmul(vload(mem, a, tok), vload(mem, c, tok)))
-        else:  # ACC
-            for lane in range(n):
-                d, a = _slot(addr, t + lane, off), _slot(addr, a0 + lane, off)
-                vstore(mem, d, vadd(vload(mem, d, tok), vload(mem, a, tok)))
-    else:  # conditional stores: b = condition slot, the store happens where it is not 0
-        if op == STORE_V:
-            for lane in range(n):
-                d, a, b = _slot(addr, t + lane, off), _slot(addr, a0 + lane, off), _slot(addr, b0 + lane, off)
-                vstore(mem, d, vselect(vne(vload(mem, b, tok), zero), vload(mem, a, tok), vload(mem, d, tok)))
-        elif op == SCALE_W:
-            for lane in range(n):
-                d, a, b = _slot(addr, t + lane, off), _slot(addr, a0 + lane, off), _slot(addr, b0 + lane, off)
-                old = vload(mem, d, tok)
-                vstore(mem, d, vselect(vne(vload(mem, b, tok), zero), vmul(old, vload(mem, a, tok)), old))
-        elif op == STORE_W:
-            for lane in range(n):
-                d, a, b = _slot(addr, t + lane, off), _slot(addr, a0 + lane, off), _slot(addr, b0 + lane, off)
-                c = _slot(addr, c0 + lane, off)
-                new = vmul(vload(mem, a, tok), vload(mem, c, tok))
-                vstore(mem, d, vselect(vne(vload(mem, b, tok), zero), new, vload(mem, d, tok)))
-        else:  # ACC
-            for lane in range(n):
-                d, a, b = _slot(addr, t + lane, off), _slot(addr, a0 + lane, off), _slot(addr, b0 + lane, off)
-                old = vload(mem, d, tok)
-                vstore(mem, d, vselect(vne(vload(mem, b, tok), zero), vadd(old, vload(mem, a, tok)), old))
+def _compile_dispatch() -> tuple:
+    """``_instruction`` and ``_instruction_tile``, generated from the opcode table (:mod:`simulate.dispatch`).
+
+    They are inlined into :func:`execute`, which numba caches; they have no file of their own to
+    cache against.
+    """
+    names = {name: getattr(simd, name) for name in simd.__all__}
+    names.update(_slot=_slot, pick=_pick, sin=np.sin, cos=np.cos)
+    exec(compile(dispatch.interpreter_source(), "<simulate.dispatch>", "exec"), names)  # generated from the table
+    jit = {key: value for key, value in _JIT.items() if key != "cache"}
+    return (nb.njit(inline="always", **jit)(names["_instruction"]),
+            nb.njit(inline="always", **jit)(names["_instruction_tile"]))
+
+
+_instruction, _instruction_tile = _compile_dispatch()
 
 
 @nb.njit(**_JIT)
@@ -616,12 +307,10 @@ def execute(p, mem, start, stop, off, tok, step, dt):
     ops, lanes, tab, addr = p.ops, p.lanes, p.tab, p.addr
     uoff = np.uint64(off)
     for k in range(start, stop):
-        op = ops[k]
-        x = float(step) if op == LOAD_STEP else step * dt
         if len(tok) == 1:
-            _instruction(op, mem, addr, tab[k], lanes[k], uoff, np.uint64(1), x)
+            _instruction(ops[k], mem, addr, tab[k], lanes[k], uoff, np.uint64(1), step, dt)
         else:
-            _instruction_tile(op, mem, addr, tab[k], lanes[k], uoff, tok, x)
+            _instruction_tile(ops[k], mem, addr, tab[k], lanes[k], uoff, tok, step, dt)
 
 
 #: Program ranges run between the fixed stages: (first, end) phase of PROGRAM_PHASES.
@@ -718,7 +407,7 @@ def _membrane_tile(u, s, mem, lay, off, tok, g):
     olo, ohi, cap = vsplat(u.out_lo, tok), vsplat(u.out_hi, tok), vsplat(u.cap, tok)
     for m in range(s.pre.shape[0]):
         i = s.pre[m]
-        vstore(g, i * w, _below(ohi, _above(olo, vload(mem, v0 + i * pb, tok))))
+        vstore(g, i * w, vmin(vmax(vload(mem, v0 + i * pb, tok), olo), ohi))
     zero = vsplat(0.0, tok)
     uw = np.uint64(w)
     plain, pf = u.plain, u.plain_f
@@ -731,11 +420,11 @@ def _membrane_tile(u, s, mem, lay, off, tok, g):
         for k in range(np.uint64(plain[m, 3]), np.uint64(plain[m, 4])):
             ir = vadd(ir, vmul(vsplat(s.wi_val[k], tok), vload(g, s.wi_idx[k] * uw, tok)))
         x = vload(mem, v0 + j, tok)
-        drive = vadd(vadd(vneg(x), vadd(_below(cap, er), vneg(_below(cap, ir)))), vload(mem, i0 + j, tok))
+        drive = vadd(vadd(vneg(x), vadd(vmin(er, cap), vneg(vmin(ir, cap)))), vload(mem, i0 + j, tok))
         inv = pf[m, 1]
         q = _quotient(drive, vsplat(pf[m, 0], tok), vsplat(inv, tok), vsplat(-inv, tok), tok)
         y = _vflush(vadd(x, q), tok)
-        vstore(mem, v0 + j, _below(vsplat(pf[m, 3], tok), _above(vsplat(pf[m, 2], tok), y)))
+        vstore(mem, v0 + j, vmin(vmax(y, vsplat(pf[m, 2], tok)), vsplat(pf[m, 3], tok)))
     for m in range(u.other.shape[0]):
         i = u.other[m]
         er = zero
@@ -749,14 +438,14 @@ def _membrane_tile(u, s, mem, lay, off, tok, g):
         for k in range(s.di_ptr[i], s.di_ptr[i + 1]):
             ir = vadd(ir, vmul(vload(mem, wd0 + s.di_k[k] * pb, tok), vload(g, s.di_pre[k] * w, tok)))
         x = vload(mem, v0 + i * pb, tok)
-        drive = vadd(vadd(vneg(x), vadd(_below(cap, er), vneg(_below(cap, ir)))), vload(mem, i0 + i * pb, tok))
+        drive = vadd(vadd(vneg(x), vadd(vmin(er, cap), vneg(vmin(ir, cap)))), vload(mem, i0 + i * pb, tok))
         inv = u.inv_cm[i]
         if inv != 0.0:
             q = _quotient(drive, vsplat(u.cm[i], tok), vsplat(inv, tok), vsplat(-inv, tok), tok)
         else:
             q = vdiv(drive, vsplat(u.cm[i], tok))
         y = _vflush(vadd(x, q), tok)
-        vstore(mem, v0 + i * pb, _below(vsplat(u.vmax[i], tok), _above(vsplat(u.floor[i], tok), y)))
+        vstore(mem, v0 + i * pb, vmin(vmax(y, vsplat(u.floor[i], tok)), vsplat(u.vmax[i], tok)))
 
 
 @nb.njit(**_JIT)
@@ -769,8 +458,8 @@ def _clip(mem, units, lo_u, hi_u, base, pb, tok):
             x = lo_u[i] if lo_u[i] > x else x
             mem[base + i * pb] = hi_u[i] if hi_u[i] < x else x
         else:
-            x = _above(vsplat(lo_u[i], tok), vload(mem, base + i * pb, tok))
-            vstore(mem, base + i * pb, _below(vsplat(hi_u[i], tok), x))
+            x = vmax(vload(mem, base + i * pb, tok), vsplat(lo_u[i], tok))
+            vstore(mem, base + i * pb, vmin(x, vsplat(hi_u[i], tok)))
 
 
 @nb.njit(**_JIT)
@@ -908,6 +597,28 @@ def run_ticks(n_ticks, step, u, s, stages, prog, lay, st, io):
         end = _run_tile(n_ticks, step, off, lay.token, u, s, stages, prog, lay, st, io)
     return end
 
+
+@nb.njit(**_JIT)
+def _compiled_sources_key():
+    """:data:`SOURCES_KEY` as it was when the cached kernels were compiled."""
+    return SOURCES_KEY
+
+
+def _drop_stale_cache() -> None:
+    """Forget the cached machine code of this module when it was compiled from other sources.
+
+    numba's cache checks the time stamp of this file only, while the opcode table, the dispatch
+    generator and the vector intrinsics are compiled in from other files: a change there would
+    otherwise keep running the old code. ``recompile()`` empties a dispatcher's cache index.
+    """
+    if _compiled_sources_key() == SOURCES_KEY:
+        return
+    for value in list(globals().values()):
+        if isinstance(value, Dispatcher) and value.py_func.__module__ == __name__:
+            value.recompile()
+
+
+_drop_stale_cache()
 
 __all__ = ["Io", "Layout", "Program", "Stages", "State", "Synapses", "TILE", "TINY", "Units", "WIDTHS", "execute",
            "run_ticks"]

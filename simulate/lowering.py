@@ -15,15 +15,17 @@ from dataclasses import dataclass
 import numpy as np
 
 from nwn_dsl import bytecode as bc
+from nwn_dsl import opcodes
 from nwn_dsl.compiler import CompiledCircuit
 from nwn_dsl.kinds import PROGRAM_PHASES
 
 from .kernels import WIDTHS, Layout, Program, Stages, Synapses, Units
 from .simd import width_token
 
-#: Lowered opcode of each bytecode store: unit values and currents are both plain stores.
-_STORE_OP = {bc.STORE_V: bc.STORE_V, bc.STORE_IAPP: bc.STORE_V, bc.SCALE_W: bc.SCALE_W,
-             bc.STORE_W: bc.STORE_W, bc.ACC: bc.ACC}
+#: The memory region each store writes (a store of a unit value and of a current lower to one
+#: opcode: the slot address tells them apart).
+_STORE_REGION = {opcodes.STORE_V: "v", opcodes.STORE_IAPP: "i", opcodes.SCALE_W: "ws", opcodes.STORE_W: "wd",
+                 opcodes.ACC: "acc"}
 
 
 #: Alignment in bytes of the kernels' arrays: a tile's item of ``W`` floats then starts on a
@@ -81,16 +83,6 @@ def exact_inverse(c: float) -> float:
     while significand % 2 == 0:
         significand //= 2
     return 1.0 / c if significand.bit_length() <= 50 else 0.0
-
-
-def _n_operands(op: int) -> int:
-    if op in (bc.LOAD_STEP, bc.LOAD_TIME):
-        return 0
-    if op < 30:
-        return 2
-    if op < 40:
-        return 1
-    return 3
 
 
 def _reads_a_write(dest: list[int], value: list[int]) -> bool:
@@ -171,21 +163,20 @@ def lower_program(circuit: CompiledCircuit, pb: int) -> tuple[Program, int, np.n
             return [region + int(idx[ref + lane]) * pb for lane in range(lanes)]
 
         for op, dst, a, b, c, lanes, offset, ma, mb, mc in code.tolist():
-            if op < bc.STORE_V:
-                refs = [(ma, a), (mb, b), (mc, c)][:_n_operands(op)]
+            if not opcodes.BY_CODE[op].is_store:
+                refs = [(ma, a), (mb, b), (mc, c)][:opcodes.BY_CODE[op].arity]
                 slots = [reg(dst, lanes)] + [operand(m, r, lanes) for m, r in refs]
-                out.emit(op, slots + [[]] * (4 - len(slots)))
+                out.emit(opcodes.LOWERED[op], slots + [[]] * (4 - len(slots)))
                 continue
             value = operand(ma, a, lanes)
             targets = [int(t) for t in idx[offset:offset + lanes]]
-            region = {bc.STORE_V: "v", bc.STORE_IAPP: "i", bc.SCALE_W: "ws", bc.STORE_W: "wd", bc.ACC: "acc"}[op]
-            dest = [base[region] + t * pb for t in targets]
+            dest = [base[_STORE_REGION[op]] + t * pb for t in targets]
             if _reads_a_write(dest, value):  # every lane reads before any lane writes
-                out.emit(bc.COPY, [reg(spare, lanes), value, [], []])
+                out.emit(opcodes.COPY, [reg(spare, lanes), value, [], []])
                 value = reg(spare, lanes)
             mask = reg(b, lanes) if b >= 0 else []
-            scale = [base["ws"] + t * pb for t in targets] if op == bc.STORE_W else []
-            out.emit(_STORE_OP[op], [dest, value, mask, scale])
+            scale = [base["ws"] + t * pb for t in targets] if op == opcodes.STORE_W else []
+            out.emit(opcodes.LOWERED[op], [dest, value, mask, scale])
         bounds.append(len(out))
     slot_type = np.int32 if size < 2 ** 31 else np.int64  # small tables: one copy's stay in L1
     program = Program(np.asarray(out.ops, dtype=np.int64), np.asarray(out.lanes, dtype=np.int64),

@@ -24,7 +24,8 @@ from numba.core import cgutils
 from numba.extending import intrinsic, models, register_model
 
 __all__ = ["Mask", "Vec", "vabs", "vadd", "vand", "vany", "vdiv", "veq", "vfma", "vge", "vgt", "vle", "vload",
-           "vlt", "vmul", "vne", "vneg", "vor", "vselect", "vsplat", "vstore", "vsub", "vugt", "width_token"]
+           "vlt", "vmax", "vmin", "vmul", "vne", "vneg", "vor", "vselect", "vsplat", "vstore", "vsub", "vugt",
+           "width_token"]
 
 
 def width_token(width: int) -> tuple[float, ...]:
@@ -149,6 +150,10 @@ vge = _compare(lambda b, x, y: b.fcmp_ordered(">=", x, y))
 veq = _compare(lambda b, x, y: b.fcmp_ordered("==", x, y))
 vne = _compare(lambda b, x, y: b.fcmp_unordered("!=", x, y))
 vugt = _compare(lambda b, x, y: b.fcmp_unordered(">", x, y))  # greater, or either is NaN
+#: ``min(x, y)`` and ``max(x, y)`` as numba (and Python) compute them: ``y if y < x else x`` and
+#: ``y if y > x else x``, so a NaN ``x`` is kept and a NaN ``y`` is not chosen.
+vmin = _binary(lambda b, x, y: b.select(b.fcmp_ordered("<", y, x), y, x))
+vmax = _binary(lambda b, x, y: b.select(b.fcmp_ordered(">", y, x), y, x))
 
 
 @intrinsic
