@@ -27,7 +27,7 @@ from __future__ import annotations
 import math
 import re
 from collections.abc import Callable, Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Literal
 
 import numpy as np
@@ -70,9 +70,6 @@ class Operation:
     ----------
     name:
         Upper-case name (``disassemble`` prints it).
-    code:
-        Opcode in the bytecode. Numbers are identities only: no engine infers anything from
-        their ranges (the :attr:`form` says what an operation is).
     form:
         How the language spells it (:data:`Form`).
     spelling:
@@ -87,16 +84,20 @@ class Operation:
     lowered_as:
         Name of the operation this one becomes in lowered programs (``STORE_IAPP``: a plain
         store, the slot address tells which item it writes), or ``None``.
+    code:
+        Opcode in the bytecode: the row's position in :data:`OPERATIONS`. Numbers are
+        identities only; no engine infers anything from them (the :attr:`form` says what an
+        operation is).
     """
 
     name: str
-    code: int
     form: Form
     spelling: str | None
     arity: int
     template: str
     variadic: bool = False
     lowered_as: str | None = None
+    code: int = -1
 
     @property
     def is_store(self) -> bool:
@@ -108,36 +109,40 @@ class Operation:
         return tuple(dict.fromkeys(re.findall(r"\{([abcd])\}", self.template)))
 
 
-OPERATIONS: tuple[Operation, ...] = (
-    Operation("LOAD_STEP", 4, "name", "step", 0, "float(step)"),
-    Operation("LOAD_TIME", 5, "name", "t", 0, "step * dt"),
-    Operation("ADD", 10, "infix", "+", 2, "{a} + {b}"),
-    Operation("SUB", 11, "infix", "-", 2, "{a} - {b}"),
-    Operation("MUL", 12, "infix", "*", 2, "{a} * {b}"),
-    Operation("DIV", 13, "infix", "/", 2, "{a} / {b}"),
-    Operation("MIN", 14, "call", "min", 2, "min({a}, {b})", variadic=True),
-    Operation("MAX", 15, "call", "max", 2, "max({a}, {b})", variadic=True),
-    Operation("LT", 16, "infix", "<", 2, "({a} < {b}) * 1.0"),
-    Operation("LE", 17, "infix", "<=", 2, "({a} <= {b}) * 1.0"),
-    Operation("GT", 18, "infix", ">", 2, "({a} > {b}) * 1.0"),
-    Operation("GE", 19, "infix", ">=", 2, "({a} >= {b}) * 1.0"),
-    Operation("EQ", 20, "infix", "==", 2, "({a} == {b}) * 1.0"),
-    Operation("NE", 21, "infix", "!=", 2, "({a} != {b}) * 1.0"),
-    Operation("AND", 22, "infix", "and", 2, "(({a} != 0.0) & ({b} != 0.0)) * 1.0"),
-    Operation("OR", 23, "infix", "or", 2, "(({a} != 0.0) | ({b} != 0.0)) * 1.0"),
-    Operation("NEG", 30, "prefix", "neg", 1, "-{a}"),
-    Operation("ABS", 31, "call", "abs", 1, "abs({a})"),
-    Operation("NOT", 32, "prefix", "not", 1, "({a} == 0.0) * 1.0"),
-    Operation("SIN", 33, "call", "sin", 1, "sin({a})"),
-    Operation("COS", 34, "call", "cos", 1, "cos({a})"),
-    Operation("COPY", 35, "internal", None, 1, "{a}"),
-    Operation("WHERE", 40, "call", "where", 3, "pick({a} != 0.0, {b}, {c})"),
-    Operation("CLIP", 41, "call", "clip", 3, "min(max({a}, {b}), {c})"),
-    Operation("STORE_V", 50, "store", "set", 1, "{a}"),
-    Operation("STORE_IAPP", 51, "store", "iapp", 1, "{a}", lowered_as="STORE_V"),
-    Operation("SCALE_W", 52, "store", "scale", 1, "{d} * {a}"),
-    Operation("STORE_W", 53, "store", "weight", 2, "{a} * {c}"),
-    Operation("ACC", 54, "store", "acc", 1, "{d} + {a}"),
+def _numbered(*rows: Operation) -> tuple[Operation, ...]:
+    return tuple(replace(row, code=position) for position, row in enumerate(rows))
+
+
+OPERATIONS: tuple[Operation, ...] = _numbered(
+    Operation("LOAD_STEP", "name", "step", 0, "float(step)"),
+    Operation("LOAD_TIME", "name", "t", 0, "step * dt"),
+    Operation("ADD", "infix", "+", 2, "{a} + {b}"),
+    Operation("SUB", "infix", "-", 2, "{a} - {b}"),
+    Operation("MUL", "infix", "*", 2, "{a} * {b}"),
+    Operation("DIV", "infix", "/", 2, "{a} / {b}"),
+    Operation("MIN", "call", "min", 2, "min({a}, {b})", variadic=True),
+    Operation("MAX", "call", "max", 2, "max({a}, {b})", variadic=True),
+    Operation("LT", "infix", "<", 2, "({a} < {b}) * 1.0"),
+    Operation("LE", "infix", "<=", 2, "({a} <= {b}) * 1.0"),
+    Operation("GT", "infix", ">", 2, "({a} > {b}) * 1.0"),
+    Operation("GE", "infix", ">=", 2, "({a} >= {b}) * 1.0"),
+    Operation("EQ", "infix", "==", 2, "({a} == {b}) * 1.0"),
+    Operation("NE", "infix", "!=", 2, "({a} != {b}) * 1.0"),
+    Operation("AND", "infix", "and", 2, "(({a} != 0.0) & ({b} != 0.0)) * 1.0"),
+    Operation("OR", "infix", "or", 2, "(({a} != 0.0) | ({b} != 0.0)) * 1.0"),
+    Operation("NEG", "prefix", "neg", 1, "-{a}"),
+    Operation("ABS", "call", "abs", 1, "abs({a})"),
+    Operation("NOT", "prefix", "not", 1, "({a} == 0.0) * 1.0"),
+    Operation("SIN", "call", "sin", 1, "sin({a})"),
+    Operation("COS", "call", "cos", 1, "cos({a})"),
+    Operation("COPY", "internal", None, 1, "{a}"),
+    Operation("WHERE", "call", "where", 3, "pick({a} != 0.0, {b}, {c})"),
+    Operation("CLIP", "call", "clip", 3, "min(max({a}, {b}), {c})"),
+    Operation("STORE_V", "store", "set", 1, "{a}"),
+    Operation("STORE_IAPP", "store", "iapp", 1, "{a}", lowered_as="STORE_V"),
+    Operation("SCALE_W", "store", "scale", 1, "{d} * {a}"),
+    Operation("STORE_W", "store", "weight", 2, "{a} * {c}"),
+    Operation("ACC", "store", "acc", 1, "{d} + {a}"),
 )
 
 #: The operation of each opcode.
@@ -176,8 +181,8 @@ def by_spelling(form: Form) -> dict[str, int]:
 
     Examples
     --------
-    >>> by_spelling("prefix")
-    {'neg': 30, 'not': 32}
+    >>> list(by_spelling("prefix"))
+    ['neg', 'not']
     """
     return {op.spelling: op.code for op in OPERATIONS if op.form == form}
 

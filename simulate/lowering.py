@@ -178,7 +178,7 @@ def lower_program(circuit: CompiledCircuit, pb: int) -> tuple[Program, int, np.n
             scale = [base["ws"] + t * pb for t in targets] if op == opcodes.STORE_W else []
             out.emit(opcodes.LOWERED[op], [dest, value, mask, scale])
         bounds.append(len(out))
-    slot_type = np.int32 if size < 2 ** 31 else np.int64  # small tables: one copy's stay in L1
+    slot_type = np.int32 if size <= np.iinfo(np.int32).max else np.int64  # small tables: one copy's stay in L1
     program = Program(np.asarray(out.ops, dtype=np.int64), np.asarray(out.lanes, dtype=np.int64),
                       np.asarray(out.tab, dtype=np.int64), np.asarray(out.addr, dtype=slot_type),
                       np.asarray(bounds, dtype=np.int64))

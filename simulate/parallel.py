@@ -18,9 +18,11 @@ import numpy as np
 from nwn_dsl.compiler import CompiledCircuit
 
 from .engine import Engine, Recording
+from .kernels import TILE
 
-#: Copies per group: large enough to vectorize, small enough for the state to stay in cache.
-GROUP_SIZE = 32
+#: Copies per group, two of the widest tiles: large enough to vectorize, small enough for the
+#: state to stay in cache.
+GROUP_SIZE = 2 * TILE
 
 
 def split_batch(batch: int, groups: int) -> list[tuple[int, int]]:

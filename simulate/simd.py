@@ -112,8 +112,8 @@ def vsplat(typingctx, x, token):
     def codegen(context, builder, sig, args):
         value = context.cast(builder, args[0], sig.args[0], types.float64)
         vec = ir.Constant(ir.VectorType(ir.DoubleType(), width), ir.Undefined)
-        vec = builder.insert_element(vec, value, ir.Constant(ir.IntType(32), 0))
-        return builder.shuffle_vector(vec, vec, ir.Constant(ir.VectorType(ir.IntType(32), width), [0] * width))
+        vec = builder.insert_element(vec, value, ir.Constant(cgutils.int32_t, 0))
+        return builder.shuffle_vector(vec, vec, ir.Constant(ir.VectorType(cgutils.int32_t, width), [0] * width))
 
     return Vec(width)(x, token), codegen
 

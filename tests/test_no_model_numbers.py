@@ -4,8 +4,10 @@ The model's numbers are taken from the compiled circuit itself (parameters, memb
 constants, bounds, band-pass leaks, initial values and currents, synaptic weights,
 injection gains, dynamics). Numbers with three or more significant digits are searched in
 every package; numbers with two (4.5, 43, 0.93, ...) are common in plotting and layout
-code, so they are searched in the modules that define and run the dynamics, where no
-such number has any business.
+code, so they are searched in the modules that define and run the dynamics (the language's
+semantics and checks, the bytecode, every engine module), where no such number has any
+business. Every listed module must exist, so a renamed one cannot drop out of the search, and
+the search is shown to find a known-bad snippet.
 """
 
 from __future__ import annotations
@@ -23,9 +25,13 @@ PACKAGES = ("nwn_dsl", "simulate", "analysis", "nwn")
 CIRCUIT = ROOT / "circuits" / "neurowalknet" / "hexapod.yaml"
 
 
-DYNAMICS_MODULES = ("nwn_dsl/expr.py", "nwn_dsl/model.py", "nwn_dsl/checks.py", "nwn_dsl/graph.py",
-                    "nwn_dsl/compiler.py", "nwn_dsl/schema.py", "simulate/engine.py", "simulate/kernels.py",
-                    "simulate/naive.py", "simulate/runner.py", "simulate/bodies/frozen.py", "simulate/bodies/replay.py")
+#: Modules (and folders, ending in ``/``) that define or run the dynamics.
+DYNAMICS_MODULES = ("nwn_dsl/expr.py", "nwn_dsl/model.py", "nwn_dsl/checks/", "nwn_dsl/graph.py",
+                    "nwn_dsl/compiler.py", "nwn_dsl/schema.py", "nwn_dsl/opcodes.py", "nwn_dsl/bytecode.py",
+                    "nwn_dsl/kinds.py", "nwn_dsl/statements.py", "simulate/engine.py", "simulate/kernels.py",
+                    "simulate/dispatch.py", "simulate/simd.py", "simulate/lowering.py", "simulate/codegen.py",
+                    "simulate/parallel.py", "simulate/batch_runner.py", "simulate/naive.py", "simulate/runner.py",
+                    "simulate/bodies/frozen.py", "simulate/bodies/replay.py")
 
 
 def _digits(value: float) -> int:
@@ -50,13 +56,30 @@ def model_numbers() -> set[float]:
     return {abs(float(v)) for arr in arrays for v in np.ravel(arr) if _distinctive(v)}
 
 
-def python_literals(package: str) -> dict[float, list[str]]:
+def literals(paths: list[Path]) -> dict[float, list[str]]:
+    """Every int and float literal of the files: magnitude -> ``path:line`` (relative to the repository)."""
     found: dict[float, list[str]] = {}
-    for path in sorted((ROOT / package).rglob("*.py")):
+    for path in paths:
         for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
             if isinstance(node, ast.Constant) and type(node.value) in (int, float):
-                found.setdefault(abs(float(node.value)), []).append(f"{path.relative_to(ROOT)}:{node.lineno}")
+                where = path.relative_to(ROOT) if path.is_relative_to(ROOT) else path
+                found.setdefault(abs(float(node.value)), []).append(f"{where}:{node.lineno}")
     return found
+
+
+def python_literals(package: str) -> dict[float, list[str]]:
+    return literals(sorted((ROOT / package).rglob("*.py")))
+
+
+def dynamics_files() -> list[Path]:
+    paths = []
+    for entry in DYNAMICS_MODULES:
+        paths += sorted((ROOT / entry).rglob("*.py")) if entry.endswith("/") else [ROOT / entry]
+    return paths
+
+
+def model_numbers_in(found: dict[float, list[str]], numbers: set[float]) -> dict[float, list[str]]:
+    return {v: locs for v, locs in found.items() if v in numbers}
 
 
 def test_the_model_numbers_are_found():
@@ -69,16 +92,27 @@ def test_the_model_numbers_are_found():
 @pytest.mark.parametrize("package", PACKAGES)
 def test_no_precise_model_number_in_python(package):
     numbers = {v for v in model_numbers() if _digits(v) >= 3}
-    hits = {v: locs for v, locs in python_literals(package).items() if v in numbers}
+    hits = model_numbers_in(python_literals(package), numbers)
     assert not hits, f"neuroWalknet numbers in Python (they belong in circuits/): {hits}"
 
 
 def test_no_model_number_in_the_dynamics_code():
-    numbers = model_numbers()
-    hits = {}
-    for package in PACKAGES:
-        for v, locs in python_literals(package).items():
-            inside = [loc for loc in locs if loc.split(":")[0] in DYNAMICS_MODULES]
-            if v in numbers and inside:
-                hits[v] = inside
+    hits = model_numbers_in(literals(dynamics_files()), model_numbers())
     assert not hits, f"neuroWalknet numbers in the dynamics code (they belong in circuits/): {hits}"
+
+
+def test_every_dynamics_module_is_searched():
+    missing = [entry for entry in DYNAMICS_MODULES if not (ROOT / entry).exists()]
+    assert not missing, f"listed but absent (renamed? list the new path): {missing}"
+    assert any(path.parent.name == "checks" for path in dynamics_files())
+
+
+def test_the_search_finds_a_model_number_in_code(tmp_path):
+    numbers = model_numbers()
+    precise = min(v for v in numbers if _digits(v) >= 3)
+    bad = tmp_path / "bad.py"
+    bad.write_text(f"GAIN = {precise!r}\n\n\ndef membrane(x):\n    return x / -4.5 + 43 * GAIN\n", encoding="utf-8")
+    found = literals([bad])
+    assert set(model_numbers_in(found, {v for v in numbers if _digits(v) >= 3})) == {precise}
+    assert set(model_numbers_in(found, numbers)) == {precise, 4.5, 43.0}
+    assert found[4.5] == [f"{bad}:5"]
