@@ -22,6 +22,9 @@ import numpy as np
 from . import expr as ex
 from . import opcodes
 
+__all__ = ["BINARY_OPS", "CALL_OPS", "CONST", "CURRENT", "LOAD_OPS", "MODE_NAMES", "N_COLUMNS", "OP_NAMES", "REG",
+           "STORE_OPS", "UNARY_OPS", "VALUE", "LaneCompiler", "Program", "disassemble", "shape_of"]
+
 # Opcodes and what they mean: nwn_dsl.opcodes (one table, read by every engine).
 BINARY_OPS = opcodes.by_spelling("infix")
 CALL_OPS = opcodes.by_spelling("call")

@@ -22,6 +22,10 @@ import numpy as np
 from . import opcodes
 from .errors import shorten
 
+__all__ = ["COMPARISONS", "FUNCTIONS", "MAX_ARGUMENTS", "MAX_DEPTH", "Binary", "Call", "ExpressionError", "Name",
+           "Node", "Num", "Unary", "constant_value", "evaluate", "fold", "names", "names_in_context", "non_finite",
+           "parse", "scalar_binary", "scalar_call", "substitute", "to_text"]
+
 
 class ExpressionError(ValueError):
     """A syntax or name error inside one expression; ``offset`` is the character position."""
@@ -398,6 +402,11 @@ def scalar_binary(operator: str, a: float, b: float) -> float:
         ``a / 0``.
     ExpressionError
         An unknown operator.
+
+    Examples
+    --------
+    >>> scalar_binary("and", 2.0, -0.0), scalar_binary("-", 1.0, 3.0)
+    (0.0, -2.0)
     """
     if operator not in _BINARY:
         raise ExpressionError(f"unknown operator {operator}")
@@ -405,7 +414,18 @@ def scalar_binary(operator: str, a: float, b: float) -> float:
 
 
 def scalar_call(func: str, args: list[float]) -> float:
-    """The value of a function on floats (the opcode table's; ``iapp`` cannot be folded)."""
+    """The value of a function on floats (the opcode table's; folding uses it).
+
+    Raises
+    ------
+    ExpressionError
+        A function that cannot be folded (``iapp``) or is unknown.
+
+    Examples
+    --------
+    >>> scalar_call("clip", [5.0, 0.0, 2.0]), scalar_call("min", [float("nan"), 1.0])
+    (2.0, nan)
+    """
     if func not in _CALL:
         raise ExpressionError(f"{func}() cannot be folded")
     return opcodes.python_function(_CALL[func])(*args)

@@ -190,6 +190,16 @@ def by_spelling(form: Form) -> dict[str, int]:
 def masked(op: Operation) -> str:
     """The template of a store under its mask ``{b}``.
 
+    Parameters
+    ----------
+    op:
+        A store (``op.is_store``).
+
+    Returns
+    -------
+    str
+        :data:`MASKED_STORE` around the store's template.
+
     Examples
     --------
     >>> masked(BY_CODE[ACC])
@@ -263,6 +273,16 @@ def numpy_function(code: int) -> Callable[..., np.ndarray]:
     """The operation ``code`` element-wise on numpy arrays and scalars (see :func:`python_function`).
 
     Division by zero gives ±inf or NaN, with numpy's warning unless the caller silences it.
+
+    Parameters
+    ----------
+    code:
+        An opcode of :data:`OPERATIONS`.
+
+    Returns
+    -------
+    callable
+        ``f(a, b, c, *, d, step, dt)`` on arrays or numpy scalars (broadcasting as numpy does).
 
     Examples
     --------

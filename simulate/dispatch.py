@@ -37,7 +37,18 @@ class _NoVectorForm(Exception):
 
 
 def lowered_operations() -> list[Operation]:
-    """The operations lowered programs contain, in table order (``STORE_IAPP`` is a ``STORE_V``)."""
+    """The operations lowered programs contain, in table order (``STORE_IAPP`` is a ``STORE_V``).
+
+    Returns
+    -------
+    list of Operation
+        The rows of :data:`nwn_dsl.opcodes.OPERATIONS` without ``lowered_as``.
+
+    Examples
+    --------
+    >>> "STORE_IAPP" in [op.name for op in lowered_operations()]
+    False
+    """
     return [op for op in opcodes.OPERATIONS if op.lowered_as is None]
 
 
@@ -76,6 +87,12 @@ def vector_expression(template: str, operand: Callable[[str], str]) -> str | Non
         A scalar template with placeholders ``{a}`` .. ``{d}``.
     operand:
         The vector expression of a placeholder (e.g. ``"va"``).
+
+    Returns
+    -------
+    str or None
+        An expression over ``operand(...)``, the intrinsics of :mod:`simulate.simd` and ``tok``
+        (the width token).
 
     Examples
     --------

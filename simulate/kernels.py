@@ -15,7 +15,10 @@ holds, per lane, the slot addresses of its destination and operands, so the inte
 does no operand-mode dispatch and gathers nothing into scratch rows.
 
 Dispatch. The opcode of an instruction is decoded once; its branch loops over the lanes
-(and, in a tile, computes all copies of a lane as one vector).
+(and, in a tile, computes all copies of a lane as one vector). The branches are not written
+here: :mod:`simulate.dispatch` generates them from the opcode table of :mod:`nwn_dsl.opcodes`
+and they are compiled at import (``_instruction``, ``_instruction_tile``), inlined into
+:func:`execute`.
 
 Batches. Copies are processed in tiles of a compile-time width ``W`` (one of
 :data:`WIDTHS`; a batch is padded to whole tiles, see :func:`simulate.lowering.tile_width`,
@@ -70,6 +73,9 @@ from .simd import (
     vsub,
     vugt,
 )
+
+__all__ = ["SOURCES_KEY", "TILE", "TINY", "WIDTHS", "Io", "Layout", "Program", "Stages", "State", "Synapses", "Units",
+           "execute", "pick", "run_ticks"]
 
 _JIT = dict(cache=True, error_model="numpy", boundscheck=False, nogil=True)
 
@@ -619,6 +625,3 @@ def _drop_stale_cache() -> None:
 
 
 _drop_stale_cache()
-
-__all__ = ["Io", "Layout", "Program", "Stages", "State", "Synapses", "TILE", "TINY", "Units", "WIDTHS", "execute",
-           "run_ticks"]
