@@ -4,7 +4,8 @@
 expressions with numpy, one statement and one instance at a time, and sums the synapses as
 dense running sums over full weight matrices. It is slow and obviously correct by inspection; the fast
 :class:`~simulate.engine.Engine` must give bit-identical results (tests and
-``nwn bench`` check this).
+``nwn bench`` check this). Every operation, store and constant of the step comes from the opcode
+table (:mod:`nwn_dsl.opcodes`), evaluated with numpy: the reference needs no numba.
 """
 
 from __future__ import annotations
