@@ -24,7 +24,8 @@ from numba.core import cgutils
 from numba.extending import intrinsic, models, register_model
 
 __all__ = ["Mask", "Vec", "vabs", "vadd", "vand", "vany", "vdiv", "veq", "vfma", "vge", "vgt", "vle", "vload",
-           "vlt", "vmul", "vne", "vneg", "vor", "vselect", "vsplat", "vstore", "vsub", "vugt", "width_token"]
+           "vlt", "vmax", "vmin", "vmul", "vne", "vneg", "vor", "vselect", "vsplat", "vstore", "vsub", "vugt",
+           "width_token"]
 
 
 def width_token(width: int) -> tuple[float, ...]:
@@ -111,8 +112,8 @@ def vsplat(typingctx, x, token):
     def codegen(context, builder, sig, args):
         value = context.cast(builder, args[0], sig.args[0], types.float64)
         vec = ir.Constant(ir.VectorType(ir.DoubleType(), width), ir.Undefined)
-        vec = builder.insert_element(vec, value, ir.Constant(ir.IntType(32), 0))
-        return builder.shuffle_vector(vec, vec, ir.Constant(ir.VectorType(ir.IntType(32), width), [0] * width))
+        vec = builder.insert_element(vec, value, ir.Constant(cgutils.int32_t, 0))
+        return builder.shuffle_vector(vec, vec, ir.Constant(ir.VectorType(cgutils.int32_t, width), [0] * width))
 
     return Vec(width)(x, token), codegen
 
@@ -149,6 +150,10 @@ vge = _compare(lambda b, x, y: b.fcmp_ordered(">=", x, y))
 veq = _compare(lambda b, x, y: b.fcmp_ordered("==", x, y))
 vne = _compare(lambda b, x, y: b.fcmp_unordered("!=", x, y))
 vugt = _compare(lambda b, x, y: b.fcmp_unordered(">", x, y))  # greater, or either is NaN
+#: ``min(x, y)`` and ``max(x, y)`` as numba (and Python) compute them: ``y if y < x else x`` and
+#: ``y if y > x else x``, so a NaN ``x`` is kept and a NaN ``y`` is not chosen.
+vmin = _binary(lambda b, x, y: b.select(b.fcmp_ordered("<", y, x), y, x))
+vmax = _binary(lambda b, x, y: b.select(b.fcmp_ordered(">", y, x), y, x))
 
 
 @intrinsic
