@@ -9,6 +9,7 @@ Python: experiments say how they run in their own ``run:`` blocks.
 from __future__ import annotations
 
 import ast
+import re
 import subprocess
 import sys
 import tomllib
@@ -89,18 +90,83 @@ def test_the_layer_check_sees_function_level_and_relative_imports(tmp_path) -> N
     assert "nwn.cli.common" in names  # "from .common import ..."
 
 
+def library_names() -> tuple[set[str], set[str]]:
+    """The experiment and hypothesis names of the circuit library, and their families.
+
+    A family is the part before the last ``_`` that two or more names share (``knebel`` of
+    ``knebel_all`` and ``knebel_meta``): code that builds a name from it is naming experiments.
+    """
+    names = {p.stem for p in (ROOT / "circuits").rglob("*.yaml") if p.parent.name in {"experiments", "hypotheses"}}
+    stems = [n.rpartition("_")[0] for n in names if "_" in n]
+    families = {s for s in stems if stems.count(s) > 1 or s in names}
+    return names, families
+
+
+def docstring_nodes(tree: ast.AST) -> set[int]:
+    """The ids of the docstring constants of ``tree`` (documentation may show an experiment)."""
+    found = set()
+    for node in ast.walk(tree):
+        if isinstance(node, (ast.Module, ast.ClassDef, ast.FunctionDef, ast.AsyncFunctionDef)) and node.body:
+            first = node.body[0]
+            if isinstance(first, ast.Expr) and isinstance(first.value, ast.Constant):
+                found.add(id(first.value))
+    return found
+
+
+def experiment_names_in(files: list[Path]) -> list[str]:
+    """String constants (f-string parts too) of ``files`` that name an experiment or hypothesis.
+
+    Exact and of any length: a constant equal to a name or a family; a word of a constant equal
+    to a name that cannot be plain English (it has ``_`` or a digit: ``runs/knebel_meta``), or
+    beginning with a family and ``_`` (``f"saxler_{part}"``); a plain-word name (``curve``) as
+    a file or folder (``curve.yaml``, ``experiments/curve``). Docstrings are not scanned.
+    """
+    names, families = library_names()
+    coined = {n for n in names if not n.isalpha()}
+    files_of = {n for n in names if n.isalpha()}
+    hits = []
+    for path in files:
+        tree = ast.parse(path.read_text(encoding="utf-8"))
+        skip = docstring_nodes(tree)
+        for node in ast.walk(tree):
+            if not (isinstance(node, ast.Constant) and isinstance(node.value, str)) or id(node) in skip:
+                continue
+            text = node.value.strip()
+            words = set(re.findall(r"[A-Za-z0-9_]+", text))
+            named = text in names | families or words & coined or \
+                any(w.startswith(f"{f}_") for w in words for f in families) or \
+                any(re.search(rf"(^|/){re.escape(n)}(\.ya?ml|/|$)", text) for n in files_of)
+            if named:
+                hits.append((path.relative_to(ROOT), node.lineno, node.col_offset, text))
+    return [f"{path}:{line} {text!r}" for path, line, _, text in sorted(hits)]
+
+
 def test_no_experiment_is_named_in_python() -> None:
     """The body, posture and duration of an experiment come from its run: block, not from its name."""
-    names = {p.stem for p in (ROOT / "circuits").rglob("experiments/*.yaml")}
-    prefixes = {n.rstrip("_abcdefghijklmnopqrstuvwxyz").split("_")[0] for n in names} - {""}
-    hits = []
-    for path in project_files():
-        for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
-            if isinstance(node, ast.Constant) and isinstance(node.value, str):
-                text = node.value.strip()
-                if text in names or any(text.startswith(f"{p}_") or text == p for p in prefixes if len(p) > 6):
-                    hits.append(f"{path.relative_to(ROOT)}:{node.lineno} {text!r}")
+    hits = experiment_names_in(project_files())
     assert not hits, "experiment names in Python:\n" + "\n".join(hits)
+
+
+def test_the_experiment_name_check_finds_short_planted_names() -> None:
+    """Names of any length, inside paths and f-strings, and built from a family, are caught."""
+    names, families = library_names()
+    assert {"curve", "knebel_pro", "saxler_a"} <= names and {"knebel", "saxler"} <= families
+    planted = ROOT / "nwn" / "_planted_for_test.py"
+    planted.write_text('"""Docstrings may show curve and knebel_pro."""\n'
+                       'def f(part, run):\n'
+                       '    """nwn.run(experiment="saxler_a")"""\n'
+                       '    a = "curve"\n'
+                       '    b = f"runs/{run}/saxler_a/trace.npz"\n'
+                       '    c = f"saxler_{part}"\n'
+                       '    d = "experiments/curve.yaml"\n'
+                       '    e = ("knebel", "a curve walk", "forward (m)", "build_saxler")\n')
+    try:
+        hits = experiment_names_in([planted])
+    finally:
+        planted.unlink()
+    assert [int(h.split(":")[1].split()[0]) for h in hits] == [4, 5, 6, 7, 8], hits
+    assert [h.split(" ", 1)[1] for h in hits] == ["'curve'", "'/saxler_a/trace.npz'", "'saxler_'",
+                                                   "'experiments/curve.yaml'", "'knebel'"], hits
 
 
 def test_every_circuit_folder_ships_in_the_wheel() -> None:

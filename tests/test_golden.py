@@ -11,13 +11,16 @@ the initial state, and 1 kHz / per-tick traces of five replayed scenarios.  Thes
   and compare every unit of every leg at every tick, the key units at every 1 ms step, and
   the joint velocity commands.
 
-They skip with a reason when the shared folder is absent.
+They skip with a reason when the shared folder is absent, and fail when the environment variable
+``CI`` is set (a CI run without the recordings would otherwise pass without checking anything).
 """
 
 from __future__ import annotations
 
 import json
 import os
+import subprocess
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -55,8 +58,27 @@ TOL = 1e-6
 def _need_golden(name: str) -> Path:
     path = GOLDEN / f"{name}.npz"
     if not path.is_file():
-        pytest.skip(f"golden recording {path} not found (the shared spec folder is next to the repository)")
+        reason = f"golden recording {path} not found (the shared spec folder is next to the repository)"
+        if os.environ.get("CI"):
+            pytest.fail(f"{reason}; CI is set, so the golden tests must run")
+        pytest.skip(reason)
     return path
+
+
+@pytest.mark.parametrize("ci", [True, False])
+def test_missing_recordings_fail_in_ci_and_skip_elsewhere(tmp_path, ci) -> None:
+    """A golden test with a shared folder that does not exist: failed under ``CI``, skipped without."""
+    env = {k: v for k, v in os.environ.items() if k != "CI"} | {"NWN_SHARED": str(tmp_path / "missing")}
+    if ci:
+        env["CI"] = "1"
+    test = f"{Path(__file__).name}::test_constructor_weights_cm_init[forward_air]"
+    proc = subprocess.run([sys.executable, "-m", "pytest", test, "-q", "-rfs", "-p", "no:cacheprovider"],
+                          cwd=Path(__file__).parent, env=env, capture_output=True, text=True, timeout=300)
+    assert "golden recording" in proc.stdout and str(tmp_path / "missing") in proc.stdout, proc.stdout
+    if ci:
+        assert proc.returncode == 1 and "1 failed" in proc.stdout and "CI is set" in proc.stdout, proc.stdout
+    else:
+        assert proc.returncode == 0 and "1 skipped" in proc.stdout, proc.stdout
 
 
 def _compile(name: str):

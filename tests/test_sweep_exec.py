@@ -11,7 +11,6 @@ import os
 import signal
 import subprocess
 import sys
-import time
 from pathlib import Path
 
 import numpy as np
@@ -100,33 +99,53 @@ def test_resume_keeps_matching_runs_and_redoes_changed_ones(tmp_path: Path, caps
     assert "0 kept, 3 to run" in capsys.readouterr().err
 
 
+#: ``nwn sweep`` whose client stops for good half-way through writing its second run directory
+#: (its trace written, its manifest not), after printing a marker: the test kills it there, so
+#: where the kill lands does not depend on timing.
+_PAUSING_SWEEP = """
+import importlib, sys, time
+from nwn.cli import main
+store = importlib.import_module("nwn.sweep.store")  # nwn.sweep is the function nwn.sweep
+real, calls = store.write_files, []
+def pausing(folder, files):
+    calls.append(folder)
+    if len(calls) == 2:
+        (folder / "trace.npz").write_bytes(files["trace.npz"])
+        print("paused in", folder.name, flush=True)
+        time.sleep(3600)
+    real(folder, files)
+store.write_files = pausing
+sys.exit(main(sys.argv[1:]))
+"""
+
+
 def test_killed_sweep_resumes(tmp_path: Path) -> None:
-    """SIGKILL a real sweep after its first run, then run the same command again."""
+    """SIGKILL a real sweep while it writes its second run, then run the same command again."""
     out = tmp_path / "sw"
-    args = [sys.executable, "-m", "nwn", "sweep", "--experiment", "knebel_meta", "--velocity", "0,10,20,30",
-            "--duration", "30", "--out", str(out), "--workers", "1", "--no-batch", "--quiet"]
-    proc = subprocess.Popen(args, cwd=REPO, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
-                            env={**os.environ, "MPLBACKEND": "Agg"})
-    deadline = time.monotonic() + 120
-    visible: list[Path] = []
-    while time.monotonic() < deadline and proc.poll() is None:
-        visible = [d for d in out.glob("0*") if d.is_dir()] if out.exists() else []
-        if visible:
-            break
-        time.sleep(0.02)
-    proc.send_signal(signal.SIGKILL)
-    proc.wait(timeout=30)
-    assert 1 <= len(visible) < 4, "the sweep was not killed between its first and last run"
-    for d in out.glob("0*"):  # whatever looks like a run is complete
-        assert {"manifest.json", "trace.npz", "summary.json"} <= {p.name for p in d.iterdir()}
-    done = sorted(d.name for d in out.glob("0*"))
-    stamps = {name: (out / name / "trace.npz").stat().st_mtime_ns for name in done}
-    resumed = subprocess.run(args, cwd=REPO, capture_output=True, text=True, timeout=300,
-                             env={**os.environ, "MPLBACKEND": "Agg"})
+    sweep = ["sweep", "--experiment", "knebel_meta", "--velocity", "0,10,20,30", "--duration", "3",
+             "--out", str(out), "--workers", "1", "--no-batch", "--quiet"]
+    env = {**os.environ, "MPLBACKEND": "Agg"}
+    proc = subprocess.Popen([sys.executable, "-c", _PAUSING_SWEEP, *sweep], cwd=REPO, stdout=subprocess.PIPE,
+                            stderr=subprocess.DEVNULL, text=True, env=env)
+    try:
+        lines = iter(proc.stdout.readline, "")  # blocks until the marker, or ends if the sweep exits
+        marker = next((line for line in lines if line.startswith("paused in")), "")
+    finally:
+        proc.send_signal(signal.SIGKILL)
+        proc.wait(timeout=30)
+        proc.stdout.close()
+    assert marker.startswith("paused in .01_v=10.tmp-"), "the sweep ended before writing its second run"
+    assert sorted(d.name for d in out.glob("0*")) == ["00_v=0"]  # the half-written one is hidden
+    (half,) = out.glob(".01_v=10.tmp-*")
+    assert {p.name for p in half.iterdir()} == {"trace.npz"}
+    assert {"manifest.json", "trace.npz", "summary.json"} <= {p.name for p in (out / "00_v=0").iterdir()}
+    stamp = (out / "00_v=0" / "trace.npz").stat().st_mtime_ns
+    resumed = subprocess.run([sys.executable, "-m", "nwn", *sweep], cwd=REPO, capture_output=True, text=True,
+                             timeout=300, env=env)
     assert resumed.returncode == 0, resumed.stderr
-    assert f"{len(done)} kept, {4 - len(done)} to run" in resumed.stderr
+    assert "1 kept, 3 to run" in resumed.stderr
     assert sorted(d.name for d in out.glob("0*")) == ["00_v=0", "01_v=10", "02_v=20", "03_v=30"]
-    assert all((out / name / "trace.npz").stat().st_mtime_ns == stamps[name] for name in done)
+    assert (out / "00_v=0" / "trace.npz").stat().st_mtime_ns == stamp
     assert not list(out.glob(".*tmp-*"))
     assert len((out / "results.csv").read_text().strip().splitlines()) == 5
 
