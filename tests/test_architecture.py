@@ -179,6 +179,24 @@ def test_every_circuit_folder_ships_in_the_wheel() -> None:
     assert not missing, f"add to [tool.setuptools] packages (and package-data): {missing}"
 
 
+def test_package_data_names_only_files_that_exist_and_every_data_file() -> None:
+    """Each package-data pattern matches a file of its folder, and each data file of circuits/ is matched."""
+    config = tomllib.loads((ROOT / "pyproject.toml").read_text(encoding="utf-8"))
+    package_dir = config["tool"]["setuptools"]["package-dir"]
+    patterns = config["tool"]["setuptools"]["package-data"]
+
+    def folder(package: str) -> Path:
+        top, *rest = package.split(".")
+        return ROOT / package_dir.get(top, top) / Path(*rest)
+
+    empty = [f"{pkg}: {pat}" for pkg, pats in patterns.items() for pat in pats if not list(folder(pkg).glob(pat))]
+    assert not empty, f"package-data patterns that match no file: {empty}"
+    shipped = {p for pkg, pats in patterns.items() for pat in pats for p in folder(pkg).glob(pat)}
+    data = {p for p in (ROOT / "circuits").rglob("*") if p.is_file() and p.suffix not in {".py", ".pyc"}}
+    unshipped = sorted(str(p.relative_to(ROOT)) for p in data - shipped if "__pycache__" not in p.parts)
+    assert not unshipped, f"data files no package-data pattern ships: {unshipped}"
+
+
 def test_every_python_package_ships_in_the_wheel() -> None:
     config = tomllib.loads((ROOT / "pyproject.toml").read_text(encoding="utf-8"))
     packaged = set(config["tool"]["setuptools"]["packages"])
