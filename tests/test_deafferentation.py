@@ -223,7 +223,7 @@ def test_knmet_deafferented_only_silences_untreated_legs() -> None:
 def test_hind_antiphase_gains_give_8d_but_break_8a() -> None:
     """hypotheses/knebel_hind_antiphase.yaml (R5chD 0.5, R5iD 0.3): KnMet anti-phase, KnAll no longer in phase.
 
-    The best rule-5 change found (docs/experiments.md §4): every contralateral pair ends near 0.5
+    The best rule-5 change found (docs/notes/fig8_research_log.md §4): every contralateral pair ends near 0.5
     with the ipsilateral legs in phase, but the same gains pull HL out of KnAll's in-phase group.
     """
     meta = cached("knebel_meta", "knebel_hind_antiphase", "knebel_symmetry_break")

@@ -2,7 +2,7 @@ nwn: 1
 overlay: knebel_hind_antiphase
 description: >
   The smallest change of the rule-5 gains found to give the paper's Fig 8D pattern in KnMet
-  (ipsilateral in phase, contralateral anti-phase; docs/experiments.md section 4): the hind legs'
+  (ipsilateral in phase, contralateral anti-phase; docs/notes/fig8_research_log.md section 4): the hind legs'
   beta anti-phase coupling 5chD five times stronger (0.1 -> 0.5) and the ipsilateral beta
   coupling 5iD 1.5 times stronger (0.2 -> 0.3).  KnMet then locks at a contralateral phase of
   0.53 (reference posture) or 0.50 (mirror-symmetric posture), period 5.9 s.  It does NOT keep
