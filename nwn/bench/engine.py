@@ -1,10 +1,11 @@
-"""Engine benchmark: a synthetic six-instance circuit, the fast engine against the naive one.
+"""Engine benchmark: a synthetic circuit, the fast engine against the naive one.
 
 The synthetic circuit is generated as YAML text and goes through the ordinary loader and
-compiler, so the benchmark measures exactly what users run. Its shape follows a hexapod
-controller: six instances of one module joined by ipsilateral and contralateral relations,
-with leaky and band-pass units, sparse synapses of both signs, conditions in several
-phases, state-dependent currents and injections between neighbours.
+compiler, so the benchmark measures exactly what users run. Its instances and the relations
+between them are data (``circuits/benchmarks/synthetic.yaml``, shaped like a hexapod
+controller: instances joined by ipsilateral and contralateral relations); the module is drawn at
+random for the requested size, with leaky and band-pass units, sparse synapses of both signs,
+conditions in several phases, state-dependent currents, and injections between neighbours.
 """
 
 from __future__ import annotations
@@ -13,18 +14,80 @@ import tempfile
 import time
 from dataclasses import dataclass
 from pathlib import Path
-
-__all__ = ["TARGETS", "SyntheticShape", "benchmark_circuit", "figures", "format_figures", "format_results",
-           "run_benchmarks", "synthetic_circuit_text", "write_synthetic_circuit"]
+from typing import Literal
 
 import numpy as np
+from pydantic import BaseModel, ConfigDict, Field
 
-INSTANCES = ("L1", "R1", "L2", "R2", "L3", "R3")
+__all__ = ["LAYOUT_FILE", "TARGETS", "SyntheticLayout", "SyntheticShape", "benchmark_circuit", "figures",
+           "format_figures", "format_results", "run_benchmarks", "synthetic_circuit_text", "synthetic_layout",
+           "write_synthetic_circuit"]
+
+#: The synthetic circuit's instances and relations, relative to the circuit library.
+LAYOUT_FILE = "benchmarks/synthetic.yaml"
+
+
+class _Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+
+class SyntheticRelation(_Strict):
+    """A relation of the synthetic circuit: its two roles and its instance pairs."""
+
+    roles: tuple[str, str]
+    pairs: list[tuple[str, str]] = Field(min_length=1)
+
+
+class SyntheticLayout(_Strict):
+    """The instances of the synthetic circuit and the relations its couplings run over.
+
+    Attributes
+    ----------
+    instances
+        Instance names of the one module, in order.
+    relations
+        Relation name to roles and pairs; couplings alternate between them in this order.
+    """
+
+    nwn_bench_circuit: Literal[1]
+    instances: list[str] = Field(min_length=1)
+    relations: dict[str, SyntheticRelation] = Field(min_length=1)
+
+
+def synthetic_layout(path: str | Path | None = None) -> SyntheticLayout:
+    """Read the synthetic circuit's instances and relations.
+
+    Parameters
+    ----------
+    path
+        The layout file; None: ``benchmarks/synthetic.yaml`` of the packaged circuit library.
+
+    Returns
+    -------
+    SyntheticLayout
+        The validated layout.
+
+    Raises
+    ------
+    CircuitError
+        The file is not a valid layout (every problem with its ``file:line:col``).
+
+    Examples
+    --------
+    >>> layout = synthetic_layout()
+    >>> len(layout.instances), sorted(layout.relations)
+    (6, ['contra', 'ipsi'])
+    """
+    from nwn_dsl.documents import load_document
+    from nwn_dsl.library import library_path
+
+    return load_document(library_path(LAYOUT_FILE) if path is None else path, SyntheticLayout,
+                         "synthetic benchmark circuit")
 
 
 @dataclass(frozen=True)
 class SyntheticShape:
-    """Size of the synthetic circuit (totals over the six instances)."""
+    """Size of the synthetic circuit (totals over its instances)."""
 
     units: int = 2000
     synapses: int = 2500
@@ -34,10 +97,34 @@ class SyntheticShape:
     seed: int = 1
 
 
-def synthetic_circuit_text(shape: SyntheticShape = SyntheticShape()) -> tuple[str, str]:
-    """YAML of the synthetic circuit: ``(circuit document, module document)``."""
+def synthetic_circuit_text(shape: SyntheticShape = SyntheticShape(),
+                           layout: SyntheticLayout | None = None) -> tuple[str, str]:
+    """YAML of the synthetic circuit: ``(circuit document, module document)``.
+
+    Parameters
+    ----------
+    shape
+        The totals to draw (units, synapses, conditions, band-pass units, injections) and the seed.
+    layout
+        Instances and relations; None: :func:`synthetic_layout`.
+
+    Returns
+    -------
+    tuple of str
+        The circuit document (it includes ``cell.yaml``) and the module document ``cell.yaml``.
+
+    Examples
+    --------
+    >>> circuit, module = synthetic_circuit_text(SyntheticShape(units=180, synapses=120, conditions=6,
+    ...                                                         bandpass=6, injections=14))
+    >>> circuit.splitlines()[1], module.splitlines()[1]
+    ('circuit: synthetic', 'module: cell')
+    >>> sum(line.startswith("  - {name: k") for line in circuit.splitlines())  # ipsi (8), contra (6)
+    2
+    """
+    layout = synthetic_layout() if layout is None else layout
     rng = np.random.default_rng(shape.seed)
-    n_inst = len(INSTANCES)
+    n_inst = len(layout.instances)
     per = shape.units // n_inst
     n_bp = shape.bandpass // n_inst
     n_syn = shape.synapses // n_inst
@@ -78,16 +165,18 @@ def synthetic_circuit_text(shape: SyntheticShape = SyntheticShape()) -> tuple[st
     circuit = ["nwn: 1", "circuit: synthetic", "include: [cell.yaml]",
                "dynamics: {steps_per_tick: 10, cm: 4, range: [0, 60], output_range: [0, 60], input_cap: 90}",
                "params: {gain: 0.5}",
-               "instances:", "  module: cell", f"  names: [{', '.join(INSTANCES)}]",
-               "relations:",
-               "  ipsi: {roles: [front, back], pairs: [[L1, L2], [L2, L3], [R1, R2], [R2, R3]]}",
-               "  contra: {roles: [left, right], pairs: [[L1, R1], [L2, R2], [L3, R3]]}",
-               "couplings:"]
-    # Both directions over 4 ipsilateral pairs (8 injections) or 3 contralateral pairs (6).
+               "instances:", "  module: cell", f"  names: [{', '.join(layout.instances)}]",
+               "relations:"]
+    for name, relation in layout.relations.items():
+        pairs = ", ".join(f"[{a}, {b}]" for a, b in relation.pairs)
+        circuit.append(f"  {name}: {{roles: [{', '.join(relation.roles)}], pairs: [{pairs}]}}")
+    circuit.append("couplings:")
+    # Each coupling runs both directions over every pair of its relation; the relations alternate.
+    relations = list(layout.relations.items())
     k = injections = 0
     while injections < shape.injections:
-        rel = "ipsi" if k % 2 == 0 else "contra"
-        injections += 8 if rel == "ipsi" else 6
+        rel, relation = relations[k % len(relations)]
+        injections += 2 * len(relation.pairs)
         circuit.append(f"  - {{name: k{k}, relation: {rel}, both: true, source: u{k % 4}, target: u{(k + 1) % 4}, "
                        f"gain: gain, reset: {'true' if k == 0 else 'false'}}}")
         k += 1
