@@ -60,7 +60,12 @@ figures:
     runs:
       - {name: short, ref: walk/short}
     claims: {channel: retractor, threshold: 0, walking_leg: FL, ipsilateral: [ML, HL],
-             contralateral: [FR, MR, HR], phase_tolerance: 0.15, period_tolerance: 0.1, weakest: HR}
+             contralateral: [FR, MR, HR], phase_tolerance: 0.15, period_tolerance: 0.1, weakest: HR,
+             min_concentration: 0.8, weakest_margin: 0.01}
+    wording:
+      ipsilateral: {claim: "{run}: {ipsilateral} lock to {walking_leg}", paper: locked}
+      contralateral: {claim: "{run}: {contralateral} together", paper: together}
+      weakest: {claim: "{run}: {weakest} weakest", tolerance: "by > {weakest_margin}", note: "tied: {tied}"}
 """
 
 
@@ -121,6 +126,21 @@ def test_motor_family_draws_and_marks_quick_claims(small):
     assert result.files == ["motor.png", "motor.svg"]
     assert result.claims and all(c.quick for c in result.claims)
     assert all(isinstance(c.holds, bool) for c in result.claims)
+    # the wording is the catalogue's, its places filled from the run and the claim parameters
+    assert [(c.claim, c.paper) for c in result.claims[:2]] == [("30 mV: ML, HL lock to FL", "locked"),
+                                                                ("30 mV: FR, MR, HR together", "together")]
+    assert (result.claims[2].claim, result.claims[2].tolerance) == ("30 mV: HR weakest", "by > 0.01")
+
+
+def test_claim_wording_with_a_place_the_claim_does_not_fill_is_an_error(small, tmp_path):
+    path = tmp_path / "figures.yaml"
+    path.write_text(SMALL_CATALOG.replace("{contralateral} together", "{contralateral} {colour}"), encoding="utf-8")
+    catalog, out = load_catalog(path), small[1]
+    with pytest.raises(CircuitError, match=r"motor: wording.contralateral has a place \{colour\}"):
+        motor.build_borgmann(context(catalog, out, "motor", quick=True))
+    path.write_text(SMALL_CATALOG.replace("{weakest} weakest", "{weakest!r} weakest"), encoding="utf-8")
+    with pytest.raises(CircuitError, match="a place is a bare name"):
+        load_catalog(path)
 
 
 def test_a_missing_run_makes_its_claims_fail_with_the_reason(small):

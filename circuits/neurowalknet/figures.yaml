@@ -7,6 +7,10 @@
 # (it is simulated once, under runs/<owner figure>/<run>/). `window_last` is the analysed
 # window (the last S seconds of each run), `show_last` the plotted span. Velocities are the
 # paper's velocity-neuron inputs in mV (Schilling & Cruse 2020, Results and legends).
+# `wording` is how a family's claims read: `claim` (the sentence), and where they are words,
+# `paper` and `tolerance`; `note` is added when the claim fails; `item` is one entry of a list
+# claim ({items}), entries and list values joined with `join` (default ", "). The family fills
+# {places} with what it measured and with the figure's claim parameters.
 nwn_figures: 1
 description: Schilling & Cruse (2020), Figs 3-10 and S2-S4, regenerated from the circuit.
 quick_duration: 6
@@ -56,8 +60,22 @@ figures:
          label: "A  15 mV, HL swing held for 7 s after 14 s (mirror_tetrapod)"}
     claims:
       versions: ["D1+D2", "D3+D4"]
-      contralateral_sum: 1.0
+      min_synchrony: 0.7          # every pair of a version swings together in this fraction of swings
+      contralateral_sum: 1.0      # the two versions' contralateral phases p and 1 - p
       contralateral_tolerance: 0.1
+    wording:
+      both_versions:
+        claim: "both mirror versions at 15 mV: {items}"
+        item: "{version} ({pairs})"
+        join: " and "
+        tolerance: "every pair's synchrony ≥ {min_synchrony}"
+      one_version:
+        claim: "{run}: walks one tetrapod version"
+        paper: "one of {names}"
+        join: " / "
+        tolerance: "every pair's synchrony ≥ {min_synchrony}"
+      mirror:
+        claim: "contralateral phases of the two versions mirror each other (sum {contralateral_sum}, neither {mirror_point})"
 
   fig5:
     title: "Fig 5: lag 3L1 against period"
@@ -146,11 +164,24 @@ figures:
       threshold: 0
       in_phase: [knebel_all, knebel_pro, knebel_meso]
       antiphase: knebel_meta
+      antiphase_phases: {ipsilateral: 0.0, contralateral: 0.5}
       phase_tolerance: 0.1
       period: 5
       period_tolerance: 1
       lev_dep: 0.5
       lev_dep_tolerance: 0.15
+    wording:
+      in_phase:
+        claim: "{run}: all six hemiganglia burst in phase"
+        paper: in phase
+        tolerance: "every leg within {phase_tolerance} cycle of {reference}"
+      antiphase:
+        claim: "{run}: ipsilateral legs in phase, contralateral legs in anti-phase (Fig 8D)"
+      period:
+        claim: "{channel} burst period about {period} s"
+        note: "documented in docs/experiments.md: 6.5-6.8 s"
+      lev_dep:
+        claim: "levator : depressor duration about 1 : 2"
     notes: >-
       docs/experiments.md (Fig 8 section): the authors' settings keep pilocarpine on in every
       leg; treating only the metathoracic ganglion cuts the in-phase contralateral inputs of the
@@ -176,6 +207,14 @@ figures:
       contralateral: [FR, MR, HR]
       phase_tolerance: 0.15
       period_tolerance: 0.1
+      min_concentration: 0.8      # contralateral legs in phase: phase concentration at least this
+    wording:
+      ipsilateral:
+        claim: "{run}: {ipsilateral} retractors in phase with {walking_leg} stance, at its period"
+        paper: in phase, same period
+      contralateral:
+        claim: "{run}: contralateral {contralateral} retractors in phase with each other"
+        paper: in phase
 
   fig10:
     title: "Fig 10: standing legs in a walking animal (Cruse & Saxler)"
@@ -200,6 +239,7 @@ figures:
       channel: retractor
       threshold: 7
       phase_tolerance: 0.15
+      min_concentration: 0.8      # in phase: phase concentration at least this
       # A: standing leg in phase with the stance onsets of its walking neighbour
       with_stance: {saxler_a: [[HL, ML], [HR, MR]]}
       # B: standing legs with two bursts per step cycle of the walking reference leg
@@ -210,6 +250,17 @@ figures:
       together: {saxler_c: [[FR, FL]]}
       # bursts of a standing leg closer than this (s) are one maximum (threshold chatter)
       merge_gap: 0.2
+    wording:
+      with_stance:
+        claim: "{run}: standing {items}"
+        item: "{leg} in phase with the stance of {reference}"
+        paper: in phase
+      bimodal:
+        claim: "{run}: standing {legs} burst twice per step of {reference} (two maxima)"
+      together:
+        claim: "{run}: standing {items} burst strongly in phase"
+        item: "{leg} and {other}"
+        paper: in phase
 
   s2:
     title: "S2 Fig: five more forward velocities"
@@ -266,4 +317,17 @@ figures:
       contralateral: [FR, MR, HR]
       phase_tolerance: 0.15
       period_tolerance: 0.1
+      min_concentration: 0.8      # contralateral legs in phase: phase concentration at least this
       weakest: HR
+      weakest_margin: 0.01        # its phase concentration is lower than every other leg's by more
+    wording:
+      ipsilateral:
+        claim: "{run}: {ipsilateral} retractors in phase with {walking_leg} stance, at its period"
+        paper: in phase, same period
+      contralateral:
+        claim: "{run}: contralateral {contralateral} retractors in phase with each other"
+        paper: in phase
+      weakest:
+        claim: "{run}: {weakest} is the leg least coupled to {walking_leg}"
+        tolerance: "phase concentration lower than every other leg's by > {weakest_margin}"
+        note: "as weakly coupled: {tied}"

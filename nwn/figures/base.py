@@ -16,7 +16,7 @@ import numpy as np
 
 from analysis.run_dir import Run, RunDirectoryError, load_run
 
-from .catalog import Catalog, FigureEntry, RunEntry
+from .catalog import Catalog, ClaimWording, FigureEntry, RunEntry
 from .runs import RunOutcome, run_dir
 
 __all__ = ["Claim", "FigureContext", "FigureResult", "FigureRun", "claim_value", "rounded"]
@@ -137,6 +137,35 @@ class FigureContext:
     def param(self, key: str) -> Any:
         return claim_value(self.entry.claims, key, self.fig_id)
 
+    def wording(self, key: str, items: Sequence[dict[str, Any]] = (), **fields: Any) -> ClaimWording:
+        """The catalogue's wording ``key`` of this figure, its places filled.
+
+        ``fields`` and the figure's claim parameters fill the places (``fields`` win); each of
+        ``items`` fills the wording's ``item`` template, and the joined entries fill ``{items}``.
+        """
+        from nwn_dsl.errors import CircuitError, Location
+
+        found = self.entry.wording.get(key)
+        if found is None:
+            raise CircuitError(f"figure {self.fig_id}: wording.{key} is missing in the figure catalogue",
+                               Location("figures.yaml"))
+
+        def fill(template: str | None, values: dict[str, Any]) -> str | None:
+            if template is None:
+                return None
+            try:
+                return template.format_map({k: _words(v, found.join) for k, v in values.items()})
+            except KeyError as exc:
+                raise CircuitError(f"figure {self.fig_id}: wording.{key} has a place {{{exc.args[0]}}} that this "
+                                   f"claim does not fill (it fills {', '.join(sorted(values))})",
+                                   Location("figures.yaml")) from None
+
+        values = {**self.entry.claims, **fields}
+        if items:
+            values["items"] = found.join.join(fill(found.item or "", {**values, **item}) or "" for item in items)
+        return found.model_copy(update={name: fill(getattr(found, name), values)
+                                        for name in ("claim", "paper", "tolerance", "note")})
+
     def window(self, r: FigureRun) -> slice:
         """The analysed samples of a run: its entry's (else the figure's) ``window_last`` seconds
         at the end; quick runs: their second half."""
@@ -158,6 +187,15 @@ class FigureContext:
         """A claim that cannot be checked because runs are absent: it does not hold, and says why."""
         why = "; ".join(f"{r.key}: {r.problem}" for r in runs if r.run is None)
         return self.claim(claim, paper, None, None, False, f"not measured: {why}")
+
+
+def _words(value: Any, join: str) -> str:
+    """A value as it reads in a claim: numbers as ``:g``, lists joined."""
+    if isinstance(value, (list, tuple)):
+        return join.join(_words(v, join) for v in value)
+    if isinstance(value, (float, np.floating)) and not isinstance(value, bool):
+        return f"{float(value):g}"
+    return str(value)
 
 
 def _last(t: np.ndarray, seconds: float | None) -> slice:

@@ -2,12 +2,14 @@
 
 ``circuits/neurowalknet/figures.yaml`` lists, per figure id, its title and caption, the family
 that draws and checks it, its runs (experiment, velocity, duration, body, or a reference to
-another figure's run) and the paper's values its claims compare against. This module validates
-that file strictly (unknown keys and bad values are located errors) and resolves references.
+another figure's run), the paper's values its claims compare against and the wording of its
+claims. This module validates that file strictly (unknown keys and bad values are located
+errors) and resolves references.
 """
 
 from __future__ import annotations
 
+import string
 from pathlib import Path
 from typing import Any
 
@@ -16,7 +18,7 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_valida
 from nwn_dsl.errors import CircuitError, Location, Problem, display_path
 from nwn_dsl.yamlio import load_yaml
 
-__all__ = ["Catalog", "FigureEntry", "RunEntry", "catalog_path", "load_catalog"]
+__all__ = ["Catalog", "ClaimWording", "FigureEntry", "RunEntry", "catalog_path", "load_catalog"]
 
 CATALOG_NAME = "figures.yaml"
 
@@ -49,8 +51,56 @@ class RunEntry(_Strict):
         return value
 
 
+class ClaimWording(_Strict):
+    """How one claim of a figure reads: text templates with ``{name}`` places.
+
+    The family fills the places with what it measured (``{run}``, ``{reference}``, ...) and with
+    the figure's claim parameters (``{phase_tolerance}``); numbers read as ``:g``, lists are
+    joined with ``join``. A place is a bare name: no attribute, index, conversion or format.
+
+    Attributes
+    ----------
+    claim
+        The claim's sentence.
+    paper, tolerance
+        The paper's value and the tolerance where they are words, not numbers.
+    note
+        Added when the claim does not hold.
+    item
+        One entry of a list claim; the entries, joined, fill ``{items}``.
+    join
+        What joins list values and items (default ``", "``).
+
+    Examples
+    --------
+    >>> ClaimWording(claim="{run}: in phase", paper="in phase").paper
+    'in phase'
+    >>> try:
+    ...     ClaimWording(claim="{run.__class__}")
+    ... except ValueError as exc:
+    ...     print(exc.errors()[0]["msg"])
+    Value error, '{run.__class__}': a place is a bare name such as {run}
+    """
+
+    claim: str
+    paper: str | None = None
+    tolerance: str | None = None
+    note: str | None = None
+    item: str | None = None
+    join: str = ", "
+
+    @field_validator("claim", "paper", "tolerance", "note", "item")
+    @classmethod
+    def _bare_places(cls, value: str | None) -> str | None:
+        for _, name, spec, conversion in string.Formatter().parse(value or ""):
+            if name is not None and (not name.isidentifier() or spec or conversion):
+                raise ValueError(f"'{{{name}{'!' + conversion if conversion else ''}{':' + spec if spec else ''}}}': "
+                                 "a place is a bare name such as {run}")
+        return value
+
+
 class FigureEntry(_Strict):
-    """One figure: the family that builds it, its runs and its claim parameters."""
+    """One figure: the family that builds it, its runs, its claim parameters and their wording."""
 
     title: str
     caption: str
@@ -59,6 +109,7 @@ class FigureEntry(_Strict):
     window_last: float | None = Field(default=None, gt=0)
     show_last: float | None = Field(default=None, gt=0)
     claims: dict[str, Any] = Field(default_factory=dict)
+    wording: dict[str, ClaimWording] = Field(default_factory=dict)
     notes: str | None = None
 
 

@@ -1,7 +1,9 @@
-"""Fig 4: the two mirror-image tetrapods at 15 mV, named by the diagonal pairs that swing together.
+"""The ``mirror`` family (Fig 4): two tetrapod walks, named by the diagonal pairs that swing together.
 
 The versions, their pairs and names come from :mod:`analysis.tetrapod_version` and the run's
-topology (the paper's D1+D2: HL+MR and ML+FR together; D3+D4: HR+ML and MR+FL).
+topology (in neuroWalknet the paper's D1+D2: HL+MR and ML+FR together; D3+D4: HR+ML and
+MR+FL); the synchrony a version needs, the expected contralateral phases and the claims'
+wording come from the figure's entry in the catalogue (``figures.yaml``).
 """
 
 from __future__ import annotations
@@ -24,7 +26,8 @@ def version_of(r: FigureRun, ctx: FigureContext) -> dict[str, Any]:
     run = r.run
     window = ctx.window(r)
     swing = run.get("swing")[window]
-    call = tetrapod_version(swing, run.legs, name_versions(tetrapod_pairings(run.topology)))
+    call = tetrapod_version(swing, run.legs, name_versions(tetrapod_pairings(run.topology)),
+                            min_synchrony=float(ctx.param("min_synchrony")))
     phases = gait_metrics(swing, run.t[window], run.topology)["contralateral_phase"]
     contra = [phases[key] for key in (f"{b}/{a}" for a, b in run.topology.contralateral_pairs())
               if phases.get(key) is not None]
@@ -41,28 +44,28 @@ def build(ctx: FigureContext) -> FigureResult:
     result = FigureResult(files=draw_footfall(ctx, runs))
     found = {r.entry.name: version_of(r, ctx) for r in runs if r.run is not None}
     result.measured = found
-    text = "both mirror versions at 15 mV: " + " and ".join(
-        f"{n} ({' + '.join('+'.join(p) for p in pairs)})" for n, pairs in versions.items())
+    both = ctx.wording("both_versions", items=[{"version": n, "pairs": " + ".join("+".join(p) for p in pairs)}
+                                               for n, pairs in versions.items()])
     if len(found) < len(runs):
-        result.claims.append(ctx.missing_claim(text, names, runs))
+        result.claims.append(ctx.missing_claim(both.claim, names, runs))
     else:
         walked = [found[r.entry.name]["version"] for r in runs]
-        result.claims.append(ctx.claim(text, names, walked, "every pair's synchrony ≥ 0.7",
-                                       sorted(walked) == sorted(names)))
+        result.claims.append(ctx.claim(both.claim, names, walked, both.tolerance, sorted(walked) == sorted(names)))
     for r in runs:
         if r.run is None:
             continue
         v = found[r.entry.name]["version"]
-        result.claims.append(ctx.claim(f"{r.entry.name}: walks one tetrapod version", "one of " + " / ".join(names),
-                                       v, "every pair's synchrony ≥ 0.7", v in names))
+        one = ctx.wording("one_version", run=r.entry.name, names=names)
+        result.claims.append(ctx.claim(one.claim, one.paper, v, one.tolerance, v in names))
     total = float(ctx.param("contralateral_sum"))
     tol = float(ctx.param("contralateral_tolerance"))
-    text = "contralateral phases of the two versions mirror each other (sum 1, neither 0.5)"
+    # p and total - p are mirror images; a phase at total / 2 is its own mirror image
+    mirror = ctx.wording("mirror", mirror_point=total / 2)
     if len(found) < 2:
-        result.claims.append(ctx.missing_claim(text, total, runs))
+        result.claims.append(ctx.missing_claim(mirror.claim, total, runs))
     else:
         phases = [found[r.entry.name]["contralateral_phase"] for r in runs]
         ok = bool(np.all(np.isfinite(phases)) and abs(sum(phases) - total) <= tol
-                  and all(abs(p - 0.5) > tol for p in phases))
-        result.claims.append(ctx.claim(text, total, {"phases": phases, "sum": sum(phases)}, tol, ok))
+                  and all(abs(p - total / 2) > tol for p in phases))
+        result.claims.append(ctx.claim(mirror.claim, total, {"phases": phases, "sum": sum(phases)}, tol, ok))
     return result

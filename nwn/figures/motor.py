@@ -1,11 +1,14 @@
 """Motor-neuron figures (Figs 8-10, S4): black bars where a channel exceeds the legend's threshold.
 
-* ``build_deafferented`` (Fig 8): depressor bursts of the frozen, pilocarpine-driven legs;
-  in-phase runs, the anti-phase run of Fig 8D, period and levator : depressor ratio.
+* ``build_deafferented`` (Fig 8): bursts of the frozen, pilocarpine-driven legs; the in-phase
+  runs, the anti-phase run, the burst period and the levator : depressor ratio.
 * ``build_borgmann`` (Fig 9, S4): one walking leg, the others deafferented; the ipsilateral legs'
-  retractor bursts against the walking leg's stance, the contralateral legs among themselves.
+  bursts against the walking leg's stance, the contralateral legs among themselves.
 * ``build_saxler`` (Fig 10): standing legs of a walking robot; phase to a walking neighbour's
   stance, bursts per step cycle, and standing legs in phase with each other.
+
+The channel, threshold, legs, runs, expected values and tolerances of every claim, and the
+claims' wording, come from the figure's entry in the catalogue (``figures.yaml``).
 """
 
 from __future__ import annotations
@@ -64,7 +67,7 @@ def _lock_dict(stat: LockStat) -> dict[str, float]:
 
 
 def build_deafferented(ctx: FigureContext) -> FigureResult:
-    """Depressor panels and the Knebel claims (in phase, Fig 8D anti-phase, period, lev:dep)."""
+    """Motor panels and the claims: runs in phase, the anti-phase run, period, levator : depressor."""
     runs = ctx.runs()
     result = FigureResult(files=draw_activity(ctx, runs))
     tol = float(ctx.param("phase_tolerance"))
@@ -77,21 +80,22 @@ def build_deafferented(ctx: FigureContext) -> FigureResult:
         reports[r.entry.name] = deafferented_metrics(r.run.get("mn")[w], r.run.t[w], r.run.topology,
                                                      threshold=float(ctx.param("threshold")),
                                                      phase_channel=str(ctx.param("channel")))
-    result.measured = {name: _knebel_numbers(rep, ctx) for name, rep in reports.items()}
+    result.measured = {name: _burst_numbers(rep, ctx) for name, rep in reports.items()}
     for name in ctx.param("in_phase"):
-        text = f"{name}: all six hemiganglia burst in phase"
         if name not in reports:
-            result.claims.append(ctx.missing_claim(text, "in phase", [by_name[name]]))
+            words = ctx.wording("in_phase", run=name, reference="the reference leg")
+            result.claims.append(ctx.missing_claim(words.claim, words.paper, [by_name[name]]))
             continue
+        words = ctx.wording("in_phase", run=name, reference=reports[name].reference)
         phases = {leg: lb.phase.mean for leg, lb in reports[name].legs.items()}
-        result.claims.append(ctx.claim(text, "in phase", phases, f"every leg within {tol:g} cycle of FL",
+        result.claims.append(ctx.claim(words.claim, words.paper, phases, words.tolerance,
                                        reports[name].all_in_phase(tol)))
     result.claims.append(_antiphase_claim(ctx, by_name[str(ctx.param("antiphase"))], reports, tol))
     result.claims += _period_claims(ctx, runs, reports)
     return result
 
 
-def _knebel_numbers(report, ctx: FigureContext) -> dict[str, Any]:
+def _burst_numbers(report, ctx: FigureContext) -> dict[str, Any]:
     channel = str(ctx.param("channel"))
     return {
         "period": {leg: lb.channels[channel].period_mean for leg, lb in report.legs.items()},
@@ -102,26 +106,27 @@ def _knebel_numbers(report, ctx: FigureContext) -> dict[str, Any]:
 
 
 def _antiphase_claim(ctx: FigureContext, r: FigureRun, reports: dict, tol: float):
-    text = f"{r.entry.name}: ipsilateral legs in phase, contralateral legs in anti-phase (Fig 8D)"
+    text = ctx.wording("antiphase", run=r.entry.name).claim
+    expected = {side: float(ctx.param("antiphase_phases")[side]) for side in ("ipsilateral", "contralateral")}
     if r.entry.name not in reports:
-        return ctx.missing_claim(text, "ipsi 0, contra 0.5", [r])
+        return ctx.missing_claim(text, expected, [r])
     rep = reports[r.entry.name]
     w = ctx.window(r)
     onsets = _onsets(ctx, r.run, w)
     ipsi = {f"{post}/{ant}": relative_phase(onsets[ant], onsets[post]).mean
             for ant, post in r.run.topology.ipsilateral_pairs()}
     contra = {k: v.mean for k, v in rep.contralateral_phase.items()}
-    ok = all(np.isfinite(v) and circular_distance(v, 0.0) <= tol for v in ipsi.values()) and \
-        all(np.isfinite(v) and abs(v - 0.5) <= tol for v in contra.values())
+    ok = all(np.isfinite(v) and circular_distance(v, expected["ipsilateral"]) <= tol for v in ipsi.values()) and \
+        all(np.isfinite(v) and abs(v - expected["contralateral"]) <= tol for v in contra.values())
     note = "" if ok else (ctx.entry.notes or "")
-    return ctx.claim(text, {"ipsilateral": 0.0, "contralateral": 0.5}, {"ipsilateral": ipsi, "contralateral": contra},
-                     tol, ok, note)
+    return ctx.claim(text, expected, {"ipsilateral": ipsi, "contralateral": contra}, tol, ok, note)
 
 
 def _period_claims(ctx: FigureContext, runs: Sequence[FigureRun], reports: dict) -> list:
     channel = str(ctx.param("channel"))
+    period_words, ratio_words = ctx.wording("period"), ctx.wording("lev_dep")
     if len(reports) < len(runs):
-        return [ctx.missing_claim("burst period about 5 s", ctx.param("period"), runs)]
+        return [ctx.missing_claim(period_words.claim, ctx.param("period"), runs)]
     periods = [lb.channels[channel].period_mean for rep in reports.values() for lb in rep.legs.values()]
     ratios = [lb.levator_depressor_ratio for rep in reports.values() for lb in rep.legs.values()]
     period, ptol = float(ctx.param("period")), float(ctx.param("period_tolerance"))
@@ -129,10 +134,10 @@ def _period_claims(ctx: FigureContext, runs: Sequence[FigureRun], reports: dict)
     lo, hi = _range(periods)
     lo_r, hi_r = _range(ratios)
     return [
-        ctx.claim(f"{channel} burst period about {period:g} s", period, {"min": lo, "max": hi}, ptol,
+        ctx.claim(period_words.claim, period, {"min": lo, "max": hi}, ptol,
                   abs(lo - period) <= ptol and abs(hi - period) <= ptol,
-                  "" if abs(hi - period) <= ptol else "documented in docs/experiments.md: 6.5-6.8 s"),
-        ctx.claim("levator : depressor duration about 1 : 2", ratio, {"min": lo_r, "max": hi_r}, rtol,
+                  "" if abs(hi - period) <= ptol else period_words.note or ""),
+        ctx.claim(ratio_words.claim, ratio, {"min": lo_r, "max": hi_r}, rtol,
                   abs(lo_r - ratio) <= rtol and abs(hi_r - ratio) <= rtol),
     ]
 
@@ -148,17 +153,18 @@ def _range(values: Sequence[float]) -> tuple[float, float]:
 
 
 def build_borgmann(ctx: FigureContext) -> FigureResult:
-    """Retractor panels; per run the ipsilateral lock to the walking leg and contralateral sync."""
+    """Motor panels; per run the ipsilateral lock to the walking leg and contralateral sync."""
     runs = ctx.runs()
     result = FigureResult(files=draw_activity(ctx, runs))
     walking = str(ctx.param("walking_leg"))
     ipsi, contra = list(ctx.param("ipsilateral")), list(ctx.param("contralateral"))
     tol, ptol = float(ctx.param("phase_tolerance")), float(ctx.param("period_tolerance"))
+    concentration = float(ctx.param("min_concentration"))
     for r in runs:
-        text_i = f"{r.short}: {', '.join(ipsi)} retractors in phase with {walking} stance, at its period"
-        text_c = f"{r.short}: contralateral {', '.join(contra)} retractors in phase with each other"
+        words_i, words_c = ctx.wording("ipsilateral", run=r.short), ctx.wording("contralateral", run=r.short)
         if r.run is None:
-            result.claims += [ctx.missing_claim(text_i, "in phase", [r]), ctx.missing_claim(text_c, "in phase", [r])]
+            result.claims += [ctx.missing_claim(words_i.claim, words_i.paper, [r]),
+                              ctx.missing_claim(words_c.claim, words_c.paper, [r])]
             continue
         w = ctx.window(r)
         ref = stance_onsets(r.run.get("swing")[w][:, r.run.leg_index(walking)], r.run.t[w])
@@ -170,22 +176,23 @@ def build_borgmann(ctx: FigureContext) -> FigureResult:
             "lock_to_stance": {leg: _lock_dict(s) for leg, s in locks.items()},
             "contralateral": {k: {"phase": v.mean, "concentration": v.concentration} for k, v in among.items()},
         }
-        result.claims.append(ctx.claim(text_i, "in phase, same period",
+        result.claims.append(ctx.claim(words_i.claim, words_i.paper,
                                        {leg: _lock_dict(locks[leg]) for leg in ipsi},
                                        {"phase": tol, "period": ptol},
                                        all(locks[leg].in_phase(tol, ptol) for leg in ipsi)))
-        ok = all(np.isfinite(v.mean) and circular_distance(v.mean, 0.0) <= tol and v.concentration >= 0.8
+        ok = all(np.isfinite(v.mean) and circular_distance(v.mean, 0.0) <= tol and v.concentration >= concentration
                  for v in among.values())
-        result.claims.append(ctx.claim(text_c, "in phase", {k: v.mean for k, v in among.items()}, tol, ok))
+        result.claims.append(ctx.claim(words_c.claim, words_c.paper, {k: v.mean for k, v in among.items()}, tol, ok))
         weakest = ctx.claims().get("weakest")
         if weakest:
+            margin = float(ctx.param("weakest_margin"))
             conc = {leg: s.concentration for leg, s in locks.items()}
             others = [v for k, v in conc.items() if k != weakest]
-            least = bool(np.isfinite(conc.get(weakest, np.nan)) and all(conc[weakest] < v - 0.01 for v in others))
-            tied = [k for k, v in conc.items() if k != weakest and abs(v - conc.get(weakest, np.nan)) <= 0.01]
-            result.claims.append(ctx.claim(f"{r.short}: {weakest} is the leg least coupled to {walking}", weakest,
-                                           conc, "phase concentration lower than every other leg's by > 0.01",
-                                           least, f"as weakly coupled: {', '.join(tied)}" if tied else ""))
+            least = bool(np.isfinite(conc.get(weakest, np.nan)) and all(conc[weakest] < v - margin for v in others))
+            tied = [k for k, v in conc.items() if k != weakest and abs(v - conc.get(weakest, np.nan)) <= margin]
+            words = ctx.wording("weakest", run=r.short, tied=tied)
+            result.claims.append(ctx.claim(words.claim, weakest, conc, words.tolerance, least,
+                                           words.note if tied else ""))
     return result
 
 
@@ -193,16 +200,17 @@ def build_borgmann(ctx: FigureContext) -> FigureResult:
 
 
 def build_saxler(ctx: FigureContext) -> FigureResult:
-    """Retractor panels (> 7 mV) and the three standing-leg claims of the catalogue."""
+    """Motor panels and the three standing-leg claims of the catalogue."""
     runs = ctx.runs()
     by_name = {r.entry.name: r for r in runs}
     result = FigureResult(files=draw_activity(ctx, runs))
     tol = float(ctx.param("phase_tolerance"))
+    concentration = float(ctx.param("min_concentration"))
     for name, pairs in (ctx.claims().get("with_stance") or {}).items():
         r = by_name[name]
-        text = f"{name}: standing " + ", ".join(f"{a} in phase with the stance of {b}" for a, b in pairs)
+        words = ctx.wording("with_stance", run=name, items=[{"leg": a, "reference": b} for a, b in pairs])
         if r.run is None:
-            result.claims.append(ctx.missing_claim(text, "in phase", [r]))
+            result.claims.append(ctx.missing_claim(words.claim, words.paper, [r]))
             continue
         w = ctx.window(r)
         onsets = _onsets(ctx, r.run, w)
@@ -210,36 +218,37 @@ def build_saxler(ctx: FigureContext) -> FigureResult:
         locks = {f"{a}/{b}": lock_to_reference(stance_onsets(swing[:, r.run.leg_index(b)], r.run.t[w]), onsets[a])
                  for a, b in pairs}
         result.measured[name] = {k: _lock_dict(v) for k, v in locks.items()}
-        ok = all(np.isfinite(v.phase) and circular_distance(v.phase, 0.0) <= tol and v.concentration >= 0.8
+        ok = all(np.isfinite(v.phase) and circular_distance(v.phase, 0.0) <= tol and v.concentration >= concentration
                  for v in locks.values())
-        result.claims.append(ctx.claim(text, "in phase", result.measured[name], tol, ok))
-    target = float(ctx.claims().get("bursts_per_cycle", 2))
-    btol = float(ctx.claims().get("bursts_tolerance", 0.5))
-    for name, spec in (ctx.claims().get("bimodal") or {}).items():
+        result.claims.append(ctx.claim(words.claim, words.paper, result.measured[name], tol, ok))
+    bimodal = ctx.claims().get("bimodal") or {}
+    if bimodal:
+        target, btol = float(ctx.param("bursts_per_cycle")), float(ctx.param("bursts_tolerance"))
+    for name, spec in bimodal.items():
         r = by_name[name]
         ref_leg, legs = str(spec["reference"]), list(spec["legs"])
-        text = f"{name}: standing {', '.join(legs)} burst twice per step of {ref_leg} (two maxima)"
+        text = ctx.wording("bimodal", run=name, legs=legs, reference=ref_leg).claim
         if r.run is None:
             result.claims.append(ctx.missing_claim(text, target, [r]))
             continue
         w = ctx.window(r)
         ref = stance_onsets(r.run.get("swing")[w][:, r.run.leg_index(ref_leg)], r.run.t[w])
-        act = _active(ctx, r.run, float(ctx.claims().get("merge_gap", 0.0)))[w]
+        act = _active(ctx, r.run, float(ctx.param("merge_gap")))[w]
         counts = {leg: bursts_per_cycle(ref, act[:, r.run.leg_index(leg)], r.run.t[w]) for leg in legs}
         result.measured[name] = {"bursts_per_cycle": counts}
         ok = all(np.isfinite(c) and abs(c - target) <= btol for c in counts.values())
         result.claims.append(ctx.claim(text, target, counts, btol, ok))
     for name, pairs in (ctx.claims().get("together") or {}).items():
         r = by_name[name]
-        text = f"{name}: standing " + ", ".join(f"{a} and {b}" for a, b in pairs) + " burst strongly in phase"
+        words = ctx.wording("together", run=name, items=[{"leg": a, "other": b} for a, b in pairs])
         if r.run is None:
-            result.claims.append(ctx.missing_claim(text, "in phase", [r]))
+            result.claims.append(ctx.missing_claim(words.claim, words.paper, [r]))
             continue
         onsets = _onsets(ctx, r.run, ctx.window(r))
         stats = {f"{a}/{b}": relative_phase(onsets[b], onsets[a]) for a, b in pairs}
         result.measured.setdefault(name, {})["phase"] = {k: {"phase": v.mean, "concentration": v.concentration}
                                                          for k, v in stats.items()}
-        ok = all(np.isfinite(v.mean) and circular_distance(v.mean, 0.0) <= tol and v.concentration >= 0.8
+        ok = all(np.isfinite(v.mean) and circular_distance(v.mean, 0.0) <= tol and v.concentration >= concentration
                  for v in stats.values())
-        result.claims.append(ctx.claim(text, "in phase", {k: v.mean for k, v in stats.items()}, tol, ok))
+        result.claims.append(ctx.claim(words.claim, words.paper, {k: v.mean for k, v in stats.items()}, tol, ok))
     return result
