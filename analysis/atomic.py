@@ -8,6 +8,8 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import IO
 
+__all__ = ["atomic_write", "atomic_write_text"]
+
 #: mkstemp creates private files; results are meant to be shared like normal output.
 _FILE_MODE = 0o644
 

@@ -11,6 +11,8 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 
+__all__ = ["BodyMetrics", "DEFAULT_FALL_CRITERIA", "FallCriteria", "body_metrics", "detect_fall"]
+
 
 @dataclass(frozen=True)
 class FallCriteria:

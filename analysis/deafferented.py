@@ -26,6 +26,11 @@ from .events import (
 )
 from .topology import Topology
 
+__all__ = [
+    "BurstStats", "DEFAULT_CHANNELS", "DEFAULT_IN_PHASE_TOLERANCE", "DEFAULT_THRESHOLD", "DeafferentedReport",
+    "LegBursts", "activity", "burst_stats", "deafferented_metrics",
+]
+
 #: Default activity threshold (mV): a motor neuron is active when its value is > 0.
 DEFAULT_THRESHOLD = 0.0
 #: Default circular tolerance (fraction of a cycle) of :meth:`DeafferentedReport.all_in_phase`.

@@ -13,6 +13,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
+__all__ = [
+    "PhaseStat", "all_intervals", "circular_distance", "circular_mean", "clean_activity", "complete_intervals",
+    "cycle_phase_series", "cycle_phases", "lags_to_next", "nan_stats", "relative_phase", "rising_edges",
+]
+
 #: Phases this close to 1 are reported as 0 so that "in phase" is never 0.99999.
 _PHASE_WRAP_EPS = 1e-9
 

@@ -39,6 +39,12 @@ from .events import (
 )
 from .topology import Topology
 
+__all__ = [
+    "DEFAULT_GAIT_TOLERANCES", "GaitClass", "GaitTolerances", "LegGroup", "LegSteps", "classify_gait", "co_swing",
+    "gait_metrics", "ground_class", "group_synchrony", "lag_3l1", "leg_steps", "overlap_fraction", "pair_phases",
+    "swing_count_fractions", "swing_onsets",
+]
+
 LegGroup = tuple[str, ...]
 
 

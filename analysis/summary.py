@@ -29,6 +29,8 @@ from .sequence import ipsilateral_chains, ipsilateral_sequence
 from .tetrapod_version import tetrapod_pairings, version_report
 from .window import analysis_window
 
+__all__ = ["FOOTFALL_STEM", "MOTOR_BURSTS_STEM", "SCHEMA", "analyze", "analyze_run", "summarize", "write_summary"]
+
 #: Version tag of the summary.json layout.
 SCHEMA = "nwn.analysis.summary/1"
 #: Stems of the plots written by :func:`analyze`.

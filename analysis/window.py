@@ -12,6 +12,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
+__all__ = [
+    "AnalysisWindowError", "DEFAULT_MAX_TRANSIENT", "DEFAULT_TRANSIENT_FRACTION", "Window", "analysis_window",
+    "default_t_start",
+]
+
 #: Fraction of the run skipped by default.
 DEFAULT_TRANSIENT_FRACTION = 0.25
 #: Upper bound (s) on the default skipped transient.

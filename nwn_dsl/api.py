@@ -17,6 +17,8 @@ from .ranges import FINITE
 from .raw import Source, Value
 from .validation import validate
 
+__all__ = ["circuit_graph", "compile_circuit", "load_circuit"]
+
 
 def load_circuit(path: str | Path, overlays: Iterable[str | Path] = (),
                  params: Mapping[str, float] | None = None) -> Circuit:

@@ -21,6 +21,11 @@ import numpy as np
 
 from . import expr as ex
 
+__all__ = [
+    "BINARY_OPS", "CALL_OPS", "COPY", "LaneCompiler", "MODE_NAMES", "N_COLUMNS", "OP_NAMES", "Operand", "Program",
+    "STORE_OPS", "UNARY_OPS", "disassemble", "shape_of",
+]
+
 # opcodes (kept in sync with simulate.kernels)
 LOAD_STEP, LOAD_TIME = 4, 5
 ADD, SUB, MUL, DIV, MIN, MAX, LT, LE, GT, GE, EQ, NE, AND, OR = range(10, 24)

@@ -29,6 +29,8 @@ if TYPE_CHECKING:
 
     import networkx as nx
 
+__all__ = ["HASHED_ARRAYS", "PROGRAM_CONSTANTS", "CompiledCircuit", "compile_graph", "KIND_CODES", "PROGRAM_PHASES"]
+
 #: The arrays :meth:`CompiledCircuit.content_hash` covers, in order (dotted: an attribute of one).
 HASHED_ARRAYS = ("kind", "init", "iapp_init", "cm", "vmax", "bandpass_units", "bandpass_rise", "bandpass_fall",
                  "input_units", "we.indptr", "we.indices", "we.data", "wi.indptr", "wi.indices", "wi.data",
@@ -434,5 +436,3 @@ def _compile_group(group: list[Statement], program: bc.Program, index, local, tw
                 for j in range(len(twins.get(targets[0], []))):
                     lc.store(kind, value, [twins[t][j] for t in targets], mask)
 
-
-__all__ = ["HASHED_ARRAYS", "PROGRAM_CONSTANTS", "CompiledCircuit", "compile_graph", "KIND_CODES", "PROGRAM_PHASES"]

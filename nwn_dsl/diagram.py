@@ -27,6 +27,12 @@ import networkx as nx
 from . import expr as ex
 from .errors import suggest
 
+__all__ = [
+    "DIFF_ADDED_FILL", "DIFF_COLOURS", "DOT_TIMEOUT", "Exported", "FORMATS", "INJECTION_COLOUR", "PALETTE", "RENDERERS",
+    "SHAPES", "dot_quote", "edge_label", "export", "graphml_graph", "group_colour", "layout_boxes", "node_colour",
+    "node_label", "node_positions", "render", "render_graphviz", "render_matplotlib", "select", "to_dot", "to_graphml",
+]
+
 FORMATS = ("dot", "graphml", "svg", "png")
 RENDERERS = ("auto", "graphviz", "matplotlib")
 DOT_TIMEOUT = 300.0

@@ -7,6 +7,11 @@ from collections.abc import Iterable
 from dataclasses import dataclass
 from pathlib import Path
 
+__all__ = [
+    "CircuitError", "Location", "MAX_MESSAGE", "Problem", "ProblemList", "UNKNOWN", "display_path", "shorten",
+    "suggest",
+]
+
 
 @dataclass(frozen=True)
 class Location:

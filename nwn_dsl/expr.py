@@ -21,6 +21,12 @@ import numpy as np
 
 from .errors import shorten
 
+__all__ = [
+    "Binary", "COMPARISONS", "Call", "ExpressionError", "FUNCTIONS", "MAX_DEPTH", "Name", "Node", "Num", "Unary",
+    "constant_value", "evaluate", "fold", "names", "names_in_context", "non_finite", "parse", "scalar_binary",
+    "scalar_call", "substitute", "to_text",
+]
+
 
 class ExpressionError(ValueError):
     """A syntax or name error inside one expression; ``offset`` is the character position."""

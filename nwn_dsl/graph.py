@@ -28,6 +28,8 @@ from .kinds import STATEMENT_PHASES
 from .model import GLOBAL, Circuit, Expression, Instance, Module, Unit
 from .statements import Action, Statement
 
+__all__ = ["build_graph", "flat_name"]
+
 
 def flat_name(instance: str, unit: str) -> str:
     return unit if instance == GLOBAL else f"{instance}.{unit}"

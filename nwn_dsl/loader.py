@@ -25,6 +25,11 @@ from .raw import (
 from .run_block import merge_run_block
 from .yamlio import LocatedDocument, load_yaml
 
+__all__ = [
+    "CIRCUIT_KEYS", "FORMAT_VERSION", "MODULE_KEYS", "OVERLAY_KEYS", "add_items", "add_synapses", "add_values",
+    "load_raw_circuit", "merge_circuit_part", "merge_module_part", "read_document",
+]
+
 FORMAT_VERSION = 1
 
 CIRCUIT_KEYS = {"nwn", "circuit", "description", "include", "dynamics", "params", "units", "aliases", "conditions",

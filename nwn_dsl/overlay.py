@@ -15,6 +15,8 @@ from .loader import add_items, add_synapses, add_values, read_document
 from .raw import Item, RawCircuit, RawModule, RawSynapse, Source, Value, parse_synapse_key, synapse_key
 from .run_block import merge_run_block
 
+__all__ = ["apply_overlay"]
+
 _PATCH_KEYS = {"add", "remove", "override"}
 
 

@@ -19,6 +19,11 @@ from .expr import ExpressionError, constant_value
 from .ranges import TEMPLATE_INDEX
 from .yamlio import LocatedDocument
 
+__all__ = [
+    "Item", "MAX_TEMPLATE_ENTRIES", "RawCircuit", "RawModule", "RawSynapse", "Source", "Value", "expand_templates",
+    "parse_synapse_key", "synapse_key",
+]
+
 
 @dataclass
 class Source:

@@ -20,6 +20,8 @@ import yaml
 
 from .errors import CircuitError, Location, display_path
 
+__all__ = ["LocatedDocument", "Path_", "load_yaml", "parse_yaml"]
+
 Path_ = tuple[Any, ...]
 
 _PLAIN_TAGS = {

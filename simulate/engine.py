@@ -20,6 +20,8 @@ from nwn_dsl.kinds import INPUT
 from . import codegen, kernels
 from .lowering import aligned_zeros, lower, program_constants
 
+__all__ = ["PER_COPY", "Engine", "Recording", "batch_key"]
+
 #: Environment variable that turns on generated straight-line kernels by default.
 SPECIALISE_ENV = "NWN_SPECIALISE"
 #: The numbers that may differ between the copies of one engine (``Engine(copies=...)``): start
@@ -228,5 +230,3 @@ def _per_copy_numbers(circuit: CompiledCircuit, copies: list[CompiledCircuit], b
     return (stacked(lambda c: c.init), stacked(lambda c: c.iapp_init), stacked(program_constants),
             stacked(lambda c: c.inj_gain))
 
-
-__all__ = ["PER_COPY", "Engine", "Recording", "batch_key"]

@@ -69,6 +69,9 @@ from .simd import (
     vugt,
 )
 
+__all__ = ["Io", "Layout", "Program", "Stages", "State", "Synapses", "TILE", "TINY", "Units", "WIDTHS", "execute",
+           "run_ticks"]
+
 _JIT = dict(cache=True, error_model="numpy", boundscheck=False, nogil=True)
 
 #: Tile widths of batches (copies processed together, a compile-time vector width each).
@@ -909,6 +912,3 @@ def run_ticks(n_ticks, step, u, s, stages, prog, lay, st, io):
         end = _run_tile(n_ticks, step, off, lay.token, u, s, stages, prog, lay, st, io)
     return end
 
-
-__all__ = ["Io", "Layout", "Program", "Stages", "State", "Synapses", "TILE", "TINY", "Units", "WIDTHS", "execute",
-           "run_ticks"]

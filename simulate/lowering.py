@@ -21,6 +21,9 @@ from nwn_dsl.kinds import PROGRAM_PHASES
 from .kernels import WIDTHS, Layout, Program, Stages, Synapses, Units
 from .simd import width_token
 
+__all__ = ["ALIGN", "Lowered", "aligned_zeros", "exact_inverse", "jagged", "lower", "lower_program", "padded_batch",
+           "program_constants", "tile_width"]
+
 #: Lowered opcode of each bytecode store: unit values and currents are both plain stores.
 _STORE_OP = {bc.STORE_V: bc.STORE_V, bc.STORE_IAPP: bc.STORE_V, bc.SCALE_W: bc.SCALE_W,
              bc.STORE_W: bc.STORE_W, bc.ACC: bc.ACC}
@@ -295,6 +298,3 @@ def lower(circuit: CompiledCircuit, batch: int) -> Lowered:
                     token=width_token(tile_width(batch)))
     return Lowered(layout, units, synapses, stages, program, size, (base["c"], consts))
 
-
-__all__ = ["ALIGN", "Lowered", "aligned_zeros", "exact_inverse", "jagged", "lower", "lower_program", "padded_batch",
-           "program_constants", "tile_width"]

@@ -18,6 +18,8 @@ from nwn_dsl.statements import Statement
 
 from .kernels import TINY
 
+__all__ = ["NaiveEngine"]
+
 _PHASES_BY_PROGRAM = {
     "pre": ("pre_units", "pre", "population"),
     "before_clip": ("before_clip",),

@@ -19,6 +19,8 @@ from nwn_dsl.compiler import CompiledCircuit
 
 from .engine import Engine, Recording
 
+__all__ = ["GROUP_SIZE", "ParallelEngine", "split_batch"]
+
 #: Copies per group: large enough to vectorize, small enough for the state to stay in cache.
 GROUP_SIZE = 32
 

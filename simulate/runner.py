@@ -25,6 +25,11 @@ from nwn_dsl.expr import evaluate, names
 from .bodies.protocol import BodyTimeSplit
 from .engine import Engine
 
+__all__ = [
+    "Binding", "CHECK_EVERY", "NonFiniteState", "OPEN_LOOP_CHUNK", "PROGRESS_MIN_DURATION", "Point", "RunResult",
+    "Runner", "Schedule", "Signal", "TickHook", "Timing", "bind", "evaluate_signals", "recording_plan", "run_circuit",
+]
+
 #: Runs shorter than this (simulated s) get no progress bar.
 PROGRESS_MIN_DURATION = 5.0
 #: Ticks between non-finite checks and progress updates.

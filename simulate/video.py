@@ -12,6 +12,8 @@ import numpy as np
 
 from nwn_dsl.errors import CircuitError, Location
 
+__all__ = ["FPS", "VideoRecorder", "require_ffmpeg"]
+
 WIDTH, HEIGHT = 640, 360
 FPS = 25
 

@@ -7,6 +7,8 @@ import json
 import sys
 from typing import Any, TextIO
 
+__all__ = ["add_analyze_arguments", "format_table", "register", "run_analyze"]
+
 #: Exit code for an unusable run directory or window (usage-type error).
 EXIT_BAD_INPUT = 2
 #: Exit code when results cannot be written into the run directory.

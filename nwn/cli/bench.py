@@ -14,6 +14,8 @@ from pathlib import Path
 
 from .common import default_circuit
 
+__all__ = ["register"]
+
 
 def cmd_bench(ns: argparse.Namespace) -> int:
     from nwn.bench.engine import figures, format_figures, format_results, run_benchmarks

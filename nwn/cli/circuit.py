@@ -12,6 +12,8 @@ from nwn_dsl.errors import CircuitError, Location
 
 from .common import add_circuit_argument, circuit_path, parse_assignments
 
+__all__ = ["register"]
+
 
 def _add_circuit_arguments(p: argparse.ArgumentParser) -> None:
     add_circuit_argument(p)

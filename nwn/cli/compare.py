@@ -5,6 +5,8 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+__all__ = ["register"]
+
 
 def _default_out(a: str, b: str) -> Path:
     return Path("runs") / f"compare-{Path(a).resolve().name}-vs-{Path(b).resolve().name}"

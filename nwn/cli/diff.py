@@ -21,6 +21,8 @@ from pathlib import Path
 from nwn.errors import UsageError
 from nwn_dsl.errors import Location
 
+__all__ = ["register"]
+
 _HERE = Location("nwn diff")
 FORMATS = ("text", "json", "svg", "png")
 

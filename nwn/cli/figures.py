@@ -10,6 +10,8 @@ from nwn_dsl.errors import Location
 
 from .common import circuit_path
 
+__all__ = ["register"]
+
 _HERE = Location("nwn figures")
 
 

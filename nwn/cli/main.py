@@ -15,6 +15,8 @@ import warnings
 from nwn._version import __version__
 from nwn_dsl.errors import CircuitError
 
+__all__ = ["build_parser", "main"]
+
 EXIT_INPUT = 2
 EXIT_INTERNAL = 3
 EXIT_INTERRUPTED = 130
@@ -87,5 +89,3 @@ def main(argv: list[str] | None = None) -> int:
 if __name__ == "__main__":
     sys.exit(main())
 
-
-__all__ = ["build_parser", "main"]

@@ -5,6 +5,8 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+__all__ = ["register"]
+
 
 def cmd_report(ns: argparse.Namespace) -> int:
     from nwn.report.pages import write_report

@@ -16,6 +16,8 @@ from nwn_dsl.errors import Location
 
 from .common import add_setting_arguments, config_from_args, default_circuit
 
+__all__ = ["register"]
+
 _HERE = Location("nwn run")
 
 

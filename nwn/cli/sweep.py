@@ -11,6 +11,8 @@ from nwn_dsl.errors import CircuitError, Location
 
 from .common import add_setting_arguments, config_from_args
 
+__all__ = ["register"]
+
 
 def add_sweep_arguments(p: argparse.ArgumentParser) -> None:
     add_setting_arguments(p)

@@ -17,6 +17,11 @@ from typing import Any
 from analysis.deafferented import DEFAULT_IN_PHASE_TOLERANCE
 from analysis.events import circular_distance
 
+__all__ = [
+    "ANTI_PHASE", "LOCKED_CONCENTRATION", "LOCKED_PERIOD_SPREAD", "SHOWN_DIGITS", "columns", "markdown",
+    "pattern_flags", "period_spread", "phase_lock", "summary_row", "walking_row", "write_csv",
+]
+
 #: Phase of anti-phase coupling (fraction of a cycle).
 ANTI_PHASE = 0.5
 #: Smallest phase concentration (mean resultant length, 0..1) of every leg relative to the

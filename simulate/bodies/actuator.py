@@ -15,6 +15,8 @@ import numpy as np
 
 from simulate.bodies.description import Actuator
 
+__all__ = ["SeriesElasticDrives"]
+
 
 @nb.njit(cache=True, nogil=True)
 def _advance_and_torque(motor, command, angle, speed, dt, spring, damping, max_torque, torque):

@@ -17,6 +17,12 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_valida
 
 from nwn_dsl.library import library_path
 
+__all__ = [
+    "Actuator", "BodyDescription", "BodyDescriptionError", "Box", "BusEncoding", "Capsule", "Cylinder", "DEFAULT_PATH",
+    "FootPoint", "GroundContact", "IDENTITY", "Joint", "Layout", "Leg", "MAIN_BODY", "MainBody", "Mat3", "PartContact",
+    "Physics", "Pose", "RANDOM_POSTURE", "RandomPosture", "Segment", "Shape", "Vec3", "load_body_description",
+]
+
 Vec3 = tuple[float, float, float]
 Mat3 = tuple[Vec3, Vec3, Vec3]
 

@@ -15,6 +15,8 @@ from simulate.bodies.description import DEFAULT_PATH, RANDOM_POSTURE, load_body_
 from simulate.bodies.posture import angles_by_leg, base_posture, posture_angles
 from simulate.bodies.protocol import SENSOR_KINDS, ClosesOnExit, joint_channel_names
 
+__all__ = ["FrozenBody"]
+
 
 class FrozenBody(ClosesOnExit):
     """Joints fixed at a posture of a body description; commands are accepted and ignored.

@@ -21,6 +21,8 @@ from simulate.bodies.protocol import BodyTimeSplit, ClosesOnExit, joint_channel_
 from simulate.bodies.pybullet_module import pybullet as p
 from simulate.bodies.urdf import BuiltBody, build_ground, build_multibody
 
+__all__ = ["PyBulletHector"]
+
 #: Fields of a ``getJointStates`` entry: joint position and joint speed.
 _POSITION, _SPEED = itemgetter(0), itemgetter(1)
 

@@ -15,6 +15,8 @@ from typing import Protocol, Self, runtime_checkable
 
 import numpy as np
 
+__all__ = ["Body", "BodyTimeSplit", "COMMAND_KIND", "ClosesOnExit", "SENSOR_KINDS", "joint_channel_names"]
+
 #: Sensor channels of a jointed body, per joint: motor-side angle, joint-side angle, joint speed.
 SENSOR_KINDS = ("motor_angle", "joint_angle", "speed")
 #: Command channel per joint: the motor velocity.

@@ -12,6 +12,8 @@ import numpy as np
 
 from simulate.bodies.protocol import ClosesOnExit
 
+__all__ = ["ReplayBody"]
+
 
 class ReplayBody(ClosesOnExit):
     """Replays ``values[T, n_sensors]``: ``reset`` returns row 0, the k-th ``step`` row k.

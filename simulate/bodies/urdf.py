@@ -36,6 +36,10 @@ from simulate.bodies.pybullet_module import pybullet as p
 if TYPE_CHECKING:
     from scipy.spatial.transform import Rotation
 
+__all__ = [
+    "BuiltBody", "build_ground", "build_multibody", "joint_name", "link_name", "urdf_and_orientation", "urdf_string",
+]
+
 
 @dataclass(frozen=True)
 class BuiltBody:
