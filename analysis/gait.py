@@ -50,15 +50,21 @@ LegGroup = tuple[str, ...]
 
 @dataclass(frozen=True)
 class GaitTolerances:
-    """Tolerances of :func:`classify_gait`.
+    """Tolerances of :func:`classify_gait` and :func:`ground_class`.
 
-    max_outside_fraction: fraction of window time allowed to exceed the class's
-        limit on legs in swing (3 tripod, 2 tetrapod, 1 pentapod).
-    min_group_synchrony: fraction of a group's swings that must overlap in time
-        with the swings of every other member of the group.
-    max_cross_co_swing: tripod alternation — largest allowed fraction of swing
-        time during which both triplets have a leg in swing.
-    min_steps: swing onsets every leg needs before any class but ``other``.
+    Attributes
+    ----------
+    max_outside_fraction : float
+        Fraction of window time allowed to exceed the class's limit on legs in swing (3 tripod,
+        2 tetrapod, 1 pentapod).
+    min_group_synchrony : float
+        Fraction of a group's swings that must overlap in time with the swings of every other
+        member of the group.
+    max_cross_co_swing : float
+        Tripod alternation: largest allowed fraction of swing time during which both triplets
+        have a leg in swing.
+    min_steps : int
+        Swing onsets every leg needs before any class but ``other``.
     """
 
     max_outside_fraction: float = 0.1
@@ -72,7 +78,21 @@ DEFAULT_GAIT_TOLERANCES = GaitTolerances()
 
 @dataclass(frozen=True)
 class LegSteps:
-    """Step statistics of one leg (durations in s; NaN where not measurable)."""
+    """Step statistics of one leg (durations in s; NaN where not measurable).
+
+    Attributes
+    ----------
+    leg : str
+        The leg's name.
+    n_steps : int
+        Swing onsets in the window.
+    period_mean, period_std : float
+        Onset-to-onset interval.
+    swing_mean, swing_std, stance_mean, stance_std : float
+        Durations of the complete swing and stance phases (both edges inside the window).
+    duty_factor : float
+        Stance samples / cycle samples, averaged over complete cycles.
+    """
 
     leg: str
     n_steps: int
@@ -93,23 +113,75 @@ class LegSteps:
 
 @dataclass(frozen=True)
 class GaitClass:
-    """Classified gait and the evidence the decision was based on."""
+    """A classified gait and the evidence the decision was based on.
+
+    Attributes
+    ----------
+    name : str
+        ``"tripod"``, ``"tetrapod"``, ``"pentapod"`` or ``"other"``.
+    evidence : dict of str to float
+        The fractions and synchronies :func:`classify_gait` compared with its tolerances
+        (``frac_gt3_swing``, ``triplet_synchrony``, ``pair_synchrony``, ``min_steps``, ...).
+    """
 
     name: str
     evidence: dict[str, float]
 
 
 def swing_onsets(swing: np.ndarray, t: np.ndarray) -> list[np.ndarray]:
-    """Swing-onset times per leg (column)."""
+    """Swing-onset times of every leg.
+
+    Parameters
+    ----------
+    swing : numpy.ndarray of bool, shape (T, n_legs)
+        Swing state per sample and leg.
+    t : numpy.ndarray, shape (T,)
+        Sample times (s).
+
+    Returns
+    -------
+    list of numpy.ndarray
+        One array of onset times per leg (column).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> swing = np.array([[0, 1], [1, 1], [0, 0], [1, 1]], bool)
+    >>> swing_onsets(swing, np.arange(4) * 0.5)
+    [array([0.5, 1.5]), array([1.5])]
+    """
     return [t[rising_edges(swing[:, i])] for i in range(swing.shape[1])]
 
 
 def leg_steps(swing_leg: np.ndarray, t: np.ndarray, leg: str = "") -> LegSteps:
-    """Period, swing/stance durations and duty factor of one leg.
+    """Period, swing and stance durations and duty factor of one leg.
 
-    The duty factor is averaged over complete cycles (swing onset to the next
-    swing onset) as stance samples / cycle samples, so it stays exact even when
-    stance and swing intervals are cut at the window edges.
+    The duty factor is averaged over complete cycles (swing onset to the next swing onset) as
+    stance samples / cycle samples, so it stays exact when stance and swing intervals are cut at
+    the window's edges.
+
+    Parameters
+    ----------
+    swing_leg : numpy.ndarray of bool, shape (T,)
+        The leg's swing state.
+    t : numpy.ndarray, shape (T,)
+        Sample times (s).
+    leg : str, optional
+        The leg's name, kept in the record.
+
+    Returns
+    -------
+    LegSteps
+
+    Examples
+    --------
+    A leg that swings 1 s of every 4 s:
+
+    >>> import numpy as np
+    >>> t = np.arange(0, 16, 0.5)
+    >>> steps = leg_steps(np.mod(t, 4) < 1, t, "FL")
+    >>> steps.n_steps, steps.period_mean, steps.swing_mean, steps.duty_factor
+    (3, 4.0, 1.0, 0.75)
     """
     s = np.asarray(swing_leg, dtype=bool)
     on = rising_edges(s)
@@ -137,13 +209,44 @@ def leg_steps(swing_leg: np.ndarray, t: np.ndarray, leg: str = "") -> LegSteps:
 
 
 def swing_count_fractions(swing: np.ndarray) -> np.ndarray:
-    """Fraction of samples with exactly 0, 1, …, n_legs legs in swing."""
+    """Fraction of samples with exactly 0, 1, …, n_legs legs in swing.
+
+    Parameters
+    ----------
+    swing : numpy.ndarray of bool, shape (T, n_legs)
+
+    Returns
+    -------
+    numpy.ndarray, shape (n_legs + 1,)
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> swing_count_fractions(np.array([[0, 0], [1, 0], [1, 1], [0, 1]], bool))
+    array([0.25, 0.5 , 0.25])
+    """
     counts = np.asarray(swing, dtype=bool).sum(axis=1)
     return np.bincount(counts, minlength=swing.shape[1] + 1) / max(counts.size, 1)
 
 
 def co_swing(a: np.ndarray, b: np.ndarray) -> float:
-    """Shared swing time of two signals relative to the shorter one's swing time (0…1)."""
+    """Shared swing time of two signals relative to the shorter one's swing time.
+
+    Parameters
+    ----------
+    a, b : numpy.ndarray of bool, shape (T,)
+
+    Returns
+    -------
+    float
+        0 … 1; NaN when one of them never swings.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> co_swing(np.array([1, 1, 1, 0], bool), np.array([0, 1, 0, 0], bool))
+    1.0
+    """
     a = np.asarray(a, dtype=bool)
     b = np.asarray(b, dtype=bool)
     denom = min(int(a.sum()), int(b.sum()))
@@ -151,7 +254,27 @@ def co_swing(a: np.ndarray, b: np.ndarray) -> float:
 
 
 def overlap_fraction(leg: np.ndarray, others: Sequence[np.ndarray]) -> float:
-    """Fraction of the leg's swings that overlap, for at least a sample, each other signal."""
+    """Fraction of a leg's complete swings that overlap, for at least one sample, each of the other signals.
+
+    Parameters
+    ----------
+    leg : numpy.ndarray of bool, shape (T,)
+        The leg's swing state.
+    others : sequence of numpy.ndarray of bool
+        The swing states it should overlap.
+
+    Returns
+    -------
+    float
+        0 … 1; NaN when the leg has no complete swing.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> leg = np.array([0, 1, 1, 0, 1, 0], bool)
+    >>> overlap_fraction(leg, [np.array([0, 0, 1, 0, 0, 0], bool)])
+    0.5
+    """
     starts, ends = complete_intervals(leg)
     if starts.size == 0:
         return float("nan")
@@ -163,7 +286,20 @@ def overlap_fraction(leg: np.ndarray, others: Sequence[np.ndarray]) -> float:
 
 
 def group_synchrony(swing: np.ndarray, members: Sequence[int]) -> float:
-    """Fraction of all members' swings that overlap the swings of every other member."""
+    """Fraction of all members' swings that overlap the swings of every other member.
+
+    Parameters
+    ----------
+    swing : numpy.ndarray of bool, shape (T, n_legs)
+    members : sequence of int
+        Columns of the group (e.g. a tripod triplet).
+
+    Returns
+    -------
+    float
+        The members' :func:`overlap_fraction`, weighted by their numbers of swings; NaN when no
+        member has a complete swing.
+    """
     scores = []
     for m in members:
         others = [swing[:, o] for o in members if o != m]
@@ -198,7 +334,40 @@ def classify_gait(
     topology: Topology,
     tolerances: GaitTolerances = DEFAULT_GAIT_TOLERANCES,
 ) -> GaitClass:
-    """Classify the windowed swing pattern as tripod, tetrapod, pentapod or other."""
+    """Classify a windowed swing pattern as tripod, tetrapod, pentapod or other.
+
+    The tests, in this order (module docstring): fewer than ``min_steps`` steps of a leg →
+    ``other``; at most three legs in swing (within ``max_outside_fraction``), the topology's
+    triplets synchronous and alternating → ``tripod``; at most two in swing and the diagonal
+    pairs of one tetrapod version synchronous → ``tetrapod``; at most one in swing →
+    ``pentapod``; else ``other``.
+
+    Parameters
+    ----------
+    swing : numpy.ndarray of bool, shape (T, n_legs)
+        Swing state in the analysis window.
+    topology : Topology
+        The run's legs, sides and segments; triplets and tetrapod versions come from it.
+    tolerances : GaitTolerances, optional
+
+    Returns
+    -------
+    GaitClass
+        The class and its evidence.
+
+    Notes
+    -----
+    Assumed, not checked: the window holds steady walking (the analysis window skips the start
+    transient, :mod:`analysis.window`); a pattern that changes inside the window is classified as
+    a whole.
+
+    Examples
+    --------
+    >>> from analysis.run_dir import load_run
+    >>> run = load_run("tests/data/walk_small")
+    >>> classify_gait(run.get("swing"), run.topology).name  # 3 s: no leg steps twice
+    'other'
+    """
     legs = topology.legs
     triplets = topology.tripod_triplets()
     versions_of = topology.tetrapod_versions()
@@ -251,11 +420,30 @@ def classify_gait(
 
 
 def ground_class(swing: np.ndarray, tolerances: GaitTolerances = DEFAULT_GAIT_TOLERANCES) -> str:
-    """The traditional class by legs on the ground alone (no coordination test).
+    """The traditional class by legs on the ground alone, without a coordination test.
 
     ``pentapod`` when at most one leg swings (five on the ground), ``tetrapod`` at most two,
     ``tripod`` at most three, each allowing ``max_outside_fraction`` of the time outside;
     ``other`` otherwise or when a leg makes fewer than ``min_steps`` steps.
+
+    Parameters
+    ----------
+    swing : numpy.ndarray of bool, shape (T, n_legs)
+    tolerances : GaitTolerances, optional
+
+    Returns
+    -------
+    str
+
+    Examples
+    --------
+    Six legs stepping one after another, each swinging a sixth of the cycle:
+
+    >>> import numpy as np
+    >>> t = np.arange(0.5, 12.5, 0.1)
+    >>> wave = np.column_stack([np.mod(t - k, 6) < 0.9 for k in range(6)])
+    >>> ground_class(wave)
+    'pentapod'
     """
     swing = np.asarray(swing, dtype=bool)
     steps = [rising_edges(swing[:, i]).size for i in range(swing.shape[1])]
@@ -273,7 +461,27 @@ def pair_phases(
     legs: Sequence[str],
     pairs: Sequence[tuple[str, str]],
 ) -> dict[str, PhaseStat]:
-    """Phase of each ``leg`` relative to its ``reference`` keyed ``"leg/reference"``."""
+    """Phase of each ``leg`` relative to its ``reference``, keyed ``"leg/reference"``.
+
+    Parameters
+    ----------
+    onsets : sequence of numpy.ndarray
+        Swing-onset times per leg, in the order of ``legs`` (:func:`swing_onsets`).
+    legs : sequence of str
+    pairs : sequence of (leg, reference)
+        Pairs with a leg not in ``legs`` are skipped.
+
+    Returns
+    -------
+    dict of str to PhaseStat
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> onsets = [np.arange(0.0, 8, 2), np.arange(1.0, 8, 2)]
+    >>> pair_phases(onsets, ["FL", "FR"], [("FR", "FL")])["FR/FL"].mean
+    0.5
+    """
     out: dict[str, PhaseStat] = {}
     names = list(legs)
     for leg, ref in pairs:
@@ -287,12 +495,29 @@ def lag_3l1(
     legs: Sequence[str],
     sides: dict[str, tuple[str, str]],
 ) -> dict[str, float]:
-    """Mean time (s) from each hind-leg swing onset to the next ipsilateral front-leg onset.
-
-    ``sides`` maps a side name to its (hind, front) legs (:meth:`Topology.hind_front`).
-    Keys are the side names plus ``mean`` (mean over the sides that stepped).
+    """Mean time from each hind-leg swing onset to the next ipsilateral front-leg swing onset (3L1, Fig 5).
 
     "Next" includes a simultaneous onset (lag 0), as in an ideal tripod.
+
+    Parameters
+    ----------
+    onsets : sequence of numpy.ndarray
+        Swing-onset times per leg, in the order of ``legs``.
+    legs : sequence of str
+    sides : dict of str to (str, str)
+        Side name to its (hind, front) legs (:meth:`Topology.hind_front`).
+
+    Returns
+    -------
+    dict of str to float
+        Per side the mean lag (s), and ``mean`` over the sides that stepped.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> onsets = [np.array([0.0, 4.0]), np.array([1.5, 5.5])]
+    >>> lag_3l1(onsets, ["HL", "FL"], {"left": ("HL", "FL")})
+    {'left': 1.5, 'mean': 1.5}
     """
     names = list(legs)
     out: dict[str, float] = {}
@@ -312,11 +537,38 @@ def gait_metrics(
     tolerances: GaitTolerances = DEFAULT_GAIT_TOLERANCES,
     reference: str | None = None,
 ) -> dict[str, object]:
-    """All swing-derived metrics of one window as plain, JSON-friendly values.
+    """All swing-derived metrics of one window, as plain JSON-friendly values (the ``gait`` section of summary.json).
 
-    ``phase`` holds every leg's swing-onset phase relative to ``reference`` (default: the
-    first leg). Contralateral phases are the second side's leg relative to the first side's,
-    ipsilateral phases each leg relative to its anterior neighbour.
+    Parameters
+    ----------
+    swing : numpy.ndarray of bool, shape (T, n_legs)
+        Swing state in the analysis window.
+    t : numpy.ndarray, shape (T,)
+        Sample times (s).
+    topology : Topology
+        Legs, sides, segments and relations of the run (from its manifest).
+    tolerances : GaitTolerances, optional
+        For the gait classes.
+    reference : str, optional
+        The leg that every leg's phase is relative to (default: the first leg).
+
+    Returns
+    -------
+    dict
+        ``legs`` (per leg :class:`LegSteps` as a dict), ``swing_count_fractions``, ``gait_class``,
+        ``ground_class``, ``gait_evidence``, ``tolerances``, ``reference_leg``, ``phase`` (swing-onset
+        phase of every leg relative to the reference), ``contralateral_phase`` (the second side's
+        leg relative to the first side's, keyed ``"FR/FL"``), ``ipsilateral_phase`` (each leg
+        relative to its anterior neighbour), ``phase_concentration``, ``lag_3L1``. docs/analysis.md
+        describes every key.
+
+    Examples
+    --------
+    >>> from analysis.run_dir import load_run
+    >>> run = load_run("tests/data/walk_small")
+    >>> metrics = gait_metrics(run.get("swing"), run.t, run.topology)
+    >>> metrics["reference_leg"], sorted(metrics["contralateral_phase"])
+    ('FL', ['FR/FL', 'HR/HL', 'MR/ML'])
     """
     legs = topology.legs
     reference = legs[0] if reference is None else reference
