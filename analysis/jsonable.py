@@ -12,7 +12,24 @@ __all__ = ["jsonable"]
 
 
 def jsonable(obj: Any) -> Any:
-    """Plain-JSON copy of ``obj``: numpy → Python, NaN/inf → None, tuples → lists."""
+    """A plain-JSON copy of ``obj``: numpy scalars and arrays become Python values, NaN and inf become None, tuples lists.
+
+    Parameters
+    ----------
+    obj : object
+        Dicts, lists, tuples, numbers, strings, numpy values, nested.
+
+    Returns
+    -------
+    object
+        Something ``json.dumps(..., allow_nan=False)`` accepts.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> jsonable({"period": np.float64(2.5), "phase": float("nan"), "legs": ("FL", "FR"), "n": np.arange(2)})
+    {'period': 2.5, 'phase': None, 'legs': ['FL', 'FR'], 'n': [0, 1]}
+    """
     kind = type(obj)
     if kind is str or kind is int or kind is bool or obj is None:  # most leaves of a manifest
         return obj

@@ -28,7 +28,22 @@ DEFAULT_TIE_FRACTION = 0.1
 
 
 def chain_label(chain: Sequence[str]) -> str:
-    """``["HL", "ML", "FL"]`` → ``"HL>ML>FL"`` (the order the swings follow)."""
+    """The label of a chain, in the order its swings follow.
+
+    Parameters
+    ----------
+    chain : sequence of str
+        Legs, e.g. posterior to anterior.
+
+    Returns
+    -------
+    str
+
+    Examples
+    --------
+    >>> chain_label(["HL", "ML", "FL"])
+    'HL>ML>FL'
+    """
     return ">".join(chain)
 
 

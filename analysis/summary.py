@@ -60,9 +60,43 @@ def summarize(
     mn_threshold: float = DEFAULT_THRESHOLD,
     in_phase_tolerance: float = DEFAULT_IN_PHASE_TOLERANCE,
 ) -> dict[str, Any]:
-    """JSON-serialisable summary of one run over the analysis window.
+    """The summary of one run over its analysis window (the content of summary.json).
 
-    ``t_start`` is an absolute time in s (default: :func:`analysis.window.default_t_start`).
+    Sections are included by what the trace holds: ``gait`` when ``swing`` has a swing sample
+    (with ``tetrapod_version`` and ``ipsilateral_sequence``), ``body`` when the body moved or
+    touched the ground, ``deafferented`` when ``mn`` is recorded. docs/analysis.md describes
+    every field.
+
+    Parameters
+    ----------
+    run : Run
+        A loaded (or in-memory, :func:`analysis.run_dir.make_run`) run.
+    t_start : float, optional
+        Analysis-window start, absolute s (default: :func:`analysis.window.default_t_start`).
+    gait_tolerances : GaitTolerances, optional
+    fall_criteria : FallCriteria, optional
+    mn_threshold : float, optional
+        Motor-neuron activity threshold (mV) of the burst metrics.
+    in_phase_tolerance : float, optional
+        Phase tolerance (cycles) of the deafferented "all in phase" flag.
+
+    Returns
+    -------
+    dict
+        ``schema``, ``kind`` (``walking``, ``deafferented`` or ``unknown``), ``run``, ``window``
+        and the sections above; JSON-ready (NaN is None).
+
+    Raises
+    ------
+    AnalysisWindowError
+        ``t_start`` leaves fewer than two samples.
+
+    Examples
+    --------
+    >>> from analysis.run_dir import load_run
+    >>> summary = summarize(load_run("tests/data/walk_small"))
+    >>> summary["kind"], summary["window"]["t_start"], sorted(k for k in summary if k in ("gait", "body", "deafferented"))
+    ('walking', 0.76, ['body', 'deafferented', 'gait'])
     """
     win = analysis_window(run.t, t_start)
     sl = win.slice
@@ -96,8 +130,25 @@ def summarize(
 
 
 def write_summary(summary: dict[str, Any], run_dir: str | Path) -> Path:
-    """Write ``summary.json`` of a complete run atomically (strict JSON: no NaN tokens) and record it
-    in the run's manifest."""
+    """Write ``summary.json`` of a complete run atomically (strict JSON: no NaN tokens) and record it in the run's manifest.
+
+    Parameters
+    ----------
+    summary : dict
+        As :func:`summarize` returns it.
+    run_dir : str or pathlib.Path
+        The run directory.
+
+    Returns
+    -------
+    pathlib.Path
+        The summary file.
+
+    Raises
+    ------
+    RunDirectoryError
+        ``run_dir`` is not a complete run directory.
+    """
     record_files(run_dir, {SUMMARY_NAME: encode_json(summary)})
     return Path(run_dir) / SUMMARY_NAME
 
@@ -143,12 +194,35 @@ def analyze_run(run: Run, folder: str | Path | None = None, *, t_start: float | 
 def analyze(
     path: str | Path, *, t_start: float | None = None, quiet: bool = False, plots: bool = True
 ) -> dict[str, Any]:
-    """Summarise the run in ``path``, write plots and summary.json there, return the summary.
+    """Summarise the run in ``path``, write its plots and summary.json there, and return the summary (``nwn analyze``).
 
-    ``t_start`` defaults to the window the run was made with (``manifest["analysis"]``, from
-    the experiment's ``run:`` block), else to :func:`analysis.window.default_t_start`.
-    ``plots=False`` writes only summary.json (see :func:`analyze_run`).
-    Unless ``quiet``, the written files are listed on stderr.
+    The new files are recorded in the manifest (size and SHA-256), written through temporary
+    files, the manifest last.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        A complete run directory.
+    t_start : float, optional
+        Analysis-window start (s); default: the window the run was made with (the manifest's
+        ``analysis.t_start``, from the experiment's ``run:`` block), else
+        :func:`analysis.window.default_t_start`.
+    quiet : bool, optional
+        Do not list the written files on stderr.
+    plots : bool, optional
+        Also draw ``footfall.png``/``.svg`` and ``motor_bursts.png``/``.svg``.
+
+    Returns
+    -------
+    dict
+        The summary, its ``files`` naming what was written.
+
+    Raises
+    ------
+    RunDirectoryError
+        Not a complete run directory (a file missing or changed).
+    AnalysisWindowError
+        ``t_start`` leaves fewer than two samples.
     """
     run = load_run(path)
     if t_start is None:

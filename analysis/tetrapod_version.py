@@ -47,18 +47,43 @@ NONE = "none"
 
 @dataclass(frozen=True)
 class VersionCall:
-    """The version found in one stretch of time, with every version's synchrony score."""
+    """The version found in one stretch of time, with every version's synchrony score.
+
+    Attributes
+    ----------
+    version : str
+        A version's name (``"D1+D2"``), :data:`BOTH` when several hold, :data:`NONE` when none does.
+    scores : dict of str to float
+        Per version the synchrony of its weakest pair (NaN when a pair's leg made no complete swing).
+    """
 
     version: str
     scores: dict[str, float]
 
 
 def tetrapod_pairings(topology: Topology) -> list[tuple[LegPair, ...]]:
-    """The two versions' diagonal pairs of a run's legs, ordered so the paper's names come out.
+    """The two versions' diagonal pairs of a run's legs, ordered so that the paper's names come out.
 
     One version per side of the body (its pairs have their posterior leg on that side), in the
     order of the body's ``sides``; within a version the pairs run from the back, so for the
     hexapod with sides ``[left, right]`` D1 = HL+MR, D2 = ML+FR, D3 = HR+ML, D4 = MR+FL.
+
+    Parameters
+    ----------
+    topology : Topology
+        The run's leg layout (:attr:`analysis.run_dir.Run.topology`).
+
+    Returns
+    -------
+    list of tuple of (str, str)
+        One tuple of leg pairs per version.
+
+    Examples
+    --------
+    >>> from analysis.run_dir import load_run
+    >>> pairings = tetrapod_pairings(load_run("tests/data/walk_small").topology)
+    >>> name_versions(pairings)
+    {'D1+D2': (('HL', 'MR'), ('ML', 'FR')), 'D3+D4': (('HR', 'ML'), ('MR', 'FL'))}
     """
     return [tuple(reversed(pairs)) for pairs in topology.diagonal_pairs().values()]
 
@@ -101,9 +126,30 @@ def _hits(own: tuple[np.ndarray, np.ndarray], other: tuple[np.ndarray, np.ndarra
 def pair_synchrony(swing: np.ndarray, legs: Sequence[str], pair: LegPair, min_overlap: float = 0.5) -> float:
     """Fraction of both legs' complete swings that swing together with a swing of the other.
 
-    Two swings swing together when they share at least ``min_overlap`` of the shorter one
-    (a mere touch at the edges, common in slow walks with long swings, does not count).
-    NaN when a leg of the pair is missing or made no complete swing.
+    Two swings swing together when they share at least ``min_overlap`` of the shorter one (a mere
+    touch at the edges, common in slow walks with long swings, does not count).
+
+    Parameters
+    ----------
+    swing : numpy.ndarray of bool, shape (T, n_legs)
+    legs : sequence of str
+        Names of the columns of ``swing``.
+    pair : (str, str)
+        The two legs.
+    min_overlap : float, optional
+        Shared fraction of the shorter swing that counts as together.
+
+    Returns
+    -------
+    float
+        0 … 1; NaN when a leg of the pair is missing or made no complete swing.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> swing = np.array([[0, 0], [1, 1], [1, 1], [0, 0], [1, 0], [0, 0]], bool)
+    >>> pair_synchrony(swing, ["HL", "MR"], ("HL", "MR"))
+    0.6666666666666666
     """
     names = list(legs)
     if pair[0] not in names or pair[1] not in names:
@@ -161,10 +207,25 @@ def stretch_length(
     swing: np.ndarray, t: np.ndarray, legs: Sequence[str], versions: dict[str, Sequence[LegPair]],
     cycles: float = 2.0,
 ) -> float:
-    """``cycles`` step periods in s: the median swing-onset interval of the paired legs.
+    """``cycles`` step periods in s: the median swing-onset interval of the paired legs, times ``cycles``.
 
-    Judging a version over a few of the walk's own cycles adapts to its speed (a slow walk
-    needs long stretches to show a pattern). NaN when the legs made too few steps.
+    Judging a version over a few of the walk's own cycles adapts to its speed (a slow walk needs
+    long stretches to show a pattern).
+
+    Parameters
+    ----------
+    swing : numpy.ndarray of bool, shape (T, n_legs)
+    t : numpy.ndarray, shape (T,)
+        Sample times (s).
+    legs : sequence of str
+    versions : dict of str to sequence of (str, str)
+        The versions' pairs (:func:`name_versions`).
+    cycles : float, optional
+
+    Returns
+    -------
+    float
+        Seconds; NaN when the legs made too few steps.
     """
     swing = np.asarray(swing, dtype=bool)
     t = np.asarray(t, dtype=float)

@@ -20,8 +20,22 @@ __all__ = ["gait_windows", "pair_phase_series"]
 
 def pair_phase_series(swing: np.ndarray, t: np.ndarray, legs: Sequence[str],
                       pairs: Sequence[tuple[str, str]]) -> dict[str, tuple[np.ndarray, np.ndarray]]:
-    """:func:`analysis.events.cycle_phase_series` of swing onsets for each ``(leg, reference)`` pair present,
-    keyed ``"leg/reference"``."""
+    """Per-cycle phase series of swing onsets for each ``(leg, reference)`` pair present.
+
+    Parameters
+    ----------
+    swing : numpy.ndarray of bool, shape (T, n_legs)
+    t : numpy.ndarray, shape (T,)
+    legs : sequence of str
+    pairs : sequence of (leg, reference)
+        Pairs naming a leg the run does not have are skipped.
+
+    Returns
+    -------
+    dict of str to (numpy.ndarray, numpy.ndarray)
+        Keyed ``"leg/reference"``: the cycle start times and phases of
+        :func:`analysis.events.cycle_phase_series`.
+    """
     swing = np.asarray(swing, dtype=bool)
     names = list(legs)
     onsets = {leg: t[rising_edges(swing[:, i])] for i, leg in enumerate(names)}
@@ -32,12 +46,30 @@ def pair_phase_series(swing: np.ndarray, t: np.ndarray, legs: Sequence[str],
 def gait_windows(swing: np.ndarray, t: np.ndarray, topology: Topology, window: float = 5.0,
                  t_start: float | None = None,
                  tolerances: GaitTolerances = DEFAULT_GAIT_TOLERANCES) -> list[dict[str, object]]:
-    """The gait class (:func:`analysis.gait.classify_gait`, on the legs of ``topology``) and the
-    class by legs on the ground in consecutive windows of ``window`` seconds from ``t_start``
-    (default: the first sample).
+    """The gait class and the class by legs on the ground in consecutive windows of ``window`` seconds.
 
-    A last window shorter than half a window is merged into the one before it. Each record has
-    ``t_start``, ``t_end``, ``gait_class``, ``ground_class`` and ``max_in_swing``.
+    Parameters
+    ----------
+    swing : numpy.ndarray of bool, shape (T, n_legs)
+    t : numpy.ndarray, shape (T,)
+    topology : Topology
+        For :func:`analysis.gait.classify_gait`.
+    window : float, optional
+        Window length (s).
+    t_start : float, optional
+        Start of the first window (default: the first sample).
+    tolerances : GaitTolerances, optional
+
+    Returns
+    -------
+    list of dict
+        One record per window with ``t_start``, ``t_end``, ``gait_class``, ``ground_class`` and
+        ``max_in_swing``; a last window shorter than half a window is merged into the one before.
+
+    Raises
+    ------
+    ValueError
+        ``window`` is not positive.
     """
     swing = np.asarray(swing, dtype=bool)
     t = np.asarray(t, dtype=float)

@@ -22,7 +22,18 @@ LegGroup = tuple[str, ...]
 
 
 class TopologyError(ValueError):
-    """The manifest's topology is missing or inconsistent."""
+    """The manifest's topology is missing or inconsistent (a leg without a side, an unknown segment, ...).
+
+    Examples
+    --------
+    >>> data = {"legs": ["FL"], "side": {"FL": "top"}, "segment": {"FL": "front"}, "sides": ["left", "right"],
+    ...         "segments": ["front"]}
+    >>> try:
+    ...     Topology.from_json(data)
+    ... except TopologyError as exc:
+    ...     print(exc)
+    leg 'FL': side 'top' / segment 'front' not among sides ('left', 'right') / segments ('front',)
+    """
 
 
 @dataclass(frozen=True)
