@@ -27,7 +27,25 @@ OUTCOME_COLOURS: dict[str, str] = {"kept": "0.82", "switched": "black", "undecid
 
 
 def load_attractor_records(path: str | Path) -> dict[str, Any]:
-    """Read ``attractors.json`` (a file or the folder holding it)."""
+    """Read ``attractors.json`` of an attractor-map run.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The file, or the folder holding it.
+
+    Returns
+    -------
+    dict
+        The records as written by :mod:`nwn.figures.attractors`.
+
+    Raises
+    ------
+    OSError
+        The file does not exist or cannot be read.
+    ValueError
+        It is not JSON.
+    """
     path = Path(path)
     if path.is_dir():
         path = path / "attractors.json"

@@ -18,9 +18,12 @@ __all__ = ["BodyMetrics", "DEFAULT_FALL_CRITERIA", "FallCriteria", "body_metrics
 class FallCriteria:
     """Thresholds of :func:`detect_fall`.
 
-    min_height: body height (m) below which the animal is considered fallen
-        (default 0.08 m).
-    max_tilt: largest admissible |roll| or |pitch| (rad, default 0.6 rad).
+    Attributes
+    ----------
+    min_height : float
+        Body height (m) below which the animal counts as fallen (default 0.08 m).
+    max_tilt : float
+        Largest admissible absolute roll or pitch (rad, default 0.6 rad).
     """
 
     min_height: float = 0.08
@@ -32,7 +35,27 @@ DEFAULT_FALL_CRITERIA = FallCriteria()
 
 @dataclass(frozen=True)
 class BodyMetrics:
-    """Body metrics of one window; NaN where the needed array is missing."""
+    """Travel and posture of the body over one window; NaN where the needed array is missing.
+
+    Attributes
+    ----------
+    duration : float
+        Window length (s).
+    distance : float
+        Path length in the ground plane (m).
+    displacement : float
+        Straight-line ground distance from the first to the last sample (m).
+    mean_speed, net_speed : float
+        ``distance / duration`` and ``displacement / duration`` (m/s).
+    heading_change : float
+        Unwrapped yaw change (rad, positive counter-clockwise), so full turns are not lost.
+    mean_height : float
+        Mean body height (m).
+    fell : bool
+        Whether a sample violated the fall criteria.
+    fall_time : float or None
+        Time (s) of the first such sample.
+    """
 
     duration: float
     distance: float
@@ -58,7 +81,29 @@ def detect_fall(
     body_rpy: np.ndarray | None,
     criteria: FallCriteria = DEFAULT_FALL_CRITERIA,
 ) -> float | None:
-    """Time of the first sample violating the fall criteria, or None."""
+    """Time of the first sample that violates the fall criteria, or None.
+
+    Parameters
+    ----------
+    t : numpy.ndarray, shape (T,)
+        Sample times (s).
+    body_pos : numpy.ndarray, shape (T, 3), optional
+        Body position (m); its height is ``body_pos[:, 2]``.
+    body_rpy : numpy.ndarray, shape (T, 3), optional
+        Roll, pitch, yaw (rad).
+    criteria : FallCriteria, optional
+
+    Returns
+    -------
+    float or None
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> pos = np.array([[0, 0, 0.12], [0, 0, 0.11], [0, 0, 0.05]])
+    >>> detect_fall(np.array([0.0, 0.1, 0.2]), pos, None)
+    0.2
+    """
     bad = np.zeros(t.size, dtype=bool)
     if body_pos is not None:
         bad |= body_pos[:, 2] < criteria.min_height
@@ -76,10 +121,33 @@ def body_metrics(
 ) -> BodyMetrics:
     """Travel and posture metrics over the given (already windowed) samples.
 
-    distance: path length in the ground plane; displacement: straight-line
-    ground distance first→last sample; mean_speed = distance / duration;
-    net_speed = displacement / duration; heading_change: unwrapped yaw change
-    (rad, positive = counter-clockwise), so full turns are not lost.
+    Parameters
+    ----------
+    t : numpy.ndarray, shape (T,)
+        Sample times (s).
+    body_pos : numpy.ndarray, shape (T, 3)
+        Body position (m), x forward at the start, z up.
+    body_rpy : numpy.ndarray, shape (T, 3), optional
+        Roll, pitch, yaw (rad); without it the heading change and the tilt test are NaN / skipped.
+    criteria : FallCriteria, optional
+
+    Returns
+    -------
+    BodyMetrics
+
+    Notes
+    -----
+    Assumed, not checked: the samples are equally spaced and the body's frame at the start of the
+    window is the reference for "forward"; ``net_speed`` has no sign (backward walking is positive
+    too).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> t = np.linspace(0, 2, 3)
+    >>> m = body_metrics(t, np.array([[0, 0, 0.1], [0.1, 0, 0.1], [0.2, 0, 0.1]]))
+    >>> round(m.distance, 6), round(m.net_speed, 6), m.fell
+    (0.2, 0.1, False)
     """
     t = np.asarray(t, dtype=float)
     pos = np.asarray(body_pos, dtype=float)

@@ -44,7 +44,17 @@ _LEG_FIELDS: tuple[tuple[str, str, str], ...] = (
 
 @dataclass(frozen=True)
 class Metric:
-    """Name, unit and kind of one compared number (circular: a phase in [0, 1))."""
+    """Name, unit and kind of one compared number.
+
+    Attributes
+    ----------
+    name : str
+        As in the comparison table (``"FL period"``, ``"phase FR/FL"``).
+    unit : str
+        ``"s"``, ``"m/s"`` or empty.
+    circular : bool
+        A phase in [0, 1): means and differences are circular.
+    """
 
     name: str
     unit: str = ""
@@ -53,7 +63,17 @@ class Metric:
 
 @dataclass(frozen=True)
 class Bootstrap:
-    """Percentile bootstrap settings: resamples, seed and confidence level."""
+    """Percentile-bootstrap settings of a comparison.
+
+    Attributes
+    ----------
+    n : int
+        Resamples (default 2000).
+    seed : int
+        Seed of the resampling: the same inputs give the same interval.
+    level : float
+        Confidence level of the interval (default 0.95).
+    """
 
     n: int = 2000
     seed: int = 0
@@ -65,7 +85,19 @@ DEFAULT_BOOTSTRAP = Bootstrap()
 
 @dataclass
 class RunMetrics:
-    """The scalar metrics of one run (NaN where not measurable) and its gait class."""
+    """The scalar metrics of one run (NaN where not measurable) and its gait class.
+
+    Attributes
+    ----------
+    path : str
+        The run directory.
+    legs : tuple of str
+    metrics : list of Metric
+        In table order.
+    values : dict of str to float
+        Per metric name.
+    gait_class : str
+    """
 
     path: str
     legs: tuple[str, ...]

@@ -97,5 +97,23 @@ def compare_figure(run_a: Run, run_b: Run, label_a: str, label_b: str, metrics: 
 def write_compare_figure(
     run_a: Run, run_b: Run, label_a: str, label_b: str, metrics: Sequence[dict], path_stem: str | Path
 ) -> list[Path]:
-    """Write ``<stem>.png`` and ``<stem>.svg``; return the paths."""
+    """Draw the comparison of two runs and write ``<stem>.png`` and ``<stem>.svg``.
+
+    Parameters
+    ----------
+    run_a, run_b : Run
+        The runs; their footfall is drawn A above B.
+    label_a, label_b : str
+        How the title names them (relative paths: a figure must not show a machine's folders).
+    metrics : sequence of dict
+        The comparison rows (``name``, ``unit``, ``difference``, ...) of a comparison's
+        ``metrics`` (compare.json).
+    path_stem : str or pathlib.Path
+        Output path without suffix.
+
+    Returns
+    -------
+    list of pathlib.Path
+        The files written.
+    """
     return save_figure(compare_figure(run_a, run_b, label_a, label_b, metrics), path_stem)

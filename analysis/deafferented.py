@@ -41,7 +41,19 @@ DEFAULT_CHANNELS: tuple[str, ...] = ("depressor", "retractor", "levator")
 
 @dataclass(frozen=True)
 class BurstStats:
-    """Bursts of one channel of one leg (times in s, NaN where not measurable)."""
+    """Bursts of one channel of one leg (times in s, NaN where not measurable).
+
+    Attributes
+    ----------
+    n_bursts : int
+        Burst onsets in the window.
+    period_mean, period_std : float
+        Onset-to-onset interval.
+    duration_mean : float
+        Mean duration of the complete bursts.
+    duty : float
+        Active fraction, averaged over complete cycles (see :func:`burst_stats`).
+    """
 
     n_bursts: int
     period_mean: float
@@ -56,11 +68,18 @@ class BurstStats:
 
 @dataclass(frozen=True)
 class LegBursts:
-    """Per-leg result: burst statistics per channel and phase relative to the reference.
+    """One leg's burst statistics per channel and its phase relative to the reference leg.
 
-    levator_depressor_ratio is levator duty / depressor duty, which equals the
-    burst-duration ratio when both channels burst once per cycle and stays
-    defined when bursts are cut at the window edges.
+    Attributes
+    ----------
+    leg : str
+    channels : dict of str to BurstStats
+        Per motor-neuron channel.
+    levator_depressor_ratio : float
+        Levator duty / depressor duty: the burst-duration ratio when both channels burst once
+        per cycle, still defined when bursts are cut at the window's edges.
+    phase : PhaseStat
+        Onsets of the phase channel relative to the reference leg's.
     """
 
     leg: str
@@ -76,7 +95,21 @@ class LegBursts:
 
 @dataclass(frozen=True)
 class DeafferentedReport:
-    """Burst analysis of all legs for one window."""
+    """Burst analysis of all legs over one window (the ``deafferented`` section of summary.json).
+
+    Attributes
+    ----------
+    legs : dict of str to LegBursts
+    reference : str
+        The leg every phase is relative to.
+    phase_channel : str
+        The channel whose onsets define the phases.
+    threshold : float
+        Activity threshold (mV).
+    contralateral_phase, ipsilateral_phase : dict of str to PhaseStat
+        Keyed ``"leg/reference"`` (the right leg relative to the left one; a leg relative to its
+        anterior neighbour).
+    """
 
     legs: dict[str, LegBursts]
     reference: str
@@ -119,12 +152,29 @@ class DeafferentedReport:
 
 
 def burst_stats(active: np.ndarray, t: np.ndarray) -> BurstStats:
-    """Onset-to-onset period, mean complete-burst duration and duty.
+    """Onset-to-onset period, mean complete-burst duration and duty of one activity signal.
 
-    Duty is the active fraction averaged over complete cycles (onset to next
-    onset), so a window covering a fractional number of cycles does not bias
-    it; with fewer than two onsets (tonic or silent output) it is the active
-    fraction of the whole window.
+    Duty is the active fraction averaged over complete cycles (onset to next onset), so a window
+    covering a fractional number of cycles does not bias it; with fewer than two onsets (tonic
+    or silent output) it is the active fraction of the whole window.
+
+    Parameters
+    ----------
+    active : numpy.ndarray of bool, shape (T,)
+    t : numpy.ndarray, shape (T,)
+        Sample times (s).
+
+    Returns
+    -------
+    BurstStats
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> t = np.arange(0, 20, 0.5)
+    >>> stats = burst_stats(np.mod(t, 5) < 2, t)
+    >>> stats.n_bursts, stats.period_mean, stats.duration_mean, stats.duty
+    (3, 5.0, 2.0, 0.4)
     """
     a = np.asarray(active, dtype=bool)
     onsets = rising_edges(a)
@@ -150,11 +200,31 @@ def activity(
     min_gap: int = 0,
     min_duration: int = 0,
 ) -> np.ndarray:
-    """Boolean activity [T, legs, channels]: value > threshold, optionally de-chattered.
+    """Boolean activity of every motor neuron: value > threshold, optionally de-chattered.
 
-    The value is compared as float32, as the authors recorded it: a switched-off motor
-    neuron decays geometrically and reaches 0 in float32 after a fraction of a second,
-    but never in float64, where "> 0" would call every neuron tonically active.
+    The value is compared as float32, as the authors recorded it: a switched-off motor neuron
+    decays geometrically and reaches 0 in float32 after a fraction of a second, but never in
+    float64, where "> 0" would call every neuron tonically active.
+
+    Parameters
+    ----------
+    mn : numpy.ndarray, shape (T, n_legs, n_channels)
+        Motor-neuron outputs (mV).
+    threshold : float, optional
+        mV.
+    min_gap, min_duration : int, optional
+        :func:`analysis.events.clean_activity` per channel (samples).
+
+    Returns
+    -------
+    numpy.ndarray of bool, shape (T, n_legs, n_channels)
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> mn = np.array([1e-46, 0.0, 3.0]).reshape(3, 1, 1)  # 1e-46 is 0 in float32
+    >>> activity(mn).ravel()
+    array([False, False,  True])
     """
     act = np.asarray(mn, dtype=np.float32) > threshold
     if min_gap or min_duration:
@@ -176,11 +246,43 @@ def deafferented_metrics(
     min_gap: int = 0,
     min_duration: int = 0,
 ) -> DeafferentedReport:
-    """Burst statistics and inter-leg phases of the windowed motor-neuron trace.
+    """Burst statistics and inter-leg phases of a windowed motor-neuron trace.
 
-    ``phase_channel`` is analysed first and defines ``has_bursts`` and the
-    phases (relative to ``reference``, default the first leg); ``min_gap``/``min_duration``
-    (samples) suppress threshold chatter. Legs and channel names come from ``topology``.
+    Parameters
+    ----------
+    mn : numpy.ndarray, shape (T, n_legs, n_channels)
+        Motor-neuron outputs (mV) in the analysis window.
+    t : numpy.ndarray, shape (T,)
+        Sample times (s).
+    topology : Topology
+        Legs, relations and channel names of the run.
+    threshold : float, optional
+        Activity threshold (mV).
+    reference : str, optional
+        The leg phases are relative to (default: the first leg).
+    phase_channel : str, optional
+        Analysed first; its onsets define ``has_bursts`` and the phases.
+    channels : sequence of str, optional
+        The channels whose statistics are reported.
+    min_gap, min_duration : int, optional
+        Suppress threshold chatter (samples).
+
+    Returns
+    -------
+    DeafferentedReport
+
+    Notes
+    -----
+    Assumed, not checked: the window holds the preparation's steady rhythm; a pair that drifts
+    has a low phase concentration, and its mean phase means nothing.
+
+    Examples
+    --------
+    >>> from analysis.run_dir import load_run
+    >>> run = load_run("tests/data/walk_small")
+    >>> report = deafferented_metrics(run.get("mn"), run.t, run.topology)
+    >>> report.reference, report.phase_channel, sorted(report.legs) == sorted(run.legs)
+    ('FL', 'depressor', True)
     """
     names = list(topology.legs)
     chan = list(topology.mn_channels)
