@@ -31,7 +31,19 @@ _PANEL_EXTRA = 0.55
 
 @dataclass(frozen=True)
 class BarPanel:
-    """One panel: a label (e.g. "A  50 mV"), its time axis and activity [T, n_legs]."""
+    """One panel of a figure of bar diagrams.
+
+    Attributes
+    ----------
+    label : str
+        Shown at the panel's upper left (``"A  50 mV"``).
+    t : numpy.ndarray, shape (T,)
+        Sample times (s).
+    active : numpy.ndarray of bool, shape (T, n_legs)
+        Black where True (a leg in swing, a motor neuron above threshold).
+    t_range : (float, float), optional
+        The plotted span (default: all of ``t``).
+    """
 
     label: str
     t: np.ndarray
@@ -47,7 +59,20 @@ def _rows(legs: Sequence[str], order: Sequence[str]) -> list[int]:
 
 def draw_bars(ax, t: np.ndarray, active: np.ndarray, legs: Sequence[str], order: Sequence[str],
               t_range: tuple[float, float] | None = None) -> None:
-    """Black bars per leg row (``order`` top to bottom) where ``active`` is True."""
+    """Black bars per leg row where ``active`` is True, the rows in ``order`` from the top.
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes
+    t : numpy.ndarray, shape (T,)
+    active : numpy.ndarray of bool, shape (T, n_legs)
+    legs : sequence of str
+        Names of the columns of ``active``.
+    order : sequence of str
+        The legs from the top row down (the paper's order: right legs above left ones).
+    t_range : (float, float), optional
+        The plotted span.
+    """
     t = np.asarray(t, dtype=float)
     dt = float(np.median(np.diff(t))) if t.size > 1 else 1.0
     rows = _rows(legs, order)
@@ -67,7 +92,25 @@ def draw_bars(ax, t: np.ndarray, active: np.ndarray, legs: Sequence[str], order:
 
 def bar_panels(panels: Sequence[BarPanel], legs: Sequence[str], order: Sequence[str], title: str = "",
                width: float = 9.0) -> Figure:
-    """Panels stacked top to bottom, each labelled at its upper left; time in s below each."""
+    """Bar-diagram panels stacked top to bottom, each labelled at its upper left, time in s below each.
+
+    Parameters
+    ----------
+    panels : sequence of BarPanel
+    legs : sequence of str
+        Names of the columns of every panel's ``active``.
+    order : sequence of str
+        Rows from the top.
+    title : str, optional
+    width : float, optional
+        Figure width (inches).
+
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure (not saved; :func:`analysis.plots.save_figure` writes it).
+    """
     n_rows = len(_rows(legs, order))
     height = len(panels) * (n_rows * _ROW_HEIGHT + _PANEL_EXTRA) + (0.4 if title else 0.1)
     fig = Figure(figsize=(width, height), dpi=110)
@@ -84,7 +127,24 @@ def bar_panels(panels: Sequence[BarPanel], legs: Sequence[str], order: Sequence[
 
 def lag_period_figure(velocity: Sequence[float], period: Sequence[float], lag: Sequence[float],
                       title: str = "") -> Figure:
-    """3L1 lag against period, each point labelled with its velocity (mV), and the slope-1 line."""
+    """The lag 3L1 against the step period (Fig 5), each point labelled with its velocity input, and the slope-1 line.
+
+    Parameters
+    ----------
+    velocity : sequence of float
+        Velocity input per run (mV), the labels.
+    period : sequence of float
+        Mean step period per run (s).
+    lag : sequence of float
+        Mean 3L1 per run (s).
+    title : str, optional
+
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure (not saved; :func:`analysis.plots.save_figure` writes it).
+    """
     v = np.asarray(velocity, dtype=float)
     p = np.asarray(period, dtype=float)
     lag_arr = np.asarray(lag, dtype=float)
@@ -130,11 +190,29 @@ def _stance_axes(ax, feet: Mapping[str, np.ndarray], bases: Mapping[str, np.ndar
 def curve_figure(path_xy: np.ndarray, curve_feet: Mapping[str, np.ndarray], straight_feet: Mapping[str, np.ndarray],
                  bases: Mapping[str, np.ndarray], footfall: BarPanel, legs: Sequence[str], order: Sequence[str],
                  circle: tuple[float, float, float] | None = None, title: str = "") -> Figure:
-    """Fig 6 layout: top view of the body path, stance trajectories (curve, straight), footfall.
+    """The layout of Fig 6: top view of the body path, stance trajectories of curve and straight walking, footfall.
 
-    ``curve_feet``/``straight_feet`` map each leg to its stance foot points [N, 2] in the body
-    frame (x forward, y left); ``bases`` to the leg's base point; ``circle`` (cx, cy, r) is
-    drawn over the path when given.
+    Parameters
+    ----------
+    path_xy : numpy.ndarray, shape (T, 2)
+        Body path seen from above (m).
+    curve_feet, straight_feet : mapping of str to numpy.ndarray, shape (N, 2)
+        Per leg the stance foot points in the body frame (x forward, y left).
+    bases : mapping of str to numpy.ndarray, shape (2,)
+        Per leg its base point in the body frame.
+    footfall : BarPanel
+        The curve walk's footfall.
+    legs, order : sequence of str
+        Leg names and the footfall's row order.
+    circle : (float, float, float), optional
+        ``(cx, cy, r)`` of a fitted circle drawn over the path.
+    title : str, optional
+
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure (not saved; :func:`analysis.plots.save_figure` writes it).
     """
     fig = Figure(figsize=(10.0, 7.2), dpi=110)
     grid = fig.add_gridspec(2, 3, height_ratios=[2.2, 1.0])

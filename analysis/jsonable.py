@@ -12,7 +12,7 @@ __all__ = ["jsonable"]
 
 
 def jsonable(obj: Any) -> Any:
-    """A plain-JSON copy of ``obj``: numpy scalars and arrays become Python values, NaN and inf become None, tuples lists.
+    """A plain-JSON copy of ``obj``: numpy values become Python ones, NaN and inf None, tuples lists.
 
     Parameters
     ----------

@@ -48,18 +48,40 @@ class _Record(BaseModel):
 
 
 class ManifestError(ValueError):
-    """A manifest that is not a manifest of this version; the message names the field."""
+    """A manifest that is not a manifest of this version; the message names the field that is wrong."""
 
 
 class CircuitFile(_Record):
-    """A circuit or overlay file the run read, with its SHA-256 at the time."""
+    """A circuit or overlay file the run read.
+
+    Attributes
+    ----------
+    path : str
+        As the run found it.
+    sha256 : str
+        SHA-256 of its content at the time (64 hex digits).
+    """
 
     path: str
     sha256: str = Field(pattern=_SHA256)
 
 
 class CircuitRecord(_Record):
-    """The circuit of the run: its top-level file, name, every file read, the overlays, the content hash."""
+    """The circuit of the run.
+
+    Attributes
+    ----------
+    path : str
+        Its top-level file.
+    name : str
+        The ``circuit:`` name.
+    files : tuple of CircuitFile
+        Every file read (includes), with their SHA-256.
+    overlays : tuple of CircuitFile
+        Experiment and hypothesis overlays in the order applied.
+    hash : str
+        Content hash of the compiled circuit (:meth:`nwn_dsl.compiler.CompiledCircuit.content_hash`).
+    """
 
     path: str
     name: str
@@ -69,7 +91,15 @@ class CircuitRecord(_Record):
 
 
 class SettingRecord(_Record):
-    """One resolved run setting and where it came from (``default``, ``file:line:col``, ``command line``)."""
+    """One resolved run setting and where it came from.
+
+    Attributes
+    ----------
+    value : object
+        The setting's value (duration in s, velocity schedule ``[[t, mV], ...]``, body name, ...).
+    source : str
+        ``"default"``, ``"command line"`` or the ``file:line:col`` of the ``run:`` block that set it.
+    """
 
     value: Any
     source: str
@@ -82,7 +112,25 @@ class AnalysisRecord(_Record):
 
 
 class BodyRecord(_Record):
-    """The body the circuit drove."""
+    """The body the circuit drove.
+
+    Attributes
+    ----------
+    kind : str
+        ``"hector"``, ``"frozen"``, ``"replay"``.
+    posture : str
+        The start posture's name (``"default"``, ``"start"``, ``"random"``).
+    posture_angles : dict of str to dict of str to float, optional
+        The joint angles (rad) the body started from, per leg and joint.
+    physics_dt : float, optional
+        The physics step (s), for a simulated body.
+    control_dt : float
+        Seconds per control tick (the trace's sample spacing).
+    description : str, optional
+        The body description file; ``description_sha256`` its SHA-256.
+    sensors, commands : int
+        Numbers of sensor and command channels.
+    """
 
     kind: str
     posture: str
@@ -96,7 +144,25 @@ class BodyRecord(_Record):
 
 
 class TopologyRecord(_Record):
-    """The legs of the run (see :class:`analysis.topology.Topology`); ``relations`` are derived, for readers."""
+    """The legs of the run: the facts the analysis reads instead of tables of its own.
+
+    Attributes
+    ----------
+    legs : tuple of str
+        Trace order (axis 1 of the per-leg arrays).
+    side, segment : dict of str to str
+        Each leg's side and segment.
+    sides, segments : tuple of str
+        Side names (plot order) and segments from front to back.
+    mn_channels : tuple of str
+        Names of axis 2 of ``mn``.
+    joint_names : tuple of str
+        Names of axis 2 of ``joint_pos``, ``motor_pos`` and ``cmd_vel``.
+    plot_order : tuple of str
+        Legs from the top row down in footfall plots.
+    relations : dict
+        Derived (ipsilateral and contralateral pairs, diagonal pairs), for readers; never read back.
+    """
 
     legs: tuple[str, ...]
     side: dict[str, str]
@@ -121,7 +187,19 @@ class NeuralRecord(_Record):
 
 
 class TimingRecord(_Record):
-    """Wall-clock seconds of the run and their split (the body's own parts where it timed them)."""
+    """Wall-clock seconds of the run and their split.
+
+    Attributes
+    ----------
+    total_s, physics_s, neural_s, bookkeeping_s : float
+        The whole run and its parts.
+    physics_step_s, sensors_s, commands_s, glue_s : float, optional
+        The body's own parts, where it timed them.
+    real_time_factor : float
+        Simulated seconds per wall-clock second.
+    share : dict of str to float
+        Fractions of ``total_s``.
+    """
 
     total_s: float
     physics_s: float
@@ -136,7 +214,21 @@ class TimingRecord(_Record):
 
 
 class SweepRecord(_Record):
-    """Where a run sits in a sweep: its point name, index, configuration hash and axis values."""
+    """Where a run sits in a sweep.
+
+    Attributes
+    ----------
+    name : str
+        The point's run-directory name (``"01_v=20"``).
+    index : int
+        Its index in the sweep.
+    point_hash : str
+        Hash of the point's whole configuration; resume keeps the run only if it matches.
+    values : dict
+        The point's axis values.
+    plots : bool
+        Whether the sweep drew plots for it.
+    """
 
     name: str
     index: int = Field(ge=0)
@@ -146,7 +238,15 @@ class SweepRecord(_Record):
 
 
 class FileRecord(_Record):
-    """Size and SHA-256 of one file of the run directory, as written."""
+    """Size and SHA-256 of one file of the run directory, as written.
+
+    Attributes
+    ----------
+    size : int
+        Bytes.
+    sha256 : str
+        64 hex digits.
+    """
 
     size: int = Field(ge=0)
     sha256: str = Field(pattern=_SHA256)
@@ -207,7 +307,17 @@ class Manifest(_Record):
 
 
 class FailureRecord(_Record):
-    """Where a stopped run's state became non-finite."""
+    """Where a stopped run's state became non-finite.
+
+    Attributes
+    ----------
+    unit : str, optional
+        The first unit that did.
+    t : float, optional
+        Simulated time (s).
+    declared_at : str, optional
+        ``file:line:col`` of the unit's declaration.
+    """
 
     unit: str | None = None
     t: float | None = None
@@ -215,7 +325,23 @@ class FailureRecord(_Record):
 
 
 class StoppedManifest(_Record):
-    """The manifest of a run that did not finish: the request and why it stopped (no trace)."""
+    """The manifest of a run that did not finish: the request and why it stopped (no trace).
+
+    Attributes
+    ----------
+    completed : False
+    stop_reason : str
+    failure : FailureRecord, optional
+    experiment : str, optional
+    circuit, circuit_hash : str
+        The circuit file and content hash.
+    overlays : tuple of str
+    param_overrides : dict of str to float
+    settings : dict of str to SettingRecord
+    seed : int, optional
+    started : str
+        ISO time the run started.
+    """
 
     schema_: Literal["nwn.run.manifest/3"] = Field(MANIFEST_SCHEMA, alias="schema")
     completed: Literal[False] = False

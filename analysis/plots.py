@@ -35,10 +35,28 @@ def draw_bars(
     t_mark: float | None = None,
     row_order: Sequence[str] | None = None,
 ) -> Axes:
-    """Draw one row of black bars per leg for ``active`` [T, n_legs] on ``ax``; return ``ax``.
+    """One row of black bars per leg where ``active`` is True.
 
-    ``row_order`` lists the legs from the top row down (default: ``legs``); ``t_mark`` draws a
-    dashed grey line, e.g. where the analysis window starts.
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes
+    t : numpy.ndarray, shape (T,)
+        Sample times (s).
+    active : numpy.ndarray of bool, shape (T, n_legs)
+    legs : sequence of str
+        Names of the columns of ``active``.
+    title : str, optional
+    t_range : (float, float), optional
+        The plotted span.
+    t_mark : float, optional
+        A dashed grey line at this time (e.g. where the analysis window starts).
+    row_order : sequence of str, optional
+        The legs from the top row down (default: ``legs``).
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        ``ax``.
     """
     dt = float(np.median(np.diff(t))) if t.size > 1 else 1.0
     order = [list(legs).index(leg) for leg in (legs if row_order is None else row_order)]
@@ -70,7 +88,17 @@ def bar_figure(
     t_mark: float | None = None,
     row_order: Sequence[str] | None = None,
 ) -> Figure:
-    """A figure of :func:`draw_bars` (one row of black bars per leg), sized to the legs."""
+    """A figure of :func:`draw_bars`, sized to the number of legs.
+
+    Parameters
+    ----------
+    t, active, legs, title, t_range, t_mark, row_order
+        As for :func:`draw_bars`.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
     rows = len(legs if row_order is None else row_order)
     fig = Figure(figsize=(10.0, 0.35 * rows + 1.0), dpi=120)
     draw_bars(fig.add_subplot(), t, active, legs, title, t_range, t_mark, row_order)
@@ -79,7 +107,19 @@ def bar_figure(
 
 
 def save_figure(fig: Figure, path_stem: str | Path) -> list[Path]:
-    """Write ``<stem>.png`` and ``<stem>.svg`` atomically; return the paths."""
+    """Write ``<stem>.png`` and ``<stem>.svg`` atomically and close the figure.
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+    path_stem : str or pathlib.Path
+        Output path without suffix.
+
+    Returns
+    -------
+    list of pathlib.Path
+        The two files.
+    """
     stem = Path(path_stem)
     written = []
     for fmt in FORMATS:
@@ -94,7 +134,27 @@ def footfall(
     t_range: tuple[float, float] | None = None,
     t_mark: float | None = None,
 ) -> list[Path]:
-    """Footfall diagram of the run's swing phases (black = swing)."""
+    """Footfall diagram of a run's swing phases (black = swing), rows in the body's plot order.
+
+    Parameters
+    ----------
+    run : Run
+    path_stem : str or pathlib.Path
+        Output path without suffix (``.png`` and ``.svg`` are written).
+    t_range : (float, float), optional
+        The plotted span (default: the whole run).
+    t_mark : float, optional
+        Dashed line, e.g. at the analysis window's start.
+
+    Returns
+    -------
+    list of pathlib.Path
+
+    Raises
+    ------
+    ValueError
+        The run recorded no ``swing``.
+    """
     swing = run.get("swing")
     if swing is None:
         raise ValueError(f"{run.path}: run has no 'swing' array to plot")
@@ -110,7 +170,29 @@ def motor_bursts(
     t_range: tuple[float, float] | None = None,
     t_mark: float | None = None,
 ) -> list[Path]:
-    """Footfall-style diagram of one motor-neuron channel (black = value > threshold)."""
+    """Footfall-style diagram of one motor-neuron channel (black = value > threshold, compared as float32).
+
+    Parameters
+    ----------
+    run : Run
+    path_stem : str or pathlib.Path
+        Output path without suffix.
+    channel : str, optional
+        A channel of the run's topology (``mn_channels``).
+    threshold : float, optional
+        mV.
+    t_range : (float, float), optional
+    t_mark : float, optional
+
+    Returns
+    -------
+    list of pathlib.Path
+
+    Raises
+    ------
+    ValueError
+        The run recorded no ``mn``, or has no such channel.
+    """
     mn = run.get("mn")
     if mn is None:
         raise ValueError(f"{run.path}: run has no 'mn' array to plot")

@@ -28,8 +28,25 @@ def _tidy(ax) -> None:
 
 def small_bars(t: np.ndarray, active: np.ndarray, legs: Sequence[str], title: str = "",
                size: tuple[float, float] = (4.0, 1.9), row_order: Sequence[str] | None = None) -> Figure:
-    """A footfall-style bar diagram (:func:`analysis.plots.bar_figure`, rows in ``row_order``) at
-    small-multiple size."""
+    """A footfall-style bar diagram (:func:`analysis.plots.bar_figure`) at small-multiple size.
+
+    Parameters
+    ----------
+    t : numpy.ndarray, shape (T,)
+    active : numpy.ndarray of bool, shape (T, n_legs)
+    legs : sequence of str
+    title : str, optional
+    size : (float, float), optional
+        Figure size (inches).
+    row_order : sequence of str, optional
+        Rows from the top.
+
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure (not saved; :func:`analysis.plots.save_figure` writes it).
+    """
     fig = bar_figure(t, active, legs, title, row_order=row_order)
     fig.set_size_inches(*size)
     for ax in fig.axes:
@@ -42,10 +59,27 @@ def small_bars(t: np.ndarray, active: np.ndarray, legs: Sequence[str], title: st
 
 def phase_series_figure(groups: Mapping[str, Mapping[str, tuple[np.ndarray, np.ndarray]]],
                         t_range: tuple[float, float] | None = None, t_mark: float | None = None) -> Figure:
-    """One panel per group (e.g. "contralateral", "ipsilateral"): per pair ``"leg/reference"`` the
-    phase of each step cycle, plotted at the cycle's start time (from
-    :func:`analysis.timeline.pair_phase_series`). Phases are in cycles, 0…1; the dotted line
-    marks anti-phase (0.5)."""
+    """Phase of each step cycle over time, one panel per group of leg pairs.
+
+    Parameters
+    ----------
+    groups : mapping of str to mapping of str to (numpy.ndarray, numpy.ndarray)
+        Group name (``"contralateral"``, ``"ipsilateral"``) to pair ``"leg/reference"`` to cycle
+        start times and phases (:func:`analysis.timeline.pair_phase_series`).
+    t_range : (float, float), optional
+    t_mark : float, optional
+        Dashed line at this time.
+
+    Notes
+    -----
+    Phases are in cycles, 0 … 1; a dotted line marks anti-phase (0.5).
+
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure (not saved; :func:`analysis.plots.save_figure` writes it).
+    """
     n = max(1, len(groups))
     fig = Figure(figsize=(10.0, 2.3 * n + 0.4), dpi=110)
     axes = fig.subplots(n, 1, sharex=True, squeeze=False)[:, 0]
@@ -71,8 +105,23 @@ def phase_series_figure(groups: Mapping[str, Mapping[str, tuple[np.ndarray, np.n
 
 def body_figure(t: np.ndarray, pos: np.ndarray, rpy: np.ndarray | None = None,
                 t_mark: float | None = None) -> Figure:
-    """The body's path seen from above (x, y in m; start ○, end ■) beside its height and, when
-    ``rpy`` (roll, pitch, yaw in rad) is given, its roll and pitch in degrees over time."""
+    """The body's path seen from above beside its height and, with ``rpy``, its roll and pitch over time.
+
+    Parameters
+    ----------
+    t : numpy.ndarray, shape (T,)
+    pos : numpy.ndarray, shape (T, 3)
+        Body position (m); start ○, end ■ in the top view.
+    rpy : numpy.ndarray, shape (T, 3), optional
+        Roll, pitch, yaw (rad); drawn in degrees.
+    t_mark : float, optional
+
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure (not saved; :func:`analysis.plots.save_figure` writes it).
+    """
     pos = np.asarray(pos, dtype=float)
     fig = Figure(figsize=(10.0, 4.2), dpi=110)
     grid = fig.add_gridspec(3 if rpy is not None else 1, 2, width_ratios=(1.0, 1.4))
@@ -110,10 +159,30 @@ def body_figure(t: np.ndarray, pos: np.ndarray, rpy: np.ndarray | None = None,
 def leg_traces_figure(t: np.ndarray, angles: np.ndarray | None, angle_labels: Sequence[str],
                       mn: np.ndarray | None, mn_labels: Sequence[str], leg: str,
                       swing: np.ndarray | None = None, t_range: tuple[float, float] | None = None) -> Figure:
-    """Joint angles (rad, one line per joint) above motor-neuron outputs (mV, one line per
-    channel) of one leg; grey bands mark the leg's swing phases when ``swing`` is given.
+    """One leg's joint angles above its motor-neuron outputs; grey bands mark its swing phases.
 
-    ``angles`` is ``[T, joints]`` and ``mn`` is ``[T, channels]``; either may be None."""
+    Parameters
+    ----------
+    t : numpy.ndarray, shape (T,)
+    angles : numpy.ndarray, shape (T, n_joints), optional
+        Joint angles (rad).
+    angle_labels : sequence of str
+        Joint names.
+    mn : numpy.ndarray, shape (T, n_channels), optional
+        Motor-neuron outputs (mV).
+    mn_labels : sequence of str
+        Channel names.
+    leg : str
+        For the title.
+    swing : numpy.ndarray of bool, shape (T,), optional
+    t_range : (float, float), optional
+
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure (not saved; :func:`analysis.plots.save_figure` writes it).
+    """
     panels = [(a, labels, unit) for a, labels, unit in ((angles, angle_labels, "joint angle (rad)"),
                                                           (mn, mn_labels, "motor neuron (mV)")) if a is not None]
     fig = Figure(figsize=(10.0, 2.6 * max(1, len(panels)) + 0.4), dpi=110)

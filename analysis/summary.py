@@ -95,7 +95,8 @@ def summarize(
     --------
     >>> from analysis.run_dir import load_run
     >>> summary = summarize(load_run("tests/data/walk_small"))
-    >>> summary["kind"], summary["window"]["t_start"], sorted(k for k in summary if k in ("gait", "body", "deafferented"))
+    >>> sections = sorted(k for k in summary if k in ("gait", "body", "deafferented"))
+    >>> summary["kind"], summary["window"]["t_start"], sections
     ('walking', 0.76, ['body', 'deafferented', 'gait'])
     """
     win = analysis_window(run.t, t_start)
@@ -130,7 +131,7 @@ def summarize(
 
 
 def write_summary(summary: dict[str, Any], run_dir: str | Path) -> Path:
-    """Write ``summary.json`` of a complete run atomically (strict JSON: no NaN tokens) and record it in the run's manifest.
+    """Write ``summary.json`` of a complete run atomically (strict JSON: no NaN) and record it in the manifest.
 
     Parameters
     ----------
