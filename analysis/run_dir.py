@@ -72,12 +72,48 @@ _TIME_ARRAYS = _PER_LEG_ARRAYS + ("body_pos", "body_rpy", "units")
 
 
 class RunDirectoryError(Exception):
-    """A run directory is missing, incomplete or unreadable."""
+    """A run directory is missing, incomplete, changed or unreadable; the message says which file and why.
+
+    Examples
+    --------
+    >>> try:
+    ...     load_run("tests/data/no_such_run")
+    ... except RunDirectoryError as exc:
+    ...     print(exc)
+    tests/data/no_such_run: run directory does not exist
+    """
 
 
 @dataclass(frozen=True)
 class Run:
-    """One run: its manifest and its control-rate trace arrays."""
+    """One run, as the analysis reads it: its verified manifest and its control-rate trace arrays.
+
+    Attributes
+    ----------
+    path : pathlib.Path
+        The run directory.
+    manifest : Manifest
+        The typed manifest record.
+    arrays : dict of str to numpy.ndarray
+        The trace arrays but ``t``, ``legs`` and ``unit_names`` (docs/analysis.md lists them:
+        ``swing`` [T, legs], ``mn`` [T, legs, channels], ``joint_pos`` [T, legs, joints], ...).
+    t : numpy.ndarray, shape (T,)
+        Sample times (s), strictly increasing.
+    legs : tuple of str
+        Axis 1 of the per-leg arrays.
+    topology : Topology
+        Legs, sides, segments, channel and joint names (from the manifest).
+    unit_names : tuple of str
+        Columns of ``units`` (units recorded on request).
+
+    Examples
+    --------
+    >>> run = load_run("tests/data/walk_small")
+    >>> run.dt, run.n_samples, run.mn_channels[:2], run.get("video") is None
+    (0.01, 300, ('protractor', 'retractor'), True)
+    >>> run.to_dataframe()[["swing_FL", "mn_FL_depressor"]].shape
+    (300, 2)
+    """
 
     path: Path
     manifest: Manifest
@@ -353,11 +389,28 @@ def load_run(path: str | Path) -> Run:
 
 
 def make_run(path: str | Path, manifest: Manifest, trace: dict[str, np.ndarray]) -> Run:
-    """Validate a run given its manifest and trace arrays (as :func:`load_run` reads them).
+    """Validate a run given its manifest and trace arrays, as :func:`load_run` reads them.
 
     A run still in memory (being written) is analysed through this without reading its files
     back: the arrays are the ones written, so the result is the same as :func:`load_run`'s.
-    ``trace`` is not modified.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The run directory (need not exist yet).
+    manifest : Manifest
+    trace : dict of str to numpy.ndarray
+        The trace arrays (not modified).
+
+    Returns
+    -------
+    Run
+
+    Raises
+    ------
+    RunDirectoryError
+        The arrays disagree with the manifest's topology (legs, channels) or with each other
+        (lengths), or the time axis is empty or not increasing.
     """
     root = Path(path)
     arrays = {name: np.asarray(value) for name, value in trace.items()}
@@ -418,6 +471,23 @@ def check_target(out: str | Path, force: bool) -> Path:
 
     A missing parent folder is created when the run directory is written; the nearest existing
     ancestor must accept a file now (a read-only file system or folder is refused here).
+
+    Parameters
+    ----------
+    out : str or pathlib.Path
+        The run directory to be written.
+    force : bool
+        Whether an existing directory may be replaced.
+
+    Returns
+    -------
+    pathlib.Path
+        ``out`` as a path.
+
+    Raises
+    ------
+    RunDirectoryError
+        ``out`` exists (without ``force``) or is not a directory, or its folder accepts no files.
     """
     target = Path(out)
     if target.exists() and not force:
@@ -439,12 +509,31 @@ def check_target(out: str | Path, force: bool) -> Path:
 
 
 def encode_npz(arrays: dict[str, np.ndarray]) -> bytes:
-    """The bytes of a deterministic, compressed ``.npz`` (members in the given order, fixed timestamps).
+    """The bytes of a deterministic, compressed ``.npz``: members in the given order, fixed timestamps.
 
     Members are deflated at level :data:`_ZIP_LEVEL`, the fastest: a frozen-body trace is mostly
     runs of equal values, which it shrinks about 60-fold (the default level: 100-fold, at twice
     the cost); a walk's float arrays shrink by a quarter at any level. ``numpy.load`` reads the
     result like any ``np.savez_compressed`` file.
+
+    Parameters
+    ----------
+    arrays : dict of str to numpy.ndarray
+        Written without pickles (object arrays are refused).
+
+    Returns
+    -------
+    bytes
+
+    Examples
+    --------
+    Identical arrays give identical bytes, whenever they are written:
+
+    >>> import io
+    >>> import numpy as np
+    >>> data = encode_npz({"t": np.arange(3) * 0.01})
+    >>> data == encode_npz({"t": np.arange(3) * 0.01}), np.load(io.BytesIO(data))["t"].tolist()
+    (True, [0.0, 0.01, 0.02])
     """
     out = io.BytesIO()
     with zipfile.ZipFile(out, "w", compression=zipfile.ZIP_DEFLATED, compresslevel=_ZIP_LEVEL) as zf:
@@ -459,21 +548,54 @@ def encode_npz(arrays: dict[str, np.ndarray]) -> bytes:
 
 
 def write_npz(path: Path, arrays: dict[str, np.ndarray]) -> None:
-    """Write :func:`encode_npz` of ``arrays`` to ``path``."""
+    """Write :func:`encode_npz` of ``arrays`` to ``path``.
+
+    Parameters
+    ----------
+    path : pathlib.Path
+    arrays : dict of str to numpy.ndarray
+    """
     Path(path).write_bytes(encode_npz(arrays))
 
 
 def encode_json(data: Any) -> bytes:
-    """The bytes of a run directory's JSON file (manifest, summary): strict, indented, one final newline."""
+    r"""The bytes of a run directory's JSON file (manifest, summary): strict, indented, one final newline.
+
+    Parameters
+    ----------
+    data : object
+        Passed through :func:`analysis.jsonable.jsonable` (NaN becomes null).
+
+    Returns
+    -------
+    bytes
+
+    Examples
+    --------
+    >>> encode_json({"phase": float("nan")})
+    b'{\n  "phase": null\n}\n'
+    """
     return (json.dumps(jsonable(data), indent=2, allow_nan=False) + "\n").encode("utf-8")
 
 
 def publish_run_dir(target: Path, fill: Callable[[Path], Any]) -> Path:
     """Build a run directory in a hidden temporary folder beside ``target``, then rename it into place.
 
-    ``fill(tmp)`` writes the files. An existing ``target`` is replaced only once the new one is
-    complete; on any failure (a full disk, Ctrl-C) the temporary folder is removed and the old
-    directory, if any, is put back, so nothing half-written ever has the run's name.
+    An existing ``target`` is replaced only once the new one is complete; on any failure (a full
+    disk, Ctrl-C) the temporary folder is removed and the old directory, if any, is put back, so
+    nothing half-written ever has the run's name.
+
+    Parameters
+    ----------
+    target : pathlib.Path
+        The run directory.
+    fill : callable
+        ``fill(tmp)`` writes the files into the temporary folder.
+
+    Returns
+    -------
+    pathlib.Path
+        ``target``.
     """
     target.parent.mkdir(parents=True, exist_ok=True)
     tag = uuid.uuid4().hex[:8]
@@ -510,9 +632,25 @@ def run_dir_files(target: str | Path, manifest: Manifest, trace: dict[str, np.nd
     """The files of a run directory, by name, as bytes; the manifest last, recording all the others.
 
     The summary is computed from the data in memory (nothing is read back from disk) for a run
-    whose final path is ``target``; ``folder`` is a scratch folder where ``analyze`` may draw
-    plots, which are returned with the other files. The files are those :func:`write_run_dir`
-    writes.
+    whose final path is ``target``; the files are those :func:`write_run_dir` writes.
+
+    Parameters
+    ----------
+    target : str or pathlib.Path
+        The run's final path.
+    manifest : Manifest
+        Its ``files`` are filled in here.
+    trace : dict of str to numpy.ndarray
+    analyze : callable, optional
+        ``analyze(run, folder)`` returns the summary; it may draw plots into ``folder`` and list
+        them in the summary's ``files``. None: no summary.
+    folder : pathlib.Path, optional
+        A scratch folder for the plots.
+
+    Returns
+    -------
+    dict of str to bytes
+        ``trace.npz``, ``summary.json`` and plots (with ``analyze``), ``manifest.json``.
     """
     files = {TRACE_NAME: encode_npz(trace)}
     if analyze is not None:
@@ -529,11 +667,39 @@ def run_dir_files(target: str | Path, manifest: Manifest, trace: dict[str, np.nd
 
 def write_run_dir(out: str | Path, manifest: Manifest, trace: dict[str, np.ndarray], force: bool = False,
                   analyze: Analyze | None = None) -> Path:
-    """Write a complete run directory at ``out`` atomically; return its path.
+    """Write a complete run directory at ``out`` atomically.
 
-    ``analyze(run, tmp_dir)`` returns the summary (part of the run): it sees the run with its
-    final path, and draws any plots into the temporary folder before the rename; the manifest is
-    written last and records every other file. An existing ``out`` is replaced only with ``force``.
+    Parameters
+    ----------
+    out : str or pathlib.Path
+    manifest : Manifest
+    trace : dict of str to numpy.ndarray
+        The trace arrays (docs/analysis.md).
+    force : bool, optional
+        Replace an existing ``out``.
+    analyze : callable, optional
+        ``analyze(run, tmp_dir)`` returns the summary; it sees the run with its final path and may
+        draw plots into the temporary folder before the rename.
+
+    Returns
+    -------
+    pathlib.Path
+        The run directory.
+
+    Raises
+    ------
+    RunDirectoryError
+        ``out`` exists (without ``force``) or cannot be written, or the arrays disagree with the
+        manifest.
+
+    Examples
+    --------
+    >>> import tempfile, pathlib
+    >>> source = load_run("tests/data/walk_small")
+    >>> trace = {"t": source.t, "legs": list(source.legs), **source.arrays}
+    >>> out = write_run_dir(pathlib.Path(tempfile.mkdtemp()) / "copy", source.manifest, trace)
+    >>> sorted(p.name for p in out.iterdir()), list(load_run(out).manifest.files)
+    (['manifest.json', 'trace.npz'], ['trace.npz'])
     """
     target = check_target(out, force)
 
@@ -544,7 +710,13 @@ def write_run_dir(out: str | Path, manifest: Manifest, trace: dict[str, np.ndarr
 
 
 def write_files(folder: Path, files: dict[str, bytes]) -> None:
-    """Write a run directory's files into ``folder``, the manifest last."""
+    """Write a run directory's files into ``folder``, the manifest last.
+
+    Parameters
+    ----------
+    folder : pathlib.Path
+    files : dict of str to bytes
+    """
     for name in sorted(files, key=lambda n: n == MANIFEST_NAME):
         (folder / name).write_bytes(files[name])
 
@@ -552,11 +724,31 @@ def write_files(folder: Path, files: dict[str, bytes]) -> None:
 def record_files(path: str | Path, written: dict[str, bytes], manifest: Manifest | None = None) -> Manifest:
     """Replace files of a complete run directory (a new summary, plots) and record them in its manifest.
 
-    ``manifest`` is the run's verified manifest (from :func:`load_run`; read and verified here
-    when None). Records of derived files that were deleted are dropped. The new files are written
-    first and the manifest last, each through a temporary file and a rename, so a reader sees
-    either the old run or the new one, or, after a crash between the two, a run whose files do
-    not match its manifest, which every reader treats as incomplete.
+    Records of derived files that were deleted are dropped. The new files are written first and
+    the manifest last, each through a temporary file and a rename, so a reader sees either the
+    old run or the new one, or, after a crash between the two, a run whose files do not match
+    its manifest, which every reader treats as incomplete.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The run directory.
+    written : dict of str to bytes
+        File name to content (not the manifest).
+    manifest : Manifest, optional
+        The run's verified manifest (from :func:`load_run`); read and verified when None.
+
+    Returns
+    -------
+    Manifest
+        The updated record.
+
+    Raises
+    ------
+    ValueError
+        A name is the manifest's or has a folder part.
+    RunDirectoryError
+        ``path`` is not a complete run directory.
     """
     from .atomic import atomic_write
 
@@ -575,8 +767,26 @@ def record_files(path: str | Path, written: dict[str, bytes], manifest: Manifest
 
 
 def write_incomplete_run_dir(out: str | Path, manifest: StoppedManifest, force: bool = False) -> Path:
-    """Write a run directory that says it is incomplete: the stopped manifest (``completed: false``
-    and the reason), an ``INCOMPLETE`` marker, and no trace, so no reader mistakes it for a run."""
+    """Write a run directory that says it is incomplete, so that no reader mistakes it for a run.
+
+    It holds the stopped manifest (``completed: false`` and the reason) and an ``INCOMPLETE``
+    marker, and no trace.
+
+    Parameters
+    ----------
+    out : str or pathlib.Path
+    manifest : StoppedManifest
+    force : bool, optional
+
+    Returns
+    -------
+    pathlib.Path
+
+    Raises
+    ------
+    RunDirectoryError
+        ``out`` exists (without ``force``) or cannot be written.
+    """
     def fill(tmp: Path) -> None:
         (tmp / INCOMPLETE_NAME).write_text(manifest.stop_reason + "\n", encoding="utf-8")
         (tmp / MANIFEST_NAME).write_bytes(encode_json(manifest.to_json()))
