@@ -48,7 +48,12 @@ class _Record(BaseModel):
 
 
 class ManifestError(ValueError):
-    """A manifest that is not a manifest of this version; the message names the field that is wrong."""
+    """A manifest that is not a manifest of this version; the message names the field that is wrong.
+
+    See Also
+    --------
+    parse_manifest : raises it.
+    """
 
 
 class CircuitFile(_Record):

@@ -27,6 +27,10 @@ class AnalysisWindowError(ValueError):
     """The requested analysis window does not fit the run (it holds fewer than two samples).
 
     A ``ValueError``: the command line reports it in one line and exits 2.
+
+    See Also
+    --------
+    analysis_window : raises it.
     """
 
 
