@@ -22,10 +22,39 @@ __all__ = ["circuit_graph", "compile_circuit", "load_circuit"]
 
 def load_circuit(path: str | Path, overlays: Iterable[str | Path] = (),
                  params: Mapping[str, float] | None = None) -> Circuit:
-    """Read a circuit file with its includes, apply overlays in order, and validate it.
+    r"""Read a circuit file with its includes, apply overlays in order, and validate it.
 
-    ``params`` overrides global parameters (as ``nwn run --set NAME=VALUE`` does); names that
-    are not global parameters raise :class:`~nwn_dsl.errors.CircuitError`.
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The top-level circuit file.
+    overlays : iterable of str or pathlib.Path, optional
+        Overlay files (experiments, hypotheses), applied in order.
+    params : mapping of str to float, optional
+        Global parameters to override, as ``nwn run --set NAME=VALUE`` does.
+
+    Returns
+    -------
+    Circuit
+        The validated circuit model (modules, instances, relations, couplings, ...).
+
+    Raises
+    ------
+    CircuitError
+        Every problem of every file at once, each with its ``file:line:col``; also a ``params``
+        name that is not a global parameter.
+
+    Examples
+    --------
+    >>> import pathlib, tempfile
+    >>> folder = pathlib.Path(tempfile.mkdtemp())
+    >>> _ = (folder / "m.yaml").write_text("nwn: 1\nmodule: m\nunits:\n  - {name: a, iapp: 10}\n  - {name: b}\n"
+    ...                                    "synapses:\n  a -> b: 0.5\n")
+    >>> _ = (folder / "c.yaml").write_text("nwn: 1\ncircuit: tiny\ndynamics: {}\ninclude: [m.yaml]\n"
+    ...                                    "instances:\n  module: m\n  names: [L, R]\n")
+    >>> circuit = load_circuit(folder / "c.yaml")
+    >>> circuit.name, [instance.name for instance in circuit.instances]
+    ('tiny', ['L', 'R'])
     """
     raw = load_raw_circuit(path)
     for overlay in overlays:
@@ -44,11 +73,68 @@ def load_circuit(path: str | Path, overlays: Iterable[str | Path] = (),
 
 def circuit_graph(path: str | Path, overlays: Iterable[str | Path] = (),
                   params: Mapping[str, float] | None = None) -> nx.MultiDiGraph:
-    """The flattened graph of a circuit file (see :mod:`nwn_dsl.graph`)."""
+    r"""The flattened graph of a circuit file: one node per unit, one edge per synapse or injection.
+
+    Parameters
+    ----------
+    path, overlays, params
+        As for :func:`load_circuit`.
+
+    Returns
+    -------
+    networkx.MultiDiGraph
+        Nodes named ``instance.unit`` with their attributes; see :mod:`nwn_dsl.graph`.
+
+    Raises
+    ------
+    CircuitError
+        As :func:`load_circuit`.
+
+    Examples
+    --------
+    >>> import pathlib, tempfile
+    >>> folder = pathlib.Path(tempfile.mkdtemp())
+    >>> _ = (folder / "m.yaml").write_text("nwn: 1\nmodule: m\nunits:\n  - {name: a, iapp: 10}\n  - {name: b}\n"
+    ...                                    "synapses:\n  a -> b: 0.5\n")
+    >>> _ = (folder / "c.yaml").write_text("nwn: 1\ncircuit: tiny\ndynamics: {}\ninclude: [m.yaml]\n"
+    ...                                    "instances:\n  module: m\n  names: [L, R]\n")
+    >>> graph = circuit_graph(folder / "c.yaml")
+    >>> sorted(graph.nodes), sorted(graph.edges(data="weight"))
+    (['L.a', 'L.b', 'R.a', 'R.b'], [('L.a', 'L.b', 0.5), ('R.a', 'R.b', 0.5)])
+    """
     return build_graph(load_circuit(path, overlays, params))
 
 
 def compile_circuit(path: str | Path, overlays: Iterable[str | Path] = (),
                     params: Mapping[str, float] | None = None) -> CompiledCircuit:
-    """Read, patch, validate, flatten and compile a circuit file."""
+    r"""Read, patch, validate, flatten and compile a circuit file.
+
+    Parameters
+    ----------
+    path, overlays, params
+        As for :func:`load_circuit`.
+
+    Returns
+    -------
+    CompiledCircuit
+        Sparse weight matrices, per-unit arrays and the bytecode programs the engine runs.
+
+    Raises
+    ------
+    CircuitError
+        As :func:`load_circuit`, and problems found only when compiling (e.g. an expression
+        that reads a unit it may not).
+
+    Examples
+    --------
+    >>> import pathlib, tempfile
+    >>> folder = pathlib.Path(tempfile.mkdtemp())
+    >>> _ = (folder / "m.yaml").write_text("nwn: 1\nmodule: m\nunits:\n  - {name: a, iapp: 10}\n  - {name: b}\n"
+    ...                                    "synapses:\n  a -> b: 0.5\n")
+    >>> _ = (folder / "c.yaml").write_text("nwn: 1\ncircuit: tiny\ndynamics: {}\ninclude: [m.yaml]\n"
+    ...                                    "instances:\n  module: m\n  names: [L, R]\n")
+    >>> compiled = compile_circuit(folder / "c.yaml")
+    >>> compiled.names, compiled.we.toarray()[1].tolist()  # row = post-synaptic unit
+    (['L.a', 'L.b', 'R.a', 'R.b'], [0.5, 0.0, 0.0, 0.0])
+    """
     return compile_graph(circuit_graph(path, overlays, params))

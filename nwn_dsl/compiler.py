@@ -41,7 +41,36 @@ PROGRAM_CONSTANTS = "program_constants"
 
 @dataclass
 class CompiledCircuit:
-    """Arrays and programs of one circuit, ready for :class:`simulate.Engine`."""
+    """The arrays and programs of one circuit, ready for :class:`simulate.Engine`.
+
+    Attributes
+    ----------
+    names : list of str
+        Flat unit names; the index of a unit in every array.
+    kind, init, iapp_init, cm, vmax, unit_ref : numpy.ndarray, shape (N,)
+        Per unit: kind code, initial value, constant applied current, membrane constant, upper
+        bound before the band-pass stage, reference number (-1: none).
+    we, wi : scipy.sparse.csr_matrix, shape (N, N)
+        Static excitatory and inhibitory weights, row = post-synaptic unit.
+    dyn_post, dyn_pre, dyn_excitatory, dyn_names
+        The modulated (per-step) synapses.
+    inj_source, inj_target, inj_gain, inj_names
+        The couplings' injections.
+    input_names, input_channels
+        Input units and the body sensor each is bound to.
+    output_names, output_commands
+        Outputs and the body command each drives.
+    programs : dict of str to Program
+        Bytecode per phase of the step.
+    graph : networkx.MultiDiGraph
+        The flattened graph it was compiled from.
+    run_settings, recordings, params, instance_params, files, overlays
+        What the run needs besides the arrays.
+
+    See Also
+    --------
+    nwn_dsl.api.compile_circuit : makes one from a circuit file.
+    """
 
     name: str
     names: list[str]
@@ -200,7 +229,22 @@ class CompiledCircuit:
 
 
 def compile_graph(g: nx.MultiDiGraph) -> CompiledCircuit:
-    """Compile a flattened graph (see :func:`nwn_dsl.graph.build_graph`)."""
+    """Compile a flattened graph into arrays and bytecode.
+
+    Parameters
+    ----------
+    g : networkx.MultiDiGraph
+        From :func:`nwn_dsl.graph.build_graph`.
+
+    Returns
+    -------
+    CompiledCircuit
+
+    Raises
+    ------
+    CircuitError
+        Problems found while compiling (every one, located).
+    """
     names = list(g.nodes)
     index = {n: i for i, n in enumerate(names)}
     nodes = [g.nodes[n] for n in names]

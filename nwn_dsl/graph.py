@@ -32,6 +32,23 @@ __all__ = ["build_graph", "flat_name"]
 
 
 def flat_name(instance: str, unit: str) -> str:
+    """The flat name of a unit of an instance (global units keep their own name).
+
+    Parameters
+    ----------
+    instance : str
+        An instance name, or the global scope.
+    unit : str
+
+    Returns
+    -------
+    str
+
+    Examples
+    --------
+    >>> flat_name("FL", "state.swing")
+    'FL.state.swing'
+    """
     return unit if instance == GLOBAL else f"{instance}.{unit}"
 
 
@@ -138,7 +155,26 @@ def _effective_signs(module: Module) -> dict[str, str | None]:
 
 
 def build_graph(circuit: Circuit) -> nx.MultiDiGraph:
-    """Flatten a validated circuit into a :class:`networkx.MultiDiGraph`."""
+    """Flatten a validated circuit into a graph: instances expanded, couplings resolved to injections.
+
+    Parameters
+    ----------
+    circuit : Circuit
+        From :func:`nwn_dsl.api.load_circuit`.
+
+    Returns
+    -------
+    networkx.MultiDiGraph
+        Nodes are flat unit names with their attributes (``kind``, ``cm``, ``init``, ``ref``,
+        ``group``, ``loc``, ...); edges have ``kind`` ``"synapse"`` (with ``sign``, ``weight``,
+        ``modulated``) or ``"injection"``; ``graph.graph`` holds the statements, instances,
+        modules, parameters and recordings the compiler needs.
+
+    Raises
+    ------
+    CircuitError
+        Problems that only the expanded circuit shows (every one at once, located).
+    """
     g = nx.MultiDiGraph()
     statements: list[Statement] = []
     scopes: list[tuple[Module, Instance | None]] = [(circuit.scope, None)]

@@ -25,12 +25,38 @@ _DATA_SUFFIXES = {".yaml", ".yml", ".md", ".png", ".svg", ".txt"}
 
 
 def library_root() -> Path:
-    """The folder of the packaged circuits (``circuits/`` of the repository)."""
+    """The folder of the packaged circuits (``circuits/`` of the repository, the data package ``nwn_circuits``).
+
+    Returns
+    -------
+    pathlib.Path
+
+    Examples
+    --------
+    >>> (library_root() / "neurowalknet" / "hexapod.yaml").is_file()
+    True
+    """
     return Path(str(resources.files(PACKAGE)))
 
 
 def library_path(relative: str) -> Path:
-    """A file of the library by its path relative to the root, e.g. ``bodies/hector.yaml``."""
+    """A file of the packaged library by its path relative to the root.
+
+    Parameters
+    ----------
+    relative : str
+        E.g. ``"bodies/hector.yaml"``.
+
+    Returns
+    -------
+    pathlib.Path
+        The path (whether or not it exists).
+
+    Examples
+    --------
+    >>> library_path("neurowalknet/figures.yaml").name
+    'figures.yaml'
+    """
     return library_root() / relative
 
 
@@ -38,6 +64,20 @@ def find_root(path: Path) -> Path:
     """The circuits root of a top-level file: the nearest ancestor named ``circuits``, else its folder.
 
     (Here rather than in the loader: a run finds its circuit's bodies without loading the schema.)
+
+    Parameters
+    ----------
+    path : pathlib.Path
+        A circuit file.
+
+    Returns
+    -------
+    pathlib.Path
+
+    Examples
+    --------
+    >>> find_root(library_path("neurowalknet/hexapod.yaml")) == library_root().resolve()
+    True
     """
     for parent in path.resolve().parents:
         if parent.name == "circuits":
@@ -47,7 +87,19 @@ def find_root(path: Path) -> Path:
 
 @dataclass(frozen=True)
 class LibraryCircuit:
-    """One circuit of a library folder with the overlays that sit beside it."""
+    """One circuit of a library folder, with the overlays that sit beside it.
+
+    Attributes
+    ----------
+    path : pathlib.Path
+        Its top-level file.
+    name : str
+        Its ``circuit:`` name.
+    description : str
+        Its ``description:``, on one line.
+    experiments, hypotheses : tuple of str
+        Names of the overlays in the ``experiments/`` and ``hypotheses/`` folders beside it.
+    """
 
     path: Path
     name: str
@@ -65,9 +117,24 @@ def _top_level(path: Path) -> dict:
 
 
 def library_circuits(root: Path | None = None) -> list[LibraryCircuit]:
-    """Every top-level circuit under ``root`` (default: the packaged library), sorted by path.
+    """Every top-level circuit under ``root``, sorted by path.
 
     A document with a ``circuit:`` key that another document includes is a part, not a circuit.
+
+    Parameters
+    ----------
+    root : pathlib.Path, optional
+        Default: the packaged library.
+
+    Returns
+    -------
+    list of LibraryCircuit
+
+    Examples
+    --------
+    >>> hexapod = next(c for c in library_circuits() if c.name == "hexapod")
+    >>> "backward" in hexapod.experiments, len(hexapod.hypotheses) > 0
+    (True, True)
     """
     root = library_root() if root is None else Path(root)
     documents = {path: _top_level(path) for path in sorted(root.rglob("*.yaml"))
@@ -87,9 +154,23 @@ def library_circuits(root: Path | None = None) -> list[LibraryCircuit]:
 
 
 def copy_library(destination: str | Path, root: Path | None = None) -> list[Path]:
-    """Copy the library's data files to ``destination``, keeping the folder layout; return the copies.
+    """Copy the library's data files to ``destination``, keeping the folder layout.
 
-    Raises ``FileExistsError`` when a file would be overwritten, so edited copies are never lost.
+    Parameters
+    ----------
+    destination : str or pathlib.Path
+    root : pathlib.Path, optional
+        Default: the packaged library.
+
+    Returns
+    -------
+    list of pathlib.Path
+        The copies.
+
+    Raises
+    ------
+    FileExistsError
+        A file would be overwritten (nothing is copied then), so edited copies are never lost.
     """
     root = library_root() if root is None else Path(root)
     destination = Path(destination)

@@ -39,9 +39,23 @@ def _fmt(x: float) -> str:
 class Range:
     """A closed or open interval of finite numbers, optionally of integers only.
 
-    ``lo``/``hi`` of ``None`` mean unbounded (within the finite doubles). Used as pydantic
-    metadata it validates numbers and lets expressions (strings) through: those are checked
-    once they are parsed or folded.
+    Used as pydantic metadata it validates numbers and lets expressions (strings) through: those
+    are checked once they are parsed or folded.
+
+    Attributes
+    ----------
+    lo, hi : float, optional
+        Bounds; None is unbounded (within the finite doubles).
+    lo_open, hi_open : bool
+        Whether a bound is excluded.
+    integer : bool
+        Whether only integers are allowed.
+
+    Examples
+    --------
+    >>> r = Range(0, 1, lo_open=True)
+    >>> r.describe(), r.problem(0), r.problem(0.5) is None
+    ('finite numbers in (0, 1]', 'out of range; allowed: finite numbers in (0, 1]', True)
     """
 
     lo: float | None = None

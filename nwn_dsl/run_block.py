@@ -46,14 +46,35 @@ class _Strict(BaseModel):
 
 
 class AnalysisBlock(_Strict):
-    """The analysis window of the run (absolute times in s)."""
+    """The analysis window of a run: ``run: {analysis: {t_start: S, t_end: S}}``.
+
+    Attributes
+    ----------
+    t_start, t_end : float, optional
+        Absolute times (s); None: the analysis default (skip min(25 %, 10 s); to the end).
+    """
 
     t_start: Annotated[_Number, _TIME] | None = None
     t_end: Annotated[_Number, _SPAN] | None = None
 
 
 class RunBlock(_Strict):
-    """One document's ``run:`` block; every key is optional."""
+    """One document's ``run:`` block: how a circuit or an overlay asks to be run. Every key is optional.
+
+    Attributes
+    ----------
+    body : str, optional
+        A body name of the registry (``"hector"``, ``"frozen"``).
+    posture : str, optional
+        The start posture (``"default"``, ``"start"``, ``"random"``).
+    velocity : float or str, optional
+        mV, or a step schedule ``"0:0,2:30"``.
+    velocity_input : str, optional
+        The input unit the velocity setting drives.
+    duration : float, optional
+        Simulated seconds.
+    analysis : AnalysisBlock, optional
+    """
 
     body: StrictStr | None = Field(default=None, min_length=1, max_length=200)
     posture: StrictStr | None = Field(default=None, min_length=1, max_length=200)
@@ -75,7 +96,19 @@ RUN_KEYS = tuple(RunBlock.model_fields)
 
 
 def merge_run_block(circuit: RawCircuit, data: Any, src: Source, problems: ProblemList) -> None:
-    """Validate one document's ``run:`` block and let its keys override the ones merged so far."""
+    """Validate one document's ``run:`` block and let its keys override the ones merged so far.
+
+    Parameters
+    ----------
+    circuit : RawCircuit
+        The circuit being assembled; its run settings are updated, each with its location.
+    data : object
+        The block as read.
+    src : Source
+        Where it is (for locations).
+    problems : ProblemList
+        Bad keys and values are added here, located.
+    """
     if data is None:
         return
     if not isinstance(data, dict):

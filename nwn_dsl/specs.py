@@ -75,7 +75,21 @@ def _merged(errors: list[dict], data: Any) -> list[tuple[tuple, list[str], dict]
 
 
 def validate_spec(model: type[BaseModel], item: Item, kind: str, problems: ProblemList):
-    """``model`` validated from ``item.data``, or ``None`` after adding every problem, located."""
+    """``model`` validated from ``item.data``, or None after adding every problem, located.
+
+    Parameters
+    ----------
+    model : type of pydantic.BaseModel
+    item : Item
+        The value and where it is.
+    kind : str
+        What it is, for messages (``"unit"``).
+    problems : ProblemList
+
+    Returns
+    -------
+    pydantic.BaseModel or None
+    """
     try:
         return model.model_validate(item.data)
     except ValidationError as err:
@@ -97,7 +111,22 @@ def validate_spec(model: type[BaseModel], item: Item, kind: str, problems: Probl
 
 
 def parse_expression(value: Any, loc: Location, what: str, problems: ProblemList) -> Expression | None:
-    """``value`` parsed as an :class:`Expression`, or ``None`` after adding the located problem."""
+    """``value`` parsed as an :class:`Expression`, or None after adding the located problem.
+
+    Parameters
+    ----------
+    value : object
+        A number or the text of an expression.
+    loc : Location
+        Where it is.
+    what : str
+        For messages (``"iapp of unit 'a'"``).
+    problems : ProblemList
+
+    Returns
+    -------
+    Expression or None
+    """
     try:
         node = ex.parse(value)
     except ex.ExpressionError as exc:

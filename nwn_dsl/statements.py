@@ -16,6 +16,17 @@ __all__ = ["Action", "Statement"]
 
 @dataclass
 class Action:
+    """One action of a statement: set a unit, add an applied current, scale a synapse, ...
+
+    Attributes
+    ----------
+    kind : str
+        ``"set"``, ``"iapp"``, ...
+    target : str
+        The flat unit (or synapse) name it acts on.
+    value : Node
+        The expression computed.
+    """
     kind: str  # "set" | "iapp" | "scale" | "weight" | "acc"
     target: str  # flat unit name, synapse edge id or output name
     value: ex.Node
@@ -23,7 +34,25 @@ class Action:
 
 @dataclass
 class Statement:
-    """A resolved, per-instance piece of the step program."""
+    """A resolved, per-instance piece of the step program (a condition, an ``iapp`` expression, an output).
+
+    Attributes
+    ----------
+    phase : str
+        The phase of the step it runs in (``"pre"``, ``"post"``, ...).
+    group : tuple
+        What it comes from (module, kind, name), shared by its instances.
+    instance : str
+    when : Node or None
+        Its condition; None runs every step.
+    actions : list of Action
+    loc : Location
+        Where it was declared.
+    label : str
+    extra : dict
+    seq : tuple
+        Sort key: declaration order within its phase.
+    """
 
     phase: str  # one of nwn_dsl.kinds.STATEMENT_PHASES
     group: tuple  # statements of one declaration share a group; the compiler vectorizes over it

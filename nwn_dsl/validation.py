@@ -21,7 +21,22 @@ __all__ = ["validate"]
 
 
 def validate(raw: RawCircuit) -> Circuit:
-    """Validate a raw circuit; raise :class:`~nwn_dsl.errors.CircuitError` listing every problem found."""
+    """Validate a raw circuit: the typed model and every cross-check (names, scopes, Dale's law, links, rules).
+
+    Parameters
+    ----------
+    raw : RawCircuit
+        As the loader assembled it from the files (and overlays).
+
+    Returns
+    -------
+    Circuit
+
+    Raises
+    ------
+    CircuitError
+        Listing every problem found, each located.
+    """
     problems = ProblemList()
     dynamics = DynamicsSpec()
     if raw.dynamics is not None:
