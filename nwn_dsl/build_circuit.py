@@ -20,7 +20,22 @@ __all__ = ["build_couplings", "build_instances", "build_recordings", "build_rela
 
 def evaluate_params(exprs: dict[str, Expression], outer: dict[str, float], what: str,
                      problems: ProblemList) -> dict[str, float]:
-    """Fold parameter expressions that may refer to each other and to ``outer``."""
+    """Fold parameter expressions that may refer to each other and to ``outer``.
+
+    Parameters
+    ----------
+    exprs : dict of str to Expression
+    outer : dict of str to float
+        Values they may also read (the global parameters, for a module's).
+    what : str
+        For messages.
+    problems : ProblemList
+        Cycles and non-constant expressions are added here.
+
+    Returns
+    -------
+    dict of str to float
+    """
     values: dict[str, float] = {}
     state: dict[str, str] = {}
 
@@ -64,6 +79,20 @@ def evaluate_params(exprs: dict[str, Expression], outer: dict[str, float], what:
 
 def build_instances(raw: RawCircuit, modules: dict[str, Module], global_params: dict[str, float],
                problems: ProblemList) -> list[Instance]:
+    """The instances of ``raw`` with their folded parameters.
+
+    Parameters
+    ----------
+    raw : RawCircuit
+    modules : dict of str to Module
+    global_params : dict of str to float
+    problems : ProblemList
+        Every problem found is added here, with its location; nothing is raised.
+
+    Returns
+    -------
+    list of Instance
+    """
     result: list[Instance] = []
     seen: dict[str, Location] = {}
     for block in raw.instances:
@@ -114,6 +143,19 @@ def build_instances(raw: RawCircuit, modules: dict[str, Module], global_params: 
 
 
 def build_relations(raw: RawCircuit, instances: list[Instance], problems: ProblemList) -> dict[str, Relation]:
+    """The relations of ``raw``; their pairs must name instances.
+
+    Parameters
+    ----------
+    raw : RawCircuit
+    instances : list of Instance
+    problems : ProblemList
+        Every problem found is added here, with its location; nothing is raised.
+
+    Returns
+    -------
+    dict of str to Relation
+    """
     names = {i.name for i in instances}
     result: dict[str, Relation] = {}
     for name, item in raw.relations.items():
@@ -142,6 +184,24 @@ def _pair_key(pair: tuple[str, str]) -> str:
 def build_couplings(raw: RawCircuit, relations: dict[str, Relation], modules: dict[str, Module],
                instances: list[Instance], scope: Module, global_params: dict[str, float],
                problems: ProblemList) -> list[Coupling]:
+    """The couplings of ``raw``, their gains folded per pair.
+
+    Parameters
+    ----------
+    raw : RawCircuit
+    relations : dict of str to Relation
+    modules : dict of str to Module
+    instances : list of Instance
+    scope : Module
+        The global scope.
+    global_params : dict of str to float
+    problems : ProblemList
+        Every problem found is added here, with its location; nothing is raised.
+
+    Returns
+    -------
+    list of Coupling
+    """
     result: list[Coupling] = []
     for item in raw.couplings.values():
         spec = validate_spec(CouplingSpec, item, "coupling", problems)
@@ -195,6 +255,19 @@ def build_couplings(raw: RawCircuit, relations: dict[str, Relation], modules: di
 
 
 def build_recordings(raw: RawCircuit, modules: dict[str, Module], problems: ProblemList) -> Recordings | None:
+    """The ``recordings:`` block of ``raw``, or None without one.
+
+    Parameters
+    ----------
+    raw : RawCircuit
+    modules : dict of str to Module
+    problems : ProblemList
+        Every problem found is added here, with its location; nothing is raised.
+
+    Returns
+    -------
+    Recordings or None
+    """
     item = raw.recordings
     if item is None:
         return None

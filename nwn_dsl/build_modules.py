@@ -20,7 +20,18 @@ __all__ = ["build_module"]
 
 
 def build_module(raw: RawModule, problems: ProblemList) -> Module:
-    """The :class:`Module` of ``raw``; what cannot be built is left out and reported."""
+    """The :class:`Module` of ``raw``; what cannot be built is left out and reported.
+
+    Parameters
+    ----------
+    raw : RawModule
+    problems : ProblemList
+        Every problem found is added here, with its location; nothing is raised.
+
+    Returns
+    -------
+    Module
+    """
     module = Module(raw.name, description=raw.description)
     module.params = _values(raw.params, "param", problems)
     module.aliases = _values(raw.aliases, "alias", problems)

@@ -24,7 +24,17 @@ GLOBAL = ""  # the name of the circuit's own scope
 
 @dataclass
 class Expression:
-    """A parsed expression with its source text and location."""
+    """A parsed expression with its source text and location.
+
+    Attributes
+    ----------
+    node : Node
+        The parsed tree (:mod:`nwn_dsl.expr`).
+    text : str
+        As written.
+    loc : Location
+        ``file:line:col`` of the text.
+    """
 
     node: ex.Node
     text: str
@@ -33,6 +43,28 @@ class Expression:
 
 @dataclass
 class Unit:
+    """A unit of a module, as declared (docs/language.md, "Units").
+
+    Attributes
+    ----------
+    name : str
+    kind : str
+        ``leaky``, ``bandpass``, ``population``, ``input``, ``constant``.
+    sign : str or None
+        ``excitatory`` or ``inhibitory`` (Dale's law), or None when it has no outgoing synapse.
+    init, cm, max, iapp, clamp, rise, fall, driver : Expression
+        Start value, membrane constant, upper bound, applied current, clamp, band-pass rates,
+        population driver (None where not given).
+    pop_index : int or None
+        Position in its population.
+    sensor : str or None
+        The body sensor channel an input unit reads.
+    twin_of : str or None
+        The unit it is a Dale twin of (identical trajectory, the other sign).
+    ref, group, label, colour, doc
+        Reference number in the authors' code, diagram group, label, colour, documentation.
+    loc : Location
+    """
     name: str
     kind: str
     sign: str | None
@@ -57,6 +89,18 @@ class Unit:
 
 @dataclass
 class Synapse:
+    """A static or modulated synapse ``pre -> post`` (excitatory) or ``pre -| post`` (inhibitory).
+
+    Attributes
+    ----------
+    pre, post : str
+        Unit names in the module.
+    sign : str
+        ``excitatory`` or ``inhibitory``.
+    weight : Expression
+        Non-negative; an expression of state makes it modulated (per step).
+    loc : Location
+    """
     pre: str
     post: str
     sign: str
@@ -70,6 +114,17 @@ class Synapse:
 
 @dataclass
 class Action:
+    """One action of a condition: ``set`` a unit, add to its ``iapp``, or ``scale`` a synapse.
+
+    Attributes
+    ----------
+    kind : str
+        ``set``, ``iapp`` or ``scale``.
+    target : str
+        A unit (or synapse key).
+    value : Expression
+    loc : Location
+    """
     kind: str  # "set" | "iapp" | "scale"
     target: str  # unit name, or synapse key for scale
     value: Expression
@@ -78,6 +133,18 @@ class Action:
 
 @dataclass
 class Condition:
+    """A condition of a module: in its phase of the step, when ``when`` holds, its actions run.
+
+    Attributes
+    ----------
+    name : str
+    phase : str
+        ``pre``, ``before_clip``, ``after_clip``, ``post``, ...
+    when : Expression
+    actions : list of Action
+    loc : Location
+    doc : str or None
+    """
     name: str
     phase: str
     when: Expression
@@ -88,6 +155,16 @@ class Condition:
 
 @dataclass
 class Injection:
+    """An injection inside a module: ``gain × source`` is added to ``target``'s input each step.
+
+    Attributes
+    ----------
+    name, source, target : str
+    gain : Expression
+    reset : bool
+        Whether the target is reset where the injection applies.
+    loc : Location
+    """
     name: str
     source: str
     target: str
@@ -98,6 +175,17 @@ class Injection:
 
 @dataclass
 class Output:
+    """An output of a module: an expression sent to the body as a command.
+
+    Attributes
+    ----------
+    name : str
+    expr, when : Expression
+        The value, and when it is sent (else the command is 0).
+    command : str or None
+        The body's command channel.
+    loc : Location
+    """
     name: str
     expr: Expression
     when: Expression
@@ -107,6 +195,23 @@ class Output:
 
 @dataclass
 class Module:
+    """A module: its parameters, ports, units, synapses, aliases, conditions, injections and outputs.
+
+    Attributes
+    ----------
+    name : str
+    params : dict of str to Expression
+        Parameter defaults (instances may override them).
+    ports : dict of str to Location
+        Units other instances may couple to.
+    units : dict of str to Unit
+    synapses : list of Synapse
+    aliases : dict of str to Expression
+    conditions : list of Condition
+    injections : list of Injection
+    outputs : list of Output
+    description : str
+    """
     name: str
     params: dict[str, Expression] = field(default_factory=dict)
     ports: dict[str, Location] = field(default_factory=dict)
@@ -121,6 +226,17 @@ class Module:
 
 @dataclass
 class Instance:
+    """An instance of a module with its parameter values.
+
+    Attributes
+    ----------
+    name : str
+        E.g. ``"FL"``; its units are named ``FL.<unit>``.
+    module : str
+    params : dict of str to float
+        Folded parameter values.
+    loc : Location
+    """
     name: str
     module: str
     params: dict[str, float]
@@ -129,6 +245,16 @@ class Instance:
 
 @dataclass
 class Relation:
+    """A named relation between instances, with two roles (``ipsilateral``: anterior, posterior).
+
+    Attributes
+    ----------
+    name : str
+    roles : (str, str)
+    pairs : list of (str, str)
+        Instance pairs, first in the first role.
+    loc : Location
+    """
     name: str
     roles: tuple[str, str]
     pairs: list[tuple[str, str]]
@@ -137,6 +263,22 @@ class Relation:
 
 @dataclass
 class Coupling:
+    """A coupling rule over a relation: an injection from ``source`` of one instance to ``target`` of the other.
+
+    Attributes
+    ----------
+    name, relation : str
+    from_role, to_role : str or None
+        Which role sends and which receives.
+    both : bool
+        Both directions.
+    source, target : str
+        Ports of the modules the relation pairs.
+    gains : dict of (str, str) to Expression
+        Per instance pair.
+    reset : bool
+    loc : Location
+    """
     name: str
     relation: str
     from_role: str | None
@@ -151,6 +293,16 @@ class Coupling:
 
 @dataclass
 class Recordings:
+    """What the runner records besides the standard signals (the ``recordings:`` block).
+
+    Attributes
+    ----------
+    module : str or None
+        The recorded module.
+    signals : dict
+        Signal name to an expression, a list of units, or a mapping (e.g. motor-neuron channels).
+    loc : Location
+    """
     module: str | None
     #: per signal: an expression, a list of units, or a mapping channel name -> unit
     signals: dict[str, Expression | list[str] | dict[str, str]]
@@ -159,7 +311,27 @@ class Recordings:
 
 @dataclass
 class Circuit:
-    """A complete, validated circuit."""
+    """A complete, validated circuit.
+
+    Attributes
+    ----------
+    name, description : str
+    files, overlays : list of str
+        Every file read and the overlays applied.
+    dynamics : DynamicsSpec
+    params : dict of str to float
+        Global parameters.
+    scope : Module
+        The global scope (global units and their synapses).
+    modules : dict of str to Module
+    instances : list of Instance
+    relations : dict of str to Relation
+    couplings : list of Coupling
+    recordings : Recordings or None
+    loc : Location
+    run : dict
+        The merged ``run:`` settings with their sources.
+    """
 
     name: str
     description: str

@@ -44,11 +44,39 @@ class _Strict(BaseModel):
 
 
 class Bandpass(_Strict):
+    """The ``bandpass:`` of a unit: its rise and fall rates (per step, 0 … 1).
+
+    Attributes
+    ----------
+    rise, fall : float
+    """
     rise: Rate
     fall: Rate
 
 
 class UnitSpec(_Strict):
+    """A unit as written in YAML (docs/language.md, "Units"); validated strictly.
+
+    Attributes
+    ----------
+    name : str
+    kind : str
+        ``leaky`` (default), ``bandpass``, ``population``, ``input``, ``constant``.
+    sign : str, optional
+    init, cm, max, iapp, clamp : number or expression, optional
+    bandpass : Bandpass, optional
+    size : int, optional
+        Population size.
+    driver : expression, optional
+    sensor, twin_of, group, label, colour, doc : str, optional
+    ref : int, optional
+        Reference number (a population's first).
+
+    Examples
+    --------
+    >>> UnitSpec(name="a", iapp="10 * drive").kind
+    'leaky'
+    """
     name: StrictStr
     kind: UnitKind = "leaky"
     sign: Sign | None = None
@@ -82,6 +110,17 @@ class UnitSpec(_Strict):
 
 
 class ConditionSpec(_Strict):
+    """A condition as written in YAML.
+
+    Attributes
+    ----------
+    name : str
+    phase : str
+    when : expression
+        Default 1 (always).
+    set, iapp, scale : dict of str to expression, optional
+    doc : str, optional
+    """
     name: StrictStr
     phase: ConditionPhase
     when: Expr = 1
@@ -92,6 +131,15 @@ class ConditionSpec(_Strict):
 
 
 class InjectionSpec(_Strict):
+    """An injection as written in YAML.
+
+    Attributes
+    ----------
+    name, source, target : str
+    gain : expression
+    reset : bool
+    doc : str, optional
+    """
     name: StrictStr
     source: StrictStr
     target: StrictStr
@@ -101,6 +149,20 @@ class InjectionSpec(_Strict):
 
 
 class CouplingSpec(_Strict):
+    """A coupling as written in YAML.
+
+    Attributes
+    ----------
+    name, relation : str
+    from_, to : str, optional
+        The roles (``from`` in YAML).
+    both : bool
+    source, target : str
+    gain : expression or dict of str to expression
+        One gain, or per pair.
+    reset : bool
+    doc : str, optional
+    """
     name: StrictStr
     relation: StrictStr
     from_: StrictStr | None = Field(default=None, alias="from")
@@ -114,6 +176,15 @@ class CouplingSpec(_Strict):
 
 
 class OutputSpec(_Strict):
+    """An output as written in YAML.
+
+    Attributes
+    ----------
+    name : str
+    expr, when : expression
+    command : str, optional
+    doc : str, optional
+    """
     name: StrictStr
     expr: Expr
     when: Expr = 1
@@ -122,12 +193,29 @@ class OutputSpec(_Strict):
 
 
 class RelationSpec(_Strict):
+    """A relation as written in YAML.
+
+    Attributes
+    ----------
+    roles : (str, str)
+    pairs : list of (str, str)
+    doc : str, optional
+    """
     roles: tuple[StrictStr, StrictStr]
     pairs: list[tuple[StrictStr, StrictStr]]
     doc: StrictStr | None = None
 
 
 class InstancesSpec(_Strict):
+    """The ``instances:`` block: one module instantiated under several names.
+
+    Attributes
+    ----------
+    module : str
+    names : list of str
+    params : dict of str to expression or list of expression
+        One value for all, or one per instance in the order of ``names``.
+    """
     module: StrictStr
     names: list[StrictStr]
     params: dict[StrictStr, Expr | list[Expr]] = {}
@@ -143,6 +231,26 @@ def _ordered(pair: tuple[float, float] | None, what: str) -> tuple[float, float]
 
 
 class DynamicsSpec(_Strict):
+    """The ``dynamics:`` block (docs/language.md, "Dynamics settings").
+
+    Attributes
+    ----------
+    dt : float
+        The neural step (s).
+    steps_per_tick : int
+        Neural steps per control tick.
+    cm : float
+        Default membrane constant.
+    range, output_range : (float, float), optional
+        Clip range of unit values and of outputs.
+    input_cap : float, optional
+        Clip of the summed synaptic input of each sign.
+
+    Examples
+    --------
+    >>> DynamicsSpec(steps_per_tick=10).dt
+    0.001
+    """
     dt: Annotated[Number, rg.DT] = 0.001
     steps_per_tick: Annotated[StrictInt, rg.STEPS_PER_TICK] = 1
     cm: Annotated[Number, rg.CM] = 1.0
@@ -161,7 +269,27 @@ _RESERVED = ("and", "or", "not", "step", "t", "min", "max", "abs", "clip", "sin"
 
 
 def check_name(v: str) -> str:
-    """Return ``v`` if it is a valid unit, parameter or instance name; else raise ValueError."""
+    """``v`` if it is a valid unit, parameter or instance name.
+
+    Parameters
+    ----------
+    v : str
+
+    Returns
+    -------
+    str
+        ``v``.
+
+    Raises
+    ------
+    ValueError
+        Not an identifier (dotted names allowed), or a reserved or built-in name.
+
+    Examples
+    --------
+    >>> check_name("state.swing")
+    'state.swing'
+    """
     if not v or not set(v) <= _NAME_CHARS or v[0] in "0123456789." or v.endswith(".") or ".." in v:
         shown = v if len(v) <= 60 else v[:40] + f"... ({len(v)} characters)"
         raise ValueError(

@@ -21,7 +21,17 @@ __all__ = ["Scope", "check_circuit", "check_expression", "check_module"]
 
 
 def check_module(module: Module, circuit: Circuit, problems: ProblemList) -> None:
-    """Every check that concerns one module (or the global scope)."""
+    """Every check that concerns one module (or the global scope).
+
+    Parameters
+    ----------
+    module : Module
+        The module (or the global scope) checked.
+    circuit : Circuit
+        The whole circuit (its relations, modules, global parameters).
+    problems : ProblemList
+        Every problem found is added here, with its location; nothing is raised.
+    """
     scope = Scope(module, circuit)
     check_names(module, circuit, problems)
     check_synapses(module, scope, problems)
@@ -31,7 +41,15 @@ def check_module(module: Module, circuit: Circuit, problems: ProblemList) -> Non
 
 
 def check_circuit(circuit: Circuit, problems: ProblemList) -> None:
-    """Add every problem of ``circuit`` to ``problems``."""
+    """Every check of a circuit: each module, the global scope, couplings and recordings.
+
+    Parameters
+    ----------
+    circuit : Circuit
+        The whole circuit (its relations, modules, global parameters).
+    problems : ProblemList
+        Every problem found is added here, with its location; nothing is raised.
+    """
     check_module(circuit.scope, circuit, problems)
     for module in circuit.modules.values():
         check_module(module, circuit, problems)

@@ -9,7 +9,16 @@ __all__ = ["check_dale", "inferred_sign", "outgoing_by_sign"]
 
 
 def outgoing_by_sign(module: Module) -> dict[str, dict[str, list[Synapse]]]:
-    """Presynaptic unit → sign → its synapses of that sign, in declaration order."""
+    """Presynaptic unit → sign → its synapses of that sign, in declaration order.
+
+    Parameters
+    ----------
+    module : Module
+
+    Returns
+    -------
+    dict of str to dict of str to list of Synapse
+    """
     outgoing: dict[str, dict[str, list[Synapse]]] = {}
     for syn in module.synapses:
         outgoing.setdefault(syn.pre, {}).setdefault(syn.sign, []).append(syn)
@@ -17,14 +26,37 @@ def outgoing_by_sign(module: Module) -> dict[str, dict[str, list[Synapse]]]:
 
 
 def inferred_sign(signs: dict | None) -> str | None:
-    """The one sign of a unit's outgoing synapses, or ``None`` (none, or both)."""
+    """The one sign of a unit's outgoing synapses, or None (none, or both).
+
+    Parameters
+    ----------
+    signs : dict or None
+        Sign → synapses, one entry of :func:`outgoing_by_sign`.
+
+    Returns
+    -------
+    str or None
+
+    Examples
+    --------
+    >>> inferred_sign({"excitatory": ["a -> b"]}), inferred_sign({"excitatory": [1], "inhibitory": [2]})
+    ('excitatory', None)
+    """
     if signs and len(signs) == 1:
         return next(iter(signs))
     return None
 
 
 def check_dale(module: Module, problems: ProblemList) -> None:
-    """No unit both excites and inhibits; a declared sign matches the synapses."""
+    """No unit both excites and inhibits (Dale's law); a declared sign matches its synapses.
+
+    Parameters
+    ----------
+    module : Module
+        The module (or the global scope) checked.
+    problems : ProblemList
+        Every problem found is added here, with its location; nothing is raised.
+    """
     outgoing = outgoing_by_sign(module)
     for name, unit in module.units.items():
         signs = outgoing.get(name, {})

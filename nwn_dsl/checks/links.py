@@ -10,7 +10,15 @@ __all__ = ["check_couplings", "check_recordings"]
 
 
 def check_couplings(circuit: Circuit, problems: ProblemList) -> None:
-    """Gains are constants; source and target are ports of every module the relation pairs."""
+    """Gains are constants; source and target are ports of every module the relation pairs.
+
+    Parameters
+    ----------
+    circuit : Circuit
+        The whole circuit (its relations, modules, global parameters).
+    problems : ProblemList
+        Every problem found is added here, with its location; nothing is raised.
+    """
     by_name = {i.name: i for i in circuit.instances}
     scope = Scope(circuit.scope, circuit)
     for coupling in circuit.couplings:
@@ -30,7 +38,15 @@ def check_couplings(circuit: Circuit, problems: ProblemList) -> None:
 
 
 def check_recordings(circuit: Circuit, problems: ProblemList) -> None:
-    """Recorded unit lists name units of the recorded module; recorded expressions resolve."""
+    """Recorded unit lists name units of the recorded module; recorded expressions resolve.
+
+    Parameters
+    ----------
+    circuit : Circuit
+        The whole circuit (its relations, modules, global parameters).
+    problems : ProblemList
+        Every problem found is added here, with its location; nothing is raised.
+    """
     if not (circuit.recordings and circuit.recordings.module):
         return
     module = circuit.modules[circuit.recordings.module]

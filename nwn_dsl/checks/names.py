@@ -11,7 +11,17 @@ __all__ = ["check_names"]
 
 
 def check_names(module: Module, circuit: Circuit, problems: ProblemList) -> None:
-    """Namespaces, aliases and params of one module, its ports, unique conditions and outputs."""
+    """Namespaces, aliases and params of one module, its ports, unique conditions and outputs.
+
+    Parameters
+    ----------
+    module : Module
+        The module (or the global scope) checked.
+    circuit : Circuit
+        The whole circuit (its relations, modules, global parameters).
+    problems : ProblemList
+        Every problem found is added here, with its location; nothing is raised.
+    """
     scope = Scope(module, circuit)
     _check_namespaces(module, scope, problems)
     for name, expr_ in module.aliases.items():

@@ -11,7 +11,17 @@ __all__ = ["check_rules"]
 
 
 def check_rules(module: Module, scope: Scope, problems: ProblemList) -> None:
-    """Every condition, injection and output of one module."""
+    """Every condition, injection and output of one module: phases, targets, expressions.
+
+    Parameters
+    ----------
+    module : Module
+        The module (or the global scope) checked.
+    scope : Scope
+        Name resolution inside the module.
+    problems : ProblemList
+        Every problem found is added here, with its location; nothing is raised.
+    """
     keys = {s.key for s in module.synapses}
     for cond in module.conditions:
         what = f"condition '{cond.name}'"

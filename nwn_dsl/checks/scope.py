@@ -10,7 +10,19 @@ __all__ = ["Scope", "check_expression", "where"]
 
 
 class Scope:
-    """Name resolution for expressions written inside one module (or the global scope)."""
+    """Name resolution for expressions written inside one module (or the global scope).
+
+    Parameters
+    ----------
+    module : Module
+    circuit : Circuit
+        For global units and parameters.
+
+    Attributes
+    ----------
+    is_global : bool
+    module : Module
+    """
 
     def __init__(self, module: Module, circuit: Circuit):
         self.module = module
@@ -50,13 +62,37 @@ class Scope:
 
 
 def where(scope: Scope) -> str:
-    """How messages name the scope: ``the global scope`` or ``module 'leg'``."""
+    """How messages name a scope.
+
+    Parameters
+    ----------
+    scope : Scope
+
+    Returns
+    -------
+    str
+        ``"the global scope"`` or ``"module 'leg'"``.
+    """
     return "the global scope" if scope.is_global else f"module '{scope.module.name}'"
 
 
 def check_expression(e: Expression | None, scope: Scope, what: str, problems: ProblemList,
                      allow_state: bool = True) -> None:
-    """Every name resolves; ``iapp()`` names a unit; optionally no state at all."""
+    """Every name of an expression resolves; ``iapp()`` names a unit; optionally no state.
+
+    Parameters
+    ----------
+    e : Expression or None
+        None is accepted (nothing to check).
+    scope : Scope
+        Name resolution inside the module.
+    what : str
+        For messages.
+    allow_state : bool, optional
+        False: only constants and parameters (e.g. a membrane constant).
+    problems : ProblemList
+        Every problem found is added here, with its location; nothing is raised.
+    """
     if e is None:
         return
     for name, in_iapp in ex.names_in_context(e.node):

@@ -13,7 +13,17 @@ __all__ = ["check_synapses", "check_units"]
 
 
 def check_synapses(module: Module, scope: Scope, problems: ProblemList) -> None:
-    """Both ends exist, the target integrates input and is no twin, the weight resolves and is ≥ 0."""
+    """Both ends exist, the target integrates input and is no twin, the weight resolves and is ≥ 0.
+
+    Parameters
+    ----------
+    module : Module
+        The module (or the global scope) checked.
+    scope : Scope
+        Name resolution inside the module.
+    problems : ProblemList
+        Every problem found is added here, with its location; nothing is raised.
+    """
     units = module.units
     for syn in module.synapses:
         what = f"synapse '{syn.key}'"
@@ -32,7 +42,17 @@ def check_synapses(module: Module, scope: Scope, problems: ProblemList) -> None:
 
 
 def check_units(module: Module, scope: Scope, problems: ProblemList) -> None:
-    """Constants use numbers and params only; run-time fields resolve; twins mirror an original."""
+    """Constants use numbers and params only; run-time fields resolve; twins mirror an original.
+
+    Parameters
+    ----------
+    module : Module
+        The module (or the global scope) checked.
+    scope : Scope
+        Name resolution inside the module.
+    problems : ProblemList
+        Every problem found is added here, with its location; nothing is raised.
+    """
     outgoing = outgoing_by_sign(module)
     for name, unit in module.units.items():
         what = f"unit '{name}'"
