@@ -34,12 +34,26 @@ _FORMAT = 1
 
 
 def enabled() -> bool:
-    """False when ``NWN_NO_CACHE`` is set to anything but ``""`` or ``"0"``."""
+    """Whether the compiled-circuit cache is on.
+
+    It is off when ``NWN_NO_CACHE`` is set to anything but ``""`` or ``"0"``.
+
+    Returns
+    -------
+    bool
+    """
     return os.environ.get(DISABLE_ENV, "") in ("", "0")
 
 
 def cache_dir() -> Path:
-    """Folder of the compiled-circuit entries."""
+    """The folder of the compiled-circuit entries.
+
+    ``compiled/`` in ``$NWN_CACHE_DIR``, else in ``$XDG_CACHE_HOME/nwn`` (default ``~/.cache/nwn``).
+
+    Returns
+    -------
+    pathlib.Path
+    """
     root = os.environ.get(CACHE_ENV)
     if not root:
         xdg = os.environ.get("XDG_CACHE_HOME") or str(Path.home() / ".cache")

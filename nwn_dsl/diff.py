@@ -43,10 +43,26 @@ _IGNORED_EDGE_FIELDS = frozenset({"loc", "order", "twin_copy"})
 
 @dataclass(frozen=True)
 class Change:
-    """One difference between the two circuits.
+    """One difference between two circuits.
 
-    ``fields`` maps a field name to ``(old, new)`` for changed items; ``value`` summarises an
-    added or removed item; ``nodes`` and ``edge`` say which graph parts it touches.
+    Attributes
+    ----------
+    category : str
+        ``params``, ``dynamics``, ``units``, ``synapses``, ``conditions``, ``outputs``,
+        ``injections``, ``couplings`` or ``relations`` (module docstring).
+    action : str
+        ``added``, ``removed``, ``changed`` (synapses also ``reweighted``).
+    name : str
+    instance : str
+        The instance it belongs to (empty for global things).
+    fields : mapping of str to (object, object)
+        For a changed item, field → (old, new).
+    value : object
+        Summary of an added or removed item.
+    nodes : tuple of str
+        Graph nodes it touches.
+    edge : (str, str, str) or None
+        The graph edge (pre, post, key) of a synapse or injection.
     """
 
     category: str
@@ -84,7 +100,26 @@ class Change:
 
 @dataclass
 class CircuitDiff:
-    """The ordered list of :class:`Change` from circuit ``a`` to circuit ``b``."""
+    r"""The ordered list of :class:`Change` from circuit ``a`` to circuit ``b`` (``nwn.diff``).
+
+    Attributes
+    ----------
+    changes : list of Change
+
+    Examples
+    --------
+    >>> import pathlib, tempfile
+    >>> folder = pathlib.Path(tempfile.mkdtemp())
+    >>> _ = (folder / "m.yaml").write_text("nwn: 1\nmodule: m\nunits:\n  - {name: a, iapp: 10}\n  - {name: b}\n"
+    ...                                    "synapses:\n  a -> b: 0.5\n")
+    >>> _ = (folder / "c.yaml").write_text("nwn: 1\ncircuit: tiny\ndynamics: {}\ninclude: [m.yaml]\n"
+    ...                                    "instances:\n  module: m\n  names: [L, R]\n")
+    >>> _ = (folder / "h.yaml").write_text("nwn: 1\noverlay: h\nmodules:\n  m:\n    synapses:\n"
+    ...                                    "      override:\n        a -> b: 2\n")
+    >>> _, _, diff = diff_files(folder / "c.yaml", [folder / "h.yaml"])
+    >>> len(diff), diff.counts()
+    (2, {'synapses': {'reweighted': 2}})
+    """
 
     changes: list[Change]
 
@@ -301,7 +336,17 @@ def _node_instance(G_a: nx.MultiDiGraph, G_b: nx.MultiDiGraph, name: str) -> str
 
 
 def diff_graphs(a: nx.MultiDiGraph, b: nx.MultiDiGraph) -> CircuitDiff:
-    """Every difference from circuit graph ``a`` to circuit graph ``b`` (see the module doc)."""
+    """Every difference from circuit graph ``a`` to circuit graph ``b`` (see the module docstring).
+
+    Parameters
+    ----------
+    a, b : networkx.MultiDiGraph
+        Flattened graphs (:func:`nwn_dsl.api.circuit_graph`).
+
+    Returns
+    -------
+    CircuitDiff
+    """
     changes: list[Change] = _param_changes(a, b)
     changes += [Change("dynamics", "changed", k, fields={k: (o, n)})
                 for k, (o, n) in _field_changes(_plain(a.graph.get("dynamics", {})),
@@ -325,11 +370,28 @@ def diff_graphs(a: nx.MultiDiGraph, b: nx.MultiDiGraph) -> CircuitDiff:
 
 def diff_files(circuit: str | Path, overlays: Iterable[str | Path] = (), against: str | Path | None = None,
                against_overlays: Iterable[str | Path] = ()) -> tuple[nx.MultiDiGraph, nx.MultiDiGraph, CircuitDiff]:
-    """Load and compare two circuits; returns both graphs and their :class:`CircuitDiff`.
+    """Load and compare two circuits.
 
-    Without ``against`` the comparison is ``circuit`` alone against ``circuit`` with
-    ``overlays`` (what the overlays change); with it, ``circuit`` + ``overlays`` against
-    ``against`` + ``against_overlays``.
+    Without ``against`` the comparison is ``circuit`` alone against ``circuit`` with ``overlays``
+    (what the overlays change); with it, ``circuit`` + ``overlays`` against ``against`` +
+    ``against_overlays``.
+
+    Parameters
+    ----------
+    circuit : str or pathlib.Path
+    overlays : iterable of str or pathlib.Path, optional
+    against : str or pathlib.Path, optional
+    against_overlays : iterable of str or pathlib.Path, optional
+
+    Returns
+    -------
+    (networkx.MultiDiGraph, networkx.MultiDiGraph, CircuitDiff)
+        Both graphs and their differences.
+
+    Raises
+    ------
+    CircuitError
+        A circuit or overlay is invalid.
     """
     from .api import circuit_graph
 
@@ -369,10 +431,21 @@ def _scalar_changes(category: str, a: Mapping, b: Mapping, instance: str) -> lis
 
 
 def highlight_graph(a: nx.MultiDiGraph, b: nx.MultiDiGraph, diff: CircuitDiff, instance: str) -> nx.MultiDiGraph:
-    """The graph of ``instance`` in ``b`` plus the parts of it that ``a`` had and ``b`` lost,
-    each node and edge marked with ``diff`` = added / removed / changed (or no mark).
+    """The graph of ``instance`` in ``b`` plus the parts of it that ``a`` had and ``b`` lost, marked.
 
-    Global units wired to the instance come along as in :func:`nwn_dsl.diagram.select`."""
+    Each node and edge gets ``diff`` = ``added`` / ``removed`` / ``changed`` (or no mark). Global
+    units wired to the instance come along as in :func:`nwn_dsl.diagram.select`.
+
+    Parameters
+    ----------
+    a, b : networkx.MultiDiGraph
+    diff : CircuitDiff
+    instance : str
+
+    Returns
+    -------
+    networkx.MultiDiGraph
+    """
     from .diagram import select
 
     H = select(b, instance=instance) if instance in b.graph.get("instances", {}) else nx.MultiDiGraph(b.graph)
@@ -407,8 +480,19 @@ def highlight_graph(a: nx.MultiDiGraph, b: nx.MultiDiGraph, diff: CircuitDiff, i
 
 
 def focus(H: nx.MultiDiGraph, hops: int = 1) -> nx.MultiDiGraph:
-    """Only the marked parts of a :func:`highlight_graph` and the units within ``hops``
-    connections of them: a readable picture of a few changes in a large module."""
+    """Only the marked parts of a :func:`highlight_graph` and the units within ``hops`` connections of them.
+
+    A readable picture of a few changes in a large module.
+
+    Parameters
+    ----------
+    H : networkx.MultiDiGraph
+    hops : int, optional
+
+    Returns
+    -------
+    networkx.MultiDiGraph
+    """
     from .diagram import _ordered_subgraph
 
     keep = {n for n, d in H.nodes(data=True) if d.get("diff")}

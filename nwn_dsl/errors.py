@@ -15,7 +15,18 @@ __all__ = [
 
 @dataclass(frozen=True)
 class Location:
-    """A place in a source file (1-based line and column)."""
+    """A place in a source file (1-based line and column; 0 when unknown).
+
+    Attributes
+    ----------
+    file : str
+    line, column : int
+
+    Examples
+    --------
+    >>> str(Location("leg.yaml", 12, 5)), str(Location("nwn run"))
+    ('leg.yaml:12:5', 'nwn run')
+    """
 
     file: str
     line: int = 0
@@ -33,7 +44,22 @@ MAX_MESSAGE = 1000
 
 
 def display_path(path: str | Path) -> str:
-    """A path relative to the working directory when possible, for readable messages."""
+    """A path relative to the working directory when it lies below it, for readable messages.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+
+    Returns
+    -------
+    str
+
+    Examples
+    --------
+    >>> import pathlib
+    >>> display_path(pathlib.Path.cwd() / "circuits" / "leg.yaml")
+    'circuits/leg.yaml'
+    """
     p = Path(path)
     try:
         return str(p.resolve().relative_to(Path.cwd().resolve()))
@@ -43,7 +69,19 @@ def display_path(path: str | Path) -> str:
 
 @dataclass(frozen=True)
 class Problem:
-    """One validation problem at one place."""
+    """One validation problem at one place.
+
+    Attributes
+    ----------
+    location : Location
+    message : str
+        What was found, what was expected, and the fix where there is one.
+
+    Examples
+    --------
+    >>> str(Problem(Location("leg.yaml", 3, 7), "unknown key 'sing' (did you mean 'sign'?)"))
+    "leg.yaml:3:7: unknown key 'sing' (did you mean 'sign'?)"
+    """
 
     location: Location
     message: str
@@ -53,7 +91,25 @@ class Problem:
 
 
 class CircuitError(Exception):
-    """One or more problems in circuit input; ``str()`` lists them, one per line."""
+    """One or more problems in circuit input (or any data file); ``str()`` lists them, one per line.
+
+    Parameters
+    ----------
+    problems : iterable of Problem, Problem or str
+        A message alone is placed at ``location``.
+    location : Location, optional
+        Where a single message applies.
+
+    Attributes
+    ----------
+    problems : list of Problem
+
+    Examples
+    --------
+    >>> err = CircuitError("no unit 'x'", Location("c.yaml", 4, 3))
+    >>> str(err), len(err.problems)
+    ("c.yaml:4:3: no unit 'x'", 1)
+    """
 
     def __init__(self, problems: Iterable[Problem] | Problem | str, location: Location | None = None):
         if isinstance(problems, str):
@@ -65,18 +121,70 @@ class CircuitError(Exception):
 
 
 def shorten(text: str, limit: int = 40, tail: int = 8) -> str:
-    """``text`` as it is, or its two ends when it is longer than ``limit`` (a 400-digit number)."""
+    """``text`` as it is, or its two ends when it is longer than ``limit`` (a 400-digit number in a message).
+
+    Parameters
+    ----------
+    text : str
+    limit : int, optional
+    tail : int, optional
+        Characters kept at the end.
+
+    Returns
+    -------
+    str
+
+    Examples
+    --------
+    >>> shorten("9" * 50, limit=10, tail=3)
+    '99999...999 (50 characters)'
+    """
     return text if len(text) <= limit else f"{text[:limit // 2]}...{text[-tail:]} ({len(text)} characters)"
 
 
 def suggest(name: str, candidates: Iterable[str]) -> str:
-    """A ``" (did you mean 'x'?)"`` suffix for a misspelt name, or an empty string."""
+    """A ``" (did you mean 'x'?)"`` suffix for a misspelt name, or an empty string.
+
+    The closest candidate with a difflib ratio of at least 0.6 is suggested: ``sing`` → ``sign``,
+    while a two-letter name that differs in one letter (``cn`` for ``cm``, ratio 0.5) gets none.
+
+    Parameters
+    ----------
+    name : str
+    candidates : iterable of str
+
+    Returns
+    -------
+    str
+
+    Examples
+    --------
+    >>> suggest("sing", ["sign", "init", "cm"]), suggest("cn", ["sign", "init", "cm"])
+    (" (did you mean 'sign'?)", '')
+    """
     matches = difflib.get_close_matches(str(name), [str(c) for c in candidates], n=1, cutoff=0.6)
     return f" (did you mean '{matches[0]}'?)" if matches else ""
 
 
 class ProblemList:
-    """Collects problems so that one run reports all of them, not just the first."""
+    """Collects problems so that one run reports all of them, not just the first.
+
+    Attributes
+    ----------
+    problems : list of Problem
+
+    Examples
+    --------
+    >>> found = ProblemList()
+    >>> found.add(Location("c.yaml", 1, 1), "first")
+    >>> found.add(None, "second")
+    >>> try:
+    ...     found.raise_if_any()
+    ... except CircuitError as exc:
+    ...     print(exc)
+    c.yaml:1:1: first
+    <unknown>: second
+    """
 
     def __init__(self) -> None:
         self.problems: list[Problem] = []

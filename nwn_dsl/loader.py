@@ -41,7 +41,22 @@ OVERLAY_KEYS = {"nwn", "overlay", "description", "params", "add_params", "dynami
 
 
 def read_document(path: Path) -> tuple[LocatedDocument, str]:
-    """Read a document and tell its kind (circuit, module or overlay)."""
+    """Read a document and tell its kind.
+
+    Parameters
+    ----------
+    path : pathlib.Path
+
+    Returns
+    -------
+    (LocatedDocument, str)
+        The document and ``"circuit"``, ``"module"`` or ``"overlay"``.
+
+    Raises
+    ------
+    CircuitError
+        Unreadable, not a mapping, without ``nwn: 1``, or of no known kind.
+    """
     doc = load_yaml(path)
     data = doc.data
     if not isinstance(data, dict):
@@ -89,7 +104,20 @@ def _add_named(target: dict, item: Item, kind: str, problems: ProblemList) -> No
 
 
 def add_items(target: dict, entries: Any, source: Source, kind: str, problems: ProblemList) -> None:
-    """Add a YAML list of named entries (templates expanded) to ``target``."""
+    """Add a YAML list of named entries (templates expanded) to ``target``.
+
+    Parameters
+    ----------
+    target : dict of str to Item
+    entries : object
+        The list as read.
+    source : Source
+    kind : str
+        For messages (``"unit"``).
+
+    problems : ProblemList
+        Problems are added here, located; nothing is raised.
+    """
     if entries is None:
         return
     _expect(entries, list, f"'{source.path[-1]}'", source.locate())
@@ -101,7 +129,17 @@ def add_items(target: dict, entries: Any, source: Source, kind: str, problems: P
 
 
 def add_synapses(target: dict[str, RawSynapse], entries: Any, source: Source, problems: ProblemList) -> None:
-    """Add synapses written as a mapping ``PRE -> POST: w`` or a list of such mappings."""
+    """Add synapses written as a mapping ``PRE -> POST: w`` or a list of such mappings.
+
+    Parameters
+    ----------
+    target : dict of str to RawSynapse
+    entries : object
+    source : Source
+
+    problems : ProblemList
+        Problems are added here, located; nothing is raised.
+    """
     if entries is None:
         return
     if isinstance(entries, dict):
@@ -134,7 +172,19 @@ def add_synapses(target: dict[str, RawSynapse], entries: Any, source: Source, pr
 
 
 def add_values(target: dict[str, Value], entries: Any, source: Source, what: str, problems: ProblemList) -> None:
-    """Add a mapping of names to values (params, aliases)."""
+    """Add a mapping of names to values (params, aliases).
+
+    Parameters
+    ----------
+    target : dict of str to Value
+    entries : object
+    source : Source
+    what : str
+        For messages.
+
+    problems : ProblemList
+        Problems are added here, located; nothing is raised.
+    """
     if entries is None:
         return
     _expect(entries, dict, f"'{what}'", source.locate())
@@ -155,6 +205,17 @@ def add_values(target: dict[str, Value], entries: Any, source: Source, what: str
 
 
 def merge_module_part(module: RawModule, data: dict, doc: LocatedDocument, problems: ProblemList) -> None:
+    """Merge one module document (or part) into ``module``; a name defined twice is a problem.
+
+    Parameters
+    ----------
+    module : RawModule
+    data : dict
+    doc : LocatedDocument
+
+    problems : ProblemList
+        Problems are added here, located; nothing is raised.
+    """
     root = Source(doc, ())
     if module.source is None:
         module.source = root.child("module")
@@ -180,6 +241,17 @@ def merge_module_part(module: RawModule, data: dict, doc: LocatedDocument, probl
 
 
 def merge_circuit_part(circuit: RawCircuit, data: dict, doc: LocatedDocument, problems: ProblemList) -> None:
+    """Merge one circuit document (or part) into ``circuit``: its global units, instances, relations, couplings, ...
+
+    Parameters
+    ----------
+    circuit : RawCircuit
+    data : dict
+    doc : LocatedDocument
+
+    problems : ProblemList
+        Problems are added here, located; nothing is raised.
+    """
     root = Source(doc, ())
     merge_module_part(circuit.scope, {k: v for k, v in data.items() if k in MODULE_KEYS}, doc, problems)
     if data.get("description") and not circuit.description:
@@ -219,7 +291,21 @@ def merge_circuit_part(circuit: RawCircuit, data: dict, doc: LocatedDocument, pr
 
 
 def load_raw_circuit(path: str | Path) -> RawCircuit:
-    """Read a top-level circuit file and everything it includes."""
+    """Read a top-level circuit file and everything it includes, unvalidated.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+
+    Returns
+    -------
+    RawCircuit
+
+    Raises
+    ------
+    CircuitError
+        Every problem of every file (missing includes, include cycles, bad keys), located.
+    """
     path = Path(path)
     doc, kind = read_document(path)
     root_dir = find_root(path)

@@ -211,7 +211,21 @@ def _patch_module(module: RawModule, patch: Any, src: Source, problems: ProblemL
 
 
 def apply_overlay(circuit: RawCircuit, path: str | Path) -> None:
-    """Patch ``circuit`` in place with the overlay file at ``path``."""
+    """Patch ``circuit`` in place with the overlay file at ``path`` (docs/language.md, "Overlays").
+
+    Parameters
+    ----------
+    circuit : RawCircuit
+    path : str or pathlib.Path
+        An ``overlay:`` document: add, remove or override units, synapses, conditions, relations,
+        parameters, instance parameters, recordings and the ``run:`` block.
+
+    Raises
+    ------
+    CircuitError
+        Removing or overriding what does not exist, adding what exists, or setting an unknown
+        parameter (each with a suggestion and its location).
+    """
     doc, kind = read_document(Path(path))
     if kind != "overlay":
         raise CircuitError(f"{display_path(path)} is a {kind} document, not an overlay "

@@ -27,7 +27,14 @@ __all__ = [
 
 @dataclass
 class Source:
-    """A place in a document: the document and the path of a value in it."""
+    """A place in a document: the document and the path of a value in it.
+
+    Attributes
+    ----------
+    doc : LocatedDocument
+    path : tuple
+        Keys and indices from the document's root.
+    """
 
     doc: LocatedDocument
     path: tuple
@@ -41,7 +48,15 @@ class Source:
 
 @dataclass
 class Item:
-    """One named entry (unit, condition, ...) with per-field sources."""
+    """One named entry (unit, condition, ...) as read, with the source of each of its fields.
+
+    Attributes
+    ----------
+    data : dict
+    source : Source
+    field_sources : dict of str to Source
+        Fields set by an overlay point at the overlay.
+    """
 
     data: dict
     source: Source
@@ -59,7 +74,13 @@ class Item:
 
 @dataclass
 class Value:
-    """A single value (a parameter, an alias, a synapse weight) and where it was written."""
+    """A single value (a parameter, an alias, a synapse weight) and where it was written.
+
+    Attributes
+    ----------
+    value : object
+    source : Source
+    """
 
     value: Any
     source: Source
@@ -70,6 +91,16 @@ class Value:
 
 @dataclass
 class RawSynapse:
+    """A synapse as read: its ends, sign and weight, unvalidated.
+
+    Attributes
+    ----------
+    pre, post : str
+    sign : str
+        ``excitatory`` (``->``) or ``inhibitory`` (``-|``).
+    weight : object
+    source : Source
+    """
     pre: str
     post: str
     sign: str
@@ -86,7 +117,18 @@ class RawSynapse:
 
 @dataclass
 class RawModule:
-    """All parts of one module (or of the circuit's global scope) merged together."""
+    """All parts of one module (or of the circuit's global scope) merged together, unvalidated.
+
+    Attributes
+    ----------
+    name : str
+    source : Source or None
+    params, ports, aliases : dict of str to Value
+    units, conditions, injections, outputs : dict of str to Item
+    synapses : dict of str to RawSynapse
+        Keyed by :func:`synapse_key`.
+    description : str
+    """
 
     name: str
     source: Source | None = None
@@ -103,6 +145,27 @@ class RawModule:
 
 @dataclass
 class RawCircuit:
+    """A circuit as read from its files (and overlays), before validation.
+
+    Attributes
+    ----------
+    name : str
+    source : Source
+    root : object
+        The top-level document's data.
+    files : list of str
+        Every file read.
+    description : str
+    dynamics, recordings : Item or None
+    scope : RawModule
+        The global scope.
+    modules : dict of str to RawModule
+    instances : list of Item
+    relations, couplings : dict of str to Item
+    run : dict of str to Value
+        The merged ``run:`` settings.
+    overlays : list of str
+    """
     name: str
     source: Source
     root: Any
@@ -125,12 +188,49 @@ _SYNAPSE_KEY = re.compile(r"^\s*(?P<pre>\S+)\s*(?P<arrow>->|-\|)\s*(?P<post>\S+)
 
 
 def synapse_key(pre: str, post: str, sign: str) -> str:
-    """The written form of a synapse, ``'pre -> post'`` (excitatory) or ``'pre -| post'``."""
+    """The written form of a synapse.
+
+    Parameters
+    ----------
+    pre, post : str
+    sign : str
+
+    Returns
+    -------
+    str
+
+    Examples
+    --------
+    >>> synapse_key("a", "b", "excitatory"), synapse_key("a", "b", "inhibitory")
+    ('a -> b', 'a -| b')
+    """
     return f"{pre} {'->' if sign == 'excitatory' else '-|'} {post}"
 
 
 def parse_synapse_key(key: Any, location: Location) -> tuple[str, str, str]:
-    """Split ``'a -> b'`` / ``'a -| b'`` into (pre, post, sign)."""
+    """Split ``'a -> b'`` / ``'a -| b'`` into (pre, post, sign).
+
+    Parameters
+    ----------
+    key : object
+        The written key.
+    location : Location
+        For the error.
+
+    Returns
+    -------
+    (str, str, str)
+
+    Raises
+    ------
+    CircuitError
+        The key is not of that form (the message shows both forms).
+
+    Examples
+    --------
+    >>> parse_synapse_key("stance -| swing", Location("leg.yaml", 5, 3))
+    ('stance', 'swing', 'inhibitory')
+    """
     if not isinstance(key, str):
         raise CircuitError(f"synapse key must be 'PRE -> POST' or 'PRE -| POST', got {key!r}", location)
     m = _SYNAPSE_KEY.match(key)
@@ -215,7 +315,25 @@ def _integer(text: str, location: Location, key: str) -> int:
 
 
 def expand_templates(entries: list, source: Source) -> list[tuple[Any, Source]]:
-    """Expand list entries that carry ``for: {i: LO..HI}``; returns (entry, source) pairs."""
+    """Expand list entries that carry ``for: {i: LO..HI}`` (their ``{i}`` places filled).
+
+    Parameters
+    ----------
+    entries : list
+    source : Source
+        Where the list is.
+
+    Returns
+    -------
+    list of (object, Source)
+        Each entry (expanded ones in index order) with its source.
+
+    Raises
+    ------
+    CircuitError
+        A malformed ``for`` (not a mapping of names to ``LO..HI``), or more than
+        :data:`MAX_TEMPLATE_ENTRIES` entries.
+    """
     result: list[tuple[Any, Source]] = []
     for i, entry in enumerate(entries):
         src = source.child(i)

@@ -36,7 +36,22 @@ _PLAIN_TAGS = {
 
 
 class LocatedDocument:
-    """Plain data of one YAML document and the location of every value in it."""
+    r"""The plain data of one YAML document and the location of every value in it.
+
+    Parameters
+    ----------
+    data : object
+        Dicts, lists and scalars.
+    index : dict of tuple to Location
+        Path of keys and indices → where the value was written.
+    file : str
+
+    Examples
+    --------
+    >>> doc = parse_yaml("units:\n  - {name: a, cm: 4}\n", "m.yaml")
+    >>> doc.data["units"][0]["cm"], str(doc.locate(("units", 0, "cm")))
+    (4, 'm.yaml:2:19')
+    """
 
     def __init__(self, data: Any, index: dict[Path_, Location], file: str):
         self.data = data
@@ -100,7 +115,24 @@ def _convert(node: yaml.Node, path: Path_, index: dict, file: str, constructor) 
 
 
 def load_yaml(path: str | Path) -> LocatedDocument:
-    """Read one YAML file safely; raise :class:`CircuitError` with a location on any problem."""
+    """Read one YAML file safely.
+
+    The safe loader additionally rejects every explicit tag, alias, merge key and duplicate key;
+    nothing in the file is executed. Documents are cached by file name and content.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+
+    Returns
+    -------
+    LocatedDocument
+
+    Raises
+    ------
+    CircuitError
+        The file cannot be read, is not UTF-8, or is not such a YAML document (located).
+    """
     path = Path(path)
     file = display_path(path)
     try:
@@ -160,7 +192,31 @@ def _position_location(text: str, position: int, file: str) -> Location:
 
 
 def parse_yaml(text: str, file: str = "<string>") -> LocatedDocument:
-    """Parse YAML text (one document) into a :class:`LocatedDocument`."""
+    r"""Parse YAML text (one document) into a :class:`LocatedDocument`.
+
+    Parameters
+    ----------
+    text : str
+    file : str, optional
+        For locations.
+
+    Returns
+    -------
+    LocatedDocument
+
+    Raises
+    ------
+    CircuitError
+        A syntax error, a tag, an alias, a merge key or a duplicate key, located.
+
+    Examples
+    --------
+    >>> try:
+    ...     parse_yaml("a: 1\na: 2\n", "x.yaml")
+    ... except CircuitError as exc:
+    ...     print(str(exc)[:40])
+    x.yaml:2:1: duplicate key 'a' (first def
+    """
     try:
         _reject_tags_and_aliases(text, file)
         loader = _SCAN_LOADER(text)
