@@ -53,8 +53,23 @@ OP_NAMES = {v: k for k, v in globals().items() if k.isupper() and isinstance(v, 
 def shape_of(node: ex.Node, local: dict[str, str]) -> str:
     """A signature that is equal for lanes that can share instructions.
 
-    Numbers become ``#`` (they go to per-lane tables), unit names become their
-    instance-free local names from ``local`` (flat name -> local name).
+    Numbers become ``#`` (they go to per-lane tables), unit names their instance-free local names.
+
+    Parameters
+    ----------
+    node : Node
+    local : dict of str to str
+        Flat name → local name.
+
+    Returns
+    -------
+    str
+
+    Examples
+    --------
+    >>> from nwn_dsl.expr import parse
+    >>> shape_of(parse("2 * L.a + b"), {"L.a": "a"}) == shape_of(parse("3 * R.a + b"), {"R.a": "a"})
+    True
     """
     if isinstance(node, ex.Num):
         return "#"
@@ -69,7 +84,21 @@ def shape_of(node: ex.Node, local: dict[str, str]) -> str:
 
 @dataclass
 class Program:
-    """Instructions plus the per-lane operand tables they index."""
+    """Instructions plus the per-lane operand tables they index.
+
+    Attributes
+    ----------
+    code : list of list of int
+        One instruction per row (opcode, operands).
+    index : list of int
+        Unit indices per lane.
+    consts : list of float
+        Constants per lane.
+    max_lanes : int
+        Widest instruction (lanes).
+    max_registers : int
+        Registers the program needs.
+    """
 
     code: list[list[int]] = field(default_factory=list)
     index: list[int] = field(default_factory=list)  # per-lane integer operands (unit / weight / output index)
@@ -86,7 +115,19 @@ Operand = tuple[int, int]  # (mode, register number or table offset)
 
 
 class LaneCompiler:
-    """Emit the instructions of one statement for a list of lanes with equal shape."""
+    """Emit the instructions of one statement for a list of lanes with equal shape.
+
+    Parameters
+    ----------
+    program : Program
+        Instructions and operand tables are appended to it.
+    unit_index : dict of str to int
+        Flat unit name → index in the engine's state.
+
+    See Also
+    --------
+    shape_of : which lanes share instructions.
+    """
 
     def __init__(self, program: Program, unit_index: dict[str, int]):
         self.p = program
@@ -163,7 +204,16 @@ class LaneCompiler:
 
 
 def disassemble(program: Program) -> str:
-    """A readable listing of a program (for debugging)."""
+    """A readable listing of a program, one instruction per line (for debugging).
+
+    Parameters
+    ----------
+    program : Program
+
+    Returns
+    -------
+    str
+    """
     lines = []
     for op, dst, a, b, c, lanes, offset, ma, mb, mc in program.code:
         args = " ".join(f"{MODE_NAMES[m]}{x}" for m, x in ((ma, a), (mb, b), (mc, c)) if x >= 0)

@@ -62,7 +62,14 @@ _HEX = re.compile(r"^#[0-9a-fA-F]{6}$")
 
 
 class Exported(NamedTuple):
-    """Where :func:`export` wrote the diagram and what produced it."""
+    """Where :func:`export` wrote the diagram and what produced it.
+
+    Attributes
+    ----------
+    path : pathlib.Path
+    renderer : str
+        ``"graphviz"``, ``"matplotlib"``, ``"text"`` (DOT) or ``"networkx"`` (GraphML).
+    """
 
     path: Path
     renderer: str  # "text" (DOT), "networkx" (GraphML), "graphviz" or "matplotlib"
@@ -72,8 +79,26 @@ class Exported(NamedTuple):
 
 
 def select(G: nx.MultiDiGraph, module: str | None = None, instance: str | None = None) -> nx.MultiDiGraph:
-    """The subgraph of one instance (with the global units it touches), of a module's first
-    instance, or the whole graph; a diagram of one leg is what people usually want to read."""
+    """The part of a circuit graph a diagram shows.
+
+    One instance (with the global units it touches), a module's first instance, or the whole
+    graph: a diagram of one leg is what people usually want to read.
+
+    Parameters
+    ----------
+    G : networkx.MultiDiGraph
+    module : str, optional
+    instance : str, optional
+
+    Returns
+    -------
+    networkx.MultiDiGraph
+
+    Raises
+    ------
+    ValueError
+        An unknown module or instance (with the known ones).
+    """
     if module is not None and instance is not None:
         raise ValueError("select either a module or an instance, not both")
     instances: dict[str, str] = G.graph.get("instances", {})
@@ -129,13 +154,34 @@ def _first_instance(G: nx.MultiDiGraph, module: str) -> str:
 
 
 def node_colour(attrs: dict) -> str:
-    """The fill colour ("#rrggbb") of a unit: its ``colour`` attribute, else a guess from its group."""
+    """The fill colour of a unit: its ``colour`` attribute, else one from its group name.
+
+    Parameters
+    ----------
+    attrs : dict
+        The node's attributes.
+
+    Returns
+    -------
+    str
+        ``"#rrggbb"``.
+    """
     colour = _resolve_colour(attrs.get("colour") or "")
     return colour or group_colour(attrs.get("group") or "")
 
 
 def group_colour(group: str) -> str:
-    """Fig. 2 colour for a functional group name, white (a central unit) when nothing matches."""
+    """The Fig 2 colour for a functional group name; white (a central unit) when nothing matches.
+
+    Parameters
+    ----------
+    group : str
+
+    Returns
+    -------
+    str
+        ``"#rrggbb"``.
+    """
     low = group.lower()
     tokens = [t for t in re.split(r"[^a-z0-9]+", low) if t]
     joined = "".join(tokens)
@@ -173,14 +219,34 @@ def _resolve_colour(colour: str) -> str:
 
 
 def node_label(attrs: dict, name: str) -> str:
-    """The unit's label, with its reference number (the paper's numbering) when it has one."""
+    """A unit's label, with its reference number (the paper's numbering) below when it has one.
+
+    Parameters
+    ----------
+    attrs : dict
+    name : str
+        Used when the unit has no label.
+
+    Returns
+    -------
+    str
+    """
     label = str(attrs.get("label") or attrs.get("local") or name)
     ref = attrs.get("ref")
     return f"{label}\n({ref})" if ref is not None else label
 
 
 def edge_label(attrs: dict) -> str:
-    """Weight to 4 significant digits, the expression of a modulated weight, or the injection gain."""
+    """An edge's label: its weight to 4 significant digits, a modulated weight's expression, or an injection's gain.
+
+    Parameters
+    ----------
+    attrs : dict
+
+    Returns
+    -------
+    str
+    """
     if attrs.get("kind") == "injection":
         return f"{attrs.get('rule', '')} ×{_number(attrs.get('gain'))}"
     if attrs.get("modulated"):
@@ -200,7 +266,16 @@ def _group_title(instance: str, group: str) -> str:
 
 
 def dot_quote(text: Any) -> str:
-    """A DOT double-quoted string; backslashes and quotes escaped, newlines as centred line breaks."""
+    """A DOT double-quoted string: backslashes and quotes escaped, newlines as centred line breaks.
+
+    Parameters
+    ----------
+    text : object
+
+    Returns
+    -------
+    str
+    """
     s = str(text).replace("\\", "\\\\").replace('"', '\\"')
     return '"' + s.replace("\r\n", "\n").replace("\n", "\\n") + '"'
 
@@ -269,8 +344,20 @@ def _diff_legend(G: nx.MultiDiGraph) -> str:
 
 
 def to_dot(G: nx.MultiDiGraph) -> str:
-    """Graphviz DOT text: clusters per group (inside clusters per instance when several instances
-    are drawn), inhibitory edges ending in dots, excitatory in open triangles, injections dashed."""
+    """Graphviz DOT text of a circuit graph.
+
+    Clusters per group (inside clusters per instance when several instances are drawn),
+    inhibitory edges ending in dots, excitatory in open triangles, injections dashed; every name
+    and label is quoted (:func:`dot_quote`).
+
+    Parameters
+    ----------
+    G : networkx.MultiDiGraph
+
+    Returns
+    -------
+    str
+    """
     title = G.graph.get("name") or "circuit"
     if G.graph.get("selection"):
         title += f" — {G.graph['selection']}"
@@ -367,8 +454,19 @@ def _convert_row(row: dict, types: dict[str, type]) -> dict:
 
 
 def graphml_graph(G: nx.MultiDiGraph) -> nx.MultiDiGraph:
-    """A copy of ``G`` whose every attribute is a GraphML scalar; compound graph data become
-    JSON strings and ``statements`` (Python objects of the compiler) are dropped."""
+    """A copy of ``G`` whose every attribute is a GraphML scalar.
+
+    Compound graph data become JSON strings and ``statements`` (Python objects of the compiler)
+    are dropped.
+
+    Parameters
+    ----------
+    G : networkx.MultiDiGraph
+
+    Returns
+    -------
+    networkx.MultiDiGraph
+    """
     H = nx.MultiDiGraph()
     node_types = _column_types(d for _, d in G.nodes(data=True))
     for n, d in G.nodes(data=True):
@@ -383,7 +481,17 @@ def graphml_graph(G: nx.MultiDiGraph) -> nx.MultiDiGraph:
 
 
 def to_graphml(G: nx.MultiDiGraph, path: str | Path) -> Path:
-    """Write GraphML (for yEd, Gephi, Cytoscape) via :func:`networkx.write_graphml`."""
+    """Write GraphML (for yEd, Gephi, Cytoscape) through :func:`networkx.write_graphml`.
+
+    Parameters
+    ----------
+    G : networkx.MultiDiGraph
+    path : str or pathlib.Path
+
+    Returns
+    -------
+    pathlib.Path
+    """
     path = Path(path)
     nx.write_graphml(graphml_graph(G), path)
     return path
@@ -393,9 +501,30 @@ def to_graphml(G: nx.MultiDiGraph, path: str | Path) -> Path:
 
 
 def render(G: nx.MultiDiGraph, path: str | Path, fmt: str = "svg", renderer: str = "auto") -> str:
-    """Draw ``G`` as SVG or PNG; returns "graphviz" or "matplotlib" (whichever drew it).
+    """Draw ``G`` as SVG or PNG.
 
     ``auto`` uses Graphviz when ``dot`` is on PATH and falls back to matplotlib if it fails.
+
+    Parameters
+    ----------
+    G : networkx.MultiDiGraph
+    path : str or pathlib.Path
+    fmt : str, optional
+        ``"svg"`` or ``"png"``.
+    renderer : str, optional
+        ``"auto"``, ``"graphviz"`` or ``"matplotlib"``.
+
+    Returns
+    -------
+    str
+        ``"graphviz"`` or ``"matplotlib"``, whichever drew it.
+
+    Raises
+    ------
+    ValueError
+        An unknown format or renderer.
+    RuntimeError
+        ``renderer="graphviz"`` without a working ``dot``.
     """
     if fmt not in ("svg", "png"):
         raise ValueError(f"render format must be svg or png, got '{fmt}'{suggest(fmt, ('svg', 'png'))}")
@@ -418,7 +547,21 @@ def render(G: nx.MultiDiGraph, path: str | Path, fmt: str = "svg", renderer: str
 
 
 def render_graphviz(G: nx.MultiDiGraph, path: Path, fmt: str, dot: str = "dot") -> None:
-    """Run ``dot`` on :func:`to_dot` text; a timeout keeps a huge graph from hanging the CLI."""
+    """Run ``dot`` on :func:`to_dot` text; a timeout keeps a huge graph from hanging the command line.
+
+    Parameters
+    ----------
+    G : networkx.MultiDiGraph
+    path : pathlib.Path
+    fmt : str
+    dot : str, optional
+        The Graphviz executable.
+
+    Raises
+    ------
+    subprocess.CalledProcessError
+        ``dot`` failed.
+    """
     result = subprocess.run([dot, f"-T{fmt}", "-o", str(path)], input=to_dot(G).encode(), capture_output=True,
                             timeout=DOT_TIMEOUT)
     if result.returncode != 0:
@@ -450,9 +593,19 @@ def _box_shape(n: int) -> tuple[int, int]:
 
 
 def layout_boxes(G: nx.MultiDiGraph, aspect: float = 4 / 3) -> tuple[list[_Box], float, float]:
-    """Group boxes shelf-packed in declaration order (layout units are node cells); of several
-    shelf widths the one that fills a canvas of the given aspect best wins. Returns the boxes and
-    the total width and height."""
+    """Group boxes shelf-packed in declaration order; of several shelf widths the one that best fills the aspect wins.
+
+    Parameters
+    ----------
+    G : networkx.MultiDiGraph
+    aspect : float, optional
+        Width / height of the canvas.
+
+    Returns
+    -------
+    (list, float, float)
+        The boxes, and the total width and height (layout units are node cells).
+    """
     groups: dict[tuple[str, str], list[str]] = {}
     for name, d in G.nodes(data=True):
         groups.setdefault((d.get("instance") or "", d.get("group") or ""), []).append(name)
@@ -481,7 +634,17 @@ def _shelf_pack(items: list, target: float) -> tuple[list[_Box], float, float]:
 
 
 def node_positions(boxes: list[_Box]) -> dict[str, tuple[float, float]]:
-    """Cell centres of every node (y downwards), row by row inside its group box."""
+    """Cell centres of every node (y downwards), row by row inside its group box.
+
+    Parameters
+    ----------
+    boxes : list
+        From :func:`layout_boxes`.
+
+    Returns
+    -------
+    dict of str to (float, float)
+    """
     pos = {}
     for b in boxes:
         for i, name in enumerate(b.names):
@@ -491,9 +654,16 @@ def node_positions(boxes: list[_Box]) -> dict[str, tuple[float, float]]:
 
 
 def render_matplotlib(G: nx.MultiDiGraph, path: str | Path, fmt: str = "svg") -> None:
-    """The Graphviz-free diagram: boxes per group, Fig. 2 colours, triangle/dot arrowheads.
+    """The Graphviz-free diagram: boxes per group, Fig 2 colours, triangle and dot arrowheads.
 
-    A bare :class:`~matplotlib.figure.Figure` (no pyplot) leaves the caller's backend alone."""
+    A bare :class:`~matplotlib.figure.Figure` (no pyplot) leaves the caller's backend alone.
+
+    Parameters
+    ----------
+    G : networkx.MultiDiGraph
+    path : str or pathlib.Path
+    fmt : str, optional
+    """
     from matplotlib.figure import Figure
 
     scale = max(1.0, min(2.5, math.sqrt(G.number_of_nodes() / 300)))
@@ -651,7 +821,41 @@ def _draw_legend(fig, font: float) -> None:
 
 def export(path_or_graph: str | Path | nx.MultiDiGraph, out: str | Path, fmt: str, module: str | None = None,
            instance: str | None = None, overlays: Iterable[str | Path] = (), renderer: str = "auto") -> Exported:
-    """``nwn diagram``: load (or take) a circuit graph, select a part, write it in ``fmt``."""
+    """``nwn diagram``: load (or take) a circuit graph, select a part, write it in ``fmt``.
+
+    Parameters
+    ----------
+    path_or_graph : str or pathlib.Path or networkx.MultiDiGraph
+        A circuit file, or a graph.
+    out : str or pathlib.Path
+    fmt : str
+        ``"dot"``, ``"graphml"``, ``"svg"`` or ``"png"``.
+    module, instance : str, optional
+        What to draw (:func:`select`).
+    overlays : iterable of str or pathlib.Path, optional
+    renderer : str, optional
+
+    Returns
+    -------
+    Exported
+
+    Raises
+    ------
+    ValueError
+        An unknown format, module or instance.
+    CircuitError
+        The circuit is invalid.
+
+    Examples
+    --------
+    >>> import pathlib, tempfile
+    >>> from nwn_dsl.library import library_path
+    >>> out = pathlib.Path(tempfile.mkdtemp()) / "fl.dot"
+    >>> export(library_path("neurowalknet/hexapod.yaml"), out, "dot", instance="FL").renderer
+    'text'
+    >>> out.read_text().startswith("digraph")
+    True
+    """
     if fmt not in FORMATS:
         raise ValueError(f"unknown diagram format '{fmt}'{suggest(fmt, FORMATS)}; use {', '.join(FORMATS)}")
     if isinstance(path_or_graph, nx.Graph):

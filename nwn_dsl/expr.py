@@ -29,7 +29,22 @@ __all__ = [
 
 
 class ExpressionError(ValueError):
-    """A syntax or name error inside one expression; ``offset`` is the character position."""
+    """A syntax or name error inside one expression.
+
+    Parameters
+    ----------
+    message : str
+    offset : int, optional
+        Character position of the problem in the expression.
+
+    Examples
+    --------
+    >>> try:
+    ...     parse("a +")
+    ... except ExpressionError as exc:
+    ...     print(exc, "at", exc.offset)
+    the expression ends too early at 3
+    """
 
     def __init__(self, message: str, offset: int = 0):
         super().__init__(message)
@@ -41,18 +56,43 @@ class ExpressionError(ValueError):
 
 @dataclass(frozen=True)
 class Num:
+    """A number constant.
+
+    Attributes
+    ----------
+    pos : int
+        Character position of the node in the expression text (for messages).
+    value : float
+    """
     value: float
     pos: int = 0
 
 
 @dataclass(frozen=True)
 class Name:
+    """A name: a unit, parameter, alias or state flag.
+
+    Attributes
+    ----------
+    pos : int
+        Character position of the node in the expression text (for messages).
+    id : str
+    """
     id: str
     pos: int = 0
 
 
 @dataclass(frozen=True)
 class Unary:
+    """A unary operation (``neg``, ``not``).
+
+    Attributes
+    ----------
+    pos : int
+        Character position of the node in the expression text (for messages).
+    op : str
+    operand : Node
+    """
     op: str  # "neg" | "not"
     operand: Node
     pos: int = 0
@@ -60,6 +100,15 @@ class Unary:
 
 @dataclass(frozen=True)
 class Binary:
+    """A binary operation (arithmetic, comparison, ``and``, ``or``).
+
+    Attributes
+    ----------
+    pos : int
+        Character position of the node in the expression text (for messages).
+    op : str
+    left, right : Node
+    """
     op: str  # "+", "-", "*", "/", "<", "<=", ">", ">=", "==", "!=", "and", "or"
     left: Node
     right: Node
@@ -68,6 +117,15 @@ class Binary:
 
 @dataclass(frozen=True)
 class Call:
+    """A call of a built-in function (``where``, ``clip``, ``min``, ``max``, ``abs``, ``iapp``, ...).
+
+    Attributes
+    ----------
+    pos : int
+        Character position of the node in the expression text (for messages).
+    func : str
+    args : tuple of Node
+    """
     func: str
     args: tuple[Node, ...]
     pos: int = 0
@@ -275,7 +333,28 @@ _CACHE: dict[str, Node] = {}
 
 
 def parse(text: str | float | int) -> Node:
-    """Parse an expression (a number is accepted as a constant)."""
+    """Parse an expression of the circuit language (docs/language.md, "Expressions"); nothing is evaluated.
+
+    Parameters
+    ----------
+    text : str or float or int
+        The expression; a number is accepted as a constant.
+
+    Returns
+    -------
+    Node
+
+    Raises
+    ------
+    ExpressionError
+        A syntax error, an unknown function, a number beyond the double range or a tree deeper than
+        :data:`MAX_DEPTH`; ``offset`` says where.
+
+    Examples
+    --------
+    >>> to_text(parse("where(swing, 2 * a, -b) + iapp(c)"))
+    '(where(swing, (2.0 * a), (-b)) + iapp(c))'
+    """
     if isinstance(text, bool):
         raise ExpressionError("booleans are not expressions; write 1 or 0", 0)
     if isinstance(text, (int, float)):
@@ -324,12 +403,40 @@ def _depth(node: Node) -> int:
 
 
 def names(node: Node) -> list[Name]:
-    """All name references in the expression (including ``iapp`` arguments), in order."""
+    """All name references of an expression (including ``iapp`` arguments), in order.
+
+    Parameters
+    ----------
+    node : Node
+
+    Returns
+    -------
+    list of Name
+
+    Examples
+    --------
+    >>> [n.id for n in names(parse("where(swing, 2 * a, -b) + iapp(c)"))]
+    ['swing', 'a', 'b', 'c']
+    """
     return [name for name, _ in names_in_context(node)]
 
 
 def non_finite(node: Node) -> Num | None:
-    """The first constant of the tree that is ``inf`` or ``nan`` (folding can make one), or ``None``."""
+    """The first constant of the tree that is ``inf`` or ``nan`` (folding can make one), or None.
+
+    Parameters
+    ----------
+    node : Node
+
+    Returns
+    -------
+    Num or None
+
+    Examples
+    --------
+    >>> non_finite(parse("a * 2")) is None
+    True
+    """
     stack = [node]
     while stack:
         n = stack.pop()
@@ -345,7 +452,23 @@ def non_finite(node: Node) -> Num | None:
 
 
 def names_in_context(node: Node, in_iapp: bool = False):
-    """Yield ``(name, inside_iapp)`` for every name reference, in order."""
+    """Yield ``(name, inside_iapp)`` for every name reference, in order.
+
+    Parameters
+    ----------
+    node : Node
+    in_iapp : bool, optional
+        Whether ``node`` is already inside an ``iapp(...)``.
+
+    Yields
+    ------
+    (Name, bool)
+
+    Examples
+    --------
+    >>> [(n.id, inside) for n, inside in names_in_context(parse("a + iapp(c)"))]
+    [('a', False), ('c', True)]
+    """
     if isinstance(node, Name):
         yield node, in_iapp
     elif isinstance(node, Unary):
@@ -359,7 +482,23 @@ def names_in_context(node: Node, in_iapp: bool = False):
 
 
 def substitute(node: Node, replace: Callable[[Name, bool], Node | None]) -> Node:
-    """Rebuild the tree, replacing names; ``replace(name, inside_iapp)`` returns a node or None."""
+    """Rebuild the tree, replacing names.
+
+    Parameters
+    ----------
+    node : Node
+    replace : callable
+        ``replace(name, inside_iapp)`` returns the replacement node, or None to keep the name.
+
+    Returns
+    -------
+    Node
+
+    Examples
+    --------
+    >>> to_text(substitute(parse("a + b"), lambda name, _: Num(1.0) if name.id == "a" else None))
+    '(1.0 + b)'
+    """
 
     def walk(n: Node, in_iapp: bool = False) -> Node:
         if isinstance(n, Name):
@@ -377,7 +516,21 @@ def substitute(node: Node, replace: Callable[[Name, bool], Node | None]) -> Node
 
 
 def to_text(node: Node) -> str:
-    """A fully parenthesised rendering (for diagrams, hashes and messages)."""
+    """A fully parenthesised rendering (for diagrams, hashes and messages).
+
+    Parameters
+    ----------
+    node : Node
+
+    Returns
+    -------
+    str
+
+    Examples
+    --------
+    >>> to_text(parse("1 + 2 * x"))
+    '(1.0 + (2.0 * x))'
+    """
     if isinstance(node, Num):
         return repr(node.value)
     if isinstance(node, Name):
@@ -397,7 +550,30 @@ def _truth(x: float) -> bool:
 
 
 def scalar_binary(op: str, a: float, b: float) -> float:
-    """The scalar meaning of a binary operator (shared by folding and the engines)."""
+    """The scalar meaning of a binary operator, shared by folding and the engines.
+
+    Parameters
+    ----------
+    op : str
+    a, b : float
+
+    Returns
+    -------
+    float
+        Comparisons and logic give 1.0 or 0.0.
+
+    Raises
+    ------
+    ExpressionError
+        An unknown operator.
+    ZeroDivisionError
+        Division by zero.
+
+    Examples
+    --------
+    >>> scalar_binary(">", 2.0, 1.0), scalar_binary("*", 2.0, 1.5)
+    (1.0, 3.0)
+    """
     if op == "+":
         return a + b
     if op == "-":
@@ -428,6 +604,27 @@ def scalar_binary(op: str, a: float, b: float) -> float:
 
 
 def scalar_call(func: str, args: list[float]) -> float:
+    """The scalar meaning of a built-in function, shared by folding and the engines.
+
+    Parameters
+    ----------
+    func : str
+    args : list of float
+
+    Returns
+    -------
+    float
+
+    Raises
+    ------
+    ExpressionError
+        An unknown function or a wrong number of arguments.
+
+    Examples
+    --------
+    >>> scalar_call("clip", [5.0, 0.0, 2.0]), scalar_call("where", [0.0, 1.0, 2.0])
+    (2.0, 2.0)
+    """
     if func == "min":
         return args[1] if args[1] < args[0] else args[0]
     if func == "max":
@@ -449,10 +646,29 @@ def scalar_call(func: str, args: list[float]) -> float:
 
 
 def fold(node: Node, lookup: Callable[[Name], float | None]) -> Node:
-    """Fold every sub-tree whose names all have constant values (``lookup`` returns a float).
+    """Fold every sub-tree whose names all have constant values.
 
-    ``iapp(...)`` is never folded. Division of a constant by a constant zero raises
-    :class:`ExpressionError`.
+    ``iapp(...)`` is never folded.
+
+    Parameters
+    ----------
+    node : Node
+    lookup : callable
+        ``lookup(name)`` returns the name's constant value, or None when it varies.
+
+    Returns
+    -------
+    Node
+
+    Raises
+    ------
+    ExpressionError
+        Division of a constant by a constant zero.
+
+    Examples
+    --------
+    >>> to_text(fold(parse("k * a + 2 * 3"), lambda name: 2.0 if name.id == "k" else None))
+    '((2.0 * a) + 6.0)'
     """
 
     def walk(n: Node) -> Node:
@@ -498,7 +714,27 @@ def fold(node: Node, lookup: Callable[[Name], float | None]) -> Node:
 
 
 def constant_value(text: str | float | int, values: Mapping[str, float]) -> float:
-    """Evaluate an expression that may only use the given named constants."""
+    """Evaluate an expression that may only use the given named constants.
+
+    Parameters
+    ----------
+    text : str or float or int
+    values : mapping of str to float
+
+    Returns
+    -------
+    float
+
+    Raises
+    ------
+    ExpressionError
+        A syntax error, or a name without a value.
+
+    Examples
+    --------
+    >>> constant_value("2 * k + 1", {"k": 3})
+    7.0
+    """
     node = fold(parse(text), lambda n: values.get(n.id))
     if not isinstance(node, Num):
         missing = [n.id for n in names(node) if n.id not in values]
@@ -511,7 +747,31 @@ def constant_value(text: str | float | int, values: Mapping[str, float]) -> floa
 
 def evaluate(node: Node, value_of: Callable[[Name], np.ndarray | float],
              iapp_of: Callable[[Name], np.ndarray] | None = None):
-    """Evaluate with numpy arrays (element-wise, same semantics as the engine)."""
+    """Evaluate an expression on numpy arrays, element-wise, with the engine's semantics.
+
+    Parameters
+    ----------
+    node : Node
+    value_of : callable
+        ``value_of(name)`` returns the name's values (array or float).
+    iapp_of : callable, optional
+        ``iapp_of(name)`` returns a unit's applied current; needed for ``iapp(...)``.
+
+    Returns
+    -------
+    numpy.ndarray or float
+
+    Raises
+    ------
+    ExpressionError
+        ``iapp(...)`` without ``iapp_of``, or an unknown function.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> evaluate(parse("max(a, 1) * 2"), lambda name: np.array([0.5, 3.0]))
+    array([2., 6.])
+    """
 
     def walk(n: Node):
         if isinstance(n, Num):
