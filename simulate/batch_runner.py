@@ -27,7 +27,18 @@ __all__ = ["BatchFloatingPointError", "batch_groups", "can_batch", "run_open_loo
 
 
 class BatchFloatingPointError(FloatingPointError):
-    """A copy of the batch went non-finite; ``copy`` is its position in the batch."""
+    """A copy of the batch went non-finite.
+
+    Parameters
+    ----------
+    copy : int
+        Its position in the batch.
+    message : str
+
+    Attributes
+    ----------
+    copy : int
+    """
 
     def __init__(self, copy: int, message: str) -> None:
         super().__init__(message)
@@ -42,7 +53,19 @@ def _group_key(runner: Runner) -> tuple | None:
 
 
 def can_batch(runners: Sequence[Runner]) -> bool:
-    """Open-loop bodies, circuits of one :func:`~simulate.engine.batch_key`, the same recording and control step."""
+    """Whether runners can run as one engine batch.
+
+    They can when their bodies are open-loop (no physics), their circuits have one
+    :func:`~simulate.engine.batch_key`, and they record the same signals at the same control step.
+
+    Parameters
+    ----------
+    runners : sequence of Runner
+
+    Returns
+    -------
+    bool
+    """
     if not runners:
         return False
     key = _group_key(runners[0])
@@ -50,8 +73,19 @@ def can_batch(runners: Sequence[Runner]) -> bool:
 
 
 def batch_groups(runners: Sequence[Runner]) -> list[list[int]]:
-    """The runners' positions, grouped into batches that :func:`can_batch` accepts (a runner
-    that cannot share one is a group of its own), in order of first appearance."""
+    """The runners' positions, grouped into batches that :func:`can_batch` accepts.
+
+    A runner that cannot share a batch is a group of its own; groups are in order of first
+    appearance.
+
+    Parameters
+    ----------
+    runners : sequence of Runner
+
+    Returns
+    -------
+    list of list of int
+    """
     groups: dict[object, list[int]] = {}
     for k, r in enumerate(runners):
         key = _group_key(r)
@@ -70,10 +104,31 @@ def _scheduled_inputs(runner: Runner, n: int, dt: float) -> np.ndarray:
 
 def run_open_loop_batch(runners: Sequence[Runner], duration: float,
                         seeds: Sequence[int | None] | None = None) -> list[RunResult]:
-    """Run every runner's copy for ``duration`` s as one engine batch; one result per runner.
+    """Run every runner's copy for ``duration`` s as one engine batch.
 
-    The runners must pass :func:`can_batch`. Wall and neural time are shared equally among
+    Results are bit-identical to running each alone. Wall and neural time are shared equally among
     the copies in their timing.
+
+    Parameters
+    ----------
+    runners : sequence of Runner
+        Must pass :func:`can_batch`.
+    duration : float
+        Simulated seconds.
+    seeds : sequence of int or None, optional
+        One per runner (the bodies' seeds).
+
+    Returns
+    -------
+    list of RunResult
+        One per runner, in order.
+
+    Raises
+    ------
+    ValueError
+        The runners cannot be batched, or ``seeds`` has another length.
+    BatchFloatingPointError
+        A copy's state became non-finite (the message names the unit and the time).
     """
     if not can_batch(runners):
         raise ValueError("run_open_loop_batch needs open-loop bodies and circuits of one batch key")

@@ -31,13 +31,34 @@ PER_COPY = ("init", "iapp_init", "inj_gain", PROGRAM_CONSTANTS)
 
 
 def batch_key(circuit: CompiledCircuit) -> str:
-    """Circuits with equal keys can be copies of one engine: they differ at most in :data:`PER_COPY`."""
+    """A key that is equal for circuits that can be copies of one engine (they differ at most in :data:`PER_COPY`).
+
+    Parameters
+    ----------
+    circuit : CompiledCircuit
+
+    Returns
+    -------
+    str
+        A content hash that leaves out the per-copy numbers (start values, constant currents,
+        injection gains, program constants).
+    """
     return circuit.content_hash(exclude=PER_COPY)
 
 
 @dataclass
 class Recording:
-    """Unit values recorded during :meth:`Engine.run`: ``values[T, B, K]``."""
+    """Unit values recorded during :meth:`Engine.run`.
+
+    Attributes
+    ----------
+    names : list of str
+        The recorded units.
+    values : numpy.ndarray, shape (T, B, K)
+        Per sample, copy and unit.
+    every : str
+        ``"step"`` (every neural step) or ``"tick"`` (every control tick).
+    """
 
     names: list[str]
     values: np.ndarray

@@ -94,7 +94,21 @@ TINY = float(np.finfo(np.float64).tiny)
 
 
 class Units(NamedTuple):
-    """Per-unit constants of the membrane update (see :func:`run_ticks` for the clip folding)."""
+    """Per-unit constants of the membrane update (see :func:`run_ticks` for the clip folding).
+
+    Attributes
+    ----------
+    dynamic, plain, plain_f, other, early_bp, late_clip : numpy.ndarray
+        Index sets of units by how their step is computed.
+    cm, inv_cm : numpy.ndarray
+        Membrane constants and their exact inverses (0: divide).
+    floor, vmax, lo, hi : numpy.ndarray
+        Bounds of the update and of the range clip.
+    out_lo, out_hi : float
+        Output range.
+    cap : float
+        Clip of each sign's summed synaptic input.
+    """
 
     dynamic: np.ndarray  # bool [N]: leaky, band-pass and population units
     cm: np.ndarray
@@ -114,7 +128,19 @@ class Units(NamedTuple):
 
 
 class Synapses(NamedTuple):
-    """Static synapses (CSR, row = postsynaptic unit) and the modulated ones, by sign."""
+    """Static synapses (CSR, row = post-synaptic unit, and jagged-diagonal forms) and the modulated ones, by sign.
+
+    Attributes
+    ----------
+    we_ptr, we_idx, we_val, wi_ptr, wi_idx, wi_val : numpy.ndarray
+        Excitatory and inhibitory CSR matrices.
+    je_*, ji_* : numpy.ndarray
+        The same in jagged-diagonal form (:func:`simulate.lowering.jagged`) for batches.
+    de_*, di_*, d_post, d_k, d_pre, d_exc : numpy.ndarray
+        Modulated synapses.
+    pre : numpy.ndarray
+        Units that are pre-synaptic to anything.
+    """
 
     we_ptr: np.ndarray
     we_idx: np.ndarray
@@ -146,7 +172,17 @@ class Synapses(NamedTuple):
 
 
 class Stages(NamedTuple):
-    """The fixed stages between programs: band-pass, resets, injections."""
+    """The fixed stages between programs: band-pass, resets, injections.
+
+    Attributes
+    ----------
+    bp_idx, bp_rise, bp_fall : numpy.ndarray
+        Band-pass units and their rates.
+    reset_idx : numpy.ndarray
+        Units reset where an injection with ``reset`` applies.
+    inj_src, inj_tgt, inj_gain : numpy.ndarray
+        Injections (``inj_gain`` per copy).
+    """
 
     bp_idx: np.ndarray
     bp_rise: np.ndarray
@@ -158,8 +194,17 @@ class Stages(NamedTuple):
 
 
 class Program(NamedTuple):
-    """Lowered instructions: ``ops[k]`` over ``lanes[k]`` lanes; ``addr[tab[k] + s * lanes[k] + l]``
-    is slot ``s`` (0 destination, 1-3 operands, -1 absent) of lane ``l``."""
+    """Lowered instructions.
+
+    ``ops[k]`` runs over ``lanes[k]`` lanes; ``addr[tab[k] + s * lanes[k] + l]`` is slot ``s``
+    (0 destination, 1-3 operands, -1 absent) of lane ``l``.
+
+    Attributes
+    ----------
+    ops, lanes, tab, addr : numpy.ndarray
+    bounds : numpy.ndarray
+        Where each phase's instructions start and stop.
+    """
 
     ops: np.ndarray
     lanes: np.ndarray
@@ -169,7 +214,21 @@ class Program(NamedTuple):
 
 
 class Layout(NamedTuple):
-    """Where the items live in ``mem`` and the sizes of a step."""
+    """Where the items live in ``mem`` and the sizes of a step.
+
+    Attributes
+    ----------
+    n_units, batch, padded, width : int
+        Units, copies, slots per item (:func:`simulate.lowering.padded_batch`) and tile width.
+    v0, i0, wd0, ws0, acc0 : int
+        Starts of the values, applied currents, modulated weights, scaled weights and sums.
+    n_w, n_out : int
+        Modulated weights and outputs.
+    steps_per_tick : int
+    dt : float
+    token : tuple
+        :func:`simulate.simd.width_token` of the tile width.
+    """
 
     n_units: int
     batch: int  # real copies
@@ -188,7 +247,12 @@ class Layout(NamedTuple):
 
 
 class State(NamedTuple):
-    """Mutable arrays: ``mem`` (all per-copy slots), band-pass state and tile scratch."""
+    """The mutable arrays: ``mem`` (all per-copy slots), band-pass state and tile scratch.
+
+    Attributes
+    ----------
+    mem, aux, bout, g, es, si, acc : numpy.ndarray
+    """
 
     mem: np.ndarray
     aux: np.ndarray  # band-pass integrator [n_bp * padded]
@@ -200,7 +264,18 @@ class State(NamedTuple):
 
 
 class Io(NamedTuple):
-    """Inputs written each tick, outputs and recordings (``[tick or step, item, copy]``)."""
+    """Inputs written each tick, outputs and recordings (``[tick or step, item, copy]``).
+
+    Attributes
+    ----------
+    input_idx, inputs : numpy.ndarray
+        Input units and their values per tick.
+    set_inputs : bool
+        Whether ``inputs`` are written (False: the caller set them).
+    outputs : numpy.ndarray
+    rec_step_idx, rec_step, rec_tick_idx, rec_tick : numpy.ndarray
+        Units recorded every step or every tick, and the recordings.
+    """
 
     input_idx: np.ndarray
     inputs: np.ndarray
@@ -614,8 +689,22 @@ def execute(p, mem, start, stop, off, tok, step, dt):
 
     The tile width is ``len(tok)`` (see :func:`simulate.simd.width_token`), a compile-time
     constant: one copy runs scalar lane code, a tile vector code. A store's operands are
-    registers (the lowering copies unit values into one first), so no lane of a store reads
-    what another lane of it writes.
+    registers (the lowering copies unit values into one first), so no lane of a store reads what
+    another lane of it writes.
+
+    Parameters
+    ----------
+    p : Program
+    mem : numpy.ndarray
+    start, stop : int
+        Instruction range.
+    off : int
+        First copy of the tile.
+    tok : tuple
+        Width token.
+    step : int
+        The neural step (for ``t``).
+    dt : float
     """
     ops, lanes, tab, addr = p.ops, p.lanes, p.tab, p.addr
     uoff = np.uint64(off)
@@ -898,14 +987,28 @@ def _run_tile(n_ticks, step, off, tok, u, s, stages, prog, lay, st, io):
 
 @nb.njit(**_JIT)
 def run_ticks(n_ticks, step, u, s, stages, prog, lay, st, io):
-    """Advance every copy by ``n_ticks`` control ticks; return the new step count.
+    """Advance every copy by ``n_ticks`` control ticks.
 
     The range clip of step 6 is folded into the membrane update (``u.vmax`` already holds the
     smaller of the unit bound and the range) for every unit that neither passes the band-pass
     stage nor is written or read by a before_clip condition; the other band-pass units
     (``early_bp``) are clipped right after their stage, and the ``late_clip`` units after the
-    before_clip conditions. The result is the same as clipping every unit after the
-    before_clip phase.
+    before_clip conditions. The result is the same as clipping every unit after the before_clip
+    phase (docs/language.md, "The exact semantics of a step").
+
+    Parameters
+    ----------
+    n_ticks : int
+    step : int
+        Neural steps done so far.
+    u, s, stages, prog, lay, st, io
+        :class:`Units`, :class:`Synapses`, :class:`Stages`, :class:`Program`, :class:`Layout`,
+        :class:`State`, :class:`Io` of the lowered circuit.
+
+    Returns
+    -------
+    int
+        The new step count.
     """
     end = step
     for off in range(0, lay.batch, len(lay.token)):

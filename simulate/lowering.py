@@ -35,7 +35,22 @@ ALIGN = 64
 
 
 def aligned_zeros(shape: int | tuple[int, ...]) -> np.ndarray:
-    """Zeros of float64 starting on an :data:`ALIGN`-byte boundary (NumPy only guarantees 16)."""
+    """Zeros of float64 starting on an :data:`ALIGN`-byte boundary (NumPy only guarantees 16).
+
+    Parameters
+    ----------
+    shape : int or tuple of int
+
+    Returns
+    -------
+    numpy.ndarray
+
+    Examples
+    --------
+    >>> a = aligned_zeros(10)
+    >>> a.ctypes.data % ALIGN, a.shape
+    (0, (10,))
+    """
     size = int(np.prod(shape))
     raw = np.zeros(size + ALIGN // 8)
     first = (-raw.ctypes.data % ALIGN) // 8
@@ -48,9 +63,25 @@ _TILE_COST = {4: 5, 8: 6, 16: 10}
 
 
 def tile_width(batch: int) -> int:
-    """Copies per tile: 1 for one copy, else the width of :data:`~simulate.kernels.WIDTHS` (at
-    most :data:`~simulate.kernels.TILE`) whose tiles cost least for the batch
-    (:data:`_TILE_COST`; on a tie, the wider)."""
+    """Copies per tile for a batch.
+
+    1 for one copy, else the width of :data:`~simulate.kernels.WIDTHS` (at most
+    :data:`~simulate.kernels.TILE`) whose tiles cost least for the batch (:data:`_TILE_COST`; on a
+    tie, the wider).
+
+    Parameters
+    ----------
+    batch : int
+
+    Returns
+    -------
+    int
+
+    Examples
+    --------
+    >>> tile_width(1), tile_width(16)
+    (1, 16)
+    """
     if batch == 1:
         return 1
     return min(WIDTHS, key=lambda w: (-(-batch // w) * _TILE_COST[w], -w))
@@ -66,18 +97,48 @@ def _aligned(values: np.ndarray) -> np.ndarray:
 def padded_batch(batch: int) -> int:
     """Slots per item: the batch rounded up to whole tiles, and to an odd number of tiles.
 
-    A tile reads ``W`` slots of every item, one item stride apart. A stride of an even
-    number of tiles (64 copies: 512 bytes) maps a tile's lines to a fraction of the cache's
-    sets, so its working set no longer fits; an odd number spreads them over all sets. The
-    slots of the extra tile are never computed.
+    A tile reads ``W`` slots of every item, one item stride apart. A stride of an even number of
+    tiles (64 copies: 512 bytes) maps a tile's lines to a fraction of the cache's sets, so its
+    working set no longer fits; an odd number spreads them over all sets. The slots of the extra
+    tile are never computed.
+
+    Parameters
+    ----------
+    batch : int
+
+    Returns
+    -------
+    int
+
+    Examples
+    --------
+    >>> padded_batch(1), padded_batch(16)
+    (1, 16)
     """
     width = tile_width(batch)
     return (-(-batch // width) | 1) * width
 
 
 def exact_inverse(c: float) -> float:
-    """``1 / c`` rounded, where :func:`simulate.kernels._quotient` divides by ``c`` exactly (``c``
-    in ``[2**-60, 2**60]`` with at most 50 significant bits); else 0 (divide)."""
+    """``1 / c`` where the kernels may multiply by it instead of dividing by ``c`` without changing a bit; else 0.
+
+    That holds for ``c`` in ``[2**-60, 2**60]`` with at most 50 significant bits (the kernels'
+    :func:`simulate.kernels._quotient` then divides exactly).
+
+    Parameters
+    ----------
+    c : float
+
+    Returns
+    -------
+    float
+        0.0 means "divide".
+
+    Examples
+    --------
+    >>> exact_inverse(4.5) == 1 / 4.5, exact_inverse(1 / 3)
+    (True, 0.0)
+    """
     if not (math.isfinite(c) and 2.0 ** -60 <= c <= 2.0 ** 60):
         return 0.0
     significand = int(math.frexp(c)[0] * 2 ** 53)
@@ -106,7 +167,20 @@ def _reads_a_write(dest: list[int], value: list[int]) -> bool:
 
 @dataclass
 class Lowered:
-    """Everything :func:`simulate.kernels.run_ticks` needs about one circuit at one batch size."""
+    """Everything :func:`simulate.kernels.run_ticks` needs about one circuit at one batch size.
+
+    Attributes
+    ----------
+    layout : Layout
+    units : Units
+    synapses : Synapses
+    stages : Stages
+    program : Program
+    mem_size : int
+        Slots of ``mem``.
+    const_slots : (int, numpy.ndarray)
+        Where the program constants start in ``mem``, and their values.
+    """
 
     layout: Layout
     units: Units
@@ -140,8 +214,19 @@ class _Emitter:
 
 
 def lower_program(circuit: CompiledCircuit, pb: int) -> tuple[Program, int, np.ndarray, dict]:
-    """Lower the phase programs for ``pb`` slots per item; returns the program, the total memory
-    size, the constants and the region starts."""
+    """Lower the phase programs for ``pb`` slots per item.
+
+    Parameters
+    ----------
+    circuit : CompiledCircuit
+    pb : int
+        Slots per item (:func:`padded_batch`).
+
+    Returns
+    -------
+    (Program, int, numpy.ndarray, dict)
+        The program, the total memory size, the constants and the region starts.
+    """
     n, n_w, n_out = circuit.n_units, len(circuit.dyn_post), len(circuit.output_names)
     progs = [circuit.programs[phase] for phase in PROGRAM_PHASES]
     n_const = sum(len(p.consts) for p in progs)
@@ -198,7 +283,16 @@ def lower_program(circuit: CompiledCircuit, pb: int) -> tuple[Program, int, np.n
 
 
 def program_constants(circuit: CompiledCircuit) -> np.ndarray:
-    """The constants of the phase programs in the order :func:`lower_program` gives them slots."""
+    """The constants of the phase programs, in the order :func:`lower_program` gives them slots.
+
+    Parameters
+    ----------
+    circuit : CompiledCircuit
+
+    Returns
+    -------
+    numpy.ndarray
+    """
     parts = [circuit.programs[phase].arrays()[2] for phase in PROGRAM_PHASES]
     return np.concatenate(parts).astype(np.float64) if parts else np.zeros(0)
 
@@ -217,10 +311,25 @@ def _split_dynamic(circuit: CompiledCircuit, excitatory: bool) -> tuple[np.ndarr
 def jagged(matrix) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """A CSR matrix in jagged-diagonal form: ``(rows, empty, ptr, idx, val)``.
 
-    ``rows`` are the non-empty rows by decreasing length (stable), ``empty`` the others; pass ``k`` holds the
-    ``k``-th stored entry of each row that has more than ``k``, at ``ptr[k]:ptr[k + 1]`` in
-    ``rows`` order. Summing pass by pass adds every row's entries in their stored order. Unit
+    ``rows`` are the non-empty rows by decreasing length (stable), ``empty`` the others; pass ``k``
+    holds the ``k``-th stored entry of each row that has more than ``k``, at ``ptr[k]:ptr[k + 1]``
+    in ``rows`` order. Summing pass by pass adds every row's entries in their stored order. Unit
     numbers are unsigned: the kernels index with them without wrap-around checks.
+
+    Parameters
+    ----------
+    matrix : scipy.sparse.csr_matrix
+
+    Returns
+    -------
+    tuple of numpy.ndarray
+
+    Examples
+    --------
+    >>> import scipy.sparse as sp
+    >>> rows, empty, ptr, idx, val = jagged(sp.csr_matrix([[0, 1.0, 2.0], [0, 0, 0], [3.0, 0, 0]]))
+    >>> rows.tolist(), empty.tolist(), ptr.tolist(), idx.tolist(), val.tolist()
+    ([0, 2], [1], [0, 2, 3], [1, 0, 2], [1.0, 3.0, 2.0])
     """
     lengths = np.diff(matrix.indptr)
     rows = np.argsort(-lengths, kind="stable")
@@ -243,7 +352,17 @@ def _concat(parts: list[np.ndarray], dtype) -> np.ndarray:
 
 
 def lower(circuit: CompiledCircuit, batch: int) -> Lowered:
-    """Specialise ``circuit`` for ``batch`` copies."""
+    """Specialise a compiled circuit for ``batch`` copies: memory layout, kernels' constants, lowered program.
+
+    Parameters
+    ----------
+    circuit : CompiledCircuit
+    batch : int
+
+    Returns
+    -------
+    Lowered
+    """
     pb = padded_batch(batch)
     n = circuit.n_units
     dyn = circuit.dynamics

@@ -45,7 +45,20 @@ def _flush(x):
 
 
 class NaiveEngine:
-    """Single-copy reference engine: interpreted statements, dense running sums."""
+    """Single-copy reference engine: interpreted statements, dense running sums.
+
+    It implements docs/language.md's step literally and slowly; the fast engine is checked
+    against it bit for bit (tests/test_engine_differential.py).
+
+    Parameters
+    ----------
+    circuit : CompiledCircuit
+
+    Attributes
+    ----------
+    v : numpy.ndarray, shape (N,)
+        Unit values.
+    """
 
     def __init__(self, circuit: CompiledCircuit):
         self.c = circuit

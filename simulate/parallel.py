@@ -26,7 +26,22 @@ GROUP_SIZE = 32
 
 
 def split_batch(batch: int, groups: int) -> list[tuple[int, int]]:
-    """``groups`` contiguous ranges of copies covering ``0 .. batch - 1`` as evenly as possible."""
+    """``groups`` contiguous ranges of copies covering ``0 .. batch - 1`` as evenly as possible.
+
+    Parameters
+    ----------
+    batch, groups : int
+
+    Returns
+    -------
+    list of (int, int)
+        ``(start, stop)`` per group.
+
+    Examples
+    --------
+    >>> split_batch(10, 3)
+    [(0, 3), (3, 7), (7, 10)]
+    """
     groups = max(1, min(groups, batch))
     bounds = [round(batch * g / groups) for g in range(groups + 1)]
     return list(zip(bounds[:-1], bounds[1:]))
