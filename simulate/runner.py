@@ -46,8 +46,21 @@ Point = tuple[float, float]
 class Schedule:
     """A piecewise-constant input: ``points`` (t, value), each value holding from its t on.
 
-    ``Schedule.parse(30)`` is constant; ``[(0, 0), (2, 30), (20, 0)]`` starts at 2 s and stops
-    at 20 s.
+    Attributes
+    ----------
+    points : tuple of (float, float)
+        Increasing times (s) and values; before the first time the first value holds.
+
+    Examples
+    --------
+    ``Schedule.parse(30)`` is constant; ``[(0, 0), (2, 30)]`` starts at 2 s:
+
+    >>> import numpy as np
+    >>> steps = Schedule.parse([(0, 0), (2, 30)])
+    >>> steps.values(np.array([0.0, 1.0, 2.0, 3.0])), steps == Schedule.from_text("0:0,2:30")
+    (array([ 0.,  0., 30., 30.]), True)
+    >>> steps.to_json()
+    [[0.0, 0.0], [2.0, 30.0]]
     """
 
     points: tuple[Point, ...]
@@ -94,7 +107,18 @@ class Schedule:
 class NonFiniteState(FloatingPointError):
     """A unit's state became NaN or infinite: the run stops at the next check.
 
-    Attributes name the first such unit, where it is declared, and the simulated time.
+    Parameters
+    ----------
+    unit : str
+        The first such unit.
+    t : float
+        Simulated time (s).
+    declared_at : str, optional
+        ``file:line:col`` of its declaration.
+
+    Attributes
+    ----------
+    unit, t, declared_at
     """
 
     def __init__(self, unit: str, t: float, declared_at: str | None = None) -> None:
@@ -107,8 +131,15 @@ class NonFiniteState(FloatingPointError):
 class Binding:
     """Where every engine input comes from and where every output goes.
 
-    ``sensor_src[i]`` is the body sensor index of input ``i`` (−1: scheduled);
-    ``command_dst[k]`` the body command index driven by output ``k``.
+    Attributes
+    ----------
+    sensor_src : numpy.ndarray of int
+        Per input, the body sensor index it reads (-1: scheduled).
+    scheduled : dict of int to Schedule
+        Per scheduled input, its schedule.
+    command_dst : numpy.ndarray of int
+        Per output, the body command index it drives.
+    n_commands : int
     """
 
     sensor_src: np.ndarray
@@ -119,7 +150,25 @@ class Binding:
 
 def bind(compiled: CompiledCircuit, sensor_names: Sequence[str], command_names: Sequence[str],
          schedules: dict[str, Schedule]) -> Binding:
-    """Match circuit inputs and outputs to body channels by name; all problems in one error."""
+    """Match circuit inputs and outputs to body channels by name.
+
+    Parameters
+    ----------
+    compiled : CompiledCircuit
+    sensor_names, command_names : sequence of str
+        The body's channels.
+    schedules : dict of str to Schedule
+        Inputs that no sensor drives (``velocity``).
+
+    Returns
+    -------
+    Binding
+
+    Raises
+    ------
+    CircuitError
+        Every unbound input, unknown channel and unscheduled input at once (with suggestions).
+    """
     sensors = {n: i for i, n in enumerate(sensor_names)}
     commands = {n: i for i, n in enumerate(command_names)}
     problems: list[str] = []
@@ -156,7 +205,17 @@ def bind(compiled: CompiledCircuit, sensor_names: Sequence[str], command_names: 
 
 @dataclass(frozen=True)
 class Signal:
-    """One recorded signal of the circuit: per instance either unit values or an expression."""
+    """One recorded signal of the circuit: per instance either unit values or an expression.
+
+    Attributes
+    ----------
+    name : str
+        The trace array it becomes (``swing``, ``mn``).
+    units : list of list of str, optional
+        Per instance the flat units (a channel axis when several).
+    expr : list, optional
+        Per instance an expression.
+    """
 
     name: str
     units: list[list[str]] | None  # [instance][k] flat unit names
@@ -164,7 +223,23 @@ class Signal:
 
 
 def recording_plan(compiled: CompiledCircuit, extra_units: Sequence[str] = ()) -> tuple[list[Signal], list[str]]:
-    """The circuit's recordings as signals plus the flat units the runner must record."""
+    """The circuit's recordings as signals, and the flat units the runner must record for them.
+
+    Parameters
+    ----------
+    compiled : CompiledCircuit
+    extra_units : sequence of str, optional
+        Units recorded as well (``nwn run --record``).
+
+    Returns
+    -------
+    (list of Signal, list of str)
+
+    Raises
+    ------
+    CircuitError
+        An extra unit that does not exist (with a suggestion).
+    """
     rec = compiled.recordings or {}
     instances = list(rec.get("instances", []))
     signals: list[Signal] = []
@@ -186,7 +261,20 @@ def recording_plan(compiled: CompiledCircuit, extra_units: Sequence[str] = ()) -
 
 
 def evaluate_signals(signals: list[Signal], unit_names: list[str], values: np.ndarray) -> dict[str, np.ndarray]:
-    """``values[T, K]`` of ``unit_names`` → per signal ``[T, n_instances(, k)]``."""
+    """The trace arrays of the signals, from the recorded unit values.
+
+    Parameters
+    ----------
+    signals : list of Signal
+    unit_names : list of str
+        Columns of ``values``.
+    values : numpy.ndarray, shape (T, K)
+
+    Returns
+    -------
+    dict of str to numpy.ndarray
+        Per signal ``[T, n_instances]`` or ``[T, n_instances, k]``.
+    """
     col = {n: i for i, n in enumerate(unit_names)}
     out: dict[str, np.ndarray] = {}
     for s in signals:
@@ -203,8 +291,12 @@ def evaluate_signals(signals: list[Signal], unit_names: list[str], values: np.nd
 class Timing:
     """Wall time of a run and its split (s); bookkeeping is everything but physics and engine.
 
-    ``body`` is the split of ``physics`` into the physics engine's step, sensor reads and
-    command writes, for bodies that time themselves (``time_split``); ``None`` otherwise.
+    Attributes
+    ----------
+    physics, neural, bookkeeping, total : float
+    body : BodyTimeSplit or None
+        The split of ``physics`` into the physics engine's step, sensor reads and command writes,
+        for bodies that time themselves (``time_split``).
     """
 
     physics: float = 0.0
@@ -227,7 +319,19 @@ class Timing:
 
 @dataclass
 class RunResult:
-    """What a run produced: control-rate arrays (trace.npz layout) and its timing."""
+    """What a run produced: control-rate arrays (the trace.npz layout) and its timing.
+
+    Attributes
+    ----------
+    trace : dict of str to numpy.ndarray
+        ``t``, ``legs``, ``swing``, ``mn``, ``joint_pos``, ... (docs/analysis.md).
+    timing : Timing
+    n_ticks : int
+    control_dt : float
+    schedules : dict of str to Schedule
+    duration : float
+        ``n_ticks * control_dt``.
+    """
 
     trace: dict[str, np.ndarray]
     timing: Timing
@@ -244,10 +348,25 @@ TickHook = Callable[[int], None]
 
 
 class Runner:
-    """Runs one compiled circuit on one body.
+    """Runs one compiled circuit on one body: every control tick, sensors in, neural steps, commands out.
 
-    ``schedules`` drive the global inputs by name (``{"velocity": Schedule.parse(30)}``);
-    ``record`` adds flat unit names to the trace (``units``/``unit_names``).
+    Parameters
+    ----------
+    compiled : CompiledCircuit
+    body : Body
+        E.g. :class:`~simulate.bodies.hector.PyBulletHector` or
+        :class:`~simulate.bodies.frozen.FrozenBody`.
+    schedules : dict of str to Schedule or float or sequence of (t, value)
+        The global inputs by name (``{"velocity": 30}``).
+    record : sequence of str, optional
+        Flat unit names added to the trace (``units``, ``unit_names``).
+    hooks : sequence of callable, optional
+        Called with the tick number after every tick (e.g. a video recorder).
+
+    Raises
+    ------
+    CircuitError
+        The circuit's inputs and outputs do not match the body's channels.
     """
 
     def __init__(self, compiled: CompiledCircuit, body, schedules: dict[str, Schedule | float | Sequence[Point]],
@@ -433,5 +552,42 @@ def _progress(n: int, dt: float, quiet: bool):
 
 def run_circuit(compiled: CompiledCircuit, body, duration: float, schedules: dict, seed: int | None = None,
                 record: Sequence[str] = (), quiet: bool = True, hooks: Sequence[TickHook] = ()) -> RunResult:
-    """One call for scripts and tests: bind, run, return the result."""
+    """One call for scripts and tests: bind, run, return the result.
+
+    Parameters
+    ----------
+    compiled : CompiledCircuit
+    body : Body
+    duration : float
+        Simulated seconds (whole control ticks).
+    schedules : dict
+        As for :class:`Runner`.
+    seed : int, optional
+    record : sequence of str, optional
+    quiet : bool, optional
+        No progress bar.
+    hooks : sequence of callable, optional
+
+    Returns
+    -------
+    RunResult
+
+    Raises
+    ------
+    CircuitError
+        Binding problems, or a duration shorter than one tick.
+    NonFiniteState
+        A unit became NaN or infinite.
+
+    Examples
+    --------
+    >>> from nwn_dsl import compile_circuit
+    >>> from nwn_dsl.library import library_path
+    >>> from simulate.bodies.frozen import FrozenBody
+    >>> compiled = compile_circuit(library_path("neurowalknet/hexapod.yaml"))
+    >>> with FrozenBody(posture="default") as body:
+    ...     result = run_circuit(compiled, body, 0.1, {"velocity": 30})
+    >>> result.n_ticks, result.trace["mn"].shape
+    (10, (10, 6, 6))
+    """
     return Runner(compiled, body, schedules, record=record, hooks=hooks).run(duration, seed=seed, quiet=quiet)

@@ -19,7 +19,17 @@ FPS = 25
 
 
 def require_ffmpeg():
-    """The imageio_ffmpeg module, or a CircuitError saying how to install it."""
+    """The ``imageio_ffmpeg`` module.
+
+    Returns
+    -------
+    module
+
+    Raises
+    ------
+    CircuitError
+        It is not installed; the message says ``pip install 'nwn-toolkit[video]'``.
+    """
     try:
         import imageio_ffmpeg
     except ImportError:
@@ -29,7 +39,22 @@ def require_ffmpeg():
 
 
 class VideoRecorder:
-    """Per-tick hook rendering one frame every ``every`` ticks; the camera follows the body."""
+    """A per-tick hook that renders one frame every few ticks into an MP4; the camera follows the body.
+
+    Parameters
+    ----------
+    body : PyBulletHector
+        A PyBullet body (its client renders the frames).
+    path : str or pathlib.Path
+        The MP4 file.
+    fps : int, optional
+        Frames per simulated second.
+
+    Raises
+    ------
+    CircuitError
+        ffmpeg is not installed, or the body has no PyBullet client.
+    """
 
     def __init__(self, body, path: str | Path, fps: int = FPS) -> None:
         from simulate.bodies.pybullet_module import pybullet as p
