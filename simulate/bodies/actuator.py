@@ -31,11 +31,39 @@ def _advance_and_torque(motor, command, angle, speed, dt, spring, damping, max_t
 
 
 class SeriesElasticDrives:
-    """State and torque law of ``n`` series-elastic drives.
+    """State and torque law of ``n`` series-elastic drives (Hector's BioFlex drives, circuits/bodies/hector.yaml).
 
-    Per physics step of length ``dt`` with held command ``u``:
-    ``motor += u*dt``; ``t = motor - q``; ``torque = k*t*|t| + d*(u - dq)``, clipped at
-    ``±max_torque``.
+    Per physics step of length ``dt`` with held command ``u``: ``motor += u*dt``;
+    ``t = motor - q``; ``torque = k*t*|t| + d*(u - dq)``, clipped at ``±max_torque``.
+
+    Parameters
+    ----------
+    n : int
+        Number of drives.
+    spring_coefficient : float
+        ``k`` (N m / rad²).
+    damping : float
+        ``d`` (N m s / rad).
+    max_torque : float
+        N m.
+    command_limit : float
+        Velocity commands are clipped to ± this (rad/s).
+
+    Attributes
+    ----------
+    motor : numpy.ndarray, shape (n,)
+        Motor-side angles (rad).
+    command : numpy.ndarray, shape (n,)
+        The held, clipped commands.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> drives = SeriesElasticDrives(1, spring_coefficient=10.0, damping=0.5, max_torque=5.0, command_limit=1.0)
+    >>> drives.reset(np.zeros(1))
+    >>> drives.set_command(np.array([2.0]))  # clipped to 1 rad/s
+    >>> drives.torque(np.zeros(1), np.zeros(1), 0.1), drives.motor
+    (array([0.6]), array([0.1]))
     """
 
     def __init__(

@@ -27,7 +27,23 @@ def _round_half_away(x: np.ndarray) -> np.ndarray:
 
 
 class Bus:
-    """Encode what the controller reads and sends, per :class:`BusEncoding` data."""
+    """Encode what the controller reads and sends as the robot's fixed-point bus does (:class:`BusEncoding` data).
+
+    Angles are rounded to the drives' counts per turn and mapped from the client's integer range
+    to the host's; commands the other way.
+
+    Parameters
+    ----------
+    spec : BusEncoding
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from simulate.bodies.description import load_body_description
+    >>> bus = Bus(load_body_description().bus_encoding)
+    >>> bus.read(np.array([0.1234567])).round(6)
+    array([0.123685])
+    """
 
     def __init__(self, spec: BusEncoding) -> None:
         self._drive_scale = spec.counts_per_turn / (2.0 * np.pi)

@@ -40,7 +40,12 @@ _GEOMETRY_TOL = 1e-3
 
 
 class BodyDescriptionError(ValueError):
-    """A body description file is missing, malformed or inconsistent."""
+    """A body description file is missing, malformed or inconsistent; the message names the file and the field.
+
+    See Also
+    --------
+    load_body_description : raises it.
+    """
 
 
 class _Strict(BaseModel):
@@ -53,14 +58,28 @@ class _ShapeBase(_Strict):
 
 
 class Box(_ShapeBase):
-    """Box with full edge lengths ``size`` centred at ``position``."""
+    """A box with full edge lengths ``size``, centred at ``position`` of its part.
+
+    Attributes
+    ----------
+    type : "box"
+    size : (float, float, float)
+        m.
+    """
 
     type: Literal["box"]
     size: Vec3
 
 
 class Cylinder(_ShapeBase):
-    """Cylinder along local z; ``length`` is the full length."""
+    """A cylinder along its local z axis.
+
+    Attributes
+    ----------
+    type : "cylinder"
+    radius, length : float
+        m; ``length`` is the full length.
+    """
 
     type: Literal["cylinder"]
     radius: float = Field(gt=0)
@@ -68,7 +87,14 @@ class Cylinder(_ShapeBase):
 
 
 class Capsule(_ShapeBase):
-    """Capsule along local z; ``length`` is the cylindrical part, caps excluded."""
+    """A capsule along its local z axis.
+
+    Attributes
+    ----------
+    type : "capsule"
+    radius, length : float
+        m; ``length`` is the cylindrical part, caps excluded.
+    """
 
     type: Literal["capsule"]
     radius: float = Field(gt=0)
@@ -79,7 +105,13 @@ Shape = Annotated[Box | Cylinder | Capsule, Field(discriminator="type")]
 
 
 class Pose(_Strict):
-    """Frame of a part in world coordinates: ``p_world = position + rotation @ p_part``."""
+    """The frame of a part in world coordinates: ``p_world = position + rotation @ p_part``.
+
+    Attributes
+    ----------
+    position : (float, float, float)
+    rotation : 3 × 3 nested tuples
+    """
 
     position: Vec3
     rotation: Mat3
@@ -94,20 +126,48 @@ class _PartBase(_Strict):
 
 
 class MainBody(_PartBase):
-    """The free-floating root part; its frame is the same in every posture."""
+    """The free-floating root part; its frame is the same in every posture.
+
+    Attributes
+    ----------
+    source : str
+        Where the numbers come from (the authors' files).
+    frame : Pose
+    mass, com, inertia_diag, friction_anchor, shapes
+        As every part: kg, centre of mass and diagonal inertia in its frame, collision shapes.
+    """
 
     source: str
     frame: Pose
 
 
 class Segment(_PartBase):
-    """A leg segment; its frame sits on the joint that carries it, per posture."""
+    """A leg segment; its frame sits on the joint that carries it, per posture.
+
+    Attributes
+    ----------
+    frame : dict of str to Pose
+        Per posture name.
+    mass, com, inertia_diag, friction_anchor, shapes
+        As every part.
+    """
 
     frame: dict[str, Pose]
 
 
 class Joint(_Strict):
-    """Revolute joint between two parts, in world coordinates per posture."""
+    """A revolute joint between two parts, in world coordinates per posture.
+
+    Attributes
+    ----------
+    parent, child : str
+    output : "child" or "parent"
+        Which side the drive moves.
+    anchor, axis : dict of str to (float, float, float)
+        Per posture.
+    angle : dict of str to float
+        The joint's angle (rad) in each posture.
+    """
 
     parent: str
     child: str
@@ -118,7 +178,17 @@ class Joint(_Strict):
 
 
 class Leg(_Strict):
-    """A chain of segments hanging off the main body."""
+    """A chain of segments hanging off the main body.
+
+    Attributes
+    ----------
+    name, source : str
+    side, segment : str
+        The leg's side and body segment (the run's topology comes from these).
+    segments : dict of str to Segment
+    joints : dict of str to Joint
+        In order from the body outwards (the channel order).
+    """
 
     name: str
     source: str
@@ -129,11 +199,26 @@ class Leg(_Strict):
 
 
 class GroundContact(_Strict):
+    """Contact coefficients with the ground.
+
+    Attributes
+    ----------
+    friction : float
+    restitution : float
+        0 … 1.
+    """
     friction: float = Field(ge=0)
     restitution: float = Field(ge=0, le=1)
 
 
 class PartContact(GroundContact):
+    """Contact coefficients and damping of the robot's parts.
+
+    Attributes
+    ----------
+    friction, restitution : float
+    linear_damping, angular_damping : float
+    """
     linear_damping: float = Field(ge=0)
     angular_damping: float = Field(ge=0)
 
@@ -141,12 +226,25 @@ class PartContact(GroundContact):
 class Physics(_Strict):
     """Simulator settings; ``control_dt`` must be a whole number of ``physics_dt``.
 
-    ``physics_dt`` is the default step; ``reference_physics_dt`` the step of the simulator the
-    body was taken from, where the two differ (benchmarks measure both). ``friction`` is the
-    solver's friction model: ``cone`` (PyBullet's default) or ``pyramid`` (two independent
-    directions, ODE's ``dContactApprox1``); ``solver_iterations`` its iteration limit per
-    physics step (``None``: PyBullet's 50). ``ground_contact`` names the parts (``main_body``
-    or segment names) that collide with the ground; ``None``: all of them.
+    Attributes
+    ----------
+    source : str
+    gravity : (float, float, float)
+    physics_dt : float
+        The default step (s).
+    reference_physics_dt : float, optional
+        The step of the simulator the body was taken from, where the two differ.
+    control_dt : float
+        The control tick (s).
+    ground : GroundContact
+    parts : PartContact
+    self_collision : bool
+    friction : "cone" or "pyramid"
+        PyBullet's default cone, or two independent directions (ODE's ``dContactApprox1``).
+    solver_iterations : int, optional
+        Iteration limit per physics step (None: PyBullet's 50).
+    ground_contact : list of str, optional
+        Parts (``main_body`` or segment names) that collide with the ground; None: all.
     """
 
     source: str
@@ -163,7 +261,15 @@ class Physics(_Strict):
 
 
 class Actuator(_Strict):
-    """Series-elastic drive: torque = k*t*|t| + d*(u - joint speed), clipped."""
+    """The series-elastic drive: ``torque = k*t*|t| + d*(u - joint speed)``, clipped.
+
+    Attributes
+    ----------
+    source : str
+    model : "series_elastic"
+    spring_coefficient, damping, max_torque, command_limit : float
+        See :class:`~simulate.bodies.actuator.SeriesElasticDrives`.
+    """
 
     source: str
     model: Literal["series_elastic"]
@@ -174,7 +280,14 @@ class Actuator(_Strict):
 
 
 class FootPoint(_Strict):
-    """The point of a leg that stands on the ground: ``point`` in the frame of ``segment``."""
+    """The point of a leg that stands on the ground.
+
+    Attributes
+    ----------
+    segment : str
+    point : (float, float, float)
+        In the frame of ``segment``.
+    """
 
     segment: str
     point: Vec3
@@ -183,10 +296,24 @@ class FootPoint(_Strict):
 class RandomPosture(_Strict):
     """How ``posture: random`` draws a start posture (deterministic per seed).
 
-    Every joint named in ``half_width`` is drawn uniformly in ``angle[around] ± half_width``;
-    then, per leg, the ``level`` joint is solved (within ``± level_range`` of its ``around``
-    angle) so that the foot is as high as in ``around``, i.e. on the ground. The body then
-    stands for ``settle`` seconds with its drives holding the drawn angles before t = 0.
+    Every joint named in ``half_width`` is drawn uniformly in ``angle[around] ± half_width``; then,
+    per leg, the ``level`` joint is solved (within ``± level_range`` of its ``around`` angle) so
+    that the foot is as high as in ``around``, i.e. on the ground. The body then stands for
+    ``settle`` seconds with its drives holding the drawn angles before t = 0.
+
+    Attributes
+    ----------
+    source : str
+    around : str
+        The named posture drawn around.
+    half_width : dict of str to float
+        Joint → half width (rad).
+    level : str
+        The joint solved to keep the foot on the ground.
+    level_range : float
+    foot : FootPoint
+    settle : float
+        s.
     """
 
     source: str
@@ -209,10 +336,18 @@ class RandomPosture(_Strict):
 class BusEncoding(_Strict):
     """Fixed-point transport of angles and commands between controller and drives.
 
-    The drive side counts ``counts_per_turn`` per full turn (rad, or rad/s for commands); the
-    host side maps counts in ``client_range`` linearly onto ``host_range`` (see
-    :mod:`simulate.bodies.bus`). ``enabled`` is the default; ``PyBulletHector(bus_encoding=...)``
-    overrides it.
+    The drive side counts ``counts_per_turn`` per full turn (rad, or rad/s for commands); the host
+    side maps counts in ``client_range`` linearly onto ``host_range`` (see
+    :mod:`simulate.bodies.bus`).
+
+    Attributes
+    ----------
+    source : str
+    enabled : bool
+        The default; ``PyBulletHector(bus_encoding=...)`` overrides it.
+    counts_per_turn : int
+    client_range : (int, int)
+    host_range : (float, float)
     """
 
     source: str
@@ -229,7 +364,17 @@ class BusEncoding(_Strict):
 
 
 class Layout(_Strict):
-    """Where the legs sit: the side names, the segments from front to back, the plot order."""
+    """Where the legs sit.
+
+    Attributes
+    ----------
+    sides : list of str
+        Side names (plot order, top first).
+    segments : list of str
+        From front to back.
+    plot_order : list of str
+        Legs from the top row down in footfall plots (default: by side and segment).
+    """
 
     sides: list[str] = Field(min_length=1)
     segments: list[str] = Field(min_length=1)
@@ -237,7 +382,29 @@ class Layout(_Strict):
 
 
 class BodyDescription(_Strict):
-    """A whole robot: main body, legs, drives and the physics it was tuned for."""
+    """A whole robot as data: main body, legs, drives and the physics it was tuned for (circuits/bodies/*.yaml).
+
+    Attributes
+    ----------
+    name, source : str
+    postures : list of str
+        Named postures (every segment frame, joint anchor and angle is given per posture).
+    layout : Layout
+    physics : Physics
+    actuator : Actuator
+    bus_encoding : BusEncoding, optional
+    main_body : MainBody
+    legs : dict of str to Leg
+    random_posture : RandomPosture, optional
+    total_mass : float
+        kg.
+
+    Examples
+    --------
+    >>> hector = load_body_description()
+    >>> hector.name, list(hector.legs), hector.postures, round(hector.total_mass, 2)
+    ('hector', ['FL', 'FR', 'ML', 'MR', 'HL', 'HR'], ['default', 'start'], 11.8)
+    """
 
     name: str
     source: str
@@ -338,10 +505,24 @@ def _check_joint_geometry(child: Segment, joint: Joint, posture: str, where: str
 
 
 def load_body_description(path: str | Path | None = None) -> BodyDescription:
-    """Read and validate a body description YAML (default: Hector).
+    """Read and validate a body description YAML.
 
-    The (frozen) description is kept per file version, so the bodies of a sweep, built one
-    after another in one process, read and validate the file once.
+    The (frozen) description is kept per file version, so the bodies of a sweep, built one after
+    another in one process, read and validate the file once.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path, optional
+        Default: Hector (``circuits/bodies/hector.yaml`` of the library).
+
+    Returns
+    -------
+    BodyDescription
+
+    Raises
+    ------
+    BodyDescriptionError
+        The file is missing or invalid (every problem named with its field).
     """
     path = Path(path) if path is not None else DEFAULT_PATH
     try:

@@ -19,10 +19,26 @@ __all__ = ["FrozenBody"]
 
 
 class FrozenBody(ClosesOnExit):
-    """Joints fixed at a posture of a body description; commands are accepted and ignored.
+    """A body whose joints are fixed at a posture of a body description; commands are accepted and ignored.
 
-    Sensors have the names and order of :class:`~simulate.bodies.hector.PyBulletHector`
-    (motor and joint angle = posture angle, speed 0).
+    The deafferented preparations run on it. Sensors have the names and order of
+    :class:`~simulate.bodies.hector.PyBulletHector` (motor and joint angle = posture angle, speed
+    0); no physics is simulated and PyBullet is not imported.
+
+    Parameters
+    ----------
+    description_path : str or pathlib.Path, optional
+        Default: Hector.
+    posture : str, optional
+        A named posture, or ``"random"`` (drawn with ``seed``).
+    seed : int, optional
+
+    Examples
+    --------
+    >>> with FrozenBody(posture="default") as body:
+    ...     sensors = body.reset()
+    ...     body.sensor_names[:2], sensors.shape, body.control_dt
+    (('FL.alpha.motor_angle', 'FL.alpha.joint_angle'), (54,), 0.01)
     """
 
     open_loop = True

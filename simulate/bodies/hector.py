@@ -28,13 +28,34 @@ _POSITION, _SPEED = itemgetter(0), itemgetter(1)
 
 
 class PyBulletHector(ClosesOnExit):
-    """A :class:`~simulate.bodies.protocol.Body` simulated with PyBullet.
+    """The hexapod Hector as a :class:`~simulate.bodies.protocol.Body`, simulated with PyBullet.
 
-    Sensors, per leg and joint in description order: ``"{leg}.{joint}.motor_angle"``
-    (motor side, the controller's inputPosition), ``"{leg}.{joint}.joint_angle"`` (joint side
-    after the spring, outputPosition) and ``"{leg}.{joint}.speed"`` (joint speed, rad/s).
-    Commands: ``"{leg}.{joint}.velocity"``, motor velocity in rad/s, clipped to the drive's
-    command limit and held for one control tick.
+    Sensors, per leg and joint in description order: ``"{leg}.{joint}.motor_angle"`` (motor side,
+    the controller's inputPosition), ``"{leg}.{joint}.joint_angle"`` (joint side after the spring,
+    outputPosition) and ``"{leg}.{joint}.speed"`` (joint speed, rad/s). Commands:
+    ``"{leg}.{joint}.velocity"``, motor velocity in rad/s, clipped to the drive's command limit and
+    held for one control tick. docs/body.md lists every deviation from the authors' robot.
+
+    Parameters
+    ----------
+    description_path : str or pathlib.Path, optional
+        Default: ``circuits/bodies/hector.yaml``.
+    posture : str, optional
+        ``"default"``, ``"start"`` or ``"random"``.
+    physics_dt : float, optional
+        The physics step (s); default: the description's.
+    gui : bool, optional
+        Open PyBullet's window.
+    seed : int, optional
+        Draws ``posture="random"``.
+    bus_encoding : bool, optional
+        Pass angles and commands through the robot's fixed-point bus (default: the description's).
+
+    Raises
+    ------
+    ValueError
+        An unknown posture, a ``physics_dt`` that does not divide the control tick, or bus encoding
+        asked of a description without one.
     """
 
     def __init__(

@@ -26,7 +26,26 @@ def _shape_ends(shape) -> list[np.ndarray]:
 
 
 class FootKinematics:
-    """Forward kinematics of a body description: joint angles → foot points in the body frame."""
+    """Forward kinematics of a body description: joint angles → foot points in the body frame.
+
+    Uses PyBullet in DIRECT mode on the description's URDF (no simulation).
+
+    Parameters
+    ----------
+    posture : str
+        The posture whose geometry is used.
+    description_path : str or pathlib.Path, optional
+        Default: Hector.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> with FootKinematics("default") as kinematics:
+    ...     bases = kinematics.leg_bases()
+    ...     feet = kinematics.feet(np.zeros((1, 6, 3)))
+    >>> sorted(bases)[:2], feet.shape
+    (['FL', 'FR'], (1, 6, 3))
+    """
 
     def __init__(self, posture: str, description_path=None) -> None:
         from simulate.bodies.description import load_body_description
