@@ -28,12 +28,31 @@ __all__ = ["Mask", "Vec", "vabs", "vadd", "vand", "vany", "vdiv", "veq", "vfma",
 
 
 def width_token(width: int) -> tuple[float, ...]:
-    """The value whose type tells the kernels the tile width."""
+    """The value whose type tells the kernels the tile width: a tuple of ``width`` zeros.
+
+    Parameters
+    ----------
+    width : int
+
+    Returns
+    -------
+    tuple of float
+
+    Examples
+    --------
+    >>> width_token(4)
+    (0.0, 0.0, 0.0, 0.0)
+    """
     return (0.0,) * width
 
 
 class Vec(types.Type):
-    """``W`` float64 values (an LLVM ``<W x double>``)."""
+    """Numba type of ``W`` float64 values (an LLVM ``<W x double>``).
+
+    Parameters
+    ----------
+    width : int
+    """
 
     def __init__(self, width: int):
         self.width = width
@@ -41,7 +60,12 @@ class Vec(types.Type):
 
 
 class Mask(types.Type):
-    """``W`` booleans (an LLVM ``<W x i1>``): the result of a comparison."""
+    """Numba type of ``W`` booleans (an LLVM ``<W x i1>``): the result of a comparison.
+
+    Parameters
+    ----------
+    width : int
+    """
 
     def __init__(self, width: int):
         self.width = width
@@ -77,7 +101,21 @@ def _vector_pointer(context, builder, arr_type, arr, start, width):
 
 @intrinsic
 def vload(typingctx, arr, start, token):
-    """The ``W`` values ``arr[start:start + W]`` (``arr``: contiguous float64, no bounds check)."""
+    """The ``W`` values ``arr[start:start + W]`` (``arr``: contiguous float64, no bounds check).
+
+    Parameters
+    ----------
+    typingctx
+        Numba's typing context (supplied by ``@intrinsic``).
+    arr : float64 array
+    start : int
+    token : tuple
+        :func:`width_token` of ``W``.
+
+    Returns
+    -------
+    Vec
+    """
     width = _width(token)
     if width is None or not _float_array(arr) or not isinstance(start, types.Integer):
         return None
@@ -90,7 +128,20 @@ def vload(typingctx, arr, start, token):
 
 @intrinsic
 def vstore(typingctx, arr, start, value):
-    """Write ``value`` to ``arr[start:start + W]``."""
+    """Write ``value`` to ``arr[start:start + W]``.
+
+    Parameters
+    ----------
+    typingctx
+        Numba's typing context (supplied by ``@intrinsic``).
+    arr : float64 array
+    start : int
+    value : Vec
+
+    Returns
+    -------
+    None
+    """
     if not isinstance(value, Vec) or not _float_array(arr) or not isinstance(start, types.Integer):
         return None
 
@@ -103,7 +154,19 @@ def vstore(typingctx, arr, start, value):
 
 @intrinsic
 def vsplat(typingctx, x, token):
-    """``W`` copies of the float ``x``."""
+    """``W`` copies of the float ``x``.
+
+    Parameters
+    ----------
+    typingctx
+        Numba's typing context (supplied by ``@intrinsic``).
+    x : float
+    token : tuple
+
+    Returns
+    -------
+    Vec
+    """
     width = _width(token)
     if width is None or not isinstance(x, types.Float):
         return None
@@ -153,7 +216,18 @@ vugt = _compare(lambda b, x, y: b.fcmp_unordered(">", x, y))  # greater, or eith
 
 @intrinsic
 def vneg(typingctx, a):
-    """``-a`` as numba negates a float: ``-0.0 - a``."""
+    """``-a`` as numba negates a float: ``-0.0 - a``.
+
+    Parameters
+    ----------
+    typingctx
+        Numba's typing context (supplied by ``@intrinsic``).
+    a : Vec
+
+    Returns
+    -------
+    Vec
+    """
     if not isinstance(a, Vec):
         return None
 
@@ -165,7 +239,18 @@ def vneg(typingctx, a):
 
 @intrinsic
 def vabs(typingctx, a):
-    """``abs(a)`` (``llvm.fabs``, as numba's ``abs`` of a float)."""
+    """``abs(a)`` (``llvm.fabs``, as numba's ``abs`` of a float).
+
+    Parameters
+    ----------
+    typingctx
+        Numba's typing context (supplied by ``@intrinsic``).
+    a : Vec
+
+    Returns
+    -------
+    Vec
+    """
     if not isinstance(a, Vec):
         return None
 
@@ -187,7 +272,19 @@ vor = _mask_binary(lambda b, x, y: b.or_(x, y))
 
 @intrinsic
 def vselect(typingctx, mask, a, b):
-    """``a`` where ``mask``, else ``b`` (element by element)."""
+    """``a`` where ``mask``, else ``b``, element by element.
+
+    Parameters
+    ----------
+    typingctx
+        Numba's typing context (supplied by ``@intrinsic``).
+    mask : Mask
+    a, b : Vec
+
+    Returns
+    -------
+    Vec
+    """
     if not (isinstance(mask, Mask) and isinstance(a, Vec) and a == b and mask.width == a.width):
         return None
 
@@ -199,7 +296,18 @@ def vselect(typingctx, mask, a, b):
 
 @intrinsic
 def vfma(typingctx, a, b, c):
-    """``a * b + c`` rounded once (``llvm.fma``: an exact fused operation, not a contraction)."""
+    """``a * b + c`` rounded once (``llvm.fma``: an exact fused operation, not a contraction).
+
+    Parameters
+    ----------
+    typingctx
+        Numba's typing context (supplied by ``@intrinsic``).
+    a, b, c : Vec
+
+    Returns
+    -------
+    Vec
+    """
     if not (isinstance(a, Vec) and a == b == c):
         return None
 
@@ -213,7 +321,18 @@ def vfma(typingctx, a, b, c):
 
 @intrinsic
 def vany(typingctx, mask):
-    """Whether any element of ``mask`` is set."""
+    """Whether any element of ``mask`` is set.
+
+    Parameters
+    ----------
+    typingctx
+        Numba's typing context (supplied by ``@intrinsic``).
+    mask : Mask
+
+    Returns
+    -------
+    bool
+    """
     if not isinstance(mask, Mask):
         return None
 

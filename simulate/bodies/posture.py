@@ -16,13 +16,49 @@ __all__ = ["angles_by_leg", "available_postures", "base_posture", "foot_position
 
 
 def available_postures(description: BodyDescription) -> tuple[str, ...]:
-    """The named postures, plus ``"random"`` when the description says how to draw one."""
+    """The named postures of a description, plus ``"random"`` when it says how to draw one.
+
+    Parameters
+    ----------
+    description : BodyDescription
+
+    Returns
+    -------
+    tuple of str
+
+    Examples
+    --------
+    >>> from simulate.bodies.description import load_body_description
+    >>> available_postures(load_body_description())
+    ('default', 'start', 'random')
+    """
     extra = (RANDOM_POSTURE,) if description.random_posture is not None else ()
     return (*description.postures, *extra)
 
 
 def base_posture(description: BodyDescription, posture: str) -> str:
-    """The named posture whose geometry a posture starts from (``random`` → its ``around``)."""
+    """The named posture whose geometry a posture starts from (``random`` → its ``around``).
+
+    Parameters
+    ----------
+    description : BodyDescription
+    posture : str
+
+    Returns
+    -------
+    str
+
+    Raises
+    ------
+    ValueError
+        An unknown posture (the message lists the available ones).
+
+    Examples
+    --------
+    >>> from simulate.bodies.description import load_body_description
+    >>> base_posture(load_body_description(), "random")
+    'start'
+    """
     if posture == RANDOM_POSTURE and description.random_posture is not None:
         return description.random_posture.around
     if posture not in description.postures:
@@ -43,10 +79,22 @@ def _chain(leg: Leg, segment: str) -> list[str]:
 
 
 def foot_position(description: BodyDescription, posture: str, leg_id: str, deltas: dict[str, float]) -> np.ndarray:
-    """World position of ``leg_id``'s foot when its joints turn by ``deltas`` (rad) from ``posture``.
+    """World position of a leg's foot when its joints turn by ``deltas`` from ``posture``.
 
     The main body stays where ``posture`` puts it. Distal joints turn first, about their axes in
     ``posture``; each proximal turn then carries everything below it.
+
+    Parameters
+    ----------
+    description : BodyDescription
+    posture : str
+    leg_id : str
+    deltas : dict of str to float
+        Joint → turn (rad).
+
+    Returns
+    -------
+    numpy.ndarray, shape (3,)
     """
     from scipy.spatial.transform import Rotation  # random postures only; 0.25 s to import
 
@@ -105,6 +153,17 @@ def posture_angles(description: BodyDescription, posture: str, seed: int | None 
 
 
 def angles_by_leg(description: BodyDescription, angles: np.ndarray) -> dict[str, dict[str, float]]:
-    """``{leg: {joint: angle}}`` of a channel-ordered angle vector (for manifests)."""
+    """``{leg: {joint: angle}}`` of a channel-ordered angle vector (for manifests).
+
+    Parameters
+    ----------
+    description : BodyDescription
+    angles : numpy.ndarray
+        One angle per joint, legs in description order.
+
+    Returns
+    -------
+    dict of str to dict of str to float
+    """
     values = iter(np.asarray(angles, dtype=float).tolist())
     return {leg_id: {name: next(values) for name in leg.joints} for leg_id, leg in description.legs.items()}

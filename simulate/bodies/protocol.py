@@ -24,7 +24,22 @@ COMMAND_KIND = "velocity"
 
 
 def joint_channel_names(joints: Iterable[tuple[str, str]]) -> tuple[tuple[str, ...], tuple[str, ...]]:
-    """Sensor and command names ``"{leg}.{joint}.{kind}"`` for ``(leg, joint)`` pairs, in order."""
+    """Sensor and command names ``"{leg}.{joint}.{kind}"`` for ``(leg, joint)`` pairs, in order.
+
+    Parameters
+    ----------
+    joints : iterable of (str, str)
+
+    Returns
+    -------
+    (tuple of str, tuple of str)
+        Sensors (``motor_angle``, ``joint_angle``, ``speed`` per joint) and commands (``velocity``).
+
+    Examples
+    --------
+    >>> joint_channel_names([("FL", "alpha")])
+    (('FL.alpha.motor_angle', 'FL.alpha.joint_angle', 'FL.alpha.speed'), ('FL.alpha.velocity',))
+    """
     joints = list(joints)
     sensors = tuple(f"{leg}.{joint}.{kind}" for leg, joint in joints for kind in SENSOR_KINDS)
     commands = tuple(f"{leg}.{joint}.{COMMAND_KIND}" for leg, joint in joints)
@@ -37,6 +52,10 @@ class BodyTimeSplit:
 
     A body that has one exposes it as ``time_split``; the runner reports it inside the physics
     time, so that a benchmark can say where a tick's time goes.
+
+    Attributes
+    ----------
+    step, sensors, commands : float
     """
 
     step: float = 0.0
@@ -82,7 +101,17 @@ class Body(Protocol):
 
 
 class ClosesOnExit:
-    """Mixin: ``with body: ...`` calls ``body.close()`` at the end."""
+    """Mixin: ``with body: ...`` calls ``body.close()`` at the end (the default ``close`` does nothing).
+
+    Examples
+    --------
+    >>> class Probe(ClosesOnExit):
+    ...     def close(self):
+    ...         print("closed")
+    >>> with Probe():
+    ...     pass
+    closed
+    """
 
     def close(self) -> None:
         """Release resources; bodies that hold none inherit this."""

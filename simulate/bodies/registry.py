@@ -26,7 +26,15 @@ _BODIES_FOLDER = "bodies"
 
 @dataclass(frozen=True)
 class BodySpec:
-    """What a body name stands for: a description file and how it is simulated."""
+    """What a body name stands for: a description file and how it is simulated.
+
+    Attributes
+    ----------
+    name : str
+    description_path : pathlib.Path
+    frozen : bool
+        Joints held at the posture (no physics) instead of PyBullet.
+    """
 
     name: str
     description_path: Path
@@ -46,13 +54,48 @@ def _descriptions(roots: Sequence[Path] = ()) -> dict[str, Path]:
 
 
 def body_names(roots: Sequence[Path] = ()) -> list[str]:
-    """The names ``make_body`` accepts: the descriptions, ``frozen`` and ``frozen:NAME``."""
+    """The names :func:`make_body` accepts: every description, ``frozen`` and ``frozen:NAME``.
+
+    Parameters
+    ----------
+    roots : sequence of pathlib.Path, optional
+        Circuit folders whose ``bodies/`` are searched before the library's.
+
+    Returns
+    -------
+    list of str
+
+    Examples
+    --------
+    >>> body_names()
+    ['hector', 'frozen', 'frozen:hector']
+    """
     names = list(_descriptions(roots))
     return names + [FROZEN] + [f"{FROZEN}:{n}" for n in names]
 
 
 def resolve_body(name: str, roots: Sequence[Path] = ()) -> BodySpec:
-    """The spec of a body name, searched in ``roots`` first; ``ValueError`` naming the choices."""
+    """The spec of a body name, searched in ``roots`` first.
+
+    Parameters
+    ----------
+    name : str
+    roots : sequence of pathlib.Path, optional
+
+    Returns
+    -------
+    BodySpec
+
+    Raises
+    ------
+    ValueError
+        An unknown name; the message lists the choices and a close match.
+
+    Examples
+    --------
+    >>> resolve_body("frozen").frozen, resolve_body("hector").description_path.name
+    (True, 'hector.yaml')
+    """
     descriptions = _descriptions(roots)
     kind, _, described = name.partition(":")
     if kind == FROZEN:
@@ -67,7 +110,30 @@ def resolve_body(name: str, roots: Sequence[Path] = ()) -> BodySpec:
 
 def make_body(name: str, posture: str, *, physics_dt: float | None = None, gui: bool = False,
               seed: int | None = None, roots: Sequence[Path] = ()):
-    """Build the body ``name`` at ``posture`` (``ValueError`` for an unknown body or posture)."""
+    """Build the body ``name`` at ``posture``.
+
+    Parameters
+    ----------
+    name : str
+        A name of :func:`body_names`.
+    posture : str
+    physics_dt : float, optional
+        For a PyBullet body.
+    gui : bool, optional
+    seed : int, optional
+        Draws a random posture.
+    roots : sequence of pathlib.Path, optional
+
+    Returns
+    -------
+    Body
+        :class:`~simulate.bodies.hector.PyBulletHector` or :class:`~simulate.bodies.frozen.FrozenBody`.
+
+    Raises
+    ------
+    ValueError
+        An unknown body or posture.
+    """
     spec = resolve_body(name, roots)
     if spec.frozen:
         from .frozen import FrozenBody

@@ -16,10 +16,38 @@ __all__ = ["ReplayBody"]
 
 
 class ReplayBody(ClosesOnExit):
-    """Replays ``values[T, n_sensors]``: ``reset`` returns row 0, the k-th ``step`` row k.
+    """A body that replays recorded sensor values: ``reset`` returns row 0, the k-th ``step`` row k.
 
-    After the last row the last reading is held. ``commands`` [steps, n_commands] holds every
-    command vector received.
+    After the last row the last reading is held. The golden tests feed the authors' recorded
+    joint angles through it.
+
+    Parameters
+    ----------
+    sensor_names : sequence of str
+    values : numpy.ndarray, shape (T, n_sensors)
+    command_names : sequence of str, optional
+    control_dt : float, optional
+    observations : dict of str to numpy.ndarray, optional
+        Rows returned by ``observe``.
+
+    Attributes
+    ----------
+    commands : numpy.ndarray, shape (steps, n_commands)
+        Every command vector received.
+
+    Raises
+    ------
+    ValueError
+        ``values`` is not ``[T >= 1, len(sensor_names)]``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> body = ReplayBody(["x"], np.array([[1.0], [2.0]]), ["u"])
+    >>> body.reset(), body.step(np.array([0.5])), body.step(np.array([0.7]))
+    (array([1.]), array([2.]), array([2.]))
+    >>> body.commands.ravel()
+    array([0.5, 0.7])
     """
 
     open_loop = True

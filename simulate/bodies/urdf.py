@@ -43,7 +43,19 @@ __all__ = [
 
 @dataclass(frozen=True)
 class BuiltBody:
-    """Handles of a loaded multibody, in channel order (legs, then joints within a leg)."""
+    """Handles of a loaded multibody, in channel order (legs, then joints within a leg).
+
+    Attributes
+    ----------
+    body_id : int
+    joint_indices : tuple of int
+        PyBullet joint indices.
+    joint_names : tuple of str
+    angle_offsets : numpy.ndarray
+        Posture angle of every joint (URDF zero = the posture).
+    distal_links : tuple of int
+        Each leg's last link (its foot segment).
+    """
 
     body_id: int
     joint_indices: tuple[int, ...]
@@ -53,12 +65,40 @@ class BuiltBody:
 
 
 def link_name(leg_id: str, part: str) -> str:
-    """URDF link name of a leg segment (the main body keeps its own name)."""
+    """URDF link name of a leg segment (the main body keeps its own name).
+
+    Parameters
+    ----------
+    leg_id, part : str
+
+    Returns
+    -------
+    str
+
+    Examples
+    --------
+    >>> link_name("FL", "coxa")
+    'FL_coxa'
+    """
     return MAIN_BODY if part == MAIN_BODY else f"{leg_id}_{part}"
 
 
 def joint_name(leg_id: str, joint: str) -> str:
-    """URDF joint name of a leg joint."""
+    """URDF joint name of a leg joint.
+
+    Parameters
+    ----------
+    leg_id, joint : str
+
+    Returns
+    -------
+    str
+
+    Examples
+    --------
+    >>> joint_name("FL", "alpha")
+    'FL_alpha'
+    """
     return f"{leg_id}_{joint}"
 
 
@@ -118,7 +158,22 @@ def _relative(parent: Pose, child: Pose) -> tuple[np.ndarray, Rotation]:
 
 
 def urdf_string(description: BodyDescription, posture: str) -> str:
-    """URDF text of the description in ``posture`` (zero joint positions = that posture)."""
+    """URDF text of a description in ``posture`` (zero joint positions = that posture).
+
+    Parameters
+    ----------
+    description : BodyDescription
+    posture : str
+
+    Returns
+    -------
+    str
+
+    Raises
+    ------
+    ValueError
+        An unknown posture.
+    """
     if posture not in description.postures:
         raise ValueError(f"unknown posture {posture!r}; the description has {description.postures}")
     main = description.main_body
@@ -158,6 +213,15 @@ def urdf_and_orientation(description: BodyDescription, posture: str) -> tuple[st
     Both are kept in the cache folder (:func:`nwn_dsl.cache.cache_dir`), keyed by the
     description's content, the posture and this module's source, so that a run starts without
     generating them (which needs scipy's rotations): the same text and the same floats.
+
+    Parameters
+    ----------
+    description : BodyDescription
+    posture : str
+
+    Returns
+    -------
+    (str, list of float)
     """
     key = hashlib.sha256("\0".join([description.model_dump_json(), posture, _code_digest()]).encode()).hexdigest()
     path = cache_dir().parent / "urdf" / f"{key[:32]}.json"
@@ -182,7 +246,19 @@ def urdf_and_orientation(description: BodyDescription, posture: str) -> tuple[st
 
 
 def build_ground(description: BodyDescription, client: int) -> int:
-    """Static ground plane z = 0 with the description's contact coefficients."""
+    """A static ground plane z = 0 with the description's contact coefficients.
+
+    Parameters
+    ----------
+    description : BodyDescription
+    client : int
+        PyBullet client.
+
+    Returns
+    -------
+    int
+        The ground's body id.
+    """
     shape = p.createCollisionShape(p.GEOM_PLANE, physicsClientId=client)
     ground = p.createMultiBody(baseMass=0, baseCollisionShapeIndex=shape, physicsClientId=client)
     contact = description.physics.ground
@@ -195,8 +271,19 @@ def build_ground(description: BodyDescription, client: int) -> int:
 def build_multibody(description: BodyDescription, posture: str, client: int, ground: int | None = None) -> BuiltBody:
     """Load the description into ``client`` in ``posture`` and set per-part contact dynamics.
 
-    With a ``ground`` body, the parts not listed in ``physics.ground_contact`` get no contact
-    with it: Bullet then never tests those pairs.
+    With a ``ground`` body, the parts not listed in ``physics.ground_contact`` get no contact with
+    it: Bullet then never tests those pairs.
+
+    Parameters
+    ----------
+    description : BodyDescription
+    posture : str
+    client : int
+    ground : int, optional
+
+    Returns
+    -------
+    BuiltBody
     """
     text, orientation = urdf_and_orientation(description, posture)
     flags = p.URDF_USE_INERTIA_FROM_FILE | p.URDF_MAINTAIN_LINK_ORDER
