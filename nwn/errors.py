@@ -32,11 +32,26 @@ class UsageError(CircuitError):
 
 
 class MissingDependency(ImportError):
-    """An optional package a command needs is not installed; the message says how to install it."""
+    """An optional package a command needs is not installed; the message says how to install it.
+
+    See Also
+    --------
+    require : raises it.
+    """
 
 
 class NwnWarning(UserWarning):
-    """A setting that runs, but not as written (e.g. a clipped input)."""
+    """A setting that runs, but not as written (e.g. a clipped input); the message names the better option.
+
+    Examples
+    --------
+    >>> import warnings
+    >>> with warnings.catch_warnings(record=True) as caught:
+    ...     warnings.simplefilter("always")
+    ...     warnings.warn("velocity 80 mV is clipped to 50 mV", NwnWarning)
+    >>> caught[0].category.__name__
+    'NwnWarning'
+    """
 
 
 def require(module: str, extra: str, what: str) -> ModuleType:

@@ -16,7 +16,12 @@ EXIT_WRITE_FAILED = 1
 
 
 def add_analyze_arguments(parser: argparse.ArgumentParser) -> None:
-    """Add ``DIR [--t-start S] [--quiet] [--json]`` to ``parser``."""
+    """Add ``DIR [--t-start S] [--quiet] [--json]`` to ``parser``.
+
+    Parameters
+    ----------
+    parser : argparse.ArgumentParser
+    """
     parser.add_argument("dir", metavar="DIR", help="run directory (contains trace.npz)")
     parser.add_argument(
         "--t-start",
@@ -34,7 +39,24 @@ def _num(value: Any, fmt: str = ".3f") -> str:
 
 
 def format_table(summary: dict[str, Any]) -> str:
-    """Short human-readable rendering of a summary."""
+    """A short human-readable rendering of a summary (what ``nwn analyze`` prints).
+
+    Parameters
+    ----------
+    summary : dict
+        As :func:`analysis.summary.summarize` returns it.
+
+    Returns
+    -------
+    str
+
+    Examples
+    --------
+    >>> import json
+    >>> summary = json.load(open("tests/data/walk_small/summary.json"))
+    >>> format_table(summary).splitlines()[0].startswith("run ")
+    True
+    """
     win = summary["window"]
     lines = [
         (
@@ -134,9 +156,19 @@ def _signed_phase(phase: float | None) -> float | None:
 def run_analyze(
     ns: argparse.Namespace, out: TextIO | None = None, err: TextIO | None = None
 ) -> int:
-    """Run ``nwn analyze``; on bad input exit 2 with a one-line message, no traceback.
+    """Run ``nwn analyze`` on parsed arguments.
 
-    Exit 1 (one line) when the results cannot be written, 0 on success.
+    Parameters
+    ----------
+    ns : argparse.Namespace
+    out, err : text streams, optional
+        Default: stdout and stderr.
+
+    Returns
+    -------
+    int
+        0 on success; 2 with a one-line message for bad input (not a run directory, a window
+        outside the run); 1 when the results cannot be written.
     """
     from analysis.run_dir import RunDirectoryError
     from analysis.summary import analyze
@@ -160,7 +192,13 @@ def run_analyze(
 
 
 def register(sub) -> None:
-    """Add ``analyze`` to the ``nwn`` subcommands."""
+    """Add ``analyze`` to the ``nwn`` subcommands.
+
+    Parameters
+    ----------
+    sub : argparse._SubParsersAction
+        The ``nwn`` parser's subcommands (:func:`nwn.cli.main.build_parser`).
+    """
     p = sub.add_parser("analyze", help="recompute summary.json and plots of a run directory")
     add_analyze_arguments(p)
     p.set_defaults(func=run_analyze)

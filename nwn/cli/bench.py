@@ -59,7 +59,13 @@ def cmd_bench_sweep(ns: argparse.Namespace) -> int:
 
 
 def register(sub) -> None:
-    """Add ``bench`` to the ``nwn`` subcommands."""
+    """Add ``bench`` to the ``nwn`` subcommands.
+
+    Parameters
+    ----------
+    sub : argparse._SubParsersAction
+        The ``nwn`` parser's subcommands (:func:`nwn.cli.main.build_parser`).
+    """
     p = sub.add_parser("bench", help="speed: neural engine (fast vs naive), closed loop, CLI overhead of a run")
     p.add_argument("--circuit", action="append", help="also benchmark this circuit file (repeatable)")
     p.add_argument("--synthetic-only", action="store_true", help="only the engine table of the synthetic circuit")

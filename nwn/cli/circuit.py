@@ -109,7 +109,13 @@ def cmd_circuits(ns: argparse.Namespace) -> int:
 
 
 def register(sub) -> None:
-    """Add the circuit commands to the ``nwn`` subcommands."""
+    """Add ``circuits``, ``validate``, ``info`` and ``diagram`` to the ``nwn`` subcommands.
+
+    Parameters
+    ----------
+    sub : argparse._SubParsersAction
+        The ``nwn`` parser's subcommands (:func:`nwn.cli.main.build_parser`).
+    """
     p = sub.add_parser("circuits", help="list the packaged circuits, experiments and hypotheses; --copy DIR")
     p.add_argument("--copy", metavar="DIR", help="copy the packaged circuits to DIR for editing (same layout)")
     p.add_argument("--json", action="store_true", help="machine-readable list")

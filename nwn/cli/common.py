@@ -17,13 +17,32 @@ __all__ = ["add_circuit_argument", "add_setting_arguments", "circuit_path", "con
 
 _HERE = Location("nwn run")
 def add_circuit_argument(p: argparse.ArgumentParser) -> None:
-    """The optional circuit file positional, defaulting to the packaged neuroWalknet."""
+    """Add the optional circuit-file positional, defaulting to the packaged neuroWalknet hexapod.
+
+    Parameters
+    ----------
+    p : argparse.ArgumentParser
+    """
     p.add_argument("circuit", nargs="?", default=None,
                    help="circuit file (the one with 'circuit: NAME'; default: the packaged neuroWalknet hexapod)")
 
 
 def circuit_path(text: str | None) -> Path:
-    """The circuit file named on the command line, or the default; a clear error if missing."""
+    """The circuit file named on the command line, or the default.
+
+    Parameters
+    ----------
+    text : str or None
+
+    Returns
+    -------
+    pathlib.Path
+
+    Raises
+    ------
+    CircuitError
+        The file does not exist (one line, exit 2).
+    """
     circuit = Path(text) if text else default_circuit()
     if not circuit.is_file():
         raise CircuitError("file not found (a circuit file does not exist here)", Location(str(circuit)))
@@ -31,7 +50,12 @@ def circuit_path(text: str | None) -> Path:
 
 
 def add_setting_arguments(p: argparse.ArgumentParser) -> None:
-    """Circuit, overlays, parameters and the run settings that override the circuit's ``run:`` blocks."""
+    """Add the circuit, overlays, parameters and the run settings that override the circuit's ``run:`` blocks.
+
+    Parameters
+    ----------
+    p : argparse.ArgumentParser
+    """
     add_circuit_argument(p)
     p.add_argument("-o", "--overlay", action="append", default=[], metavar="OVERLAY",
                    help="overlay file applied after the experiment's (repeatable)")
@@ -55,7 +79,21 @@ def add_setting_arguments(p: argparse.ArgumentParser) -> None:
 
 
 def config_from_args(ns: argparse.Namespace) -> RunSpec:
-    """The run spec the arguments ask for; settings not given stay ``None`` (run blocks decide)."""
+    """The run spec the arguments ask for; settings not given stay None (the run blocks decide).
+
+    Parameters
+    ----------
+    ns : argparse.Namespace
+
+    Returns
+    -------
+    RunSpec
+
+    Raises
+    ------
+    UsageError
+        A bad ``--set``, ``--velocity`` or experiment name.
+    """
     try:
         params = parse_assignments(ns.set_params)
     except CircuitError as exc:

@@ -31,7 +31,13 @@ def cmd_compare(ns: argparse.Namespace) -> int:
 
 
 def register(sub) -> None:
-    """Add ``compare`` to the ``nwn`` subcommands."""
+    """Add ``compare`` to the ``nwn`` subcommands.
+
+    Parameters
+    ----------
+    sub : argparse._SubParsersAction
+        The ``nwn`` parser's subcommands (:func:`nwn.cli.main.build_parser`).
+    """
     p = sub.add_parser("compare", help="compare two run directories or two sweep folders (ensembles)")
     p.add_argument("a", metavar="A", help="run directory or sweep folder (a folder of run directories)")
     p.add_argument("b", metavar="B", help="run directory or sweep folder to compare with A")

@@ -99,7 +99,13 @@ def _draw(ns: argparse.Namespace, a, b, diff) -> None:
 
 
 def register(sub) -> None:
-    """Add ``diff`` to the ``nwn`` subcommands."""
+    """Add ``diff`` to the ``nwn`` subcommands.
+
+    Parameters
+    ----------
+    sub : argparse._SubParsersAction
+        The ``nwn`` parser's subcommands (:func:`nwn.cli.main.build_parser`).
+    """
     p = sub.add_parser("diff", help="what overlays (or a second circuit) change in the compiled circuit",
                        description="Compare CIRCUIT with CIRCUIT + overlays, or CIRCUIT [+ overlays] with "
                        "--against CIRCUIT2 [+ overlays]. -o options after --against belong to CIRCUIT2.")

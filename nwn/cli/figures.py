@@ -47,7 +47,13 @@ def _attractor_map(circuit: Path, out: Path, workers: int | None) -> None:
 
 
 def register(sub) -> None:
-    """Add ``figures`` to the ``nwn`` subcommands."""
+    """Add ``figures`` to the ``nwn`` subcommands.
+
+    Parameters
+    ----------
+    sub : argparse._SubParsersAction
+        The ``nwn`` parser's subcommands (:func:`nwn.cli.main.build_parser`).
+    """
     p = sub.add_parser("figures", help="regenerate the paper's figures, figures.json and index.html")
     p.add_argument("circuit", nargs="?", default=None, help="circuit file (default: the neuroWalknet hexapod; "
                    "its folder holds figures.yaml)")

@@ -26,7 +26,12 @@ COMMAND_GROUPS = ("circuit", "run", "analyze", "compare", "sweep", "bench", "dif
 
 
 def build_parser() -> argparse.ArgumentParser:
-    """The ``nwn`` parser with every command group registered."""
+    """The ``nwn`` parser with every command group registered.
+
+    Returns
+    -------
+    argparse.ArgumentParser
+    """
     parser = argparse.ArgumentParser(prog="nwn", description="Declarative neural circuits for insect walking.")
     parser.add_argument("--debug", action="store_true", help="show the Python traceback of an internal error")
     parser.add_argument("--version", action="version", version=f"nwn {__version__}")
@@ -54,7 +59,26 @@ def _one_line_warnings() -> None:
 
 
 def main(argv: list[str] | None = None) -> int:
-    """Run one ``nwn`` command; return its exit status."""
+    """Run one ``nwn`` command.
+
+    Parameters
+    ----------
+    argv : list of str, optional
+        Default: ``sys.argv[1:]``.
+
+    Returns
+    -------
+    int
+        The exit status: 0, 1 (the command failed, e.g. a run stopped), 2 (bad input, one line on
+        stderr), 3 (an unexpected error, one line; ``--debug`` shows the traceback).
+
+    Examples
+    --------
+    >>> main(["--version"])  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    SystemExit: 0
+    """
     _one_line_warnings()
     parser = build_parser()
     ns = parser.parse_args(argv)

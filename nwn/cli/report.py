@@ -17,7 +17,13 @@ def cmd_report(ns: argparse.Namespace) -> int:
 
 
 def register(sub) -> None:
-    """Add ``report`` to the ``nwn`` subcommands."""
+    """Add ``report`` to the ``nwn`` subcommands.
+
+    Parameters
+    ----------
+    sub : argparse._SubParsersAction
+        The ``nwn`` parser's subcommands (:func:`nwn.cli.main.build_parser`).
+    """
     p = sub.add_parser("report", help="write one self-contained HTML page for a run or a sweep folder")
     p.add_argument("run", metavar="RUN", help="run directory (or sweep folder)")
     p.add_argument("--out", metavar="FILE.html", help="output page (default RUN/report.html)")

@@ -141,7 +141,13 @@ def _demo_diagram(circuit: Path, out: Path, compiled) -> None:
 
 
 def register(sub) -> None:
-    """Add ``run`` and ``demo`` to the ``nwn`` subcommands."""
+    """Add ``run`` and ``demo`` to the ``nwn`` subcommands.
+
+    Parameters
+    ----------
+    sub : argparse._SubParsersAction
+        The ``nwn`` parser's subcommands (:func:`nwn.cli.main.build_parser`).
+    """
     p = sub.add_parser("run", help="run a circuit on a body and write a run directory")
     add_run_arguments(p)
     p.add_argument("--plots", action="store_true", help="also draw the footfall and burst plots (png and svg) "

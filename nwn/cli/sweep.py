@@ -83,7 +83,13 @@ def cmd_sweep(ns: argparse.Namespace) -> int:
 
 
 def register(sub) -> None:
-    """Add ``sweep`` to the ``nwn`` subcommands."""
+    """Add ``sweep`` to the ``nwn`` subcommands.
+
+    Parameters
+    ----------
+    sub : argparse._SubParsersAction
+        The ``nwn`` parser's subcommands (:func:`nwn.cli.main.build_parser`).
+    """
     p = sub.add_parser("sweep", help="run an experiment over a grid of velocities, parameters, seeds and overlays")
     add_sweep_arguments(p)
     p.set_defaults(func=cmd_sweep)

@@ -28,7 +28,18 @@ MOTOR_SIGNAL = "mn"
 
 
 def versions() -> dict[str, str | None]:
-    """Python and package versions for the manifest (a fresh copy; looked up once per process)."""
+    """Python and package versions for the manifest (a fresh copy; looked up once per process).
+
+    Returns
+    -------
+    dict of str to str or None
+        None for a package that is not installed.
+
+    Examples
+    --------
+    >>> sorted(versions())[:3]
+    ['matplotlib', 'networkx', 'numba']
+    """
     return dict(_versions())
 
 
@@ -45,15 +56,43 @@ def _versions() -> dict[str, str | None]:
 
 
 def file_digest(path: str | Path) -> str:
+    """SHA-256 of a file's content.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+
+    Returns
+    -------
+    str
+        64 hex digits.
+    """
     return hashlib.sha256(Path(path).read_bytes()).hexdigest()
 
 
 def command_line() -> list[str]:
+    """The command that started this process, as recorded in manifests (``nwn run ...``).
+
+    Returns
+    -------
+    list of str
+    """
     return [Path(sys.argv[0]).name, *sys.argv[1:]]
 
 
 def run_topology(compiled, body) -> Topology:
-    """The legs of the run (the circuit's recorded instances) placed by the body description."""
+    """The legs of the run (the circuit's recorded instances), placed by the body description.
+
+    Parameters
+    ----------
+    compiled : CompiledCircuit
+    body : Body
+        Its description gives each leg's side and segment, the layout and the joint names.
+
+    Returns
+    -------
+    Topology
+    """
     legs = tuple((compiled.recordings or {}).get("instances", []))
     signals = (compiled.recordings or {}).get("signals", {})
     channels = tuple(signals.get(MOTOR_SIGNAL, {}).get("channels") or ())
@@ -66,8 +105,25 @@ def run_topology(compiled, body) -> Topology:
 
 
 def build_manifest(config, settings, compiled, body, result, started: str) -> Manifest:
-    """The manifest: what was run, with what, on which legs, and how fast (its ``files`` are
-    recorded when the run directory is written, :func:`analysis.run_dir.run_dir_files`)."""
+    """The manifest of a finished run: what was run, with what, on which legs, and how fast.
+
+    Its ``files`` are recorded when the run directory is written
+    (:func:`analysis.run_dir.run_dir_files`).
+
+    Parameters
+    ----------
+    config : RunSpec
+    settings : RunSettings
+    compiled : CompiledCircuit
+    body : Body
+    result : RunResult
+    started : str
+        ISO time the run started.
+
+    Returns
+    -------
+    Manifest
+    """
     description_path = getattr(body, "description_path", None)
     return Manifest(
         experiment=config.experiment,

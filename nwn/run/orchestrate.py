@@ -38,7 +38,23 @@ def _library_roots(circuit: Path) -> list[Path]:
 
 
 def make_body(settings: RunSettings, config: RunSpec):
-    """The body the settings name, at their posture."""
+    """The body the settings name, at their posture.
+
+    Parameters
+    ----------
+    settings : RunSettings
+    config : RunSpec
+        Its physics step, seed and GUI flag.
+
+    Returns
+    -------
+    Body
+
+    Raises
+    ------
+    UsageError
+        An unknown body or posture (with the choices).
+    """
     from simulate.bodies.registry import make_body as build
 
     try:
@@ -66,7 +82,23 @@ def _stopped(exc, config: RunSpec, settings: RunSettings, compiled, out, started
 
 
 def resolve_run(config: RunSpec):
-    """Compile the circuit and resolve its settings: ``(compiled, settings)``, before any simulation."""
+    """Compile the circuit and resolve its settings, before any simulation.
+
+    Parameters
+    ----------
+    config : RunSpec
+
+    Returns
+    -------
+    (CompiledCircuit, RunSettings)
+
+    Raises
+    ------
+    CircuitError
+        The circuit or an overlay is invalid.
+    UsageError
+        Settings that cannot be run.
+    """
     compiled = compile_cached(config.circuit, [str(o) for o in config.overlays], config.params or None)
     return compiled, RunSettings(compiled, config)
 

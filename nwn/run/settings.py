@@ -42,7 +42,17 @@ _HERE = Location("nwn run")
 
 
 def default_circuit() -> Path:
-    """The packaged neuroWalknet hexapod (``nwn circuits`` lists every packaged circuit)."""
+    """The packaged neuroWalknet hexapod (``nwn circuits`` lists every packaged circuit).
+
+    Returns
+    -------
+    pathlib.Path
+
+    Examples
+    --------
+    >>> default_circuit().name
+    'hexapod.yaml'
+    """
     from nwn_dsl.library import library_path
 
     return library_path(DEFAULT_CIRCUIT)
@@ -50,7 +60,19 @@ def default_circuit() -> Path:
 
 @dataclass(frozen=True)
 class Setting:
-    """One resolved run setting and where it came from."""
+    """One resolved run setting and where it came from.
+
+    Attributes
+    ----------
+    value : object
+    source : str
+        ``"default"``, ``"command line"`` or the ``file:line:col`` of the run block.
+
+    Examples
+    --------
+    >>> Setting(30.0, "command line").to_json()
+    {'value': 30.0, 'source': 'command line'}
+    """
 
     value: Any
     source: str
@@ -61,10 +83,32 @@ class Setting:
 
 @dataclass(frozen=True)
 class RunSpec:
-    """Everything that determines a run; ``None`` means "as the circuit's run blocks say".
+    """Everything that determines a run; None means "as the circuit's run blocks say".
 
-    The command line (``nwn run``) and :func:`nwn.run` both build one of these; every setting
-    left ``None`` is resolved by the precedence of :mod:`nwn.run.settings`.
+    The command line (``nwn run``) and :func:`nwn.run` both build one of these
+    (:func:`make_spec`); every setting left None is resolved by the precedence of this module.
+
+    Attributes
+    ----------
+    circuit : pathlib.Path
+    overlays : list of pathlib.Path
+        Experiment first, then the user's overlays.
+    params : dict of str to float
+        ``--set`` values.
+    velocity : object
+        mV, a step schedule, or None.
+    duration : float or None
+    seed : int or None
+    body, posture : str or None
+    physics_dt : float or None
+    record : list of str
+        Extra units to record.
+    experiment : str or None
+    gui : bool
+    t_start : float or None
+        Analysis-window start.
+    video : str or None
+        An MP4 path to record.
     """
 
     circuit: Path
@@ -190,7 +234,28 @@ def make_spec(circuit: str | Path | None = None, *, overlays: Iterable[str | Pat
 
 
 def parse_assignments(items: list[str], option: str = "--set") -> dict[str, float]:
-    """``["a=1", "b=2.5"]`` → ``{"a": 1.0, "b": 2.5}``; CircuitError on bad input."""
+    """Parse ``NAME=VALUE`` items into a mapping.
+
+    Parameters
+    ----------
+    items : list of str
+    option : str, optional
+        For messages.
+
+    Returns
+    -------
+    dict of str to float
+
+    Raises
+    ------
+    CircuitError
+        An item without ``=`` or with a value that is not a number.
+
+    Examples
+    --------
+    >>> parse_assignments(["a=1", "b=2.5"])
+    {'a': 1.0, 'b': 2.5}
+    """
     result: dict[str, float] = {}
     for item in items:
         name, sep, value = item.partition("=")
@@ -204,7 +269,25 @@ def parse_assignments(items: list[str], option: str = "--set") -> dict[str, floa
 
 
 def resolve_settings(declared: dict[str, dict[str, Any]], overrides: dict[str, Any]) -> dict[str, Setting]:
-    """Defaults, then the merged run blocks (``compiled.run_settings``), then ``overrides``."""
+    """Run settings by precedence: the defaults, then the merged run blocks, then ``overrides``.
+
+    Parameters
+    ----------
+    declared : dict of str to dict
+        The circuit's merged run blocks (``compiled.run_settings``): key → value and source.
+    overrides : dict of str to object
+        The settings the caller gave (:meth:`RunSpec.overrides`: only those not None).
+
+    Returns
+    -------
+    dict of str to Setting
+
+    Examples
+    --------
+    >>> declared = {"duration": {"value": 60.0, "source": "exp.yaml:3:5"}}
+    >>> resolve_settings(declared, {})["duration"], resolve_settings(declared, {"duration": 20.0})["duration"]
+    (Setting(value=60.0, source='exp.yaml:3:5'), Setting(value=20.0, source='command line'))
+    """
     settings = {key: Setting(value, SOURCE_DEFAULT) for key, value in DEFAULTS.items()}
     settings.update({key: Setting(entry["value"], entry["source"]) for key, entry in declared.items()})
     settings.update({key: Setting(value, SOURCE_COMMAND_LINE) for key, value in overrides.items()})
@@ -226,7 +309,31 @@ def check_velocity(points: list[tuple[float, float]], value_range: tuple[float, 
 
 
 class RunSettings:
-    """The resolved settings of one run, with their sources (see :mod:`nwn.run.settings`)."""
+    """The resolved settings of one run, with their sources.
+
+    Parameters
+    ----------
+    compiled : CompiledCircuit
+        Its merged run blocks and its velocity input.
+    config : RunSpec
+
+    Attributes
+    ----------
+    all : dict of str to Setting
+        Every setting with its source (written to the manifest).
+    velocity_input : str
+        The input unit the velocity drives (``run: velocity_input``).
+    velocity : Schedule
+    body, posture : str
+    duration : float
+    t_start : float or None
+
+    Raises
+    ------
+    UsageError
+        No body, no velocity input, a velocity input that is not a unit, a velocity outside the
+        input's range, or an analysis start outside the run given on the command line.
+    """
 
     def __init__(self, compiled, config: RunSpec) -> None:
         from simulate.runner import Schedule
