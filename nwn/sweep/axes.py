@@ -37,7 +37,24 @@ NO_OVERLAY = "none"
 
 @dataclass(frozen=True)
 class SweepParam:
-    """One swept parameter: a global one (``legs`` empty) or an instance column for ``legs``."""
+    """One swept parameter: a global one (``legs`` empty) or an instance column for ``legs``.
+
+    Attributes
+    ----------
+    name : str
+    legs : tuple of str
+    values : tuple of float
+    label : str
+        ``"pilo[FL,FR]"`` (the table's column).
+    slug : str
+        ``"pilo.FL-FR"`` (in run-directory names).
+
+    Examples
+    --------
+    >>> p = parse_param("pilo[FL,FR]=0,1")
+    >>> p.values, p.label, p.slug
+    ((0.0, 1.0), 'pilo[FL,FR]', 'pilo.FL-FR')
+    """
 
     name: str
     legs: tuple[str, ...]
@@ -54,9 +71,25 @@ class SweepParam:
 
 
 def parse_param(text: str) -> SweepParam:
-    """``NAME=0,0.1`` (a global param) or ``NAME[FL,FR]=0,1`` (an instance param of those legs).
+    """Parse ``--param``: ``NAME=0,0.1`` (a global parameter) or ``NAME[FL,FR]=0,1`` (one of those legs).
 
-    Raises CircuitError on bad input.
+    Parameters
+    ----------
+    text : str
+
+    Returns
+    -------
+    SweepParam
+
+    Raises
+    ------
+    UsageError
+        Not of that form, or a value that is not a number.
+
+    Examples
+    --------
+    >>> parse_param("R5chD=0,0.1")
+    SweepParam(name='R5chD', legs=(), values=(0.0, 0.1))
     """
     m = _PARAM.match(text)
     if not m:
@@ -116,14 +149,54 @@ def _numbers(text: str, option: str) -> tuple[float, ...]:
 
 
 def parse_velocities(text: str | None) -> tuple[float, ...] | None:
-    """``50,40,30`` → the velocity axis; None for no axis (absent, one value or a T:V schedule)."""
+    """Parse ``--velocity`` as an axis: ``50,40,30``; None when it is no axis.
+
+    Parameters
+    ----------
+    text : str or None
+
+    Returns
+    -------
+    tuple of float or None
+        None when absent, one value, or a ``T:V`` schedule (those are the fixed input of every run).
+
+    Raises
+    ------
+    UsageError
+        A value that is not a number.
+
+    Examples
+    --------
+    >>> parse_velocities("50,40,30"), parse_velocities("30"), parse_velocities("0:0,2:30")
+    ((50.0, 40.0, 30.0), None, None)
+    """
     if text is None or ":" in text or "," not in text:
         return None
     return _numbers(text, "--velocity")
 
 
 def parse_seeds(text: str | None) -> tuple[int, ...] | None:
-    """``0-7``, ``1,5,9`` or a mix (``0-3,8``) → the seeds; None when absent."""
+    """Parse ``--seeds``: ``0-7``, ``1,5,9`` or a mix.
+
+    Parameters
+    ----------
+    text : str or None
+
+    Returns
+    -------
+    tuple of int or None
+        None when absent.
+
+    Raises
+    ------
+    UsageError
+        A bad range or number, or a repeated seed.
+
+    Examples
+    --------
+    >>> parse_seeds("0-3,8")
+    (0, 1, 2, 3, 8)
+    """
     if text is None:
         return None
     seeds: list[int] = []
@@ -144,7 +217,22 @@ def parse_seeds(text: str | None) -> tuple[int, ...] | None:
 
 
 def parse_overlay_set(text: str | None) -> tuple[Path | None, ...] | None:
-    """``A.yaml,B.yaml,none`` → overlay paths (None for ``none``); None when absent."""
+    """Parse ``--overlay-set``: ``A.yaml,B.yaml,none`` (a hypothesis axis).
+
+    Parameters
+    ----------
+    text : str or None
+
+    Returns
+    -------
+    tuple of pathlib.Path or None, or None
+        One entry per value (None for ``none``); None when absent.
+
+    Raises
+    ------
+    UsageError
+        An empty entry, a file that does not exist, or two entries with the same file name.
+    """
     if text is None:
         return None
     items = [item.strip() for item in text.split(",")]
@@ -170,7 +258,19 @@ def _overlay_label(path: Path | None) -> str:
 
 
 def check_params(params: list[SweepParam], compiled) -> None:
-    """Every swept name must exist (global, or instance parameter with known legs); all problems at once."""
+    """Every swept name must exist: a global parameter, or an instance parameter with known legs.
+
+    Parameters
+    ----------
+    params : list of SweepParam
+    compiled : CompiledCircuit
+        The base circuit.
+
+    Raises
+    ------
+    UsageError
+        Every unknown parameter or leg at once, with close-match hints.
+    """
     problems: list[str] = []
     instance_params = compiled.instance_params
     instances = list(instance_params)
@@ -193,7 +293,28 @@ def check_params(params: list[SweepParam], compiled) -> None:
 
 
 def grid(params: list[SweepParam], zipped: bool) -> list[tuple[float, ...]]:
-    """The parameter points: the cartesian product, or the values side by side with ``zipped``."""
+    """The parameter points: the cartesian product of the values, or the values side by side with ``zipped``.
+
+    Parameters
+    ----------
+    params : list of SweepParam
+    zipped : bool
+
+    Returns
+    -------
+    list of tuple of float
+
+    Raises
+    ------
+    UsageError
+        ``zipped`` with value lists of different lengths.
+
+    Examples
+    --------
+    >>> a, b = parse_param("a=0,1"), parse_param("b=5,6")
+    >>> grid([a, b], zipped=False), grid([a, b], zipped=True)
+    ([(0.0, 5.0), (0.0, 6.0), (1.0, 5.0), (1.0, 6.0)], [(0.0, 5.0), (1.0, 6.0)])
+    """
     if zipped:
         lengths = {len(p.values) for p in params}
         if len(lengths) > 1:
@@ -204,7 +325,25 @@ def grid(params: list[SweepParam], zipped: bool) -> list[tuple[float, ...]]:
 
 @dataclass(frozen=True)
 class Axes:
-    """What a sweep varies; an axis that is None (or no params) is not varied."""
+    """What a sweep varies; an axis that is None (or no params) is not varied.
+
+    Together the axes form a grid, the last varying fastest: overlay set, velocity, parameters,
+    seeds.
+
+    Attributes
+    ----------
+    params : tuple of SweepParam
+    zipped : bool
+        Vary the parameters together instead of as a grid.
+    velocities : tuple of float or None
+    seeds : tuple of int or None
+    overlays : tuple of pathlib.Path or None, or None
+
+    Raises
+    ------
+    UsageError
+        No axis at all.
+    """
 
     params: tuple[SweepParam, ...] = ()
     zipped: bool = False
@@ -226,7 +365,19 @@ class Axes:
 
 @dataclass(frozen=True)
 class Point:
-    """One run of the sweep: its index, run-directory name and the values of every axis."""
+    """One run of the sweep: its index, run-directory name and the values of every axis.
+
+    Attributes
+    ----------
+    index : int
+    name : str
+        ``"05_ov=none_v=30_R5ch=0.3_seed=2"``.
+    overlay : pathlib.Path or None
+    velocity : float or None
+    values : tuple of float
+        The swept parameters' values.
+    seed : int or None
+    """
 
     index: int
     name: str
@@ -249,7 +400,24 @@ class Point:
 
 
 def points(axes: Axes) -> list[Point]:
-    """Every point of the grid, named ``NN_part_part...`` (index width grows with the count)."""
+    """Every point of the grid, named ``NN_part_part...`` (the index's width grows with the count).
+
+    Parameters
+    ----------
+    axes : Axes
+
+    Returns
+    -------
+    list of Point
+
+    Examples
+    --------
+    >>> axes = Axes(params=(parse_param("R5chD=0,0.1"),), velocities=(20.0, 40.0))
+    >>> [p.name for p in points(axes)]
+    ['00_v=20_R5chD=0', '01_v=20_R5chD=0.1', '02_v=40_R5chD=0', '03_v=40_R5chD=0.1']
+    >>> points(axes)[1].row(axes)
+    {'velocity': 20.0, 'R5chD': 0.1}
+    """
     overlays = axes.overlays if axes.overlays is not None else (None,)
     velocities = axes.velocities if axes.velocities is not None else (None,)
     values = grid(list(axes.params), axes.zipped) if axes.params else [()]

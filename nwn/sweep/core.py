@@ -103,7 +103,19 @@ class SweepSpec:
 
 @dataclass(frozen=True)
 class SweepPlan:
-    """A sweep resolved before anything runs: its points, the runs it keeps and the tasks to run."""
+    """A sweep resolved before anything runs: its points, the runs it keeps and the tasks to run.
+
+    Attributes
+    ----------
+    spec : SweepSpec
+    settings : RunSettings
+        The base settings.
+    prepared : list of PreparedPoint
+    kept : dict of str to dict
+        Run name → summary of the complete runs kept (their point hash matches).
+    tasks : list of Task
+    workers : int
+    """
 
     spec: SweepSpec
     settings: RunSettings
@@ -179,7 +191,21 @@ def make_tasks(todo: Sequence[PreparedPoint], batch: bool, workers: int,
     """Group the points into tasks: batches of frozen points sharing a circuit, or single points.
 
     A batch group is split into as many tasks as there are workers (so all of them work), and
-    into pieces of at most :data:`MAX_BATCH` copies. ``make(points, batch)`` builds one task.
+    into pieces of at most :data:`MAX_BATCH` copies.
+
+    Parameters
+    ----------
+    todo : sequence of PreparedPoint
+    batch : bool
+        Whether to batch at all (``--no-batch``: False).
+    workers : int
+    make : callable
+        ``make(points, batch)`` builds one task.
+
+    Returns
+    -------
+    list of Task
+        In the order of their first point.
     """
     groups: dict[Any, list[PreparedPoint]] = {}
     tasks: list[tuple[int, Task]] = []

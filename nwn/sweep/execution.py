@@ -29,7 +29,12 @@ _PRELOAD = ["nwn.sweep.worker", "analysis"]
 
 
 def available_cores() -> int:
-    """Cores this process may use (the default ``--workers``)."""
+    """Cores this process may use (the default ``--workers``).
+
+    Returns
+    -------
+    int
+    """
     try:
         return max(1, len(os.sched_getaffinity(0)))
     except AttributeError:
@@ -74,7 +79,24 @@ def _client(scheduler: str):
 
 
 def dask_workers(scheduler: str) -> int:
-    """Worker threads of the cluster at ``scheduler`` (how many tasks run at once there)."""
+    """Worker threads of the Dask cluster at ``scheduler`` (how many tasks run at once there).
+
+    Parameters
+    ----------
+    scheduler : str
+        ``tcp://HOST:PORT``.
+
+    Returns
+    -------
+    int
+
+    Raises
+    ------
+    UsageError
+        Not an address, or the cluster cannot be reached.
+    MissingDependency
+        The ``dask`` extra is not installed.
+    """
     client = _client(scheduler)
     try:
         return max(1, sum(client.nthreads().values()))
@@ -97,7 +119,20 @@ def _dask(tasks: Sequence[Task], scheduler: str) -> Iterator[TaskResult]:
 
 
 def run_tasks(tasks: Sequence[Task], workers: int, scheduler: str | None = None) -> Iterator[TaskResult]:
-    """The results of ``tasks`` in completion order (``workers`` processes, or the Dask cluster)."""
+    """The results of ``tasks`` in completion order.
+
+    Parameters
+    ----------
+    tasks : sequence of Task
+    workers : int
+        Processes of the local pool (1: in this process).
+    scheduler : str, optional
+        A Dask scheduler address instead of the pool.
+
+    Returns
+    -------
+    iterator of TaskResult
+    """
     if scheduler is not None:
         return _dask(tasks, scheduler)
     if workers <= 1 or len(tasks) <= 1:

@@ -32,7 +32,18 @@ OVERLAY_DIR = "overlays"
 
 @dataclass(frozen=True)
 class PreparedPoint:
-    """A point with its run configuration, resolved settings, generated overlay (path → text) and hash."""
+    """A point with its run configuration, resolved settings, generated overlay and hash.
+
+    Attributes
+    ----------
+    point : Point
+    config : RunSpec
+    settings : RunSettings
+    generated : dict of str to str
+        Path → text of the instance-parameter overlay written for it (none for global parameters).
+    hash : str
+        :func:`point_hash`.
+    """
 
     point: Point
     config: RunSpec
@@ -62,7 +73,21 @@ def _digest_text(text: str) -> str:
 
 
 def point_hash(config: RunSpec, settings, circuit_digests: list[str], generated: dict[str, str]) -> str:
-    """SHA-256 of the run-determining configuration (see the module docstring)."""
+    """SHA-256 of the run-determining configuration of a point (see the module docstring).
+
+    Parameters
+    ----------
+    config : RunSpec
+    settings : RunSettings
+    circuit_digests : list of str
+        SHA-256 of every circuit and overlay file.
+    generated : dict of str to str
+        Generated overlays' text.
+
+    Returns
+    -------
+    str
+    """
     overlays = [_digest_text(generated[str(o)]) if str(o) in generated else file_digest(o) for o in config.overlays]
     data = {
         "schema": SCHEMA, "circuit": circuit_digests, "overlays": overlays,
@@ -74,16 +99,39 @@ def point_hash(config: RunSpec, settings, circuit_digests: list[str], generated:
 
 
 def compile_key(config: RunSpec) -> tuple:
-    """What the compiled circuit of a run depends on: points with equal keys share one compilation."""
+    """What the compiled circuit of a run depends on: points with equal keys share one compilation.
+
+    Parameters
+    ----------
+    config : RunSpec
+
+    Returns
+    -------
+    tuple
+    """
     return (str(config.circuit), tuple(str(o) for o in config.overlays), tuple(sorted(config.params.items())))
 
 
 def prepare_points(base: RunSpec, axes: Axes, pts: list[Point], compiled, out: Path,
                    resolve: Callable[[RunSpec, tuple], Any]) -> list[PreparedPoint]:
-    """The run configuration, settings and hash of every point (nothing is written: see ``generated``).
+    """The run configuration, settings and hash of every point; nothing is written (see ``generated``).
 
-    ``resolve(config, overlays)`` gives a point's run settings: they depend on the ``run:`` blocks
-    of its overlays (the generated instance overlays have none, so they are left out).
+    Parameters
+    ----------
+    base : RunSpec
+    axes : Axes
+    pts : list of Point
+    compiled : CompiledCircuit
+        The base circuit.
+    out : pathlib.Path
+        The sweep folder (generated overlays go to ``out/overlays/``).
+    resolve : callable
+        ``resolve(config, overlays)`` gives a point's run settings: they depend on the ``run:``
+        blocks of its overlays (the generated instance overlays have none, so they are left out).
+
+    Returns
+    -------
+    list of PreparedPoint
     """
     digests = [file_digest(f) for f in compiled.files]
     prepared = []

@@ -41,7 +41,18 @@ _SWEEP_ENTRIES = (SWEEP_FILE, "results.csv", "results.md", "overlays")
 
 
 def check_folder(out: Path, force: bool) -> None:
-    """A non-empty folder that is not a sweep folder is refused unless ``force``; so is one that cannot be written."""
+    """Refuse a non-empty folder that is not a sweep folder (unless ``force``), and one that cannot be written.
+
+    Parameters
+    ----------
+    out : pathlib.Path
+    force : bool
+
+    Raises
+    ------
+    UsageError
+        The folder holds other files, is not a directory, or does not accept files.
+    """
     check_target(out, force=True)
     if not out.exists():
         return
@@ -58,8 +69,17 @@ def check_folder(out: Path, force: bool) -> None:
 def kept_run(path: Path, point_hash: str) -> dict[str, Any] | None:
     """The summary of a complete run directory made for ``point_hash``, else None (redo it).
 
-    Complete means verified: the manifest is this version's, no ``INCOMPLETE`` marker, and
-    every file it records (trace, summary, plots) has its recorded size and SHA-256.
+    Complete means verified: the manifest is this version's, no ``INCOMPLETE`` marker, and every
+    file it records (trace, summary, plots) has its recorded size and SHA-256.
+
+    Parameters
+    ----------
+    path : pathlib.Path
+    point_hash : str
+
+    Returns
+    -------
+    dict or None
     """
     try:
         manifest = read_manifest(path)
@@ -75,7 +95,19 @@ def kept_run(path: Path, point_hash: str) -> dict[str, Any] | None:
 
 
 def clean_stale(out: Path, names: Iterable[str]) -> int:
-    """Remove the hidden temporary folders an interrupted sweep left for these runs; return the count."""
+    """Remove the hidden temporary folders an interrupted sweep left for these runs.
+
+    Parameters
+    ----------
+    out : pathlib.Path
+    names : iterable of str
+        Run names.
+
+    Returns
+    -------
+    int
+        How many were removed.
+    """
     removed = 0
     for name in names:
         for stale in out.glob(f".{name}.tmp-*"):
@@ -88,12 +120,29 @@ def clean_stale(out: Path, names: Iterable[str]) -> int:
 
 
 def write_run_files(target: Path, files: Mapping[str, bytes]) -> Path:
-    """Write a run directory from its files' contents atomically (manifest last, then one rename)."""
+    """Write a run directory from its files' contents atomically (manifest last, then one rename).
+
+    Parameters
+    ----------
+    target : pathlib.Path
+    files : mapping of str to bytes
+
+    Returns
+    -------
+    pathlib.Path
+    """
     return publish_run_dir(target, lambda tmp: write_files(tmp, dict(files)))
 
 
 def write_json_atomic(path: Path, data: Any) -> None:
-    """``data`` as indented JSON, through a temporary file and a rename."""
+    """``data`` as indented JSON, through a temporary file and a rename.
+
+    Parameters
+    ----------
+    path : pathlib.Path
+    data : object
+        Strict JSON (NaN is refused).
+    """
     tmp = path.parent / f".{path.name}.tmp-{uuid.uuid4().hex[:8]}"
     tmp.write_text(json.dumps(data, indent=2, allow_nan=False) + "\n", encoding="utf-8")
     os.replace(tmp, path)

@@ -48,7 +48,18 @@ def _near(phase: float | None, target: float, tolerance: float) -> bool:
 
 
 def period_spread(deaff: dict[str, Any]) -> float | None:
-    """(max − min) / mean of the legs' phase-channel burst periods (None if any leg has none)."""
+    """(max − min) / mean of the legs' phase-channel burst periods.
+
+    Parameters
+    ----------
+    deaff : dict
+        The ``deafferented`` section of a summary.
+
+    Returns
+    -------
+    float or None
+        None if any leg has no period.
+    """
     channel = deaff.get("phase_channel", "depressor")
     periods = [_dig(leg, f"{channel}.period_mean") for leg in (deaff.get("legs") or {}).values()]
     if not periods or any(p is None for p in periods):
@@ -58,7 +69,18 @@ def period_spread(deaff: dict[str, Any]) -> float | None:
 
 
 def phase_lock(deaff: dict[str, Any]) -> float | None:
-    """The smallest phase concentration of any leg relative to the reference (None without bursts)."""
+    """The smallest phase concentration of any leg relative to the reference.
+
+    Parameters
+    ----------
+    deaff : dict
+        The ``deafferented`` section of a summary.
+
+    Returns
+    -------
+    float or None
+        None without bursts.
+    """
     values = [leg.get("phase_concentration") for leg in (deaff.get("legs") or {}).values()]
     return None if not values or any(v is None for v in values) else float(min(values))
 
@@ -68,6 +90,17 @@ def pattern_flags(deaff: dict[str, Any], tolerance: float = DEFAULT_IN_PHASE_TOL
 
     Both need every leg phase-locked to the reference (phase concentration and equal periods):
     a drifting pair passes through every phase, so its mean phase can fall anywhere.
+
+    Parameters
+    ----------
+    deaff : dict
+        The ``deafferented`` section of a summary.
+    tolerance : float, optional
+        Phase tolerance (cycles).
+
+    Returns
+    -------
+    dict of str to bool
     """
     lock = phase_lock(deaff)
     spread = period_spread(deaff)
@@ -88,7 +121,24 @@ def _mean(values: list) -> float | None:
 
 
 def walking_row(summary: dict[str, Any]) -> dict[str, Any]:
-    """Gait class, mean step period and duty factor over the legs, net speed and fall of a walk."""
+    """Gait class, mean step period and duty factor over the legs, net speed and fall of a walk.
+
+    Parameters
+    ----------
+    summary : dict
+
+    Returns
+    -------
+    dict
+        ``gait``, ``period``, ``duty``, ``net_speed``, ``fell`` (None where not measured).
+
+    Examples
+    --------
+    >>> import json
+    >>> row = walking_row(json.load(open("tests/data/walk_small/summary.json")))
+    >>> sorted(row), row["fell"]
+    (['duty', 'fell', 'gait', 'net_speed', 'period'], False)
+    """
     gait = summary.get("gait") or {}
     body = summary.get("body") or {}
     legs = (gait.get("legs") or {}).values()
@@ -102,6 +152,17 @@ def summary_row(summary: dict[str, Any], metrics: Sequence[str] = (),
     """The table columns of one run's summary (without the swept parameter values).
 
     A walk gets :func:`walking_row`; a deafferented run the per-leg burst periods and phases.
+
+    Parameters
+    ----------
+    summary : dict
+    metrics : sequence of str, optional
+        Dotted summary paths added as columns (``--metric``).
+    tolerance : float, optional
+
+    Returns
+    -------
+    dict
     """
     if summary.get("kind") == "walking":
         return {**walking_row(summary), **{path: _dig(summary, path) for path in metrics}}
@@ -135,12 +196,42 @@ def _shown(value: Any) -> str:
 
 
 def columns(rows: Sequence[dict[str, Any]]) -> list[str]:
-    """All column names in first-seen order."""
+    """All column names of ``rows`` in first-seen order.
+
+    Parameters
+    ----------
+    rows : sequence of dict
+
+    Returns
+    -------
+    list of str
+
+    Examples
+    --------
+    >>> columns([{"a": 1}, {"b": 2, "a": 3}])
+    ['a', 'b']
+    """
     return list(dict.fromkeys(key for row in rows for key in row))
 
 
 def markdown(rows: Sequence[dict[str, Any]]) -> str:
-    """A GitHub markdown table of ``rows``."""
+    """A GitHub markdown table of ``rows`` (missing values as ``-``).
+
+    Parameters
+    ----------
+    rows : sequence of dict
+
+    Returns
+    -------
+    str
+
+    Examples
+    --------
+    >>> print(markdown([{"a": 1, "b": None}]), end="")
+    | a | b |
+    |---|---|
+    | 1 | - |
+    """
     cols = columns(rows)
     lines = ["| " + " | ".join(cols) + " |", "|" + "|".join("---" for _ in cols) + "|"]
     lines += ["| " + " | ".join(_shown(row.get(c)) for c in cols) + " |" for row in rows]
@@ -148,7 +239,13 @@ def markdown(rows: Sequence[dict[str, Any]]) -> str:
 
 
 def write_csv(rows: Sequence[dict[str, Any]], path: Path) -> None:
-    """``rows`` as CSV (full precision, empty cells for missing values)."""
+    """``rows`` as CSV: full precision, empty cells for missing values.
+
+    Parameters
+    ----------
+    rows : sequence of dict
+    path : pathlib.Path
+    """
     cols = columns(rows)
     with path.open("w", newline="", encoding="utf-8") as fh:
         writer = csv.DictWriter(fh, fieldnames=cols)

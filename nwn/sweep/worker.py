@@ -42,7 +42,18 @@ _compiled_cache: dict[tuple, Any] = {}
 
 @dataclass
 class PointTask:
-    """One point to simulate: its run name, configuration and the manifest's ``sweep`` block."""
+    """One point to simulate.
+
+    Attributes
+    ----------
+    name : str
+        Its run-directory name.
+    config : RunSpec
+    sweep : dict
+        The manifest's ``sweep`` block.
+    target : str
+        The run directory's final path (recorded in its summary).
+    """
 
     name: str
     config: RunSpec
@@ -52,7 +63,18 @@ class PointTask:
 
 @dataclass
 class Task:
-    """Points run together (``batch``: as one engine batch if they allow it)."""
+    """Points run together (``batch``: as one engine batch if they allow it).
+
+    Attributes
+    ----------
+    points : list of PointTask
+    batch : bool
+    plots : bool
+    command_line : list of str
+        The client's command, for the manifests.
+    generated : dict of str to str
+        Generated overlays (path → text) the worker writes before compiling.
+    """
 
     points: list[PointTask]
     batch: bool
@@ -63,7 +85,17 @@ class Task:
 
 @dataclass
 class TaskResult:
-    """Run directories by name (file name → bytes), and the points that failed (name → message)."""
+    """What a task produced.
+
+    Attributes
+    ----------
+    runs : dict of str to dict of str to bytes
+        Run name → file name → content (the client writes them).
+    errors : dict of str to str
+        Run name → message, for the points that failed.
+    batched : int
+        Points simulated in engine batches.
+    """
 
     runs: dict[str, dict[str, bytes]]
     errors: dict[str, str]
@@ -71,7 +103,15 @@ class TaskResult:
 
 
 def remember(config: RunSpec, compiled) -> None:
-    """Keep ``compiled`` as this process's compilation of ``config`` (the client's base circuit)."""
+    """Keep ``compiled`` as this process's compilation of ``config`` (the client's base circuit).
+
+    Forked workers then find it instead of compiling again.
+
+    Parameters
+    ----------
+    config : RunSpec
+    compiled : CompiledCircuit
+    """
     if len(_compiled_cache) >= _CACHE_SIZE:
         _compiled_cache.pop(next(iter(_compiled_cache)))
     _compiled_cache[compile_key(config)] = compiled
@@ -106,6 +146,17 @@ def analyse_run(path: Path, t_start: float | None, plots: bool) -> dict[str, Any
     """Write (and return) the summary.json of a stored run; with ``plots`` also its footfall and burst plots.
 
     A sweep of many runs wants the table first: each plot costs more than the summary.
+
+    Parameters
+    ----------
+    path : pathlib.Path
+    t_start : float or None
+    plots : bool
+
+    Returns
+    -------
+    dict
+        The summary.
     """
     from analysis.summary import analyze
 
@@ -176,10 +227,15 @@ def _run_batches(task: Task, result: TaskResult) -> list[PointTask]:
 
 
 def warm_up(tasks: list[Task]) -> None:
-    """Load in this process what the tasks' first runs would load: the body's modules and the
-    engine's compiled kernels (from numba's disk cache) for each batch size of the tasks.
+    """Load in this process what the tasks' first runs would load.
 
-    A process pool forked afterwards shares them, instead of every worker loading its own.
+    The body's modules and the engine's compiled kernels (from numba's disk cache) for each
+    batch size of the tasks: a process pool forked afterwards shares them, instead of every
+    worker loading its own.
+
+    Parameters
+    ----------
+    tasks : list of Task
     """
     from simulate.engine import Engine
 
@@ -194,8 +250,16 @@ def warm_up(tasks: list[Task]) -> None:
 def run_task(task: Task) -> TaskResult:
     """Simulate the task's points; errors of single points are reported, not raised.
 
-    A batch whose copies cannot share an engine, or in which a copy goes non-finite, is run
-    point by point instead, so every point gets the result (or error) it gets alone.
+    A batch whose copies cannot share an engine, or in which a copy goes non-finite, is run point
+    by point instead, so every point gets the result (or error) it gets alone.
+
+    Parameters
+    ----------
+    task : Task
+
+    Returns
+    -------
+    TaskResult
     """
     _materialize(task.generated)
     result = TaskResult({}, {})
