@@ -87,7 +87,14 @@ def synthetic_layout(path: str | Path | None = None) -> SyntheticLayout:
 
 @dataclass(frozen=True)
 class SyntheticShape:
-    """Size of the synthetic circuit (totals over its instances)."""
+    """Size of the synthetic circuit (totals over its instances).
+
+    Attributes
+    ----------
+    units, synapses, conditions, bandpass, injections : int
+    seed : int
+        Draws the module.
+    """
 
     units: int = 2000
     synapses: int = 2500
@@ -184,6 +191,18 @@ def synthetic_circuit_text(shape: SyntheticShape = SyntheticShape(),
 
 
 def write_synthetic_circuit(folder: Path, shape: SyntheticShape = SyntheticShape()) -> Path:
+    """Write the synthetic circuit (``synthetic.yaml`` and ``cell.yaml``) into ``folder``.
+
+    Parameters
+    ----------
+    folder : pathlib.Path
+    shape : SyntheticShape, optional
+
+    Returns
+    -------
+    pathlib.Path
+        The circuit file.
+    """
     circuit, module = synthetic_circuit_text(shape)
     (folder / "cell.yaml").write_text(module)
     path = folder / "synthetic.yaml"
@@ -205,7 +224,31 @@ def _time_per_step(run, steps_per_call: int, repeats: int, clock=time.perf_count
 
 def benchmark_circuit(compiled, ticks: int = 200, batches: tuple[int, ...] = (16, 64), naive_ticks: int = 20,
                       repeats: int = 5) -> dict:
-    """Time the fast engine (single copy and batches) and the naive engine on one circuit."""
+    """Time the fast engine (single copy and batches) and the naive engine on one circuit.
+
+    Each timing is the best of ``repeats`` calls, per step; the engines' results are checked
+    equal first.
+
+    Parameters
+    ----------
+    compiled : CompiledCircuit
+    ticks : int, optional
+        Control ticks per timed call.
+    batches : tuple of int, optional
+        Batch sizes timed besides one copy.
+    naive_ticks : int, optional
+    repeats : int, optional
+
+    Returns
+    -------
+    dict
+        Seconds per step of each engine and batch, and the speed-ups.
+
+    Raises
+    ------
+    AssertionError
+        The fast and the naive engine disagree.
+    """
     from simulate.engine import Engine
     from simulate.naive import NaiveEngine
     from simulate.parallel import ParallelEngine
@@ -259,7 +302,19 @@ def benchmark_circuit(compiled, ticks: int = 200, batches: tuple[int, ...] = (16
 
 def run_benchmarks(circuit_paths: list[Path] = (), ticks: int = 200, shape: SyntheticShape = SyntheticShape()
                    ) -> dict:
-    """Benchmark the synthetic circuit and any given circuit files."""
+    """Benchmark the synthetic circuit and any given circuit files (``nwn bench``).
+
+    Parameters
+    ----------
+    circuit_paths : list of pathlib.Path, optional
+    ticks : int, optional
+    shape : SyntheticShape, optional
+
+    Returns
+    -------
+    dict
+        Per circuit, :func:`benchmark_circuit`'s result, with the machine and load average.
+    """
     from nwn_dsl import compile_circuit
     from nwn_dsl.cache import compile_cached
 
@@ -277,8 +332,24 @@ TARGETS = {"neural_single_us": 8.0, "neural_b64_us_per_copy": 1.0, "closed_loop_
 
 
 def figures(engine: dict, loops: list[dict] | None = None, cli: dict | None = None) -> dict:
-    """The headline figures: neuroWalknet single copy and B=64 per copy, closed-loop real-time
-    factors per physics step, CLI overhead of a short run; each with its target."""
+    """The headline figures, each with its target.
+
+    neuroWalknet single copy and B=64 per copy, closed-loop real-time factors per physics step,
+    CLI overhead of a short run.
+
+    Parameters
+    ----------
+    engine : dict
+        :func:`run_benchmarks`' result.
+    loops : list of dict, optional
+        :func:`nwn.bench.loop.closed_loop_benchmarks`' result.
+    cli : dict, optional
+        :func:`nwn.bench.startup.measure_cli`'s result.
+
+    Returns
+    -------
+    dict
+    """
     hexapod = next((r for name, r in engine.items() if name != "synthetic"), None)
     out: dict = {"targets": TARGETS}
     if hexapod is not None:
@@ -309,6 +380,16 @@ def _wall_and_cpu(label: str, f: dict, key: str, sense: str, target: float | Non
 
 
 def format_figures(f: dict) -> str:
+    """The headline figures of :func:`figures` as text, one per line with its target.
+
+    Parameters
+    ----------
+    f : dict
+
+    Returns
+    -------
+    str
+    """
     single, batch = TARGETS["neural_single_us"], TARGETS["neural_b64_us_per_copy"]
     rows = [*_wall_and_cpu("neural engine, one copy (µs/step, {clock})", f, "neural_single_us", "<=", single),
             *_wall_and_cpu("  generated kernels (NWN_SPECIALISE=1), {clock}", f, "neural_single_us_generated", "<=",
@@ -341,6 +422,16 @@ def format_figures(f: dict) -> str:
 
 
 def format_results(results: dict) -> str:
+    """:func:`run_benchmarks`' result as a text table.
+
+    Parameters
+    ----------
+    results : dict
+
+    Returns
+    -------
+    str
+    """
     first = next(iter(results.values()))
     batches = list(first["batch_us_per_copy"])
     head = [f"B={b} µs/copy" for b in batches] + [f"B={b} {first['threads']} thr" for b in batches]

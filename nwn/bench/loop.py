@@ -30,7 +30,25 @@ VELOCITY = 30.0
 
 def measure(duration: float = DURATION, velocity: float = VELOCITY, physics_dt: float | None = None,
             posture: str = "start", specialise: bool | None = None) -> dict:
-    """One timed walk; ``specialise`` as :class:`simulate.engine.Engine` (None: ``NWN_SPECIALISE``)."""
+    """One timed walk of the closed loop.
+
+    Parameters
+    ----------
+    duration : float, optional
+        Simulated seconds.
+    velocity : float, optional
+        mV.
+    physics_dt : float, optional
+        None: the body's default.
+    posture : str, optional
+    specialise : bool, optional
+        As :class:`simulate.engine.Engine` (None: ``NWN_SPECIALISE``).
+
+    Returns
+    -------
+    dict
+        The run's timing (wall, physics, neural, real-time factor) and the load average.
+    """
     from nwn.run.orchestrate import make_body, resolve_run
     from nwn.run.settings import make_spec
     from simulate.engine import Engine
@@ -56,7 +74,17 @@ def measure(duration: float = DURATION, velocity: float = VELOCITY, physics_dt: 
 
 
 def format_timing(t: dict) -> str:
-    """Two lines: the real-time factor, then where the loop's wall time went."""
+    """Two lines: the real-time factor, then where the loop's wall time went.
+
+    Parameters
+    ----------
+    t : dict
+        :func:`measure`'s result.
+
+    Returns
+    -------
+    str
+    """
     share = t["share"]
     kernels = ", generated kernels" if t.get("generated_kernels") else ""
     head = (f"closed loop, {t['duration']:g} s at {t['velocity']:g} mV, physics step {t['physics_dt'] * 1e3:g} ms"
@@ -72,14 +100,25 @@ def format_timing(t: dict) -> str:
 
 def variants() -> list[dict]:
     """What ``nwn bench`` measures: the default physics step with the default engine and with the
-    generated kernels (``NWN_SPECIALISE=1``), then the reference step, if it differs."""
+    generated kernels (``NWN_SPECIALISE=1``), then the reference step, if it differs.
+
+    Returns
+    -------
+    list of dict
+        Keyword arguments of :func:`measure`.
+    """
     steps = physics_steps()
     return [{"physics_dt": steps[0]}, {"physics_dt": steps[0], "specialise": True}] + \
         [{"physics_dt": dt} for dt in steps[1:]]
 
 
 def physics_steps() -> list[float | None]:
-    """The body's default physics step (None) and, if it differs, its reference step."""
+    """The body's default physics step (None) and, if it differs, its reference step.
+
+    Returns
+    -------
+    list of float or None
+    """
     from simulate.bodies.description import load_body_description
 
     reference = load_body_description().physics.reference_physics_dt
@@ -87,5 +126,14 @@ def physics_steps() -> list[float | None]:
 
 
 def closed_loop_benchmarks(duration: float = DURATION) -> list[dict]:
-    """``nwn bench --closed-loop``: one timed walk per :func:`variants`."""
+    """``nwn bench --closed-loop``: one timed walk per :func:`variants`.
+
+    Parameters
+    ----------
+    duration : float, optional
+
+    Returns
+    -------
+    list of dict
+    """
     return [measure(duration, **variant) for variant in variants()]

@@ -59,7 +59,21 @@ def _run_command(out: Path, duration: float, extra: list[str] | None = None,
 
 
 def import_times(stderr: str) -> dict[str, float]:
-    """Cumulative import seconds of :data:`HEAVY_MODULES` from ``-X importtime`` output."""
+    """Cumulative import seconds of :data:`HEAVY_MODULES` from ``python -X importtime`` output.
+
+    Parameters
+    ----------
+    stderr : str
+
+    Returns
+    -------
+    dict of str to float
+
+    Examples
+    --------
+    >>> import_times("import time:       120 |     250000 | numba")
+    {'numba': 0.25}
+    """
     found: dict[str, float] = {}
     for line in stderr.splitlines():
         m = re.match(r"import time:\s+\d+\s+\|\s+(\d+)\s+\|\s+(\S+)\s*$", line)
@@ -77,8 +91,16 @@ def _timed_run(out: Path, duration: float, args: list[str] | None = None) -> dic
 def measure_cli(duration: float = DURATION, repeats: int = 3) -> dict:
     """Overhead and fixed cost of ``nwn run --duration DURATION`` (see the module docstring).
 
-    Returns the first (cold) run, the best of the others (warm), the best run of twice the
-    duration, the fixed cost (intercept), the best run with ``--plots`` and the import times.
+    Parameters
+    ----------
+    duration : float, optional
+    repeats : int, optional
+
+    Returns
+    -------
+    dict
+        The first (cold) run, the best of the others (warm), the best run of twice the duration,
+        the fixed cost (intercept), the best run with ``--plots`` and the import times.
     """
     runs, longer = [], []
     with tempfile.TemporaryDirectory() as tmp:
@@ -100,6 +122,16 @@ def measure_cli(duration: float = DURATION, repeats: int = 3) -> dict:
 
 
 def format_cli(r: dict) -> str:
+    """:func:`measure_cli`'s result as text.
+
+    Parameters
+    ----------
+    r : dict
+
+    Returns
+    -------
+    str
+    """
     warm, cold = r["warm"], r["cold"]
     imports = ", ".join(f"{k} {v:.2f}" for k, v in sorted(r["imports_s"].items(), key=lambda kv: -kv[1]))
     lines = [f"nwn run --duration {r['duration']:g}: overhead (wall - reported loop time) {warm['overhead_s']:.2f} s "

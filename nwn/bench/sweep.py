@@ -71,10 +71,20 @@ def _pair(tmp: Path, name: str, common: list[str], a: list[str], b: list[str], r
 
 
 def run_sweep_benchmark(walk_duration: float = 30.0, frozen_duration: float = 30.0, repeats: int = 2) -> dict:
-    """Both measurements (see the module docstring) and the load average before and after.
+    """Sweep throughput: both measurements of the module docstring, and the load average before and after.
 
     Each sweep of a pair runs ``repeats`` times, alternating; the speed-up is the ratio of the
     mean walls.
+
+    Parameters
+    ----------
+    walk_duration, frozen_duration : float, optional
+        Simulated seconds per run.
+    repeats : int, optional
+
+    Returns
+    -------
+    dict
     """
     load0 = os.getloadavg()
     with tempfile.TemporaryDirectory(prefix="nwn-bench-sweep-") as tmp:
@@ -91,7 +101,16 @@ def run_sweep_benchmark(walk_duration: float = 30.0, frozen_duration: float = 30
 
 
 def format_sweep_results(results: dict) -> str:
-    """A short text report of :func:`run_sweep_benchmark`."""
+    """A short text report of :func:`run_sweep_benchmark`.
+
+    Parameters
+    ----------
+    results : dict
+
+    Returns
+    -------
+    str
+    """
     walks, frozen = results["walks_1_vs_2_workers"], results["frozen_unbatched_vs_batched"]
     load = ", ".join(f"{x:.1f}" for x in results["load_average_before"])
     return "\n".join([

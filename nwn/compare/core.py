@@ -34,7 +34,18 @@ _HERE = Location("nwn compare")
 
 @dataclass
 class Side:
-    """One side of a comparison: its path, kind (``run`` or ``ensemble``), runs and metrics."""
+    """One side of a comparison.
+
+    Attributes
+    ----------
+    path : pathlib.Path
+    kind : str
+        ``"run"`` or ``"ensemble"`` (a sweep folder).
+    runs : list of Run
+    metrics : list of RunMetrics
+        One per run.
+    legs : tuple of str
+    """
 
     path: Path
     kind: str
@@ -63,8 +74,27 @@ def _load(path: Path) -> Run:
 def load_side(path: str | Path, t_start: float | None = None) -> Side:
     """Load a run directory or a sweep folder and compute the metrics of each run.
 
-    Raises CircuitError when ``path`` is neither, or when the runs of an ensemble have
-    different legs.
+    Parameters
+    ----------
+    path : str or pathlib.Path
+    t_start : float, optional
+        Analysis-window start (s); default: the analysis default.
+
+    Returns
+    -------
+    Side
+
+    Raises
+    ------
+    UsageError
+        ``path`` is neither a run directory nor a folder of them, or the runs of an ensemble
+        have different legs.
+
+    Examples
+    --------
+    >>> side = load_side("tests/data/walk_small")
+    >>> side.kind, len(side.runs), side.legs
+    ('run', 1, ('FL', 'FR', 'ML', 'MR', 'HL', 'HR'))
     """
     p = Path(path)
     if not p.is_dir():
@@ -95,7 +125,32 @@ def _side_info(side: Side) -> dict[str, Any]:
 
 
 def compare(a: Side, b: Side, bootstrap: Bootstrap = DEFAULT_BOOTSTRAP) -> dict[str, Any]:
-    """The comparison as a JSON-ready dict (``metrics``: one entry per metric, A, B, B − A)."""
+    """The comparison of two sides as a JSON-ready dict (compare.json).
+
+    Parameters
+    ----------
+    a, b : Side
+    bootstrap : Bootstrap, optional
+        Resamples, seed and level of the intervals of B − A (ensembles only).
+
+    Returns
+    -------
+    dict
+        ``schema``, ``a``, ``b``, ``bootstrap`` and ``metrics``: per metric A, B and B − A with its
+        interval; circular means and differences for phases.
+
+    Raises
+    ------
+    UsageError
+        The sides have different legs.
+
+    Examples
+    --------
+    >>> side = load_side("tests/data/walk_small")
+    >>> result = compare(side, side)
+    >>> {m["difference"]["value"] for m in result["metrics"] if m["name"] == "net speed"}
+    {0.0}
+    """
     if a.legs != b.legs:
         raise UsageError(f"the two sides have different legs: A {', '.join(a.legs)}; B {', '.join(b.legs)}", _HERE)
     names = [m.name for m in a.metrics[0].metrics]
@@ -151,7 +206,17 @@ def _class_text(counts: dict[str, int]) -> str:
 
 
 def format_table(result: dict[str, Any]) -> str:
-    """The comparison as a fixed-width table: metric, A, B, B − A [95 % interval]."""
+    """The comparison as a fixed-width table: metric, A, B, B − A [95 % interval].
+
+    Parameters
+    ----------
+    result : dict
+        :func:`compare`'s result.
+
+    Returns
+    -------
+    str
+    """
     a, b = result["a"], result["b"]
     level = round(100 * result["bootstrap"]["level"])
     lines = [f"A: {a['path']} ({a['kind']}, {a['n_runs']} run{'s' * (a['n_runs'] != 1)})",
