@@ -89,7 +89,20 @@ class Disturbance(BaseModel):
 
 @dataclass(frozen=True)
 class MapSpec:
-    """The grid of one map: velocities × legs × onsets × durations, and how each run is made."""
+    """The grid of one attractor map: velocities × legs × onsets × durations, and how each run is made.
+
+    Attributes
+    ----------
+    velocities, legs, onsets, durations : tuple
+        The grid's axes (mV, disturbed legs, s, s).
+    base : RunSpec
+        The undisturbed run.
+    disturbance : Disturbance
+        The prolongation slot the runs set (``attractor_map.yaml``'s ``disturbance``).
+    run_duration : float
+    cycles : float
+        Step cycles over which the final version is read.
+    """
 
     velocities: tuple[float, ...]
     legs: tuple[str, ...]
@@ -112,7 +125,15 @@ class MapSpec:
 
 
 class MapFile(BaseModel):
-    """``attractor_map.yaml``: the grid of the map and how long each run is."""
+    """``attractor_map.yaml``: the grid of the map and how long each run is; validated strictly.
+
+    Attributes
+    ----------
+    velocities, legs, onsets, durations : list
+    run_duration, cycles : float
+    posture : str
+    disturbance : Disturbance
+    """
 
     model_config = ConfigDict(extra="forbid", frozen=True)
 
@@ -143,8 +164,26 @@ def load_map_spec(circuit: Path) -> MapSpec:
 
 
 def run_map_of_circuit(circuit: Path, out: Path, workers: int | None = None) -> tuple[dict[str, Any], list[Path]]:
-    """Run (or reuse) the map of the circuit's ``attractor_map.yaml`` under ``out/runs/attractors``
-    and draw ``out/attractors.png``/``.svg``: ``(result, drawn files)``."""
+    """Run (or reuse) the attractor map of a circuit and draw it (``nwn figures --attractors``).
+
+    Parameters
+    ----------
+    circuit : pathlib.Path
+        Its folder holds ``attractor_map.yaml``.
+    out : pathlib.Path
+        Runs go under ``out/runs/attractors``; ``out/attractors.png``/``.svg`` are drawn.
+    workers : int, optional
+
+    Returns
+    -------
+    (dict, list of pathlib.Path)
+        The map's records and the drawn files.
+
+    Raises
+    ------
+    CircuitError
+        ``attractor_map.yaml`` is missing or invalid.
+    """
     import os
 
     from analysis.attractor_plot import plot_attractor_map
@@ -156,7 +195,27 @@ def run_map_of_circuit(circuit: Path, out: Path, workers: int | None = None) -> 
 
 
 def outcome(final: str, baseline: str, names: Sequence[str]) -> str:
-    """``kept`` (same version as undisturbed), ``switched`` (the other one) or ``undecided``."""
+    """What a disturbance did to the tetrapod version.
+
+    Parameters
+    ----------
+    final : str
+        The version at the end of the disturbed run.
+    baseline : str
+        The undisturbed run's version.
+    names : sequence of str
+        The two versions' names.
+
+    Returns
+    -------
+    str
+        ``"kept"`` (same version as undisturbed), ``"switched"`` (the other one) or ``"undecided"``.
+
+    Examples
+    --------
+    >>> outcome("D3+D4", "D1+D2", ["D1+D2", "D3+D4"]), outcome("both", "D1+D2", ["D1+D2", "D3+D4"])
+    ('switched', 'undecided')
+    """
     if final == baseline:
         return "kept"
     if final in names and baseline in names:

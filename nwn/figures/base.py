@@ -24,7 +24,23 @@ __all__ = ["Claim", "FigureContext", "FigureResult", "FigureRun", "claim_value",
 
 @dataclass
 class Claim:
-    """One statement of the paper, its value there, ours, the tolerance and whether it holds."""
+    """One statement of the paper, its value there, ours, the tolerance and whether it holds.
+
+    Attributes
+    ----------
+    claim : str
+        The sentence (its wording comes from the catalogue).
+    paper : object
+        The paper's value or words.
+    measured : object
+        Ours, rounded (:func:`rounded`).
+    tolerance : object
+    holds : bool
+    note : str
+        Why a claim fails, where documented (or why it is not measured).
+    quick : bool
+        From a ``--quick`` build: no comparison with the paper.
+    """
 
     claim: str
     paper: Any
@@ -44,7 +60,16 @@ class Claim:
 
 @dataclass
 class FigureResult:
-    """A built figure: files written (names in DIR), measured numbers and claims."""
+    """A built figure.
+
+    Attributes
+    ----------
+    files : list of str
+        Names of the files written in the output folder.
+    measured : dict
+        The numbers measured per run.
+    claims : list of Claim
+    """
 
     files: list[str] = field(default_factory=list)
     measured: dict[str, Any] = field(default_factory=dict)
@@ -53,8 +78,25 @@ class FigureResult:
 
 @dataclass(frozen=True)
 class FigureRun:
-    """One of a figure's runs as it stands: the figure's entry, the entry it resolves to (the
-    same unless it is a ``ref``), the loaded run or why there is none."""
+    """One of a figure's runs as it stands.
+
+    Attributes
+    ----------
+    entry : RunEntry
+        The figure's entry.
+    source : RunEntry
+        The entry it resolves to (the same unless it is a ``ref``).
+    key : str
+        ``"<owner figure>/<run>"``.
+    run : Run or None
+        The loaded run, or None.
+    problem : str
+        Why there is none.
+    label : str
+        The panel label.
+    short : str
+        A short name for claims: the velocity in mV when the run sets one, else the name.
+    """
 
     entry: RunEntry
     source: RunEntry
@@ -77,7 +119,22 @@ class FigureRun:
 
 
 def rounded(value: Any, digits: int = 3) -> Any:
-    """Numbers rounded for figures.json (NaN becomes None); containers recursively."""
+    """Numbers rounded for figures.json (NaN becomes None); containers recursively.
+
+    Parameters
+    ----------
+    value : object
+    digits : int, optional
+
+    Returns
+    -------
+    object
+
+    Examples
+    --------
+    >>> rounded({"phase": 0.123456, "n": 3, "bad": float("nan"), "legs": ("FL", 0.5)})
+    {'phase': 0.123, 'n': 3, 'bad': None, 'legs': ['FL', 0.5]}
+    """
     if isinstance(value, dict):
         return {k: rounded(v, digits) for k, v in value.items()}
     if isinstance(value, (list, tuple)):
@@ -92,7 +149,29 @@ def rounded(value: Any, digits: int = 3) -> Any:
 
 
 def claim_value(claims: dict[str, Any], key: str, fig_id: str) -> Any:
-    """A claim parameter from the catalogue, or a clear error naming the figure and key."""
+    """A claim parameter from the catalogue.
+
+    Parameters
+    ----------
+    claims : dict
+        The figure's ``claims``.
+    key : str
+    fig_id : str
+
+    Returns
+    -------
+    object
+
+    Raises
+    ------
+    CircuitError
+        The key is missing (the message names the figure and the key).
+
+    Examples
+    --------
+    >>> claim_value({"threshold": 0}, "threshold", "fig8")
+    0
+    """
     from nwn_dsl.errors import CircuitError, Location
 
     if key not in claims:
@@ -103,7 +182,21 @@ def claim_value(claims: dict[str, Any], key: str, fig_id: str) -> Any:
 
 @dataclass
 class FigureContext:
-    """The figure being built: its id, entry, output folder, quick flag and runs."""
+    """The figure being built: its id, catalogue entry, output folder, quick flag and runs.
+
+    Families read everything model-specific through it: :meth:`param` (a claim parameter),
+    :meth:`wording` (a claim's text), :meth:`window` (the analysed samples of a run).
+
+    Attributes
+    ----------
+    fig_id : str
+    entry : FigureEntry
+    catalog : Catalog
+    out : pathlib.Path
+    quick : bool
+    outcomes : dict of str to RunOutcome
+        What happened to each run (``ran``, ``reused``, ``missing``, ``failed``).
+    """
 
     fig_id: str
     entry: FigureEntry

@@ -43,7 +43,23 @@ FAMILIES: dict[str, Callable[[FigureContext], FigureResult]] = {
 
 
 def select_figures(catalog: Catalog, only: Sequence[str] | None) -> list[str]:
-    """The figure ids to build, in catalogue order; unknown ids are one error listing the known."""
+    """The figure ids to build, in catalogue order.
+
+    Parameters
+    ----------
+    catalog : Catalog
+    only : sequence of str or None
+        None: every figure.
+
+    Returns
+    -------
+    list of str
+
+    Raises
+    ------
+    UsageError
+        Unknown ids: one error listing the known ones.
+    """
     known = list(catalog.figures)
     if not only:
         return known
@@ -80,7 +96,31 @@ def _previous(path: Path, quick: bool) -> dict[str, Any]:
 
 def build_figures(out: Path, only: Sequence[str] | None = None, workers: int | None = None, quick: bool = False,
                   circuit: Path | None = None, quiet: bool = False) -> dict[str, Any]:
-    """Build the chosen figures into ``out``; return the figures.json content."""
+    """Run (or reuse) the chosen figures' runs, draw them, check their claims, write figures.json and the gallery.
+
+    Parameters
+    ----------
+    out : pathlib.Path
+    only : sequence of str, optional
+    workers : int, optional
+    quick : bool, optional
+        Runs of at most ``quick_duration`` s; every claim marked quick.
+    circuit : pathlib.Path, optional
+        Its folder holds ``figures.yaml`` (default: the packaged hexapod).
+    quiet : bool, optional
+
+    Returns
+    -------
+    dict
+        The figures.json content.
+
+    Raises
+    ------
+    UsageError
+        Unknown figure ids.
+    CircuitError
+        An invalid catalogue.
+    """
     from nwn.run.settings import default_circuit
 
     wall0 = time.perf_counter()

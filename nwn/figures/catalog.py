@@ -28,7 +28,23 @@ class _Strict(BaseModel):
 
 
 class RunEntry(_Strict):
-    """One run of a figure, or ``ref: <figure>/<run>`` to share another figure's run."""
+    """One run of a figure, or ``ref: <figure>/<run>`` to share another figure's run.
+
+    Attributes
+    ----------
+    name : str
+    ref : str, optional
+    experiment : str, optional
+    velocity : float or str, optional
+    duration, quick_duration : float, optional
+    body, posture : str, optional
+    set : dict of str to float
+    overlays : list of str
+    label : str, optional
+        The panel label.
+    window_last : float, optional
+        The analysed window: the last seconds of the run.
+    """
 
     name: str
     ref: str | None = None
@@ -100,7 +116,21 @@ class ClaimWording(_Strict):
 
 
 class FigureEntry(_Strict):
-    """One figure: the family that builds it, its runs, its claim parameters and their wording."""
+    """One figure: the family that builds it, its runs, its claim parameters and their wording.
+
+    Attributes
+    ----------
+    title, caption : str
+    family : str
+        The Python that draws and checks it (``FAMILIES`` of :mod:`nwn.figures.build`).
+    runs : list of RunEntry
+    window_last, show_last : float, optional
+    claims : dict
+        The values the claims compare against (thresholds, channels, legs, tolerances).
+    wording : dict of str to ClaimWording
+        How the claims read.
+    notes : str, optional
+    """
 
     title: str
     caption: str
@@ -114,7 +144,23 @@ class FigureEntry(_Strict):
 
 
 class Catalog(_Strict):
-    """The whole catalogue (figures in file order)."""
+    """The whole catalogue (figures in file order).
+
+    Attributes
+    ----------
+    nwn_figures : int
+        Format version.
+    description : str
+    quick_duration : float
+    figures : dict of str to FigureEntry
+
+    Examples
+    --------
+    >>> from nwn_dsl.library import library_path
+    >>> catalog = load_catalog(catalog_path(library_path("neurowalknet/hexapod.yaml")))
+    >>> catalog.run("fig5", "v15")[0], list(catalog.figures)[:3]
+    ('fig3', ['fig3', 'fig4', 'fig5'])
+    """
 
     nwn_figures: int
     description: str
@@ -141,12 +187,36 @@ class Catalog(_Strict):
 
 
 def catalog_path(circuit: Path) -> Path:
-    """``figures.yaml`` next to the circuit file."""
+    """``figures.yaml`` next to the circuit file.
+
+    Parameters
+    ----------
+    circuit : pathlib.Path
+
+    Returns
+    -------
+    pathlib.Path
+    """
     return circuit.parent / CATALOG_NAME
 
 
 def load_catalog(path: Path) -> Catalog:
-    """Read and validate the catalogue; every problem is reported with its file:line:col."""
+    """Read and validate a figure catalogue.
+
+    Parameters
+    ----------
+    path : pathlib.Path
+
+    Returns
+    -------
+    Catalog
+
+    Raises
+    ------
+    CircuitError
+        Every problem with its ``file:line:col``: unknown keys, bad values, a run without a
+        duration, a ``ref`` to an unknown run or to another ``ref``.
+    """
     doc = load_yaml(path)
     try:
         catalog = Catalog.model_validate(doc.data)

@@ -29,7 +29,18 @@ def _span(run: Run, window: tuple[float, float] | None) -> slice:
 
 
 def stance_feet(run: Run, span: slice, kin: FootKinematics) -> dict[str, np.ndarray]:
-    """Per leg, the (x, y) body-frame foot points of the stance samples in ``span``."""
+    """Per leg, the (x, y) body-frame foot points of the stance samples in ``span``.
+
+    Parameters
+    ----------
+    run : Run
+    span : slice
+    kin : FootKinematics
+
+    Returns
+    -------
+    dict of str to numpy.ndarray
+    """
     joints = run.get("joint_pos")[span][::FOOT_STRIDE]
     stance = ~run.get("swing")[span][::FOOT_STRIDE]
     feet = kin.feet(joints)
@@ -38,7 +49,18 @@ def stance_feet(run: Run, span: slice, kin: FootKinematics) -> dict[str, np.ndar
 
 
 def build(ctx: FigureContext) -> FigureResult:
-    """Draw Fig 6 and check the turn time, radius, stepping of every leg and inner-leg periods."""
+    """Draw Fig 6 and check the turn time, radius, stepping of every leg and inner-leg periods.
+
+    Parameters
+    ----------
+    ctx : FigureContext
+        The figure's catalogue entry (runs, claim parameters, wording) and its loaded runs.
+
+    Returns
+    -------
+    FigureResult
+        The files drawn, the measured numbers and the claims.
+    """
     runs = ctx.by_name()
     curve, straight = runs["turn"], runs["straight"]
     result = FigureResult()

@@ -17,7 +17,21 @@ GALLERY_NAME = "index.html"
 
 
 def readable(value: Any) -> Any:
-    """A claim value as table text: mappings as ``key value; ...``, numbers and text as they are."""
+    """A claim value as table text: mappings as ``key value; ...``, lists joined, numbers and text as they are.
+
+    Parameters
+    ----------
+    value : object
+
+    Returns
+    -------
+    object
+
+    Examples
+    --------
+    >>> readable({"FL": 0.12345, "FR": 0.5})
+    'FL 0.123; FR 0.5'
+    """
     if isinstance(value, dict):
         return "; ".join(f"{k} {html.format_value(readable(v), 3)}" for k, v in value.items())
     if isinstance(value, list):
@@ -47,7 +61,17 @@ def _figure_section(out: Path, fig_id: str, fig: dict[str, Any]) -> str:
 
 
 def gallery_html(out: Path, data: dict[str, Any]) -> str:
-    """The page for a figures.json document written in ``out``."""
+    """The gallery page of a figures.json document written in ``out`` (every value escaped).
+
+    Parameters
+    ----------
+    out : pathlib.Path
+    data : dict
+
+    Returns
+    -------
+    str
+    """
     claims = [c for fig in data["figures"].values() for c in fig["claims"]]
     held = sum(c["holds"] for c in claims)
     quick = "Quick runs (smoke test): the claims are not the paper comparison. " if data.get("quick") else ""
@@ -64,5 +88,15 @@ def gallery_html(out: Path, data: dict[str, Any]) -> str:
 
 
 def write_gallery(out: Path, data: dict[str, Any]) -> Path:
-    """Write ``DIR/index.html``; return its path."""
+    """Write ``DIR/index.html``.
+
+    Parameters
+    ----------
+    out : pathlib.Path
+    data : dict
+
+    Returns
+    -------
+    pathlib.Path
+    """
     return html.write_page(out / GALLERY_NAME, gallery_html(out, data))

@@ -15,7 +15,18 @@ __all__ = ["build"]
 
 
 def build(ctx: FigureContext) -> FigureResult:
-    """One point per forward run: mean period of the six legs, mean 3L1 of both sides."""
+    """One point per forward run: mean period of the legs against mean 3L1 of both sides (Fig 5).
+
+    Parameters
+    ----------
+    ctx : FigureContext
+        The figure's catalogue entry (runs, claim parameters, wording) and its loaded runs.
+
+    Returns
+    -------
+    FigureResult
+        The files drawn, the measured numbers and the claims.
+    """
     runs = ctx.runs()
     points = []
     for r in runs:

@@ -22,7 +22,18 @@ __all__ = ["build", "version_of"]
 
 
 def version_of(r: FigureRun, ctx: FigureContext) -> dict[str, Any]:
-    """The walked version over the analysed window, the per-version scores, contralateral phase."""
+    """The walked version over a run's analysed window, the per-version scores, the contralateral phase.
+
+    Parameters
+    ----------
+    r : FigureRun
+    ctx : FigureContext
+
+    Returns
+    -------
+    dict
+        ``version``, ``scores``, ``contralateral_phase``.
+    """
     run = r.run
     window = ctx.window(r)
     swing = run.get("swing")[window]
@@ -36,7 +47,18 @@ def version_of(r: FigureRun, ctx: FigureContext) -> dict[str, Any]:
 
 
 def build(ctx: FigureContext) -> FigureResult:
-    """Footfall of both walks; claims: both versions appear, contralateral phases mirror."""
+    """Footfall of the walks; claims: both versions appear, each walk one, contralateral phases mirror.
+
+    Parameters
+    ----------
+    ctx : FigureContext
+        The figure's catalogue entry (runs, claim parameters, wording) and its loaded runs.
+
+    Returns
+    -------
+    FigureResult
+        The files drawn, the measured numbers and the claims.
+    """
     runs = ctx.runs()
     topology = next((r.run.topology for r in runs if r.run is not None), None)
     versions = name_versions(tetrapod_pairings(topology)) if topology is not None else {}

@@ -39,7 +39,19 @@ def _active(ctx: FigureContext, run: Run, merge_gap: float = 0.0) -> np.ndarray:
 
 
 def draw_activity(ctx: FigureContext, runs: Sequence[FigureRun]) -> list[str]:
-    """Panels of the figure's motor-neuron channel, black above the threshold."""
+    """Panels of the figure's motor-neuron channel, black above the threshold.
+
+    Parameters
+    ----------
+    ctx : FigureContext
+    runs : sequence of FigureRun
+
+    Returns
+    -------
+    list of str
+        File names written in the output folder (``<id>.png``, ``<id>.svg``); empty when no run
+        has the data.
+    """
     panels, legs, order = [], (), ()
     for r in runs:
         if r.run is None or r.run.get("mn") is None:
@@ -67,7 +79,18 @@ def _lock_dict(stat: LockStat) -> dict[str, float]:
 
 
 def build_deafferented(ctx: FigureContext) -> FigureResult:
-    """Motor panels and the claims: runs in phase, the anti-phase run, period, levator : depressor."""
+    """Motor panels and the claims: runs in phase, the anti-phase run, period, levator : depressor.
+
+    Parameters
+    ----------
+    ctx : FigureContext
+        The figure's catalogue entry (runs, claim parameters, wording) and its loaded runs.
+
+    Returns
+    -------
+    FigureResult
+        The files drawn, the measured numbers and the claims.
+    """
     runs = ctx.runs()
     result = FigureResult(files=draw_activity(ctx, runs))
     tol = float(ctx.param("phase_tolerance"))
@@ -153,7 +176,18 @@ def _range(values: Sequence[float]) -> tuple[float, float]:
 
 
 def build_borgmann(ctx: FigureContext) -> FigureResult:
-    """Motor panels; per run the ipsilateral lock to the walking leg and contralateral sync."""
+    """Motor panels; per run the ipsilateral lock to the walking leg and contralateral sync.
+
+    Parameters
+    ----------
+    ctx : FigureContext
+        The figure's catalogue entry (runs, claim parameters, wording) and its loaded runs.
+
+    Returns
+    -------
+    FigureResult
+        The files drawn, the measured numbers and the claims.
+    """
     runs = ctx.runs()
     result = FigureResult(files=draw_activity(ctx, runs))
     walking = str(ctx.param("walking_leg"))
@@ -200,7 +234,18 @@ def build_borgmann(ctx: FigureContext) -> FigureResult:
 
 
 def build_saxler(ctx: FigureContext) -> FigureResult:
-    """Motor panels and the three standing-leg claims of the catalogue."""
+    """Motor panels and the three standing-leg claims of the catalogue.
+
+    Parameters
+    ----------
+    ctx : FigureContext
+        The figure's catalogue entry (runs, claim parameters, wording) and its loaded runs.
+
+    Returns
+    -------
+    FigureResult
+        The files drawn, the measured numbers and the claims.
+    """
     runs = ctx.runs()
     by_name = {r.entry.name: r for r in runs}
     result = FigureResult(files=draw_activity(ctx, runs))

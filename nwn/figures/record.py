@@ -11,7 +11,17 @@ __all__ = ["Claim", "FigureSet"]
 
 @dataclass(frozen=True)
 class Claim:
-    """One claim of the paper about a figure: what the paper says, what nwn measured, whether it holds."""
+    """One claim of the paper about a figure: what the paper says, what nwn measured, whether it holds.
+
+    Attributes
+    ----------
+    figure : str
+    claim : str
+    paper, measured, tolerance : object
+    holds : bool
+    note : str
+    quick : bool
+    """
 
     figure: str
     claim: str

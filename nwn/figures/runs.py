@@ -35,7 +35,17 @@ RUNS_DIR = "runs"
 
 @dataclass(frozen=True)
 class RunPlan:
-    """One run to have on disk: its owner figure, name, configuration and whether it can run."""
+    """One run to have on disk: its owner figure, name, configuration and whether it can run.
+
+    Attributes
+    ----------
+    figure, name : str
+    config : RunSpec or None
+    missing : str or None
+        Why it cannot run (an unknown experiment).
+    key : str
+        ``"<figure>/<name>"``.
+    """
 
     figure: str
     name: str
@@ -49,7 +59,16 @@ class RunPlan:
 
 @dataclass(frozen=True)
 class RunOutcome:
-    """What happened to a run: ``ran``, ``reused``, ``missing`` (cannot be run) or ``failed``."""
+    """What happened to a run.
+
+    Attributes
+    ----------
+    key : str
+    status : str
+        ``ran``, ``reused``, ``missing`` (cannot be run) or ``failed``.
+    seconds : float
+    message : str
+    """
 
     key: str
     status: str
@@ -58,7 +77,17 @@ class RunOutcome:
 
 
 def run_dir(out: Path, figure: str, name: str) -> Path:
-    """``DIR/runs/<figure>/<run>``."""
+    """``DIR/runs/<figure>/<run>``.
+
+    Parameters
+    ----------
+    out : pathlib.Path
+    figure, name : str
+
+    Returns
+    -------
+    pathlib.Path
+    """
     return out / RUNS_DIR / figure / name
 
 
@@ -79,7 +108,19 @@ def _config(circuit: Path, entry: RunEntry, duration: float) -> tuple[RunSpec | 
 
 
 def plan_runs(catalog: Catalog, circuit: Path, figures: Sequence[str], quick: bool) -> list[RunPlan]:
-    """The distinct runs the chosen figures need (shared runs once, under their owner)."""
+    """The distinct runs the chosen figures need (shared runs once, under their owner).
+
+    Parameters
+    ----------
+    catalog : Catalog
+    circuit : pathlib.Path
+    figures : sequence of str
+    quick : bool
+
+    Returns
+    -------
+    list of RunPlan
+    """
     plans: dict[str, RunPlan] = {}
     for fig_id in figures:
         for ref in catalog.figures[fig_id].runs:
@@ -127,7 +168,20 @@ def _body_unchanged(manifest: Manifest) -> bool:
 
 
 def matches(path: Path, config: RunSpec) -> bool:
-    """True when ``path`` is a complete, verified run directory of exactly this configuration."""
+    """Whether ``path`` is a complete, verified run directory of exactly this configuration.
+
+    Compared: circuit hash, overlay files (SHA-256), parameter overrides, velocity schedule,
+    duration, seed and body (kind, posture, SHA-256 of the description).
+
+    Parameters
+    ----------
+    path : pathlib.Path
+    config : RunSpec
+
+    Returns
+    -------
+    bool
+    """
     from analysis.run_dir import SUMMARY_NAME, RunDirectoryError, read_manifest
 
     try:
@@ -162,7 +216,26 @@ def default_workers() -> int:
 
 def execute(plans: Sequence[RunPlan], out: Path, workers: int | None = None, quiet: bool = False,
             report: Callable[[RunOutcome], None] | None = None) -> dict[str, RunOutcome]:
-    """Run (or reuse) every plan, ``workers`` at a time; longest first, so the pool stays busy."""
+    """Run (or reuse) every plan, ``workers`` at a time; longest first, so the pool stays busy.
+
+    Parameters
+    ----------
+    plans : sequence of RunPlan
+    out : pathlib.Path
+    workers : int, optional
+    quiet : bool, optional
+    report : callable, optional
+        Called with each :class:`RunOutcome` as it comes.
+
+    Returns
+    -------
+    dict of str to RunOutcome
+
+    Raises
+    ------
+    UsageError
+        ``workers`` below 1.
+    """
     if workers is not None and workers < 1:
         raise UsageError(f"--workers must be at least 1, got {workers}", _HERE)
     n = workers or default_workers()
@@ -185,7 +258,21 @@ def execute(plans: Sequence[RunPlan], out: Path, workers: int | None = None, qui
 
 
 def describe(outcome: RunOutcome) -> str:
-    """One progress line: ``fig3/v50: ran (41.2 s)``."""
+    """One progress line.
+
+    Parameters
+    ----------
+    outcome : RunOutcome
+
+    Returns
+    -------
+    str
+
+    Examples
+    --------
+    >>> describe(RunOutcome("fig3/v50", "ran", 41.2))
+    'fig3/v50: ran (41.2 s)'
+    """
     text = f"{outcome.key}: {outcome.status} ({outcome.seconds:.1f} s)"
     return f"{text}: {outcome.message}" if outcome.message else text
 

@@ -31,12 +31,31 @@ SETTLE_STEP = 10.0
 
 
 def chains(topology: Topology) -> list[tuple[str, ...]]:
-    """Each side's legs from the back to the front (hind, middle, front), the claimed swing order."""
+    """Each side's legs from the back to the front (hind, middle, front): the claimed swing order.
+
+    Parameters
+    ----------
+    topology : Topology
+
+    Returns
+    -------
+    list of tuple of str
+    """
     return [tuple(reversed(topology.chain(side))) for side in topology.sides]
 
 
 def walk_metrics(run: Run, window: slice) -> dict[str, Any]:
-    """Gait, periods, speed, contralateral phases, 3L1 and sequence spans over ``window``."""
+    """Gait, periods, speed, contralateral phases, 3L1 and sequence spans of a run over ``window``.
+
+    Parameters
+    ----------
+    run : Run
+    window : slice
+
+    Returns
+    -------
+    dict
+    """
     t = run.t[window]
     swing = run.get("swing")[window]
     gait = gait_metrics(swing, t, run.topology)
@@ -73,9 +92,19 @@ def _nanmean(values: Sequence[float]) -> float:
 
 
 def settle_time(run: Run, final: str, width: float = SETTLE_WIDTH, step: float = SETTLE_STEP) -> float:
-    """Start of the earliest sliding window from which every later window has class ``final``.
+    """Start of the earliest sliding window from which every later window has gait class ``final``.
 
-    NaN when the last window is not of that class (the pattern did not settle in the run).
+    Parameters
+    ----------
+    run : Run
+    final : str
+    width, step : float, optional
+        Window length and step (s).
+
+    Returns
+    -------
+    float
+        NaN when the last window is not of that class (the pattern did not settle in the run).
     """
     t = run.t
     swing = run.get("swing")
@@ -93,7 +122,19 @@ def settle_time(run: Run, final: str, width: float = SETTLE_WIDTH, step: float =
 
 
 def draw_footfall(ctx: FigureContext, runs: Sequence[FigureRun]) -> list[str]:
-    """The figure's footfall panels (black = swing), the shown span of each run."""
+    """The figure's footfall panels (black = swing), the shown span of each run.
+
+    Parameters
+    ----------
+    ctx : FigureContext
+    runs : sequence of FigureRun
+
+    Returns
+    -------
+    list of str
+        File names written in the output folder (``<id>.png``, ``<id>.svg``); empty when no run
+        has the data.
+    """
     panels = []
     legs: Sequence[str] = ()
     order: Sequence[str] = ()
@@ -109,7 +150,18 @@ def draw_footfall(ctx: FigureContext, runs: Sequence[FigureRun]) -> list[str]:
 
 
 def build(ctx: FigureContext) -> FigureResult:
-    """Draw the footfall panels and check the figure's walking claims."""
+    """Draw the footfall panels and check the figure's walking claims (gait, speed order, sequence, stability).
+
+    Parameters
+    ----------
+    ctx : FigureContext
+        The figure's catalogue entry (runs, claim parameters, wording) and its loaded runs.
+
+    Returns
+    -------
+    FigureResult
+        The files drawn, the measured numbers and the claims.
+    """
     runs = ctx.runs()
     result = FigureResult(files=draw_footfall(ctx, runs))
     metrics = {r.entry.name: walk_metrics(r.run, ctx.window(r)) for r in runs if r.run is not None}
