@@ -18,7 +18,21 @@ __all__ = ["CircuitContext", "circuit_context", "diagram_fragment", "overlay_fra
 
 
 class CircuitContext:
-    """The run's circuit re-read from disk: base graph, run graph and the diff between them."""
+    """The run's circuit re-read from disk: the base graph, the run's graph and the diff between them.
+
+    Parameters
+    ----------
+    path : pathlib.Path
+        The circuit file.
+    overlays : list of pathlib.Path
+    params : dict of str to float
+        The run's ``--set`` values.
+
+    Raises
+    ------
+    CircuitError
+        The circuit no longer loads.
+    """
 
     def __init__(self, path: Path, overlays: list[Path], params: dict[str, float]):
         from nwn_dsl import circuit_graph
@@ -46,7 +60,17 @@ def _changed_files(manifest: Manifest) -> list[str]:
 
 
 def circuit_context(manifest: Manifest) -> tuple[CircuitContext | None, list[str]]:
-    """The context, or None with the reasons it could not be built (and file warnings)."""
+    """The circuit context of a run, or None with the reasons it could not be built.
+
+    Parameters
+    ----------
+    manifest : Manifest
+
+    Returns
+    -------
+    (CircuitContext or None, list of str)
+        The context, and warnings (circuit files changed or missing since the run).
+    """
     warnings = _changed_files(manifest)
     path = Path(manifest.circuit.path)
     overlays = [Path(o.path) for o in manifest.circuit.overlays]
@@ -71,8 +95,20 @@ def _description(path: Path) -> str:
 
 
 def overlay_fragment(ctx: CircuitContext | None, manifest: Manifest) -> str:
-    """A table: each overlay, its description and what it changes on top of the ones before it;
-    then the total against the base circuit, with the changed global parameters spelled out."""
+    """A table of the run's overlays: each with its description and what it changes on top of the ones before it.
+
+    Then the total against the base circuit, with the changed global parameters spelled out.
+
+    Parameters
+    ----------
+    ctx : CircuitContext or None
+    manifest : Manifest
+
+    Returns
+    -------
+    str
+        An HTML fragment (every value escaped).
+    """
     overlays = [o.path for o in manifest.circuit.overlays]
     overrides = manifest.param_overrides
     if not overlays and not overrides:
@@ -97,7 +133,18 @@ def overlay_fragment(ctx: CircuitContext | None, manifest: Manifest) -> str:
 
 
 def diagram_fragment(ctx: CircuitContext | None, instance: str) -> str:
-    """The SVG diagram of one instance; with overlays, the parts they change are marked."""
+    """The SVG diagram of one instance; with overlays, the parts they change are marked.
+
+    Parameters
+    ----------
+    ctx : CircuitContext or None
+    instance : str
+
+    Returns
+    -------
+    str
+        An HTML fragment (every value escaped).
+    """
     from nwn_dsl import diagram
     from nwn_dsl.diff import focus, highlight_graph
 

@@ -101,14 +101,45 @@ _svg_counter = itertools.count()
 
 
 def escape(text: Any) -> str:
-    """HTML-escape ``text`` (``str()`` of anything), quotes included."""
+    """HTML-escape ``str(text)``, quotes included.
+
+    Parameters
+    ----------
+    text : object
+
+    Returns
+    -------
+    str
+
+    Examples
+    --------
+    >>> escape('<b title="x">R&D</b>')
+    '&lt;b title=&quot;x&quot;&gt;R&amp;D&lt;/b&gt;'
+    """
     return (str(text).replace("&", "&amp;").replace("<", "&lt;").replace(">", "&gt;")
             .replace('"', "&quot;").replace("'", "&#39;"))
 
 
 def format_value(value: Any, digits: int = 4) -> str:
-    """Plain text of a table cell: numbers to ``digits`` significant digits, None as "—",
-    booleans as yes/no, lists joined by commas."""
+    """Plain text of a table cell.
+
+    Parameters
+    ----------
+    value : object
+    digits : int, optional
+        Significant digits of numbers.
+
+    Returns
+    -------
+    str
+        Numbers to ``digits`` significant digits, None as "—", booleans as yes/no, lists joined
+        by commas.
+
+    Examples
+    --------
+    >>> format_value(3.14159265, 3), format_value(None), format_value(True), format_value([1, 2])
+    ('3.14', '—', 'yes', '1, 2')
+    """
     if value is None:
         return "—"
     if isinstance(value, bool):
@@ -123,41 +154,124 @@ def format_value(value: Any, digits: int = 4) -> str:
 
 
 def heading(text: str, level: int = 2, anchor: str | None = None) -> str:
-    """``<hN>`` with an optional ``id`` for links from a table of contents."""
+    """``<hN>`` with an optional ``id`` for links from a table of contents.
+
+    Parameters
+    ----------
+    text : str
+    level : int, optional
+    anchor : str, optional
+
+    Returns
+    -------
+    str
+        An HTML fragment (every value escaped).
+    """
     level = min(6, max(1, int(level)))
     ident = f' id="{escape(anchor)}"' if anchor else ""
     return f"<h{level}{ident}>{escape(text)}</h{level}>\n"
 
 
 def paragraph(text: str) -> str:
-    """A paragraph of escaped text."""
+    """A paragraph of escaped text.
+
+    Parameters
+    ----------
+    text : str
+
+    Returns
+    -------
+    str
+        An HTML fragment (every value escaped).
+    """
     return f"<p>{escape(text)}</p>\n"
 
 
 def note(text: str) -> str:
-    """A small grey paragraph: provenance, caveats, "not recorded in this run"."""
+    """A small grey paragraph: provenance, caveats, "not recorded in this run".
+
+    Parameters
+    ----------
+    text : str
+
+    Returns
+    -------
+    str
+        An HTML fragment (every value escaped).
+    """
     return f'<p class="note">{escape(text)}</p>\n'
 
 
 def link(href: str, text: str | None = None) -> str:
-    """A link (relative paths keep a page and its run directory movable together)."""
+    """A link (relative paths keep a page and its run directory movable together).
+
+    Parameters
+    ----------
+    href : str
+    text : str, optional
+        Default: ``href``.
+
+    Returns
+    -------
+    str
+        An HTML fragment (every value escaped).
+    """
     return f'<a href="{escape(href)}">{escape(text or href)}</a>'
 
 
 def slug(text: str) -> str:
-    """An anchor name for a heading: lower case, runs of other characters as one hyphen."""
+    """An anchor name for a heading: lower case, runs of other characters as one hyphen.
+
+    Parameters
+    ----------
+    text : str
+
+    Returns
+    -------
+    str
+
+    Examples
+    --------
+    >>> slug("Gait & phases (last 30 s)")
+    'gait-phases-last-30-s'
+    """
     return re.sub(r"[^a-z0-9]+", "-", text.lower()).strip("-") or "section"
 
 
 def section(title: str, *parts: str, anchor: str | None = None, level: int = 2) -> str:
-    """A ``<section>`` with a heading (anchor: ``anchor`` or :func:`slug` of the title) followed
-    by the given fragments (empty ones dropped)."""
+    """A ``<section>`` with a heading followed by the given fragments (empty ones dropped).
+
+    Parameters
+    ----------
+    title : str
+    *parts : str
+        HTML fragments of this module.
+    anchor : str, optional
+        Default: :func:`slug` of the title.
+    level : int, optional
+
+    Returns
+    -------
+    str
+        An HTML fragment (every value escaped).
+    """
     inner = "".join(p for p in parts if p)
     return f"<section>\n{heading(title, level, anchor or slug(title))}{inner}</section>\n"
 
 
 def grid(items: Iterable[str], columns: int = 3) -> str:
-    """Fragments side by side in ``columns`` columns (small multiples)."""
+    """Fragments side by side in ``columns`` columns (small multiples).
+
+    Parameters
+    ----------
+    items : iterable of str
+    columns : int, optional
+
+    Returns
+    -------
+    str
+        An HTML fragment (every value escaped).
+    """
     cells = "".join(f"<div>{item}</div>\n" for item in items)
     return f'<div class="grid" style="--cols: {int(columns)}">\n{cells}</div>\n'
 
@@ -196,10 +310,25 @@ def _strip_prolog(svg: str) -> str:
 
 def figure_svg(fig: Any, caption: str | None = None, alt: str | None = None,
                caption_html: str | None = None) -> str:
-    """A matplotlib :class:`~matplotlib.figure.Figure` as inline SVG in a ``<figure>``.
+    """A matplotlib figure as inline SVG in a ``<figure>``.
 
-    Best for plots of few elements (bars, tables, diagrams): sharp and searchable. ``alt``
-    becomes the SVG's accessible label; ``caption_html`` is a caption that is already HTML."""
+    Best for plots of few elements (bars, tables, diagrams): sharp and searchable.
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+    caption : str, optional
+        Text below the figure (escaped).
+    alt : str, optional
+        Accessible label.
+    caption_html : str, optional
+        A caption that is already HTML (made by this module).
+
+    Returns
+    -------
+    str
+        An HTML fragment (every value escaped).
+    """
     svg = _svg_text(fig)
     if alt:
         svg = svg.replace("<svg", f'<svg role="img" aria-label="{escape(alt)}"', 1)
@@ -209,7 +338,22 @@ def figure_svg(fig: Any, caption: str | None = None, alt: str | None = None,
 def figure_png(fig: Any, caption: str | None = None, alt: str | None = None, dpi: int = 110) -> str:
     """A matplotlib figure as a PNG data URI in a ``<figure>``.
 
-    Best for dense plots (long time series, many points) where SVG paths would be large."""
+    Best for dense plots (long time series, many points) where SVG paths would be large.
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+    caption : str, optional
+        Text below the figure (escaped).
+    alt : str, optional
+        Accessible label.
+    dpi : int, optional
+
+    Returns
+    -------
+    str
+        An HTML fragment (every value escaped).
+    """
     buf = io.BytesIO()
     fig.savefig(buf, format="png", dpi=dpi, bbox_inches="tight")
     return _img(buf.getvalue(), "image/png", caption, alt)
@@ -217,7 +361,28 @@ def figure_png(fig: Any, caption: str | None = None, alt: str | None = None, dpi
 
 def figure(fig: Any, caption: str | None = None, alt: str | None = None, fmt: str = "svg",
            dpi: int = 110) -> str:
-    """:func:`figure_svg` or :func:`figure_png` by ``fmt`` ("svg" or "png")."""
+    """:func:`figure_svg` or :func:`figure_png` by ``fmt``.
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+    caption : str, optional
+        Text below the figure (escaped).
+    alt : str, optional
+        Accessible label.
+    fmt : str, optional
+        ``"svg"`` or ``"png"``.
+    dpi : int, optional
+
+    Returns
+    -------
+    str
+
+    Raises
+    ------
+    ValueError
+        Another format.
+    """
     if fmt == "svg":
         return figure_svg(fig, caption, alt)
     if fmt == "png":
@@ -231,7 +396,25 @@ def _img(data: bytes, mime: str, caption: str | None, alt: str | None) -> str:
 
 
 def embed_file(path: str | Path, caption: str | None = None, alt: str | None = None) -> str:
-    """An image file (SVG inline, PNG/JPEG/GIF as a data URI) in a ``<figure>``."""
+    """An image file in a ``<figure>``: SVG inline (its XML prolog removed), other images as a data URI.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+    caption : str, optional
+        Text below the figure (escaped).
+    alt : str, optional
+        Accessible label.
+
+    Returns
+    -------
+    str
+
+    Raises
+    ------
+    ValueError
+        Not an image file.
+    """
     path = Path(path)
     if path.suffix.lower() == ".svg":
         svg = _strip_prolog(path.read_text(encoding="utf-8"))
@@ -245,8 +428,19 @@ def embed_file(path: str | Path, caption: str | None = None, alt: str | None = N
 def video(href: str, caption: str | None = None, embed: Path | None = None) -> str:
     """A video player for ``href`` (a path relative to the page), with a plain link below.
 
-    With ``embed`` (the file itself) the video is inlined as a data URI instead, which makes
-    the page self-contained but as large as the video."""
+    Parameters
+    ----------
+    href : str
+    caption : str, optional
+    embed : pathlib.Path, optional
+        The file itself: inlined as a data URI, which makes the page self-contained but as large
+        as the video.
+
+    Returns
+    -------
+    str
+        An HTML fragment (every value escaped).
+    """
     src = href
     if embed is not None:
         mime = mimetypes.guess_type(embed.name)[0] or "video/mp4"
@@ -301,8 +495,19 @@ def table(records: Sequence[Mapping[str, Any]], columns: Sequence[str] | None = 
 def key_values(pairs: Mapping[str, Any] | Iterable[tuple[str, Any]], digits: int = 6) -> str:
     """A two-column definition list (label, value): the header block of a report.
 
-    Values that are fragments of this module (strings starting with ``<``) are inserted as
-    HTML; anything else is formatted with :func:`format_value` and escaped."""
+    Values that are fragments of this module (strings starting with ``<``) are inserted as HTML;
+    anything else is formatted with :func:`format_value` and escaped.
+
+    Parameters
+    ----------
+    pairs : mapping or iterable of (str, object)
+    digits : int, optional
+
+    Returns
+    -------
+    str
+        An HTML fragment (every value escaped).
+    """
     items = pairs.items() if isinstance(pairs, Mapping) else pairs
     rows = []
     for label, value in items:
@@ -315,8 +520,21 @@ def claims_table(claims: Sequence[Mapping[str, Any]], columns: Sequence[str] = (
                  caption: str | None = None, digits: int = 4) -> str:
     """A table of claims, each row coloured by whether it holds.
 
-    Every record has ``holds`` (True, False or None for "not checked") and any of ``columns``;
-    the "holds" column comes first and reads "✓ holds", "✗ fails" or "—"."""
+    Every record has ``holds`` (True, False or None for "not checked") and any of ``columns``; the
+    "holds" column comes first and reads "✓ holds", "✗ fails" or "—".
+
+    Parameters
+    ----------
+    claims : sequence of mapping
+    columns : sequence of str, optional
+    caption : str, optional
+    digits : int, optional
+
+    Returns
+    -------
+    str
+        An HTML fragment (every value escaped).
+    """
     head = "<th>holds</th>" + "".join(f"<th>{escape(c)}</th>" for c in columns)
     rows = []
     for c in claims:
@@ -333,8 +551,22 @@ def claims_table(claims: Sequence[Mapping[str, Any]], columns: Sequence[str] = (
 
 def page(title: str, body_html: str, subtitle: str | None = None, extra_css: str = "",
          toc: bool = False) -> str:
-    """The whole document: ``<head>`` with the inline style sheet, a header with ``title`` and
-    ``subtitle``, then ``body_html``; with ``toc``, links to its ``<h2>`` sections first."""
+    """The whole document: ``<head>`` with the inline style sheet and content security policy, a header, then the body.
+
+    Parameters
+    ----------
+    title : str
+    body_html : str
+        Fragments of this module.
+    subtitle : str, optional
+    extra_css : str, optional
+    toc : bool, optional
+        Links to the ``<h2>`` sections first.
+
+    Returns
+    -------
+    str
+    """
     sub = f'<div class="subtitle">{escape(subtitle)}</div>' if subtitle else ""
     if toc:
         found = re.findall(r'<h2 id="([^"]+)">(.*?)</h2>', body_html)
@@ -348,7 +580,17 @@ def page(title: str, body_html: str, subtitle: str | None = None, extra_css: str
 
 
 def write_page(path: str | Path, document: str) -> Path:
-    """Write ``document`` as UTF-8 (parent folders created); returns the path."""
+    """Write ``document`` as UTF-8, parent folders created.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+    document : str
+
+    Returns
+    -------
+    pathlib.Path
+    """
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     tmp = path.with_name(path.name + ".tmp")

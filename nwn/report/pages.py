@@ -32,7 +32,16 @@ _HERE = Location("nwn report")
 
 
 def is_sweep(path: Path) -> bool:
-    """A sweep folder: ``results.csv`` of ``nwn sweep``, or run directories below and no trace."""
+    """Whether ``path`` is a sweep folder: ``results.csv`` of ``nwn sweep``, or run directories below and no trace.
+
+    Parameters
+    ----------
+    path : pathlib.Path
+
+    Returns
+    -------
+    bool
+    """
     from analysis.run_dir import TRACE_NAME
 
     if (path / TRACE_NAME).is_file():
@@ -42,7 +51,28 @@ def is_sweep(path: Path) -> bool:
 
 def write_report(path: str | Path, out: str | Path | None = None, leg: str | None = None,
                  video: str | Path | None = None, embed_video: bool = False) -> Path:
-    """Write the page of a run directory or sweep folder (default ``PATH/report.html``)."""
+    """Write the page of a run directory or a sweep folder (``nwn report``).
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+    out : str or pathlib.Path, optional
+        Default: ``PATH/report.html``.
+    leg : str, optional
+        The leg whose traces and circuit are shown (default: the first).
+    video : str or pathlib.Path, optional
+    embed_video : bool, optional
+
+    Returns
+    -------
+    pathlib.Path
+
+    Raises
+    ------
+    UsageError
+        ``path`` is neither, ``leg`` is not a leg of the run, or the run directory is
+        incomplete or changed.
+    """
     from analysis import RunDirectoryError
 
     path = Path(path)
@@ -95,7 +125,18 @@ def _header(run, summary: dict, manifest) -> str:
 
 
 def run_header(run, summary: dict) -> str:
-    """The provenance of a run as an HTML fragment (the report's first section; ``Run._repr_html_``)."""
+    """The provenance of a run as an HTML fragment (the report's first section; ``Run._repr_html_``).
+
+    Parameters
+    ----------
+    run : Run
+    summary : dict
+
+    Returns
+    -------
+    str
+        An HTML fragment (every value escaped).
+    """
     return html.key_values([("run", str(run.path))]) + _header(run, summary, run.manifest)
 
 
@@ -196,7 +237,26 @@ def _phase_section(title: str, run, active, pairs, t_range, mark, cycle: str, ev
 
 def run_page(run_dir: str | Path, page: str | Path | None = None, leg: str | None = None,
              video: str | Path | None = None, embed_video: bool = False) -> str:
-    """The HTML document of one run directory (``page`` is where it will live, for relative links)."""
+    """The HTML document of one run directory.
+
+    Parameters
+    ----------
+    run_dir : str or pathlib.Path
+    page : str or pathlib.Path, optional
+        Where the page will live, for relative links.
+    leg : str, optional
+    video : str or pathlib.Path, optional
+    embed_video : bool, optional
+
+    Returns
+    -------
+    str
+
+    Raises
+    ------
+    UsageError
+        ``leg`` is not a leg of the run.
+    """
     import json
 
     from analysis import load_run, summarize
@@ -326,7 +386,16 @@ def _markdown_paragraph(text: str) -> str:
 
 
 def sweep_page(folder: str | Path) -> str:
-    """The HTML document of a sweep folder: results table, then one small footfall per run."""
+    """The HTML document of a sweep folder: the results table, then one small footfall per run.
+
+    Parameters
+    ----------
+    folder : str or pathlib.Path
+
+    Returns
+    -------
+    str
+    """
     from analysis.run_dir import TRACE_NAME
 
     folder = Path(folder)
