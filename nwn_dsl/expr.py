@@ -28,7 +28,22 @@ __all__ = ["COMPARISONS", "FUNCTIONS", "MAX_ARGUMENTS", "MAX_DEPTH", "Binary", "
 
 
 class ExpressionError(ValueError):
-    """A syntax or name error inside one expression; ``offset`` is the character position."""
+    """A syntax or name error inside one expression.
+
+    Parameters
+    ----------
+    message : str
+    offset : int, optional
+        Character position of the problem in the expression.
+
+    Examples
+    --------
+    >>> try:
+    ...     parse("a +")
+    ... except ExpressionError as exc:
+    ...     print(exc, "at", exc.offset)
+    the expression ends too early at 3
+    """
 
     def __init__(self, message: str, offset: int = 0):
         super().__init__(message)
@@ -40,18 +55,43 @@ class ExpressionError(ValueError):
 
 @dataclass(frozen=True)
 class Num:
+    """A number constant.
+
+    Attributes
+    ----------
+    pos : int
+        Character position of the node in the expression text (for messages).
+    value : float
+    """
     value: float
     pos: int = 0
 
 
 @dataclass(frozen=True)
 class Name:
+    """A name: a unit, parameter, alias or state flag.
+
+    Attributes
+    ----------
+    pos : int
+        Character position of the node in the expression text (for messages).
+    id : str
+    """
     id: str
     pos: int = 0
 
 
 @dataclass(frozen=True)
 class Unary:
+    """A unary operation (``neg``, ``not``).
+
+    Attributes
+    ----------
+    pos : int
+        Character position of the node in the expression text (for messages).
+    op : str
+    operand : Node
+    """
     op: str  # "neg" | "not"
     operand: Node
     pos: int = 0
@@ -59,6 +99,15 @@ class Unary:
 
 @dataclass(frozen=True)
 class Binary:
+    """A binary operation (arithmetic, comparison, ``and``, ``or``).
+
+    Attributes
+    ----------
+    pos : int
+        Character position of the node in the expression text (for messages).
+    op : str
+    left, right : Node
+    """
     op: str  # "+", "-", "*", "/", "<", "<=", ">", ">=", "==", "!=", "and", "or"
     left: Node
     right: Node
@@ -67,6 +116,15 @@ class Binary:
 
 @dataclass(frozen=True)
 class Call:
+    """A call of a built-in function (``where``, ``clip``, ``min``, ``max``, ``abs``, ``iapp``, ...).
+
+    Attributes
+    ----------
+    pos : int
+        Character position of the node in the expression text (for messages).
+    func : str
+    args : tuple of Node
+    """
     func: str
     args: tuple[Node, ...]
     pos: int = 0
@@ -272,7 +330,28 @@ _CACHE: dict[str, Node] = {}
 
 
 def parse(text: str | float | int) -> Node:
-    """Parse an expression (a number is accepted as a constant)."""
+    """Parse an expression of the circuit language (docs/language.md, "Expressions"); nothing is evaluated.
+
+    Parameters
+    ----------
+    text : str or float or int
+        The expression; a number is accepted as a constant.
+
+    Returns
+    -------
+    Node
+
+    Raises
+    ------
+    ExpressionError
+        A syntax error, an unknown function, a number beyond the double range or a tree deeper than
+        :data:`MAX_DEPTH`; ``offset`` says where.
+
+    Examples
+    --------
+    >>> to_text(parse("where(swing, 2 * a, -b) + iapp(c)"))
+    '(where(swing, (2.0 * a), (-b)) + iapp(c))'
+    """
     if isinstance(text, bool):
         raise ExpressionError("booleans are not expressions; write 1 or 0", 0)
     if isinstance(text, (int, float)):
@@ -321,12 +400,40 @@ def _depth(node: Node) -> int:
 
 
 def names(node: Node) -> list[Name]:
-    """All name references in the expression (including ``iapp`` arguments), in order."""
+    """All name references of an expression (including ``iapp`` arguments), in order.
+
+    Parameters
+    ----------
+    node : Node
+
+    Returns
+    -------
+    list of Name
+
+    Examples
+    --------
+    >>> [n.id for n in names(parse("where(swing, 2 * a, -b) + iapp(c)"))]
+    ['swing', 'a', 'b', 'c']
+    """
     return [name for name, _ in names_in_context(node)]
 
 
 def non_finite(node: Node) -> Num | None:
-    """The first constant of the tree that is ``inf`` or ``nan`` (folding can make one), or ``None``."""
+    """The first constant of the tree that is ``inf`` or ``nan`` (folding can make one), or None.
+
+    Parameters
+    ----------
+    node : Node
+
+    Returns
+    -------
+    Num or None
+
+    Examples
+    --------
+    >>> non_finite(parse("a * 2")) is None
+    True
+    """
     stack = [node]
     while stack:
         n = stack.pop()
@@ -342,7 +449,23 @@ def non_finite(node: Node) -> Num | None:
 
 
 def names_in_context(node: Node, in_iapp: bool = False):
-    """Yield ``(name, inside_iapp)`` for every name reference, in order."""
+    """Yield ``(name, inside_iapp)`` for every name reference, in order.
+
+    Parameters
+    ----------
+    node : Node
+    in_iapp : bool, optional
+        Whether ``node`` is already inside an ``iapp(...)``.
+
+    Yields
+    ------
+    (Name, bool)
+
+    Examples
+    --------
+    >>> [(n.id, inside) for n, inside in names_in_context(parse("a + iapp(c)"))]
+    [('a', False), ('c', True)]
+    """
     if isinstance(node, Name):
         yield node, in_iapp
     elif isinstance(node, Unary):
@@ -356,7 +479,23 @@ def names_in_context(node: Node, in_iapp: bool = False):
 
 
 def substitute(node: Node, replace: Callable[[Name, bool], Node | None]) -> Node:
-    """Rebuild the tree, replacing names; ``replace(name, inside_iapp)`` returns a node or None."""
+    """Rebuild the tree, replacing names.
+
+    Parameters
+    ----------
+    node : Node
+    replace : callable
+        ``replace(name, inside_iapp)`` returns the replacement node, or None to keep the name.
+
+    Returns
+    -------
+    Node
+
+    Examples
+    --------
+    >>> to_text(substitute(parse("a + b"), lambda name, _: Num(1.0) if name.id == "a" else None))
+    '(1.0 + b)'
+    """
 
     def walk(n: Node, in_iapp: bool = False) -> Node:
         if isinstance(n, Name):
@@ -374,7 +513,21 @@ def substitute(node: Node, replace: Callable[[Name, bool], Node | None]) -> Node
 
 
 def to_text(node: Node) -> str:
-    """A fully parenthesised rendering (for diagrams, hashes and messages)."""
+    """A fully parenthesised rendering (for diagrams, hashes and messages).
+
+    Parameters
+    ----------
+    node : Node
+
+    Returns
+    -------
+    str
+
+    Examples
+    --------
+    >>> to_text(parse("1 + 2 * x"))
+    '(1.0 + (2.0 * x))'
+    """
     if isinstance(node, Num):
         return repr(node.value)
     if isinstance(node, Name):
@@ -432,10 +585,29 @@ def scalar_call(func: str, args: list[float]) -> float:
 
 
 def fold(node: Node, lookup: Callable[[Name], float | None]) -> Node:
-    """Fold every sub-tree whose names all have constant values (``lookup`` returns a float).
+    """Fold every sub-tree whose names all have constant values.
 
-    ``iapp(...)`` is never folded. Division of a constant by a constant zero raises
-    :class:`ExpressionError`.
+    ``iapp(...)`` is never folded.
+
+    Parameters
+    ----------
+    node : Node
+    lookup : callable
+        ``lookup(name)`` returns the name's constant value, or None when it varies.
+
+    Returns
+    -------
+    Node
+
+    Raises
+    ------
+    ExpressionError
+        Division of a constant by a constant zero.
+
+    Examples
+    --------
+    >>> to_text(fold(parse("k * a + 2 * 3"), lambda name: 2.0 if name.id == "k" else None))
+    '((2.0 * a) + 6.0)'
     """
 
     def walk(n: Node) -> Node:
@@ -481,7 +653,27 @@ def fold(node: Node, lookup: Callable[[Name], float | None]) -> Node:
 
 
 def constant_value(text: str | float | int, values: Mapping[str, float]) -> float:
-    """Evaluate an expression that may only use the given named constants."""
+    """Evaluate an expression that may only use the given named constants.
+
+    Parameters
+    ----------
+    text : str or float or int
+    values : mapping of str to float
+
+    Returns
+    -------
+    float
+
+    Raises
+    ------
+    ExpressionError
+        A syntax error, or a name without a value.
+
+    Examples
+    --------
+    >>> constant_value("2 * k + 1", {"k": 3})
+    7.0
+    """
     node = fold(parse(text), lambda n: values.get(n.id))
     if not isinstance(node, Num):
         missing = [n.id for n in names(node) if n.id not in values]

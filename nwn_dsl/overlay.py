@@ -15,6 +15,8 @@ from .loader import add_items, add_synapses, add_values, read_document
 from .raw import Item, RawCircuit, RawModule, RawSynapse, Source, Value, parse_synapse_key, synapse_key
 from .run_block import merge_run_block
 
+__all__ = ["apply_overlay"]
+
 _PATCH_KEYS = {"add", "remove", "override"}
 
 
@@ -209,7 +211,21 @@ def _patch_module(module: RawModule, patch: Any, src: Source, problems: ProblemL
 
 
 def apply_overlay(circuit: RawCircuit, path: str | Path) -> None:
-    """Patch ``circuit`` in place with the overlay file at ``path``."""
+    """Patch ``circuit`` in place with the overlay file at ``path`` (docs/language.md, "Overlays").
+
+    Parameters
+    ----------
+    circuit : RawCircuit
+    path : str or pathlib.Path
+        An ``overlay:`` document: add, remove or override units, synapses, conditions, relations,
+        parameters, instance parameters, recordings and the ``run:`` block.
+
+    Raises
+    ------
+    CircuitError
+        Removing or overriding what does not exist, adding what exists, or setting an unknown
+        parameter (each with a suggestion and its location).
+    """
     doc, kind = read_document(Path(path))
     if kind != "overlay":
         raise CircuitError(f"{display_path(path)} is a {kind} document, not an overlay "

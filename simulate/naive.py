@@ -23,6 +23,8 @@ _LOADS = {name: op.numpy_function(code) for name, code in op.by_spelling("name")
 _STORES = {kind: op.numpy_function(code) for kind, code in op.by_spelling("store").items()}
 _WEIGHT = op.numpy_function(op.STORE_W)
 
+__all__ = ["NaiveEngine"]
+
 _PHASES_BY_PROGRAM = {
     "pre": ("pre_units", "pre", "population"),
     "before_clip": ("before_clip",),
@@ -48,7 +50,20 @@ def _flush(x):
 
 
 class NaiveEngine:
-    """Single-copy reference engine: interpreted statements, dense running sums."""
+    """Single-copy reference engine: interpreted statements, dense running sums.
+
+    It implements docs/language.md's step literally and slowly; the fast engine is checked
+    against it bit for bit (tests/test_engine_differential.py).
+
+    Parameters
+    ----------
+    circuit : CompiledCircuit
+
+    Attributes
+    ----------
+    v : numpy.ndarray, shape (N,)
+        Unit values.
+    """
 
     def __init__(self, circuit: CompiledCircuit):
         self.c = circuit

@@ -20,13 +20,30 @@ from nwn_dsl.compiler import CompiledCircuit
 from .engine import Engine, Recording
 from .kernels import TILE
 
+__all__ = ["GROUP_SIZE", "ParallelEngine", "split_batch"]
+
 #: Copies per group, two of the widest tiles: large enough to vectorize, small enough for the
 #: state to stay in cache.
 GROUP_SIZE = 2 * TILE
 
 
 def split_batch(batch: int, groups: int) -> list[tuple[int, int]]:
-    """``groups`` contiguous ranges of copies covering ``0 .. batch - 1`` as evenly as possible."""
+    """``groups`` contiguous ranges of copies covering ``0 .. batch - 1`` as evenly as possible.
+
+    Parameters
+    ----------
+    batch, groups : int
+
+    Returns
+    -------
+    list of (int, int)
+        ``(start, stop)`` per group.
+
+    Examples
+    --------
+    >>> split_batch(10, 3)
+    [(0, 3), (3, 7), (7, 10)]
+    """
     groups = max(1, min(groups, batch))
     bounds = [round(batch * g / groups) for g in range(groups + 1)]
     return list(zip(bounds[:-1], bounds[1:]))

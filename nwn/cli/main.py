@@ -17,6 +17,8 @@ import warnings
 from nwn._version import __version__
 from nwn_dsl.errors import CircuitError, printable
 
+__all__ = ["build_parser", "main"]
+
 EXIT_INPUT = 2
 EXIT_INTERNAL = 3
 EXIT_INTERRUPTED = 130
@@ -26,7 +28,12 @@ COMMAND_GROUPS = ("circuit", "run", "analyze", "compare", "sweep", "bench", "dif
 
 
 def build_parser() -> argparse.ArgumentParser:
-    """The ``nwn`` parser with every command group registered."""
+    """The ``nwn`` parser with every command group registered.
+
+    Returns
+    -------
+    argparse.ArgumentParser
+    """
     parser = argparse.ArgumentParser(prog="nwn", description="Declarative neural circuits for insect walking.")
     parser.add_argument("--debug", action="store_true", help="show the Python traceback of an internal error")
     parser.add_argument("--version", action="version", version=f"nwn {__version__}")
@@ -59,7 +66,26 @@ def _error(text: str) -> None:
 
 
 def main(argv: list[str] | None = None) -> int:
-    """Run one ``nwn`` command; return its exit status."""
+    """Run one ``nwn`` command.
+
+    Parameters
+    ----------
+    argv : list of str, optional
+        Default: ``sys.argv[1:]``.
+
+    Returns
+    -------
+    int
+        The exit status: 0, 1 (the command failed, e.g. a run stopped), 2 (bad input, one line on
+        stderr), 3 (an unexpected error, one line; ``--debug`` shows the traceback).
+
+    Examples
+    --------
+    >>> main(["--version"])  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    SystemExit: 0
+    """
     _one_line_warnings()
     parser = build_parser()
     ns = parser.parse_args(argv)
@@ -93,5 +119,3 @@ def main(argv: list[str] | None = None) -> int:
 if __name__ == "__main__":
     sys.exit(main())
 
-
-__all__ = ["build_parser", "main"]
