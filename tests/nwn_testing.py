@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import re
+import subprocess
 import textwrap
 from pathlib import Path
 
@@ -260,3 +261,12 @@ def write_synthetic_run(path: Path, arrays: dict, topology, **manifest_fields) -
     n_ticks = len(arrays["t"]) if "t" in arrays else len(next(a for a in arrays.values() if a.ndim))
     manifest = synthetic_manifest(topology, n_ticks=max(n_ticks, 1), **manifest_fields)
     return write_run_dir(path, manifest, arrays, force=True)
+
+
+def assert_one_line(proc: subprocess.CompletedProcess, *fragments: str) -> None:
+    """A command that failed on bad input: exit status 2 and one line on stderr holding ``fragments``."""
+    assert proc.returncode == 2, (proc.stdout, proc.stderr)
+    lines = [line for line in proc.stderr.splitlines() if line.strip() and "pybullet build time" not in line]
+    assert len(lines) == 1 and "Traceback" not in proc.stderr, proc.stderr
+    for fragment in fragments:
+        assert fragment in lines[0], lines[0]

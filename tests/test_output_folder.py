@@ -12,6 +12,7 @@ import sys
 from pathlib import Path
 
 import pytest
+from nwn_testing import assert_one_line
 
 REPO = Path(__file__).resolve().parents[1]
 RUN = ["run", "--experiment", "knebel_all", "--duration", "1", "--quiet"]
@@ -19,34 +20,6 @@ RUN = ["run", "--experiment", "knebel_all", "--duration", "1", "--quiet"]
 
 def nwn(*args: str, cwd: Path = REPO) -> subprocess.CompletedProcess:
     return subprocess.run([sys.executable, "-m", "nwn", *args], capture_output=True, text=True, cwd=cwd, timeout=300)
-
-
-@pytest.fixture
-def mount(tmp_path):
-    """``mount(options)`` mounts a small tmpfs and returns its folder; unmounted afterwards."""
-    mounted: list[Path] = []
-
-    def make(options: str) -> Path:
-        folder = tmp_path / f"fs{len(mounted)}"
-        folder.mkdir()
-        proc = subprocess.run(["mount", "-t", "tmpfs", "-o", options, "tmpfs", str(folder)], capture_output=True,
-                              text=True)
-        if proc.returncode != 0:
-            pytest.skip(f"cannot mount a tmpfs here ({proc.stderr.strip() or 'not root'}); CI runs it as root")
-        mounted.append(folder)
-        return folder
-
-    yield make
-    for folder in mounted:
-        subprocess.run(["umount", str(folder)], capture_output=True)
-
-
-def assert_one_line(proc: subprocess.CompletedProcess, *fragments: str) -> None:
-    assert proc.returncode == 2, (proc.stdout, proc.stderr)
-    lines = [line for line in proc.stderr.splitlines() if line.strip() and "pybullet build time" not in line]
-    assert len(lines) == 1 and "Traceback" not in proc.stderr, proc.stderr
-    for fragment in fragments:
-        assert fragment in lines[0], lines[0]
 
 
 def test_read_only_file_system_is_refused_before_the_run(mount) -> None:

@@ -339,9 +339,9 @@ class RunSettings:
     ----------
     all : dict of str to Setting
         Every setting with its source (written to the manifest).
-    velocity_input : str
-        The input unit the velocity drives (``run: velocity_input``).
-    velocity : Schedule
+    velocity_input : str or None
+        The input unit the velocity drives (``run: velocity_input``; None: the circuit has none).
+    velocity : Schedule or None
     body, posture : str
     duration : float
     t_start : float or None
@@ -349,8 +349,8 @@ class RunSettings:
     Raises
     ------
     UsageError
-        No body, no velocity input, a velocity input that is not a unit, a velocity outside the
-        input's range, or an analysis start outside the run given on the command line.
+        No body, a velocity without a velocity input, a velocity input that is not a unit, a velocity
+        outside the input's range, or an analysis start outside the run given on the command line.
     """
 
     def __init__(self, compiled, config: RunSpec) -> None:
@@ -360,23 +360,27 @@ class RunSettings:
         if "body" not in self.all:
             raise UsageError("no body to run on: the circuit's run: block names none; pass --body", _HERE)
         driven = self.all.get(VELOCITY_INPUT_KEY)
-        if driven is None:
-            raise UsageError(f"the circuit's run: block names no '{VELOCITY_INPUT_KEY}' (the input that the "
-                             "velocity setting drives)", _HERE)
-        #: the global input the velocity setting drives
-        self.velocity_input: str = str(driven.value)
-        if self.velocity_input not in compiled.names:
+        velocity = self.all.get("velocity")
+        #: the global input the velocity setting drives (None: the circuit declares none)
+        self.velocity_input: str | None = None if driven is None else str(driven.value)
+        #: the velocity schedule (None without a velocity input)
+        self.velocity = None
+        if self.velocity_input is None:
+            if velocity is not None:
+                raise UsageError(f"a velocity is set ({velocity.source}) but the circuit's run: block names no "
+                                 f"'{VELOCITY_INPUT_KEY}' (the input the velocity drives)", _HERE)
+        elif self.velocity_input not in compiled.names:
             raise UsageError(f"{VELOCITY_INPUT_KEY} '{self.velocity_input}' ({driven.source}) is not a unit of "
                              "the circuit", _HERE)
-        velocity = self.all.get("velocity")
-        if velocity is None:
+        elif velocity is None:
             self.velocity = Schedule.parse(float(compiled.init[compiled.index(self.velocity_input)]))
             self.all["velocity"] = Setting(self.velocity.to_json(), f"initial value of input '{self.velocity_input}'")
         else:
             value = velocity.value
             self.velocity = Schedule.from_text(value) if isinstance(value, str) else Schedule.parse(value)
             self.all["velocity"] = Setting(self.velocity.to_json(), velocity.source)
-        check_velocity(list(self.velocity.points), _value_range(compiled))
+        if self.velocity is not None:
+            check_velocity(list(self.velocity.points), _value_range(compiled))
         self.body: str = str(self.all["body"].value)
         self.posture: str = str(self.all["posture"].value)
         self.duration: float = float(self.all["duration"].value)
@@ -393,8 +397,8 @@ class RunSettings:
 
     @property
     def inputs(self) -> dict[str, Any]:
-        """The input schedules the runner drives: ``{velocity_input: velocity}``."""
-        return {self.velocity_input: self.velocity}
+        """The input schedules the runner drives: ``{velocity_input: velocity}`` (none without one)."""
+        return {} if self.velocity_input is None else {self.velocity_input: self.velocity}
 
     def to_json(self) -> dict[str, dict[str, Any]]:
         return {key: s.to_json() for key, s in self.all.items()}

@@ -91,7 +91,8 @@ def point_hash(config: RunSpec, settings, circuit_digests: list[str], generated:
     overlays = [_digest_text(generated[str(o)]) if str(o) in generated else file_digest(o) for o in config.overlays]
     data = {
         "schema": SCHEMA, "circuit": circuit_digests, "overlays": overlays,
-        "params": sorted(config.params.items()), "velocity": settings.velocity.to_json(),
+        "params": sorted(config.params.items()),
+        "velocity": None if settings.velocity is None else settings.velocity.to_json(),
         "duration": settings.duration, "seed": config.seed, "body": settings.body, "posture": settings.posture,
         "physics_dt": config.physics_dt, "record": list(config.record), "experiment": config.experiment,
     }
