@@ -13,9 +13,9 @@ from pathlib import Path
 import numpy as np
 from matplotlib.figure import Figure
 
-from .atomic import atomic_write
 from .deafferented import DEFAULT_THRESHOLD, activity
 from .events import all_intervals
+from .outputs import atomic_write
 from .run_dir import Run
 
 #: File formats written for every plot.

@@ -12,10 +12,6 @@ from __future__ import annotations
 
 import io
 import json
-import os
-import shutil
-import tempfile
-import uuid
 import zipfile
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -25,6 +21,8 @@ from typing import Any
 import numpy as np
 
 from .jsonable import jsonable
+from .outputs import RUN, lock, publish_dir
+from .outputs import check_target as check_output
 from .topology import Topology, TopologyError
 
 MANIFEST_NAME = "manifest.json"
@@ -270,28 +268,13 @@ def make_run(path: str | Path, manifest: dict[str, Any], trace: dict[str, np.nda
 
 
 def check_target(out: str | Path, force: bool) -> Path:
-    """Fail early (before simulating) when ``out`` exists and ``force`` is off, or cannot be written.
+    """Fail early (before simulating) when a run directory may not be written at ``out``.
 
-    A missing parent folder is created when the run directory is written; the nearest existing
-    ancestor must accept a file now (a read-only file system or folder is refused here).
+    The rules are :func:`analysis.outputs.check_target`'s for a run directory: a new path, or
+    with ``force`` an empty folder or a run directory holding only nwn's files; the nearest
+    existing ancestor must accept a file now. Raises :class:`~analysis.outputs.OutputError`.
     """
-    target = Path(out)
-    if target.exists() and not force:
-        raise RunDirectoryError(f"{target} already exists (use --force to replace it)")
-    if target.exists() and not target.is_dir():
-        raise RunDirectoryError(f"{target} exists and is not a directory")
-    ancestor = target.absolute().parent
-    while not ancestor.exists():
-        ancestor = ancestor.parent
-    if not ancestor.is_dir():
-        raise RunDirectoryError(f"cannot write {target}: {ancestor} is not a folder")
-    try:
-        with tempfile.TemporaryFile(dir=ancestor):
-            pass
-    except OSError as exc:
-        raise RunDirectoryError(f"cannot write {target}: {ancestor} does not accept files "
-                                f"({exc.strerror or exc})") from None
-    return target
+    return check_output(out, RUN, force)
 
 
 def encode_npz(arrays: dict[str, np.ndarray]) -> bytes:
@@ -329,25 +312,10 @@ def publish_run_dir(target: Path, fill: Callable[[Path], Any]) -> Path:
 
     ``fill(tmp)`` writes the files. An existing ``target`` is replaced only once the new one is
     complete; on any failure (a full disk, Ctrl-C) the temporary folder is removed and the old
-    directory, if any, is put back, so nothing half-written ever has the run's name.
+    directory, if any, is put back, so nothing half-written ever has the run's name
+    (:func:`analysis.outputs.publish_dir`).
     """
-    target.parent.mkdir(parents=True, exist_ok=True)
-    tag = uuid.uuid4().hex[:8]
-    tmp = target.parent / f".{target.name}.tmp-{tag}"
-    old = target.parent / f".{target.name}.old-{tag}"
-    try:
-        tmp.mkdir()
-        fill(tmp)
-        if target.exists():
-            os.replace(target, old)
-        os.replace(tmp, target)
-    except BaseException:
-        shutil.rmtree(tmp, ignore_errors=True)
-        if old.exists() and not target.exists():
-            os.replace(old, target)
-        raise
-    shutil.rmtree(old, ignore_errors=True)
-    return target
+    return publish_dir(target, fill)
 
 
 def _write_manifest(folder: Path, manifest: dict[str, Any]) -> None:
@@ -381,16 +349,18 @@ def write_run_dir(out: str | Path, manifest: dict[str, Any], trace: dict[str, np
 
     ``analyze(run, tmp_dir)`` returns the summary (part of the run): it sees the run with its
     final path, and writes any plots into the temporary folder before the rename; summary.json
-    is written last. An existing ``out`` is replaced only with ``force``.
+    is written last. An existing ``out`` is replaced only with ``force``, and only if it is an
+    empty folder or a run directory holding nothing but nwn's files; a second writer of ``out``
+    fails at once (:mod:`analysis.outputs`).
     """
-    target = check_target(out, force)
-
     def fill(tmp: Path) -> None:
         files = run_dir_files(target, manifest, trace, analyze, folder=tmp)
         for name in sorted(files, key=lambda n: n == SUMMARY_NAME):
             (tmp / name).write_bytes(files[name])
 
-    return publish_run_dir(target, fill)
+    with lock(out):
+        target = check_target(out, force)
+        return publish_run_dir(target, fill)
 
 
 def write_incomplete_run_dir(out: str | Path, manifest: dict[str, Any], reason: str, force: bool = False) -> Path:
@@ -400,4 +370,5 @@ def write_incomplete_run_dir(out: str | Path, manifest: dict[str, Any], reason: 
         (tmp / INCOMPLETE_NAME).write_text(reason + "\n", encoding="utf-8")
         _write_manifest(tmp, {**manifest, "completed": False, "stop_reason": reason})
 
-    return publish_run_dir(check_target(out, force), fill)
+    with lock(out):
+        return publish_run_dir(check_target(out, force), fill)

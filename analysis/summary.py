@@ -15,7 +15,6 @@ from dataclasses import asdict
 from pathlib import Path
 from typing import Any
 
-from .atomic import atomic_write
 from .body import DEFAULT_FALL_CRITERIA, FallCriteria, body_metrics
 from .deafferented import (
     DEFAULT_IN_PHASE_TOLERANCE,
@@ -24,6 +23,7 @@ from .deafferented import (
 )
 from .gait import DEFAULT_GAIT_TOLERANCES, GaitTolerances, gait_metrics, swing_onsets
 from .jsonable import jsonable
+from .outputs import atomic_write
 from .run_dir import SUMMARY_NAME, Run, encode_json, load_run
 from .sequence import ipsilateral_chains, ipsilateral_sequence
 from .tetrapod_version import tetrapod_pairings, version_report

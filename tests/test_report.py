@@ -173,7 +173,7 @@ def load(page: Path, out: Path, height: int = 3000) -> tuple[np.ndarray, list[st
 
 def test_the_browser_check_sees_script_errors(tmp_path):
     bad = tmp_path / "bad.html"
-    bad.write_text(html.page("broken", "<script>throw new Error('boom');</script>"))
+    bad.write_text(html.page("broken", [], scripts=[html.Script("throw new Error('boom');")]))
     _, console, dom = load(bad, tmp_path / "bad.png", height=400)
     assert any("boom" in line for line in console)
     assert 'data-nwn-rendered="1"' in dom  # the page's own marker script still ran

@@ -15,7 +15,8 @@ import pytest
 from nwn_testing import hexapod_topology
 
 from analysis import load_run
-from analysis.run_dir import MANIFEST_SCHEMA, RunDirectoryError, write_run_dir
+from analysis.outputs import OutputError
+from analysis.run_dir import MANIFEST_SCHEMA, write_run_dir
 from nwn.cli.common import default_circuit
 from nwn.run.orchestrate import ExperimentConfig, run_experiment
 from nwn_dsl import compile_circuit
@@ -178,31 +179,37 @@ def test_run_directory_contents(tmp_path) -> None:
     assert json.loads((path / "summary.json").read_text())["run"]["path"] == str(path)
 
 
-def test_existing_directory_needs_force(tmp_path) -> None:
+def test_existing_directory_needs_force_and_force_replaces_only_a_run_directory(tmp_path) -> None:
     out = tmp_path / "run"
     out.mkdir()
     (out / "keep").write_text("x")
-    with pytest.raises(RunDirectoryError, match="--force"):
-        run_experiment(frozen_config(0.5), out, quiet=True)
-    assert (out / "keep").exists()
+    for force in (False, True):
+        with pytest.raises(OutputError, match="is not a run directory"):
+            run_experiment(frozen_config(0.5), out, force=force, quiet=True)
+    assert (out / "keep").read_text() == "x"
+    (out / "keep").unlink()
     run_experiment(frozen_config(0.5), out, force=True, quiet=True)
-    assert not (out / "keep").exists() and (out / "trace.npz").exists()
+    with pytest.raises(OutputError, match="--force"):
+        run_experiment(frozen_config(0.5), out, quiet=True)
+    run_experiment(frozen_config(0.5), out, force=True, quiet=True)
+    assert (out / "trace.npz").exists()
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["run"]
 
 
 def test_failed_write_leaves_nothing(tmp_path) -> None:
     def broken(_run, _folder: Path) -> dict:
         raise RuntimeError("analysis failed")
 
-    manifest = {"topology": hexapod_topology().to_json()}
+    manifest = {"schema": MANIFEST_SCHEMA, "topology": hexapod_topology().to_json()}
     with pytest.raises(RuntimeError):
         write_run_dir(tmp_path / "run", manifest, {"t": np.arange(3.0)}, analyze=broken)
     assert list(tmp_path.iterdir()) == []
-    old = tmp_path / "old"
-    old.mkdir()
-    (old / "keep").write_text("x")
+    old = write_run_dir(tmp_path / "old", manifest, {"t": np.arange(3.0)})
+    before = {p.name: p.read_bytes() for p in old.iterdir()}
     with pytest.raises(RuntimeError):
         write_run_dir(old, manifest, {"t": np.arange(3.0)}, force=True, analyze=broken)
-    assert [p.name for p in tmp_path.iterdir()] == ["old"] and (old / "keep").exists()
+    assert [p.name for p in tmp_path.iterdir()] == ["old"]
+    assert {p.name: p.read_bytes() for p in old.iterdir()} == before
 
 
 def test_interrupted_run_leaves_no_directory(tmp_path) -> None:

@@ -122,9 +122,11 @@ def test_sweep_refuses_existing_results(tmp_path: Path, capsys: pytest.CaptureFi
     out = tmp_path / "sw"
     out.mkdir()
     (out / "results.csv").write_text("x\n")
-    assert main(["sweep", "--experiment", "knebel_meta", "--param", "R5ch=0", "--duration", "1", "--out", str(out),
-                 "--quiet"]) == 2
-    assert "--force" in capsys.readouterr().err
+    for force in ([], ["--force"]):
+        assert main(["sweep", "--experiment", "knebel_meta", "--param", "R5ch=0", "--duration", "1", "--out",
+                     str(out), "--quiet", *force]) == 2
+        assert "is not a sweep folder" in capsys.readouterr().err
+    assert [p.name for p in out.iterdir()] == ["results.csv"] and (out / "results.csv").read_text() == "x\n"
 
 
 def test_walking_rows_show_gait_speed_and_fall() -> None:

@@ -34,11 +34,12 @@ def build_parser() -> argparse.ArgumentParser:
 
 def _input_errors() -> tuple[type[Exception], ...]:
     """Errors of the other layers that mean bad input (imported only when one is handled)."""
+    from analysis.outputs import OutputError
     from analysis.run_dir import RunDirectoryError
     from analysis.window import AnalysisWindowError
     from nwn.run.settings import MissingDependency
 
-    return RunDirectoryError, AnalysisWindowError, MissingDependency
+    return RunDirectoryError, AnalysisWindowError, MissingDependency, OutputError
 
 
 def _one_line_warnings() -> None:

@@ -16,9 +16,9 @@ from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Any
 
-from analysis.atomic import atomic_write_text
 from analysis.compare import DEFAULT_BOOTSTRAP, Bootstrap, RunMetrics, describe, difference, run_metrics
 from analysis.jsonable import jsonable
+from analysis.outputs import atomic_write_text
 from analysis.run_dir import MANIFEST_NAME, TRACE_NAME, Run, RunDirectoryError, load_run
 from analysis.window import AnalysisWindowError
 from nwn_dsl.errors import CircuitError, Location, display_path

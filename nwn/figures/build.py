@@ -9,19 +9,26 @@ from __future__ import annotations
 
 import datetime as dt
 import json
+import os
 import sys
 import time
+import warnings
 from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
 
+from pydantic import BaseModel, ConfigDict, ValidationError
+
+from analysis.bounded import JsonFileError, read_json
+from analysis.outputs import FIGURES, RUN, atomic_write_text, check_target, child, claim, lock
+from nwn.run.settings import NwnWarning
 from nwn_dsl.errors import CircuitError, Location
 
 from . import curve, lag, mirror, motor, walking
 from .base import FigureContext, FigureResult
 from .catalog import Catalog, catalog_path, load_catalog
 from .gallery import write_gallery
-from .runs import RunOutcome, execute, plan_runs, run_dir
+from .runs import RUNS_DIR, RunOutcome, RunPlan, execute, plan_runs, run_dir
 
 __all__ = ["FAMILIES", "FIGURES_JSON", "build_figures", "select_figures"]
 
@@ -67,14 +74,68 @@ def _run_record(ctx: FigureContext, outcomes: dict[str, RunOutcome]) -> list[dic
     return records
 
 
+class _KeptClaim(BaseModel):
+    """A claim of an earlier ``figures.json``, as the gallery needs it."""
+
+    model_config = ConfigDict(extra="allow")
+    claim: str
+    holds: bool
+    paper: Any = None
+    measured: Any = None
+    tolerance: Any = None
+    note: str = ""
+    quick: bool = False
+
+
+class _KeptRun(BaseModel):
+    model_config = ConfigDict(extra="allow")
+    run: str
+    status: str
+
+
+class _KeptFigure(BaseModel):
+    """A figure entry of an earlier ``figures.json`` kept beside the ones built now (``--only``)."""
+
+    model_config = ConfigDict(extra="allow")
+    title: str
+    caption: str
+    family: str
+    files: list[str]
+    runs: list[_KeptRun]
+    measured: dict[str, Any]
+    claims: list[_KeptClaim]
+    notes: str | None = None
+
+
 def _previous(path: Path, quick: bool) -> dict[str, Any]:
+    """The figure entries of an earlier ``figures.json`` of the same mode that have the expected
+    shape (the file is read with the run-directory limits; an entry of another shape is dropped
+    with a warning, so the gallery is built only from well-formed entries)."""
     try:
-        data = json.loads(path.read_text(encoding="utf-8"))
-    except (OSError, ValueError):
+        data = read_json(path)
+    except (OSError, JsonFileError):
         return {}
-    if data.get("schema") != SCHEMA or bool(data.get("quick")) != quick:
+    if not isinstance(data, dict) or data.get("schema") != SCHEMA or bool(data.get("quick")) != quick \
+            or not isinstance(data.get("figures"), dict):
         return {}
-    return dict(data.get("figures") or {})
+    kept = {}
+    for fig_id, entry in data["figures"].items():
+        try:
+            _KeptFigure.model_validate(entry)
+        except ValidationError:
+            warnings.warn(f"{path}: the entry of '{fig_id}' is not a figure record; it is left out",
+                          NwnWarning, stacklevel=2)
+            continue
+        kept[fig_id] = entry
+    return kept
+
+
+def _check_runs(out: Path, plans: Sequence[RunPlan]) -> None:
+    """Every run directory the plans write is a real folder below ``out`` and not a user's (OutputError)."""
+    for plan in plans:
+        target = child(out, RUNS_DIR, plan.figure, plan.name, create=False)
+        if os.path.lexists(target):
+            check_target(target, RUN, force=True)
 
 
 def build_figures(out: Path, only: Sequence[str] | None = None, workers: int | None = None, quick: bool = False,
@@ -90,8 +151,17 @@ def build_figures(out: Path, only: Sequence[str] | None = None, workers: int | N
             raise CircuitError(f"figure {fig_id}: unknown family '{entry.family}'; families: "
                                f"{', '.join(FAMILIES)}", _HERE)
     ids = select_figures(catalog, only)
-    out.mkdir(parents=True, exist_ok=True)
-    plans = plan_runs(catalog, circuit, ids, quick)
+    with lock(out):
+        check_target(out, FIGURES)
+        plans = plan_runs(catalog, circuit, ids, quick)
+        _check_runs(out, plans)
+        claim(out, FIGURES)
+        return _build(out, catalog, circuit, ids, plans, only, workers, quick, quiet, wall0)
+
+
+def _build(out: Path, catalog: Catalog, circuit: Path, ids: list[str], plans: list[RunPlan],
+           only: Sequence[str] | None, workers: int | None, quick: bool, quiet: bool, wall0: float) -> dict[str, Any]:
+    """Run the plans, draw and check the figures, write figures.json and the gallery (holding the lock)."""
     _say(quiet, f"nwn figures: {len(ids)} figure(s), {len(plans)} run(s){' (quick)' if quick else ''} -> {out}")
     runs_wall0 = time.perf_counter()
     outcomes = execute(plans, out, workers, quiet)
@@ -120,7 +190,7 @@ def build_figures(out: Path, only: Sequence[str] | None = None, workers: int | N
         "run_status": {k: o.status for k, o in sorted(outcomes.items())},
         "figures": ordered,
     }
-    (out / FIGURES_JSON).write_text(json.dumps(data, indent=2, allow_nan=False) + "\n", encoding="utf-8")
+    atomic_write_text(out / FIGURES_JSON, json.dumps(data, indent=2, allow_nan=False) + "\n")
     write_gallery(out, data)
     _say(quiet, f"wrote {out / FIGURES_JSON} and {out / 'index.html'} in {data['wall_s']['total']:.0f} s")
     return data

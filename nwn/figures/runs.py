@@ -19,6 +19,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from analysis.outputs import OutputError, child
 from nwn.run.manifest import file_digest
 from nwn.run.settings import ExperimentConfig
 from nwn_dsl.errors import CircuitError, Location, display_path
@@ -126,19 +127,23 @@ def _body_unchanged(manifest: dict[str, Any]) -> bool:
 
 
 def matches(path: Path, config: ExperimentConfig) -> bool:
-    """True when ``path`` is a complete run directory of exactly this configuration."""
-    import json
+    """True when ``path`` is a complete run directory of exactly this configuration.
+
+    A manifest that cannot be read, or has fields of the wrong type, does not match (the run
+    is simulated again)."""
+    from analysis.bounded import JsonFileError, read_json
 
     manifest_file = path / "manifest.json"
     if not manifest_file.is_file() or not (path / "summary.json").is_file():
         return False
     try:
-        manifest = json.loads(manifest_file.read_text(encoding="utf-8"))
-    except (OSError, ValueError):
+        manifest = read_json(manifest_file)
+        if not isinstance(manifest, dict) or manifest.get("completed") is False or not _body_unchanged(manifest):
+            return False
+        recorded = _recorded(manifest)
+    except (OSError, JsonFileError, AttributeError, TypeError, ValueError):
         return False
-    if manifest.get("completed") is False or not _body_unchanged(manifest):
-        return False
-    return _recorded(manifest) == _expected(config)
+    return recorded == _expected(config)
 
 
 def _run_one(plan: RunPlan, out: Path) -> RunOutcome:
@@ -146,14 +151,14 @@ def _run_one(plan: RunPlan, out: Path) -> RunOutcome:
     from nwn.run.orchestrate import run_experiment
 
     start = time.perf_counter()
-    target = run_dir(out, plan.figure, plan.name)
     if plan.config is None:
         return RunOutcome(plan.key, "missing", 0.0, plan.missing or "")
     try:
+        target = child(out, RUNS_DIR, plan.figure, plan.name)
         if matches(target, plan.config):
             return RunOutcome(plan.key, "reused", time.perf_counter() - start)
         run_experiment(plan.config, target, force=True, quiet=True)
-    except (CircuitError, FloatingPointError, OSError) as exc:
+    except (CircuitError, FloatingPointError, OSError, OutputError) as exc:
         return RunOutcome(plan.key, "failed", time.perf_counter() - start, str(exc).splitlines()[0])
     return RunOutcome(plan.key, "ran", time.perf_counter() - start)
 

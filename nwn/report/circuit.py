@@ -10,6 +10,7 @@ import tempfile
 from pathlib import Path
 from typing import Any
 
+from analysis.bounded import JsonFileError, read_text
 from nwn.report import html
 from nwn.run.manifest import file_digest
 from nwn_dsl.errors import CircuitError
@@ -33,40 +34,63 @@ class CircuitContext:
         self.steps = [diff_graphs(a, b) for a, b in zip(graphs[:-1], graphs[1:], strict=True)]
 
 
+def _entries(value: Any) -> list[dict[str, Any]]:
+    """The ``{"path": ..., "sha256": ...}`` records of a manifest list (others are skipped)."""
+    items = value if isinstance(value, list) else []
+    return [e for e in items if isinstance(e, dict) and isinstance(e.get("path"), str) and e["path"]]
+
+
+def _circuit(manifest: dict[str, Any]) -> dict[str, Any]:
+    circuit = manifest.get("circuit")
+    return circuit if isinstance(circuit, dict) else {}
+
+
 def _changed_files(manifest: dict[str, Any]) -> list[str]:
     """Files of the run that are missing now or whose content differs from the recorded digest."""
-    circuit = manifest.get("circuit") or {}
+    circuit = _circuit(manifest)
     out = []
-    for entry in list(circuit.get("files") or []) + list(circuit.get("overlays") or []):
-        path = Path(entry.get("path", ""))
+    for entry in _entries(circuit.get("files")) + _entries(circuit.get("overlays")):
+        path = Path(entry["path"])
         if not path.is_file():
             out.append(f"{path} (missing)")
-        elif entry.get("sha256") and file_digest(path) != entry["sha256"]:
+            continue
+        try:
+            changed = entry.get("sha256") and file_digest(path) != entry["sha256"]
+        except (OSError, JsonFileError):
+            changed = True
+        if changed:
             out.append(f"{path} (changed since the run)")
     return out
 
 
 def circuit_context(manifest: dict[str, Any]) -> tuple[CircuitContext | None, list[str]]:
     """The context, or None with the reasons it could not be built (and file warnings)."""
-    circuit = manifest.get("circuit") or {}
+    circuit = _circuit(manifest)
     warnings = _changed_files(manifest)
-    path = Path(circuit.get("path") or "")
-    overlays = [Path(o["path"]) for o in circuit.get("overlays") or []]
-    if not path.is_file() or any(not o.is_file() for o in overlays):
+    path = Path(circuit["path"]) if isinstance(circuit.get("path"), str) and circuit["path"] else None
+    overlays = [Path(o["path"]) for o in _entries(circuit.get("overlays"))]
+    overrides = manifest.get("param_overrides")
+    params = {str(k): float(v) for k, v in overrides.items() if isinstance(v, (int, float))} \
+        if isinstance(overrides, dict) else {}
+    if path is None or not path.is_file() or any(not o.is_file() for o in overlays):
         return None, warnings + ["the circuit files are not available, so the overlay summary and the diagram "
                                  "are left out"]
     try:
-        return CircuitContext(path, overlays, dict(manifest.get("param_overrides") or {})), warnings
+        return CircuitContext(path, overlays, params), warnings
     except CircuitError as exc:
         return None, warnings + [f"the circuit no longer loads: {exc.problems[0]}"]
+
+
+#: Largest overlay file whose description the report reads again (bytes).
+MAX_OVERLAY_BYTES = 16 * 1024 * 1024
 
 
 def _description(path: Path) -> str:
     import yaml
 
     try:
-        doc = yaml.safe_load(path.read_text(encoding="utf-8"))
-    except (OSError, yaml.YAMLError):
+        doc = yaml.safe_load(read_text(path, MAX_OVERLAY_BYTES))
+    except (OSError, JsonFileError, yaml.YAMLError):
         return ""
     text = doc.get("description") if isinstance(doc, dict) else ""
     return " ".join(str(text or "").split())
@@ -75,8 +99,9 @@ def _description(path: Path) -> str:
 def overlay_fragment(ctx: CircuitContext | None, manifest: dict[str, Any]) -> str:
     """A table: each overlay, its description and what it changes on top of the ones before it;
     then the total against the base circuit, with the changed global parameters spelled out."""
-    overlays = [o["path"] for o in (manifest.get("circuit") or {}).get("overlays") or []]
-    overrides = manifest.get("param_overrides") or {}
+    overlays = [o["path"] for o in _entries(_circuit(manifest).get("overlays"))]
+    overrides = manifest.get("param_overrides")
+    overrides = overrides if isinstance(overrides, dict) else {}
     if not overlays and not overrides:
         return html.note("No overlays: the base circuit as it is.")
     parts = []
@@ -95,7 +120,7 @@ def overlay_fragment(ctx: CircuitContext | None, manifest: dict[str, Any]) -> st
     if overrides:
         parts.append(html.table([{"parameter": k, "value": v} for k, v in overrides.items()],
                                 caption="Parameters set on the command line (--set)"))
-    return "".join(parts)
+    return html.Markup("").join(parts)
 
 
 def diagram_fragment(ctx: CircuitContext | None, instance: str) -> str:
@@ -125,5 +150,5 @@ def diagram_fragment(ctx: CircuitContext | None, instance: str) -> str:
         for k, (graph, caption) in enumerate(figures):
             target = Path(tmp) / f"diagram{k}.svg"
             renderer = diagram.render(graph, target, "svg")
-            parts.append(html.embed_file(target, caption=f"{caption} Drawn by {renderer}."))
-    return "".join(parts)
+            parts.append(html.embed_file(tmp, target.name, caption=f"{caption} Drawn by {renderer}."))
+    return html.Markup("").join(parts)

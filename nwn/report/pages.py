@@ -11,7 +11,6 @@ run. Pages are written with :mod:`nwn.report.html`: no network, figures inline.
 from __future__ import annotations
 
 import os
-from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
@@ -43,13 +42,17 @@ def is_sweep(path: Path) -> bool:
 
 def write_report(path: str | Path, out: str | Path | None = None, leg: str | None = None,
                  video: str | Path | None = None, embed_video: bool = False) -> Path:
-    """Write the page of a run directory or sweep folder (default ``PATH/report.html``)."""
+    """Write the page of a run directory or sweep folder (default ``PATH/report.html``).
+
+    ``out`` must be a new file name or a page of nwn's own (checked before the page is built);
+    everything read from the run directory is text in the page, and only files inside it are
+    embedded (:mod:`nwn.report.html`)."""
     from analysis import RunDirectoryError
 
     path = Path(path)
     if not path.is_dir():
         raise CircuitError(f"{path} is not a run directory or a sweep folder", _HERE)
-    target = Path(out) if out else path / DEFAULT_NAME
+    target = html.check_page(Path(out) if out else path / DEFAULT_NAME)
     try:
         if is_sweep(path):
             document = sweep_page(path)
@@ -63,42 +66,75 @@ def write_report(path: str | Path, out: str | Path | None = None, leg: str | Non
 # ---------------------------------------------------------------- a run
 
 
-def _schedule_text(points: Sequence[Sequence[float]] | None) -> str:
-    if not points:
+def _text(value: Any) -> str | None:
+    """A manifest field meant to be text, or None when it is missing or of another type."""
+    return value if isinstance(value, str) else None
+
+
+def _number(value: Any) -> float | None:
+    """A manifest field meant to be a number, or None when it is missing or of another type."""
+    return float(value) if isinstance(value, (int, float)) and not isinstance(value, bool) else None
+
+
+def _mapping(value: Any) -> dict:
+    return value if isinstance(value, dict) else {}
+
+
+def _items(value: Any) -> list:
+    return value if isinstance(value, list) else []
+
+
+def _schedule_text(points: Any) -> str:
+    pairs = [p for p in _items(points) if isinstance(p, (list, tuple)) and len(p) == 2
+             and all(_number(x) is not None for x in p)]
+    if not pairs:
         return "—"
-    return ", ".join(f"{v:g} mV from {t:g} s" for t, v in points)
+    return ", ".join(f"{v:g} mV from {t:g} s" for t, v in pairs)
 
 
-def _header(run, summary: dict, manifest: dict) -> str:
-    body = manifest.get("body") or {}
-    circuit = manifest.get("circuit") or {}
-    timing = manifest.get("timing") or {}
-    versions = manifest.get("versions") or {}
-    rtf = manifest.get("real_time_factor")
+def _header(run, summary: dict, manifest: dict) -> html.Markup:
+    body = _mapping(manifest.get("body"))
+    circuit = _mapping(manifest.get("circuit"))
+    timing = _mapping(manifest.get("timing"))
+    versions = _mapping(manifest.get("versions"))
+    rtf = _number(manifest.get("real_time_factor"))
+    total = _number(timing.get("total_s"))
+    duration = _number(manifest.get("duration")) or run.duration
+    overlays = [Path(o["path"]).name for o in _items(circuit.get("overlays"))
+                if isinstance(o, dict) and isinstance(o.get("path"), str)]
     pairs = [
-        ("experiment", manifest.get("experiment") or "none (base circuit)"),
-        ("circuit", f"{circuit.get('name') or '?'} — {circuit.get('path') or '?'}"),
-        ("circuit hash", f"<code>{html.escape(manifest.get('circuit_hash') or circuit.get('hash') or '?')}</code>"),
-        ("overlays", ", ".join(Path(o["path"]).name for o in circuit.get("overlays") or []) or "none"),
+        ("experiment", _text(manifest.get("experiment")) or "none (base circuit)"),
+        ("circuit", f"{_text(circuit.get('name')) or '?'} — {_text(circuit.get('path')) or '?'}"),
+        ("circuit hash", html.code(_text(manifest.get("circuit_hash")) or _text(circuit.get("hash")) or "?")),
+        ("overlays", ", ".join(overlays) or "none"),
         ("velocity schedule", _schedule_text(manifest.get("velocity_schedule"))),
-        ("duration", f"{manifest.get('duration', run.duration):g} s ({run.n_samples} samples of {run.dt:g} s)"),
+        ("duration", f"{duration:g} s ({run.n_samples} samples of {run.dt:g} s)"),
         ("analysis window", f"{summary['window']['t_start']:g} – {summary['window']['t_end']:g} s"),
-        ("seed", manifest.get("seed")),
-        ("body", ", ".join(f"{k} {v}" for k, v in (("", body.get("kind")), ("posture", body.get("posture")),
-                                                    ("physics dt", body.get("physics_dt"))) if v is not None)
+        ("seed", manifest.get("seed") if isinstance(manifest.get("seed"), int) else None),
+        ("body", ", ".join(f"{k} {v}" for k, v in (("", _text(body.get("kind"))),
+                                                    ("posture", _text(body.get("posture"))),
+                                                    ("physics dt", _number(body.get("physics_dt")))) if v is not None)
          .strip() or "—"),
-        ("real-time factor", f"{rtf:.2f}× ({timing.get('total_s', float('nan')):.1f} s wall clock)"
-         if isinstance(rtf, (int, float)) else "—"),
-        ("started", manifest.get("started") or "—"),
-        ("command", f"<code>{html.escape(' '.join(manifest.get('command_line') or []))}</code>"),
-        ("versions", ", ".join(f"{k} {v}" for k, v in versions.items() if v) or "—"),
+        ("real-time factor", f"{rtf:.2f}× ({total if total is not None else float('nan'):.1f} s wall clock)"
+         if rtf is not None else "—"),
+        ("started", _text(manifest.get("started")) or "—"),
+        ("command", html.code(" ".join(str(a) for a in _items(manifest.get("command_line"))))),
+        ("versions", ", ".join(f"{k} {v}" for k, v in versions.items() if isinstance(v, str) and v) or "—"),
     ]
-    settings = manifest.get("settings") or {}
     rows = [{"setting": k, "value": _schedule_text(v.get("value")) if k == "velocity" and isinstance(
-             v.get("value"), list) else v.get("value"), "from": v.get("source")}
-            for k, v in settings.items() if isinstance(v, dict)]
+             v.get("value"), list) else _cell_text(v.get("value")), "from": _cell_text(v.get("source"))}
+            for k, v in _mapping(manifest.get("settings")).items() if isinstance(v, dict)]
     return html.key_values(pairs) + (html.table(rows, caption="Run settings and where each came from") if rows
                                      else "")
+
+
+def _cell_text(value: Any) -> Any:
+    """A value read from a file as a table cell: numbers and text as they are, anything else as JSON text."""
+    if value is None or isinstance(value, (str, int, float, bool)):
+        return value
+    import json
+
+    return json.dumps(value)[:200]
 
 
 def _window_width(summary: dict) -> float:
@@ -135,7 +171,7 @@ def _gait_tables(summary: dict, windows: list[dict], width: float) -> str:
                                  for w in windows],
                                 caption=f"Gait class in windows of {width:g} s (at least {WINDOW_PERIODS} step "
                                         "periods each)"))
-    return "".join(parts)
+    return html.Markup("").join(parts)
 
 
 def _burst_tables(summary: dict) -> str:
@@ -157,21 +193,30 @@ def _burst_tables(summary: dict) -> str:
     silent = deaff.get("legs_without_bursts") or []
     if silent:
         parts.append(html.note(f"Legs without bursts: {', '.join(silent)}."))
-    return "".join(parts)
+    return html.Markup("").join(parts)
 
 
 def _video_fragment(run_dir: Path, page: Path, manifest: dict, video: str | Path | None, embed: bool) -> str:
-    candidates = [Path(video)] if video else []
-    if manifest.get("video"):
-        recorded = Path(manifest["video"])
-        candidates.append(recorded if recorded.is_absolute() else run_dir / recorded)
-    candidates += sorted(run_dir.glob("*.mp4"))
-    found = next((c for c in candidates if c.is_file()), None)
-    if found is None:
+    """The run's video: the one given (by the user, e.g. ``nwn run --video``), else the
+    manifest's ``video`` or an ``.mp4`` file, both only if they are files inside the run directory.
+    Only a file inside the run directory (links resolved) is embedded."""
+    candidates: list[Path] = []
+    if video and Path(video).is_file():
+        candidates.append(Path(video))
+    recorded = _text(manifest.get("video"))
+    for name in ([recorded] if recorded else []) + sorted(p.name for p in run_dir.glob("*.mp4")):
+        found = html.inside(run_dir, name)
+        if found is not None:
+            candidates.append(found)
+    if not candidates:
         return ""
-    href = os.path.relpath(found.resolve(), page.resolve().parent)
-    return html.section("Video", html.video(Path(href).as_posix(), caption=f"{found.name}",
-                                            embed=found if embed else None))
+    chosen = candidates[0]
+    href = os.path.relpath(chosen.resolve(), page.resolve().parent)
+    inline = html.inside(run_dir, chosen.resolve()) if embed else None
+    if embed and inline is None:
+        return html.section("Video", html.note(f"{chosen.name} is not inside the run directory, so it is linked, "
+                                               "not embedded."), html.video(Path(href).as_posix(), chosen.name))
+    return html.section("Video", html.video(Path(href).as_posix(), caption=chosen.name, embed=inline))
 
 
 def _pairs(run) -> tuple[list[tuple[str, str]], list[tuple[str, str]]]:
@@ -199,13 +244,10 @@ def _phase_section(title: str, run, active, pairs, t_range, mark, cycle: str, ev
 def run_page(run_dir: str | Path, page: str | Path | None = None, leg: str | None = None,
              video: str | Path | None = None, embed_video: bool = False) -> str:
     """The HTML document of one run directory (``page`` is where it will live, for relative links)."""
-    import json
-
     from analysis import load_run, summarize
     from analysis.deafferented import activity
     from analysis.plots import bar_figure
     from analysis.report_plots import body_figure, leg_traces_figure
-    from analysis.run_dir import SUMMARY_NAME
     from analysis.timeline import gait_windows
     from nwn.report.circuit import circuit_context, diagram_fragment, overlay_fragment
 
@@ -216,10 +258,7 @@ def run_page(run_dir: str | Path, page: str | Path | None = None, leg: str | Non
     leg = leg or run.legs[0]
     if leg not in run.legs:
         raise CircuitError(f"--leg {leg}: not a leg of this run; legs: {', '.join(run.legs)}", _HERE)
-    saved = run_dir / SUMMARY_NAME
-    t_start = json.loads(saved.read_text())["window"]["t_start"] if saved.is_file() \
-        else (manifest.get("analysis") or {}).get("t_start")
-    summary = summarize(run, t_start=t_start)
+    summary = summarize(run, t_start=_saved_window(run_dir, manifest))
     mark = summary["window"]["t_start"]
     t_range = (float(run.t[0]), float(run.t[-1] + run.dt))
     swing, mn = run.get("swing"), run.get("mn")
@@ -228,7 +267,7 @@ def run_page(run_dir: str | Path, page: str | Path | None = None, leg: str | Non
     ctx, warnings = circuit_context(manifest)
 
     sections = [html.section("Run", _header(run, summary, manifest),
-                             "".join(html.note(f"Warning: {w}") for w in warnings)),
+                             *(html.note(f"Warning: {w}") for w in warnings)),
                 html.section("Overlays", overlay_fragment(ctx, manifest))]
     if walking and swing is not None:
         fig = bar_figure(run.t, swing, run.legs, "swing (black)", t_range, mark, order)
@@ -261,7 +300,8 @@ def run_page(run_dir: str | Path, page: str | Path | None = None, leg: str | Non
             html.key_values(facts) if facts else ""))
     li = run.leg_index(leg)
     joints = run.get("joint_pos")
-    joint_names = tuple(manifest.get("joint_names") or DEFAULT_JOINTS)
+    names = _items(manifest.get("joint_names"))
+    joint_names = tuple(str(n) for n in names) if names else DEFAULT_JOINTS
     fig = leg_traces_figure(run.t, None if joints is None else joints[:, li, :], joint_names,
                             None if mn is None else mn[:, li, :], run.mn_channels, leg,
                             swing[:, li] if swing is not None and swing[:, li].any() else None, t_range)
@@ -270,30 +310,56 @@ def run_page(run_dir: str | Path, page: str | Path | None = None, leg: str | Non
     sections.append(html.section(f"Circuit of {leg}", diagram_fragment(ctx, leg)))
     sections.append(_video_fragment(run_dir, page, manifest, video, embed_video))
     gait = (summary.get("gait") or {}).get("gait_class")
-    subtitle = " · ".join(p for p in (manifest.get("experiment") or "base circuit",
-                                      f"{manifest.get('duration', run.duration):g} s",
-                                      f"body {(manifest.get('body') or {}).get('kind', '?')}",
+    subtitle = " · ".join(p for p in (_text(manifest.get("experiment")) or "base circuit",
+                                      f"{_number(manifest.get('duration')) or run.duration:g} s",
+                                      f"body {_text(_mapping(manifest.get('body')).get('kind')) or '?'}",
                                       f"gait {gait}" if gait else "") if p)
-    return html.page(f"Run {run_dir.name}", "".join(sections), subtitle, toc=True)
+    return html.page(f"Run {run_dir.name}", [s for s in sections if s], subtitle, toc=True)
+
+
+def _saved_window(run_dir: Path, manifest: dict) -> float | None:
+    """The analysis window's start the run was summarised with (summary.json, else the manifest)."""
+    from analysis.bounded import JsonFileError, read_json
+    from analysis.run_dir import SUMMARY_NAME, RunDirectoryError
+
+    saved = run_dir / SUMMARY_NAME
+    if saved.is_file():
+        try:
+            summary = read_json(saved)
+        except (OSError, JsonFileError) as exc:
+            raise RunDirectoryError(f"{saved}: {exc}") from None
+        t_start = _number(_mapping(_mapping(summary).get("window")).get("t_start"))
+    else:
+        t_start = _number(_mapping(manifest.get("analysis")).get("t_start"))
+    return t_start
 
 
 # ---------------------------------------------------------------- a sweep
 
 
 def _read_results(folder: Path) -> list[dict[str, Any]]:
+    """The rows of ``results.csv`` (UTF-8, within the table size limit; RunDirectoryError otherwise)."""
     import csv
+    import io
+
+    from analysis.bounded import JsonFileError, read_text
+    from analysis.run_dir import RunDirectoryError
 
     path = folder / "results.csv"
     if not path.is_file():
         return []
-    with path.open(newline="", encoding="utf-8") as fh:
-        rows = list(csv.DictReader(fh))
-    return [{k: _number(v) for k, v in row.items()} for row in rows]
+    try:
+        rows = list(csv.DictReader(io.StringIO(read_text(path), newline="")))
+    except (OSError, JsonFileError, csv.Error) as exc:
+        raise RunDirectoryError(f"{path}: not a results table ({exc})") from None
+    return [{str(k): _parsed(v) for k, v in row.items()} for row in rows]
 
 
-def _number(text: str) -> Any:
-    if text == "":
+def _parsed(text: Any) -> Any:
+    if text is None or text == "":
         return None
+    if isinstance(text, list):  # a row with more cells than the header (csv's rest key)
+        return ", ".join(map(str, text))
     try:
         return float(text)
     except ValueError:
@@ -317,14 +383,7 @@ def _small_multiple(run_dir: Path) -> str:
         return html.note(f"{run_dir.name}: nothing to plot")
     own = run_dir / DEFAULT_NAME
     link = html.link(f"{run_dir.name}/{DEFAULT_NAME}", "the run's page") if own.is_file() else None
-    return html.figure_svg(fig, caption_html=link)
-
-
-def _markdown_paragraph(text: str) -> str:
-    """A paragraph of results.md: plain text with `code` spans."""
-    pieces = text.strip().split("`")
-    inner = "".join(f"<code>{html.escape(p)}</code>" if k % 2 else html.escape(p) for k, p in enumerate(pieces))
-    return f"<p>{inner}</p>\n"
+    return html.figure_svg(fig, caption=link)
 
 
 def sweep_page(folder: str | Path) -> str:
@@ -334,11 +393,23 @@ def sweep_page(folder: str | Path) -> str:
     folder = Path(folder)
     runs = sorted(p for p in folder.iterdir() if p.is_dir() and (p / TRACE_NAME).is_file())
     rows = _read_results(folder)
-    md = folder / "results.md"
-    intro = md.read_text(encoding="utf-8").split("\n\n")[1:3] if md.is_file() else []
-    parts = [html.section("Sweep", *(_markdown_paragraph(p) for p in intro if not p.startswith("|")),
+    intro = _markdown_intro(folder / "results.md")
+    parts = [html.section("Sweep", *(html.paragraph(html.text_with_code(p)) for p in intro if not p.startswith("|")),
                           html.table(rows, caption="results.csv") if rows else html.note("No results.csv.")),
              html.section("Runs", html.note("One diagram per run, in the order of the table; black marks swing "
                                             "(walking) or depressor bursts (frozen body)."),
                           html.grid((_small_multiple(r) for r in runs), columns=3))]
-    return html.page(f"Sweep {folder.name}", "".join(parts), f"{len(runs)} runs")
+    return html.page(f"Sweep {folder.name}", parts, f"{len(runs)} runs")
+
+
+def _markdown_intro(path: Path) -> list[str]:
+    """The paragraphs after the title of ``results.md`` (the command and the columns)."""
+    from analysis.bounded import JsonFileError, read_text
+    from analysis.run_dir import RunDirectoryError
+
+    if not path.is_file():
+        return []
+    try:
+        return read_text(path).split("\n\n")[1:3]
+    except (OSError, JsonFileError) as exc:
+        raise RunDirectoryError(f"{path}: {exc}") from None

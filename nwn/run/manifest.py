@@ -7,7 +7,6 @@ motor-neuron channel names), which the analysis reads instead of keeping tables 
 
 from __future__ import annotations
 
-import hashlib
 import platform
 import sys
 from functools import lru_cache
@@ -45,7 +44,10 @@ def _versions() -> dict[str, str | None]:
 
 
 def file_digest(path: str | Path) -> str:
-    return hashlib.sha256(Path(path).read_bytes()).hexdigest()
+    """SHA-256 of a regular file (a FIFO or device named by a manifest is an error, not a hang)."""
+    from analysis.bounded import sha256_file
+
+    return sha256_file(path)
 
 
 def command_line() -> list[str]:

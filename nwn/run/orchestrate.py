@@ -13,6 +13,7 @@ from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
 
+from analysis.outputs import lock
 from analysis.run_dir import MANIFEST_SCHEMA, check_target, write_run_dir
 from nwn.run.manifest import build_manifest
 from nwn.run.settings import (
@@ -124,11 +125,21 @@ def run_experiment(config: ExperimentConfig, out: str | Path, force: bool = Fals
     ``hooks`` are factories called with the body, returning per-tick callbacks (video frames).
     ``plots`` also draws the footfall and burst plots into the run directory (``nwn analyze``
     draws them later as well); without it only the manifest, trace and summary are written.
+    ``out`` is locked for the whole run (a second writer fails at once) and checked before
+    anything is compiled: a new path, or with ``force`` a run directory of nwn's (see
+    :mod:`analysis.outputs`).
     """
+    with lock(out):
+        check_target(out, force)
+        return _run_locked(config, out, force, quiet, hooks, plots)
+
+
+def _run_locked(config: ExperimentConfig, out: str | Path, force: bool, quiet: bool,
+                hooks: Sequence[Callable[[Any], Any]], plots: bool) -> tuple[Path, dict[str, Any], dict[str, Any]]:
+    """:func:`run_experiment` while this process holds the lock of ``out``."""
     from analysis.summary import analyze_run
     from simulate.runner import NonFiniteState, Runner
 
-    check_target(out, force)
     started = dt.datetime.now(dt.UTC).isoformat(timespec="seconds")
     compiled, settings = resolve_run(config)
     body = make_body(settings, config)

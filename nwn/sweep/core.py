@@ -18,13 +18,16 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import shlex
 import sys
 import time
 from collections.abc import Callable, Sequence
+from contextlib import nullcontext
 from pathlib import Path
 from typing import Any
 
+from analysis.outputs import RUN, SWEEP, atomic_write_text, check_target, claim, lock
 from analysis.run_dir import MANIFEST_NAME, SUMMARY_NAME
 from nwn.cli.common import config_from_args
 from nwn.run.manifest import command_line
@@ -46,6 +49,7 @@ from nwn.sweep.store import (
     check_folder,
     clean_stale,
     kept_run,
+    write_generated,
     write_json_atomic,
     write_run_files,
 )
@@ -247,7 +251,15 @@ def run_sweep(ns: argparse.Namespace) -> int:
     remember(base, compiled)
     out = Path(ns.out)
     prepared = prepare_points(base, axes, points(axes), compiled, out, _settings_resolver(base, compiled))
-    check_folder(out, ns.force)
+    check_folder(out)
+    with nullcontext() if ns.dry_run else lock(out):
+        return _run_points(ns, axes, base, settings, out, prepared)
+
+
+def _run_points(ns: argparse.Namespace, axes: Axes, base: ExperimentConfig, settings: RunSettings, out: Path,
+                prepared: list[PreparedPoint]) -> int:
+    """Keep the complete runs, run the others and write the table (holding the folder's lock)."""
+    check_folder(out)
     kept: dict[str, Any] = {}
     if not ns.force:
         for p in prepared:
@@ -255,17 +267,18 @@ def run_sweep(ns: argparse.Namespace) -> int:
             if summary is not None:
                 kept[p.point.name] = summary
     todo = [p for p in prepared if p.point.name not in kept]
+    for p in todo:  # a user's file or folder where a run would go stops the sweep before it starts
+        if os.path.lexists(out / p.point.name):
+            check_target(out / p.point.name, RUN, force=True)
     workers = _workers(ns)
     tasks = make_tasks(todo, not ns.no_batch, workers, _task_factory(ns, axes, out))
     if ns.dry_run:
         _dry_run(prepared, kept, tasks, axes)
         return 0
-    out.mkdir(parents=True, exist_ok=True)
+    claim(out, SWEEP)
     clean_stale(out, [p.point.name for p in prepared])
     for p in todo:
-        for path, text in p.generated.items():
-            Path(path).parent.mkdir(parents=True, exist_ok=True)
-            Path(path).write_text(text, encoding="utf-8")
+        write_generated(out, p.generated)
     write_json_atomic(out / SWEEP_FILE, _sweep_json(base, axes, prepared))
     where = f"Dask cluster {ns.scheduler}" if ns.scheduler else f"{min(workers, max(len(tasks), 1))} worker(s)"
     batched = sum(len(t.points) for t in tasks if t.batch)
@@ -319,5 +332,5 @@ def _write_results(rows: list[dict[str, Any]], out: Path, base: ExperimentConfig
               f"Circuit {base.circuit}; overlays: {', '.join(str(o) for o in base.overlays) or 'none'}; "
               f"{settings.duration:g} s per run, body {settings.body}. "
               f"{_COLUMNS[_open_loop(settings.body)]}\n\n")
-    (out / RESULTS_MD).write_text(header + table, encoding="utf-8")
+    atomic_write_text(out / RESULTS_MD, header + table)
     return table

@@ -12,37 +12,25 @@ point's configuration hash (:func:`nwn.sweep.points.point_hash`).
 from __future__ import annotations
 
 import json
-import os
 import shutil
-import uuid
 from collections.abc import Iterable, Mapping
 from pathlib import Path
 from typing import Any
 
-from analysis.run_dir import INCOMPLETE_NAME, MANIFEST_NAME, SUMMARY_NAME, TRACE_NAME, check_target, publish_run_dir
-from nwn_dsl.errors import CircuitError, Location
+from analysis.outputs import SWEEP, atomic_write_text, check_target, child
+from analysis.run_dir import INCOMPLETE_NAME, MANIFEST_NAME, SUMMARY_NAME, TRACE_NAME, publish_run_dir
 
-__all__ = ["SWEEP_FILE", "check_folder", "clean_stale", "kept_run", "write_json_atomic", "write_run_files"]
+__all__ = ["SWEEP_FILE", "check_folder", "clean_stale", "kept_run", "write_generated", "write_json_atomic",
+           "write_run_files"]
 
-_HERE = Location("nwn sweep")
 SWEEP_FILE = "sweep.json"
-#: Folder entries that a sweep folder holds besides run directories.
-_SWEEP_ENTRIES = (SWEEP_FILE, "results.csv", "results.md", "overlays")
 
 
-def check_folder(out: Path, force: bool) -> None:
-    """A non-empty folder that is not a sweep folder is refused unless ``force``; so is one that cannot be written."""
-    check_target(out, force=True)
-    if not out.exists():
-        return
-    if not out.is_dir():
-        raise CircuitError(f"{out} exists and is not a directory", _HERE)
-    if force or (out / SWEEP_FILE).is_file():
-        return
-    found = [p.name for p in out.iterdir() if p.name in _SWEEP_ENTRIES or not p.name.startswith(".")]
-    if found:
-        raise CircuitError(f"{out} already exists and is not a sweep folder ({found[0]}; use --force to replace "
-                           "its runs and results)", _HERE)
+def check_folder(out: Path) -> None:
+    """A folder that is neither new, empty nor a sweep folder is refused; so is one that cannot be
+    written (the rules of :mod:`analysis.outputs`; ``--force`` redoes runs, it does not make a
+    user's folder a sweep folder)."""
+    check_target(out, SWEEP)
 
 
 def kept_run(path: Path, point_hash: str) -> dict[str, Any] | None:
@@ -83,6 +71,11 @@ def write_run_files(target: Path, files: Mapping[str, bytes]) -> Path:
 
 def write_json_atomic(path: Path, data: Any) -> None:
     """``data`` as indented JSON, through a temporary file and a rename."""
-    tmp = path.parent / f".{path.name}.tmp-{uuid.uuid4().hex[:8]}"
-    tmp.write_text(json.dumps(data, indent=2, allow_nan=False) + "\n", encoding="utf-8")
-    os.replace(tmp, path)
+    atomic_write_text(path, json.dumps(data, indent=2, allow_nan=False) + "\n")
+
+
+def write_generated(out: Path, generated: dict[str, str]) -> None:
+    """Write the overlays the sweep generated (paths below ``out``) into real folders of ``out``."""
+    for path, text in generated.items():
+        relative = Path(path).relative_to(out)
+        atomic_write_text(child(out, *relative.parts), text)

@@ -9,6 +9,7 @@ from the summary that ``nwn analyze`` writes, so a row can always be recomputed 
 from __future__ import annotations
 
 import csv
+import io
 import math
 from collections.abc import Sequence
 from pathlib import Path
@@ -16,6 +17,7 @@ from typing import Any
 
 from analysis.deafferented import DEFAULT_IN_PHASE_TOLERANCE
 from analysis.events import circular_distance
+from analysis.outputs import atomic_write_text
 
 #: Phase of anti-phase coupling (fraction of a cycle).
 ANTI_PHASE = 0.5
@@ -143,10 +145,11 @@ def markdown(rows: Sequence[dict[str, Any]]) -> str:
 
 
 def write_csv(rows: Sequence[dict[str, Any]], path: Path) -> None:
-    """``rows`` as CSV (full precision, empty cells for missing values)."""
+    """``rows`` as CSV (full precision, empty cells for missing values), written atomically."""
     cols = columns(rows)
-    with path.open("w", newline="", encoding="utf-8") as fh:
-        writer = csv.DictWriter(fh, fieldnames=cols)
-        writer.writeheader()
-        for row in rows:
-            writer.writerow({c: ("" if row.get(c) is None else row.get(c)) for c in cols})
+    text = io.StringIO(newline="")
+    writer = csv.DictWriter(text, fieldnames=cols)
+    writer.writeheader()
+    for row in rows:
+        writer.writerow({c: ("" if row.get(c) is None else row.get(c)) for c in cols})
+    atomic_write_text(path, text.getvalue())
