@@ -296,6 +296,11 @@ def child(root: str | Path, *parts: str, create: bool = True) -> Path:
     placed inside its output. The last part is not created (it is what the caller writes).
     """
     path = Path(root)
+    if path.is_symlink():
+        raise OutputError(f"{path} is a symbolic link; nwn writes only into real folders: give the folder itself "
+                          "or another output path")
+    if create:
+        path.mkdir(parents=True, exist_ok=True)
     for k, part in enumerate(parts):
         if part in ("", ".", "..") or "/" in part or "\\" in part:
             raise OutputError(f"{root}: '{part}' is not a plain name inside the output")
@@ -335,6 +340,8 @@ def copy_files(sources: Iterable[tuple[Path, str]], destination: str | Path) -> 
         raise OutputError(f"{clashes[0]} already exists ({len(clashes)} file(s) would be overwritten); copy into "
                           "a new or empty folder")
     copies: list[Path] = []
+    created = _make_parents(destination)
+    folders = set(_folders(destination)) if created is None else set()
     try:
         for source, parts in items:
             target = child(destination, *parts)
@@ -347,8 +354,17 @@ def copy_files(sources: Iterable[tuple[Path, str]], destination: str | Path) -> 
     except BaseException:
         for path in copies:
             path.unlink(missing_ok=True)
+        for folder in sorted((p for p in _folders(destination) if p not in folders), reverse=True):
+            _remove_empty(folder, folder)
+        _remove_empty(created, destination)
         raise
     return copies
+
+
+def _folders(root: Path) -> list[Path]:
+    """Every real folder below ``root`` (links are not followed)."""
+    return [Path(top) / name for top, names, _ in os.walk(root) for name in names
+            if not (Path(top) / name).is_symlink()]
 
 
 def _make_parents(folder: Path) -> Path | None:
@@ -459,8 +475,8 @@ def _holder(path: Path) -> str:
     return f"another nwn process (pid {text})" if text.isdigit() else "another nwn process"
 
 
-def _open_lock(path: Path) -> int:
-    """The descriptor of the locked lock file, or OutputError if another process holds it."""
+def _open_lock(path: Path, target: Path) -> int:
+    """The descriptor of the locked lock file, or OutputError (naming ``target``) if another process holds it."""
     posix = os.name == "posix"
     flags = os.O_RDWR | os.O_CREAT | getattr(os, "O_NOFOLLOW", 0) | getattr(os, "O_CLOEXEC", 0)
     if not posix:  # pragma: no cover
@@ -469,13 +485,12 @@ def _open_lock(path: Path) -> int:
         try:
             fd = os.open(path, flags, _FILE_MODE)
         except FileExistsError:  # pragma: no cover - not POSIX
-            raise OutputError(f"{path.parent / path.name[1:-len(LOCK_SUFFIX)]} is being written by "
-                              f"{_holder(path)} (or {path} is stale: remove it)") from None
+            raise OutputError(f"{target} is being written by {_holder(path)} (or {path} is stale: remove "
+                              "it)") from None
         except OSError as exc:
             raise OutputError(f"cannot lock {path}: {exc.strerror or exc}") from None
         if not _try_lock(fd):
             os.close(fd)
-            target = path.parent / path.name[1:-len(LOCK_SUFFIX)]
             raise OutputError(f"{target} is being written by {_holder(path)}; wait for it to finish or choose "
                               "another output path")
         try:
@@ -510,7 +525,7 @@ def lock(target: str | Path) -> Iterator[Path]:
         return
     created = _make_parents(path.parent)
     try:
-        fd = _open_lock(path)
+        fd = _open_lock(path, target)
     except BaseException:
         _remove_empty(created, path.parent)
         raise

@@ -12,7 +12,10 @@ from __future__ import annotations
 
 import io
 import json
+import math
+import stat
 import zipfile
+import zlib
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -20,6 +23,7 @@ from typing import Any
 
 import numpy as np
 
+from .bounded import JsonFileError, read_json
 from .jsonable import jsonable
 from .outputs import RUN, lock, publish_dir
 from .outputs import check_target as check_output
@@ -37,6 +41,10 @@ MANIFEST_SCHEMA = "nwn.run.manifest/2"
 _ZIP_EPOCH = (1980, 1, 1, 0, 0, 0)
 #: Deflate level of the trace members (see :func:`encode_npz`).
 _ZIP_LEVEL = 1
+
+#: Most arrays in a trace, and most bytes of arrays (uncompressed) in all.
+MAX_TRACE_MEMBERS = 64
+MAX_TRACE_BYTES = 2 * 1024**3
 
 #: Control interval assumed when neither ``t`` nor ``manifest['control_dt']`` exist.
 DEFAULT_CONTROL_DT = 0.01
@@ -153,12 +161,35 @@ def _read_manifest(path: Path) -> dict[str, Any]:
     if not file.exists():
         return {}
     try:
-        manifest = json.loads(file.read_text(encoding="utf-8"))
-    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
+        manifest = read_json(file)
+    except (OSError, JsonFileError) as exc:
         raise RunDirectoryError(f"{file}: unreadable manifest ({exc})") from exc
     if not isinstance(manifest, dict):
         raise RunDirectoryError(f"{file}: manifest is not a JSON object")
     return manifest
+
+
+def _check_members(file: Path) -> None:
+    """The trace's members are ``.npy`` arrays of plain dtypes whose headers fit their sizes, within
+    :data:`MAX_TRACE_BYTES` in all: a tampered header cannot make the reader allocate more."""
+    with zipfile.ZipFile(file) as zf:
+        infos = zf.infolist()
+        if len(infos) > MAX_TRACE_MEMBERS:
+            raise ValueError(f"{len(infos)} members, more than the limit of {MAX_TRACE_MEMBERS}")
+        total = sum(info.file_size for info in infos)
+        if total > MAX_TRACE_BYTES:
+            raise ValueError(f"{total} bytes of arrays, more than the limit of {MAX_TRACE_BYTES}")
+        for info in infos:
+            with zf.open(info) as fh:
+                version = np.lib.format.read_magic(fh)
+                read_header = np.lib.format.read_array_header_1_0 if version == (1, 0) \
+                    else np.lib.format.read_array_header_2_0
+                shape, _, dtype = read_header(fh)
+                if dtype.hasobject:
+                    raise ValueError(f"{info.filename} holds Python objects")
+                if math.prod(shape) * dtype.itemsize > info.file_size:
+                    raise ValueError(f"{info.filename} claims shape {shape} of {dtype} but holds {info.file_size} "
+                                     "bytes")
 
 
 def _read_trace(path: Path) -> dict[str, np.ndarray]:
@@ -166,9 +197,12 @@ def _read_trace(path: Path) -> dict[str, np.ndarray]:
     if not file.is_file():
         raise RunDirectoryError(f"{path}: no {TRACE_NAME} (not a run directory?)")
     try:
+        if not stat.S_ISREG(file.stat().st_mode):
+            raise ValueError("not a regular file")
+        _check_members(file)
         with np.load(file, allow_pickle=False) as npz:
             return {name: np.asarray(npz[name]) for name in npz.files}
-    except (OSError, ValueError, EOFError, zipfile.BadZipFile) as exc:
+    except (OSError, ValueError, EOFError, zipfile.BadZipFile, zlib.error) as exc:
         raise RunDirectoryError(f"{file}: corrupt trace ({exc})") from exc
 
 
@@ -199,6 +233,8 @@ def load_run(path: str | Path) -> Run:
     if not root.is_dir():
         raise RunDirectoryError(f"{root}: run directory does not exist")
     manifest = _read_manifest(root)
+    if (root / INCOMPLETE_NAME).exists():
+        raise RunDirectoryError(f"{root}: the run did not finish ({INCOMPLETE_NAME} is present); run it again")
     if manifest.get("completed") is False:
         raise RunDirectoryError(f"{root}: the run did not finish ({manifest.get('stop_reason', 'no reason given')})")
     return make_run(root, manifest, _read_trace(root))

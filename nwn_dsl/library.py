@@ -9,14 +9,13 @@ folders of those names beside it.
 
 from __future__ import annotations
 
-import shutil
 from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
 
 import yaml
 
-__all__ = ["LibraryCircuit", "PACKAGE", "copy_library", "find_root", "library_circuits", "library_root", "library_path"]
+__all__ = ["LibraryCircuit", "PACKAGE", "find_root", "library_circuits", "library_files", "library_root", "library_path"]
 
 #: Import name of the data package that holds the shipped circuits.
 PACKAGE = "nwn_circuits"
@@ -86,22 +85,12 @@ def library_circuits(root: Path | None = None) -> list[LibraryCircuit]:
     return found
 
 
-def copy_library(destination: str | Path, root: Path | None = None) -> list[Path]:
-    """Copy the library's data files to ``destination``, keeping the folder layout; return the copies.
+def library_files(root: Path | None = None) -> list[str]:
+    """The library's data files, as paths relative to its root (``/``-separated), in order.
 
-    Raises ``FileExistsError`` when a file would be overwritten, so edited copies are never lost.
+    ``nwn circuits --copy DIR`` copies them with the same layout (the application writes the
+    copy, by its output rules).
     """
     root = library_root() if root is None else Path(root)
-    destination = Path(destination)
-    sources = [p for p in sorted(root.rglob("*")) if p.is_file() and p.suffix in _DATA_SUFFIXES]
-    clashes = [destination / p.relative_to(root) for p in sources if (destination / p.relative_to(root)).exists()]
-    if clashes:
-        raise FileExistsError(f"{clashes[0]} already exists ({len(clashes)} file(s) would be overwritten); "
-                              "copy into an empty folder")
-    copies = []
-    for source in sources:
-        target = destination / source.relative_to(root)
-        target.parent.mkdir(parents=True, exist_ok=True)
-        shutil.copy2(source, target)
-        copies.append(target)
-    return copies
+    return [p.relative_to(root).as_posix() for p in sorted(root.rglob("*"))
+            if p.is_file() and not p.is_symlink() and p.suffix in _DATA_SUFFIXES]

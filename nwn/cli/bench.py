@@ -15,9 +15,24 @@ from pathlib import Path
 from .common import default_circuit
 
 
+def _check_arguments(ns: argparse.Namespace) -> None:
+    """Every count within :mod:`nwn.limits` before anything runs (one line, exit 2)."""
+    from nwn.limits import MAX_REPEATS, MAX_TICKS, check_count, check_duration
+    from nwn_dsl.errors import Location
+    from simulate.bodies.description import load_body_description
+
+    here = Location("nwn bench")
+    control_dt = load_body_description().physics.control_dt
+    check_count(ns.ticks, "--ticks", MAX_TICKS, unit="ticks", where=here)
+    check_duration(ns.duration, control_dt, "--duration", here)
+    check_duration(ns.sweep_duration, control_dt, "--sweep-duration", here)
+    check_count(ns.sweep_repeats, "--sweep-repeats", MAX_REPEATS, where=here)
+
+
 def cmd_bench(ns: argparse.Namespace) -> int:
     from nwn.bench.engine import figures, format_figures, format_results, run_benchmarks
 
+    _check_arguments(ns)
     if ns.sweep:
         return cmd_bench_sweep(ns)
     if ns.closed_loop:

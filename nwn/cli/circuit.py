@@ -8,7 +8,7 @@ import textwrap
 from pathlib import Path
 
 from nwn.run.settings import DEFAULT_CIRCUIT
-from nwn_dsl.errors import CircuitError, Location
+from nwn_dsl.errors import CircuitError
 
 from .common import add_circuit_argument, circuit_path, parse_assignments
 
@@ -79,13 +79,10 @@ def cmd_diagram(ns: argparse.Namespace) -> int:
 
 def cmd_circuits(ns: argparse.Namespace) -> int:
     """List the packaged circuits with their experiments and hypotheses, or copy them out."""
-    from nwn_dsl.library import copy_library, library_circuits, library_root
+    from nwn_dsl.library import library_circuits, library_root
 
     if ns.copy:
-        try:
-            copies = copy_library(ns.copy)
-        except FileExistsError as exc:
-            raise CircuitError(str(exc), Location("nwn circuits")) from None
+        copies = _copy_library(Path(ns.copy))
         print(f"copied {len(copies)} files of {library_root()} to {ns.copy}; validate the copy with "
               f"`nwn validate {Path(ns.copy) / DEFAULT_CIRCUIT}`")
         return 0
@@ -104,6 +101,21 @@ def cmd_circuits(ns: argparse.Namespace) -> int:
         print(f"    hypotheses ({len(c.hypotheses)}): {', '.join(c.hypotheses) or '-'}")
     print("copy them for editing with `nwn circuits --copy DIR`")
     return 0
+
+
+def _copy_library(destination: Path) -> list[Path]:
+    """Copy the packaged library to ``destination`` by the output rules (:mod:`analysis.outputs`):
+    a new or empty folder (or an earlier copy: files are added, never overwritten), no link inside
+    it followed, nothing left behind on a failure."""
+    from analysis.outputs import CIRCUITS, check_target, claim, copy_files, lock
+    from nwn_dsl.library import library_files, library_root
+
+    root = library_root()
+    with lock(destination):
+        check_target(destination, CIRCUITS)
+        copies = copy_files(((root / rel, rel) for rel in library_files()), destination)
+        claim(destination, CIRCUITS)
+    return copies
 
 
 def register(sub) -> None:

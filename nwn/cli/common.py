@@ -9,6 +9,7 @@ import argparse
 import os
 from pathlib import Path
 
+from nwn.limits import MAX_SEED, check_count
 from nwn.run.settings import ExperimentConfig, default_circuit, parse_assignments
 from nwn_dsl.errors import CircuitError, Location
 
@@ -84,6 +85,7 @@ def config_from_args(ns: argparse.Namespace) -> ExperimentConfig:
     duration = getattr(ns, "duration", None)
     if duration is not None and not 0 < duration < float("inf"):
         raise CircuitError(f"--duration must be a positive number of seconds, got {duration}", _HERE)
+    check_count(ns.seed, "--seed", MAX_SEED, low=0, where=_HERE)
     physics_dt = getattr(ns, "physics_dt", None)
     if physics_dt is not None and not 0 < physics_dt < float("inf"):
         raise CircuitError(f"--physics-dt must be positive, got {physics_dt}", _HERE)

@@ -13,15 +13,17 @@ def _default_out(a: str, b: str) -> Path:
 def cmd_compare(ns: argparse.Namespace) -> int:
     """Load both sides, print the table, write compare.json and the figure."""
     from analysis.compare import Bootstrap
+    from analysis.outputs import COMPARE, check_target
     from nwn.compare.core import compare, format_table, load_side, write_outputs
-    from nwn_dsl.errors import CircuitError, Location
+    from nwn.limits import MAX_BOOTSTRAP, check_count
+    from nwn_dsl.errors import Location
 
-    if ns.bootstrap < 100:
-        raise CircuitError(f"--bootstrap needs at least 100 resamples, got {ns.bootstrap}", Location("nwn compare"))
+    check_count(ns.bootstrap, "--bootstrap", MAX_BOOTSTRAP, low=100, unit="resamples", where=Location("nwn compare"))
+    out = Path(ns.out) if ns.out else _default_out(ns.a, ns.b)
+    check_target(out, COMPARE)
     a = load_side(ns.a, ns.t_start)
     b = load_side(ns.b, ns.t_start)
     result = compare(a, b, Bootstrap(n=ns.bootstrap, seed=ns.seed))
-    out = Path(ns.out) if ns.out else _default_out(ns.a, ns.b)
     written = write_outputs(result, a, b, out)
     print(format_table(result))
     print(f"wrote {', '.join(str(p) for p in written)}")

@@ -5,7 +5,8 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from nwn_dsl.errors import CircuitError, Location
+from nwn.limits import MAX_WORKERS, check_count
+from nwn_dsl.errors import Location
 
 from .common import circuit_path
 
@@ -22,8 +23,8 @@ def _ids(text: str) -> list[str]:
 def cmd_figures(ns: argparse.Namespace) -> int:
     from nwn.figures.build import build_figures
 
-    if ns.workers is not None and ns.workers < 1:
-        raise CircuitError(f"--workers must be at least 1, got {ns.workers}", _HERE)
+    if ns.workers is not None:
+        check_count(ns.workers, "--workers", MAX_WORKERS, where=_HERE)
     circuit = circuit_path(ns.circuit)
     data = build_figures(Path(ns.out), only=ns.only, workers=ns.workers, quick=ns.quick, circuit=circuit,
                          quiet=ns.quiet)

@@ -11,6 +11,7 @@ import argparse
 import datetime as dt
 from pathlib import Path
 
+from analysis.outputs import RUN
 from nwn_dsl.errors import CircuitError, Location
 
 from .common import add_setting_arguments, config_from_args, default_circuit
@@ -103,39 +104,61 @@ def _write_page(run_dir: Path, video: str | None = None) -> None:
 
 
 def cmd_demo(ns: argparse.Namespace) -> int:
+    from analysis.outputs import DEMO, check_target, child, lock
+
+    out = Path(ns.out)
+    with lock(out):
+        check_target(out, DEMO)
+        walk = child(out, "walk", create=False)
+        if walk.exists():
+            check_target(walk, RUN, force=True)
+        _demo(ns, out)
+    return 0
+
+
+def _demo(ns: argparse.Namespace, out: Path) -> None:
+    """The demo's steps in ``out`` (checked and locked by :func:`cmd_demo`)."""
+    from analysis.outputs import DEMO, child, claim
     from nwn.run.orchestrate import run_experiment
     from nwn_dsl import compile_circuit
 
-    out = Path(ns.out)
     circuit = default_circuit()
     compiled = compile_circuit(circuit)
     s = compiled.summary()
     print(f"validated {circuit}: {s['units']} units, {s['synapses']} synapses, hash {s['hash'][:12]}")
-    out.mkdir(parents=True, exist_ok=True)
-    _demo_diagram(circuit, out, compiled)
     ns_run = argparse.Namespace(circuit=str(circuit), overlay=[], experiment=None, velocity=str(ns.velocity),
                                 duration=ns.duration, seed=0, set_params=[])
     config = config_from_args(ns_run)
-    path, manifest, summary = run_experiment(config, out / "walk", force=True, quiet=ns.quiet, plots=True)
+    claim(out, DEMO)
+    _demo_diagram(circuit, out, compiled)
+    path, manifest, summary = run_experiment(config, child(out, "walk"), force=True, quiet=ns.quiet, plots=True)
     _report(path, manifest, summary)
     _write_page(path)
-    return 0
 
 
 def _demo_diagram(circuit: Path, out: Path, compiled) -> None:
+    """``out/leg_<first instance>.svg``, drawn in a scratch folder and renamed into place."""
+    import shutil
+    import tempfile
+
+    from analysis.outputs import atomic_write, child
+
     try:
         from nwn_dsl import diagram
     except ImportError:
         print("diagram: skipped (nwn_dsl.diagram is not available)")
         return
     instance = (compiled.recordings or {}).get("instances", [None])[0]
-    target = out / f"leg_{instance}.svg"
-    try:
-        path, renderer = diagram.export(str(circuit), str(target), "svg", instance=instance)
-    except Exception as exc:  # a broken diagram must not stop the demo walk
-        print(f"diagram: skipped ({type(exc).__name__}: {exc})")
-        return
-    print(f"diagram: {path} ({renderer})")
+    target = child(out, f"leg_{instance}.svg")
+    with tempfile.TemporaryDirectory(prefix="nwn-demo-") as tmp:
+        try:
+            drawn, renderer = diagram.export(str(circuit), str(Path(tmp) / target.name), "svg", instance=instance)
+        except Exception as exc:  # a broken diagram must not stop the demo walk
+            print(f"diagram: skipped ({type(exc).__name__}: {exc})")
+            return
+        with open(drawn, "rb") as src:
+            atomic_write(target, lambda fh: shutil.copyfileobj(src, fh))
+    print(f"diagram: {target} ({renderer})")
 
 
 def register(sub) -> None:

@@ -18,7 +18,7 @@ from typing import Any
 
 from analysis.compare import DEFAULT_BOOTSTRAP, Bootstrap, RunMetrics, describe, difference, run_metrics
 from analysis.jsonable import jsonable
-from analysis.outputs import atomic_write_text
+from analysis.outputs import COMPARE, atomic_write_text, check_target, claim, lock
 from analysis.run_dir import MANIFEST_NAME, TRACE_NAME, Run, RunDirectoryError, load_run
 from analysis.window import AnalysisWindowError
 from nwn_dsl.errors import CircuitError, Location, display_path
@@ -176,13 +176,17 @@ def format_table(result: dict[str, Any]) -> str:
 
 
 def write_outputs(result: dict[str, Any], a: Side, b: Side, out: Path) -> list[Path]:
-    """Write compare.json and compare.png / .svg into ``out``; return the paths."""
+    """Write compare.json and compare.png / .svg into ``out``; return the paths.
+
+    ``out`` must be new, empty or a comparison folder (:mod:`analysis.outputs`)."""
     from analysis.compare_plot import write_compare_figure
 
-    out.mkdir(parents=True, exist_ok=True)
-    written = write_compare_figure(a.runs[0], b.runs[0], display_path(a.runs[0].path), display_path(b.runs[0].path),
-                                   result["metrics"], out / COMPARE_STEM)
-    result["files"] = [p.name for p in written] + [COMPARE_JSON]
-    text = json.dumps(result, indent=2, allow_nan=False) + "\n"
-    written.append(atomic_write_text(out / COMPARE_JSON, text))
+    with lock(out):
+        check_target(out, COMPARE)
+        claim(out, COMPARE)
+        written = write_compare_figure(a.runs[0], b.runs[0], display_path(a.runs[0].path),
+                                       display_path(b.runs[0].path), result["metrics"], out / COMPARE_STEM)
+        result["files"] = [p.name for p in written] + [COMPARE_JSON]
+        text = json.dumps(result, indent=2, allow_nan=False) + "\n"
+        written.append(atomic_write_text(out / COMPARE_JSON, text))
     return written

@@ -15,6 +15,7 @@ from typing import Any
 
 from analysis.outputs import lock
 from analysis.run_dir import MANIFEST_SCHEMA, check_target, write_run_dir
+from nwn.limits import check_duration, check_physics_step
 from nwn.run.manifest import build_manifest
 from nwn.run.settings import (
     SOURCE_COMMAND_LINE,
@@ -55,6 +56,7 @@ class RunSettings:
         self.body: str = str(self.all["body"].value)
         self.posture: str = str(self.all["posture"].value)
         self.duration: float = float(self.all["duration"].value)
+        self._check_size(config)
         t_start = self.all.get("analysis.t_start")
         self.t_start: float | None = None if t_start is None else float(t_start.value)
         if self.t_start is not None and not 0 <= self.t_start < self.duration:
@@ -68,6 +70,31 @@ class RunSettings:
 
     def to_json(self) -> dict[str, dict[str, Any]]:
         return {key: s.to_json() for key, s in self.all.items()}
+
+    def _check_size(self, config: ExperimentConfig) -> None:
+        """Control ticks and physics steps per tick within :mod:`nwn.limits`, before any allocation.
+
+        An unknown body is left to :func:`make_body`, which names the choices."""
+        from simulate.bodies.description import load_body_description
+        from simulate.bodies.registry import resolve_body
+
+        try:
+            spec = resolve_body(self.body, _library_roots(Path(config.circuit)))
+        except ValueError:
+            return
+        physics = load_body_description(spec.description_path).physics
+        source = self.all["duration"].source
+        if source == SOURCE_COMMAND_LINE:
+            check_duration(self.duration, physics.control_dt, "--duration", _HERE)
+        else:
+            check_duration(self.duration, physics.control_dt, "duration", Location(source))
+        if spec.frozen:
+            return
+        if config.physics_dt is not None:
+            check_physics_step(config.physics_dt, physics.control_dt, "--physics-dt", _HERE)
+        else:
+            check_physics_step(physics.physics_dt, physics.control_dt, "physics_dt",
+                               Location(str(spec.description_path)))
 
 
 def _value_range(compiled) -> tuple[float, float] | None:

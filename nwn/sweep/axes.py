@@ -17,13 +17,15 @@ Each point gets a run-directory name from its index and values, e.g.
 from __future__ import annotations
 
 import itertools
+import math
 import re
 from dataclasses import dataclass
 from pathlib import Path
 
+from nwn.limits import MAX_SEED, MAX_SWEEP_POINTS, check_count
 from nwn_dsl.errors import CircuitError, Location, suggest
 
-__all__ = ["Axes", "NO_OVERLAY", "Point", "SweepParam", "check_params", "grid", "parse_overlay_set",
+__all__ = ["Axes", "NO_OVERLAY", "Point", "SweepParam", "check_params", "count_points", "grid", "parse_overlay_set",
            "parse_param", "parse_seeds", "parse_velocities", "points"]
 
 _HERE = Location("nwn sweep")
@@ -100,6 +102,8 @@ def parse_seeds(text: str | None) -> tuple[int, ...] | None:
             lo, hi = int(span[1]), int(span[2])
             if hi < lo:
                 raise CircuitError(f"--seeds: empty range '{item.strip()}'", _HERE)
+            check_count(len(seeds) + hi - lo + 1, f"--seeds {text.strip()}:", MAX_SWEEP_POINTS, unit="seeds",
+                        where=_HERE)
             seeds += range(lo, hi + 1)
         elif item.strip().isdigit():
             seeds.append(int(item))
@@ -108,6 +112,8 @@ def parse_seeds(text: str | None) -> tuple[int, ...] | None:
                                _HERE)
     if len(set(seeds)) != len(seeds):
         raise CircuitError(f"--seeds: repeated seed in '{text}'", _HERE)
+    if any(seed > MAX_SEED for seed in seeds):
+        raise CircuitError(f"--seeds: a seed is larger than {MAX_SEED}", _HERE)
     return tuple(seeds)
 
 
@@ -217,8 +223,18 @@ class Point:
         return row
 
 
+def count_points(axes: Axes) -> int:
+    """How many points the grid has (without listing them)."""
+    n_values = 1
+    if axes.params:
+        n_values = len(axes.params[0].values) if axes.zipped else math.prod(len(p.values) for p in axes.params)
+    return math.prod(len(axis) for axis in (axes.overlays, axes.velocities, axes.seeds) if axis is not None) * n_values
+
+
 def points(axes: Axes) -> list[Point]:
-    """Every point of the grid, named ``NN_part_part...`` (index width grows with the count)."""
+    """Every point of the grid, named ``NN_part_part...`` (index width grows with the count);
+    at most :data:`nwn.limits.MAX_SWEEP_POINTS` (CircuitError before any point is made)."""
+    check_count(count_points(axes), "sweep of", MAX_SWEEP_POINTS, unit="points", where=_HERE)
     overlays = axes.overlays if axes.overlays is not None else (None,)
     velocities = axes.velocities if axes.velocities is not None else (None,)
     values = grid(list(axes.params), axes.zipped) if axes.params else [()]

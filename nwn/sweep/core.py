@@ -27,9 +27,11 @@ from contextlib import nullcontext
 from pathlib import Path
 from typing import Any
 
+from analysis.bounded import read_json
 from analysis.outputs import RUN, SWEEP, atomic_write_text, check_target, claim, lock
 from analysis.run_dir import MANIFEST_NAME, SUMMARY_NAME
 from nwn.cli.common import config_from_args
+from nwn.limits import MAX_WORKERS, check_count
 from nwn.run.manifest import command_line
 from nwn.run.orchestrate import RunSettings, resolve_run
 from nwn.run.settings import ExperimentConfig
@@ -168,8 +170,8 @@ def _sweep_block(p: PreparedPoint, axes: Axes, ns: argparse.Namespace) -> dict[s
 
 def _reanalyze(path: Path, p: PreparedPoint, plots: bool) -> dict[str, Any]:
     """The summary of a kept run, recomputed when this sweep asks for another window or for plots."""
-    manifest = json.loads((path / MANIFEST_NAME).read_text(encoding="utf-8"))
-    summary = json.loads((path / SUMMARY_NAME).read_text(encoding="utf-8"))
+    manifest = read_json(path / MANIFEST_NAME)
+    summary = read_json(path / SUMMARY_NAME)
     asked = p.settings.t_start
     window = (manifest.get("analysis") or {}).get("t_start")
     if asked == window and (manifest.get("sweep", {}).get("plots") or not plots):
@@ -237,9 +239,7 @@ def _workers(ns: argparse.Namespace) -> int:
         return dask_workers(ns.scheduler)
     if ns.workers is None:
         ns.workers = available_cores()
-    if ns.workers < 1:
-        raise CircuitError(f"--workers must be at least 1, got {ns.workers}", _HERE)
-    return ns.workers
+    return check_count(ns.workers, "--workers", MAX_WORKERS, where=_HERE)
 
 
 def run_sweep(ns: argparse.Namespace) -> int:

@@ -13,16 +13,24 @@ from __future__ import annotations
 import multiprocessing
 import os
 import re
+import socket
+import struct
 import sys
+import time
 from collections.abc import Iterator, Sequence
 
 from nwn.sweep.worker import Task, TaskResult, run_task, warm_up
 from nwn_dsl.errors import CircuitError, Location
 
-__all__ = ["available_cores", "dask_workers", "run_tasks"]
+__all__ = ["available_cores", "dask_workers", "probe", "run_tasks"]
 
 _HERE = Location("nwn sweep")
 _ADDRESS = re.compile(r"^(tcp|tls|ws|wss|ucx)://[^\s/:]+(:\d+)?/?$")
+#: Seconds a scheduler has to answer a connection (the whole probe, and distributed's connect).
+CONNECT_TIMEOUT = 10.0
+#: Dask's default scheduler port, and the largest handshake a scheduler sends (bytes).
+DEFAULT_PORT = 8786
+MAX_HANDSHAKE = 64 * 1024
 #: Imported once by the fork server (not on Linux), so that pool workers start with the simulator loaded.
 _PRELOAD = ["nwn.sweep.worker", "analysis"]
 
@@ -60,15 +68,84 @@ def _pool(tasks: Sequence[Task], workers: int) -> Iterator[TaskResult]:
         pool.join()
 
 
-def _client(scheduler: str):
+def _address(scheduler: str) -> str:
+    """The scheduler address as distributed takes it (no trailing slash), or CircuitError."""
     if not _ADDRESS.match(scheduler):
         raise CircuitError(f"--scheduler expects a Dask scheduler address like tcp://HOST:PORT, got '{scheduler}'",
                            _HERE)
+    return scheduler.rstrip("/")
+
+
+def _receive(sock: socket.socket, size: int, deadline: float) -> bytes:
+    data = b""
+    while len(data) < size:
+        sock.settimeout(max(0.01, deadline - time.monotonic()))
+        chunk = sock.recv(size - len(data))
+        if not chunk:
+            raise ConnectionError("the connection was closed")
+        data += chunk
+    return data
+
+
+def probe(scheduler: str, timeout: float = CONNECT_TIMEOUT) -> None:
+    """Check that a Dask scheduler answers at ``scheduler`` within ``timeout`` seconds.
+
+    A scheduler sends its handshake (a small msgpack mapping in Dask's framing) as soon as a
+    connection is accepted. This reads it with plain sockets, a deadline and a size limit, so a
+    port that accepts and never answers, or answers something else, is one line (CircuitError)
+    instead of a hang or an allocation of whatever size the garbage spells. Addresses other than
+    ``tcp://`` are left to distributed.
+    """
+    address = _address(scheduler)
+    scheme, _, rest = address.partition("://")
+    if scheme != "tcp":
+        return
+    host, _, port = rest.rpartition(":") if ":" in rest else (rest, "", str(DEFAULT_PORT))
+    deadline = time.monotonic() + timeout
+    try:
+        with socket.create_connection((host, int(port)), timeout=timeout) as sock:
+            (size,) = struct.unpack("<Q", _receive(sock, 8, deadline))
+            if not 16 <= size <= MAX_HANDSHAKE:
+                raise ValueError("it does not speak the Dask protocol")
+            body = _receive(sock, size, deadline)
+    except TimeoutError:
+        raise CircuitError(f"--scheduler {scheduler}: no answer within {timeout:g} s (is it a Dask scheduler?)",
+                           _HERE) from None
+    except (OSError, ValueError) as exc:
+        raise CircuitError(f"--scheduler {scheduler}: cannot connect ({exc.strerror or exc})"
+                           if isinstance(exc, OSError) else f"--scheduler {scheduler}: {exc}", _HERE) from None
+    if not _is_handshake(body):
+        raise CircuitError(f"--scheduler {scheduler}: it does not speak the Dask protocol", _HERE)
+
+
+def _is_handshake(body: bytes) -> bool:
+    """Dask's framing (frame count, lengths, frames) around a msgpack mapping with ``compression``."""
+    try:
+        import msgpack
+
+        (count,) = struct.unpack_from("<Q", body)
+        if not 1 <= count <= 16:
+            return False
+        lengths = struct.unpack_from(f"<{count}Q", body, 8)
+        frames, offset = [], 8 + 8 * count
+        for length in lengths:
+            frames.append(body[offset:offset + length])
+            offset += length
+        if offset != len(body):
+            return False
+        message = msgpack.loads(frames[-1])
+    except Exception:  # any failure to decode means: not a Dask handshake
+        return False
+    return isinstance(message, dict) and "compression" in message
+
+
+def _client(scheduler: str):
     from nwn.run.settings import require
 
     distributed = require("distributed", "dask", "--scheduler")
+    probe(scheduler)
     try:
-        return distributed.Client(scheduler, timeout="10s", set_as_default=False)
+        return distributed.Client(_address(scheduler), timeout=f"{CONNECT_TIMEOUT:g}s", set_as_default=False)
     except (OSError, ValueError, TypeError) as exc:
         raise CircuitError(f"--scheduler {scheduler}: cannot connect ({exc})", _HERE) from None
 

@@ -17,6 +17,7 @@ from collections.abc import Iterable, Mapping
 from pathlib import Path
 from typing import Any
 
+from analysis.bounded import JsonFileError, read_json
 from analysis.outputs import SWEEP, atomic_write_text, check_target, child
 from analysis.run_dir import INCOMPLETE_NAME, MANIFEST_NAME, SUMMARY_NAME, TRACE_NAME, publish_run_dir
 
@@ -36,9 +37,11 @@ def check_folder(out: Path) -> None:
 def kept_run(path: Path, point_hash: str) -> dict[str, Any] | None:
     """The summary of a complete run directory made for ``point_hash``, else None (redo it)."""
     try:
-        manifest = json.loads((path / MANIFEST_NAME).read_text(encoding="utf-8"))
-        summary = json.loads((path / SUMMARY_NAME).read_text(encoding="utf-8"))
-    except (OSError, ValueError):
+        manifest = read_json(path / MANIFEST_NAME)
+        summary = read_json(path / SUMMARY_NAME)
+    except (OSError, JsonFileError):
+        return None
+    if not isinstance(summary, dict):
         return None
     sweep = manifest.get("sweep") if isinstance(manifest, dict) else None
     if not isinstance(sweep, dict) or sweep.get("point_hash") != point_hash or not (path / TRACE_NAME).is_file() \
