@@ -161,7 +161,7 @@ def test_seed_and_overlay_set_axes_reach_the_manifest(tmp_path: Path) -> None:
     ([], "nothing to sweep"),
     (["--seeds", "2-1"], "empty range"),
     (["--overlay-set", "missing.yaml"], "does not exist"),
-    (["--seeds", "0", "--workers", "0"], "--workers must be at least 1"),
+    (["--seeds", "0", "--workers", "0"], "--workers 0: must be from 1 to"),
 ])
 def test_sweep_axis_errors_are_one_line(tmp_path: Path, capsys: pytest.CaptureFixture[str], args: list[str],
                                         message: str) -> None:
