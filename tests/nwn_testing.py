@@ -3,7 +3,14 @@
 from __future__ import annotations
 
 import re
+import shutil
+import subprocess
+import sys
 import textwrap
+import threading
+from collections.abc import Iterator
+from contextlib import contextmanager
+from http.server import BaseHTTPRequestHandler, ThreadingHTTPServer
 from pathlib import Path
 
 import numpy as np
@@ -233,3 +240,97 @@ def hexapod_topology():
     return Topology(legs, {leg: body.legs[leg].side for leg in legs}, {leg: body.legs[leg].segment for leg in legs},
                     tuple(body.layout.sides), tuple(body.layout.segments), tuple(recordings["mn"]),
                     tuple(body.layout.plot_order))
+
+
+# ----------------------------------------------------------------------------- processes and pages
+
+REPO = Path(__file__).resolve().parents[1]
+#: Every probe of the hostile-input tests ends within this many seconds.
+PROBE_TIMEOUT = 30
+BROWSERS = ("chromium", "chromium-browser", "google-chrome")
+
+
+def nwn(*args, cwd: Path | None = None, timeout: float = PROBE_TIMEOUT) -> subprocess.CompletedProcess:
+    """``python -m nwn ARGS`` (text output); a probe that outlives ``timeout`` fails the test."""
+    return subprocess.run([sys.executable, "-m", "nwn", *map(str, args)], capture_output=True, text=True,
+                          cwd=cwd or REPO, timeout=timeout)
+
+
+def error_line(proc: subprocess.CompletedProcess, *fragments: str) -> str:
+    """Exit 2 with one line on stderr (no traceback) containing every fragment; returns the line."""
+    lines = [line for line in proc.stderr.splitlines() if line.strip() and "pybullet build time" not in line
+             and not line.startswith("nwn: warning:")]
+    assert proc.returncode == 2, (proc.returncode, proc.stdout[-2000:], proc.stderr[-2000:])
+    assert len(lines) == 1 and "Traceback" not in proc.stderr, proc.stderr[-3000:]
+    for fragment in fragments:
+        assert fragment in lines[0], lines[0]
+    return lines[0]
+
+
+def browser() -> str:
+    for name in BROWSERS:
+        found = shutil.which(name)
+        if found:
+            return found
+    pytest.skip("no headless browser: install Chromium (apt-get install chromium) to run the page tests")
+
+
+def _chromium(out: Path) -> list[str]:
+    return [browser(), "--headless", "--no-sandbox", "--disable-gpu", "--hide-scrollbars", "--no-first-run",
+            f"--user-data-dir={out.parent / 'chromium-profile'}"]
+
+
+def load(page: Path, out: Path, height: int = 3000) -> tuple[np.ndarray, list[str], str]:
+    """Screenshot (as an RGB array), the console messages and the rendered DOM of ``page``."""
+    from matplotlib.image import imread
+
+    common = _chromium(out)
+    shot = subprocess.run([*common, "--enable-logging=stderr", "--v=0", f"--screenshot={out}",
+                           f"--window-size=1280,{height}", page.resolve().as_uri()],
+                          capture_output=True, text=True, timeout=120)
+    assert out.is_file(), shot.stderr[-2000:]
+    console = [line for line in shot.stderr.splitlines() if ":CONSOLE" in line]
+    return imread(out)[..., :3], console, dom_of(page, out.parent)
+
+
+def dom_of(page: Path, scratch: Path) -> str:
+    """The DOM of ``page`` after its scripts ran (headless Chromium's ``--dump-dom``)."""
+    return render(page, scratch)[0]
+
+
+def render(page: Path, scratch: Path) -> tuple[str, list[str]]:
+    """The DOM of ``page`` after its scripts ran and its console messages (script errors, policy
+    violations, ``console.log``), from one headless Chromium."""
+    proc = subprocess.run([*_chromium(scratch / "render"), "--enable-logging=stderr", "--v=0",
+                           "--virtual-time-budget=2000", "--dump-dom", page.resolve().as_uri()],
+                          capture_output=True, text=True, timeout=120)
+    return proc.stdout, [line for line in proc.stderr.splitlines() if ":CONSOLE" in line]
+
+
+@contextmanager
+def request_trap() -> Iterator[tuple[str, list[str]]]:
+    """A web server on 127.0.0.1 that records every request: ``(base URL, requested paths)``.
+
+    A page that fetches anything from it (an injected ``<img src>``, a script, a beacon) shows
+    up in the list."""
+    seen: list[str] = []
+
+    class Handler(BaseHTTPRequestHandler):
+        def do_GET(self) -> None:  # noqa: N802 - the http.server protocol
+            seen.append(self.path)
+            self.send_response(204)
+            self.end_headers()
+
+        do_POST = do_GET
+
+        def log_message(self, *args) -> None:
+            pass
+
+    server = ThreadingHTTPServer(("127.0.0.1", 0), Handler)
+    thread = threading.Thread(target=server.serve_forever, daemon=True)
+    thread.start()
+    try:
+        yield f"http://127.0.0.1:{server.server_address[1]}", seen
+    finally:
+        server.shutdown()
+        server.server_close()

@@ -36,7 +36,7 @@ def _figure_section(out: Path, fig_id: str, fig: dict[str, Any]) -> html.Section
     png = next((f for f in fig["files"] if f.endswith(".png")), None)
     image = html.embed_file(out, png, alt=fig_id) if png and html.inside(out, png) else \
         html.note("no plot: the figure's runs are missing")
-    files = html.Markup(" · ").join(html.link(f) for f in fig["files"])
+    files = html.join((html.link(f) for f in fig["files"]), " · ")
     claims = [{**c, "paper": readable(c.get("paper")), "measured": readable(c.get("measured")),
                "tolerance": readable(c.get("tolerance")), "claim": _claim_text(c)} for c in fig["claims"]]
     runs = ", ".join(f"{r['run']} ({r['status']})" for r in fig["runs"])

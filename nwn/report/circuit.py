@@ -120,7 +120,7 @@ def overlay_fragment(ctx: CircuitContext | None, manifest: dict[str, Any]) -> st
     if overrides:
         parts.append(html.table([{"parameter": k, "value": v} for k, v in overrides.items()],
                                 caption="Parameters set on the command line (--set)"))
-    return html.Markup("").join(parts)
+    return html.join(parts)
 
 
 def diagram_fragment(ctx: CircuitContext | None, instance: str) -> str:
@@ -151,4 +151,4 @@ def diagram_fragment(ctx: CircuitContext | None, instance: str) -> str:
             target = Path(tmp) / f"diagram{k}.svg"
             renderer = diagram.render(graph, target, "svg")
             parts.append(html.embed_file(tmp, target.name, caption=f"{caption} Drawn by {renderer}."))
-    return html.Markup("").join(parts)
+    return html.join(parts)

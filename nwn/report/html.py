@@ -69,6 +69,7 @@ __all__ = [
     "heading",
     "inside",
     "is_nwn_page",
+    "join",
     "json_block",
     "key_values",
     "link",
@@ -129,7 +130,7 @@ svg * { stroke-linejoin: round; stroke-linecap: butt; }
 _MARKER_SCRIPT = "document.documentElement.setAttribute('data-nwn-rendered', '1');"
 #: The ``<meta name="generator">`` of every page: how ``write_page`` recognises a page of its own.
 GENERATOR = "nwn"
-_GENERATOR_TAG = f'<meta name="generator" content="{GENERATOR}">'.encode()
+_GENERATOR_TAG = str(Markup('<meta name="generator" content="{}">').format(GENERATOR)).encode()
 #: Largest file :func:`embed_file` and :func:`video` inline (bytes): a page stays openable.
 MAX_EMBED_BYTES = 256 * 1024 * 1024
 
@@ -175,6 +176,15 @@ def format_value(value: Any, digits: int = 4) -> str:
     if isinstance(value, (list, tuple)):
         return ", ".join(format_value(v, digits) for v in value)
     return str(value)
+
+
+def join(parts: Iterable[Any], separator: str = "") -> Markup:
+    """Fragments (and escaped text) one after the other, with the text ``separator`` between them.
+
+    >>> str(join([link("a.png"), "b < c"], " · "))
+    '<a href="a.png">a.png</a> · b &lt; c'
+    """
+    return escape(separator).join(p for p in parts if p is not None)
 
 
 def element(tag: str, *children: Any, **attributes: Any) -> Markup:

@@ -171,7 +171,7 @@ def _gait_tables(summary: dict, windows: list[dict], width: float) -> str:
                                  for w in windows],
                                 caption=f"Gait class in windows of {width:g} s (at least {WINDOW_PERIODS} step "
                                         "periods each)"))
-    return html.Markup("").join(parts)
+    return html.join(parts)
 
 
 def _burst_tables(summary: dict) -> str:
@@ -193,7 +193,7 @@ def _burst_tables(summary: dict) -> str:
     silent = deaff.get("legs_without_bursts") or []
     if silent:
         parts.append(html.note(f"Legs without bursts: {', '.join(silent)}."))
-    return html.Markup("").join(parts)
+    return html.join(parts)
 
 
 def _video_fragment(run_dir: Path, page: Path, manifest: dict, video: str | Path | None, embed: bool) -> str:
