@@ -256,6 +256,9 @@ def make_run(path: str | Path, manifest: dict[str, Any], trace: dict[str, np.nda
         topology = Topology.from_json(manifest.get("topology"))
     except TopologyError as exc:
         raise RunDirectoryError(f"{root / MANIFEST_NAME}: {exc}") from None
+    for name in ("t", *_TIME_ARRAYS):
+        if name in arrays and arrays[name].dtype.kind not in "biuf":
+            raise RunDirectoryError(f"{trace_file}: {name} holds {arrays[name].dtype} values, not numbers")
     legs = _strings(arrays.pop("legs", None)) or topology.legs
     if tuple(legs) != topology.legs:
         raise RunDirectoryError(f"{trace_file}: legs {legs} differ from the manifest's topology {topology.legs}")

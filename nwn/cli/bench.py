@@ -12,7 +12,7 @@ import argparse
 import json
 from pathlib import Path
 
-from .common import default_circuit
+from .common import count, default_circuit
 
 
 def _check_arguments(ns: argparse.Namespace) -> None:
@@ -75,7 +75,7 @@ def register(sub) -> None:
     p.add_argument("--circuit", action="append", help="also benchmark this circuit file (repeatable)")
     p.add_argument("--synthetic-only", action="store_true", help="only the engine table of the synthetic circuit")
     p.add_argument("--engine", action="store_true", help="only the engine table")
-    p.add_argument("--ticks", type=int, default=200, help="control ticks per engine timing (default 200)")
+    p.add_argument("--ticks", type=count, default=200, help="control ticks per engine timing (default 200)")
     p.add_argument("--duration", type=float, default=80.0, metavar="S",
                    help="simulated seconds of the closed-loop walk (default 80)")
     p.add_argument("--json", action="store_true", help="machine-readable output")
@@ -84,6 +84,6 @@ def register(sub) -> None:
                    help="sweep throughput: runs/min of 4 walks with 1 and 2 workers, 16 frozen points batched or not")
     p.add_argument("--sweep-duration", type=float, default=30.0, metavar="S",
                    help="simulated seconds per run of --sweep (default 30)")
-    p.add_argument("--sweep-repeats", type=int, default=2, metavar="N",
+    p.add_argument("--sweep-repeats", type=count, default=2, metavar="N",
                    help="times each sweep of --sweep runs, alternating (default 2)")
     p.set_defaults(func=cmd_bench)

@@ -13,10 +13,30 @@ from nwn.limits import MAX_SEED, check_count
 from nwn.run.settings import ExperimentConfig, default_circuit, parse_assignments
 from nwn_dsl.errors import CircuitError, Location
 
-__all__ = ["add_circuit_argument", "add_setting_arguments", "config_from_args", "default_circuit",
+__all__ = ["add_circuit_argument", "count", "add_setting_arguments", "config_from_args", "default_circuit",
            "experiment_overlay", "parse_assignments"]
 
 _HERE = Location("nwn run")
+def count(text: str) -> int:
+    """An argparse type for counts: a whole number, also spelt ``1e5`` (the limits are checked
+    by the command, which names the flag and its limit).
+
+    >>> count("2000"), count("1e15")
+    (2000, 1000000000000000)
+    """
+    try:
+        return int(text)
+    except ValueError:
+        pass
+    try:
+        value = float(text)
+        if value == int(value):
+            return int(value)
+    except (ValueError, OverflowError):
+        pass
+    raise argparse.ArgumentTypeError(f"expects a whole number, got '{text}'")
+
+
 def add_circuit_argument(p: argparse.ArgumentParser) -> None:
     """The optional circuit file positional, defaulting to the packaged neuroWalknet."""
     p.add_argument("circuit", nargs="?", default=None,

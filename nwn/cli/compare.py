@@ -5,6 +5,8 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from .common import count
+
 
 def _default_out(a: str, b: str) -> Path:
     return Path("runs") / f"compare-{Path(a).resolve().name}-vs-{Path(b).resolve().name}"
@@ -39,6 +41,6 @@ def register(sub) -> None:
                    "(default runs/compare-<A>-vs-<B>)")
     p.add_argument("--t-start", type=float, default=None, metavar="S",
                    help="analysis window start (s); default: the analysis default (skip min(25%%, 10 s))")
-    p.add_argument("--bootstrap", type=int, default=2000, metavar="N", help="bootstrap resamples (default 2000)")
+    p.add_argument("--bootstrap", type=count, default=2000, metavar="N", help="bootstrap resamples (default 2000)")
     p.add_argument("--seed", type=int, default=0, help="bootstrap seed (default 0): same inputs, same interval")
     p.set_defaults(func=cmd_compare)

@@ -244,6 +244,10 @@ def _workers(ns: argparse.Namespace) -> int:
 
 def run_sweep(ns: argparse.Namespace) -> int:
     """Run (or continue) the sweep, write the run directories and the results table; print the table."""
+    if ns.scheduler is not None:  # a scheduler that is not one fails before anything is compiled
+        from nwn.sweep.execution import probe
+
+        probe(ns.scheduler)
     axes = _axes(ns)
     base = _base_config(ns, axes)
     compiled, settings = resolve_run(base)
