@@ -132,7 +132,7 @@ RUN = OutputKind("run", "run directory", frozenset({
     "footfall.png", "footfall.svg", "motor_bursts.png", "motor_bursts.svg"}),
     signature=("manifest.json", "nwn.run.manifest/"), replaced=True)
 #: A sweep folder (``nwn sweep``): updated in place (complete runs are kept).
-SWEEP = OutputKind("sweep", "sweep folder", signature=("sweep.json", "nwn.sweep."))
+SWEEP = OutputKind("sweep", "sweep folder", signature=("sweep.json", "nwn.sweep"))
 #: A figures folder (``nwn figures``): updated in place (matching runs are reused).
 FIGURES = OutputKind("figures", "figures folder", signature=("figures.json", "nwn.figures/"))
 #: A demo folder (``nwn demo``): the leg diagram and the walk's run directory.
@@ -140,7 +140,7 @@ DEMO = OutputKind("demo", "demo folder")
 #: A copy of the circuit library (``nwn circuits --copy``): files are added, never overwritten.
 CIRCUITS = OutputKind("circuits", "copy of the circuit library")
 #: A comparison (``nwn compare --out``): compare.json and its figure.
-COMPARE = OutputKind("compare", "comparison folder", signature=("compare.json", "nwn.compare."))
+COMPARE = OutputKind("compare", "comparison folder", signature=("compare.json", "nwn.compare"))
 
 
 def _read_json(path: Path) -> object:

@@ -29,7 +29,8 @@ from __future__ import annotations
 
 import math
 
-from nwn_dsl.errors import CircuitError, Location
+from nwn.errors import UsageError
+from nwn_dsl.errors import Location
 
 __all__ = ["MAX_BOOTSTRAP", "MAX_PHYSICS_STEPS_PER_TICK", "MAX_REPEATS", "MAX_SEED", "MAX_SWEEP_POINTS",
            "MAX_TICKS", "MAX_WORKERS", "check_count", "check_duration", "check_physics_step"]
@@ -45,25 +46,25 @@ MAX_SEED = 2**63 - 1
 
 def check_count(value: float, what: str, high: int, low: int = 1, unit: str = "",
                 where: Location | None = None) -> int:
-    """``value`` as an int in ``low .. high``; CircuitError naming ``what`` otherwise.
+    """``value`` as an int in ``low .. high``; UsageError naming ``what`` otherwise.
 
     >>> check_count(8, "--workers", MAX_WORKERS)
     8
     >>> try:
     ...     check_count(0, "--ticks", MAX_TICKS)
-    ... except CircuitError as exc:
+    ... except UsageError as exc:
     ...     print(exc.problems[0].message)
     --ticks 0: must be from 1 to 1000000
     """
     if not isinstance(value, (int, float)) or isinstance(value, bool) or not math.isfinite(value) \
             or value != int(value):
-        raise CircuitError(f"{what} {value}: must be a whole number from {low} to {high}", where)
+        raise UsageError(f"{what} {value}: must be a whole number from {low} to {high}", where)
     count = int(value)
     suffix = f" {unit}" if unit else ""
     if count < low:
-        raise CircuitError(f"{what} {count}: must be from {low} to {high}{suffix}", where)
+        raise UsageError(f"{what} {count}: must be from {low} to {high}{suffix}", where)
     if count > high:
-        raise CircuitError(f"{what} {count}{suffix}: more than the limit of {high}{suffix}", where)
+        raise UsageError(f"{what} {count}{suffix}: more than the limit of {high}{suffix}", where)
     return count
 
 
@@ -75,15 +76,15 @@ def check_duration(seconds: float, control_dt: float, what: str = "--duration",
     3000
     >>> try:
     ...     check_duration(1e12, 0.01)
-    ... except CircuitError as exc:
+    ... except UsageError as exc:
     ...     print(exc.problems[0].message)
     --duration 1e+12 s is 1e+14 control ticks of 0.01 s: more than the limit of 1000000 ticks (10000 s) per run
     """
     if not isinstance(seconds, (int, float)) or not math.isfinite(seconds) or seconds <= 0:
-        raise CircuitError(f"{what} must be a positive number of seconds, got {seconds}", where)
+        raise UsageError(f"{what} must be a positive number of seconds, got {seconds}", where)
     ticks = seconds / control_dt
     if ticks > MAX_TICKS:
-        raise CircuitError(f"{what} {seconds:g} s is {ticks:.3g} control ticks of {control_dt:g} s: more than the "
+        raise UsageError(f"{what} {seconds:g} s is {ticks:.3g} control ticks of {control_dt:g} s: more than the "
                            f"limit of {MAX_TICKS} ticks ({MAX_TICKS * control_dt:g} s) per run", where)
     return max(1, round(ticks))
 
@@ -96,10 +97,10 @@ def check_physics_step(physics_dt: float, control_dt: float, what: str = "--phys
     5
     """
     if not isinstance(physics_dt, (int, float)) or not math.isfinite(physics_dt) or physics_dt <= 0:
-        raise CircuitError(f"{what} must be a positive number of seconds, got {physics_dt}", where)
+        raise UsageError(f"{what} must be a positive number of seconds, got {physics_dt}", where)
     steps = control_dt / physics_dt
     if steps > MAX_PHYSICS_STEPS_PER_TICK:
-        raise CircuitError(f"{what} {physics_dt:g} s is {steps:.3g} physics steps per control tick of "
+        raise UsageError(f"{what} {physics_dt:g} s is {steps:.3g} physics steps per control tick of "
                            f"{control_dt:g} s: more than the limit of {MAX_PHYSICS_STEPS_PER_TICK} (use "
                            f"{what} {control_dt / MAX_PHYSICS_STEPS_PER_TICK:g} or more)", where)
     return max(1, round(steps))

@@ -79,10 +79,11 @@ def cmd_diagram(ns: argparse.Namespace) -> int:
 
 def cmd_circuits(ns: argparse.Namespace) -> int:
     """List the packaged circuits with their experiments and hypotheses, or copy them out."""
+    from nwn.circuits import copy_circuits
     from nwn_dsl.library import library_circuits, library_root
 
     if ns.copy:
-        copies = _copy_library(Path(ns.copy))
+        copies = copy_circuits(Path(ns.copy))
         print(f"copied {len(copies)} files of {library_root()} to {ns.copy}; validate the copy with "
               f"`nwn validate {Path(ns.copy) / DEFAULT_CIRCUIT}`")
         return 0
@@ -101,21 +102,6 @@ def cmd_circuits(ns: argparse.Namespace) -> int:
         print(f"    hypotheses ({len(c.hypotheses)}): {', '.join(c.hypotheses) or '-'}")
     print("copy them for editing with `nwn circuits --copy DIR`")
     return 0
-
-
-def _copy_library(destination: Path) -> list[Path]:
-    """Copy the packaged library to ``destination`` by the output rules (:mod:`analysis.outputs`):
-    a new or empty folder (or an earlier copy: files are added, never overwritten), no link inside
-    it followed, nothing left behind on a failure."""
-    from analysis.outputs import CIRCUITS, check_target, claim, copy_files, lock
-    from nwn_dsl.library import library_files, library_root
-
-    root = library_root()
-    with lock(destination):
-        check_target(destination, CIRCUITS)
-        copies = copy_files(((root / rel, rel) for rel in library_files()), destination)
-        claim(destination, CIRCUITS)
-    return copies
 
 
 def register(sub) -> None:

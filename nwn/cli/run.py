@@ -12,7 +12,8 @@ import datetime as dt
 from pathlib import Path
 
 from analysis.outputs import RUN
-from nwn_dsl.errors import CircuitError, Location
+from nwn.errors import UsageError
+from nwn_dsl.errors import Location
 
 from .common import add_setting_arguments, config_from_args, default_circuit
 
@@ -56,15 +57,16 @@ def _video_hooks(path: str | None):
     return [lambda body: VideoRecorder(body, path)]
 
 
-def _report(path: Path, manifest: dict, summary: dict) -> None:
-    timing = manifest["timing"]
+def _report(run) -> None:
+    path, manifest, summary = run.path, run.manifest, run.summary
+    timing = manifest.timing
     print(f"run directory: {path}")
     files = ", ".join(summary.get("files", [])) if summary else "summary.json"
     print(f"  manifest.json, trace.npz, {files}")
     body = summary.get("body") or {}
     gait = summary.get("gait") or {}
-    parts = [f"{manifest['duration']:g} s simulated in {timing['total_s']:.1f} s "
-             f"({timing['real_time_factor']:.1f}x real time)"]
+    parts = [f"{manifest.duration:g} s simulated in {timing.total_s:.1f} s "
+             f"({timing.real_time_factor:.1f}x real time)"]
     if gait:
         parts.append(f"gait {gait.get('gait_class')}")
     if body:
@@ -85,15 +87,14 @@ def cmd_run(ns: argparse.Namespace) -> int:
     out = Path(ns.out) if ns.out else default_out(config.experiment, config.velocity)
     hooks = _video_hooks(ns.video)
     try:
-        path, manifest, summary = run_experiment(config, out, force=ns.force, quiet=ns.quiet, hooks=hooks,
-                                                 plots=ns.plots)
+        run = run_experiment(config, out, force=ns.force, quiet=ns.quiet, hooks=hooks, plots=ns.plots)
     except FloatingPointError as exc:
-        raise CircuitError(str(exc), _HERE) from None
-    _report(path, manifest, summary)
+        raise UsageError(str(exc), _HERE) from None
+    _report(run)
     if ns.video:
         print(f"  video: {ns.video}")
     if ns.report:
-        _write_page(path, ns.video)
+        _write_page(run.path, ns.video)
     return 0
 
 
@@ -120,20 +121,19 @@ def _demo(ns: argparse.Namespace, out: Path) -> None:
     """The demo's steps in ``out`` (checked and locked by :func:`cmd_demo`)."""
     from analysis.outputs import DEMO, child, claim
     from nwn.run.orchestrate import run_experiment
+    from nwn.run.settings import make_spec
     from nwn_dsl import compile_circuit
 
     circuit = default_circuit()
     compiled = compile_circuit(circuit)
     s = compiled.summary()
     print(f"validated {circuit}: {s['units']} units, {s['synapses']} synapses, hash {s['hash'][:12]}")
-    ns_run = argparse.Namespace(circuit=str(circuit), overlay=[], experiment=None, velocity=str(ns.velocity),
-                                duration=ns.duration, seed=0, set_params=[])
-    config = config_from_args(ns_run)
+    config = make_spec(circuit, velocity=ns.velocity, duration=ns.duration)
     claim(out, DEMO)
     _demo_diagram(circuit, out, compiled)
-    path, manifest, summary = run_experiment(config, child(out, "walk"), force=True, quiet=ns.quiet, plots=True)
-    _report(path, manifest, summary)
-    _write_page(path)
+    run = run_experiment(config, child(out, "walk"), force=True, quiet=ns.quiet, plots=True)
+    _report(run)
+    _write_page(run.path)
 
 
 def _demo_diagram(circuit: Path, out: Path, compiled) -> None:

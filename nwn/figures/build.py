@@ -21,8 +21,8 @@ from pydantic import BaseModel, ConfigDict, ValidationError
 
 from analysis.bounded import JsonFileError, read_json
 from analysis.outputs import FIGURES, RUN, atomic_write_text, check_target, child, claim, lock
-from nwn.run.settings import NwnWarning
-from nwn_dsl.errors import CircuitError, Location
+from nwn.errors import NwnWarning, UsageError
+from nwn_dsl.errors import Location
 
 from . import curve, lag, mirror, motor, walking
 from .base import FigureContext, FigureResult
@@ -55,7 +55,7 @@ def select_figures(catalog: Catalog, only: Sequence[str] | None) -> list[str]:
         return known
     unknown = [f for f in only if f not in catalog.figures]
     if unknown:
-        raise CircuitError(f"unknown figure(s) {', '.join(unknown)}; figures: {', '.join(known)}", _HERE)
+        raise UsageError(f"unknown figure(s) {', '.join(unknown)}; figures: {', '.join(known)}", _HERE)
     return [f for f in known if f in set(only)]
 
 
@@ -148,7 +148,7 @@ def build_figures(out: Path, only: Sequence[str] | None = None, workers: int | N
     catalog = load_catalog(catalog_path(circuit))
     for fig_id, entry in catalog.figures.items():
         if entry.family not in FAMILIES:
-            raise CircuitError(f"figure {fig_id}: unknown family '{entry.family}'; families: "
+            raise UsageError(f"figure {fig_id}: unknown family '{entry.family}'; families: "
                                f"{', '.join(FAMILIES)}", _HERE)
     ids = select_figures(catalog, only)
     with lock(out):

@@ -8,9 +8,9 @@ from __future__ import annotations
 
 import tempfile
 from pathlib import Path
-from typing import Any
 
 from analysis.bounded import JsonFileError, read_text
+from analysis.manifest import Manifest
 from nwn.report import html
 from nwn.run.manifest import file_digest
 from nwn_dsl.errors import CircuitError
@@ -34,49 +34,33 @@ class CircuitContext:
         self.steps = [diff_graphs(a, b) for a, b in zip(graphs[:-1], graphs[1:], strict=True)]
 
 
-def _entries(value: Any) -> list[dict[str, Any]]:
-    """The ``{"path": ..., "sha256": ...}`` records of a manifest list (others are skipped)."""
-    items = value if isinstance(value, list) else []
-    return [e for e in items if isinstance(e, dict) and isinstance(e.get("path"), str) and e["path"]]
-
-
-def _circuit(manifest: dict[str, Any]) -> dict[str, Any]:
-    circuit = manifest.get("circuit")
-    return circuit if isinstance(circuit, dict) else {}
-
-
-def _changed_files(manifest: dict[str, Any]) -> list[str]:
+def _changed_files(manifest: Manifest) -> list[str]:
     """Files of the run that are missing now or whose content differs from the recorded digest."""
-    circuit = _circuit(manifest)
     out = []
-    for entry in _entries(circuit.get("files")) + _entries(circuit.get("overlays")):
-        path = Path(entry["path"])
+    for entry in (*manifest.circuit.files, *manifest.circuit.overlays):
+        path = Path(entry.path)
         if not path.is_file():
             out.append(f"{path} (missing)")
             continue
         try:
-            changed = entry.get("sha256") and file_digest(path) != entry["sha256"]
-        except (OSError, JsonFileError):
+            changed = file_digest(path) != entry.sha256
+        except (OSError, JsonFileError):  # not a regular file (a FIFO, a device): not the one that ran
             changed = True
         if changed:
             out.append(f"{path} (changed since the run)")
     return out
 
 
-def circuit_context(manifest: dict[str, Any]) -> tuple[CircuitContext | None, list[str]]:
+def circuit_context(manifest: Manifest) -> tuple[CircuitContext | None, list[str]]:
     """The context, or None with the reasons it could not be built (and file warnings)."""
-    circuit = _circuit(manifest)
     warnings = _changed_files(manifest)
-    path = Path(circuit["path"]) if isinstance(circuit.get("path"), str) and circuit["path"] else None
-    overlays = [Path(o["path"]) for o in _entries(circuit.get("overlays"))]
-    overrides = manifest.get("param_overrides")
-    params = {str(k): float(v) for k, v in overrides.items() if isinstance(v, (int, float))} \
-        if isinstance(overrides, dict) else {}
-    if path is None or not path.is_file() or any(not o.is_file() for o in overlays):
+    path = Path(manifest.circuit.path)
+    overlays = [Path(o.path) for o in manifest.circuit.overlays]
+    if not path.is_file() or any(not o.is_file() for o in overlays):
         return None, warnings + ["the circuit files are not available, so the overlay summary and the diagram "
                                  "are left out"]
     try:
-        return CircuitContext(path, overlays, params), warnings
+        return CircuitContext(path, overlays, dict(manifest.param_overrides)), warnings
     except CircuitError as exc:
         return None, warnings + [f"the circuit no longer loads: {exc.problems[0]}"]
 
@@ -96,12 +80,11 @@ def _description(path: Path) -> str:
     return " ".join(str(text or "").split())
 
 
-def overlay_fragment(ctx: CircuitContext | None, manifest: dict[str, Any]) -> str:
+def overlay_fragment(ctx: CircuitContext | None, manifest: Manifest) -> str:
     """A table: each overlay, its description and what it changes on top of the ones before it;
     then the total against the base circuit, with the changed global parameters spelled out."""
-    overlays = [o["path"] for o in _entries(_circuit(manifest).get("overlays"))]
-    overrides = manifest.get("param_overrides")
-    overrides = overrides if isinstance(overrides, dict) else {}
+    overlays = [o.path for o in manifest.circuit.overlays]
+    overrides = manifest.param_overrides
     if not overlays and not overrides:
         return html.note("No overlays: the base circuit as it is.")
     parts = []

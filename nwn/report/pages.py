@@ -14,14 +14,13 @@ import os
 from pathlib import Path
 from typing import Any
 
+from nwn.errors import UsageError
 from nwn.report import html
-from nwn_dsl.errors import CircuitError, Location
+from nwn_dsl.errors import Location
 
-__all__ = ["DEFAULT_NAME", "is_sweep", "run_page", "sweep_page", "write_report"]
+__all__ = ["DEFAULT_NAME", "is_sweep", "run_header", "run_page", "sweep_page", "write_report"]
 
 DEFAULT_NAME = "report.html"
-#: Joint names of ``joint_pos[..., k]`` when the manifest does not name them (analysis.Run's order).
-DEFAULT_JOINTS = ("alpha", "beta", "gamma")
 #: Shortest window of the gait-class timeline (s), and its least number of step periods.
 GAIT_WINDOW = 5.0
 WINDOW_PERIODS = 3
@@ -51,7 +50,7 @@ def write_report(path: str | Path, out: str | Path | None = None, leg: str | Non
 
     path = Path(path)
     if not path.is_dir():
-        raise CircuitError(f"{path} is not a run directory or a sweep folder", _HERE)
+        raise UsageError(f"{path} is not a run directory or a sweep folder", _HERE)
     target = html.check_page(Path(out) if out else path / DEFAULT_NAME)
     try:
         if is_sweep(path):
@@ -59,82 +58,51 @@ def write_report(path: str | Path, out: str | Path | None = None, leg: str | Non
         else:
             document = run_page(path, target, leg=leg, video=video, embed_video=embed_video)
     except RunDirectoryError as exc:
-        raise CircuitError(str(exc), _HERE) from None
+        raise UsageError(str(exc), _HERE) from None
     return html.write_page(target, document)
 
 
 # ---------------------------------------------------------------- a run
 
 
-def _text(value: Any) -> str | None:
-    """A manifest field meant to be text, or None when it is missing or of another type."""
-    return value if isinstance(value, str) else None
-
-
-def _number(value: Any) -> float | None:
-    """A manifest field meant to be a number, or None when it is missing or of another type."""
-    return float(value) if isinstance(value, (int, float)) and not isinstance(value, bool) else None
-
-
-def _mapping(value: Any) -> dict:
-    return value if isinstance(value, dict) else {}
-
-
-def _items(value: Any) -> list:
-    return value if isinstance(value, list) else []
-
-
 def _schedule_text(points: Any) -> str:
-    pairs = [p for p in _items(points) if isinstance(p, (list, tuple)) and len(p) == 2
-             and all(_number(x) is not None for x in p)]
-    if not pairs:
+    """``[[t, v], ...]`` as text (anything else as "—")."""
+    if not isinstance(points, (list, tuple)) or not all(
+            isinstance(p, (list, tuple)) and len(p) == 2 and all(isinstance(x, (int, float)) for x in p)
+            for p in points) or not points:
         return "—"
-    return ", ".join(f"{v:g} mV from {t:g} s" for t, v in pairs)
+    return ", ".join(f"{v:g} mV from {t:g} s" for t, v in points)
 
 
-def _header(run, summary: dict, manifest: dict) -> html.Markup:
-    body = _mapping(manifest.get("body"))
-    circuit = _mapping(manifest.get("circuit"))
-    timing = _mapping(manifest.get("timing"))
-    versions = _mapping(manifest.get("versions"))
-    rtf = _number(manifest.get("real_time_factor"))
-    total = _number(timing.get("total_s"))
-    duration = _number(manifest.get("duration")) or run.duration
-    overlays = [Path(o["path"]).name for o in _items(circuit.get("overlays"))
-                if isinstance(o, dict) and isinstance(o.get("path"), str)]
+def _header(run, summary: dict, manifest) -> html.Markup:
+    body, circuit, timing = manifest.body, manifest.circuit, manifest.timing
+    velocity = manifest.settings.get("velocity")
     pairs = [
-        ("experiment", _text(manifest.get("experiment")) or "none (base circuit)"),
-        ("circuit", f"{_text(circuit.get('name')) or '?'} — {_text(circuit.get('path')) or '?'}"),
-        ("circuit hash", html.code(_text(manifest.get("circuit_hash")) or _text(circuit.get("hash")) or "?")),
-        ("overlays", ", ".join(overlays) or "none"),
-        ("velocity schedule", _schedule_text(manifest.get("velocity_schedule"))),
-        ("duration", f"{duration:g} s ({run.n_samples} samples of {run.dt:g} s)"),
+        ("experiment", manifest.experiment or "none (base circuit)"),
+        ("circuit", f"{circuit.name} — {circuit.path}"),
+        ("circuit hash", html.code(circuit.hash)),
+        ("overlays", ", ".join(Path(o.path).name for o in circuit.overlays) or "none"),
+        ("velocity schedule", _schedule_text(velocity.value if velocity is not None else None)),
+        ("duration", f"{manifest.duration:g} s ({run.n_samples} samples of {run.dt:g} s)"),
         ("analysis window", f"{summary['window']['t_start']:g} – {summary['window']['t_end']:g} s"),
-        ("seed", manifest.get("seed") if isinstance(manifest.get("seed"), int) else None),
-        ("body", ", ".join(f"{k} {v}" for k, v in (("", _text(body.get("kind"))),
-                                                    ("posture", _text(body.get("posture"))),
-                                                    ("physics dt", _number(body.get("physics_dt")))) if v is not None)
+        ("seed", manifest.seed),
+        ("body", ", ".join(f"{k} {v}" for k, v in (("", body.kind), ("posture", body.posture),
+                                                    ("physics dt", body.physics_dt)) if v is not None)
          .strip() or "—"),
-        ("real-time factor", f"{rtf:.2f}× ({total if total is not None else float('nan'):.1f} s wall clock)"
-         if rtf is not None else "—"),
-        ("started", _text(manifest.get("started")) or "—"),
-        ("command", html.code(" ".join(str(a) for a in _items(manifest.get("command_line"))))),
-        ("versions", ", ".join(f"{k} {v}" for k, v in versions.items() if isinstance(v, str) and v) or "—"),
+        ("real-time factor", f"{timing.real_time_factor:.2f}× ({timing.total_s:.1f} s wall clock)"),
+        ("started", manifest.started or "—"),
+        ("command", html.code(" ".join(manifest.command_line))),
+        ("versions", ", ".join(f"{k} {v}" for k, v in manifest.versions.items() if v) or "—"),
     ]
-    rows = [{"setting": k, "value": _schedule_text(v.get("value")) if k == "velocity" and isinstance(
-             v.get("value"), list) else _cell_text(v.get("value")), "from": _cell_text(v.get("source"))}
-            for k, v in _mapping(manifest.get("settings")).items() if isinstance(v, dict)]
+    rows = [{"setting": k, "value": _schedule_text(v.value) if k == "velocity" and isinstance(v.value, list)
+             else v.value, "from": v.source} for k, v in manifest.settings.items()]
     return html.key_values(pairs) + (html.table(rows, caption="Run settings and where each came from") if rows
                                      else "")
 
 
-def _cell_text(value: Any) -> Any:
-    """A value read from a file as a table cell: numbers and text as they are, anything else as JSON text."""
-    if value is None or isinstance(value, (str, int, float, bool)):
-        return value
-    import json
-
-    return json.dumps(value)[:200]
+def run_header(run, summary: dict) -> html.Markup:
+    """The provenance of a run as an HTML fragment (the report's first section; ``Run._repr_html_``)."""
+    return html.key_values([("run", str(run.path))]) + _header(run, summary, run.manifest)
 
 
 def _window_width(summary: dict) -> float:
@@ -203,7 +171,7 @@ def _video_fragment(run_dir: Path, page: Path, manifest: dict, video: str | Path
     candidates: list[Path] = []
     if video and Path(video).is_file():
         candidates.append(Path(video))
-    recorded = _text(manifest.get("video"))
+    recorded = manifest.video
     for name in ([recorded] if recorded else []) + sorted(p.name for p in run_dir.glob("*.mp4")):
         found = html.inside(run_dir, name)
         if found is not None:
@@ -257,7 +225,7 @@ def run_page(run_dir: str | Path, page: str | Path | None = None, leg: str | Non
     manifest = run.manifest
     leg = leg or run.legs[0]
     if leg not in run.legs:
-        raise CircuitError(f"--leg {leg}: not a leg of this run; legs: {', '.join(run.legs)}", _HERE)
+        raise UsageError(f"--leg {leg}: not a leg of this run; legs: {', '.join(run.legs)}", _HERE)
     summary = summarize(run, t_start=_saved_window(run_dir, manifest))
     mark = summary["window"]["t_start"]
     t_range = (float(run.t[0]), float(run.t[-1] + run.dt))
@@ -300,8 +268,7 @@ def run_page(run_dir: str | Path, page: str | Path | None = None, leg: str | Non
             html.key_values(facts) if facts else ""))
     li = run.leg_index(leg)
     joints = run.get("joint_pos")
-    names = _items(manifest.get("joint_names"))
-    joint_names = tuple(str(n) for n in names) if names else DEFAULT_JOINTS
+    joint_names = run.topology.joint_names
     fig = leg_traces_figure(run.t, None if joints is None else joints[:, li, :], joint_names,
                             None if mn is None else mn[:, li, :], run.mn_channels, leg,
                             swing[:, li] if swing is not None and swing[:, li].any() else None, t_range)
@@ -310,14 +277,14 @@ def run_page(run_dir: str | Path, page: str | Path | None = None, leg: str | Non
     sections.append(html.section(f"Circuit of {leg}", diagram_fragment(ctx, leg)))
     sections.append(_video_fragment(run_dir, page, manifest, video, embed_video))
     gait = (summary.get("gait") or {}).get("gait_class")
-    subtitle = " · ".join(p for p in (_text(manifest.get("experiment")) or "base circuit",
-                                      f"{_number(manifest.get('duration')) or run.duration:g} s",
-                                      f"body {_text(_mapping(manifest.get('body')).get('kind')) or '?'}",
+    subtitle = " · ".join(p for p in (manifest.experiment or "base circuit",
+                                      f"{manifest.duration:g} s",
+                                      f"body {manifest.body.kind}",
                                       f"gait {gait}" if gait else "") if p)
     return html.page(f"Run {run_dir.name}", [s for s in sections if s], subtitle, toc=True)
 
 
-def _saved_window(run_dir: Path, manifest: dict) -> float | None:
+def _saved_window(run_dir: Path, manifest) -> float | None:
     """The analysis window's start the run was summarised with (summary.json, else the manifest)."""
     from analysis.bounded import JsonFileError, read_json
     from analysis.run_dir import SUMMARY_NAME, RunDirectoryError
@@ -328,10 +295,10 @@ def _saved_window(run_dir: Path, manifest: dict) -> float | None:
             summary = read_json(saved)
         except (OSError, JsonFileError) as exc:
             raise RunDirectoryError(f"{saved}: {exc}") from None
-        t_start = _number(_mapping(_mapping(summary).get("window")).get("t_start"))
-    else:
-        t_start = _number(_mapping(manifest.get("analysis")).get("t_start"))
-    return t_start
+        window = summary.get("window") if isinstance(summary, dict) else None
+        t_start = window.get("t_start") if isinstance(window, dict) else None
+        return float(t_start) if isinstance(t_start, (int, float)) and not isinstance(t_start, bool) else None
+    return manifest.analysis.t_start
 
 
 # ---------------------------------------------------------------- a sweep

@@ -19,8 +19,9 @@ import sys
 import time
 from collections.abc import Iterator, Sequence
 
+from nwn.errors import UsageError
 from nwn.sweep.worker import Task, TaskResult, run_task, warm_up
-from nwn_dsl.errors import CircuitError, Location
+from nwn_dsl.errors import Location
 
 __all__ = ["available_cores", "dask_workers", "probe", "run_tasks"]
 
@@ -69,9 +70,9 @@ def _pool(tasks: Sequence[Task], workers: int) -> Iterator[TaskResult]:
 
 
 def _address(scheduler: str) -> str:
-    """The scheduler address as distributed takes it (no trailing slash), or CircuitError."""
+    """The scheduler address as distributed takes it (no trailing slash), or UsageError."""
     if not _ADDRESS.match(scheduler):
-        raise CircuitError(f"--scheduler expects a Dask scheduler address like tcp://HOST:PORT, got '{scheduler}'",
+        raise UsageError(f"--scheduler expects a Dask scheduler address like tcp://HOST:PORT, got '{scheduler}'",
                            _HERE)
     return scheduler.rstrip("/")
 
@@ -92,7 +93,7 @@ def probe(scheduler: str, timeout: float = CONNECT_TIMEOUT) -> None:
 
     A scheduler sends its handshake (a small msgpack mapping in Dask's framing) as soon as a
     connection is accepted. This reads it with plain sockets, a deadline and a size limit, so a
-    port that accepts and never answers, or answers something else, is one line (CircuitError)
+    port that accepts and never answers, or answers something else, is one line (UsageError)
     instead of a hang or an allocation of whatever size the garbage spells. Addresses other than
     ``tcp://`` are left to distributed.
     """
@@ -109,13 +110,13 @@ def probe(scheduler: str, timeout: float = CONNECT_TIMEOUT) -> None:
                 raise ValueError("it does not speak the Dask protocol")
             body = _receive(sock, size, deadline)
     except TimeoutError:
-        raise CircuitError(f"--scheduler {scheduler}: no answer within {timeout:g} s (is it a Dask scheduler?)",
+        raise UsageError(f"--scheduler {scheduler}: no answer within {timeout:g} s (is it a Dask scheduler?)",
                            _HERE) from None
     except (OSError, ValueError) as exc:
-        raise CircuitError(f"--scheduler {scheduler}: cannot connect ({exc.strerror or exc})"
+        raise UsageError(f"--scheduler {scheduler}: cannot connect ({exc.strerror or exc})"
                            if isinstance(exc, OSError) else f"--scheduler {scheduler}: {exc}", _HERE) from None
     if not _is_handshake(body):
-        raise CircuitError(f"--scheduler {scheduler}: it does not speak the Dask protocol", _HERE)
+        raise UsageError(f"--scheduler {scheduler}: it does not speak the Dask protocol", _HERE)
 
 
 def _is_handshake(body: bytes) -> bool:
@@ -140,14 +141,14 @@ def _is_handshake(body: bytes) -> bool:
 
 
 def _client(scheduler: str):
-    from nwn.run.settings import require
+    from nwn.errors import require
 
     distributed = require("distributed", "dask", "--scheduler")
     probe(scheduler)
     try:
         return distributed.Client(_address(scheduler), timeout=f"{CONNECT_TIMEOUT:g}s", set_as_default=False)
     except (OSError, ValueError, TypeError) as exc:
-        raise CircuitError(f"--scheduler {scheduler}: cannot connect ({exc})", _HERE) from None
+        raise UsageError(f"--scheduler {scheduler}: cannot connect ({exc})", _HERE) from None
 
 
 def dask_workers(scheduler: str) -> int:

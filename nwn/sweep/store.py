@@ -18,13 +18,20 @@ from pathlib import Path
 from typing import Any
 
 from analysis.bounded import JsonFileError, read_json
+from analysis.manifest import Manifest
 from analysis.outputs import SWEEP, atomic_write_text, check_target, child
-from analysis.run_dir import INCOMPLETE_NAME, MANIFEST_NAME, SUMMARY_NAME, TRACE_NAME, publish_run_dir
+from analysis.run_dir import (
+    SUMMARY_NAME,
+    TRACE_NAME,
+    RunDirectoryError,
+    publish_run_dir,
+    read_manifest,
+    write_files,
+)
+from nwn.sweep.record import SWEEP_FILE
 
 __all__ = ["SWEEP_FILE", "check_folder", "clean_stale", "kept_run", "write_generated", "write_json_atomic",
            "write_run_files"]
-
-SWEEP_FILE = "sweep.json"
 
 
 def check_folder(out: Path) -> None:
@@ -35,19 +42,23 @@ def check_folder(out: Path) -> None:
 
 
 def kept_run(path: Path, point_hash: str) -> dict[str, Any] | None:
-    """The summary of a complete run directory made for ``point_hash``, else None (redo it)."""
+    """The summary of a complete run directory made for ``point_hash``, else None (redo it).
+
+    Complete means verified: the manifest is this version's, no ``INCOMPLETE`` marker, and
+    every file it records (trace, summary, plots) has its recorded size and SHA-256.
+    """
     try:
-        manifest = read_json(path / MANIFEST_NAME)
+        manifest = read_manifest(path)
+    except RunDirectoryError:
+        return None
+    if not isinstance(manifest, Manifest) or manifest.sweep is None or manifest.sweep.point_hash != point_hash \
+            or TRACE_NAME not in manifest.files or SUMMARY_NAME not in manifest.files:
+        return None
+    try:
         summary = read_json(path / SUMMARY_NAME)
     except (OSError, JsonFileError):
         return None
-    if not isinstance(summary, dict):
-        return None
-    sweep = manifest.get("sweep") if isinstance(manifest, dict) else None
-    if not isinstance(sweep, dict) or sweep.get("point_hash") != point_hash or not (path / TRACE_NAME).is_file() \
-            or (path / INCOMPLETE_NAME).exists():
-        return None
-    return summary
+    return summary if isinstance(summary, dict) else None
 
 
 def clean_stale(out: Path, names: Iterable[str]) -> int:
@@ -65,11 +76,7 @@ def clean_stale(out: Path, names: Iterable[str]) -> int:
 
 def write_run_files(target: Path, files: Mapping[str, bytes]) -> Path:
     """Write a run directory from its files' contents atomically (manifest last, then one rename)."""
-    def fill(tmp: Path) -> None:
-        for name in sorted(files, key=lambda n: n == MANIFEST_NAME):
-            (tmp / name).write_bytes(files[name])
-
-    return publish_run_dir(target, fill)
+    return publish_run_dir(target, lambda tmp: write_files(tmp, dict(files)))
 
 
 def write_json_atomic(path: Path, data: Any) -> None:
