@@ -32,9 +32,11 @@ test: $(TEST_STAMP)
 fuzz: $(TEST_STAMP)
 	HYPOTHESIS_PROFILE=explore $(PY) -m pytest -q tests/test_language_fuzz.py tests/test_engine_differential.py tests/test_analysis.py
 
-# 10,000 mutated documents of the real circuits and overlays, fresh seed (see tests/nwn_fuzz.py).
+# 10,000 mutated documents of the real circuits and overlays, fresh seed (see tests/nwn_fuzz.py), and
+# 2,000 mutated run directories and sweep folders through every reader (see tests/nwn_fuzz_runs.py).
 fuzz-long: $(TEST_STAMP)
 	$(PY) tests/nwn_fuzz.py --documents 10000
+	$(PY) tests/nwn_fuzz_runs.py --cases 2000
 
 lint: $(TEST_STAMP)
 	$(VENV)/bin/ruff check nwn nwn_dsl simulate analysis tests benchmarks studies

@@ -122,8 +122,13 @@ class OutputKind:
         return isinstance(data, dict) and str(data.get("schema", "")).startswith(self.signature[1])
 
     def foreign(self, folder: Path) -> list[str]:
-        """Top-level entries of ``folder`` that nwn does not write into this kind of folder."""
-        return sorted(e.name for e in _entries(folder) if e.name not in self.files and e.name != MARKER_NAME)
+        """Top-level entries of ``folder`` that nwn does not write into this kind of folder: not
+        among :attr:`files` and not recorded under ``files`` of its signature file (a run's
+        manifest records every file of the run)."""
+        recorded = _read_json(folder / self.signature[0]) if self.signature else None
+        listed = recorded.get("files") if isinstance(recorded, dict) else None
+        own = self.files | (set(listed) if isinstance(listed, dict) else set())
+        return sorted(e.name for e in _entries(folder) if e.name not in own and e.name != MARKER_NAME)
 
 
 #: A run directory (``analysis.run_dir``): replaced whole, recognised by its manifest.

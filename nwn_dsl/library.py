@@ -15,7 +15,8 @@ from pathlib import Path
 
 import yaml
 
-__all__ = ["LibraryCircuit", "PACKAGE", "find_root", "library_circuits", "library_files", "library_root", "library_path"]
+__all__ = ["LibraryCircuit", "PACKAGE", "find_root", "library_circuits", "library_files", "library_path",
+           "library_root"]
 
 #: Import name of the data package that holds the shipped circuits.
 PACKAGE = "nwn_circuits"

@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import argparse
 import contextlib
+import hashlib
 import io
 import json
 import os
@@ -259,11 +260,36 @@ def mutate_case(sample: Sample, work: Path, rng: random.Random, reader: str | No
             data = _mutate_json_text(rng, path.read_text(encoding="utf-8"))
         path.write_bytes(data)
         case.operators.append(f"{path.relative_to(folder)}")
+    if rng.random() < 0.6:
+        for manifest in [folder / "manifest.json", *folder.glob("*/manifest.json")]:
+            _resign(manifest)
+        case.operators.append("re-signed")
     if rng.random() < 0.05:
         marker = (folder if reader != "report_sweep" else next(folder.glob("0*"))) / "INCOMPLETE"
         marker.write_text("killed\n")
         case.operators.append("INCOMPLETE")
     return case
+
+
+def _resign(manifest: Path) -> None:
+    """Record the run's files as they are now in its manifest (if it is still a JSON object with
+    ``files``): a forged run directory whose files all match, so the readers behind the
+    verification see the mutations too."""
+    try:
+        data = json.loads(manifest.read_bytes())
+    except (OSError, ValueError, RecursionError):
+        return
+    if not isinstance(data, dict) or not isinstance(data.get("files"), dict):
+        return
+    for name in list(data["files"]):
+        path = manifest.parent / str(name)
+        if path.is_file() and not path.is_symlink() and Path(name).name == name:
+            content = path.read_bytes()
+            data["files"][name] = {"size": len(content), "sha256": hashlib.sha256(content).hexdigest()}
+    try:
+        manifest.write_text(json.dumps(data))
+    except (RecursionError, ValueError):
+        pass
 
 
 def _cli(argv: list[str]) -> int:
@@ -275,7 +301,7 @@ def _cli(argv: list[str]) -> int:
 def _reuse(folder: Path) -> int:
     """The sweep's and the figures' reuse checks on a mutated run: a decision, never an exception."""
     from nwn.figures.runs import matches
-    from nwn.run.settings import ExperimentConfig, default_circuit
+    from nwn.run.settings import make_spec
     from nwn.sweep.store import kept_run
 
     kept_run(folder, "0" * 64)
@@ -288,7 +314,7 @@ def _reuse(folder: Path) -> int:
         point = None
     if isinstance(point, str):
         kept_run(folder, point)
-    matches(folder, ExperimentConfig(circuit=default_circuit(), duration=2.0, seed=0))
+    matches(folder, make_spec(experiment="knebel_all", duration=2.0))
     return 0
 
 

@@ -10,6 +10,7 @@ forged trace header.
 
 from __future__ import annotations
 
+import hashlib
 import io
 import json
 import os
@@ -65,8 +66,8 @@ def test_a_bootstrap_beyond_its_limit_is_one_line(sample):
 
 def test_a_duration_from_a_run_block_beyond_the_limit_names_the_file(tmp_path):
     overlay = tmp_path / "long.yaml"
-    overlay.write_text("nwn: 1\noverlay: long\nrun:\n  body: frozen\n  duration: 1000000000000\n")
-    line = error_line(nwn("run", "-o", overlay, "--out", tmp_path / "out", "--quiet"), "duration 1e+12 s")
+    overlay.write_text("nwn: 1\noverlay: long\nrun:\n  body: frozen\n  duration: 50000\n")
+    line = error_line(nwn("run", "-o", overlay, "--out", tmp_path / "out", "--quiet"), "duration 50000 s")
     assert "long.yaml" in line
 
 
@@ -74,35 +75,52 @@ def _nest(depth: int) -> str:
     return "[" * depth + "]" * depth
 
 
+def _retyped(**fields) -> callable:
+    """The run's own manifest with ``fields`` replaced by values of the wrong type."""
+    def change(manifest: dict) -> str:
+        return json.dumps({**manifest, **fields})
+    return change
+
+
 @pytest.mark.parametrize("name, text, fragment", [
     ("manifest.json", _nest(100_000), "nested deeper"),
     ("manifest.json", '{"a": ' + _nest(70) + "}", "nested deeper than 64"),
-    ("manifest.json", '{"topology": 5}', "topology"),
-    ("manifest.json", '{"topology": {"legs": "FL"}}', "topology"),
-    ("manifest.json", "[1, 2]", "not a JSON object"),
+    ("manifest.json", _retyped(topology=5), "topology"),
+    ("manifest.json", _retyped(topology={"legs": "FL"}), "topology"),
+    ("manifest.json", _retyped(duration="x"), "duration"),
+    ("manifest.json", _retyped(circuit=[]), "circuit"),
+    ("manifest.json", _retyped(files={"trace.npz": {"size": "big", "sha256": 5}}), "files"),
+    ("manifest.json", "[1, 2]", "manifest.json"),
     ("manifest.json", '{"x": NaN}', "NaN is not JSON"),
     ("manifest.json", b"\xff\xfe{}", "not UTF-8"),
-    ("summary.json", _nest(100_000), "nested deeper"),
 ])
 @pytest.mark.parametrize("command", ["analyze", "report", "compare"])
 def test_nested_or_wrongly_typed_json_is_exit_2(sample, tmp_path, name, text, fragment, command):
     run = tmp_path / "run"
     shutil.copytree(sample["run"], run)
+    if callable(text):
+        text = text(json.loads((run / name).read_text()))
     (run / name).write_bytes(text if isinstance(text, bytes) else text.encode())
-    if name == "summary.json" and command != "report":
-        pytest.skip("analyze and compare recompute the summary from the trace")
     argv = {"analyze": ["analyze", run], "report": ["report", run, "--out", tmp_path / "p.html"],
             "compare": ["compare", run, run, "--out", tmp_path / "cmp"]}[command]
     error_line(nwn(*argv), fragment)
+
+
+def test_a_nested_summary_is_exit_2_for_the_report(sample, tmp_path):
+    """analyze and compare compute the summary from the trace; the report reads the saved one."""
+    run = tmp_path / "run"
+    shutil.copytree(sample["run"], run)
+    (run / "summary.json").write_text(_nest(100_000))
+    error_line(nwn("report", run, "--out", tmp_path / "p.html"), "summary.json")
 
 
 def test_an_incomplete_marker_is_exit_2(sample, tmp_path):
     run = tmp_path / "run"
     shutil.copytree(sample["run"], run)
     (run / "INCOMPLETE").write_text("killed\n")
-    error_line(nwn("analyze", run), "did not finish", "INCOMPLETE")
-    error_line(nwn("report", run, "--out", tmp_path / "p.html"), "did not finish")
-    error_line(nwn("compare", run, sample["run"], "--out", tmp_path / "cmp"), "did not finish")
+    error_line(nwn("analyze", run), "incomplete", "INCOMPLETE")
+    error_line(nwn("report", run, "--out", tmp_path / "p.html"), "incomplete")
+    error_line(nwn("compare", run, sample["run"], "--out", tmp_path / "cmp"), "incomplete")
 
 
 def _forged(shape: tuple) -> bytes:
@@ -113,10 +131,16 @@ def _forged(shape: tuple) -> bytes:
 
 @pytest.mark.parametrize("member", [_forged((10 ** 14,)), _forged((2 ** 40, 6, 3)), b"\x93NUMPY garbage"])
 def test_a_forged_trace_header_allocates_nothing(sample, tmp_path, member):
+    """A trace whose header claims terabytes, recorded in a manifest forged to match it."""
     run = tmp_path / "run"
     shutil.copytree(sample["run"], run)
     with zipfile.ZipFile(run / "trace.npz", "w") as zf:
         zf.writestr("t.npy", member)
+    error_line(nwn("analyze", run), "trace.npz", "not the file the run wrote")
+    data = (run / "trace.npz").read_bytes()
+    manifest = json.loads((run / "manifest.json").read_text())
+    manifest["files"]["trace.npz"] = {"size": len(data), "sha256": hashlib.sha256(data).hexdigest()}
+    (run / "manifest.json").write_text(json.dumps(manifest))
     error_line(nwn("analyze", run), "corrupt trace")
 
 
@@ -131,7 +155,7 @@ def test_a_fifo_or_device_as_a_run_file_does_not_hang(sample, tmp_path):
     error_line(nwn("analyze", run), "not a regular file")
     (run / "manifest.json").unlink()
     manifest = json.loads((sample["run"] / "manifest.json").read_text())
-    manifest["circuit"]["files"] = [{"path": "/dev/zero", "sha256": "0"}]
+    manifest["circuit"]["files"] = [{"path": "/dev/zero", "sha256": "0" * 64}]
     manifest["body"]["description"] = "/dev/zero"
     (run / "manifest.json").write_text(json.dumps(manifest))
     assert nwn("report", run, "--out", tmp_path / "p.html", timeout=PROBE_TIMEOUT * 2).returncode == 0
