@@ -502,21 +502,28 @@ def _save_crash(folder: Path, seed: int, doc: Document, outcome: Outcome, tree: 
     return where
 
 
+def round_arguments(argv: list[str] | None, description: str, unit: str, count: int, crashes: str,
+                    time_limit: float) -> tuple[argparse.Namespace, int]:
+    """The options of a long round (``--UNITs N --seed S --only I --crashes DIR --time-limit S``)
+    and its seed (a fresh random one unless given)."""
+    ap = argparse.ArgumentParser(description=description)
+    ap.add_argument(f"--{unit}s", dest="count", type=int, default=count)
+    ap.add_argument("--seed", type=int, default=None, help="default: a fresh random seed (printed)")
+    ap.add_argument("--only", type=int, default=None, help=f"replay one {unit} of the seed")
+    ap.add_argument("--crashes", type=Path, default=Path(crashes))
+    ap.add_argument("--time-limit", type=float, default=time_limit, help=f"seconds per {unit}")
+    args = ap.parse_args(argv)
+    return args, args.seed if args.seed is not None else int.from_bytes(os.urandom(4), "little")
+
+
 def main(argv: list[str] | None = None) -> int:
     """Run the long round; exit 1 when a document crashed."""
-    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("--documents", type=int, default=10_000)
-    ap.add_argument("--seed", type=int, default=None, help="default: a fresh random seed (printed)")
-    ap.add_argument("--only", type=int, default=None, help="replay one document of the seed")
-    ap.add_argument("--crashes", type=Path, default=Path("fuzz_crashes"))
-    ap.add_argument("--time-limit", type=float, default=60.0, help="seconds per document")
-    args = ap.parse_args(argv)
-    seed = args.seed if args.seed is not None else int.from_bytes(os.urandom(4), "little")
+    args, seed = round_arguments(argv, __doc__.split("\n\n")[0], "document", 10_000, "fuzz_crashes", 60.0)
     shm = Path("/dev/shm")
     tree = Tree(shm if shm.is_dir() else None)
     counts = {"valid": 0, "located": 0, "crash": 0}
     by_operator: dict[str, int] = dict.fromkeys(OPERATORS, 0)
-    indices = [args.only] if args.only is not None else range(args.documents)
+    indices = [args.only] if args.only is not None else range(args.count)
     start = time.perf_counter()
     print(f"nwn fuzz-long: seed {seed}, {len(indices)} documents against {tree.circuit.name} "
           f"and {len(tree.overlays)} overlays", flush=True)

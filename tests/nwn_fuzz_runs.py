@@ -18,12 +18,10 @@ fresh seed and writes each crash (seed, index, operators, files, output) under `
 
 from __future__ import annotations
 
-import argparse
 import contextlib
 import hashlib
 import io
 import json
-import os
 import random
 import shutil
 import signal
@@ -43,6 +41,8 @@ import numpy as np
 REPO = Path(__file__).resolve().parents[1]
 if str(REPO) not in sys.path:  # run as a script from anywhere
     sys.path.insert(0, str(REPO))
+
+from nwn_fuzz import round_arguments  # noqa: E402
 
 __all__ = ["Case", "READERS", "Sample", "make_sample", "mutate_case", "run_case"]
 
@@ -389,16 +389,9 @@ def _save_crash(folder: Path, seed: int, index: int, case: Case, outcome: Outcom
 
 def main(argv: list[str] | None = None) -> int:
     """Run the long round; exit 1 when a case crashed."""
-    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("--cases", type=int, default=2000)
-    ap.add_argument("--seed", type=int, default=None, help="default: a fresh random seed (printed)")
-    ap.add_argument("--only", type=int, default=None, help="replay one case of the seed")
-    ap.add_argument("--crashes", type=Path, default=Path("fuzz_crashes_runs"))
-    ap.add_argument("--time-limit", type=float, default=30.0, help="seconds per case")
-    args = ap.parse_args(argv)
-    seed = args.seed if args.seed is not None else int.from_bytes(os.urandom(4), "little")
+    args, seed = round_arguments(argv, __doc__.split("\n\n")[0], "case", 2000, "fuzz_crashes_runs", 30.0)
     counts = {"ok": 0, "refused": 0, "crash": 0}
-    indices = [args.only] if args.only is not None else range(args.cases)
+    indices = [args.only] if args.only is not None else range(args.count)
     with tempfile.TemporaryDirectory(prefix="nwn-fuzz-runs-") as tmp:
         print(f"nwn fuzz-long (run directories): seed {seed}, {len(indices)} cases", flush=True)
         sample = make_sample(Path(tmp) / "sample")
