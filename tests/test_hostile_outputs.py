@@ -275,3 +275,21 @@ def test_the_rules_in_one_place(a_run, tmp_path):
     with pytest.raises(OutputError, match="--force"):
         check_target(a_run, RUN, force=False)
     assert check_target(a_run, RUN, force=True) == a_run
+
+
+# ----------------------------------------------------------------------------- half-written results
+
+
+def test_a_truncated_trace_is_redone_on_resume_and_refused_elsewhere(tmp_path):
+    out = tmp_path / "sweep"
+    args = ["sweep", *FROZEN, "--param", "R5ch=0,1", "--duration", "1", "--out", out]
+    assert nwn(*args, timeout=PROBE_TIMEOUT * 4).returncode == 0
+    run = next(p for p in sorted(out.iterdir()) if p.name.startswith("00_"))
+    trace = run / "trace.npz"
+    trace.write_bytes(trace.read_bytes()[: trace.stat().st_size // 2])
+    error_line(nwn("analyze", run), "trace.npz", "incomplete")
+    error_line(nwn("report", run, "--out", tmp_path / "page.html"), "trace.npz")
+    again = nwn(*args, timeout=PROBE_TIMEOUT * 4)
+    assert again.returncode == 0, again.stderr
+    assert "1 simulated" in again.stdout + again.stderr and "1 kept" in again.stdout + again.stderr
+    assert nwn("analyze", run, "--quiet").returncode == 0

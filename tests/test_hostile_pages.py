@@ -272,14 +272,14 @@ def test_a_tampered_manifest_stays_text(hostile_run, tmp_path):
     with request_trap() as (trap, seen):
         evil = payloads(trap)
         manifest = json.loads((run / "manifest.json").read_text())
-        manifest.update(experiment=evil[0], started=evil[1], circuit_hash=evil[2], command_line=evil[3:6],
-                        versions={evil[6]: evil[7]}, param_overrides={evil[8]: 1.0}, video=evil[5],
-                        velocity_schedule=evil[9])
-        manifest["circuit"].update(name=evil[10], path=evil[0], hash=evil[1])
+        manifest.update(experiment=evil[0], started=evil[1], command_line=evil[2:6], versions={evil[6]: evil[7]},
+                        param_overrides={evil[8]: 1.0}, video=evil[5])
+        manifest["circuit"].update(name=evil[10], path=evil[0])
         manifest["circuit"]["overlays"][0]["path"] = f"/x/{evil[4]}.yaml"
         manifest["body"].update(kind=evil[2], posture=evil[3])
         manifest["settings"]["duration"]["source"] = evil[4]
         manifest["settings"][evil[6]] = {"value": evil[7], "source": evil[8]}
+        manifest["settings"]["velocity"]["source"] = evil[9]
         (run / "manifest.json").write_text(json.dumps(manifest))
         page = tmp_path / "page.html"
         proc = nwn("report", run, "--out", page, timeout=PROBE_TIMEOUT * 2)
