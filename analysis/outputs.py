@@ -528,6 +528,7 @@ def lock(target: str | Path) -> Iterator[Path]:
         finally:
             _held[key][1] -= 1
         return
+    _writable(target)  # a read-only file system or a file in the way: one line, before any folder is made
     created = _make_parents(path.parent)
     try:
         fd = _open_lock(path, target)

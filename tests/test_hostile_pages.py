@@ -15,6 +15,7 @@ import json
 import re
 import shutil
 from pathlib import Path
+from types import SimpleNamespace
 
 import pytest
 from nwn_testing import PROBE_TIMEOUT, REPO, nwn, render, request_trap
@@ -298,7 +299,8 @@ def test_a_manifest_video_outside_the_run_is_never_embedded(hostile_run, tmp_pat
     manifest = json.loads((run / "manifest.json").read_text())
     (run / "link.mp4").symlink_to(secret)
     for video in (str(secret), "../secret.mp4", "/etc/hostname", "link.mp4", "/dev/zero"):
-        fragment = str(html.join([_video_fragment(run, run / "report.html", {"video": video}, None, True)]))
+        recorded = SimpleNamespace(video=video)
+        fragment = str(html.join([_video_fragment(run, run / "report.html", recorded, None, True)]))
         assert encoded not in fragment and "data:video" not in fragment, video
     (run / "manifest.json").write_text(json.dumps({**manifest, "video": str(secret)}))
     page = tmp_path / "page.html"
@@ -307,7 +309,8 @@ def test_a_manifest_video_outside_the_run_is_never_embedded(hostile_run, tmp_pat
     assert encoded not in page.read_text() and "data:video" not in page.read_text()
     (run / "link.mp4").unlink()
     (run / "walk.mp4").write_bytes(b"a video of the run")
-    fragment = str(html.join([_video_fragment(run, run / "report.html", {"video": "walk.mp4"}, None, True)]))
+    fragment = str(html.join([_video_fragment(run, run / "report.html", SimpleNamespace(video="walk.mp4"), None,
+                                              True)]))
     assert base64.b64encode(b"a video of the run").decode() in fragment
 
 
