@@ -186,8 +186,10 @@ def _read_json(file: Path) -> Any:
     except FileNotFoundError:
         raise RunDirectoryError(f"{file.parent}: no {file.name} (not a run directory, or one still being written)") \
             from None
-    except (OSError, JsonFileError) as exc:
-        raise RunDirectoryError(f"{file}: unreadable ({exc})") from None
+    except JsonFileError as exc:  # it names the file and why
+        raise RunDirectoryError(str(exc)) from None
+    except OSError as exc:
+        raise RunDirectoryError(f"{file}: unreadable ({exc.strerror or exc})") from None
 
 
 def _digest(data: bytes) -> FileRecord:

@@ -293,8 +293,10 @@ def _saved_window(run_dir: Path, manifest) -> float | None:
     if saved.is_file():
         try:
             summary = read_json(saved)
-        except (OSError, JsonFileError) as exc:
-            raise RunDirectoryError(f"{saved}: {exc}") from None
+        except JsonFileError as exc:  # it names the file and why
+            raise RunDirectoryError(str(exc)) from None
+        except OSError as exc:
+            raise RunDirectoryError(f"{saved}: {exc.strerror or exc}") from None
         window = summary.get("window") if isinstance(summary, dict) else None
         t_start = window.get("t_start") if isinstance(window, dict) else None
         return float(t_start) if isinstance(t_start, (int, float)) and not isinstance(t_start, bool) else None
@@ -317,7 +319,9 @@ def _read_results(folder: Path) -> list[dict[str, Any]]:
         return []
     try:
         rows = list(csv.DictReader(io.StringIO(read_text(path), newline="")))
-    except (OSError, JsonFileError, csv.Error) as exc:
+    except JsonFileError as exc:  # it names the file and why
+        raise RunDirectoryError(str(exc)) from None
+    except (OSError, csv.Error) as exc:
         raise RunDirectoryError(f"{path}: not a results table ({exc})") from None
     return [{str(k): _parsed(v) for k, v in row.items()} for row in rows]
 
@@ -378,5 +382,7 @@ def _markdown_intro(path: Path) -> list[str]:
         return []
     try:
         return read_text(path).split("\n\n")[1:3]
-    except (OSError, JsonFileError) as exc:
-        raise RunDirectoryError(f"{path}: {exc}") from None
+    except JsonFileError as exc:  # it names the file and why
+        raise RunDirectoryError(str(exc)) from None
+    except OSError as exc:
+        raise RunDirectoryError(f"{path}: {exc.strerror or exc}") from None
