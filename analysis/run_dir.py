@@ -16,6 +16,7 @@ import hashlib
 import io
 import json
 import math
+import tokenize
 import zipfile
 import zlib
 from collections.abc import Callable
@@ -320,7 +321,8 @@ def _read_trace(path: Path, manifest: Manifest) -> dict[str, np.ndarray]:
         _check_members(data)
         with np.load(io.BytesIO(data), allow_pickle=False) as npz:
             return {name: np.asarray(npz[name]) for name in npz.files}
-    except (OSError, ValueError, EOFError, zipfile.BadZipFile, zlib.error) as exc:
+    except (OSError, ValueError, EOFError, zipfile.BadZipFile, zlib.error, tokenize.TokenError, SyntaxError) as exc:
+        # numpy parses a member's header with the tokenizer: a garbled one is a TokenError
         raise RunDirectoryError(f"{path / TRACE_NAME}: corrupt trace ({exc})") from exc
 
 

@@ -82,25 +82,31 @@ def _retyped(**fields) -> callable:
     return change
 
 
-@pytest.mark.parametrize("name, text, fragment", [
-    ("manifest.json", _nest(100_000), "nested deeper"),
-    ("manifest.json", '{"a": ' + _nest(70) + "}", "nested deeper than 64"),
-    ("manifest.json", _retyped(topology=5), "topology"),
-    ("manifest.json", _retyped(topology={"legs": "FL"}), "topology"),
-    ("manifest.json", _retyped(duration="x"), "duration"),
-    ("manifest.json", _retyped(circuit=[]), "circuit"),
-    ("manifest.json", _retyped(files={"trace.npz": {"size": "big", "sha256": 5}}), "files"),
-    ("manifest.json", "[1, 2]", "manifest.json"),
-    ("manifest.json", '{"x": NaN}', "NaN is not JSON"),
-    ("manifest.json", b"\xff\xfe{}", "not UTF-8"),
-])
-@pytest.mark.parametrize("command", ["analyze", "report", "compare"])
-def test_nested_or_wrongly_typed_json_is_exit_2(sample, tmp_path, name, text, fragment, command):
+BAD_MANIFESTS = {
+    "nested": (_nest(100_000), "nested deeper"),
+    "nested under a key": ('{"a": ' + _nest(70) + "}", "nested deeper than 64"),
+    "topology a number": (_retyped(topology=5), "topology"),
+    "legs a string": (_retyped(topology={"legs": "FL"}), "topology"),
+    "duration a string": (_retyped(duration="x"), "duration"),
+    "circuit a list": (_retyped(circuit=[]), "circuit"),
+    "file records of the wrong type": (_retyped(files={"trace.npz": {"size": "big", "sha256": 5}}), "files"),
+    "a list": ("[1, 2]", "manifest.json"),
+    "NaN": ('{"x": NaN}', "NaN is not JSON"),
+    "not UTF-8": (b"\xff\xfe{}", "not UTF-8"),
+}
+#: Every bad manifest through ``analyze``; a few through ``report`` and ``compare`` (the same reader).
+CASES = [(name, "analyze") for name in BAD_MANIFESTS] + [
+    (name, command) for name in ("nested", "duration a string", "not UTF-8") for command in ("report", "compare")]
+
+
+@pytest.mark.parametrize("case, command", CASES)
+def test_nested_or_wrongly_typed_json_is_exit_2(sample, tmp_path, case, command):
+    text, fragment = BAD_MANIFESTS[case]
     run = tmp_path / "run"
     shutil.copytree(sample["run"], run)
     if callable(text):
-        text = text(json.loads((run / name).read_text()))
-    (run / name).write_bytes(text if isinstance(text, bytes) else text.encode())
+        text = text(json.loads((run / "manifest.json").read_text()))
+    (run / "manifest.json").write_bytes(text if isinstance(text, bytes) else text.encode())
     argv = {"analyze": ["analyze", run], "report": ["report", run, "--out", tmp_path / "p.html"],
             "compare": ["compare", run, run, "--out", tmp_path / "cmp"]}[command]
     error_line(nwn(*argv), fragment)
@@ -129,7 +135,14 @@ def _forged(shape: tuple) -> bytes:
     return buf.getvalue() + b"\0" * 64
 
 
-@pytest.mark.parametrize("member", [_forged((10 ** 14,)), _forged((2 ** 40, 6, 3)), b"\x93NUMPY garbage"])
+def _garbled() -> bytes:
+    """A ``.npy`` header that stops inside its dict (numpy's tokenizer fails on it: found by the fuzzer)."""
+    header = b"{'descr': '<f8', 'fortran_order': False, 'shape': (3,\n"
+    return b"\x93NUMPY\x01\x00" + len(header).to_bytes(2, "little") + header + b"\0" * 24
+
+
+@pytest.mark.parametrize("member", [_forged((10 ** 14,)), _forged((2 ** 40, 6, 3)), b"\x93NUMPY garbage", _garbled()],
+                         ids=["huge shape", "huge 3-d shape", "garbage", "garbled header"])
 def test_a_forged_trace_header_allocates_nothing(sample, tmp_path, member):
     """A trace whose header claims terabytes, recorded in a manifest forged to match it."""
     run = tmp_path / "run"
