@@ -321,8 +321,11 @@ def _read_trace(path: Path, manifest: Manifest) -> dict[str, np.ndarray]:
         _check_members(data)
         with np.load(io.BytesIO(data), allow_pickle=False) as npz:
             return {name: np.asarray(npz[name]) for name in npz.files}
-    except (OSError, ValueError, EOFError, zipfile.BadZipFile, zlib.error, tokenize.TokenError, SyntaxError) as exc:
-        # numpy parses a member's header with the tokenizer: a garbled one is a TokenError
+    except (OSError, ValueError, EOFError, zipfile.BadZipFile, zlib.error, tokenize.TokenError, SyntaxError,
+            NotImplementedError, RuntimeError) as exc:
+        # numpy parses a member's header with the tokenizer (a garbled one is a TokenError); zipfile
+        # refuses versions and methods it does not know (NotImplementedError) and encrypted members
+        # (RuntimeError)
         raise RunDirectoryError(f"{path / TRACE_NAME}: corrupt trace ({exc})") from exc
 
 

@@ -155,6 +155,12 @@ def _mutate_trace(rng: random.Random, data: bytes) -> bytes:
         for _ in range(rng.randint(1, 20)):
             out[rng.randrange(len(out))] = rng.randrange(256)
         return bytes(out)
+    if choice < 0.45:  # a field of a central-directory record: version, flags, method, sizes, offsets
+        out = bytearray(data)
+        start = out.find(b"PK\x01\x02")
+        offset = start + rng.randrange(4, 44, 2)
+        out[offset:offset + 2] = rng.randrange(65536).to_bytes(2, "little")
+        return bytes(out)
     with zipfile.ZipFile(io.BytesIO(data)) as zf:
         members = {name: zf.read(name) for name in zf.namelist()}
     name = rng.choice(sorted(members))

@@ -157,6 +157,29 @@ def test_a_forged_trace_header_allocates_nothing(sample, tmp_path, member):
     error_line(nwn("analyze", run), "corrupt trace")
 
 
+def _patched_trace(run: Path, offset: int, value: int) -> None:
+    """Patch two bytes of every central-directory record of the trace, recorded by a forged manifest."""
+    data = bytearray((run / "trace.npz").read_bytes())
+    start = data.find(b"PK\x01\x02")
+    while start >= 0:
+        data[start + offset:start + offset + 2] = value.to_bytes(2, "little")
+        start = data.find(b"PK\x01\x02", start + 4)
+    (run / "trace.npz").write_bytes(bytes(data))
+    manifest = json.loads((run / "manifest.json").read_text())
+    manifest["files"]["trace.npz"] = {"size": len(data), "sha256": hashlib.sha256(data).hexdigest()}
+    (run / "manifest.json").write_text(json.dumps(manifest))
+
+
+@pytest.mark.parametrize("offset, value, fragment", [(6, 207, "version"), (8, 1, "encrypted"), (10, 99, "method")],
+                         ids=["zip version 20.7", "encrypted member", "unknown compression"])
+def test_a_trace_zip_of_features_zipfile_refuses_is_corrupt(sample, tmp_path, offset, value, fragment):
+    """Found by the fuzzer: zipfile raises NotImplementedError or RuntimeError, not BadZipFile, for these."""
+    run = tmp_path / "run"
+    shutil.copytree(sample["run"], run)
+    _patched_trace(run, offset, value)
+    error_line(nwn("analyze", run), "corrupt trace", fragment)
+
+
 def test_a_fifo_or_device_as_a_run_file_does_not_hang(sample, tmp_path):
     run = tmp_path / "run"
     shutil.copytree(sample["run"], run)
