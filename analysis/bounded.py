@@ -32,7 +32,13 @@ MAX_TABLE_BYTES = 256 * 1024 * 1024
 
 
 class JsonFileError(ValueError):
-    """A file that cannot be read as what it should be; the message names it and why."""
+    """A file that cannot be read as what it should be; the message names it and why.
+
+    Examples
+    --------
+    >>> issubclass(JsonFileError, ValueError)
+    True
+    """
 
 
 def read_bytes(path: str | Path, max_bytes: int) -> bytes:
@@ -63,8 +69,32 @@ def read_bytes(path: str | Path, max_bytes: int) -> bytes:
 
 
 def sha256_file(path: str | Path) -> str:
-    """The SHA-256 (hex) of the regular file ``path``, read in chunks; JsonFileError for a FIFO,
-    a device or a folder (a path read from a manifest may name any of them)."""
+    """The SHA-256 (hex) of the regular file ``path``, read in chunks.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        A path read from a manifest may name anything: a FIFO, a device, a folder.
+
+    Returns
+    -------
+    str
+        64 hex digits.
+
+    Raises
+    ------
+    FileNotFoundError
+        There is no such file.
+    JsonFileError
+        It is not a regular file.
+
+    Examples
+    --------
+    >>> sha256_file("/dev/zero")
+    Traceback (most recent call last):
+    ...
+    analysis.bounded.JsonFileError: /dev/zero: not a regular file
+    """
     path = Path(path)
     if not stat.S_ISREG(os.stat(path).st_mode):
         raise JsonFileError(f"{path}: not a regular file")
@@ -79,7 +109,24 @@ def sha256_file(path: str | Path) -> str:
 
 
 def read_text(path: str | Path, max_bytes: int = MAX_TABLE_BYTES) -> str:
-    """The UTF-8 text of the regular file ``path`` (at most ``max_bytes``); JsonFileError otherwise."""
+    """The UTF-8 text of the regular file ``path``, at most ``max_bytes`` long.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+    max_bytes : int, optional
+
+    Returns
+    -------
+    str
+
+    Raises
+    ------
+    FileNotFoundError
+        There is no such file.
+    JsonFileError
+        Not a regular file, too large, or not UTF-8.
+    """
     data = read_bytes(path, max_bytes)
     try:
         return data.decode("utf-8")
@@ -88,8 +135,25 @@ def read_text(path: str | Path, max_bytes: int = MAX_TABLE_BYTES) -> str:
 
 
 def check_depth(data: Any, max_depth: int = MAX_JSON_DEPTH) -> int:
-    """The nesting depth of ``data`` (lists and dicts); ValueError beyond ``max_depth``.
+    """The nesting depth of ``data`` (lists and dicts), walked without recursion.
 
+    Parameters
+    ----------
+    data : object
+        Parsed JSON.
+    max_depth : int, optional
+
+    Returns
+    -------
+    int
+
+    Raises
+    ------
+    ValueError
+        Nested deeper than ``max_depth``.
+
+    Examples
+    --------
     >>> check_depth({"a": [1, {"b": []}]})
     4
     """

@@ -78,7 +78,13 @@ _FILE_MODE = 0o644
 
 
 class OutputError(Exception):
-    """nwn will not write there; the message names the target, why, and what to do instead."""
+    """nwn will not write there; the message names the target, why, and what to do instead.
+
+    Examples
+    --------
+    >>> str(OutputError("D exists and is not a sweep folder"))
+    'D exists and is not a sweep folder'
+    """
 
 
 # ----------------------------------------------------------------------------- kinds
@@ -88,7 +94,7 @@ class OutputError(Exception):
 class OutputKind:
     """A kind of output folder: how it is recognised and which of its entries are nwn's.
 
-    Parameters
+    Attributes
     ----------
     name
         The kind in the marker file (``run``, ``sweep``, ...).
@@ -236,8 +242,26 @@ def check_target(target: str | Path, kind: OutputKind, force: bool = False) -> P
 
 
 def check_file(path: str | Path, owned: Callable[[Path], bool], what: str = "file") -> Path:
-    """Whether a command may write the file ``path``: a new name, or a file for which
-    ``owned(path)`` holds (one nwn wrote); a folder, a link or another file is OutputError."""
+    """Whether a command may write the file ``path``: a new name, or a file nwn wrote.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+    owned : callable
+        ``owned(path)`` is true for a file of nwn's own (a page: its generator tag).
+    what : str, optional
+        What the file is, for the message ("page").
+
+    Returns
+    -------
+    pathlib.Path
+        ``path``.
+
+    Raises
+    ------
+    OutputError
+        ``path`` is a folder, a link, another file, or its folder accepts no files.
+    """
     path = Path(path)
     if path.is_symlink():
         raise OutputError(f"{path} is a symbolic link; nwn does not write through links: choose another file name")
@@ -253,9 +277,25 @@ def check_file(path: str | Path, owned: Callable[[Path], bool], what: str = "fil
 def write_file(path: str | Path, data: bytes, owned: Callable[[Path], bool], what: str = "file") -> Path:
     """Write ``data`` to ``path`` atomically, replacing only a file for which ``owned(path)`` holds.
 
-    A folder, a link or a file nwn did not write at ``path`` is refused (OutputError, see
-    :func:`check_file`) before anything is written; missing parent folders are created (and
-    removed again if the write fails).
+    Missing parent folders are created (and removed again if the write fails).
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+    data : bytes
+    owned : callable
+        As :func:`check_file`.
+    what : str, optional
+
+    Returns
+    -------
+    pathlib.Path
+        ``path``.
+
+    Raises
+    ------
+    OutputError
+        As :func:`check_file`, before anything is written.
     """
     path = check_file(path, owned, what)
     created = _make_parents(path.parent)
@@ -274,6 +314,25 @@ def atomic_write(path: str | Path, write: Callable[[IO[bytes]], None]) -> Path:
 
     Readers (and a crashed writer) never see half a file; a link at ``path`` is replaced, not
     followed.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The file to write.
+    write : callable
+        Called with the open binary temporary file; writes the content.
+
+    Returns
+    -------
+    pathlib.Path
+        ``path``.
+
+    Examples
+    --------
+    >>> import tempfile, pathlib
+    >>> target = pathlib.Path(tempfile.mkdtemp()) / "a.txt"
+    >>> atomic_write(target, lambda fh: fh.write(b"ok")).read_bytes()
+    b'ok'
     """
     target = Path(path)
     fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=target.parent)
@@ -289,16 +348,56 @@ def atomic_write(path: str | Path, write: Callable[[IO[bytes]], None]) -> Path:
 
 
 def atomic_write_text(path: str | Path, text: str) -> Path:
-    """:func:`atomic_write` of ``text`` as UTF-8."""
+    """:func:`atomic_write` of ``text`` as UTF-8.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+    text : str
+
+    Returns
+    -------
+    pathlib.Path
+        ``path``.
+    """
     return atomic_write(path, lambda fh: fh.write(text.encode("utf-8")))
 
 
 def child(root: str | Path, *parts: str, create: bool = True) -> Path:
-    """``root/parts...`` with every folder on the way below ``root`` a real folder (created if
-    missing, unless ``create`` is false).
+    """``root/parts...`` with every folder on the way below ``root`` a real folder.
 
-    Raises OutputError when one of them is a link or a file: nwn never writes through a link
-    placed inside its output. The last part is not created (it is what the caller writes).
+    nwn never writes through a link placed inside its output. The last part is not created (it
+    is what the caller writes).
+
+    Parameters
+    ----------
+    root : str or pathlib.Path
+        The output folder (created if missing, with ``create``).
+    *parts : str
+        Plain names, no separators or ``..``.
+    create : bool, optional
+        Create the missing folders on the way (default); else only check the existing ones.
+
+    Returns
+    -------
+    pathlib.Path
+
+    Raises
+    ------
+    OutputError
+        A folder on the way is a link or a file, or a part is not a plain name.
+
+    Examples
+    --------
+    >>> import tempfile, pathlib
+    >>> root = pathlib.Path(tempfile.mkdtemp())
+    >>> child(root, "runs", "fig3", "v50").relative_to(root).as_posix(), (root / "runs" / "fig3").is_dir()
+    ('runs/fig3/v50', True)
+    >>> (root / "link").symlink_to(tempfile.mkdtemp())
+    >>> child(root, "link", "x")  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    analysis.outputs.OutputError: .../link is a symbolic link inside the output ...
     """
     path = Path(root)
     if path.is_symlink():
@@ -322,7 +421,25 @@ def child(root: str | Path, *parts: str, create: bool = True) -> Path:
 
 
 def claim(folder: str | Path, kind: OutputKind) -> Path:
-    """Create ``folder`` (if missing) and write its marker, so later commands recognise it."""
+    """Create ``folder`` (if missing) and write its marker, so later commands recognise it.
+
+    Parameters
+    ----------
+    folder : str or pathlib.Path
+    kind : OutputKind
+
+    Returns
+    -------
+    pathlib.Path
+        ``folder``.
+
+    Examples
+    --------
+    >>> import tempfile, pathlib
+    >>> folder = claim(pathlib.Path(tempfile.mkdtemp()) / "demo", DEMO)
+    >>> DEMO.recognises(folder), SWEEP.recognises(folder)
+    (True, False)
+    """
     folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)
     marker = folder / MARKER_NAME
@@ -335,8 +452,24 @@ def copy_files(sources: Iterable[tuple[Path, str]], destination: str | Path) -> 
     """Copy each ``(source file, relative path)`` below ``destination``; never overwrite, never follow a link.
 
     Every file is created new (``O_EXCL | O_NOFOLLOW``) in real folders (:func:`child`); one
-    that exists already stops the copy before anything is written. On a failure the files
-    copied so far are removed.
+    that exists already stops the copy before anything is written. On a failure the files and
+    folders copied so far are removed.
+
+    Parameters
+    ----------
+    sources : iterable of (pathlib.Path, str)
+        The file to copy and its ``/``-separated path below ``destination``.
+    destination : str or pathlib.Path
+
+    Returns
+    -------
+    list of pathlib.Path
+        The copies.
+
+    Raises
+    ------
+    OutputError
+        A file would be overwritten, or a folder on the way is a link.
     """
     destination = Path(destination)
     items = [(Path(src), [p for p in rel.split("/") if p]) for src, rel in sources]
@@ -399,8 +532,15 @@ def _remove_empty(top: Path | None, folder: Path) -> None:
 
 
 def clean_leftovers(target: Path) -> None:
-    """Remove what a killed writer of ``target`` left beside it: temporary folders (and put a
-    previous version back if the writer died between moving it aside and renaming the new one)."""
+    """Remove what a killed writer of ``target`` left beside it: its temporary folders.
+
+    A previous version is put back if the writer died between moving it aside and renaming the
+    new one into place.
+
+    Parameters
+    ----------
+    target : pathlib.Path
+    """
     parent = target.parent
     if not parent.is_dir():
         return
@@ -422,6 +562,22 @@ def publish_dir(target: Path, fill: Callable[[Path], object]) -> Path:
     is replaced only once the new one is complete; on any failure (a full disk, Ctrl-C) the
     temporary folder is removed, the old folder, if any, is put back, and parent folders this
     call created are removed, so nothing half-written ever has the target's name.
+
+    Parameters
+    ----------
+    target : pathlib.Path
+    fill : callable
+        ``fill(tmp)`` writes the files into the temporary folder.
+
+    Returns
+    -------
+    pathlib.Path
+        ``target``.
+
+    Raises
+    ------
+    OutputError
+        ``target`` is a link.
     """
     if target.is_symlink():
         raise OutputError(f"{target} is a symbolic link; nwn does not replace links: remove it or choose another "
@@ -514,9 +670,34 @@ def _open_lock(path: Path, target: Path) -> int:
 def lock(target: str | Path) -> Iterator[Path]:
     """Hold the lock of ``target`` (``.NAME.nwn-lock`` beside it) while the block runs.
 
-    A second process locking the same target gets OutputError at once. The lock file is
-    removed afterwards, and so are parent folders created for it that are still empty (the
-    block failed, or wrote nothing).
+    The lock file is removed afterwards, and so are parent folders created for it that are
+    still empty (the block failed, or wrote nothing). The same process may lock a target it
+    holds again.
+
+    Parameters
+    ----------
+    target : str or pathlib.Path
+
+    Yields
+    ------
+    pathlib.Path
+        ``target``.
+
+    Raises
+    ------
+    OutputError
+        Another process holds the lock (the message names its process id), or the target's
+        folder accepts no files.
+
+    Examples
+    --------
+    >>> import tempfile, pathlib
+    >>> folder = pathlib.Path(tempfile.mkdtemp())
+    >>> with lock(folder / "run"):
+    ...     sorted(p.name for p in folder.iterdir())
+    ['.run.nwn-lock']
+    >>> list(folder.iterdir())
+    []
     """
     target = Path(target)
     path = _lock_path(target.absolute())

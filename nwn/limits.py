@@ -46,8 +46,31 @@ MAX_SEED = 2**63 - 1
 
 def check_count(value: float, what: str, high: int, low: int = 1, unit: str = "",
                 where: Location | None = None) -> int:
-    """``value`` as an int in ``low .. high``; UsageError naming ``what`` otherwise.
+    """``value`` as an int in ``low .. high``.
 
+    Parameters
+    ----------
+    value : int or float
+    what : str
+        The flag, for the message (``--workers``).
+    high, low : int
+        The limits (inclusive).
+    unit : str, optional
+        What is counted, for the message.
+    where : Location, optional
+        Where the message is located (the command).
+
+    Returns
+    -------
+    int
+
+    Raises
+    ------
+    UsageError
+        Not a whole number, or outside the limits.
+
+    Examples
+    --------
     >>> check_count(8, "--workers", MAX_WORKERS)
     8
     >>> try:
@@ -72,6 +95,27 @@ def check_duration(seconds: float, control_dt: float, what: str = "--duration",
                    where: Location | None = None) -> int:
     """The control ticks of a run of ``seconds`` (positive, finite, at most :data:`MAX_TICKS`).
 
+    Parameters
+    ----------
+    seconds : float
+    control_dt : float
+        The body's control interval (s).
+    what : str, optional
+        The flag or setting, for the message.
+    where : Location, optional
+        The command, or the file and line the duration came from.
+
+    Returns
+    -------
+    int
+
+    Raises
+    ------
+    UsageError
+        Not a positive finite number, or more ticks than the limit.
+
+    Examples
+    --------
     >>> check_duration(30, 0.01)
     3000
     >>> try:
@@ -93,6 +137,25 @@ def check_physics_step(physics_dt: float, control_dt: float, what: str = "--phys
                        where: Location | None = None) -> int:
     """Physics steps per control tick for ``physics_dt`` (at most :data:`MAX_PHYSICS_STEPS_PER_TICK`).
 
+    Parameters
+    ----------
+    physics_dt, control_dt : float
+        The physics step and the control interval (s).
+    what : str, optional
+        The flag or field, for the message.
+    where : Location, optional
+
+    Returns
+    -------
+    int
+
+    Raises
+    ------
+    UsageError
+        Not a positive finite number, or more steps per tick than the limit.
+
+    Examples
+    --------
     >>> check_physics_step(0.002, 0.01)
     5
     """

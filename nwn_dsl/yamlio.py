@@ -5,20 +5,31 @@ duplicate keys and accepts ``!!`` tags it knows. We compose the node tree oursel
 reject duplicates and every explicit tag, and return plain data plus an index from the
 path of each value (a tuple of keys and list positions) to its location.
 
-Parsed documents are cached by file name and content, so that a sweep or a fuzzing round
-that compiles many variants of one tree parses each unchanged file once. A document is
-therefore read-only: the loader and the overlays copy every mapping they change.
+Only a regular file below :data:`~nwn_dsl.inputs.MAX_INPUT_BYTES` is read (a pipe, a device
+or a symbolic link loop is refused before it is opened). Parsed documents are cached by file
+name and content, so that a sweep or a fuzzing round that compiles many variants of one tree
+parses each unchanged file once. A document is therefore read-only: the loader and the
+overlays copy every mapping they change. Inside :func:`recorded_reads` every file read is
+noted with the SHA-256 of the bytes parsed (the compiled-circuit cache keys on them).
 """
 
 from __future__ import annotations
 
+import hashlib
 from collections import OrderedDict
+from collections.abc import Iterator
+from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 
 import yaml
 
 from .errors import CircuitError, Location, display_path
+from .inputs import InputFileError, read_input_file
+
+__all__ = ["LocatedDocument", "load_yaml", "parse_yaml", "recorded_reads"]
+
+__all__ = ["LocatedDocument", "Path_", "load_yaml", "parse_yaml"]
 
 Path_ = tuple[Any, ...]
 
@@ -34,7 +45,22 @@ _PLAIN_TAGS = {
 
 
 class LocatedDocument:
-    """Plain data of one YAML document and the location of every value in it."""
+    r"""The plain data of one YAML document and the location of every value in it.
+
+    Parameters
+    ----------
+    data : object
+        Dicts, lists and scalars.
+    index : dict of tuple to Location
+        Path of keys and indices → where the value was written.
+    file : str
+
+    Examples
+    --------
+    >>> doc = parse_yaml("units:\n  - {name: a, cm: 4}\n", "m.yaml")
+    >>> doc.data["units"][0]["cm"], str(doc.locate(("units", 0, "cm")))
+    (4, 'm.yaml:2:19')
+    """
 
     def __init__(self, data: Any, index: dict[Path_, Location], file: str):
         self.data = data
@@ -98,15 +124,31 @@ def _convert(node: yaml.Node, path: Path_, index: dict, file: str, constructor) 
 
 
 def load_yaml(path: str | Path) -> LocatedDocument:
-    """Read one YAML file safely; raise :class:`CircuitError` with a location on any problem."""
+    """Read one YAML file safely.
+
+    The safe loader additionally rejects every explicit tag, alias, merge key and duplicate key;
+    nothing in the file is executed. Documents are cached by file name and content.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+
+    Returns
+    -------
+    LocatedDocument
+
+    Raises
+    ------
+    CircuitError
+        The file cannot be read, is not UTF-8, or is not such a YAML document (located).
+    """
     path = Path(path)
     file = display_path(path)
     try:
-        data = path.read_bytes()
-    except FileNotFoundError:
-        raise CircuitError(f"file not found: {file}", Location(file)) from None
-    except (OSError, ValueError) as exc:
-        raise CircuitError(f"cannot read file: {exc}", Location(file)) from None
+        data = read_input_file(path)
+    except InputFileError as exc:
+        raise CircuitError(f"file not found: {file}" if exc.missing else str(exc), Location(file)) from None
+    _record(path, data)
     key = (file, data)
     cached = _DOCUMENTS.get(key)
     if cached is not None:
@@ -130,6 +172,35 @@ def load_yaml(path: str | Path) -> LocatedDocument:
 _DOCUMENTS: OrderedDict[tuple[str, bytes], LocatedDocument] = OrderedDict()
 _CACHE_ENTRIES = 128
 _CACHE_MAX_BYTES = 256 * 1024
+_READ_LOGS: dict[int, dict[str, str | None]] = {}  # by id: blocks may hold equal logs
+
+
+@contextmanager
+def recorded_reads() -> Iterator[dict[str, str | None]]:
+    """Note every file :func:`load_yaml` reads inside the block.
+
+    Blocks may nest or run in several threads; each notes every read made while it is open.
+
+    Yields
+    ------
+    dict
+        The resolved path of each file read → the SHA-256 of the bytes that were parsed, or
+        None when the file was read twice with different contents (it changed meanwhile).
+    """
+    log: dict[str, str | None] = {}
+    _READ_LOGS[id(log)] = log
+    try:
+        yield log
+    finally:
+        del _READ_LOGS[id(log)]
+
+
+def _record(path: Path, data: bytes) -> None:
+    if not _READ_LOGS:
+        return
+    name, digest = str(path.resolve()), hashlib.sha256(data).hexdigest()
+    for log in list(_READ_LOGS.values()):
+        log[name] = digest if log.get(name, digest) == digest else None
 
 
 _SCAN_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)  # only scans tokens; fast when libyaml is present
@@ -158,7 +229,31 @@ def _position_location(text: str, position: int, file: str) -> Location:
 
 
 def parse_yaml(text: str, file: str = "<string>") -> LocatedDocument:
-    """Parse YAML text (one document) into a :class:`LocatedDocument`."""
+    r"""Parse YAML text (one document) into a :class:`LocatedDocument`.
+
+    Parameters
+    ----------
+    text : str
+    file : str, optional
+        For locations.
+
+    Returns
+    -------
+    LocatedDocument
+
+    Raises
+    ------
+    CircuitError
+        A syntax error, a tag, an alias, a merge key or a duplicate key, located.
+
+    Examples
+    --------
+    >>> try:
+    ...     parse_yaml("a: 1\na: 2\n", "x.yaml")
+    ... except CircuitError as exc:
+    ...     print(str(exc)[:40])
+    x.yaml:2:1: duplicate key 'a' (first def
+    """
     try:
         _reject_tags_and_aliases(text, file)
         loader = _SCAN_LOADER(text)

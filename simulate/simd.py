@@ -24,16 +24,36 @@ from numba.core import cgutils
 from numba.extending import intrinsic, models, register_model
 
 __all__ = ["Mask", "Vec", "vabs", "vadd", "vand", "vany", "vdiv", "veq", "vfma", "vge", "vgt", "vle", "vload",
-           "vlt", "vmul", "vne", "vneg", "vor", "vselect", "vsplat", "vstore", "vsub", "vugt", "width_token"]
+           "vlt", "vmax", "vmin", "vmul", "vne", "vneg", "vor", "vselect", "vsplat", "vstore", "vsub", "vugt",
+           "width_token"]
 
 
 def width_token(width: int) -> tuple[float, ...]:
-    """The value whose type tells the kernels the tile width."""
+    """The value whose type tells the kernels the tile width: a tuple of ``width`` zeros.
+
+    Parameters
+    ----------
+    width : int
+
+    Returns
+    -------
+    tuple of float
+
+    Examples
+    --------
+    >>> width_token(4)
+    (0.0, 0.0, 0.0, 0.0)
+    """
     return (0.0,) * width
 
 
 class Vec(types.Type):
-    """``W`` float64 values (an LLVM ``<W x double>``)."""
+    """Numba type of ``W`` float64 values (an LLVM ``<W x double>``).
+
+    Parameters
+    ----------
+    width : int
+    """
 
     def __init__(self, width: int):
         self.width = width
@@ -41,7 +61,12 @@ class Vec(types.Type):
 
 
 class Mask(types.Type):
-    """``W`` booleans (an LLVM ``<W x i1>``): the result of a comparison."""
+    """Numba type of ``W`` booleans (an LLVM ``<W x i1>``): the result of a comparison.
+
+    Parameters
+    ----------
+    width : int
+    """
 
     def __init__(self, width: int):
         self.width = width
@@ -77,7 +102,21 @@ def _vector_pointer(context, builder, arr_type, arr, start, width):
 
 @intrinsic
 def vload(typingctx, arr, start, token):
-    """The ``W`` values ``arr[start:start + W]`` (``arr``: contiguous float64, no bounds check)."""
+    """The ``W`` values ``arr[start:start + W]`` (``arr``: contiguous float64, no bounds check).
+
+    Parameters
+    ----------
+    typingctx
+        Numba's typing context (supplied by ``@intrinsic``).
+    arr : float64 array
+    start : int
+    token : tuple
+        :func:`width_token` of ``W``.
+
+    Returns
+    -------
+    Vec
+    """
     width = _width(token)
     if width is None or not _float_array(arr) or not isinstance(start, types.Integer):
         return None
@@ -90,7 +129,20 @@ def vload(typingctx, arr, start, token):
 
 @intrinsic
 def vstore(typingctx, arr, start, value):
-    """Write ``value`` to ``arr[start:start + W]``."""
+    """Write ``value`` to ``arr[start:start + W]``.
+
+    Parameters
+    ----------
+    typingctx
+        Numba's typing context (supplied by ``@intrinsic``).
+    arr : float64 array
+    start : int
+    value : Vec
+
+    Returns
+    -------
+    None
+    """
     if not isinstance(value, Vec) or not _float_array(arr) or not isinstance(start, types.Integer):
         return None
 
@@ -103,7 +155,19 @@ def vstore(typingctx, arr, start, value):
 
 @intrinsic
 def vsplat(typingctx, x, token):
-    """``W`` copies of the float ``x``."""
+    """``W`` copies of the float ``x``.
+
+    Parameters
+    ----------
+    typingctx
+        Numba's typing context (supplied by ``@intrinsic``).
+    x : float
+    token : tuple
+
+    Returns
+    -------
+    Vec
+    """
     width = _width(token)
     if width is None or not isinstance(x, types.Float):
         return None
@@ -111,8 +175,8 @@ def vsplat(typingctx, x, token):
     def codegen(context, builder, sig, args):
         value = context.cast(builder, args[0], sig.args[0], types.float64)
         vec = ir.Constant(ir.VectorType(ir.DoubleType(), width), ir.Undefined)
-        vec = builder.insert_element(vec, value, ir.Constant(ir.IntType(32), 0))
-        return builder.shuffle_vector(vec, vec, ir.Constant(ir.VectorType(ir.IntType(32), width), [0] * width))
+        vec = builder.insert_element(vec, value, ir.Constant(cgutils.int32_t, 0))
+        return builder.shuffle_vector(vec, vec, ir.Constant(ir.VectorType(cgutils.int32_t, width), [0] * width))
 
     return Vec(width)(x, token), codegen
 
@@ -149,11 +213,26 @@ vge = _compare(lambda b, x, y: b.fcmp_ordered(">=", x, y))
 veq = _compare(lambda b, x, y: b.fcmp_ordered("==", x, y))
 vne = _compare(lambda b, x, y: b.fcmp_unordered("!=", x, y))
 vugt = _compare(lambda b, x, y: b.fcmp_unordered(">", x, y))  # greater, or either is NaN
+#: ``min(x, y)`` and ``max(x, y)`` as numba (and Python) compute them: ``y if y < x else x`` and
+#: ``y if y > x else x``, so a NaN ``x`` is kept and a NaN ``y`` is not chosen.
+vmin = _binary(lambda b, x, y: b.select(b.fcmp_ordered("<", y, x), y, x))
+vmax = _binary(lambda b, x, y: b.select(b.fcmp_ordered(">", y, x), y, x))
 
 
 @intrinsic
 def vneg(typingctx, a):
-    """``-a`` as numba negates a float: ``-0.0 - a``."""
+    """``-a`` as numba negates a float: ``-0.0 - a``.
+
+    Parameters
+    ----------
+    typingctx
+        Numba's typing context (supplied by ``@intrinsic``).
+    a : Vec
+
+    Returns
+    -------
+    Vec
+    """
     if not isinstance(a, Vec):
         return None
 
@@ -165,7 +244,18 @@ def vneg(typingctx, a):
 
 @intrinsic
 def vabs(typingctx, a):
-    """``abs(a)`` (``llvm.fabs``, as numba's ``abs`` of a float)."""
+    """``abs(a)`` (``llvm.fabs``, as numba's ``abs`` of a float).
+
+    Parameters
+    ----------
+    typingctx
+        Numba's typing context (supplied by ``@intrinsic``).
+    a : Vec
+
+    Returns
+    -------
+    Vec
+    """
     if not isinstance(a, Vec):
         return None
 
@@ -187,7 +277,19 @@ vor = _mask_binary(lambda b, x, y: b.or_(x, y))
 
 @intrinsic
 def vselect(typingctx, mask, a, b):
-    """``a`` where ``mask``, else ``b`` (element by element)."""
+    """``a`` where ``mask``, else ``b``, element by element.
+
+    Parameters
+    ----------
+    typingctx
+        Numba's typing context (supplied by ``@intrinsic``).
+    mask : Mask
+    a, b : Vec
+
+    Returns
+    -------
+    Vec
+    """
     if not (isinstance(mask, Mask) and isinstance(a, Vec) and a == b and mask.width == a.width):
         return None
 
@@ -199,7 +301,18 @@ def vselect(typingctx, mask, a, b):
 
 @intrinsic
 def vfma(typingctx, a, b, c):
-    """``a * b + c`` rounded once (``llvm.fma``: an exact fused operation, not a contraction)."""
+    """``a * b + c`` rounded once (``llvm.fma``: an exact fused operation, not a contraction).
+
+    Parameters
+    ----------
+    typingctx
+        Numba's typing context (supplied by ``@intrinsic``).
+    a, b, c : Vec
+
+    Returns
+    -------
+    Vec
+    """
     if not (isinstance(a, Vec) and a == b == c):
         return None
 
@@ -213,7 +326,18 @@ def vfma(typingctx, a, b, c):
 
 @intrinsic
 def vany(typingctx, mask):
-    """Whether any element of ``mask`` is set."""
+    """Whether any element of ``mask`` is set.
+
+    Parameters
+    ----------
+    typingctx
+        Numba's typing context (supplied by ``@intrinsic``).
+    mask : Mask
+
+    Returns
+    -------
+    bool
+    """
     if not isinstance(mask, Mask):
         return None
 

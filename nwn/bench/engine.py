@@ -1,10 +1,11 @@
-"""Engine benchmark: a synthetic six-instance circuit, the fast engine against the naive one.
+"""Engine benchmark: a synthetic circuit, the fast engine against the naive one.
 
 The synthetic circuit is generated as YAML text and goes through the ordinary loader and
-compiler, so the benchmark measures exactly what users run. Its shape follows a hexapod
-controller: six instances of one module joined by ipsilateral and contralateral relations,
-with leaky and band-pass units, sparse synapses of both signs, conditions in several
-phases, state-dependent currents and injections between neighbours.
+compiler, so the benchmark measures exactly what users run. Its instances and the relations
+between them are data (``circuits/benchmarks/synthetic.yaml``, shaped like a hexapod
+controller: instances joined by ipsilateral and contralateral relations); the module is drawn at
+random for the requested size, with leaky and band-pass units, sparse synapses of both signs,
+conditions in several phases, state-dependent currents, and injections between neighbours.
 """
 
 from __future__ import annotations
@@ -13,18 +14,87 @@ import tempfile
 import time
 from dataclasses import dataclass
 from pathlib import Path
-
-__all__ = ["TARGETS", "SyntheticShape", "benchmark_circuit", "figures", "format_figures", "format_results",
-           "run_benchmarks", "synthetic_circuit_text", "write_synthetic_circuit"]
+from typing import Literal
 
 import numpy as np
+from pydantic import BaseModel, ConfigDict, Field
 
-INSTANCES = ("L1", "R1", "L2", "R2", "L3", "R3")
+__all__ = ["LAYOUT_FILE", "TARGETS", "SyntheticLayout", "SyntheticShape", "benchmark_circuit", "figures",
+           "format_figures", "format_results", "run_benchmarks", "synthetic_circuit_text", "synthetic_layout",
+           "write_synthetic_circuit"]
+
+#: The synthetic circuit's instances and relations, relative to the circuit library.
+LAYOUT_FILE = "benchmarks/synthetic.yaml"
+
+
+class _Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+
+class SyntheticRelation(_Strict):
+    """A relation of the synthetic circuit: its two roles and its instance pairs."""
+
+    roles: tuple[str, str]
+    pairs: list[tuple[str, str]] = Field(min_length=1)
+
+
+class SyntheticLayout(_Strict):
+    """The instances of the synthetic circuit and the relations its couplings run over.
+
+    Attributes
+    ----------
+    instances
+        Instance names of the one module, in order.
+    relations
+        Relation name to roles and pairs; couplings alternate between them in this order.
+    """
+
+    nwn_bench_circuit: Literal[1]
+    instances: list[str] = Field(min_length=1)
+    relations: dict[str, SyntheticRelation] = Field(min_length=1)
+
+
+def synthetic_layout(path: str | Path | None = None) -> SyntheticLayout:
+    """Read the synthetic circuit's instances and relations.
+
+    Parameters
+    ----------
+    path
+        The layout file; None: ``benchmarks/synthetic.yaml`` of the packaged circuit library.
+
+    Returns
+    -------
+    SyntheticLayout
+        The validated layout.
+
+    Raises
+    ------
+    CircuitError
+        The file is not a valid layout (every problem with its ``file:line:col``).
+
+    Examples
+    --------
+    >>> layout = synthetic_layout()
+    >>> len(layout.instances), sorted(layout.relations)
+    (6, ['contra', 'ipsi'])
+    """
+    from nwn_dsl.documents import load_document
+    from nwn_dsl.library import library_path
+
+    return load_document(library_path(LAYOUT_FILE) if path is None else path, SyntheticLayout,
+                         "synthetic benchmark circuit")
 
 
 @dataclass(frozen=True)
 class SyntheticShape:
-    """Size of the synthetic circuit (totals over the six instances)."""
+    """Size of the synthetic circuit (totals over its instances).
+
+    Attributes
+    ----------
+    units, synapses, conditions, bandpass, injections : int
+    seed : int
+        Draws the module.
+    """
 
     units: int = 2000
     synapses: int = 2500
@@ -34,10 +104,34 @@ class SyntheticShape:
     seed: int = 1
 
 
-def synthetic_circuit_text(shape: SyntheticShape = SyntheticShape()) -> tuple[str, str]:
-    """YAML of the synthetic circuit: ``(circuit document, module document)``."""
+def synthetic_circuit_text(shape: SyntheticShape = SyntheticShape(),
+                           layout: SyntheticLayout | None = None) -> tuple[str, str]:
+    """YAML of the synthetic circuit: ``(circuit document, module document)``.
+
+    Parameters
+    ----------
+    shape
+        The totals to draw (units, synapses, conditions, band-pass units, injections) and the seed.
+    layout
+        Instances and relations; None: :func:`synthetic_layout`.
+
+    Returns
+    -------
+    tuple of str
+        The circuit document (it includes ``cell.yaml``) and the module document ``cell.yaml``.
+
+    Examples
+    --------
+    >>> circuit, module = synthetic_circuit_text(SyntheticShape(units=180, synapses=120, conditions=6,
+    ...                                                         bandpass=6, injections=14))
+    >>> circuit.splitlines()[1], module.splitlines()[1]
+    ('circuit: synthetic', 'module: cell')
+    >>> sum(line.startswith("  - {name: k") for line in circuit.splitlines())  # ipsi (8), contra (6)
+    2
+    """
+    layout = synthetic_layout() if layout is None else layout
     rng = np.random.default_rng(shape.seed)
-    n_inst = len(INSTANCES)
+    n_inst = len(layout.instances)
     per = shape.units // n_inst
     n_bp = shape.bandpass // n_inst
     n_syn = shape.synapses // n_inst
@@ -78,16 +172,18 @@ def synthetic_circuit_text(shape: SyntheticShape = SyntheticShape()) -> tuple[st
     circuit = ["nwn: 1", "circuit: synthetic", "include: [cell.yaml]",
                "dynamics: {steps_per_tick: 10, cm: 4, range: [0, 60], output_range: [0, 60], input_cap: 90}",
                "params: {gain: 0.5}",
-               "instances:", "  module: cell", f"  names: [{', '.join(INSTANCES)}]",
-               "relations:",
-               "  ipsi: {roles: [front, back], pairs: [[L1, L2], [L2, L3], [R1, R2], [R2, R3]]}",
-               "  contra: {roles: [left, right], pairs: [[L1, R1], [L2, R2], [L3, R3]]}",
-               "couplings:"]
-    # Both directions over 4 ipsilateral pairs (8 injections) or 3 contralateral pairs (6).
+               "instances:", "  module: cell", f"  names: [{', '.join(layout.instances)}]",
+               "relations:"]
+    for name, relation in layout.relations.items():
+        pairs = ", ".join(f"[{a}, {b}]" for a, b in relation.pairs)
+        circuit.append(f"  {name}: {{roles: [{', '.join(relation.roles)}], pairs: [{pairs}]}}")
+    circuit.append("couplings:")
+    # Each coupling runs both directions over every pair of its relation; the relations alternate.
+    relations = list(layout.relations.items())
     k = injections = 0
     while injections < shape.injections:
-        rel = "ipsi" if k % 2 == 0 else "contra"
-        injections += 8 if rel == "ipsi" else 6
+        rel, relation = relations[k % len(relations)]
+        injections += 2 * len(relation.pairs)
         circuit.append(f"  - {{name: k{k}, relation: {rel}, both: true, source: u{k % 4}, target: u{(k + 1) % 4}, "
                        f"gain: gain, reset: {'true' if k == 0 else 'false'}}}")
         k += 1
@@ -95,6 +191,18 @@ def synthetic_circuit_text(shape: SyntheticShape = SyntheticShape()) -> tuple[st
 
 
 def write_synthetic_circuit(folder: Path, shape: SyntheticShape = SyntheticShape()) -> Path:
+    """Write the synthetic circuit (``synthetic.yaml`` and ``cell.yaml``) into ``folder``.
+
+    Parameters
+    ----------
+    folder : pathlib.Path
+    shape : SyntheticShape, optional
+
+    Returns
+    -------
+    pathlib.Path
+        The circuit file.
+    """
     circuit, module = synthetic_circuit_text(shape)
     (folder / "cell.yaml").write_text(module)
     path = folder / "synthetic.yaml"
@@ -116,7 +224,31 @@ def _time_per_step(run, steps_per_call: int, repeats: int, clock=time.perf_count
 
 def benchmark_circuit(compiled, ticks: int = 200, batches: tuple[int, ...] = (16, 64), naive_ticks: int = 20,
                       repeats: int = 5) -> dict:
-    """Time the fast engine (single copy and batches) and the naive engine on one circuit."""
+    """Time the fast engine (single copy and batches) and the naive engine on one circuit.
+
+    Each timing is the best of ``repeats`` calls, per step; the engines' results are checked
+    equal first.
+
+    Parameters
+    ----------
+    compiled : CompiledCircuit
+    ticks : int, optional
+        Control ticks per timed call.
+    batches : tuple of int, optional
+        Batch sizes timed besides one copy.
+    naive_ticks : int, optional
+    repeats : int, optional
+
+    Returns
+    -------
+    dict
+        Seconds per step of each engine and batch, and the speed-ups.
+
+    Raises
+    ------
+    AssertionError
+        The fast and the naive engine disagree.
+    """
     from simulate.engine import Engine
     from simulate.naive import NaiveEngine
     from simulate.parallel import ParallelEngine
@@ -170,7 +302,19 @@ def benchmark_circuit(compiled, ticks: int = 200, batches: tuple[int, ...] = (16
 
 def run_benchmarks(circuit_paths: list[Path] = (), ticks: int = 200, shape: SyntheticShape = SyntheticShape()
                    ) -> dict:
-    """Benchmark the synthetic circuit and any given circuit files."""
+    """Benchmark the synthetic circuit and any given circuit files (``nwn bench``).
+
+    Parameters
+    ----------
+    circuit_paths : list of pathlib.Path, optional
+    ticks : int, optional
+    shape : SyntheticShape, optional
+
+    Returns
+    -------
+    dict
+        Per circuit, :func:`benchmark_circuit`'s result, with the machine and load average.
+    """
     from nwn_dsl import compile_circuit
     from nwn_dsl.cache import compile_cached
 
@@ -188,8 +332,24 @@ TARGETS = {"neural_single_us": 8.0, "neural_b64_us_per_copy": 1.0, "closed_loop_
 
 
 def figures(engine: dict, loops: list[dict] | None = None, cli: dict | None = None) -> dict:
-    """The headline figures: neuroWalknet single copy and B=64 per copy, closed-loop real-time
-    factors per physics step, CLI overhead of a short run; each with its target."""
+    """The headline figures, each with its target.
+
+    neuroWalknet single copy and B=64 per copy, closed-loop real-time factors per physics step,
+    CLI overhead of a short run.
+
+    Parameters
+    ----------
+    engine : dict
+        :func:`run_benchmarks`' result.
+    loops : list of dict, optional
+        :func:`nwn.bench.loop.closed_loop_benchmarks`' result.
+    cli : dict, optional
+        :func:`nwn.bench.startup.measure_cli`'s result.
+
+    Returns
+    -------
+    dict
+    """
     hexapod = next((r for name, r in engine.items() if name != "synthetic"), None)
     out: dict = {"targets": TARGETS}
     if hexapod is not None:
@@ -220,6 +380,16 @@ def _wall_and_cpu(label: str, f: dict, key: str, sense: str, target: float | Non
 
 
 def format_figures(f: dict) -> str:
+    """The headline figures of :func:`figures` as text, one per line with its target.
+
+    Parameters
+    ----------
+    f : dict
+
+    Returns
+    -------
+    str
+    """
     single, batch = TARGETS["neural_single_us"], TARGETS["neural_b64_us_per_copy"]
     rows = [*_wall_and_cpu("neural engine, one copy (µs/step, {clock})", f, "neural_single_us", "<=", single),
             *_wall_and_cpu("  generated kernels (NWN_SPECIALISE=1), {clock}", f, "neural_single_us_generated", "<=",
@@ -252,6 +422,16 @@ def format_figures(f: dict) -> str:
 
 
 def format_results(results: dict) -> str:
+    """:func:`run_benchmarks`' result as a text table.
+
+    Parameters
+    ----------
+    results : dict
+
+    Returns
+    -------
+    str
+    """
     first = next(iter(results.values()))
     batches = list(first["batch_us_per_copy"])
     head = [f"B={b} µs/copy" for b in batches] + [f"B={b} {first['threads']} thr" for b in batches]

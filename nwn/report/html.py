@@ -162,6 +162,18 @@ def format_value(value: Any, digits: int = 4) -> str:
     """Plain text of a table cell: numbers to ``digits`` significant digits, None as "—",
     booleans as yes/no, lists joined by commas.
 
+    Parameters
+    ----------
+    value : object
+    digits : int, optional
+
+    Returns
+    -------
+    str
+        Text (escaped where it is inserted).
+
+    Examples
+    --------
     >>> format_value(3.14159, 3), format_value(None), format_value([1, True])
     ('3.14', '—', '1, yes')
     """
@@ -181,6 +193,19 @@ def format_value(value: Any, digits: int = 4) -> str:
 def join(parts: Iterable[Any], separator: str = "") -> Markup:
     """Fragments (and escaped text) one after the other, with the text ``separator`` between them.
 
+    Parameters
+    ----------
+    parts : iterable
+        Fragments of this module, or text (escaped); None is left out.
+    separator : str, optional
+        Text (escaped).
+
+    Returns
+    -------
+    Markup
+
+    Examples
+    --------
     >>> str(join([link("a.png"), "b < c"], " · "))
     '<a href="a.png">a.png</a> · b &lt; c'
     """
@@ -192,8 +217,29 @@ def element(tag: str, *children: Any, **attributes: Any) -> Markup:
 
     Attribute names are Python keywords with ``_`` for ``-`` (``class_`` → ``class``,
     ``data_run`` → ``data-run``); ``True`` writes the bare attribute, ``None``/``False`` none.
-    ``href`` must pass :func:`safe_href`. Event handlers, ``style`` and ``src`` are refused.
+    ``href`` must pass :func:`safe_href` (else it is left out). Event handlers, ``style`` and
+    ``src`` are refused: a page's scripts are :class:`Script` objects, its images data URIs.
 
+    Parameters
+    ----------
+    tag : str
+        One of the elements the builder writes (no ``script``, ``style``, ``iframe``, ``img``...).
+    *children
+        Fragments, or text (escaped).
+    **attributes
+        Attribute values (escaped).
+
+    Returns
+    -------
+    Markup
+
+    Raises
+    ------
+    ValueError
+        A tag or attribute the builder does not write.
+
+    Examples
+    --------
     >>> str(element("td", "a < b", class_="num"))
     '<td class="num">a &lt; b</td>'
     """
@@ -218,29 +264,85 @@ def element(tag: str, *children: Any, **attributes: Any) -> Markup:
 
 
 def heading(text: Any, level: int = 2, anchor: str | None = None) -> Markup:
-    """``<hN>`` with an optional ``id`` for links from a table of contents."""
+    """``<hN>`` with an optional ``id`` for links from a table of contents.
+
+    Parameters
+    ----------
+    text : object
+        Text (escaped) or a fragment.
+    level : int, optional
+    anchor : str, optional
+
+    Returns
+    -------
+    Markup
+
+    Examples
+    --------
+    >>> str(heading("Gait <1>", 2, "gait")).strip()
+    '<h2 id="gait">Gait &lt;1&gt;</h2>'
+    """
     level = min(6, max(1, int(level)))
     return element(f"h{level}", text, id=anchor) + Markup("\n")
 
 
 def paragraph(*parts: Any) -> Markup:
-    """A paragraph of escaped text (and fragments of this module, e.g. links)."""
+    """A paragraph of escaped text (and fragments of this module, e.g. links).
+
+    Parameters
+    ----------
+    *parts
+        Text (escaped) or fragments.
+
+    Returns
+    -------
+    Markup
+    """
     return element("p", *parts) + Markup("\n")
 
 
 def note(*parts: Any) -> Markup:
-    """A small grey paragraph: provenance, caveats, "not recorded in this run"."""
+    """A small grey paragraph: provenance, caveats, "not recorded in this run".
+
+    Parameters
+    ----------
+    *parts
+        Text (escaped) or fragments.
+
+    Returns
+    -------
+    Markup
+    """
     return element("p", *parts, class_="note") + Markup("\n")
 
 
 def code(text: Any) -> Markup:
-    """Inline ``<code>`` of escaped text."""
+    """Inline ``<code>`` of escaped text.
+
+    Parameters
+    ----------
+    text : object
+
+    Returns
+    -------
+    Markup
+    """
     return element("code", text)
 
 
 def text_with_code(text: str) -> Markup:
     """Plain text with `backtick` spans as ``<code>`` (one paragraph of a markdown file).
 
+    Parameters
+    ----------
+    text : str
+
+    Returns
+    -------
+    Markup
+
+    Examples
+    --------
     >>> str(text_with_code("run `nwn report` <now>"))
     'run <code>nwn report</code> &lt;now&gt;'
     """
@@ -251,6 +353,16 @@ def text_with_code(text: str) -> Markup:
 def slug(text: str) -> str:
     """An anchor name for a heading: lower case, runs of other characters as one hyphen.
 
+    Parameters
+    ----------
+    text : str
+
+    Returns
+    -------
+    str
+
+    Examples
+    --------
     >>> slug("Circuit of FL")
     'circuit-of-fl'
     """
@@ -267,6 +379,20 @@ def safe_href(href: str, parents: bool = False) -> str | None:
     (unless ``parents``) without ``..`` leaving the folder. The path is percent-encoded, so a
     colon or a space stays part of a file name.
 
+    Parameters
+    ----------
+    href : str
+        A path, e.g. from a ``figures.json`` or a manifest.
+    parents : bool, optional
+        Allow ``../`` (a path nwn computed between two files it checked).
+
+    Returns
+    -------
+    str or None
+        The encoded relative URL, or None.
+
+    Examples
+    --------
     >>> safe_href("00_R3i=1/report.html"), safe_href("javascript:alert(1)"), safe_href("../x")
     ('00_R3i=1/report.html', None, None)
     """
@@ -287,6 +413,18 @@ def safe_href(href: str, parents: bool = False) -> str | None:
 def link(href: str, text: Any = None) -> Markup:
     """A link to a relative path below the page (see :func:`safe_href`), else the text alone.
 
+    Parameters
+    ----------
+    href : str
+    text : object, optional
+        The link's text (escaped; default: ``href``).
+
+    Returns
+    -------
+    Markup
+
+    Examples
+    --------
     >>> str(link("javascript:alert(1)", "x")), str(link("a b.png"))
     ('x', '<a href="a%20b.png">a b.png</a>')
     """
@@ -301,7 +439,17 @@ def _anchor(target: str, label: Any) -> Markup:
 
 
 def bullets(items: Iterable[Any], ordered: bool = False) -> Markup:
-    """A ``<ul>`` (or ``<ol>``) of escaped items or fragments."""
+    """A ``<ul>`` (or ``<ol>``) of escaped items or fragments.
+
+    Parameters
+    ----------
+    items : iterable
+    ordered : bool, optional
+
+    Returns
+    -------
+    Markup
+    """
     return element("ol" if ordered else "ul", *(element("li", item) for item in items)) + Markup("\n")
 
 
@@ -310,6 +458,24 @@ def inside(root: str | Path, relative: str | Path) -> Path | None:
 
     How a page decides what it may embed: a path read from a manifest or a ``figures.json``
     (``/etc/passwd``, ``../../x``, a link to either) gives None.
+
+    Parameters
+    ----------
+    root : str or pathlib.Path
+    relative : str or pathlib.Path
+
+    Returns
+    -------
+    pathlib.Path or None
+        The resolved file.
+
+    Examples
+    --------
+    >>> import tempfile, pathlib
+    >>> root = pathlib.Path(tempfile.mkdtemp())
+    >>> (root / "fig3.png").write_bytes(b"png") and None
+    >>> inside(root, "fig3.png") is None, inside(root, "../fig3.png") is None, inside("/", "dev/zero") is None
+    (False, True, True)
     """
     base = Path(root).resolve()
     try:
@@ -326,7 +492,14 @@ def inside(root: str | Path, relative: str | Path) -> Path | None:
 
 @dataclass(frozen=True)
 class Section:
-    """A ``<section>`` fragment with its title and anchor (the page's table of contents uses them)."""
+    """A ``<section>`` fragment with its title and anchor (the page's table of contents uses them).
+
+    Attributes
+    ----------
+    title : str
+    anchor : str
+    markup : Markup
+    """
 
     title: str
     anchor: str
@@ -337,8 +510,27 @@ class Section:
 
 
 def section(title: Any, *parts: Any, anchor: str | None = None, level: int = 2) -> Section:
-    """A ``<section>`` with a heading (anchor: ``anchor`` or :func:`slug` of the title) followed
-    by the given fragments (empty ones dropped)."""
+    """A ``<section>`` with a heading followed by the given fragments (empty ones dropped).
+
+    Parameters
+    ----------
+    title : object
+    *parts
+        Fragments, or text (escaped).
+    anchor : str, optional
+        Default: :func:`slug` of the title.
+    level : int, optional
+
+    Returns
+    -------
+    Section
+
+    Examples
+    --------
+    >>> s = section("Gait", paragraph("x"))
+    >>> s.anchor, str(s.markup).startswith('<section>')
+    ('gait', True)
+    """
     anchor = anchor or slug(str(title))
     inner = Markup("").join(p for p in parts if p)
     markup = Markup("<section>\n{}{}</section>\n").format(heading(title, level, anchor), inner)
@@ -346,7 +538,17 @@ def section(title: Any, *parts: Any, anchor: str | None = None, level: int = 2) 
 
 
 def grid(items: Iterable[Any], columns: int = 3) -> Markup:
-    """Fragments side by side in ``columns`` columns (small multiples)."""
+    """Fragments side by side in ``columns`` columns (small multiples).
+
+    Parameters
+    ----------
+    items : iterable
+    columns : int, optional
+
+    Returns
+    -------
+    Markup
+    """
     cells = Markup("").join(Markup("<div>{}</div>\n").format(item) for item in items)
     return Markup('<div class="grid" style="--cols: {}">\n{}</div>\n').format(int(columns), cells)
 
@@ -409,8 +611,20 @@ def _labelled(svg: Markup, alt: Any) -> Markup:
 def figure_svg(fig: Any, caption: Any = None, alt: Any = None) -> Markup:
     """A matplotlib :class:`~matplotlib.figure.Figure` as inline SVG in a ``<figure>``.
 
-    Best for plots of few elements (bars, tables, diagrams): sharp and searchable. ``alt``
-    becomes the SVG's accessible label; ``caption`` may be a fragment (e.g. a link)."""
+    Best for plots of few elements (bars, tables, diagrams): sharp and searchable.
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+    caption : object, optional
+        Text (escaped) or a fragment (e.g. a link).
+    alt : object, optional
+        The SVG's accessible label.
+
+    Returns
+    -------
+    Markup
+    """
     return Markup("<figure>{}{}</figure>\n").format(_labelled(_svg_text(fig), alt), _caption(caption))
 
 
@@ -426,14 +640,42 @@ def _img(data: bytes, mime: str, caption: Any, alt: Any) -> Markup:
 def figure_png(fig: Any, caption: Any = None, alt: Any = None, dpi: int = 110) -> Markup:
     """A matplotlib figure as a PNG data URI in a ``<figure>``.
 
-    Best for dense plots (long time series, many points) where SVG paths would be large."""
+    Best for dense plots (long time series, many points) where SVG paths would be large.
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+    caption, alt : object, optional
+    dpi : int, optional
+
+    Returns
+    -------
+    Markup
+    """
     buf = io.BytesIO()
     fig.savefig(buf, format="png", dpi=dpi, bbox_inches="tight")
     return _img(buf.getvalue(), "image/png", caption, alt)
 
 
 def figure(fig: Any, caption: Any = None, alt: Any = None, fmt: str = "svg", dpi: int = 110) -> Markup:
-    """:func:`figure_svg` or :func:`figure_png` by ``fmt`` ("svg" or "png")."""
+    """:func:`figure_svg` or :func:`figure_png` by ``fmt`` ("svg" or "png").
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+    caption, alt : object, optional
+    fmt : str, optional
+    dpi : int, optional
+
+    Returns
+    -------
+    Markup
+
+    Raises
+    ------
+    ValueError
+        Another format.
+    """
     if fmt == "svg":
         return figure_svg(fig, caption, alt)
     if fmt == "png":
@@ -452,6 +694,22 @@ def embed_file(root: str | Path, relative: str | Path, caption: Any = None, alt:
 
     Only a regular file below ``root`` after resolving links (:func:`inside`) is embedded; any
     other path gives a note saying so. SVGs are cleaned as nwn's own are (:func:`_clean_svg`).
+
+    Parameters
+    ----------
+    root : str or pathlib.Path
+        The folder files may come from (the output folder, a scratch folder of nwn's).
+    relative : str or pathlib.Path
+    caption, alt : object, optional
+
+    Returns
+    -------
+    Markup
+
+    Raises
+    ------
+    ValueError
+        The file is larger than :data:`MAX_EMBED_BYTES`.
     """
     path = inside(root, relative)
     if path is None:
@@ -470,7 +728,19 @@ def video(href: str, caption: Any = None, embed: Path | None = None) -> Markup:
 
     With ``embed`` (the file itself, which the caller has checked with :func:`inside`) the
     video is inlined as a data URI instead, which makes the page self-contained but as large as
-    the video. An ``href`` that is not a relative path gives no player."""
+    the video. An ``href`` that is not a relative path gives no player.
+
+    Parameters
+    ----------
+    href : str
+        A relative path nwn computed from the page to the video (``../`` allowed).
+    caption : object, optional
+    embed : pathlib.Path, optional
+
+    Returns
+    -------
+    Markup
+    """
     target = safe_href(href, parents=True)
     if embed is not None:
         mime = mimetypes.guess_type(embed.name)[0] or "video/mp4"
@@ -538,8 +808,22 @@ def table(records: Sequence[Mapping[str, Any]], columns: Sequence[str] | None = 
 def key_values(pairs: Mapping[str, Any] | Iterable[tuple[str, Any]], digits: int = 6) -> Markup:
     """A two-column definition list (label, value): the header block of a report.
 
-    Values that are fragments of this module are inserted as they are; anything else is
-    formatted with :func:`format_value` and escaped."""
+    Parameters
+    ----------
+    pairs : mapping or iterable of (str, object)
+        Values that are fragments of this module are inserted as they are; anything else is
+        formatted with :func:`format_value` and escaped.
+    digits : int, optional
+
+    Returns
+    -------
+    Markup
+
+    Examples
+    --------
+    >>> str(key_values({"circuit": "<b>x</b>"})).strip()
+    '<dl class="kv"><dt>circuit</dt><dd>&lt;b&gt;x&lt;/b&gt;</dd></dl>'
+    """
     items = pairs.items() if isinstance(pairs, Mapping) else pairs
     rows = Markup("").join(element("dt", label) + element("dd", value if hasattr(value, "__html__")
                                                           else format_value(value, digits))
@@ -551,8 +835,21 @@ def claims_table(claims: Sequence[Mapping[str, Any]], columns: Sequence[str] = (
                  caption: Any = None, digits: int = 4) -> Markup:
     """A table of claims, each row coloured by whether it holds.
 
-    Every record has ``holds`` (True, False or None for "not checked") and any of ``columns``;
-    the "holds" column comes first and reads "✓ holds", "✗ fails" or "—"."""
+    Every record has ``holds`` (True, False or None for "not checked"; anything else counts as
+    None) and any of ``columns``; the "holds" column comes first and reads "✓ holds", "✗ fails"
+    or "—".
+
+    Parameters
+    ----------
+    claims : sequence of mapping
+    columns : sequence of str, optional
+    caption : object, optional
+    digits : int, optional
+
+    Returns
+    -------
+    Markup
+    """
     head = element("tr", element("th", "holds"), *(element("th", c) for c in columns))
     rows = []
     for c in claims:
@@ -575,7 +872,19 @@ def _digest(text: str) -> str:
 
 @dataclass(frozen=True)
 class Script:
-    """One inline script of nwn's own; the page's policy allows it by its SHA-256 (:attr:`source`)."""
+    """One inline script of nwn's own; the page's policy allows it by its SHA-256 (:attr:`source`).
+
+    Attributes
+    ----------
+    code : str
+        JavaScript written by nwn (a constant, never text read from a file; data goes in
+        :func:`json_block`).
+
+    Examples
+    --------
+    >>> Script("1;").source.startswith("'sha256-")
+    True
+    """
 
     code: str
 
@@ -591,6 +900,19 @@ def content_security_policy(scripts: Sequence[Script], styles: Sequence[str]) ->
     """The page's policy: nothing but these inline scripts and style sheets (by hash), style
     attributes (the SVGs' fills), images as ``data:`` URIs and the run's video.
 
+    Parameters
+    ----------
+    scripts : sequence of Script
+    styles : sequence of str
+        The text of each inline style sheet.
+
+    Returns
+    -------
+    str
+        The ``content`` of the page's ``Content-Security-Policy`` meta element.
+
+    Examples
+    --------
     >>> content_security_policy([], [])[:19]
     "default-src 'none';"
     """
@@ -613,6 +935,24 @@ def json_block(ident: str, data: Any) -> Markup:
     so no value can close the element; a script reads it with
     ``JSON.parse(document.getElementById(ident).textContent)``.
 
+    Parameters
+    ----------
+    ident : str
+        The element's id (letters, digits, ``-`` and ``_``).
+    data : object
+        Strict JSON.
+
+    Returns
+    -------
+    Markup
+
+    Raises
+    ------
+    ValueError
+        A bad id, or data that is not strict JSON (NaN).
+
+    Examples
+    --------
     >>> str(json_block("d", {"x": "</script>"}))
     '<script type="application/json" id="d">{"x":"\\\\u003c/script\\\\u003e"}</script>\\n'
     """
@@ -643,6 +983,17 @@ def page(title: Any, body: Any, subtitle: Any = None, *, toc: bool = False, scri
         JSON blocks by id (:func:`json_block`), for the scripts to read.
     extra_css
         More of nwn's own style rules, after :data:`STYLE`.
+
+    Returns
+    -------
+    Markup
+        The document, with its Content-Security-Policy (:func:`content_security_policy`).
+
+    Examples
+    --------
+    >>> doc = page("Run <x>", [section("Gait", "steps < 3")], toc=True)
+    >>> "<title>Run &lt;x&gt;</title>" in doc, "Content-Security-Policy" in doc, "steps &lt; 3" in doc
+    (True, True, True)
     """
     parts = [body] if isinstance(body, (str, Section)) or hasattr(body, "__html__") else list(body)
     inner = Markup("").join(p for p in parts if p)
@@ -669,7 +1020,16 @@ def page(title: Any, body: Any, subtitle: Any = None, *, toc: bool = False, scri
 
 
 def is_nwn_page(path: str | Path) -> bool:
-    """True when ``path`` is a page this module wrote (its ``<head>`` names nwn as generator)."""
+    """True when ``path`` is a page this module wrote (its ``<head>`` names nwn as generator).
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+
+    Returns
+    -------
+    bool
+    """
     try:
         with open(path, "rb") as fh:
             return _GENERATOR_TAG in fh.read(4096)
@@ -678,8 +1038,22 @@ def is_nwn_page(path: str | Path) -> bool:
 
 
 def check_page(path: str | Path) -> Path:
-    """Fail early (before a page is built) when ``path`` may not be written: a folder, a link,
-    or a file that is not a page of nwn's own (:class:`analysis.outputs.OutputError`)."""
+    """Fail early (before a page is built) when ``path`` may not be written.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+
+    Returns
+    -------
+    pathlib.Path
+        ``path``.
+
+    Raises
+    ------
+    analysis.outputs.OutputError
+        A folder, a link, or a file that is not a page of nwn's own.
+    """
     from analysis.outputs import check_file
 
     return check_file(path, owned=is_nwn_page, what="page")
@@ -688,8 +1062,23 @@ def check_page(path: str | Path) -> Path:
 def write_page(path: str | Path, document: Markup) -> Path:
     """Write ``document`` as UTF-8 to ``path`` atomically; returns the path.
 
-    A page of nwn's own (or nothing) at ``path`` is replaced; a folder or any other file is not
-    (:class:`analysis.outputs.OutputError` saying so), and a failure leaves nothing behind.
+    A page of nwn's own (or nothing) at ``path`` is replaced; a folder or any other file is
+    not, and a failure leaves nothing behind.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+    document : Markup
+        A :func:`page`.
+
+    Returns
+    -------
+    pathlib.Path
+
+    Raises
+    ------
+    analysis.outputs.OutputError
+        As :func:`check_page`.
     """
     from analysis.outputs import write_file
 

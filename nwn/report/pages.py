@@ -31,7 +31,16 @@ _HERE = Location("nwn report")
 
 
 def is_sweep(path: Path) -> bool:
-    """A sweep folder: ``results.csv`` of ``nwn sweep``, or run directories below and no trace."""
+    """Whether ``path`` is a sweep folder: ``results.csv`` of ``nwn sweep``, or run directories below and no trace.
+
+    Parameters
+    ----------
+    path : pathlib.Path
+
+    Returns
+    -------
+    bool
+    """
     from analysis.run_dir import TRACE_NAME
 
     if (path / TRACE_NAME).is_file():
@@ -41,11 +50,34 @@ def is_sweep(path: Path) -> bool:
 
 def write_report(path: str | Path, out: str | Path | None = None, leg: str | None = None,
                  video: str | Path | None = None, embed_video: bool = False) -> Path:
-    """Write the page of a run directory or sweep folder (default ``PATH/report.html``).
+    """Write the page of a run directory or a sweep folder (``nwn report``).
 
     ``out`` must be a new file name or a page of nwn's own (checked before the page is built);
     everything read from the run directory is text in the page, and only files inside it are
-    embedded (:mod:`nwn.report.html`)."""
+    embedded (:mod:`nwn.report.html`).
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+    out : str or pathlib.Path, optional
+        Default: ``PATH/report.html``.
+    leg : str, optional
+        The leg whose traces and circuit are shown (default: the first).
+    video : str or pathlib.Path, optional
+    embed_video : bool, optional
+
+    Returns
+    -------
+    pathlib.Path
+
+    Raises
+    ------
+    UsageError
+        ``path`` is neither, ``leg`` is not a leg of the run, or the run directory is
+        incomplete or changed.
+    OutputError
+        ``out`` is a folder, a link or a file that is not a page of nwn's own.
+    """
     from analysis import RunDirectoryError
 
     path = Path(path)
@@ -101,7 +133,18 @@ def _header(run, summary: dict, manifest) -> html.Markup:
 
 
 def run_header(run, summary: dict) -> html.Markup:
-    """The provenance of a run as an HTML fragment (the report's first section; ``Run._repr_html_``)."""
+    """The provenance of a run as an HTML fragment (the report's first section; ``Run._repr_html_``).
+
+    Parameters
+    ----------
+    run : Run
+    summary : dict
+
+    Returns
+    -------
+    markupsafe.Markup
+        An HTML fragment (every value escaped).
+    """
     return html.key_values([("run", str(run.path))]) + _header(run, summary, run.manifest)
 
 
@@ -210,8 +253,28 @@ def _phase_section(title: str, run, active, pairs, t_range, mark, cycle: str, ev
 
 
 def run_page(run_dir: str | Path, page: str | Path | None = None, leg: str | None = None,
-             video: str | Path | None = None, embed_video: bool = False) -> str:
-    """The HTML document of one run directory (``page`` is where it will live, for relative links)."""
+             video: str | Path | None = None, embed_video: bool = False) -> html.Markup:
+    """The HTML document of one run directory.
+
+    Parameters
+    ----------
+    run_dir : str or pathlib.Path
+    page : str or pathlib.Path, optional
+        Where the page will live, for relative links.
+    leg : str, optional
+    video : str or pathlib.Path, optional
+    embed_video : bool, optional
+
+    Returns
+    -------
+    markupsafe.Markup
+        The document (:func:`nwn.report.html.page`).
+
+    Raises
+    ------
+    UsageError
+        ``leg`` is not a leg of the run.
+    """
     from analysis import load_run, summarize
     from analysis.deafferented import activity
     from analysis.plots import bar_figure
@@ -357,8 +420,24 @@ def _small_multiple(run_dir: Path) -> str:
     return html.figure_svg(fig, caption=link)
 
 
-def sweep_page(folder: str | Path) -> str:
-    """The HTML document of a sweep folder: results table, then one small footfall per run."""
+def sweep_page(folder: str | Path) -> html.Markup:
+    """The HTML document of a sweep folder: the results table, then one small footfall per run.
+
+    Parameters
+    ----------
+    folder : str or pathlib.Path
+
+    Returns
+    -------
+    markupsafe.Markup
+        The document (:func:`nwn.report.html.page`).
+
+    Raises
+    ------
+    RunDirectoryError
+        ``results.csv`` or ``results.md`` is not UTF-8, too large or not a table, or a run is
+        incomplete.
+    """
     from analysis.run_dir import TRACE_NAME
 
     folder = Path(folder)

@@ -35,17 +35,37 @@ __all__ = ["SWEEP_FILE", "check_folder", "clean_stale", "kept_run", "write_gener
 
 
 def check_folder(out: Path) -> None:
-    """A folder that is neither new, empty nor a sweep folder is refused; so is one that cannot be
-    written (the rules of :mod:`analysis.outputs`; ``--force`` redoes runs, it does not make a
-    user's folder a sweep folder)."""
+    """Refuse a folder that is neither new, empty nor a sweep folder, and one that cannot be written.
+
+    The rules of :mod:`analysis.outputs`: ``--force`` redoes runs, it does not make a user's
+    folder a sweep folder.
+
+    Parameters
+    ----------
+    out : pathlib.Path
+
+    Raises
+    ------
+    OutputError
+        The folder holds other files, is a link, or accepts no files.
+    """
     check_target(out, SWEEP)
 
 
 def kept_run(path: Path, point_hash: str) -> dict[str, Any] | None:
     """The summary of a complete run directory made for ``point_hash``, else None (redo it).
 
-    Complete means verified: the manifest is this version's, no ``INCOMPLETE`` marker, and
-    every file it records (trace, summary, plots) has its recorded size and SHA-256.
+    Complete means verified: the manifest is this version's, no ``INCOMPLETE`` marker, and every
+    file it records (trace, summary, plots) has its recorded size and SHA-256.
+
+    Parameters
+    ----------
+    path : pathlib.Path
+    point_hash : str
+
+    Returns
+    -------
+    dict or None
     """
     try:
         manifest = read_manifest(path)
@@ -62,7 +82,19 @@ def kept_run(path: Path, point_hash: str) -> dict[str, Any] | None:
 
 
 def clean_stale(out: Path, names: Iterable[str]) -> int:
-    """Remove the hidden temporary folders an interrupted sweep left for these runs; return the count."""
+    """Remove the hidden temporary folders an interrupted sweep left for these runs.
+
+    Parameters
+    ----------
+    out : pathlib.Path
+    names : iterable of str
+        Run names.
+
+    Returns
+    -------
+    int
+        How many were removed.
+    """
     removed = 0
     for name in names:
         for stale in out.glob(f".{name}.tmp-*"):
@@ -75,17 +107,47 @@ def clean_stale(out: Path, names: Iterable[str]) -> int:
 
 
 def write_run_files(target: Path, files: Mapping[str, bytes]) -> Path:
-    """Write a run directory from its files' contents atomically (manifest last, then one rename)."""
+    """Write a run directory from its files' contents atomically (manifest last, then one rename).
+
+    Parameters
+    ----------
+    target : pathlib.Path
+    files : mapping of str to bytes
+
+    Returns
+    -------
+    pathlib.Path
+    """
     return publish_run_dir(target, lambda tmp: write_files(tmp, dict(files)))
 
 
 def write_json_atomic(path: Path, data: Any) -> None:
-    """``data`` as indented JSON, through a temporary file and a rename."""
+    """``data`` as indented JSON, through a temporary file and a rename.
+
+    Parameters
+    ----------
+    path : pathlib.Path
+    data : object
+        Strict JSON (NaN is refused).
+    """
     atomic_write_text(path, json.dumps(data, indent=2, allow_nan=False) + "\n")
 
 
 def write_generated(out: Path, generated: dict[str, str]) -> None:
-    """Write the overlays the sweep generated (paths below ``out``) into real folders of ``out``."""
+    """Write the overlays the sweep generated (paths below ``out``) into real folders of ``out``.
+
+    Parameters
+    ----------
+    out : pathlib.Path
+        The sweep folder.
+    generated : dict of str to str
+        Path (below ``out``) to YAML text.
+
+    Raises
+    ------
+    OutputError
+        A folder on the way is a link or a file.
+    """
     for path, text in generated.items():
         relative = Path(path).relative_to(out)
         atomic_write_text(child(out, *relative.parts), text)
