@@ -14,9 +14,9 @@ import numpy as np
 from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 
-from .atomic import atomic_write
 from .deafferented import DEFAULT_THRESHOLD, activity
 from .events import all_intervals
+from .outputs import atomic_write
 from .run_dir import Run
 
 __all__ = ["FORMATS", "bar_figure", "draw_bars", "footfall", "motor_bursts", "save_figure"]

@@ -15,11 +15,10 @@ from __future__ import annotations
 import hashlib
 import io
 import json
-import os
-import shutil
-import tempfile
-import uuid
+import math
+import tokenize
 import zipfile
+import zlib
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -27,8 +26,11 @@ from typing import Any
 
 import numpy as np
 
+from .bounded import JsonFileError, read_json
 from .jsonable import jsonable
 from .manifest import MANIFEST_SCHEMA, FileRecord, Manifest, ManifestError, StoppedManifest, parse_manifest
+from .outputs import RUN, atomic_write, lock, publish_dir
+from .outputs import check_target as check_output
 from .topology import Topology, TopologyError
 
 __all__ = [
@@ -65,6 +67,10 @@ INCOMPLETE_NAME = "INCOMPLETE"
 _ZIP_EPOCH = (1980, 1, 1, 0, 0, 0)
 #: Deflate level of the trace members (see :func:`encode_npz`).
 _ZIP_LEVEL = 1
+
+#: Most arrays in a trace, and most bytes of arrays (uncompressed) in all.
+MAX_TRACE_MEMBERS = 64
+MAX_TRACE_BYTES = 2 * 1024**3
 
 #: Arrays whose first axis is time and second axis (if any) is the leg.
 _PER_LEG_ARRAYS = ("swing", "joint_pos", "motor_pos", "cmd_vel", "contact", "mn")
@@ -210,13 +216,17 @@ class Run:
 
 
 def _read_json(file: Path) -> Any:
+    """A JSON file of the run within the limits of :mod:`analysis.bounded` (a regular file, its
+    size, its nesting, UTF-8)."""
     try:
-        return json.loads(file.read_bytes())
+        return read_json(file)
     except FileNotFoundError:
         raise RunDirectoryError(f"{file.parent}: no {file.name} (not a run directory, or one still being written)") \
             from None
-    except (OSError, UnicodeDecodeError, ValueError) as exc:
-        raise RunDirectoryError(f"{file}: unreadable ({exc})") from None
+    except JsonFileError as exc:  # it names the file and why
+        raise RunDirectoryError(str(exc)) from None
+    except OSError as exc:
+        raise RunDirectoryError(f"{file}: unreadable ({exc.strerror or exc})") from None
 
 
 def _digest(data: bytes) -> FileRecord:
@@ -318,12 +328,40 @@ def read_manifest(path: str | Path, verify: bool = True) -> Manifest | StoppedMa
     return manifest
 
 
+def _check_members(data: bytes) -> None:
+    """The trace's members are ``.npy`` arrays of plain dtypes whose headers fit their sizes, within
+    :data:`MAX_TRACE_BYTES` in all: a forged header cannot make the reader allocate more."""
+    with zipfile.ZipFile(io.BytesIO(data)) as zf:
+        infos = zf.infolist()
+        if len(infos) > MAX_TRACE_MEMBERS:
+            raise ValueError(f"{len(infos)} members, more than the limit of {MAX_TRACE_MEMBERS}")
+        total = sum(info.file_size for info in infos)
+        if total > MAX_TRACE_BYTES:
+            raise ValueError(f"{total} bytes of arrays, more than the limit of {MAX_TRACE_BYTES}")
+        for info in infos:
+            with zf.open(info) as fh:
+                version = np.lib.format.read_magic(fh)
+                read_header = np.lib.format.read_array_header_1_0 if version == (1, 0) \
+                    else np.lib.format.read_array_header_2_0
+                shape, _, dtype = read_header(fh)
+                if dtype.hasobject:
+                    raise ValueError(f"{info.filename} holds Python objects")
+                if math.prod(shape) * dtype.itemsize > info.file_size:
+                    raise ValueError(f"{info.filename} claims shape {shape} of {dtype} but holds {info.file_size} "
+                                     "bytes")
+
+
 def _read_trace(path: Path, manifest: Manifest) -> dict[str, np.ndarray]:
     data = read_run_file(path, TRACE_NAME, manifest)
     try:
+        _check_members(data)
         with np.load(io.BytesIO(data), allow_pickle=False) as npz:
             return {name: np.asarray(npz[name]) for name in npz.files}
-    except (OSError, ValueError, EOFError, zipfile.BadZipFile) as exc:
+    except (OSError, ValueError, EOFError, zipfile.BadZipFile, zlib.error, tokenize.TokenError, SyntaxError,
+            NotImplementedError, RuntimeError) as exc:
+        # numpy parses a member's header with the tokenizer (a garbled one is a TokenError); zipfile
+        # refuses versions and methods it does not know (NotImplementedError) and encrypted members
+        # (RuntimeError)
         raise RunDirectoryError(f"{path / TRACE_NAME}: corrupt trace ({exc})") from exc
 
 
@@ -420,6 +458,9 @@ def make_run(path: str | Path, manifest: Manifest, trace: dict[str, np.ndarray])
         topology = manifest.topology.to_topology()
     except TopologyError as exc:
         raise RunDirectoryError(f"{root / MANIFEST_NAME}: {exc}") from None
+    for name in ("t", *_TIME_ARRAYS):
+        if name in arrays and arrays[name].dtype.kind not in "biuf":
+            raise RunDirectoryError(f"{trace_file}: {name} holds {arrays[name].dtype} values, not numbers")
     legs = _strings(arrays.pop("legs", None)) or topology.legs
     if tuple(legs) != topology.legs:
         raise RunDirectoryError(f"{trace_file}: legs {legs} differ from the manifest's topology {topology.legs}")
@@ -467,10 +508,11 @@ def make_run(path: str | Path, manifest: Manifest, trace: dict[str, np.ndarray])
 
 
 def check_target(out: str | Path, force: bool) -> Path:
-    """Fail early (before simulating) when ``out`` exists and ``force`` is off, or cannot be written.
+    """Fail early (before simulating) when a run directory may not be written at ``out``.
 
-    A missing parent folder is created when the run directory is written; the nearest existing
-    ancestor must accept a file now (a read-only file system or folder is refused here).
+    The rules are :func:`analysis.outputs.check_target`'s for a run directory: a new path, or
+    with ``force`` an empty folder or a run directory holding only nwn's files; the nearest
+    existing ancestor must accept a file now (a read-only file system or folder is refused here).
 
     Parameters
     ----------
@@ -486,26 +528,11 @@ def check_target(out: str | Path, force: bool) -> Path:
 
     Raises
     ------
-    RunDirectoryError
-        ``out`` exists (without ``force``) or is not a directory, or its folder accepts no files.
+    OutputError
+        ``out`` exists (without ``force``), is not a run directory, holds a user's file, is a
+        link, or its folder accepts no files.
     """
-    target = Path(out)
-    if target.exists() and not force:
-        raise RunDirectoryError(f"{target} already exists (use --force to replace it)")
-    if target.exists() and not target.is_dir():
-        raise RunDirectoryError(f"{target} exists and is not a directory")
-    ancestor = target.absolute().parent
-    while not ancestor.exists():
-        ancestor = ancestor.parent
-    if not ancestor.is_dir():
-        raise RunDirectoryError(f"cannot write {target}: {ancestor} is not a folder")
-    try:
-        with tempfile.TemporaryFile(dir=ancestor):
-            pass
-    except OSError as exc:
-        raise RunDirectoryError(f"cannot write {target}: {ancestor} does not accept files "
-                                f"({exc.strerror or exc})") from None
-    return target
+    return check_output(out, RUN, force)
 
 
 def encode_npz(arrays: dict[str, np.ndarray]) -> bytes:
@@ -583,7 +610,7 @@ def publish_run_dir(target: Path, fill: Callable[[Path], Any]) -> Path:
 
     An existing ``target`` is replaced only once the new one is complete; on any failure (a full
     disk, Ctrl-C) the temporary folder is removed and the old directory, if any, is put back, so
-    nothing half-written ever has the run's name.
+    nothing half-written ever has the run's name (:func:`analysis.outputs.publish_dir`).
 
     Parameters
     ----------
@@ -597,23 +624,7 @@ def publish_run_dir(target: Path, fill: Callable[[Path], Any]) -> Path:
     pathlib.Path
         ``target``.
     """
-    target.parent.mkdir(parents=True, exist_ok=True)
-    tag = uuid.uuid4().hex[:8]
-    tmp = target.parent / f".{target.name}.tmp-{tag}"
-    old = target.parent / f".{target.name}.old-{tag}"
-    try:
-        tmp.mkdir()
-        fill(tmp)
-        if target.exists():
-            os.replace(target, old)
-        os.replace(tmp, target)
-    except BaseException:
-        shutil.rmtree(tmp, ignore_errors=True)
-        if old.exists() and not target.exists():
-            os.replace(old, target)
-        raise
-    shutil.rmtree(old, ignore_errors=True)
-    return target
+    return publish_dir(target, fill)
 
 
 #: ``analyze(run, folder)`` of :func:`run_dir_files` and :func:`write_run_dir`: the summary of
@@ -688,9 +699,11 @@ def write_run_dir(out: str | Path, manifest: Manifest, trace: dict[str, np.ndarr
 
     Raises
     ------
+    OutputError
+        ``out`` may not be written (:mod:`analysis.outputs`: it exists without ``force``, is a
+        user's folder, or another process is writing it: ``out`` is locked while it is written).
     RunDirectoryError
-        ``out`` exists (without ``force``) or cannot be written, or the arrays disagree with the
-        manifest.
+        The arrays disagree with the manifest.
 
     Examples
     --------
@@ -701,12 +714,12 @@ def write_run_dir(out: str | Path, manifest: Manifest, trace: dict[str, np.ndarr
     >>> sorted(p.name for p in out.iterdir()), list(load_run(out).manifest.files)
     (['manifest.json', 'trace.npz'], ['trace.npz'])
     """
-    target = check_target(out, force)
-
     def fill(tmp: Path) -> None:
         write_files(tmp, run_dir_files(target, manifest, trace, analyze, folder=tmp))
 
-    return publish_run_dir(target, fill)
+    with lock(out):
+        target = check_target(out, force)
+        return publish_run_dir(target, fill)
 
 
 def write_files(folder: Path, files: dict[str, bytes]) -> None:
@@ -750,8 +763,6 @@ def record_files(path: str | Path, written: dict[str, bytes], manifest: Manifest
     RunDirectoryError
         ``path`` is not a complete run directory.
     """
-    from .atomic import atomic_write
-
     root = Path(path)
     manifest = manifest if manifest is not None else load_run(root).manifest
     for name, data in written.items():
@@ -791,4 +802,5 @@ def write_incomplete_run_dir(out: str | Path, manifest: StoppedManifest, force: 
         (tmp / INCOMPLETE_NAME).write_text(manifest.stop_reason + "\n", encoding="utf-8")
         (tmp / MANIFEST_NAME).write_bytes(encode_json(manifest.to_json()))
 
-    return publish_run_dir(check_target(out, force), fill)
+    with lock(out):
+        return publish_run_dir(check_target(out, force), fill)

@@ -62,10 +62,15 @@ def copy_circuits(destination: str | Path) -> list[Path]:
     The copy keeps the library's layout, so ``DESTINATION/neurowalknet/hexapod.yaml`` validates
     and runs as it is, on the body descriptions of the copy.
 
+    The output rules of :mod:`analysis.outputs` hold: ``destination`` is a new or empty folder
+    (or an earlier copy, to which files are added, never overwritten), no link inside it is
+    followed, another process copying there at the same time stops this one, and a failure
+    removes what was copied.
+
     Parameters
     ----------
     destination
-        A folder that does not hold any of the library's files yet.
+        A new or empty folder, or an earlier copy that does not hold any of the library's files yet.
 
     Returns
     -------
@@ -74,8 +79,9 @@ def copy_circuits(destination: str | Path) -> list[Path]:
 
     Raises
     ------
-    UsageError
-        A file of the copy would replace one that is there already.
+    OutputError
+        ``destination`` is a user's folder or a link, holds a link where the copy writes, or a
+        file of the copy would replace one that is there already.
 
     Examples
     --------
@@ -84,11 +90,12 @@ def copy_circuits(destination: str | Path) -> list[Path]:
     >>> any(p.name == "hexapod.yaml" for p in copies)
     True
     """
-    from nwn.errors import UsageError
-    from nwn_dsl.errors import Location
-    from nwn_dsl.library import copy_library
+    from analysis.outputs import CIRCUITS, check_target, claim, copy_files, lock
+    from nwn_dsl.library import library_files, library_root
 
-    try:
-        return copy_library(destination)
-    except FileExistsError as exc:
-        raise UsageError(str(exc), Location("nwn circuits")) from None
+    root, destination = library_root(), Path(destination)
+    with lock(destination):
+        check_target(destination, CIRCUITS)
+        copies = copy_files(((root / rel, rel) for rel in library_files()), destination)
+        claim(destination, CIRCUITS)
+    return copies

@@ -18,7 +18,7 @@ import sys
 from pathlib import Path
 
 import pytest
-from nwn_testing import assert_one_line
+from nwn_testing import error_line
 
 from nwn.export import RECORD_ALL, ExportSpec, crosscheck, export_circuit, validate_export
 from nwn.export.coverage import APPROXIMATE, COVERAGE, NOT_EXPORTED
@@ -205,10 +205,13 @@ def test_cli_writes_an_export_and_replaces_only_its_own(tmp_path) -> None:
     assert "wrote" in proc.stdout and (out / "LEMS_sink.xml").is_file() and (out / "README.md").is_file()
     marker = json.loads((out / MARKER).read_text(encoding="utf-8"))
     assert marker["written_by"] == "nwn export" and "LEMS_sink.xml" in marker["files"]
-    assert_one_line(nwn("export", str(ALL_CONSTRUCTS), "--format", "neuroml", "--out", str(out)), "--force")
+    error_line(nwn("export", str(ALL_CONSTRUCTS), "--format", "neuroml", "--out", str(out)), "--force")
     (out / "note.txt").write_text("mine")
+    error_line(nwn("export", str(ALL_CONSTRUCTS), "--format", "neuroml", "--out", str(out), "--force"), "note.txt")
+    assert (out / "note.txt").read_text() == "mine"
+    (out / "note.txt").unlink()
     assert nwn("export", str(ALL_CONSTRUCTS), "--format", "neuroml", "--out", str(out), "--force").returncode == 0
-    assert not (out / "note.txt").exists() and (out / MARKER).is_file()
+    assert (out / MARKER).is_file()
     assert sorted(p.name for p in tmp_path.iterdir()) == ["nml"]
 
 
@@ -216,10 +219,10 @@ def test_cli_refuses_a_folder_nwn_did_not_write_and_a_bad_format(tmp_path) -> No
     foreign = tmp_path / "mine"
     foreign.mkdir()
     (foreign / "data.txt").write_text("keep")
-    assert_one_line(nwn("export", str(ALL_CONSTRUCTS), "--format", "neuroml", "--out", str(foreign), "--force"),
+    error_line(nwn("export", str(ALL_CONSTRUCTS), "--format", "neuroml", "--out", str(foreign), "--force"),
                    "not an nwn export")
     assert (foreign / "data.txt").read_text() == "keep" and len(list(foreign.iterdir())) == 1
-    assert_one_line(nwn("export", str(ALL_CONSTRUCTS), "--format", "sbml", "--out", str(tmp_path / "x")),
+    error_line(nwn("export", str(ALL_CONSTRUCTS), "--format", "sbml", "--out", str(tmp_path / "x")),
                    "--format sbml", "neuroml")
     assert sorted(p.name for p in tmp_path.iterdir()) == ["mine"]
 

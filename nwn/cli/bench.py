@@ -12,14 +12,29 @@ import argparse
 import json
 from pathlib import Path
 
-from .common import default_circuit
+from .common import count, default_circuit
 
 __all__ = ["register"]
+
+
+def _check_arguments(ns: argparse.Namespace) -> None:
+    """Every count within :mod:`nwn.limits` before anything runs (one line, exit 2)."""
+    from nwn.limits import MAX_REPEATS, MAX_TICKS, check_count, check_duration
+    from nwn_dsl.errors import Location
+    from simulate.bodies.description import load_body_description
+
+    here = Location("nwn bench")
+    control_dt = load_body_description().physics.control_dt
+    check_count(ns.ticks, "--ticks", MAX_TICKS, unit="ticks", where=here)
+    check_duration(ns.duration, control_dt, "--duration", here)
+    check_duration(ns.sweep_duration, control_dt, "--sweep-duration", here)
+    check_count(ns.sweep_repeats, "--sweep-repeats", MAX_REPEATS, where=here)
 
 
 def cmd_bench(ns: argparse.Namespace) -> int:
     from nwn.bench.engine import figures, format_figures, format_results, run_benchmarks
 
+    _check_arguments(ns)
     if ns.sweep:
         return cmd_bench_sweep(ns)
     if ns.closed_loop:
@@ -70,7 +85,7 @@ def register(sub) -> None:
     p.add_argument("--circuit", action="append", help="also benchmark this circuit file (repeatable)")
     p.add_argument("--synthetic-only", action="store_true", help="only the engine table of the synthetic circuit")
     p.add_argument("--engine", action="store_true", help="only the engine table")
-    p.add_argument("--ticks", type=int, default=200, help="control ticks per engine timing (default 200)")
+    p.add_argument("--ticks", type=count, default=200, help="control ticks per engine timing (default 200)")
     p.add_argument("--duration", type=float, default=80.0, metavar="S",
                    help="simulated seconds of the closed-loop walk (default 80)")
     p.add_argument("--json", action="store_true", help="machine-readable output")
@@ -79,6 +94,6 @@ def register(sub) -> None:
                    help="sweep throughput: runs/min of 4 walks with 1 and 2 workers, 16 frozen points batched or not")
     p.add_argument("--sweep-duration", type=float, default=30.0, metavar="S",
                    help="simulated seconds per run of --sweep (default 30)")
-    p.add_argument("--sweep-repeats", type=int, default=2, metavar="N",
+    p.add_argument("--sweep-repeats", type=count, default=2, metavar="N",
                    help="times each sweep of --sweep runs, alternating (default 2)")
     p.set_defaults(func=cmd_bench)

@@ -8,7 +8,7 @@ import textwrap
 from pathlib import Path
 
 from nwn.run.settings import DEFAULT_CIRCUIT
-from nwn_dsl.errors import CircuitError, Location, printable
+from nwn_dsl.errors import CircuitError, printable
 
 from .common import add_circuit_argument, circuit_path, parse_assignments
 
@@ -86,15 +86,13 @@ def cmd_diagram(ns: argparse.Namespace) -> int:
 
 def cmd_circuits(ns: argparse.Namespace) -> int:
     """List the packaged circuits with their experiments and hypotheses, or copy them out."""
-    from nwn_dsl.library import copy_library, library_circuits, library_root
+    from nwn.circuits import copy_circuits
+    from nwn_dsl.library import library_circuits, library_root
 
     if ns.copy:
-        try:
-            copies = copy_library(ns.copy)
-        except FileExistsError as exc:
-            raise CircuitError(str(exc), Location("nwn circuits")) from None
+        copies = copy_circuits(Path(ns.copy))
         _say(f"copied {len(copies)} files of {library_root()} to {ns.copy}; validate the copy with "
-              f"`nwn validate {Path(ns.copy) / DEFAULT_CIRCUIT}`")
+             f"`nwn validate {Path(ns.copy) / DEFAULT_CIRCUIT}`")
         return 0
     circuits = library_circuits()
     if ns.json:

@@ -12,10 +12,46 @@ from nwn.errors import UsageError
 from nwn.run.settings import RunSpec, check_input_file, default_circuit, make_spec, parse_assignments
 from nwn_dsl.errors import CircuitError, Location
 
-__all__ = ["add_circuit_argument", "add_setting_arguments", "circuit_path", "config_from_args", "default_circuit",
+__all__ = ["add_circuit_argument", "add_setting_arguments", "circuit_path", "config_from_args", "count",
+           "default_circuit",
            "parse_assignments"]
 
 _HERE = Location("nwn run")
+def count(text: str) -> int:
+    """An argparse type for counts: a whole number, also spelt ``1e5`` (the limits are checked
+    by the command, which names the flag and its limit).
+
+    Parameters
+    ----------
+    text : str
+
+    Returns
+    -------
+    int
+
+    Raises
+    ------
+    argparse.ArgumentTypeError
+        Not a whole number.
+
+    Examples
+    --------
+    >>> count("2000"), count("1e15")
+    (2000, 1000000000000000)
+    """
+    try:
+        return int(text)
+    except ValueError:
+        pass
+    try:
+        value = float(text)
+        if value == int(value):
+            return int(value)
+    except (ValueError, OverflowError):
+        pass
+    raise argparse.ArgumentTypeError(f"expects a whole number, got '{text}'")
+
+
 def add_circuit_argument(p: argparse.ArgumentParser) -> None:
     """Add the optional circuit-file positional, defaulting to the packaged neuroWalknet hexapod.
 

@@ -223,8 +223,7 @@ def export_circuit(spec: ExportSpec) -> ExportResult:
         instances=list(spec.instances), held_body=plan.body if plan.held_from_body else None, files=described,
         lems_file=files_of["lems"], output_file=files_of["data"], micro_steps=program.micro_steps, dt=c.dt,
         steps=steps, units=len(units), connections=connections, recorded=len(recorded), version=version)
-    marker = {"format": spec.format, "circuit": c.name, "content_hash": c.content_hash(), "nwn": version,
-              "files": sorted(texts)}
+    marker = {"format": spec.format, "circuit": c.name, "content_hash": c.content_hash(), "nwn": version}
     folder = write_folder(spec.out, texts, marker, force=spec.force)
     sizes = {f: (folder / f).stat().st_size for f in sorted(p.name for p in folder.iterdir())}
     return ExportResult(folder, sizes, files_of["lems"], files_of["data"], files_of["units"], c.content_hash(),

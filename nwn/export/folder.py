@@ -1,46 +1,46 @@
-"""The output folder of an export: nwn writes only where it may, and never leaves half an export.
+"""The output folder of an export, under the output rules of :mod:`analysis.outputs`.
 
-An export folder carries a marker file (:data:`MARKER`) that names it as nwn's. A folder that
-exists and has no marker is refused; an earlier export is replaced only with ``force``. The new
-export is written into a hidden folder beside the target and renamed into place when complete,
-so a failure (a full disk, Ctrl-C) leaves the old folder, or nothing, under the target's name.
+An export folder carries a marker file (:data:`MARKER`) that names it as nwn's and lists its
+files. A folder that exists and is not an export is refused; an earlier export is replaced
+only with ``force``, and only if it holds nothing but the files its marker lists. The export is
+written into a hidden folder beside the target and renamed into place when complete, under the
+target's lock, so a failure (a full disk, Ctrl-C) leaves the old folder, or nothing.
 """
 
 from __future__ import annotations
 
 import json
-import shutil
-import uuid
 from collections.abc import Mapping
 from pathlib import Path
 
+from analysis.outputs import OutputError, OutputKind, check_target, lock, publish_dir
 from nwn.errors import UsageError
 from nwn_dsl.errors import Location
 
-__all__ = ["MARKER", "WRITTEN_BY", "check_folder", "is_export", "write_folder"]
+__all__ = ["EXPORT", "MARKER", "SCHEMA", "WRITTEN_BY", "check_folder", "is_export", "write_folder"]
 
-#: The file that names a folder as an nwn export.
+#: The file that names a folder as an nwn export and lists its files.
 MARKER = "nwn-export.json"
+SCHEMA = "nwn.export/1"
 WRITTEN_BY = "nwn export"
+#: An export folder: replaced whole (``--force``), recognised by its marker.
+EXPORT = OutputKind("export", "NeuroML export", frozenset({MARKER}), signature=(MARKER, "nwn.export/"),
+                    replaced=True)
 _HERE = Location("nwn export")
 
 
 def is_export(folder: Path) -> bool:
-    """True if ``folder`` holds nwn's marker (an earlier export).
+    """True if ``folder`` holds nwn's export marker (an earlier export).
 
     Returns
     -------
     bool
     """
-    try:
-        data = json.loads((Path(folder) / MARKER).read_text(encoding="utf-8"))
-    except (OSError, ValueError):
-        return False
-    return isinstance(data, dict) and data.get("written_by") == WRITTEN_BY
+    return EXPORT.recognises(Path(folder))
 
 
 def check_folder(target: str | Path, force: bool = False) -> Path:
-    """``target`` as a path if nwn may write the export there (see :func:`write_folder`), else CircuitError.
+    """``target`` as a path if nwn may write the export there (see :func:`write_folder`).
 
     Returns
     -------
@@ -49,18 +49,16 @@ def check_folder(target: str | Path, force: bool = False) -> Path:
     Raises
     ------
     UsageError
-        ``target`` is a file, a folder nwn did not write, or an earlier export without ``force``.
+        ``target`` is a file or a link, a folder nwn did not write, an earlier export without
+        ``force``, or an export holding files nwn did not write.
     """
-    target = Path(target)
-    if target.exists() or target.is_symlink():
-        if not target.is_dir():
-            raise UsageError(f"--out {target}: exists and is not a folder", _HERE)
-        if not is_export(target):
-            raise UsageError(f"--out {target}: the folder exists and is not an nwn export (no {MARKER}); nwn "
-                               "replaces only its own exports: choose a new folder", _HERE)
-        if not force:
-            raise UsageError(f"--out {target}: holds an earlier export (use --force to replace it)", _HERE)
-    return target
+    try:
+        return check_target(target, EXPORT, force)
+    except OutputError as exc:
+        message = str(exc)
+        if "is not a NeuroML export" in message:
+            message = message.replace("is not a NeuroML export", f"is not an nwn export (no {MARKER})")
+        raise UsageError(f"--out {message}", _HERE) from None
 
 
 def write_folder(target: str | Path, files: Mapping[str, str], marker: Mapping, force: bool = False) -> Path:
@@ -73,32 +71,31 @@ def write_folder(target: str | Path, files: Mapping[str, str], marker: Mapping, 
     files : mapping
         File name → text (UTF-8).
     marker : mapping
-        What the marker records (``written_by`` is added).
+        What the marker records (``schema``, ``written_by`` and ``files`` are added).
     force : bool
         Replace an earlier nwn export at ``target``.
 
+    Returns
+    -------
+    pathlib.Path
+
     Raises
     ------
-    CircuitError
-        ``target`` exists and is not an nwn export, or is one and ``force`` is off.
+    UsageError
+        ``target`` may not be written (see :func:`check_folder`), or another process writes it.
     """
-    target = check_folder(target, force)
-    target.absolute().parent.mkdir(parents=True, exist_ok=True)
-    tag = uuid.uuid4().hex[:8]
-    tmp = target.absolute().parent / f".{target.name}.tmp-{tag}"
-    old = target.absolute().parent / f".{target.name}.old-{tag}"
-    try:
-        tmp.mkdir()
+    target = Path(target)
+    record = {"schema": SCHEMA, "written_by": WRITTEN_BY, **marker,
+              "files": {name: len(text.encode("utf-8")) for name, text in files.items()}}
+
+    def fill(folder: Path) -> None:
         for name, text in files.items():
-            (tmp / name).write_text(text, encoding="utf-8")
-        (tmp / MARKER).write_text(json.dumps({"written_by": WRITTEN_BY, **marker}, indent=2) + "\n", encoding="utf-8")
-        if target.exists():
-            target.rename(old)
-        tmp.rename(target)
-    except BaseException:
-        shutil.rmtree(tmp, ignore_errors=True)
-        if old.exists() and not target.exists():
-            old.rename(target)
-        raise
-    shutil.rmtree(old, ignore_errors=True)
-    return target
+            (folder / name).write_text(text, encoding="utf-8")
+        (folder / MARKER).write_text(json.dumps(record, indent=2) + "\n", encoding="utf-8")
+
+    try:
+        with lock(target):
+            check_folder(target, force)
+            return publish_dir(target, fill)
+    except OutputError as exc:
+        raise UsageError(f"--out {exc}", _HERE) from None

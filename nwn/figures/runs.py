@@ -19,7 +19,9 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from analysis.bounded import JsonFileError
 from analysis.manifest import Manifest
+from analysis.outputs import OutputError, child
 from nwn.errors import UsageError
 from nwn.run.manifest import file_digest
 from nwn.run.settings import RunSpec
@@ -164,7 +166,10 @@ def _body_unchanged(manifest: Manifest) -> bool:
     path, digest = manifest.body.description, manifest.body.description_sha256
     if not path:
         return True
-    return Path(path).is_file() and file_digest(path) == digest
+    try:
+        return Path(path).is_file() and file_digest(path) == digest
+    except (OSError, JsonFileError):  # not a regular file: not the one the run used
+        return False
 
 
 def matches(path: Path, config: RunSpec) -> bool:
@@ -198,14 +203,14 @@ def _run_one(plan: RunPlan, out: Path) -> RunOutcome:
     from nwn.run.orchestrate import run_experiment
 
     start = time.perf_counter()
-    target = run_dir(out, plan.figure, plan.name)
     if plan.config is None:
         return RunOutcome(plan.key, "missing", 0.0, plan.missing or "")
     try:
+        target = child(out, RUNS_DIR, plan.figure, plan.name)
         if matches(target, plan.config):
             return RunOutcome(plan.key, "reused", time.perf_counter() - start)
         run_experiment(plan.config, target, force=True, quiet=True)
-    except (CircuitError, FloatingPointError, OSError) as exc:
+    except (CircuitError, FloatingPointError, OSError, OutputError) as exc:
         return RunOutcome(plan.key, "failed", time.perf_counter() - start, str(exc).splitlines()[0])
     return RunOutcome(plan.key, "ran", time.perf_counter() - start)
 

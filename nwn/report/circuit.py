@@ -9,6 +9,7 @@ from __future__ import annotations
 import tempfile
 from pathlib import Path
 
+from analysis.bounded import JsonFileError, read_text
 from analysis.manifest import Manifest
 from nwn.report import html
 from nwn.run.manifest import file_digest
@@ -54,7 +55,12 @@ def _changed_files(manifest: Manifest) -> list[str]:
         path = Path(entry.path)
         if not path.is_file():
             out.append(f"{path} (missing)")
-        elif file_digest(path) != entry.sha256:
+            continue
+        try:
+            changed = file_digest(path) != entry.sha256
+        except (OSError, JsonFileError):  # not a regular file (a FIFO, a device): not the one that ran
+            changed = True
+        if changed:
             out.append(f"{path} (changed since the run)")
     return out
 
@@ -83,12 +89,16 @@ def circuit_context(manifest: Manifest) -> tuple[CircuitContext | None, list[str
         return None, warnings + [f"the circuit no longer loads: {exc.problems[0]}"]
 
 
+#: Largest overlay file whose description the report reads again (bytes).
+MAX_OVERLAY_BYTES = 16 * 1024 * 1024
+
+
 def _description(path: Path) -> str:
     import yaml
 
     try:
-        doc = yaml.safe_load(path.read_text(encoding="utf-8"))
-    except (OSError, yaml.YAMLError):
+        doc = yaml.safe_load(read_text(path, MAX_OVERLAY_BYTES))
+    except (OSError, JsonFileError, yaml.YAMLError):
         return ""
     text = doc.get("description") if isinstance(doc, dict) else ""
     return " ".join(str(text or "").split())
@@ -129,7 +139,7 @@ def overlay_fragment(ctx: CircuitContext | None, manifest: Manifest) -> str:
     if overrides:
         parts.append(html.table([{"parameter": k, "value": v} for k, v in overrides.items()],
                                 caption="Parameters set on the command line (--set)"))
-    return "".join(parts)
+    return html.join(parts)
 
 
 def diagram_fragment(ctx: CircuitContext | None, instance: str) -> str:
@@ -170,5 +180,5 @@ def diagram_fragment(ctx: CircuitContext | None, instance: str) -> str:
         for k, (graph, caption) in enumerate(figures):
             target = Path(tmp) / f"diagram{k}.svg"
             renderer = diagram.render(graph, target, "svg")
-            parts.append(html.embed_file(target, caption=f"{caption} Drawn by {renderer}."))
-    return "".join(parts)
+            parts.append(html.embed_file(tmp, target.name, caption=f"{caption} Drawn by {renderer}."))
+    return html.join(parts)

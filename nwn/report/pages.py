@@ -11,7 +11,6 @@ run. Pages are written with :mod:`nwn.report.html`: no network, figures inline.
 from __future__ import annotations
 
 import os
-from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
@@ -53,6 +52,10 @@ def write_report(path: str | Path, out: str | Path | None = None, leg: str | Non
                  video: str | Path | None = None, embed_video: bool = False) -> Path:
     """Write the page of a run directory or a sweep folder (``nwn report``).
 
+    ``out`` must be a new file name or a page of nwn's own (checked before the page is built);
+    everything read from the run directory is text in the page, and only files inside it are
+    embedded (:mod:`nwn.report.html`).
+
     Parameters
     ----------
     path : str or pathlib.Path
@@ -72,13 +75,15 @@ def write_report(path: str | Path, out: str | Path | None = None, leg: str | Non
     UsageError
         ``path`` is neither, ``leg`` is not a leg of the run, or the run directory is
         incomplete or changed.
+    OutputError
+        ``out`` is a folder, a link or a file that is not a page of nwn's own.
     """
     from analysis import RunDirectoryError
 
     path = Path(path)
     if not path.is_dir():
         raise UsageError(f"{path} is not a run directory or a sweep folder", _HERE)
-    target = Path(out) if out else path / DEFAULT_NAME
+    target = html.check_page(Path(out) if out else path / DEFAULT_NAME)
     try:
         if is_sweep(path):
             document = sweep_page(path)
@@ -92,19 +97,22 @@ def write_report(path: str | Path, out: str | Path | None = None, leg: str | Non
 # ---------------------------------------------------------------- a run
 
 
-def _schedule_text(points: Sequence[Sequence[float]] | None) -> str:
-    if not points:
+def _schedule_text(points: Any) -> str:
+    """``[[t, v], ...]`` as text (anything else as "—")."""
+    if not isinstance(points, (list, tuple)) or not all(
+            isinstance(p, (list, tuple)) and len(p) == 2 and all(isinstance(x, (int, float)) for x in p)
+            for p in points) or not points:
         return "—"
     return ", ".join(f"{v:g} mV from {t:g} s" for t, v in points)
 
 
-def _header(run, summary: dict, manifest) -> str:
+def _header(run, summary: dict, manifest) -> html.Markup:
     body, circuit, timing = manifest.body, manifest.circuit, manifest.timing
     velocity = manifest.settings.get("velocity")
     pairs = [
         ("experiment", manifest.experiment or "none (base circuit)"),
         ("circuit", f"{circuit.name} — {circuit.path}"),
-        ("circuit hash", f"<code>{html.escape(circuit.hash)}</code>"),
+        ("circuit hash", html.code(circuit.hash)),
         ("overlays", ", ".join(Path(o.path).name for o in circuit.overlays) or "none"),
         ("velocity schedule", _schedule_text(velocity.value if velocity is not None else None)),
         ("duration", f"{manifest.duration:g} s ({run.n_samples} samples of {run.dt:g} s)"),
@@ -115,7 +123,7 @@ def _header(run, summary: dict, manifest) -> str:
          .strip() or "—"),
         ("real-time factor", f"{timing.real_time_factor:.2f}× ({timing.total_s:.1f} s wall clock)"),
         ("started", manifest.started or "—"),
-        ("command", f"<code>{html.escape(' '.join(manifest.command_line))}</code>"),
+        ("command", html.code(" ".join(manifest.command_line))),
         ("versions", ", ".join(f"{k} {v}" for k, v in manifest.versions.items() if v) or "—"),
     ]
     rows = [{"setting": k, "value": _schedule_text(v.value) if k == "velocity" and isinstance(v.value, list)
@@ -124,7 +132,7 @@ def _header(run, summary: dict, manifest) -> str:
                                      else "")
 
 
-def run_header(run, summary: dict) -> str:
+def run_header(run, summary: dict) -> html.Markup:
     """The provenance of a run as an HTML fragment (the report's first section; ``Run._repr_html_``).
 
     Parameters
@@ -134,7 +142,7 @@ def run_header(run, summary: dict) -> str:
 
     Returns
     -------
-    str
+    markupsafe.Markup
         An HTML fragment (every value escaped).
     """
     return html.key_values([("run", str(run.path))]) + _header(run, summary, run.manifest)
@@ -174,7 +182,7 @@ def _gait_tables(summary: dict, windows: list[dict], width: float) -> str:
                                  for w in windows],
                                 caption=f"Gait class in windows of {width:g} s (at least {WINDOW_PERIODS} step "
                                         "periods each)"))
-    return "".join(parts)
+    return html.join(parts)
 
 
 def _burst_tables(summary: dict) -> str:
@@ -196,21 +204,30 @@ def _burst_tables(summary: dict) -> str:
     silent = deaff.get("legs_without_bursts") or []
     if silent:
         parts.append(html.note(f"Legs without bursts: {', '.join(silent)}."))
-    return "".join(parts)
+    return html.join(parts)
 
 
-def _video_fragment(run_dir: Path, page: Path, manifest, video: str | Path | None, embed: bool) -> str:
-    candidates = [Path(video)] if video else []
-    if manifest.video:
-        recorded = Path(manifest.video)
-        candidates.append(recorded if recorded.is_absolute() else run_dir / recorded)
-    candidates += sorted(run_dir.glob("*.mp4"))
-    found = next((c for c in candidates if c.is_file()), None)
-    if found is None:
+def _video_fragment(run_dir: Path, page: Path, manifest: dict, video: str | Path | None, embed: bool) -> str:
+    """The run's video: the one given (by the user, e.g. ``nwn run --video``), else the
+    manifest's ``video`` or an ``.mp4`` file, both only if they are files inside the run directory.
+    Only a file inside the run directory (links resolved) is embedded."""
+    candidates: list[Path] = []
+    if video and Path(video).is_file():
+        candidates.append(Path(video))
+    recorded = manifest.video
+    for name in ([recorded] if recorded else []) + sorted(p.name for p in run_dir.glob("*.mp4")):
+        found = html.inside(run_dir, name)
+        if found is not None:
+            candidates.append(found)
+    if not candidates:
         return ""
-    href = os.path.relpath(found.resolve(), page.resolve().parent)
-    return html.section("Video", html.video(Path(href).as_posix(), caption=f"{found.name}",
-                                            embed=found if embed else None))
+    chosen = candidates[0]
+    href = os.path.relpath(chosen.resolve(), page.resolve().parent)
+    inline = html.inside(run_dir, chosen.resolve()) if embed else None
+    if embed and inline is None:
+        return html.section("Video", html.note(f"{chosen.name} is not inside the run directory, so it is linked, "
+                                               "not embedded."), html.video(Path(href).as_posix(), chosen.name))
+    return html.section("Video", html.video(Path(href).as_posix(), caption=chosen.name, embed=inline))
 
 
 def _pairs(run) -> tuple[list[tuple[str, str]], list[tuple[str, str]]]:
@@ -236,7 +253,7 @@ def _phase_section(title: str, run, active, pairs, t_range, mark, cycle: str, ev
 
 
 def run_page(run_dir: str | Path, page: str | Path | None = None, leg: str | None = None,
-             video: str | Path | None = None, embed_video: bool = False) -> str:
+             video: str | Path | None = None, embed_video: bool = False) -> html.Markup:
     """The HTML document of one run directory.
 
     Parameters
@@ -250,20 +267,18 @@ def run_page(run_dir: str | Path, page: str | Path | None = None, leg: str | Non
 
     Returns
     -------
-    str
+    markupsafe.Markup
+        The document (:func:`nwn.report.html.page`).
 
     Raises
     ------
     UsageError
         ``leg`` is not a leg of the run.
     """
-    import json
-
     from analysis import load_run, summarize
     from analysis.deafferented import activity
     from analysis.plots import bar_figure
     from analysis.report_plots import body_figure, leg_traces_figure
-    from analysis.run_dir import SUMMARY_NAME
     from analysis.timeline import gait_windows
     from nwn.report.circuit import circuit_context, diagram_fragment, overlay_fragment
 
@@ -274,10 +289,7 @@ def run_page(run_dir: str | Path, page: str | Path | None = None, leg: str | Non
     leg = leg or run.legs[0]
     if leg not in run.legs:
         raise UsageError(f"--leg {leg}: not a leg of this run; legs: {', '.join(run.legs)}", _HERE)
-    saved = run_dir / SUMMARY_NAME
-    t_start = json.loads(saved.read_text())["window"]["t_start"] if saved.is_file() \
-        else manifest.analysis.t_start
-    summary = summarize(run, t_start=t_start)
+    summary = summarize(run, t_start=_saved_window(run_dir, manifest))
     mark = summary["window"]["t_start"]
     t_range = (float(run.t[0]), float(run.t[-1] + run.dt))
     swing, mn = run.get("swing"), run.get("mn")
@@ -286,7 +298,7 @@ def run_page(run_dir: str | Path, page: str | Path | None = None, leg: str | Non
     ctx, warnings = circuit_context(manifest)
 
     sections = [html.section("Run", _header(run, summary, manifest),
-                             "".join(html.note(f"Warning: {w}") for w in warnings)),
+                             *(html.note(f"Warning: {w}") for w in warnings)),
                 html.section("Overlays", overlay_fragment(ctx, manifest))]
     if walking and swing is not None:
         fig = bar_figure(run.t, swing, run.legs, "swing (black)", t_range, mark, order)
@@ -332,26 +344,56 @@ def run_page(run_dir: str | Path, page: str | Path | None = None, leg: str | Non
                                       f"{manifest.duration:g} s",
                                       f"body {manifest.body.kind}",
                                       f"gait {gait}" if gait else "") if p)
-    return html.page(f"Run {run_dir.name}", "".join(sections), subtitle, toc=True)
+    return html.page(f"Run {run_dir.name}", [s for s in sections if s], subtitle, toc=True)
+
+
+def _saved_window(run_dir: Path, manifest) -> float | None:
+    """The analysis window's start the run was summarised with (summary.json, else the manifest)."""
+    from analysis.bounded import JsonFileError, read_json
+    from analysis.run_dir import SUMMARY_NAME, RunDirectoryError
+
+    saved = run_dir / SUMMARY_NAME
+    if saved.is_file():
+        try:
+            summary = read_json(saved)
+        except JsonFileError as exc:  # it names the file and why
+            raise RunDirectoryError(str(exc)) from None
+        except OSError as exc:
+            raise RunDirectoryError(f"{saved}: {exc.strerror or exc}") from None
+        window = summary.get("window") if isinstance(summary, dict) else None
+        t_start = window.get("t_start") if isinstance(window, dict) else None
+        return float(t_start) if isinstance(t_start, (int, float)) and not isinstance(t_start, bool) else None
+    return manifest.analysis.t_start
 
 
 # ---------------------------------------------------------------- a sweep
 
 
 def _read_results(folder: Path) -> list[dict[str, Any]]:
+    """The rows of ``results.csv`` (UTF-8, within the table size limit; RunDirectoryError otherwise)."""
     import csv
+    import io
+
+    from analysis.bounded import JsonFileError, read_text
+    from analysis.run_dir import RunDirectoryError
 
     path = folder / "results.csv"
     if not path.is_file():
         return []
-    with path.open(newline="", encoding="utf-8") as fh:
-        rows = list(csv.DictReader(fh))
-    return [{k: _number(v) for k, v in row.items()} for row in rows]
+    try:
+        rows = list(csv.DictReader(io.StringIO(read_text(path), newline="")))
+    except JsonFileError as exc:  # it names the file and why
+        raise RunDirectoryError(str(exc)) from None
+    except (OSError, csv.Error) as exc:
+        raise RunDirectoryError(f"{path}: not a results table ({exc})") from None
+    return [{str(k): _parsed(v) for k, v in row.items()} for row in rows]
 
 
-def _number(text: str) -> Any:
-    if text == "":
+def _parsed(text: Any) -> Any:
+    if text is None or text == "":
         return None
+    if isinstance(text, list):  # a row with more cells than the header (csv's rest key)
+        return ", ".join(map(str, text))
     try:
         return float(text)
     except ValueError:
@@ -375,17 +417,10 @@ def _small_multiple(run_dir: Path) -> str:
         return html.note(f"{run_dir.name}: nothing to plot")
     own = run_dir / DEFAULT_NAME
     link = html.link(f"{run_dir.name}/{DEFAULT_NAME}", "the run's page") if own.is_file() else None
-    return html.figure_svg(fig, caption_html=link)
+    return html.figure_svg(fig, caption=link)
 
 
-def _markdown_paragraph(text: str) -> str:
-    """A paragraph of results.md: plain text with `code` spans."""
-    pieces = text.strip().split("`")
-    inner = "".join(f"<code>{html.escape(p)}</code>" if k % 2 else html.escape(p) for k, p in enumerate(pieces))
-    return f"<p>{inner}</p>\n"
-
-
-def sweep_page(folder: str | Path) -> str:
+def sweep_page(folder: str | Path) -> html.Markup:
     """The HTML document of a sweep folder: the results table, then one small footfall per run.
 
     Parameters
@@ -394,18 +429,39 @@ def sweep_page(folder: str | Path) -> str:
 
     Returns
     -------
-    str
+    markupsafe.Markup
+        The document (:func:`nwn.report.html.page`).
+
+    Raises
+    ------
+    RunDirectoryError
+        ``results.csv`` or ``results.md`` is not UTF-8, too large or not a table, or a run is
+        incomplete.
     """
     from analysis.run_dir import TRACE_NAME
 
     folder = Path(folder)
     runs = sorted(p for p in folder.iterdir() if p.is_dir() and (p / TRACE_NAME).is_file())
     rows = _read_results(folder)
-    md = folder / "results.md"
-    intro = md.read_text(encoding="utf-8").split("\n\n")[1:3] if md.is_file() else []
-    parts = [html.section("Sweep", *(_markdown_paragraph(p) for p in intro if not p.startswith("|")),
+    intro = _markdown_intro(folder / "results.md")
+    parts = [html.section("Sweep", *(html.paragraph(html.text_with_code(p)) for p in intro if not p.startswith("|")),
                           html.table(rows, caption="results.csv") if rows else html.note("No results.csv.")),
              html.section("Runs", html.note("One diagram per run, in the order of the table; black marks swing "
                                             "(walking) or depressor bursts (frozen body)."),
                           html.grid((_small_multiple(r) for r in runs), columns=3))]
-    return html.page(f"Sweep {folder.name}", "".join(parts), f"{len(runs)} runs")
+    return html.page(f"Sweep {folder.name}", parts, f"{len(runs)} runs")
+
+
+def _markdown_intro(path: Path) -> list[str]:
+    """The paragraphs after the title of ``results.md`` (the command and the columns)."""
+    from analysis.bounded import JsonFileError, read_text
+    from analysis.run_dir import RunDirectoryError
+
+    if not path.is_file():
+        return []
+    try:
+        return read_text(path).split("\n\n")[1:3]
+    except JsonFileError as exc:  # it names the file and why
+        raise RunDirectoryError(str(exc)) from None
+    except OSError as exc:
+        raise RunDirectoryError(f"{path}: {exc.strerror or exc}") from None

@@ -8,7 +8,6 @@ own. The record type, :class:`analysis.manifest.Manifest`, belongs to the run-di
 
 from __future__ import annotations
 
-import hashlib
 import platform
 import sys
 from functools import lru_cache
@@ -56,7 +55,8 @@ def _versions() -> dict[str, str | None]:
 
 
 def file_digest(path: str | Path) -> str:
-    """SHA-256 of a file's content.
+    """SHA-256 of a regular file's content, read in chunks (a FIFO or device named by a manifest
+    is an error, not a hang).
 
     Parameters
     ----------
@@ -66,8 +66,15 @@ def file_digest(path: str | Path) -> str:
     -------
     str
         64 hex digits.
+
+    Raises
+    ------
+    analysis.bounded.JsonFileError
+        ``path`` is not a regular file.
     """
-    return hashlib.sha256(Path(path).read_bytes()).hexdigest()
+    from analysis.bounded import sha256_file
+
+    return sha256_file(path)
 
 
 def command_line() -> list[str]:

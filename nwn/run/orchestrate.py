@@ -13,28 +13,18 @@ from pathlib import Path
 from typing import Any
 
 from analysis.manifest import FailureRecord, StoppedManifest
+from analysis.outputs import lock
 from analysis.run_dir import check_target, write_run_dir
 from nwn.errors import UsageError
 from nwn.run.manifest import build_manifest
 from nwn.run.record import Run
-from nwn.run.settings import RunSettings, RunSpec
+from nwn.run.settings import RunSettings, RunSpec, library_roots
 from nwn_dsl.cache import compile_cached
 from nwn_dsl.errors import CircuitError, Location
-from nwn_dsl.library import find_root
 
 __all__ = ["make_body", "resolve_run", "run_experiment"]
 
 _HERE = Location("nwn run")
-
-
-def _library_roots(circuit: Path) -> list[Path]:
-    """Where a circuit's own bodies may be: its circuits root and the folder above it.
-
-    A library copied with ``nwn circuits --copy DIR`` keeps ``DIR/neurowalknet/`` beside
-    ``DIR/bodies/``, so the copy runs on its own (editable) body descriptions.
-    """
-    root = find_root(circuit)
-    return [root, root.parent]
 
 
 def make_body(settings: RunSettings, config: RunSpec):
@@ -59,7 +49,7 @@ def make_body(settings: RunSettings, config: RunSpec):
 
     try:
         return build(settings.body, settings.posture, physics_dt=config.physics_dt, gui=config.gui, seed=config.seed,
-                     roots=_library_roots(Path(config.circuit)))
+                     roots=library_roots(Path(config.circuit)))
     except ValueError as exc:
         raise UsageError(f"{exc} (body from {settings.all['body'].source}, posture from "
                            f"{settings.all['posture'].source})", _HERE) from None
@@ -135,11 +125,22 @@ def run_experiment(config: RunSpec, out: str | Path, force: bool = False, quiet:
     UsageError
         A setting cannot be run, or the network's state became non-finite (the run directory
         is then written and marked incomplete, with the reason).
+    OutputError
+        ``out`` may not be written (:mod:`analysis.outputs`: a user's folder, a run directory
+        without ``force``, another process writing it). ``out`` is locked for the whole run and
+        checked before anything is compiled.
     """
+    with lock(out):
+        check_target(out, force)
+        return _run_locked(config, out, force, quiet, hooks, plots)
+
+
+def _run_locked(config: RunSpec, out: str | Path, force: bool, quiet: bool,
+                hooks: Sequence[Callable[[Any], Any]], plots: bool) -> Run:
+    """:func:`run_experiment` while this process holds the lock of ``out``."""
     from analysis.summary import analyze_run
     from simulate.runner import NonFiniteState, Runner
 
-    check_target(out, force)
     started = dt.datetime.now(dt.UTC).isoformat(timespec="seconds")
     compiled, settings = resolve_run(config)
     body = make_body(settings, config)

@@ -25,10 +25,11 @@ from pathlib import Path
 from typing import Any
 
 from nwn.errors import NwnWarning, UsageError
+from nwn.limits import MAX_SEED, check_count, check_duration, check_physics_step
 from nwn_dsl.errors import CircuitError, Location
 
 __all__ = ["DEFAULTS", "DEFAULT_CIRCUIT", "RunSettings", "RunSpec", "Setting", "check_input_file", "default_circuit",
-           "make_spec", "parse_assignments", "resolve_settings"]
+           "library_roots", "make_spec", "parse_assignments", "resolve_settings"]
 
 #: The circuit every command uses when none is given, relative to the packaged library.
 DEFAULT_CIRCUIT = "neurowalknet/hexapod.yaml"
@@ -246,7 +247,8 @@ def make_spec(circuit: str | Path | None = None, *, overlays: Iterable[str | Pat
     if gui and not os.environ.get("DISPLAY"):
         raise UsageError("--gui needs a display (DISPLAY is not set); without it use --video FILE.mp4", _HERE)
     return RunSpec(circuit=path, overlays=files, params=given, velocity=_schedule(velocity),
-                   duration=_positive("--duration", duration), seed=0 if seed is None else int(seed), body=body,
+                   duration=_positive("--duration", duration),
+                   seed=0 if seed is None else check_count(seed, "--seed", MAX_SEED, low=0, where=_HERE), body=body,
                    posture=posture, physics_dt=_positive("--physics-dt", physics_dt), record=list(record),
                    experiment=experiment, gui=gui, t_start=None if t_start is None else float(t_start), video=video)
 
@@ -384,6 +386,7 @@ class RunSettings:
         self.body: str = str(self.all["body"].value)
         self.posture: str = str(self.all["posture"].value)
         self.duration: float = float(self.all["duration"].value)
+        self._check_size(config)
         t_start = self.all.get("analysis.t_start")
         self.t_start: float | None = None if t_start is None else float(t_start.value)
         if self.t_start is not None and not 0 <= self.t_start < self.duration:
@@ -402,6 +405,53 @@ class RunSettings:
 
     def to_json(self) -> dict[str, dict[str, Any]]:
         return {key: s.to_json() for key, s in self.all.items()}
+
+    def _check_size(self, config: RunSpec) -> None:
+        """Control ticks and physics steps per tick within :mod:`nwn.limits`, before any allocation.
+
+        An unknown body is left to :func:`nwn.run.orchestrate.make_body`, which names the choices."""
+        from simulate.bodies.description import load_body_description
+        from simulate.bodies.registry import resolve_body
+
+        try:
+            spec = resolve_body(self.body, library_roots(Path(config.circuit)))
+        except ValueError:
+            return
+        physics = load_body_description(spec.description_path).physics
+        source = self.all["duration"].source
+        if source == SOURCE_COMMAND_LINE:
+            check_duration(self.duration, physics.control_dt, "--duration", _HERE)
+        else:
+            check_duration(self.duration, physics.control_dt, "duration", Location(source))
+        if spec.frozen:
+            return
+        if config.physics_dt is not None:
+            check_physics_step(config.physics_dt, physics.control_dt, "--physics-dt", _HERE)
+        else:
+            check_physics_step(physics.physics_dt, physics.control_dt, "physics_dt",
+                               Location(str(spec.description_path)))
+
+
+def library_roots(circuit: Path) -> list[Path]:
+    """Where a circuit's own bodies may be: its circuits root and the folder above it.
+
+    A library copied with ``nwn circuits --copy DIR`` keeps ``DIR/neurowalknet/`` beside
+    ``DIR/bodies/``, so the copy runs on its own (editable) body descriptions.
+
+    Parameters
+    ----------
+    circuit : pathlib.Path
+        The circuit file.
+
+    Returns
+    -------
+    list of pathlib.Path
+        The folders whose ``bodies/`` hold the body descriptions of the circuit's library.
+    """
+    from nwn_dsl.library import find_root
+
+    root = find_root(circuit)
+    return [root, root.parent]
 
 
 def _value_range(compiled) -> tuple[float, float] | None:

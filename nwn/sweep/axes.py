@@ -17,16 +17,18 @@ Each point gets a run-directory name from its index and values, e.g.
 from __future__ import annotations
 
 import itertools
+import math
 import re
 from collections.abc import Iterable
 from dataclasses import dataclass
 from pathlib import Path
 
 from nwn.errors import UsageError
+from nwn.limits import MAX_SEED, MAX_SWEEP_POINTS, check_count
 from nwn_dsl.errors import Location, suggest
 
-__all__ = ["Axes", "NO_OVERLAY", "Point", "SweepParam", "check_params", "grid", "param_axis", "parse_overlay_set",
-           "parse_param", "parse_seeds", "parse_velocities", "points", "seed_axis"]
+__all__ = ["Axes", "NO_OVERLAY", "Point", "SweepParam", "check_params", "count_points", "grid", "param_axis",
+           "parse_overlay_set", "parse_param", "parse_seeds", "parse_velocities", "points", "seed_axis"]
 
 _HERE = Location("nwn sweep")
 _PARAM = re.compile(r"^\s*(?P<name>[A-Za-z_][\w.]*)\s*(?:\[(?P<legs>[^\]]*)\])?\s*=(?P<values>.*)$")
@@ -206,6 +208,8 @@ def parse_seeds(text: str | None) -> tuple[int, ...] | None:
             lo, hi = int(span[1]), int(span[2])
             if hi < lo:
                 raise UsageError(f"--seeds: empty range '{item.strip()}'", _HERE)
+            check_count(len(seeds) + hi - lo + 1, f"--seeds {text.strip()}:", MAX_SWEEP_POINTS, unit="seeds",
+                        where=_HERE)
             seeds += range(lo, hi + 1)
         elif item.strip().isdigit():
             seeds.append(int(item))
@@ -213,6 +217,8 @@ def parse_seeds(text: str | None) -> tuple[int, ...] | None:
             raise UsageError(f"--seeds expects N-M or N,M,... (non-negative integers), got '{item.strip()}'", _HERE)
     if len(set(seeds)) != len(seeds):
         raise UsageError(f"--seeds: repeated seed in '{text}'", _HERE)
+    if any(seed > MAX_SEED for seed in seeds):
+        raise UsageError(f"--seeds: a seed is larger than {MAX_SEED}", _HERE)
     return tuple(seeds)
 
 
@@ -399,8 +405,32 @@ class Point:
         return row
 
 
+def count_points(axes: Axes) -> int:
+    """How many points the grid has, without listing them.
+
+    Parameters
+    ----------
+    axes : Axes
+
+    Returns
+    -------
+    int
+
+    Examples
+    --------
+    >>> count_points(Axes(params=(parse_param("R5chD=0,0.1"),), seeds=tuple(range(10 ** 6))))
+    2000000
+    """
+    n_values = 1
+    if axes.params:
+        n_values = len(axes.params[0].values) if axes.zipped else math.prod(len(p.values) for p in axes.params)
+    return math.prod(len(axis) for axis in (axes.overlays, axes.velocities, axes.seeds) if axis is not None) * n_values
+
+
 def points(axes: Axes) -> list[Point]:
     """Every point of the grid, named ``NN_part_part...`` (the index's width grows with the count).
+
+    At most :data:`nwn.limits.MAX_SWEEP_POINTS`: the count is checked before any point is made.
 
     Parameters
     ----------
@@ -410,6 +440,11 @@ def points(axes: Axes) -> list[Point]:
     -------
     list of Point
 
+    Raises
+    ------
+    UsageError
+        More points than the limit.
+
     Examples
     --------
     >>> axes = Axes(params=(parse_param("R5chD=0,0.1"),), velocities=(20.0, 40.0))
@@ -418,6 +453,7 @@ def points(axes: Axes) -> list[Point]:
     >>> points(axes)[1].row(axes)
     {'velocity': 20.0, 'R5chD': 0.1}
     """
+    check_count(count_points(axes), "sweep of", MAX_SWEEP_POINTS, unit="points", where=_HERE)
     overlays = axes.overlays if axes.overlays is not None else (None,)
     velocities = axes.velocities if axes.velocities is not None else (None,)
     values = grid(list(axes.params), axes.zipped) if axes.params else [()]

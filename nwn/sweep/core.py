@@ -17,6 +17,7 @@ burst periods and phases of each run and ``sweep.json`` with the points.
 from __future__ import annotations
 
 import json
+import os
 import shlex
 import sys
 import time
@@ -25,8 +26,10 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from analysis.run_dir import SUMMARY_NAME, read_manifest
-from nwn.errors import UsageError
+from analysis.bounded import JsonFileError, read_json
+from analysis.outputs import RUN, SWEEP, atomic_write_text, check_target, claim, lock
+from analysis.run_dir import SUMMARY_NAME, RunDirectoryError, read_manifest
+from nwn.limits import MAX_WORKERS, check_count
 from nwn.run.manifest import command_line
 from nwn.run.orchestrate import RunSettings, resolve_run
 from nwn.run.settings import RunSpec
@@ -41,6 +44,7 @@ from nwn.sweep.store import (
     check_folder,
     clean_stale,
     kept_run,
+    write_generated,
     write_json_atomic,
     write_run_files,
 )
@@ -239,12 +243,18 @@ def _sweep_block(p: PreparedPoint, spec: SweepSpec) -> dict[str, Any]:
 
 def _reanalyze(path: Path, p: PreparedPoint, plots: bool) -> dict[str, Any]:
     """The summary of a kept run, recomputed when this sweep asks for another window or for plots."""
-    manifest = read_manifest(path)
-    summary = json.loads((path / SUMMARY_NAME).read_text(encoding="utf-8"))
     asked = p.settings.t_start
+    try:
+        manifest = read_manifest(path)
+        summary = read_json(path / SUMMARY_NAME)
+    except (RunDirectoryError, OSError, JsonFileError):  # changed since the plan: analysed again (or refused)
+        return analyse_run(path, asked, plots)
+    window = summary.get("window") if isinstance(summary, dict) else None
+    if not isinstance(window, dict):
+        return analyse_run(path, asked, plots)
     if asked == manifest.analysis.t_start and ((manifest.sweep is not None and manifest.sweep.plots) or not plots):
         return summary
-    if asked is not None and asked == (summary.get("window") or {}).get("t_start") and not plots:
+    if asked is not None and asked == window.get("t_start") and not plots:
         return summary
     return analyse_run(path, asked, plots)
 
@@ -297,9 +307,7 @@ def _workers(spec: SweepSpec) -> int:
     if spec.scheduler is not None:
         return dask_workers(spec.scheduler)
     workers = available_cores() if spec.workers is None else spec.workers
-    if workers < 1:
-        raise UsageError(f"--workers must be at least 1, got {workers}", _HERE)
-    return workers
+    return check_count(workers, "--workers", MAX_WORKERS, where=_HERE)
 
 
 def plan_sweep(spec: SweepSpec) -> SweepPlan:
@@ -312,13 +320,17 @@ def plan_sweep(spec: SweepSpec) -> SweepPlan:
     CircuitError
         The circuit or an overlay is invalid.
     """
+    if spec.scheduler is not None:  # a scheduler that is not one fails before anything is compiled
+        from nwn.sweep.execution import probe
+
+        probe(spec.scheduler)
     base = spec.base
     compiled, settings = resolve_run(base)
     check_params(list(spec.axes.params), compiled)
     remember(base, compiled)
     prepared = prepare_points(base, spec.axes, points(spec.axes), compiled, spec.out,
                               _settings_resolver(base, compiled))
-    check_folder(spec.out, spec.force)
+    check_folder(spec.out)
     kept: dict[str, Any] = {}
     if not spec.force:
         for p in prepared:
@@ -326,6 +338,9 @@ def plan_sweep(spec: SweepSpec) -> SweepPlan:
             if summary is not None:
                 kept[p.point.name] = summary
     todo = [p for p in prepared if p.point.name not in kept]
+    for p in todo:  # a user's file or folder where a run would go stops the sweep before it starts
+        if os.path.lexists(spec.out / p.point.name):
+            check_target(spec.out / p.point.name, RUN, force=True)
     workers = _workers(spec)
     tasks = make_tasks(todo, spec.batch, workers, _task_factory(spec, command_line()))
     return SweepPlan(spec, settings, prepared, kept, tasks, workers)
@@ -354,14 +369,18 @@ def run_sweep(spec: SweepSpec | SweepPlan, log: Callable[[str], None] | None = N
         Interrupted: the runs written so far stay, the next call continues.
     """
     plan = spec if isinstance(spec, SweepPlan) else plan_sweep(spec)
-    spec, log = plan.spec, log or (lambda line: None)
-    out = spec.out
-    out.mkdir(parents=True, exist_ok=True)
+    with lock(plan.spec.out):
+        return _run_plan(plan, log or (lambda line: None))
+
+
+def _run_plan(plan: SweepPlan, log: Callable[[str], None]) -> Sweep:
+    """:func:`run_sweep` while this process holds the sweep folder's lock (:mod:`analysis.outputs`)."""
+    spec, out = plan.spec, plan.spec.out
+    check_folder(out)
+    claim(out, SWEEP)
     clean_stale(out, [p.point.name for p in plan.prepared])
     for p in plan.todo:
-        for path, text in p.generated.items():
-            Path(path).parent.mkdir(parents=True, exist_ok=True)
-            Path(path).write_text(text, encoding="utf-8")
+        write_generated(out, p.generated)
     write_json_atomic(out / SWEEP_FILE, _sweep_json(spec.base, spec.axes, plan.prepared))
     log(f"sweep: {plan.describe()}")
     wall = time.perf_counter()
@@ -401,4 +420,4 @@ def _write_results(rows: list[dict[str, Any]], out: Path, base: RunSpec, setting
               f"Circuit {base.circuit}; overlays: {', '.join(str(o) for o in base.overlays) or 'none'}; "
               f"{settings.duration:g} s per run, body {settings.body}. "
               f"{_COLUMNS[_open_loop(settings.body)]}\n\n")
-    (out / RESULTS_MD).write_text(header + markdown(rows), encoding="utf-8")
+    atomic_write_text(out / RESULTS_MD, header + markdown(rows))

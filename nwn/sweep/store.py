@@ -12,58 +12,44 @@ point's configuration hash (:func:`nwn.sweep.points.point_hash`).
 from __future__ import annotations
 
 import json
-import os
 import shutil
-import uuid
 from collections.abc import Iterable, Mapping
 from pathlib import Path
 from typing import Any
 
+from analysis.bounded import JsonFileError, read_json
 from analysis.manifest import Manifest
+from analysis.outputs import SWEEP, atomic_write_text, check_target, child
 from analysis.run_dir import (
     SUMMARY_NAME,
     TRACE_NAME,
     RunDirectoryError,
-    check_target,
     publish_run_dir,
     read_manifest,
     write_files,
 )
-from nwn.errors import UsageError
 from nwn.sweep.record import SWEEP_FILE
-from nwn_dsl.errors import Location
 
-__all__ = ["SWEEP_FILE", "check_folder", "clean_stale", "kept_run", "write_json_atomic", "write_run_files"]
-
-_HERE = Location("nwn sweep")
-#: Folder entries that a sweep folder holds besides run directories.
-_SWEEP_ENTRIES = (SWEEP_FILE, "results.csv", "results.md", "overlays")
+__all__ = ["SWEEP_FILE", "check_folder", "clean_stale", "kept_run", "write_generated", "write_json_atomic",
+           "write_run_files"]
 
 
-def check_folder(out: Path, force: bool) -> None:
-    """Refuse a non-empty folder that is not a sweep folder (unless ``force``), and one that cannot be written.
+def check_folder(out: Path) -> None:
+    """Refuse a folder that is neither new, empty nor a sweep folder, and one that cannot be written.
+
+    The rules of :mod:`analysis.outputs`: ``--force`` redoes runs, it does not make a user's
+    folder a sweep folder.
 
     Parameters
     ----------
     out : pathlib.Path
-    force : bool
 
     Raises
     ------
-    UsageError
-        The folder holds other files, is not a directory, or does not accept files.
+    OutputError
+        The folder holds other files, is a link, or accepts no files.
     """
-    check_target(out, force=True)
-    if not out.exists():
-        return
-    if not out.is_dir():
-        raise UsageError(f"{out} exists and is not a directory", _HERE)
-    if force or (out / SWEEP_FILE).is_file():
-        return
-    found = [p.name for p in out.iterdir() if p.name in _SWEEP_ENTRIES or not p.name.startswith(".")]
-    if found:
-        raise UsageError(f"{out} already exists and is not a sweep folder ({found[0]}; use --force to replace "
-                           "its runs and results)", _HERE)
+    check_target(out, SWEEP)
 
 
 def kept_run(path: Path, point_hash: str) -> dict[str, Any] | None:
@@ -89,9 +75,10 @@ def kept_run(path: Path, point_hash: str) -> dict[str, Any] | None:
             or TRACE_NAME not in manifest.files or SUMMARY_NAME not in manifest.files:
         return None
     try:
-        return json.loads((path / SUMMARY_NAME).read_bytes())
-    except (OSError, ValueError):
+        summary = read_json(path / SUMMARY_NAME)
+    except (OSError, JsonFileError):
         return None
+    return summary if isinstance(summary, dict) else None
 
 
 def clean_stale(out: Path, names: Iterable[str]) -> int:
@@ -143,6 +130,24 @@ def write_json_atomic(path: Path, data: Any) -> None:
     data : object
         Strict JSON (NaN is refused).
     """
-    tmp = path.parent / f".{path.name}.tmp-{uuid.uuid4().hex[:8]}"
-    tmp.write_text(json.dumps(data, indent=2, allow_nan=False) + "\n", encoding="utf-8")
-    os.replace(tmp, path)
+    atomic_write_text(path, json.dumps(data, indent=2, allow_nan=False) + "\n")
+
+
+def write_generated(out: Path, generated: dict[str, str]) -> None:
+    """Write the overlays the sweep generated (paths below ``out``) into real folders of ``out``.
+
+    Parameters
+    ----------
+    out : pathlib.Path
+        The sweep folder.
+    generated : dict of str to str
+        Path (below ``out``) to YAML text.
+
+    Raises
+    ------
+    OutputError
+        A folder on the way is a link or a file.
+    """
+    for path, text in generated.items():
+        relative = Path(path).relative_to(out)
+        atomic_write_text(child(out, *relative.parts), text)
