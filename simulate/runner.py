@@ -382,7 +382,7 @@ class Runner:
         for key in ("joint_pos", "motor_pos", "contact"):
             if key in rec:
                 trace[key] = rec[key][:, order]
-        for key in ("body_pos", "body_rpy"):
+        for key in _Buffers.BODY_KEYS:
             if key in rec:
                 trace[key] = rec[key]
         if "contact" in trace:
@@ -397,7 +397,10 @@ class Runner:
 class _Buffers:
     """Preallocated per-tick storage of unit values, outputs and body observations."""
 
-    KEYS = ("joint_pos", "motor_pos", "body_pos", "body_rpy", "contact")
+    #: Observations of the whole body (not per leg); ``ground_height`` only where the scene's
+    #: ground is not the plane z = 0.
+    BODY_KEYS = ("body_pos", "body_rpy", "ground_height")
+    KEYS = ("joint_pos", "motor_pos", "contact", *BODY_KEYS)
 
     def __init__(self, n: int, n_units: int, n_outputs: int, first_obs: dict[str, np.ndarray]) -> None:
         self.units = np.zeros((n, n_units))

@@ -2,24 +2,38 @@
 
 The class is generic over the description (any legged body of parts, revolute joints and one
 drive law); its defaults point at Hector's data file. Angles are in the authors' convention:
-posture angle + PyBullet joint position.
+posture angle + PyBullet joint position. The body walks in a scene (:mod:`simulate.world`;
+default the plane z = 0), may be pushed or slip (:mod:`simulate.world.disturbances`), and may
+have lost legs (:mod:`simulate.bodies.amputation`).
 """
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from operator import itemgetter
 from pathlib import Path
 from time import perf_counter
+from typing import TYPE_CHECKING
 
 import numpy as np
 import pybullet as p
 
+from nwn_dsl.errors import suggest
 from simulate.bodies.actuator import SeriesElasticDrives
+from simulate.bodies.amputation import removed_joints, removed_segments
 from simulate.bodies.bus import Bus
 from simulate.bodies.description import DEFAULT_PATH, RANDOM_POSTURE, BodyDescription, load_body_description
 from simulate.bodies.posture import angles_by_leg, base_posture, posture_angles
 from simulate.bodies.protocol import BodyTimeSplit, ClosesOnExit, joint_channel_names
-from simulate.bodies.urdf import BuiltBody, build_ground, build_multibody
+from simulate.bodies.urdf import MISSING, BuiltBody, build_multibody
+from simulate.world.build import build_ground
+from simulate.world.disturbances import Disturbances
+from simulate.world.terrain import Terrain, incline_gravity, terrain
+
+if TYPE_CHECKING:
+    from simulate.world.scene import Scene
+
+__all__ = ["PyBulletHector"]
 
 #: Fields of a ``getJointStates`` entry: joint position and joint speed.
 _POSITION, _SPEED = itemgetter(0), itemgetter(1)
@@ -33,6 +47,10 @@ class PyBulletHector(ClosesOnExit):
     after the spring, outputPosition) and ``"{leg}.{joint}.speed"`` (joint speed, rad/s).
     Commands: ``"{leg}.{joint}.velocity"``, motor velocity in rad/s, clipped to the drive's
     command limit and held for one control tick.
+
+    ``scene`` is the world (``None``: the plane z = 0, built as before scenes existed);
+    ``disturbances`` push the main body or let a foot slip; ``amputation`` maps a leg to the
+    segment it is cut below (its lower segments are not built, its controller keeps running).
     """
 
     def __init__(
@@ -43,6 +61,9 @@ class PyBulletHector(ClosesOnExit):
         gui: bool = False,
         seed: int | None = None,
         bus_encoding: bool | None = None,
+        scene: Scene | None = None,
+        disturbances: Disturbances | None = None,
+        amputation: Mapping[str, str] | None = None,
     ) -> None:
         self.description: BodyDescription = load_body_description(description_path)
         self.description_path = Path(description_path) if description_path is not None else DEFAULT_PATH
@@ -71,9 +92,20 @@ class PyBulletHector(ClosesOnExit):
         self.n_joints = len(channels)
 
         self.drives = SeriesElasticDrives.from_description(self.n_joints, self.description.actuator)
+        #: The scene (``None``: the plane z = 0) and the primitives of its ground.
+        self.scene = scene
+        self.terrain: Terrain | None = terrain(scene) if scene is not None else None
+        self.disturbances = disturbances if disturbances else None
+        #: Leg → the segment it is cut below, and the segments that are gone.
+        self.amputation = dict(amputation or {})
+        self.removed = removed_segments(self.description, self.amputation)
+        self._missing = np.array(removed_joints(self.description, self.removed), dtype=np.int64)
+        self._present = np.setdiff1d(np.arange(self.n_joints), self._missing)
+        self._slip_link = self._check_slip()
         self._client = p.connect(p.GUI if gui else p.DIRECT)
         self._body: BuiltBody | None = None
-        self._ground = -1
+        self._grounds: tuple[int, ...] = ()
+        self._disturbing: Disturbances | None = None
         self.time = 0.0
         #: Wall time spent in PyBullet's step, in sensor reads and in command writes since the
         #: last reset (s); the runner reports it as the split of the physics time.
@@ -100,30 +132,41 @@ class PyBulletHector(ClosesOnExit):
         client = self._client
         p.resetSimulation(physicsClientId=client)
         physics = self.description.physics
-        p.setGravity(*physics.gravity, physicsClientId=client)
+        incline = self.scene.incline if self.scene is not None else None
+        p.setGravity(*(physics.gravity if incline is None else incline_gravity(physics.gravity, incline)),
+                     physicsClientId=client)
         p.setTimeStep(self.physics_dt, physicsClientId=client)
         solver = {"enableConeFriction": int(physics.friction == "cone")}
         if physics.solver_iterations is not None:
             solver["numSolverIterations"] = physics.solver_iterations
         p.setPhysicsEngineParameter(**solver, physicsClientId=client)
-        self._ground = build_ground(self.description, client)
-        body = build_multibody(self.description, self._base, client, ground=self._ground)
+        ground = self.terrain if self.terrain is not None else Terrain(0.0, (), None)
+        self._grounds = build_ground(ground, physics.ground.friction, physics.ground.restitution, client)
+        body = build_multibody(self.description, self._base, client, ground=self._grounds, removed=self.removed)
         self._body = body
-        self._indices = list(body.joint_indices)
+        self._indices = [body.joint_indices[k] for k in self._present]
         self._offsets = body.angle_offsets
-        # Contact forces are summed per link into a list whose entry 0 is the base (link -1).
+        # Contact forces are summed per link into a list whose entry 0 is the base (link -1); a
+        # foot an amputation removed reads the extra last entry, which stays 0.
         self._n_link_slots = p.getNumJoints(body.body_id, physicsClientId=client) + 1
-        self._distal_slots = np.array(body.distal_links) + 1
-        for index, q in zip(self._indices, angles - self._offsets):
+        distal = np.array(body.distal_links)
+        self._distal_slots = np.where(distal == MISSING, self._n_link_slots, distal + 1)
+        if self._missing.size:
+            self._n_link_slots += 1
+        for index, q in zip(self._indices, (angles - self._offsets)[self._present]):
             p.resetJointState(body.body_id, index, float(q), physicsClientId=client)
         p.setJointMotorControlArray(
             body.body_id,
             self._indices,
             p.VELOCITY_CONTROL,
-            targetVelocities=[0.0] * self.n_joints,
-            forces=[0.0] * self.n_joints,
+            targetVelocities=[0.0] * len(self._indices),
+            forces=[0.0] * len(self._indices),
             physicsClientId=client,
         )
+        self._disturbing = None
+        self._slipping = False
+        self._angle = np.array(angles, dtype=float)  # removed joints start at the posture's angles
+        self._speed = np.zeros(self.n_joints)
         self._read_joints()
         self.drives.reset(self._angle)
         sensors = self._sensors()
@@ -133,6 +176,7 @@ class PyBulletHector(ClosesOnExit):
                 sensors = self.step(rest)
         self.time = 0.0
         self.time_split = BodyTimeSplit()
+        self._disturbing = self.disturbances
         return sensors
 
     def step(self, commands: np.ndarray) -> np.ndarray:
@@ -154,9 +198,14 @@ class PyBulletHector(ClosesOnExit):
         if self.bus is not None:
             commands = self.bus.send(commands)
         drives.set_command(commands)
-        for _ in range(self.steps_per_tick):
-            forces = drives.torque(self._angle, self._speed, dt).tolist()
+        present = self._present if self._missing.size else None
+        disturbing = self._disturbing
+        for k in range(self.steps_per_tick):
+            forces = drives.torque(self._angle, self._speed, dt)
+            forces = (forces if present is None else forces[present]).tolist()
             set_torques(body_id, indices, torque_control, forces=forces, physicsClientId=client)
+            if disturbing is not None:
+                self._disturb(disturbing, self.time + k * dt)
             t1 = clock()
             step_physics(physicsClientId=client)
             t2 = clock()
@@ -180,9 +229,10 @@ class PyBulletHector(ClosesOnExit):
         ``joint_pos``/``motor_pos`` [legs, joints] (rad, authors' convention); ``body_pos`` [3]
         is the main body's centre of mass in world coordinates (m); ``body_rpy`` [3] its roll,
         pitch, yaw (rad, fixed x-y-z axes); ``foot_force`` [legs] is the ground's normal force on
-        each leg's distal segment (Hector: the tibia, N) and ``contact`` [legs] is True where
-        that force is positive (PyBullet also lists points a few mm before touch-down, with
-        zero force; those do not count).
+        each leg's distal segment (Hector: the tibia, N; 0 for a foot an amputation removed) and
+        ``contact`` [legs] is True where that force is positive (PyBullet also lists points a few
+        mm before touch-down, with zero force; those do not count). Where the scene's ground is not
+        the plane z = 0, ``ground_height`` is the height of the ground below the centre of mass.
         """
         start = perf_counter()
         body = self._body
@@ -190,8 +240,9 @@ class PyBulletHector(ClosesOnExit):
         shape = (len(self.leg_names), -1)
         position, orientation = p.getBasePositionAndOrientation(body.body_id, physicsClientId=client)
         force = [0.0] * self._n_link_slots
-        for point in p.getContactPoints(bodyA=body.body_id, bodyB=self._ground, physicsClientId=client):
-            force[point[3] + 1] += point[9]
+        for ground in self._grounds:
+            for point in p.getContactPoints(bodyA=body.body_id, bodyB=ground, physicsClientId=client):
+                force[point[3] + 1] += point[9]
         foot_force = np.array(force)[self._distal_slots]
         observation = {
             "joint_pos": self._angle.reshape(shape).copy(),
@@ -201,6 +252,8 @@ class PyBulletHector(ClosesOnExit):
             "foot_force": foot_force,
             "contact": foot_force > 0.0,
         }
+        if self.terrain is not None and not self.terrain.is_flat_plane:
+            observation["ground_height"] = self.terrain.height(np.array(position[0]), np.array(position[1]))
         self.time_split.sensors += perf_counter() - start
         return observation
 
@@ -214,9 +267,45 @@ class PyBulletHector(ClosesOnExit):
 
     def _read_joints(self) -> None:
         states = p.getJointStates(self._body.body_id, self._indices, physicsClientId=self._client)
-        n = self.n_joints
-        self._angle = self._offsets + np.fromiter(map(_POSITION, states), float, n)
-        self._speed = np.fromiter(map(_SPEED, states), float, n)
+        if not self._missing.size:
+            n = self.n_joints
+            self._angle = self._offsets + np.fromiter(map(_POSITION, states), float, n)
+            self._speed = np.fromiter(map(_SPEED, states), float, n)
+            return
+        # A removed joint's drive turns unloaded: its joint side is its motor side.
+        n = len(self._indices)
+        angle, speed = self._angle.copy(), self._speed.copy()
+        angle[self._present] = self._offsets[self._present] + np.fromiter(map(_POSITION, states), float, n)
+        speed[self._present] = np.fromiter(map(_SPEED, states), float, n)
+        angle[self._missing] = self.drives.motor[self._missing]
+        speed[self._missing] = self.drives.command[self._missing]
+        self._angle, self._speed = angle, speed
+
+    def _check_slip(self) -> int | None:
+        """The leg index whose foot a slip names (``ValueError`` for an unknown or removed foot)."""
+        slip = self.disturbances.slip if self.disturbances else None
+        if slip is None:
+            return None
+        if slip.leg not in self.leg_names:
+            raise ValueError(f"slip: unknown leg '{slip.leg}'{suggest(slip.leg, self.leg_names)}; "
+                             f"legs: {', '.join(self.leg_names)}")
+        if slip.leg in self.removed and list(self.description.legs[slip.leg].segments)[-1] in self.removed[slip.leg]:
+            raise ValueError(f"slip: leg {slip.leg}'s foot was removed by the amputation")
+        return self.leg_names.index(slip.leg)
+
+    def _disturb(self, disturbing: Disturbances, t: float) -> None:
+        """Apply the disturbances acting on the physics step that begins at ``t``."""
+        client, body_id, dt = self._client, self._body.body_id, self.physics_dt
+        if disturbing.pushing(t, dt):
+            com, _ = p.getBasePositionAndOrientation(body_id, physicsClientId=client)
+            p.applyExternalForce(body_id, -1, list(disturbing.push.force), com, p.WORLD_FRAME, physicsClientId=client)
+        if self._slip_link is not None:
+            slipping = disturbing.slipping(t, dt)
+            if slipping != self._slipping:
+                self._slipping = slipping
+                friction = disturbing.slip.friction if slipping else self.description.physics.parts.friction
+                link = self._body.distal_links[self._slip_link]
+                p.changeDynamics(body_id, link, lateralFriction=friction, physicsClientId=client)
 
     def _sensors(self) -> np.ndarray:
         motor, angle = self.drives.motor, self._angle

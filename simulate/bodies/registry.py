@@ -8,7 +8,7 @@ close-match hint, as Gymnasium's ``make`` does.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -66,13 +66,29 @@ def resolve_body(name: str, roots: Sequence[Path] = ()) -> BodySpec:
 
 
 def make_body(name: str, posture: str, *, physics_dt: float | None = None, gui: bool = False,
-              seed: int | None = None, roots: Sequence[Path] = ()):
-    """Build the body ``name`` at ``posture`` (``ValueError`` for an unknown body or posture)."""
+              seed: int | None = None, roots: Sequence[Path] = (), scene=None, disturbances=None,
+              amputation: Mapping[str, str] | None = None):
+    """Build the body ``name`` at ``posture`` in ``scene``, with ``disturbances`` and an ``amputation``.
+
+    Raises
+    ------
+    ValueError
+        For an unknown body or posture, or a world a frozen body cannot have (its joints never
+        move: it stands on no ground, is pushed by nothing and has all its legs).
+    """
     spec = resolve_body(name, roots)
     if spec.frozen:
         from .frozen import FrozenBody
 
+        worldly = [what for what, given in (("a scene other than the plane z = 0",
+                                             scene is not None and not scene.is_flat_plane),
+                                            ("disturbances", bool(disturbances)), ("an amputation", bool(amputation)))
+                   if given]
+        if worldly:
+            raise ValueError(f"body '{name}' holds its joints and touches nothing: it cannot have "
+                             f"{' or '.join(worldly)}")
         return FrozenBody(spec.description_path, posture=posture, seed=seed)
     from .hector import PyBulletHector
 
-    return PyBulletHector(spec.description_path, posture=posture, physics_dt=physics_dt, gui=gui, seed=seed)
+    return PyBulletHector(spec.description_path, posture=posture, physics_dt=physics_dt, gui=gui, seed=seed,
+                          scene=scene, disturbances=disturbances, amputation=amputation)

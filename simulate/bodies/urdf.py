@@ -37,9 +37,19 @@ if TYPE_CHECKING:
     from scipy.spatial.transform import Rotation
 
 
+#: ``BuiltBody`` index of a joint or link an amputation removed.
+MISSING = -2
+
+#: Segments left out of a multibody, per leg (see :mod:`simulate.bodies.amputation`).
+Removed = dict[str, tuple[str, ...]]
+
+
 @dataclass(frozen=True)
 class BuiltBody:
-    """Handles of a loaded multibody, in channel order (legs, then joints within a leg)."""
+    """Handles of a loaded multibody, in channel order (legs, then joints within a leg).
+
+    Joints and distal links an amputation removed have the index :data:`MISSING`.
+    """
 
     body_id: int
     joint_indices: tuple[int, ...]
@@ -113,16 +123,24 @@ def _relative(parent: Pose, child: Pose) -> tuple[np.ndarray, Rotation]:
     return xyz, r_parent.inv() * _rotation(child.rotation)
 
 
-def urdf_string(description: BodyDescription, posture: str) -> str:
-    """URDF text of the description in ``posture`` (zero joint positions = that posture)."""
+def urdf_string(description: BodyDescription, posture: str, removed: Removed | None = None) -> str:
+    """URDF text of the description in ``posture`` (zero joint positions = that posture).
+
+    ``removed`` leaves the named segments of each leg, and the joints that carry them, out.
+    """
     if posture not in description.postures:
         raise ValueError(f"unknown posture {posture!r}; the description has {description.postures}")
+    removed = removed or {}
     main = description.main_body
     parts = [f"<robot name={quoteattr(description.name)}>", _link(MAIN_BODY, main)]
     for leg_id, leg in description.legs.items():
+        gone = set(removed.get(leg_id, ()))
         for name, segment in leg.segments.items():
-            parts.append(_link(link_name(leg_id, name), segment))
+            if name not in gone:
+                parts.append(_link(link_name(leg_id, name), segment))
         for name, joint in leg.joints.items():
+            if joint.child in gone:
+                continue
             child = leg.segments[joint.child]
             parent_pose = main.frame if joint.parent == MAIN_BODY else leg.segments[joint.parent].frame[posture]
             child_pose = child.frame[posture]
@@ -148,14 +166,19 @@ def _code_digest() -> str:
     return hashlib.sha256(Path(__file__).read_bytes()).hexdigest()[:16]
 
 
-def urdf_and_orientation(description: BodyDescription, posture: str) -> tuple[str, list[float]]:
-    """The URDF text of ``posture`` and the main body's start orientation (x, y, z, w).
+def urdf_and_orientation(description: BodyDescription, posture: str,
+                         removed: Removed | None = None) -> tuple[str, list[float]]:
+    """The URDF text of ``posture`` (without the ``removed`` segments) and the main body's start
+    orientation (x, y, z, w).
 
     Both are kept in the cache folder (:func:`nwn_dsl.cache.cache_dir`), keyed by the
     description's content, the posture and this module's source, so that a run starts without
     generating them (which needs scipy's rotations): the same text and the same floats.
     """
-    key = hashlib.sha256("\0".join([description.model_dump_json(), posture, _code_digest()]).encode()).hexdigest()
+    parts = [description.model_dump_json(), posture, _code_digest()]
+    if removed:
+        parts.append(json.dumps(sorted((leg, list(segments)) for leg, segments in removed.items())))
+    key = hashlib.sha256("\0".join(parts).encode()).hexdigest()
     path = cache_dir().parent / "urdf" / f"{key[:32]}.json"
     if enabled():
         try:
@@ -163,7 +186,7 @@ def urdf_and_orientation(description: BodyDescription, posture: str) -> tuple[st
             return entry["urdf"], entry["orientation"]
         except (OSError, ValueError, KeyError, TypeError):
             pass
-    text = urdf_string(description, posture)
+    text = urdf_string(description, posture, removed)
     orientation = [float(x) for x in _rotation(description.main_body.frame.rotation).as_quat()]
     if enabled():
         try:
@@ -177,24 +200,16 @@ def urdf_and_orientation(description: BodyDescription, posture: str) -> tuple[st
     return text, orientation
 
 
-def build_ground(description: BodyDescription, client: int) -> int:
-    """Static ground plane z = 0 with the description's contact coefficients."""
-    shape = p.createCollisionShape(p.GEOM_PLANE, physicsClientId=client)
-    ground = p.createMultiBody(baseMass=0, baseCollisionShapeIndex=shape, physicsClientId=client)
-    contact = description.physics.ground
-    p.changeDynamics(
-        ground, -1, lateralFriction=contact.friction, restitution=contact.restitution, physicsClientId=client
-    )
-    return ground
-
-
-def build_multibody(description: BodyDescription, posture: str, client: int, ground: int | None = None) -> BuiltBody:
+def build_multibody(description: BodyDescription, posture: str, client: int,
+                    ground: int | tuple[int, ...] | None = None, removed: Removed | None = None) -> BuiltBody:
     """Load the description into ``client`` in ``posture`` and set per-part contact dynamics.
 
-    With a ``ground`` body, the parts not listed in ``physics.ground_contact`` get no contact
-    with it: Bullet then never tests those pairs.
+    With ``ground`` bodies, the parts not listed in ``physics.ground_contact`` get no contact
+    with them: Bullet then never tests those pairs. ``removed`` segments (an amputation) are
+    not built; their joints and distal links are :data:`MISSING` in the result.
     """
-    text, orientation = urdf_and_orientation(description, posture)
+    removed = removed or {}
+    text, orientation = urdf_and_orientation(description, posture, removed)
     flags = p.URDF_USE_INERTIA_FROM_FILE | p.URDF_MAINTAIN_LINK_ORDER
     if description.physics.self_collision:
         flags |= p.URDF_USE_SELF_COLLISION | p.URDF_USE_SELF_COLLISION_EXCLUDE_PARENT
@@ -235,19 +250,22 @@ def build_multibody(description: BodyDescription, posture: str, client: int, gro
         )
 
     touching = description.physics.ground_contact
-    if ground is not None and touching is not None:
+    grounds = (ground,) if isinstance(ground, int) else tuple(ground or ())
+    if touching is not None:
         parts = {link_name(leg_id, name): name for leg_id, leg in description.legs.items() for name in leg.segments}
         parts[MAIN_BODY] = MAIN_BODY
         for name, link in index_of_link.items():
             if parts[name] not in touching:
-                p.setCollisionFilterPair(body, ground, link, -1, 0, physicsClientId=client)
+                for other in grounds:
+                    p.setCollisionFilterPair(body, other, link, -1, 0, physicsClientId=client)
 
     names = tuple(joint_name(leg_id, j) for leg_id, leg in description.legs.items() for j in leg.joints)
     offsets = np.array([joint.angle[posture] for leg in description.legs.values() for joint in leg.joints.values()])
-    distal = tuple(index_of_link[link_name(leg_id, list(leg.segments)[-1])] for leg_id, leg in description.legs.items())
+    distal = tuple(index_of_link.get(link_name(leg_id, list(leg.segments)[-1]), MISSING)
+                   for leg_id, leg in description.legs.items())
     return BuiltBody(
         body_id=body,
-        joint_indices=tuple(index_of_joint[n] for n in names),
+        joint_indices=tuple(index_of_joint.get(n, MISSING) for n in names),
         joint_names=names,
         angle_offsets=offsets,
         distal_links=distal,

@@ -1,0 +1,52 @@
+"""The scenes a run can name, found from the scene files that ship in the circuit library.
+
+Every file ``scenes/NAME.yaml`` of a library root is the scene its ``scene:`` key names; a
+circuit copied out with ``nwn circuits --copy`` finds its own (editable) scenes first. Unknown
+names get a close-match hint, as body names do.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from pathlib import Path
+
+from nwn_dsl.errors import suggest
+from nwn_dsl.library import library_path
+
+from .scene import Scene, load_scene
+
+__all__ = ["DEFAULT_SCENE", "resolve_scene", "scene_files", "scene_names"]
+
+#: The scene of a run that names none: the plane z = 0.
+DEFAULT_SCENE = "flat"
+_SCENES_FOLDER = "scenes"
+
+
+def scene_files(roots: Sequence[Path] = ()) -> dict[str, Path]:
+    """Scene name → file: ``ROOT/scenes/*.yaml`` of each root, then the library's."""
+    found: dict[str, Path] = {}
+    for folder in [Path(r) / _SCENES_FOLDER for r in roots] + [library_path(_SCENES_FOLDER)]:
+        for path in sorted(folder.glob("*.yaml")):
+            found.setdefault(load_scene(path).name, path)
+    return found
+
+
+def scene_names(roots: Sequence[Path] = ()) -> list[str]:
+    """The names :func:`resolve_scene` accepts, sorted."""
+    return sorted(scene_files(roots))
+
+
+def resolve_scene(name: str, roots: Sequence[Path] = ()) -> Scene:
+    """The scene called ``name``, searched in ``roots`` first.
+
+    Raises
+    ------
+    ValueError
+        For an unknown name, with a close match and the list of scenes.
+    SceneError
+        When a scene file is invalid (located).
+    """
+    files = scene_files(roots)
+    if name in files:
+        return load_scene(files[name])
+    raise ValueError(f"unknown scene '{name}'{suggest(name, files)}; scenes: {', '.join(sorted(files))}")
