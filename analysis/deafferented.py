@@ -3,9 +3,14 @@
 Without sensory feedback the leg CPGs' output is read directly from the motor
 neurons ``mn`` [T, n_legs, n_channels] (mV).  A channel is *active* while its
 value exceeds a threshold; active stretches are bursts.  This yields, per leg,
-burst period and duty, the levator:depressor duration ratio and the phase of
+burst period and duty, the duty ratio of two channels and the phase of
 each leg's bursts relative to a reference leg — the quantities of a
 footfall-style motor-burst diagram (cf. Schilling & Cruse 2020, Fig. 8).
+
+Which channel times the phases, which channels get statistics and which two form the ratio
+is the circuit's to say (its recordings' ``bursts`` entry, carried by the run's topology as
+:class:`~analysis.topology.BurstRoles`; neuroWalknet: depressor; depressor, retractor, levator;
+levator : depressor).
 """
 
 from __future__ import annotations
@@ -30,8 +35,6 @@ from .topology import Topology
 DEFAULT_THRESHOLD = 0.0
 #: Default circular tolerance (fraction of a cycle) of :meth:`DeafferentedReport.all_in_phase`.
 DEFAULT_IN_PHASE_TOLERANCE = 0.1
-#: Channels analysed by default.
-DEFAULT_CHANNELS: tuple[str, ...] = ("depressor", "retractor", "levator")
 
 
 @dataclass(frozen=True)
@@ -53,14 +56,14 @@ class BurstStats:
 class LegBursts:
     """Per-leg result: burst statistics per channel and phase relative to the reference.
 
-    levator_depressor_ratio is levator duty / depressor duty, which equals the
-    burst-duration ratio when both channels burst once per cycle and stays
-    defined when bursts are cut at the window edges.
+    duty_ratio is the numerator channel's duty / the denominator channel's duty (the report's
+    ``ratio_channels``; NaN without them), which equals the burst-duration ratio when both
+    channels burst once per cycle and stays defined when bursts are cut at the window edges.
     """
 
     leg: str
     channels: dict[str, BurstStats]
-    levator_depressor_ratio: float
+    duty_ratio: float
     phase: PhaseStat
 
     @property
@@ -79,6 +82,7 @@ class DeafferentedReport:
     threshold: float
     contralateral_phase: dict[str, PhaseStat] = field(default_factory=dict)
     ipsilateral_phase: dict[str, PhaseStat] = field(default_factory=dict)
+    ratio_channels: tuple[str, str] | None = None
 
     def legs_without_bursts(self) -> list[str]:
         return [name for name, leg in self.legs.items() if not leg.has_bursts]
@@ -96,7 +100,7 @@ class DeafferentedReport:
             legs[name] = {
                 "has_bursts": leg.has_bursts,
                 **{ch: asdict(stats) for ch, stats in leg.channels.items()},
-                "levator_depressor_ratio": leg.levator_depressor_ratio,
+                "duty_ratio": leg.duty_ratio,
                 "phase": leg.phase.mean,
                 "phase_concentration": leg.phase.concentration,
             }
@@ -104,6 +108,7 @@ class DeafferentedReport:
             "threshold_mV": self.threshold,
             "reference_leg": self.reference,
             "phase_channel": self.phase_channel,
+            "duty_ratio_channels": list(self.ratio_channels) if self.ratio_channels else None,
             "legs": legs,
             "contralateral_phase": {k: v.mean for k, v in self.contralateral_phase.items()},
             "ipsilateral_phase": {k: v.mean for k, v in self.ipsilateral_phase.items()},
@@ -166,8 +171,8 @@ def deafferented_metrics(
     *,
     threshold: float = DEFAULT_THRESHOLD,
     reference: str | None = None,
-    phase_channel: str = "depressor",
-    channels: Sequence[str] = DEFAULT_CHANNELS,
+    phase_channel: str | None = None,
+    channels: Sequence[str] | None = None,
     min_gap: int = 0,
     min_duration: int = 0,
 ) -> DeafferentedReport:
@@ -175,10 +180,17 @@ def deafferented_metrics(
 
     ``phase_channel`` is analysed first and defines ``has_bursts`` and the
     phases (relative to ``reference``, default the first leg); ``min_gap``/``min_duration``
-    (samples) suppress threshold chatter. Legs and channel names come from ``topology``.
+    (samples) suppress threshold chatter. Legs, channel names and, by default, the phase
+    channel, the analysed channels and the ratio's channels come from ``topology``.
     """
     names = list(topology.legs)
     chan = list(topology.mn_channels)
+    roles = topology.bursts
+    if roles is None:
+        raise ValueError("the run's topology names no motor-neuron channels")
+    phase_channel = roles.phase if phase_channel is None else phase_channel
+    channels = roles.channels if channels is None else tuple(channels)
+    ratio = roles.ratio
     reference = names[0] if reference is None else reference
     wanted = [phase_channel] + [c for c in channels if c != phase_channel and c in chan]
     act = activity(mn, threshold, min_gap, min_duration)
@@ -188,13 +200,14 @@ def deafferented_metrics(
     out: dict[str, LegBursts] = {}
     for li, leg in enumerate(names):
         stats = {c: burst_stats(act[:, li, chan.index(c)], t) for c in wanted}
-        ratio = float("nan")
-        if "levator" in stats and "depressor" in stats and stats["depressor"].duty > 0:
-            ratio = stats["levator"].duty / stats["depressor"].duty
+        value = float("nan")
+        if ratio is not None:
+            num, den = (stats.get(c) or burst_stats(act[:, li, chan.index(c)], t) for c in ratio)
+            value = num.duty / den.duty if den.duty > 0 else float("nan")
         out[leg] = LegBursts(
             leg=leg,
             channels=stats,
-            levator_depressor_ratio=ratio,
+            duty_ratio=value,
             phase=relative_phase(ref_onsets, onsets[li]),
         )
     def phases(pairs) -> dict[str, PhaseStat]:
@@ -210,4 +223,5 @@ def deafferented_metrics(
         threshold=threshold,
         contralateral_phase=contra,
         ipsilateral_phase=ipsi,
+        ratio_channels=ratio,
     )

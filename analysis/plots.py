@@ -1,13 +1,14 @@
 """Footfall-style plots: one row per leg, black bars where a leg is "active".
 
-Rows follow the usual insect footfall layout (top to bottom FR, MR, HR, FL,
-ML, HL).  Figures are built on :class:`matplotlib.figure.Figure` directly, so
-no pyplot state or interactive backend is involved (Agg/SVG renderers only).
+Rows follow the body description's plot order (the usual insect footfall layout,
+right legs above left ones); an amputated leg's row is hatched, without bars. Figures
+are built on :class:`matplotlib.figure.Figure` directly, so no pyplot state or
+interactive backend is involved (Agg/SVG renderers only).
 """
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Collection, Sequence
 from pathlib import Path
 
 import numpy as np
@@ -30,17 +31,24 @@ def bar_figure(
     t_range: tuple[float, float] | None = None,
     t_mark: float | None = None,
     row_order: Sequence[str] | None = None,
+    absent: Collection[str] = (),
 ) -> Figure:
     """Figure with one row of black bars per leg for ``active`` [T, n_legs].
 
     ``row_order`` lists the legs from the top row down (default: ``legs``); ``t_mark`` draws a
-    dashed grey line, e.g. where the analysis window starts.
+    dashed grey line, e.g. where the analysis window starts. Legs in ``absent`` (amputated) get a
+    hatched grey row and the label "LEG (amputated)" instead of bars.
     """
     dt = float(np.median(np.diff(t))) if t.size > 1 else 1.0
     order = [list(legs).index(leg) for leg in (legs if row_order is None else row_order)]
     fig = Figure(figsize=(10.0, 0.35 * len(order) + 1.0), dpi=120)
     ax = fig.add_subplot()
+    span = (float(t[0]), float(t[-1] + dt)) if t.size else (0.0, 1.0)
     for row, li in enumerate(order):
+        if legs[li] in absent:
+            ax.broken_barh([(span[0], span[1] - span[0])], (row - 0.4, 0.8), facecolors="none",
+                           edgecolors="0.7", hatch="////", linewidth=0)
+            continue
         starts, ends = all_intervals(active[:, li])
         bars = [
             (float(t[s]), float(t[e - 1] - t[s] + dt)) for s, e in zip(starts, ends, strict=True)
@@ -48,7 +56,7 @@ def bar_figure(
         ax.broken_barh(bars, (row - 0.4, 0.8), facecolors="black", edgecolors="none")
     if t_mark is not None:
         ax.axvline(t_mark, color="0.5", linestyle="--", linewidth=0.8)
-    ax.set_yticks(range(len(order)), [legs[i] for i in order])
+    ax.set_yticks(range(len(order)), [f"{legs[i]} (amputated)" if legs[i] in absent else legs[i] for i in order])
     ax.set_ylim(len(order) - 0.5, -0.5)
     ax.set_xlim(*(t_range or (float(t[0]), float(t[-1] + dt))))
     ax.set_xlabel("time (s)")
@@ -80,22 +88,28 @@ def footfall(
     swing = run.get("swing")
     if swing is None:
         raise ValueError(f"{run.path}: run has no 'swing' array to plot")
-    fig = bar_figure(run.t, swing, run.legs, "swing (black)", t_range, t_mark, run.topology.plot_order())
+    fig = bar_figure(run.t, swing, run.legs, "swing (black)", t_range, t_mark, run.topology.plot_order(),
+                     absent=run.topology.amputated)
     return save_figure(fig, path_stem)
 
 
 def motor_bursts(
     run: Run,
     path_stem: str | Path,
-    channel: str = "depressor",
+    channel: str | None = None,
     threshold: float = DEFAULT_THRESHOLD,
     t_range: tuple[float, float] | None = None,
     t_mark: float | None = None,
 ) -> list[Path]:
-    """Footfall-style diagram of one motor-neuron channel (black = value > threshold)."""
+    """Footfall-style diagram of one motor-neuron channel (black = value > threshold).
+
+    ``channel`` defaults to the run's phase channel (its topology's burst roles).
+    """
     mn = run.get("mn")
     if mn is None:
         raise ValueError(f"{run.path}: run has no 'mn' array to plot")
+    if channel is None:
+        channel = run.topology.bursts.phase
     active = activity(mn, threshold)[:, :, run.channel_index(channel)]
     fig = bar_figure(run.t, active, run.legs, f"{channel} motor neurons active (black)", t_range, t_mark,
                      run.topology.plot_order())

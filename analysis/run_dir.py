@@ -45,7 +45,7 @@ DEFAULT_CONTROL_DT = 0.01
 
 #: Arrays whose first axis is time and second axis (if any) is the leg.
 _PER_LEG_ARRAYS = ("swing", "joint_pos", "motor_pos", "cmd_vel", "contact", "mn")
-_TIME_ARRAYS = _PER_LEG_ARRAYS + ("body_pos", "body_rpy", "units")
+_TIME_ARRAYS = _PER_LEG_ARRAYS + ("body_pos", "body_rpy", "ground_height", "units")
 
 
 class RunDirectoryError(Exception):

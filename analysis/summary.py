@@ -3,9 +3,14 @@
 Sections are included by what the trace actually contains, so the same entry
 point serves walking and deafferented runs:
 
-* ``gait`` whenever ``swing`` has any swing sample,
-* ``body`` when the body moved or touched the ground (not a frozen run),
+* ``gait`` whenever ``swing`` has any swing sample (over the legs that step: an amputated
+  leg's controller still swings, but its foot is gone; ``amputated_legs`` names them),
+* ``body`` and ``robustness`` when the body moved or touched the ground (not a frozen run);
+  ``robustness`` covers the whole run, the other sections the analysis window,
 * ``deafferented`` whenever ``mn`` is recorded.
+
+Criteria that belong to the body (what counts as a fall, a stumble, a slip) come from the
+run's manifest, never from here.
 """
 
 from __future__ import annotations
@@ -16,7 +21,7 @@ from pathlib import Path
 from typing import Any
 
 from .atomic import atomic_write
-from .body import DEFAULT_FALL_CRITERIA, FallCriteria, body_metrics
+from .body import body_metrics
 from .deafferented import (
     DEFAULT_IN_PHASE_TOLERANCE,
     DEFAULT_THRESHOLD,
@@ -24,6 +29,7 @@ from .deafferented import (
 )
 from .gait import DEFAULT_GAIT_TOLERANCES, GaitTolerances, gait_metrics, swing_onsets
 from .jsonable import jsonable
+from .robustness import FallCriteria, criteria_from_manifest, robustness_metrics
 from .run_dir import SUMMARY_NAME, Run, encode_json, load_run
 from .sequence import ipsilateral_chains, ipsilateral_sequence
 from .tetrapod_version import tetrapod_pairings, version_report
@@ -55,13 +61,14 @@ def summarize(
     *,
     t_start: float | None = None,
     gait_tolerances: GaitTolerances = DEFAULT_GAIT_TOLERANCES,
-    fall_criteria: FallCriteria = DEFAULT_FALL_CRITERIA,
+    fall_criteria: FallCriteria | None = None,
     mn_threshold: float = DEFAULT_THRESHOLD,
     in_phase_tolerance: float = DEFAULT_IN_PHASE_TOLERANCE,
 ) -> dict[str, Any]:
     """JSON-serialisable summary of one run over the analysis window.
 
     ``t_start`` is an absolute time in s (default: :func:`analysis.window.default_t_start`).
+    ``fall_criteria`` replaces the body's (the manifest's ``body.robustness.fall``).
     """
     win = analysis_window(run.t, t_start)
     sl = win.slice
@@ -70,24 +77,39 @@ def summarize(
     mn = run.get("mn")
     pos = run.get("body_pos")
     walking = run.has_body_motion and pos is not None
+    criteria = criteria_from_manifest(run.manifest)
+    if fall_criteria is not None:
+        criteria = type(criteria)(fall_criteria, criteria.stumble, criteria.slip)
     out: dict[str, Any] = {
         "schema": SCHEMA,
         "kind": "walking" if walking else ("deafferented" if mn is not None else "unknown"),
         "run": _run_info(run),
         "window": {"t_start": win.t_start, "t_end": win.t_end, "n_samples": win.stop - win.start},
     }
-    if swing is not None and swing.any():
-        out["gait"] = gait_metrics(swing[sl], t, run.topology, gait_tolerances)
+    stepping = run.topology.stepping()
+    columns = [run.legs.index(leg) for leg in stepping.legs]
+    if swing is not None and swing[:, columns].any():
+        steps = swing[:, columns]
+        out["gait"] = gait_metrics(steps[sl], t, stepping, gait_tolerances)
+        out["gait"]["amputated_legs"] = sorted(run.topology.amputated, key=run.legs.index)
         out["gait"]["tetrapod_version"] = version_report(
-            swing, run.t, run.legs, tetrapod_pairings(run.topology), window=sl,
+            steps, run.t, stepping.legs, tetrapod_pairings(stepping), window=sl,
             min_synchrony=gait_tolerances.min_group_synchrony)
         out["gait"]["ipsilateral_sequence"] = ipsilateral_sequence(
-            swing_onsets(swing[sl], t), run.legs, ipsilateral_chains(run.topology)
+            swing_onsets(steps[sl], t), stepping.legs, ipsilateral_chains(stepping)
         )
     if walking:
         rpy = run.get("body_rpy")
-        body = body_metrics(t, pos[sl], None if rpy is None else rpy[sl], fall_criteria)
-        out["body"] = {**body.to_dict(), "fall_criteria": asdict(fall_criteria)}
+        ground = run.get("ground_height")
+        body = body_metrics(t, pos[sl], None if rpy is None else rpy[sl], criteria.fall,
+                            None if ground is None else ground[sl])
+        out["body"] = {**body.to_dict(), "fall_criteria": asdict(criteria.fall) if criteria.fall else None}
+        world = run.manifest.get("world") or {}
+        out["robustness"] = robustness_metrics(
+            run.t, body_pos=pos, body_rpy=rpy, legs=run.legs, criteria=criteria, swing=swing,
+            contact=run.get("contact"), joint_pos=run.get("joint_pos"), ground_height=ground,
+            chains=(run.manifest.get("body") or {}).get("kinematics"), amputated=tuple(run.topology.amputated),
+            push=world.get("push"))
     if mn is not None:
         report = deafferented_metrics(mn[sl], t, run.topology, threshold=mn_threshold)
         out["deafferented"] = report.to_dict(in_phase_tolerance)

@@ -8,17 +8,60 @@ number of segments is analysed without a table to edit.
 
 Assumed but not checked: every side has a leg in every segment it shares with the others, and
 ``segments`` lists the segments from the front (anterior) to the back.
+
+A leg an amputation cut keeps its controller, so the trace still has its column, but it does not
+step: :meth:`Topology.stepping` is the topology of the legs that do, whose relations skip the
+gap (after ML is cut, FL and HL are ipsilateral neighbours), which gait analysis uses.
 """
 
 from __future__ import annotations
 
 from collections.abc import Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
-__all__ = ["Topology", "TopologyError"]
+__all__ = ["BurstRoles", "Topology", "TopologyError"]
 
 LegGroup = tuple[str, ...]
+
+
+@dataclass(frozen=True)
+class BurstRoles:
+    """How the motor-burst analysis reads the motor-neuron channels (from the circuit's recordings).
+
+    phase : the channel whose burst onsets time a leg's rhythm and the phases between legs.
+    channels : the channels with burst statistics (``phase`` first).
+    ratio : (numerator, denominator) channels of the reported duty ratio, if any.
+    """
+
+    phase: str
+    channels: tuple[str, ...]
+    ratio: tuple[str, str] | None = None
+
+    @classmethod
+    def from_json(cls, data: Any, channels: tuple[str, ...]) -> BurstRoles | None:
+        """The ``bursts`` entry of a manifest's topology; ``None`` without motor channels.
+
+        Without the entry (older runs, circuits that declare none): the first channel, every channel,
+        no ratio.
+        """
+        if not channels:
+            return None
+        if data is None:
+            return cls(channels[0], channels)
+        try:
+            phase = str(data["phase"])
+            named = tuple(str(c) for c in data.get("channels") or (phase,))
+            ratio = tuple(str(c) for c in data["ratio"]) if data.get("ratio") else None
+        except (KeyError, TypeError, AttributeError) as exc:
+            raise TopologyError(f"malformed manifest topology.bursts ({type(exc).__name__}: {exc})") from None
+        unknown = [c for c in (phase, *named, *(ratio or ())) if c not in channels]
+        if unknown or (ratio is not None and len(ratio) != 2):
+            raise TopologyError(f"topology.bursts names {unknown or ratio}, not channels of {channels}")
+        return cls(phase, (phase, *[c for c in named if c != phase]), ratio)
+
+    def to_json(self) -> dict[str, Any]:
+        return {"phase": self.phase, "channels": list(self.channels), "ratio": list(self.ratio) if self.ratio else None}
 
 
 class TopologyError(ValueError):
@@ -38,6 +81,8 @@ class Topology:
     mn_channels : names of the motor-neuron channels, axis 2 of ``mn``.
     plot_order_legs : the legs top to bottom in footfall plots, as the body description lists them
         (empty: side by side, front to back).
+    amputated : leg → the segment it was cut below (its foot never touches the ground).
+    bursts : how the motor-burst analysis reads ``mn_channels`` (``None``: no motor channels).
     """
 
     legs: tuple[str, ...]
@@ -47,6 +92,8 @@ class Topology:
     segments: tuple[str, ...]
     mn_channels: tuple[str, ...] = ()
     plot_order_legs: tuple[str, ...] = ()
+    amputated: Mapping[str, str] = field(default_factory=dict)
+    bursts: BurstRoles | None = None
 
     @classmethod
     def from_json(cls, data: Any) -> Topology:
@@ -58,27 +105,42 @@ class Topology:
             legs = tuple(str(leg) for leg in data["legs"])
             side = {str(k): str(v) for k, v in data["side"].items()}
             segment = {str(k): str(v) for k, v in data["segment"].items()}
+            channels = tuple(str(c) for c in data.get("mn_channels") or ())
             topology = cls(legs, side, segment, tuple(map(str, data["sides"])), tuple(map(str, data["segments"])),
-                           tuple(str(c) for c in data.get("mn_channels") or ()),
-                           tuple(str(leg) for leg in data.get("plot_order") or ()))
+                           channels, tuple(str(leg) for leg in data.get("plot_order") or ()),
+                           {str(k): str(v) for k, v in (data.get("amputated") or {}).items()},
+                           BurstRoles.from_json(data.get("bursts"), channels))
         except (KeyError, TypeError, AttributeError) as exc:
             raise TopologyError(f"malformed manifest topology ({type(exc).__name__}: {exc})") from None
         topology.check()
         return topology
 
     def check(self) -> None:
-        """Every leg has a known side and segment."""
+        """Every leg has a known side and segment; amputated legs are legs of the run."""
         for leg in self.legs:
             if self.side.get(leg) not in self.sides or self.segment.get(leg) not in self.segments:
                 raise TopologyError(f"leg {leg!r}: side {self.side.get(leg)!r} / segment {self.segment.get(leg)!r} "
                                     f"not among sides {self.sides} / segments {self.segments}")
+        unknown = sorted(set(self.amputated) - set(self.legs))
+        if unknown:
+            raise TopologyError(f"amputated legs {unknown} are not legs of the run {self.legs}")
+
+    def stepping(self) -> Topology:
+        """The topology of the legs that can step (all but the amputated ones), same layout."""
+        if not self.amputated:
+            return self
+        legs = tuple(leg for leg in self.legs if leg not in self.amputated)
+        return Topology(legs, {leg: self.side[leg] for leg in legs}, {leg: self.segment[leg] for leg in legs},
+                        self.sides, self.segments, self.mn_channels,
+                        tuple(leg for leg in self.plot_order_legs if leg in legs), {}, self.bursts)
 
     def to_json(self) -> dict[str, Any]:
         """The facts plus the derived relations, for the manifest (readers need only the facts)."""
         return {
             "legs": list(self.legs), "side": dict(self.side), "segment": dict(self.segment),
             "sides": list(self.sides), "segments": list(self.segments), "mn_channels": list(self.mn_channels),
-            "plot_order": self.plot_order(),
+            "plot_order": self.plot_order(), "amputated": dict(self.amputated),
+            "bursts": self.bursts.to_json() if self.bursts is not None else None,
             "relations": {
                 "ipsilateral": [list(p) for p in self.ipsilateral_pairs()],
                 "contralateral": [list(p) for p in self.contralateral_pairs()],

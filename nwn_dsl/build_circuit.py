@@ -11,8 +11,8 @@ import math
 from . import expr as ex
 from .errors import Location, ProblemList, suggest
 from .model import Coupling, Expression, Instance, Module, Recordings, Relation
-from .raw import RawCircuit
-from .schema import CouplingSpec, InstancesSpec, RelationSpec, check_name
+from .raw import Item, RawCircuit
+from .schema import BurstsSpec, CouplingSpec, InstancesSpec, RelationSpec, check_name
 from .specs import parse_expression, validate_spec
 
 __all__ = ["build_couplings", "build_instances", "build_recordings", "build_relations", "evaluate_params"]
@@ -207,7 +207,7 @@ def build_recordings(raw: RawCircuit, modules: dict[str, Module], problems: Prob
         module = None
     signals: dict[str, Expression | list[str] | dict[str, str]] = {}
     for key, value in item.data.items():
-        if key == "module":
+        if key in ("module", BURSTS):
             continue
         if isinstance(value, list):
             if not all(isinstance(v, str) for v in value):
@@ -223,4 +223,36 @@ def build_recordings(raw: RawCircuit, modules: dict[str, Module], problems: Prob
             e = parse_expression(value, item.locate(key), f"recording '{key}'", problems)
             if e:
                 signals[key] = e
-    return Recordings(module, signals, item.locate())
+    return Recordings(module, signals, item.locate(), _bursts(item, signals, problems))
+
+
+#: The key of ``recordings`` that says how the motor-burst analysis reads a channel signal.
+BURSTS = "bursts"
+
+
+def _bursts(item: Item, signals: dict, problems: ProblemList) -> dict | None:
+    """The validated ``bursts:`` entry; every channel it names must be a channel of its signal."""
+    if BURSTS not in item.data:
+        return None
+    data = item.data[BURSTS]
+    if not isinstance(data, dict):
+        problems.add(item.locate(BURSTS), f"recordings: '{BURSTS}' is a mapping (signal, phase, channels, ratio)")
+        return None
+    spec = validate_spec(BurstsSpec, Item(data, item.source.child(BURSTS)), f"recordings.{BURSTS}", problems)
+    if spec is None:
+        return None
+    channels = signals.get(spec.signal)
+    if not isinstance(channels, dict):
+        mappings = [k for k, v in signals.items() if isinstance(v, dict)]
+        problems.add(item.locate(BURSTS, "signal"), f"recordings.{BURSTS}: '{spec.signal}' is not a recorded mapping "
+                                                    f"of channels{suggest(spec.signal, mappings)}")
+        return None
+    named = [("phase", spec.phase)] + [(("channels", k), c) for k, c in enumerate(spec.channels)]
+    named += [(("ratio", k), c) for k, c in enumerate(spec.ratio or ())]
+    for where, channel in named:
+        if channel not in channels:
+            path = where if isinstance(where, tuple) else (where,)
+            problems.add(item.locate(BURSTS, *path), f"recordings.{BURSTS}: '{channel}' is not a channel of "
+                                                     f"'{spec.signal}'{suggest(channel, channels)}")
+    return {"signal": spec.signal, "phase": spec.phase, "channels": list(spec.channels),
+            "ratio": list(spec.ratio) if spec.ratio else None}

@@ -322,4 +322,6 @@ def _resolve_recordings(circuit: Circuit, resolvers) -> dict:
             per_instance = {inst: resolvers[(rec.module, inst)].resolve(value, f"recording '{key}'")
                             for inst in result["instances"]}
             result["signals"][key] = {"expr": per_instance, "text": value.text}
+    if rec.bursts is not None:
+        result["bursts"] = dict(rec.bursts)
     return result

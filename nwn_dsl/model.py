@@ -155,6 +155,8 @@ class Recordings:
     #: per signal: an expression, a list of units, or a mapping channel name -> unit
     signals: dict[str, Expression | list[str] | dict[str, str]]
     loc: Location
+    #: how the motor-burst analysis reads a channel signal (``bursts:``; see BurstsSpec)
+    bursts: dict | None = None
 
 
 @dataclass

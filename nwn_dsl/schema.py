@@ -20,6 +20,7 @@ __all__ = [
     "CONDITION_PHASES",
     "UNIT_KINDS",
     "Bandpass",
+    "BurstsSpec",
     "ConditionSpec",
     "CouplingSpec",
     "DynamicsSpec",
@@ -170,3 +171,17 @@ def check_name(v: str) -> str:
     if v in _RESERVED:
         raise ValueError(f"'{v}' is a reserved word and cannot name a unit")
     return v
+
+
+class BurstsSpec(_Strict):
+    """The ``bursts:`` entry of ``recordings``: how the motor-burst analysis reads a channel signal.
+
+    ``signal`` is a recorded mapping of channels; ``phase`` the channel whose burst onsets time a
+    leg; ``channels`` the channels with burst statistics; ``ratio`` the (numerator, denominator)
+    pair whose duty ratio is reported.
+    """
+
+    signal: StrictStr = Field(min_length=1, max_length=200)
+    phase: StrictStr = Field(min_length=1, max_length=200)
+    channels: list[StrictStr] = Field(default_factory=list, max_length=1000)
+    ratio: tuple[StrictStr, StrictStr] | None = None

@@ -254,7 +254,7 @@ def test_random_posture_kinematics_puts_every_foot_on_the_ground_in_pybullet() -
             p.resetJointState(built.body_id, index, float(q), physicsClientId=client)
         for link, leg in zip(built.distal_links, LEGS):
             state = p.getLinkState(built.body_id, link, computeForwardKinematics=1, physicsClientId=client)
-            foot = np.array(state[4]) + Rotation.from_quat(state[5]).apply(spec.foot.point)
+            foot = np.array(state[4]) + Rotation.from_quat(state[5]).apply(description.foot_point.point)
             assert foot[2] == pytest.approx(0.0, abs=1e-4), leg
             deltas = {j: d[LEGS.index(leg)] for j, d in _deltas(angles, description).items()}
             np.testing.assert_allclose(foot_position(description, spec.around, leg, deltas), foot, atol=1e-4)

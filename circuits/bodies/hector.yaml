@@ -67,8 +67,24 @@ random_posture:
   half_width: {alpha: 0.2, gamma: 0.1}
   level: beta
   level_range: 0.5
-  foot: {segment: tibia, point: [0, -0.30, 0]}
   settle: 2.0
+
+# The point of each leg that stands on the ground: 0.30 m down the tibia (Hector.xml's foot; on
+# the ground in both postures). Random postures level it; the analysis measures slips there.
+foot: {segment: tibia, point: [0, -0.30, 0]}
+
+# What the analysis counts as a fall, a stumble and a slip of Hector (nwn's thresholds, not the
+# authors'; the manifest carries them and the analysis reads them from the run directory).
+# Walking on flat ground the centre of mass stays 0.16-0.19 m above the ground and the body
+# tilts less than 5 degrees (docs/body.md); a fall is the body down on the ground or tipped
+# over by a third of a right angle. On flat ground at 10-50 mV every foot touches down within
+# 0.63 s after its swing ends, and contacts after lift-off fall into the first 7 % or the last
+# 9 % of a swing; a stumble is a swing outside those bounds, with margin. Slips: see docs/body.md.
+robustness:
+  source: "nwn: thresholds chosen from flat-ground walks at 10, 30 and 50 mV (docs/body.md, 'Robustness')"
+  fall: {min_height: 0.08, max_tilt: 0.6}          # m above the ground below the COM; rad roll or pitch
+  stumble: {touchdown_within: 1.0, swing_window: [0.2, 0.8]}   # s after the swing; fractions of a swing
+  slip: {distance: 0.02}                            # m a foot slides during one ground contact
 
 actuator:
   source: "BioFlexRotatory.cpp PostSimulationStepUpdate: quadratic series-elastic drive; spring coefficient is the literal 855, damping and max torque the member defaults (the XML spring/damping values and the beta spring constants the controller sends are not used). Commands are 14-bit encoded in -pi..pi on the bus."

@@ -117,6 +117,14 @@ recordings:
     depressor: beta.dep.mn
     flexor: gamma.flex.mn
     extensor: gamma.ext.mn
+  # how the motor-burst analysis of deafferented runs reads mn (Fig 8): depressor bursts time a
+  # leg's rhythm and the phases between legs; depressor, retractor and levator get burst
+  # statistics; the levator : depressor duty ratio is the paper's "about 1 : 2"
+  bursts:
+    signal: mn
+    phase: depressor
+    channels: [depressor, retractor, levator]
+    ratio: [levator, depressor]
 
 run:
   body: hector

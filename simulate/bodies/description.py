@@ -181,6 +181,7 @@ class RandomPosture(_Strict):
     then, per leg, the ``level`` joint is solved (within ``± level_range`` of its ``around``
     angle) so that the foot is as high as in ``around``, i.e. on the ground. The body then
     stands for ``settle`` seconds with its drives holding the drawn angles before t = 0.
+    ``foot`` defaults to the description's ``foot``.
     """
 
     source: str
@@ -188,7 +189,7 @@ class RandomPosture(_Strict):
     half_width: dict[str, float]
     level: str
     level_range: float = Field(gt=0)
-    foot: FootPoint
+    foot: FootPoint | None = None
     settle: float = Field(ge=0)
 
     @model_validator(mode="after")
@@ -222,6 +223,47 @@ class BusEncoding(_Strict):
         return self
 
 
+class FallCriteria(_Strict):
+    """A fall: the main body's centre of mass lower than ``min_height`` (m) above the ground
+    below it, or its roll or pitch beyond ``max_tilt`` (rad) in either direction."""
+
+    min_height: float = Field(gt=0)
+    max_tilt: float = Field(gt=0, le=3.15)
+
+
+class StumbleCriteria(_Strict):
+    """A stumble: a swing after which the foot finds no ground within ``touchdown_within`` s of
+    its end (a missed step), or a swing in which the foot meets something between the fractions
+    ``swing_window`` of its duration (an obstacle; contacts near lift-off and touch-down are normal)."""
+
+    touchdown_within: float = Field(gt=0)
+    swing_window: tuple[float, float]
+
+    @model_validator(mode="after")
+    def _window(self) -> StumbleCriteria:
+        low, high = self.swing_window
+        if not 0 <= low < high <= 1:
+            raise ValueError("robustness.stumble.swing_window: fractions 0 <= low < high <= 1 of a swing")
+        return self
+
+
+class SlipCriteria(_Strict):
+    """A slip: a foot that slides more than ``distance`` (m, in the ground plane) during one
+    uninterrupted ground contact."""
+
+    distance: float = Field(gt=0)
+
+
+class Robustness(_Strict):
+    """What the analysis counts as a fall, a stumble and a slip of this body (the manifest
+    carries it; ``analysis.robustness`` reads it from there)."""
+
+    source: str
+    fall: FallCriteria
+    stumble: StumbleCriteria
+    slip: SlipCriteria
+
+
 class Layout(_Strict):
     """Where the legs sit: the side names, the segments from front to back, the plot order."""
 
@@ -242,11 +284,19 @@ class BodyDescription(_Strict):
     bus_encoding: BusEncoding | None = None
     main_body: MainBody
     legs: dict[str, Leg] = Field(min_length=1)
+    #: The point of each leg that stands on the ground (random postures level it; slips are
+    #: measured there).
+    foot: FootPoint | None = None
     random_posture: RandomPosture | None = None
+    robustness: Robustness | None = None
 
     @model_validator(mode="after")
     def _check_consistency(self) -> BodyDescription:
         postures = set(self.postures)
+        if self.foot is not None:
+            for leg_id, leg in self.legs.items():
+                if self.foot.segment not in leg.segments:
+                    raise ValueError(f"foot: leg {leg_id} has no segment {self.foot.segment!r}")
         if RANDOM_POSTURE in postures:
             raise ValueError(f"postures: {RANDOM_POSTURE!r} is reserved for the random_posture block")
         if self.random_posture is not None:
@@ -297,6 +347,13 @@ class BodyDescription(_Strict):
         return self
 
     @property
+    def foot_point(self) -> FootPoint | None:
+        """The foot of every leg: the description's ``foot``, else the random posture's."""
+        if self.foot is not None:
+            return self.foot
+        return self.random_posture.foot if self.random_posture is not None else None
+
+    @property
     def total_mass(self) -> float:
         """Sum of all part masses."""
         legs = sum(seg.mass for leg in self.legs.values() for seg in leg.segments.values())
@@ -311,8 +368,10 @@ def _check_random_posture(description: BodyDescription) -> None:
         for joint in (*spec.half_width, spec.level):
             if joint not in leg.joints:
                 raise ValueError(f"random_posture: leg {leg_id} has no joint {joint!r}")
-        if spec.foot.segment not in leg.segments:
-            raise ValueError(f"random_posture.foot: leg {leg_id} has no segment {spec.foot.segment!r}")
+        if description.foot_point is None:
+            raise ValueError("random_posture needs a foot (the description's 'foot' or its own)")
+        if description.foot_point.segment not in leg.segments:
+            raise ValueError(f"random_posture.foot: leg {leg_id} has no segment {description.foot_point.segment!r}")
 
 
 def _require_postures(values: dict, postures: set[str], where: str) -> None:

@@ -12,7 +12,7 @@ import numpy as np
 
 from simulate.bodies.description import MAIN_BODY, RANDOM_POSTURE, BodyDescription, Leg
 
-__all__ = ["angles_by_leg", "available_postures", "base_posture", "foot_position", "posture_angles"]
+__all__ = ["angles_by_leg", "available_postures", "base_posture", "foot_position", "joint_chain", "posture_angles"]
 
 
 def available_postures(description: BodyDescription) -> tuple[str, ...]:
@@ -30,7 +30,7 @@ def base_posture(description: BodyDescription, posture: str) -> str:
     return posture
 
 
-def _chain(leg: Leg, segment: str) -> list[str]:
+def joint_chain(leg: Leg, segment: str) -> list[str]:
     """Joint names from the main body down to ``segment``, proximal first."""
     by_child = {joint.child: name for name, joint in leg.joints.items()}
     chain: list[str] = []
@@ -51,10 +51,10 @@ def foot_position(description: BodyDescription, posture: str, leg_id: str, delta
     from scipy.spatial.transform import Rotation  # random postures only; 0.25 s to import
 
     leg = description.legs[leg_id]
-    foot = description.random_posture.foot
+    foot = description.foot_point
     frame = leg.segments[foot.segment].frame[posture]
     point = np.asarray(frame.position) + np.asarray(frame.rotation) @ np.asarray(foot.point)
-    for name in reversed(_chain(leg, foot.segment)):
+    for name in reversed(joint_chain(leg, foot.segment)):
         joint = leg.joints[name]
         # The authors' angle turns the output part; when that is the parent, the child turns back.
         sign = 1.0 if joint.output == "child" else -1.0
