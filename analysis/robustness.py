@@ -11,7 +11,8 @@ description): what counts as a fall, a stumble and a slip is the body's, not thi
   ``stumble.touchdown_within`` s, or a *hit*, a ground contact that begins inside the
   ``stumble.swing_window`` fractions of a swing (contacts near lift-off and touch-down are normal).
 * **Slip**: a foot that slides more than ``slip.distance`` in the ground plane during one
-  uninterrupted contact (foot positions from :mod:`analysis.kinematics`).
+  uninterrupted stance contact (foot positions from :mod:`analysis.kinematics`; the drag of a
+  foot lifting off at the start of its swing is not a slip).
 * **Distance made good**: the net displacement along the body's initial heading.
 
 Amputated legs are left out of stumbles and slips: they have no foot.
@@ -143,7 +144,11 @@ def stumbles(t: np.ndarray, swing: np.ndarray, contact: np.ndarray, legs: Sequen
 def slips(t: np.ndarray, contact: np.ndarray, feet: np.ndarray, legs: Sequence[str],
           criteria: SlipCriteria) -> tuple[list[dict[str, Any]], dict[str, float]]:
     """Slip events ``{"leg", "t", "slide"}`` (contact start, largest ground-plane distance from
-    the foot's first contact point, m) and each leg's largest slide in any contact."""
+    the foot's first contact point, m) and each leg's largest slide in any contact.
+
+    ``contact`` [T, legs] is the contact to judge (the summary passes stance contact: in
+    contact and not in swing).
+    """
     events: list[dict[str, Any]] = []
     largest: dict[str, float] = {}
     for li, leg in enumerate(legs):
@@ -205,7 +210,8 @@ def robustness_metrics(t: np.ndarray, *, body_pos: np.ndarray, body_rpy: np.ndar
                            "events": events}
     if criteria.slip is not None and contact is not None and joint_pos is not None and chains and body_rpy is not None:
         feet = foot_positions(chains, legs, joint_pos, pos, body_rpy)
-        events, largest = slips(t, contact, feet, legs, criteria.slip)
+        stance = np.asarray(contact, dtype=bool) & (~np.asarray(swing, dtype=bool) if swing is not None else True)
+        events, largest = slips(t, stance, feet, legs, criteria.slip)
         out["slips"] = {"count": len(events), "per_leg": _counted(events, feet_legs), "largest_slide": largest,
                         "events": events}
     if push:

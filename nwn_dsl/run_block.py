@@ -1,7 +1,9 @@
 """The ``run:`` block: how a circuit or an experiment overlay asks to be run.
 
 A circuit document and every overlay may carry a ``run:`` block with the settings of a run:
-the body, its start posture, the default velocity input and duration, and the analysis window.
+the body, its start posture, the default velocity input and duration, the analysis window, and
+the world: the scene (``circuits/scenes/NAME.yaml``), a push on the body, a slip of one foot and
+an amputation.
 The base circuit gives defaults, each overlay overrides the keys it names, in order; the
 application (``nwn run``) lets command-line flags override the result and records in the
 manifest where every setting came from. These settings do not change the network, so they are
@@ -15,6 +17,13 @@ Example::
       velocity: 30          # a value, or steps "T:V,T:V,..."
       duration: 60
       analysis: {t_start: 10}
+      scene: rough          # a scene name (the application checks it exists)
+      push: {at: 20, duration: 0.5, force: [0, 60, 0]}      # N on the main body
+      slip: {leg: FL, at: 20, duration: 2, friction: 0.05}  # the foot's friction for a while
+      amputation: {ML: femur}  # leg: the segment it is cut below
+
+Nested blocks merge key by key (an overlay may change ``push.at`` alone); the application
+checks that a push or a slip is complete and the names exist.
 """
 
 from __future__ import annotations
@@ -28,7 +37,7 @@ from .ranges import FINITE, Range
 from .raw import Item, RawCircuit, Source, Value
 from .specs import validate_spec
 
-__all__ = ["RUN_KEYS", "AnalysisBlock", "RunBlock", "merge_run_block"]
+__all__ = ["RUN_KEYS", "AnalysisBlock", "PushBlock", "RunBlock", "SlipBlock", "merge_run_block"]
 
 _Number = StrictInt | StrictFloat
 #: Longest run a ``run:`` block may ask for (s): a day of simulated walking.
@@ -50,6 +59,28 @@ class AnalysisBlock(_Strict):
     t_end: Annotated[_Number, _SPAN] | None = None
 
 
+#: a force component on the body in N
+_FORCE = Range(lo=-1e4, hi=1e4)
+_Name = Annotated[StrictStr, Field(min_length=1, max_length=200)]
+
+
+class PushBlock(_Strict):
+    """A force (N: x, y, z) on the main body from ``at`` for ``duration`` s."""
+
+    at: Annotated[_Number, _TIME] | None = None
+    duration: Annotated[_Number, _SPAN] | None = None
+    force: tuple[Annotated[_Number, _FORCE], Annotated[_Number, _FORCE], Annotated[_Number, _FORCE]] | None = None
+
+
+class SlipBlock(_Strict):
+    """Leg ``leg``'s foot has the friction coefficient ``friction`` from ``at`` for ``duration`` s."""
+
+    leg: _Name | None = None
+    at: Annotated[_Number, _TIME] | None = None
+    duration: Annotated[_Number, _SPAN] | None = None
+    friction: Annotated[_Number, Range(lo=0, hi=100)] | None = None
+
+
 class RunBlock(_Strict):
     """One document's ``run:`` block; every key is optional."""
 
@@ -58,6 +89,10 @@ class RunBlock(_Strict):
     velocity: Annotated[_Number | StrictStr, FINITE] | None = None
     duration: Annotated[_Number, _SPAN] | None = None
     analysis: AnalysisBlock | None = None
+    scene: _Name | None = None
+    push: PushBlock | None = None
+    slip: SlipBlock | None = None
+    amputation: dict[_Name, _Name] | None = Field(default=None, max_length=1000)
 
     @field_validator("velocity")
     @classmethod
@@ -69,6 +104,8 @@ class RunBlock(_Strict):
 
 #: The keys a ``run:`` block may hold.
 RUN_KEYS = tuple(RunBlock.model_fields)
+#: The blocks whose keys merge one by one (``analysis.t_start``, ``push.at``, ...).
+_NESTED = ("analysis", "push", "slip")
 
 
 def merge_run_block(circuit: RawCircuit, data: Any, src: Source, problems: ProblemList) -> None:
@@ -81,9 +118,9 @@ def merge_run_block(circuit: RawCircuit, data: Any, src: Source, problems: Probl
     if validate_spec(RunBlock, Item(dict(data), src), "run", problems) is None:
         return
     for key, value in data.items():
-        if key == "analysis" and isinstance(value, dict):
+        if key in _NESTED and isinstance(value, dict):
             for sub, sub_value in value.items():
-                circuit.run[f"analysis.{sub}"] = Value(sub_value, src.child(key, sub))
+                circuit.run[f"{key}.{sub}"] = Value(sub_value, src.child(key, sub))
         else:
             circuit.run[key] = Value(value, src.child(key))
 

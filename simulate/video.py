@@ -1,7 +1,9 @@
 """Headless mp4 of a PyBullet run: TinyRenderer camera images every Nth tick, ffmpeg encoding.
 
 imageio-ffmpeg is an optional dependency (``pip install -e '.[video]'``); asking for a video
-without it is a clear one-line error before the simulation starts.
+without it is a clear one-line error before the simulation starts. The camera follows the body
+and keeps the true vertical up: on an incline (built by tilting gravity) the ground is shown
+tilted, as it is.
 """
 
 from __future__ import annotations
@@ -14,6 +16,8 @@ from nwn_dsl.errors import CircuitError, Location
 
 WIDTH, HEIGHT = 640, 360
 FPS = 25
+#: Camera distance (m), turn about the vertical and elevation (degrees) relative to the body.
+DISTANCE, YAW, PITCH = 1.4, 30.0, -25.0
 
 
 def require_ffmpeg():
@@ -50,12 +54,31 @@ class VideoRecorder:
         p = self._p
         client = self.body._client
         pos, _ = p.getBasePositionAndOrientation(self.body._body.body_id, physicsClientId=client)
-        view = p.computeViewMatrixFromYawPitchRoll(pos, 1.4, 30.0, -25.0, 0.0, 2, physicsClientId=client)
+        scene = getattr(self.body, "scene", None)
+        if scene is None or scene.incline is None:
+            view = p.computeViewMatrixFromYawPitchRoll(pos, DISTANCE, YAW, PITCH, 0.0, 2, physicsClientId=client)
+        else:
+            eye, up = self._camera(np.asarray(pos), scene.incline)
+            view = p.computeViewMatrix(eye.tolist(), list(pos), up.tolist(), physicsClientId=client)
         proj = p.computeProjectionMatrixFOV(50.0, WIDTH / HEIGHT, 0.05, 20.0, physicsClientId=client)
         _, _, rgba, _, _ = p.getCameraImage(WIDTH, HEIGHT, view, proj, renderer=p.ER_TINY_RENDERER,
                                             physicsClientId=client)
         frame = np.asarray(rgba, dtype=np.uint8).reshape(HEIGHT, WIDTH, 4)[:, :, :3]
         self._writer.send(np.ascontiguousarray(frame))
+
+    @staticmethod
+    def _camera(target: np.ndarray, incline) -> tuple[np.ndarray, np.ndarray]:
+        """Eye position and up vector on an incline: beside and above the body, the true vertical up."""
+        from simulate.world.terrain import incline_gravity
+
+        gravity = np.asarray(incline_gravity((0.0, 0.0, -1.0), incline))
+        up = -gravity / np.linalg.norm(gravity)
+        ahead = np.array([1.0, 0.0, 0.0]) - up[0] * up
+        ahead /= np.linalg.norm(ahead)
+        side = np.cross(up, ahead)
+        yaw, pitch = np.radians(YAW), np.radians(PITCH)
+        looking = np.cos(pitch) * (np.cos(yaw) * ahead + np.sin(yaw) * side) + np.sin(pitch) * up
+        return target - DISTANCE * looking, up
 
     def close(self) -> None:
         if self._writer is not None:

@@ -79,12 +79,14 @@ foot: {segment: tibia, point: [0, -0.30, 0]}
 # tilts less than 5 degrees (docs/body.md); a fall is the body down on the ground or tipped
 # over by a third of a right angle. On flat ground at 10-50 mV every foot touches down within
 # 0.63 s after its swing ends, and contacts after lift-off fall into the first 7 % or the last
-# 9 % of a swing; a stumble is a swing outside those bounds, with margin. Slips: see docs/body.md.
+# 9 % of a swing; a stumble is a swing outside those bounds, with margin. In one stance contact
+# a foot slides up to 4-35 mm on flat ground (10-50 mV, 80 s; largest at 50 mV); a slip is more
+# than that.
 robustness:
   source: "nwn: thresholds chosen from flat-ground walks at 10, 30 and 50 mV (docs/body.md, 'Robustness')"
   fall: {min_height: 0.08, max_tilt: 0.6}          # m above the ground below the COM; rad roll or pitch
   stumble: {touchdown_within: 1.0, swing_window: [0.2, 0.8]}   # s after the swing; fractions of a swing
-  slip: {distance: 0.02}                            # m a foot slides during one ground contact
+  slip: {distance: 0.05}                            # m a foot slides during one stance contact
 
 actuator:
   source: "BioFlexRotatory.cpp PostSimulationStepUpdate: quadratic series-elastic drive; spring coefficient is the literal 855, damping and max torque the member defaults (the XML spring/damping values and the beta spring constants the controller sends are not used). Commands are 14-bit encoded in -pi..pi on the bus."

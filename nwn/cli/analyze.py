@@ -42,15 +42,20 @@ def format_table(summary: dict[str, Any]) -> str:
     ]
     body = summary.get("body")
     if body:
-        fell = f"yes at {body['fall_time']:.2f} s" if body["fell"] else "no"
+        fell = "-" if body["fell"] is None else f"yes at {body['fall_time']:.2f} s" if body["fell"] else "no"
         lines.append(
             f"net speed {_num(body['net_speed'])} m/s  displacement {_num(body['displacement'])} m  "
             f"path {_num(body['distance'])} m  "
             f"heading change {_num(body['heading_change'], '+.3f')} rad  "
             f"fell {fell}"
         )
+    robustness = summary.get("robustness")
+    if robustness:
+        lines.append(format_robustness(robustness))
     gait = summary.get("gait")
     if gait:
+        if gait.get("amputated_legs"):
+            lines.append(f"amputated: {', '.join(gait['amputated_legs'])} (gait of the other legs)")
         lines.append(
             f"gait {gait['gait_class']} (by legs on the ground: {gait.get('ground_class', '-')})  "
             f"3L1 {_num(gait['lag_3L1'].get('mean'))} s  "
@@ -81,21 +86,46 @@ def format_table(summary: dict[str, Any]) -> str:
             f"{ch} bursts (> {deaff['threshold_mV']:g} mV), phase rel. {deaff['reference_leg']}; "
             f"all in phase: {'yes' if deaff['all_in_phase'] else 'no'}"
         )
+        legs = deaff["legs"]
+        first = next(iter(legs.values()), {})
+        second = next((k for k, v in first.items() if isinstance(v, dict) and k != ch), None)
+        ratio = deaff.get("duty_ratio_channels")
+        label = f"{ratio[0][:3]}:{ratio[1][:3]}" if ratio else "ratio"
         lines.append(
-            f"{'':<4}{ch:>24}{'retractor':>18}\n"
+            f"{'':<4}{ch:>24}{second or '':>18}\n"
             f"{'leg':<4}{'bursts':>7}{'period s':>10}{'duty':>7}{'period s':>11}{'duty':>7}"
-            f"{'phase':>8}{'lev:dep':>9}"
+            f"{'phase':>8}{label:>9}"
         )
-        for leg, st in deaff["legs"].items():
+        for leg, st in legs.items():
             b = st[ch]
-            r = st.get("retractor", {})
+            r = st.get(second, {}) if second else {}
             lines.append(
                 f"{leg:<4}{b['n_bursts']:>7}{_num(b['period_mean']):>10}{_num(b['duty'], '.2f'):>7}"
                 f"{_num(r.get('period_mean')):>11}{_num(r.get('duty'), '.2f'):>7}"
-                f"{_num(_signed_phase(st['phase']), '+.2f'):>8}{_num(st['levator_depressor_ratio'], '.2f'):>9}"
+                f"{_num(_signed_phase(st['phase']), '+.2f'):>8}{_num(st.get('duty_ratio'), '.2f'):>9}"
             )
         lines.append("(phase shown in -0.5..0.5: a leg slightly ahead of FL reads -0.01, not 0.99)")
     return "\n".join(lines)
+
+
+def format_robustness(r: dict[str, Any]) -> str:
+    """One line on the whole run's robustness: fall, height, attitude, progress, stumbles, slips."""
+    import math
+
+    fell = "-" if r.get("fell") is None else f"yes at {r['fall_time']:.2f} s" if r["fell"] else "no"
+    tilt = max((abs(v) for key in ("roll", "pitch") if r.get(key) for v in r[key].values()), default=float("nan"))
+    parts = [f"whole run: fell {fell}", f"height {r['height']['min']:.3f}-{r['height']['max']:.3f} m",
+             f"tilt up to {math.degrees(tilt):.1f} deg", f"made good {r['distance_made_good']:.2f} m"]
+    if r.get("stumbles") is not None:
+        s = r["stumbles"]
+        parts.append(f"stumbles {s['count']} ({s['missed_steps']} missed steps, {s['hits']} hits)")
+    if r.get("slips") is not None:
+        parts.append(f"slips {r['slips']['count']}")
+    push = r.get("push")
+    if push:
+        parts.append("push survived" if push["survived"] else
+                     f"fell {push['fall_delay']:.2f} s after the push" if push["fell_after"] else "push: no outcome")
+    return "  ".join(parts)
 
 
 def format_version(version: dict[str, Any]) -> str:

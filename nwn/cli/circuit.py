@@ -78,8 +78,10 @@ def cmd_diagram(ns: argparse.Namespace) -> int:
 
 
 def cmd_circuits(ns: argparse.Namespace) -> int:
-    """List the packaged circuits with their experiments and hypotheses, or copy them out."""
+    """List the packaged circuits with their experiments and hypotheses, and the scenes, or copy them out."""
     from nwn_dsl.library import copy_library, library_circuits, library_root
+    from simulate.world.registry import scene_files
+    from simulate.world.scene import load_scene
 
     if ns.copy:
         try:
@@ -90,10 +92,13 @@ def cmd_circuits(ns: argparse.Namespace) -> int:
               f"`nwn validate {Path(ns.copy) / DEFAULT_CIRCUIT}`")
         return 0
     circuits = library_circuits()
+    scenes = {name: load_scene(path) for name, path in sorted(scene_files().items())}
     if ns.json:
+        listed = [{"name": name, "description": scene.description, "file": str(scene.path)}
+                  for name, scene in scenes.items()]
         print(json.dumps([{"path": str(c.path), "name": c.name, "description": c.description,
-                           "experiments": list(c.experiments), "hypotheses": list(c.hypotheses)} for c in circuits],
-                         indent=2))
+                           "experiments": list(c.experiments), "hypotheses": list(c.hypotheses), "scenes": listed}
+                          for c in circuits], indent=2))
         return 0
     root = library_root()
     print(f"packaged circuits in {root}:")
@@ -102,6 +107,9 @@ def cmd_circuits(ns: argparse.Namespace) -> int:
         print(f"    {textwrap.shorten(c.description, 100)}")
         print(f"    experiments ({len(c.experiments)}): {', '.join(c.experiments) or '-'}")
         print(f"    hypotheses ({len(c.hypotheses)}): {', '.join(c.hypotheses) or '-'}")
+    print(f"scenes ({len(scenes)}; nwn run --scene NAME):")
+    for name, scene in scenes.items():
+        print(f"  {name:<14} {textwrap.shorten(scene.description, 90)}")
     print("copy them for editing with `nwn circuits --copy DIR`")
     return 0
 

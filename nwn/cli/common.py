@@ -10,6 +10,7 @@ import os
 from pathlib import Path
 
 from nwn.run.settings import ExperimentConfig, default_circuit, parse_assignments
+from nwn.run.world import split_assignments
 from nwn_dsl.errors import CircuitError, Location
 
 __all__ = ["add_circuit_argument", "add_setting_arguments", "config_from_args", "default_circuit",
@@ -48,7 +49,11 @@ def add_setting_arguments(p: argparse.ArgumentParser) -> None:
                    help="overlay file applied after the experiment's (repeatable)")
     p.add_argument("--experiment", metavar="NAME", help="apply <circuit dir>/experiments/NAME.yaml")
     p.add_argument("--set", action="append", default=[], metavar="NAME=VALUE", dest="set_params",
-                   help="override a global parameter (repeatable)")
+                   help="override a global parameter, or a disturbance of the body: push.at, push.duration, "
+                   "push.force.x|y|z (N), slip.leg, slip.at, slip.duration, slip.friction (repeatable)")
+    p.add_argument("--scene", default=None, metavar="NAME",
+                   help="the ground: a scene of circuits/scenes (flat, slope, rough, steps, ...; nwn circuits "
+                   "lists them); default: the run: blocks, else flat")
     p.add_argument("--velocity", metavar="MV", help="velocity input: a value, or T:V,T:V,... steps "
                    "(e.g. 0:0,2:30,20:0); default: the run: blocks, else the circuit's initial value")
     p.add_argument("--duration", type=float, default=None, metavar="S",
@@ -70,7 +75,7 @@ def config_from_args(ns: argparse.Namespace) -> ExperimentConfig:
     from simulate.runner import Schedule
 
     try:
-        params = parse_assignments(ns.set_params)
+        params, world = split_assignments(ns.set_params)
     except CircuitError as exc:
         raise CircuitError("; ".join(p.message for p in exc.problems), _HERE) from None
     circuit = circuit_path(ns.circuit)
@@ -98,4 +103,4 @@ def config_from_args(ns: argparse.Namespace) -> ExperimentConfig:
         velocity=Schedule.from_text(velocity) if velocity is not None else None,
         duration=duration, seed=ns.seed, body=getattr(ns, "body", None), posture=getattr(ns, "posture", None),
         physics_dt=physics_dt, record=list(getattr(ns, "record", [])), experiment=ns.experiment,
-        gui=getattr(ns, "gui", False), t_start=t_start)
+        gui=getattr(ns, "gui", False), t_start=t_start, scene=getattr(ns, "scene", None), world=world)

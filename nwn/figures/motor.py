@@ -97,7 +97,7 @@ def _knebel_numbers(report, ctx: FigureContext) -> dict[str, Any]:
         "period": {leg: lb.channels[channel].period_mean for leg, lb in report.legs.items()},
         "phase": {leg: lb.phase.mean for leg, lb in report.legs.items()},
         "contralateral_phase": {k: v.mean for k, v in report.contralateral_phase.items()},
-        "lev_dep": {leg: lb.levator_depressor_ratio for leg, lb in report.legs.items()},
+        "lev_dep": {leg: lb.duty_ratio for leg, lb in report.legs.items()},
     }
 
 
@@ -123,7 +123,7 @@ def _period_claims(ctx: FigureContext, runs: Sequence[FigureRun], reports: dict)
     if len(reports) < len(runs):
         return [ctx.missing_claim("burst period about 5 s", ctx.param("period"), runs)]
     periods = [lb.channels[channel].period_mean for rep in reports.values() for lb in rep.legs.values()]
-    ratios = [lb.levator_depressor_ratio for rep in reports.values() for lb in rep.legs.values()]
+    ratios = [lb.duty_ratio for rep in reports.values() for lb in rep.legs.values()]
     period, ptol = float(ctx.param("period")), float(ctx.param("period_tolerance"))
     ratio, rtol = float(ctx.param("lev_dep")), float(ctx.param("lev_dep_tolerance"))
     lo, hi = _range(periods)

@@ -87,6 +87,7 @@ def _header(run, summary: dict, manifest: dict) -> str:
         ("body", ", ".join(f"{k} {v}" for k, v in (("", body.get("kind")), ("posture", body.get("posture")),
                                                     ("physics dt", body.get("physics_dt"))) if v is not None)
          .strip() or "—"),
+        *_world_pairs(manifest),
         ("real-time factor", f"{rtf:.2f}× ({timing.get('total_s', float('nan')):.1f} s wall clock)"
          if isinstance(rtf, (int, float)) else "—"),
         ("started", manifest.get("started") or "—"),
@@ -99,6 +100,64 @@ def _header(run, summary: dict, manifest: dict) -> str:
             for k, v in settings.items() if isinstance(v, dict)]
     return html.key_values(pairs) + (html.table(rows, caption="Run settings and where each came from") if rows
                                      else "")
+
+
+def _world_pairs(manifest: dict) -> list[tuple[str, str]]:
+    """The scene (name, description, file digest), the disturbances and the amputation of a run
+    (plain text: :func:`html.key_values` escapes it)."""
+    scene = manifest.get("scene") or {}
+    world = manifest.get("world") or {}
+    amputation = (manifest.get("body") or {}).get("amputation") or {}
+    pairs = []
+    if scene:
+        pairs.append(("scene", f"{scene.get('name')} — {scene.get('description') or ''} "
+                               f"(SHA-256 {str(scene.get('sha256') or '?')[:12]}…)"))
+    push, slip = world.get("push"), world.get("slip")
+    if push:
+        pairs.append(("push", f"{push['force']} N on the main body from {push['at']:g} s for {push['duration']:g} s"))
+    if slip:
+        pairs.append(("slip", f"{slip['leg']}'s foot friction {slip['friction']:g} from {slip['at']:g} s for "
+                              f"{slip['duration']:g} s"))
+    if amputation:
+        pairs.append(("amputation", ", ".join(f"{leg} below the {cut}" for leg, cut in amputation.items())))
+    return pairs
+
+
+def _robustness_fragment(summary: dict) -> str:
+    """Falls, height and attitude ranges, distance made good, stumbles and slips over the whole run."""
+    import math
+
+    r = summary.get("robustness")
+    if not r:
+        return ""
+
+    def degrees(span: dict | None) -> str:
+        return "—" if not span else f"{math.degrees(span['min']):.1f}° to {math.degrees(span['max']):.1f}°"
+
+    fell = r.get("fell")
+    facts = {"fell": "—" if fell is None else (f"yes, at {r['fall_time']:.2f} s" if fell else "no"),
+             "height above the ground (m)": f"{r['height']['min']:.3f} – {r['height']['max']:.3f} "
+                                            f"(mean {r['height']['mean']:.3f})",
+             "roll": degrees(r.get("roll")), "pitch": degrees(r.get("pitch")),
+             "distance made good (m)": f"{r['distance_made_good']:.3f}"}
+    push = r.get("push")
+    if push:
+        facts["push"] = ("survived" if push["survived"] else
+                         f"fell {push['fall_delay']:.2f} s after its start" if push["fell_after"] else
+                         "fell before it" if push["fell_before"] else "the run ended during it")
+    stumbles, slips = r.get("stumbles"), r.get("slips")
+    if stumbles:
+        facts["stumbles"] = f"{stumbles['count']} ({stumbles['missed_steps']} missed steps, {stumbles['hits']} hits)"
+    if slips:
+        facts["slips"] = str(slips["count"])
+    rows = [{"leg": leg, "stumbles": (stumbles or {}).get("per_leg", {}).get(leg),
+             "slips": (slips or {}).get("per_leg", {}).get(leg),
+             "largest slide (m)": (slips or {}).get("largest_slide", {}).get(leg)}
+            for leg in ((stumbles or slips or {}).get("per_leg") or {})]
+    criteria = r.get("criteria") or {}
+    note = html.note("Whole run, against the body's criteria (from its description): "
+                     + "; ".join(f"{k} {v}" for k, v in criteria.items() if v) + ".")
+    return html.key_values(list(facts.items())) + (html.table(rows, caption="Per leg") if rows else "") + note
 
 
 def _window_width(summary: dict) -> float:
@@ -142,13 +201,16 @@ def _burst_tables(summary: dict) -> str:
     deaff = summary.get("deafferented")
     if not deaff:
         return ""
-    channel = deaff.get("phase_channel", "depressor")
+    channel = deaff.get("phase_channel")
+    ratio = deaff.get("duty_ratio_channels")
     rows = []
     for leg, d in (deaff.get("legs") or {}).items():
         stats = d.get(channel) or {}
-        rows.append({"leg": leg, f"{channel} bursts": stats.get("n_bursts"), "period (s)": stats.get("period_mean"),
-                     "duty": stats.get("duty"), "phase": d.get("phase"),
-                     "levator/depressor": d.get("levator_depressor_ratio")})
+        row = {"leg": leg, f"{channel} bursts": stats.get("n_bursts"), "period (s)": stats.get("period_mean"),
+               "duty": stats.get("duty"), "phase": d.get("phase")}
+        if ratio:
+            row[f"{ratio[0]}/{ratio[1]} duty"] = d.get("duty_ratio")
+        rows.append(row)
     contra = [{"pair": k, "phase": v} for k, v in (deaff.get("contralateral_phase") or {}).items()]
     parts = [html.table(rows, caption=f"Motor-neuron bursts ({channel} > {deaff.get('threshold_mV', 0):g} mV) "
                         f"per leg; phases relative to {deaff.get('reference_leg')}")]
@@ -174,10 +236,9 @@ def _video_fragment(run_dir: Path, page: Path, manifest: dict, video: str | Path
                                             embed=found if embed else None))
 
 
-def _pairs(run) -> tuple[list[tuple[str, str]], list[tuple[str, str]]]:
-    """(leg, reference) pairs from the run's topology: each contralateral partner relative to the
+def _pairs(topology) -> tuple[list[tuple[str, str]], list[tuple[str, str]]]:
+    """(leg, reference) pairs from a topology: each contralateral partner relative to the
     first side's leg, each posterior leg relative to its anterior neighbour."""
-    topology = run.topology
     return ([(b, a) for a, b in topology.contralateral_pairs()],
             [(post, ant) for ant, post in topology.ipsilateral_pairs()])
 
@@ -231,22 +292,27 @@ def run_page(run_dir: str | Path, page: str | Path | None = None, leg: str | Non
                              "".join(html.note(f"Warning: {w}") for w in warnings)),
                 html.section("Overlays", overlay_fragment(ctx, manifest))]
     if walking and swing is not None:
-        fig = bar_figure(run.t, swing, run.legs, "swing (black)", t_range, mark, order)
+        amputated = run.topology.amputated
+        fig = bar_figure(run.t, swing, run.legs, "swing (black)", t_range, mark, order, absent=amputated)
+        cut = (f" Amputated legs ({', '.join(amputated)}) are hatched: their controllers run on, but they have no "
+               "foot to step with, so gait and phases are of the other legs.") if amputated else ""
         sections.append(html.section("Footfall", html.figure(
-            fig, caption="Swing phases per leg (black); the dashed line is the start of the analysis window.")))
+            fig, caption="Swing phases per leg (black); the dashed line is the start of the analysis window." + cut)))
+        stepping = run.topology.stepping()
+        columns = [run.legs.index(leg) for leg in stepping.legs]
         width = _window_width(summary)
-        windows = gait_windows(swing, run.t, run.topology, width)
+        windows = gait_windows(swing[:, columns], run.t, stepping, width)
         sections.append(html.section("Gait", _gait_tables(summary, windows, width)))
-        sections.append(_phase_section("Phases over time", run, swing, _pairs(run), t_range, mark,
-                                       "step cycle", "swing"))
+        sections.append(_phase_section("Phases over time", run, swing, _pairs(run.topology.stepping()), t_range,
+                                       mark, "step cycle", "swing"))
     elif mn is not None:
-        channel = (summary.get("deafferented") or {}).get("phase_channel", "depressor")
+        channel = (summary.get("deafferented") or {}).get("phase_channel")
         active = activity(mn)[:, :, run.channel_index(channel)]
         fig = bar_figure(run.t, active, run.legs, f"{channel} motor neurons active (black)", t_range, mark, order)
         sections.append(html.section("Motor-neuron bursts", html.note(
             "The body is frozen (no stepping), so the bursts of the motor neurons take the footfall's place."),
             html.figure(fig, caption=f"{channel} > threshold per leg (black)."), _burst_tables(summary)))
-        sections.append(_phase_section("Burst phases over time", run, active, _pairs(run), t_range, mark,
+        sections.append(_phase_section("Burst phases over time", run, active, _pairs(run.topology), t_range, mark,
                                        f"{channel} burst cycle", "burst"))
     pos = run.get("body_pos")
     if walking and pos is not None:
@@ -259,6 +325,9 @@ def run_page(run_dir: str | Path, page: str | Path | None = None, leg: str | Non
             body_figure(run.t, pos, run.get("body_rpy"), mark), fmt="png",
             caption="Path of the body seen from above, and its height, roll and pitch."),
             html.key_values(facts) if facts else ""))
+        robustness = _robustness_fragment(summary)
+        if robustness:
+            sections.append(html.section("Robustness", robustness))
     li = run.leg_index(leg)
     joints = run.get("joint_pos")
     joint_names = tuple(manifest.get("joint_names") or DEFAULT_JOINTS)
@@ -310,7 +379,7 @@ def _small_multiple(run_dir: Path) -> str:
     if run.has_body_motion and swing is not None:
         fig = small_bars(run.t, swing, run.legs, f"{run_dir.name}: swing", row_order=run.topology.plot_order())
     elif mn is not None:
-        channel = "depressor" if "depressor" in run.mn_channels else run.mn_channels[0]
+        channel = run.topology.bursts.phase
         fig = small_bars(run.t, activity(mn)[:, :, run.channel_index(channel)], run.legs,
                          f"{run_dir.name}: {channel} bursts", row_order=run.topology.plot_order())
     else:
@@ -339,6 +408,6 @@ def sweep_page(folder: str | Path) -> str:
     parts = [html.section("Sweep", *(_markdown_paragraph(p) for p in intro if not p.startswith("|")),
                           html.table(rows, caption="results.csv") if rows else html.note("No results.csv.")),
              html.section("Runs", html.note("One diagram per run, in the order of the table; black marks swing "
-                                            "(walking) or depressor bursts (frozen body)."),
+                                            "(walking) or the phase channel's bursts (frozen body)."),
                           html.grid((_small_multiple(r) for r in runs), columns=3))]
     return html.page(f"Sweep {folder.name}", "".join(parts), f"{len(runs)} runs")

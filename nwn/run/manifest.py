@@ -1,8 +1,10 @@
 """The manifest of a run: everything needed to reproduce it and to read its arrays.
 
 Besides what was run (circuit files and hashes, overlays, parameters, resolved settings with
-their sources, seed, versions), it records the run's topology (legs with side and segment, the
-motor-neuron channel names), which the analysis reads instead of keeping tables of its own.
+their sources, seed, versions, the scene with its file's SHA-256, the disturbances), it records
+what the analysis reads instead of keeping tables of its own: the run's topology (legs with
+side and segment, amputated legs, the motor-neuron channel names and how the burst analysis
+reads them) and the body's robustness criteria and leg kinematics.
 """
 
 from __future__ import annotations
@@ -16,7 +18,7 @@ from pathlib import Path
 from typing import Any
 
 from analysis.run_dir import MANIFEST_SCHEMA
-from analysis.topology import Topology
+from analysis.topology import BurstRoles, Topology
 
 __all__ = ["build_manifest", "command_line", "file_digest", "run_topology", "versions"]
 
@@ -54,14 +56,37 @@ def command_line() -> list[str]:
 
 def run_topology(compiled, body) -> Topology:
     """The legs of the run (the circuit's recorded instances) placed by the body description."""
-    legs = tuple((compiled.recordings or {}).get("instances", []))
-    signals = (compiled.recordings or {}).get("signals", {})
+    recordings = compiled.recordings or {}
+    legs = tuple(recordings.get("instances", []))
+    signals = recordings.get("signals", {})
     channels = tuple(signals.get(MOTOR_SIGNAL, {}).get("channels") or ())
+    bursts = recordings.get("bursts")
+    roles = BurstRoles.from_json(bursts if bursts and bursts.get("signal") == MOTOR_SIGNAL else None, channels)
     description = body.description
     placed = {leg: description.legs[leg] for leg in legs if leg in description.legs}
     layout = description.layout
+    amputated = {leg: cut for leg, cut in (getattr(body, "amputation", None) or {}).items() if leg in legs}
     return Topology(legs, {leg: d.side for leg, d in placed.items()}, {leg: d.segment for leg, d in placed.items()},
-                    tuple(layout.sides), tuple(layout.segments), channels, tuple(layout.plot_order))
+                    tuple(layout.sides), tuple(layout.segments), channels, tuple(layout.plot_order), amputated,
+                    roles)
+
+
+def _body_world(body) -> dict[str, Any]:
+    """What the analysis needs of the body beyond its legs: criteria and kinematic chains."""
+    from simulate.bodies.chains import kinematic_chains
+    from simulate.bodies.posture import base_posture
+
+    description = body.description
+    robustness = description.robustness
+    chains = kinematic_chains(description, base_posture(description, body.posture), getattr(body, "removed", None))
+    return {"amputation": dict(getattr(body, "amputation", None) or {}),
+            "robustness": robustness.model_dump() if robustness is not None else None,
+            "kinematics": chains}
+
+
+def _scene(settings) -> dict[str, Any]:
+    """The scene's name, file and SHA-256, and its data as validated."""
+    return settings.world.scene.to_json()
 
 
 def build_manifest(config, settings, compiled, body, result, started: str) -> dict[str, Any]:
@@ -102,7 +127,10 @@ def build_manifest(config, settings, compiled, body, result, started: str) -> di
             "description_sha256": file_digest(description_path) if description_path else None,
             "sensors": len(body.sensor_names),
             "commands": len(body.command_names),
+            **_body_world(body),
         },
+        "scene": _scene(settings),
+        "world": settings.world.to_json(),
         "topology": topology.to_json(),
         "mn_channels": list(topology.mn_channels),
         "control_dt": body.control_dt,

@@ -24,6 +24,7 @@ from nwn.run.settings import (
     check_velocity,
     resolve_settings,
 )
+from nwn.run.world import World, resolve_world
 from nwn_dsl.cache import compile_cached
 from nwn_dsl.errors import CircuitError, Location
 from nwn_dsl.library import find_root
@@ -64,6 +65,8 @@ class RunSettings:
             warnings.warn(f"{where}: the run is analysed with the default window", NwnWarning, stacklevel=2)
             self.t_start = None
             self.all["analysis.t_start"] = Setting(None, f"default (the run is shorter than {t_start.source})")
+        #: The scene, disturbances and amputation the body is built with.
+        self.world: World = resolve_world(self.all, _library_roots(Path(config.circuit)))
 
     def to_json(self) -> dict[str, dict[str, Any]]:
         return {key: s.to_json() for key, s in self.all.items()}
@@ -75,25 +78,28 @@ def _value_range(compiled) -> tuple[float, float] | None:
 
 
 def _library_roots(circuit: Path) -> list[Path]:
-    """Where a circuit's own bodies may be: its circuits root and the folder above it.
+    """Where a circuit's own bodies and scenes may be: its circuits root and the folder above it.
 
     A library copied with ``nwn circuits --copy DIR`` keeps ``DIR/neurowalknet/`` beside
-    ``DIR/bodies/``, so the copy runs on its own (editable) body descriptions.
+    ``DIR/bodies/`` and ``DIR/scenes/``, so the copy runs on its own (editable) bodies and scenes.
     """
     root = find_root(circuit)
     return [root, root.parent]
 
 
 def make_body(settings: RunSettings, config: ExperimentConfig):
-    """The body the settings name, at their posture."""
+    """The body the settings name, at their posture, in their world."""
     from simulate.bodies.registry import make_body as build
 
+    world = settings.world
     try:
         return build(settings.body, settings.posture, physics_dt=config.physics_dt, gui=config.gui, seed=config.seed,
-                     roots=_library_roots(Path(config.circuit)))
+                     roots=_library_roots(Path(config.circuit)), scene=world.scene,
+                     disturbances=world.disturbances, amputation=world.amputation)
     except ValueError as exc:
-        raise CircuitError(f"{exc} (body from {settings.all['body'].source}, posture from "
-                           f"{settings.all['posture'].source})", _HERE) from None
+        sources = [f"{name} from {settings.all[name].source}" for name in ("body", "posture", "scene", "amputation",
+                                                                          "slip.leg") if name in settings.all]
+        raise CircuitError(f"{exc} ({', '.join(sources)})", _HERE) from None
 
 
 def _stopped(exc, config: ExperimentConfig, settings: RunSettings, compiled, out, started: str) -> CircuitError:

@@ -1,13 +1,14 @@
 """What a run is asked to do, and where each of its settings came from.
 
-A run's settings (body, posture, velocity, duration, analysis window) are resolved in one
-order of precedence, lowest first:
+A run's settings (body, posture, velocity, duration, analysis window, and the world: scene,
+push, slip, amputation) are resolved in one order of precedence, lowest first:
 
 1. the application's generic defaults (:data:`DEFAULTS`; velocity: the circuit's own initial
    value of its velocity input);
 2. the base circuit's ``run:`` block;
 3. each overlay's ``run:`` block, in the order the overlays are applied (the experiment first);
-4. command-line flags (``--body``, ``--posture``, ``--velocity``, ``--duration``, ``--t-start``).
+4. command-line flags (``--body``, ``--posture``, ``--velocity``, ``--duration``, ``--t-start``,
+   ``--scene``, and ``--set push.at=...`` for the world's disturbances).
 
 The manifest records every resolved setting with its source (``default``, ``file:line:col`` or
 ``command line``), so a run directory says why it ran the way it did.
@@ -30,8 +31,9 @@ __all__ = ["DEFAULTS", "DEFAULT_CIRCUIT", "ExperimentConfig", "MissingDependency
 DEFAULT_CIRCUIT = "neurowalknet/hexapod.yaml"
 #: Global input driven by the velocity setting.
 VELOCITY_INPUT = "velocity"
-#: Generic defaults used when neither the circuit nor the command line says otherwise.
-DEFAULTS: dict[str, Any] = {"duration": 30.0, "posture": "default"}
+#: Generic defaults used when neither the circuit nor the command line says otherwise (the scene:
+#: the plane z = 0, ``circuits/scenes/flat.yaml``).
+DEFAULTS: dict[str, Any] = {"duration": 30.0, "posture": "default", "scene": "flat"}
 SOURCE_DEFAULT = "default"
 SOURCE_COMMAND_LINE = "command line"
 _HERE = Location("nwn run")
@@ -91,11 +93,14 @@ class ExperimentConfig:
     experiment: str | None = None
     gui: bool = False
     t_start: float | None = None
+    scene: str | None = None
+    #: World settings set by the caller (``--set push.at=20``): setting name → value.
+    world: dict[str, Any] = field(default_factory=dict)
 
     def overrides(self) -> dict[str, Any]:
         """The settings given on the command line (or by the caller), by run-block key."""
         given = {"body": self.body, "posture": self.posture, "velocity": self.velocity,
-                 "duration": self.duration, "analysis.t_start": self.t_start}
+                 "duration": self.duration, "analysis.t_start": self.t_start, "scene": self.scene, **self.world}
         return {key: value for key, value in given.items() if value is not None}
 
 
@@ -115,9 +120,12 @@ def parse_assignments(items: list[str], option: str = "--set") -> dict[str, floa
 
 def resolve_settings(declared: dict[str, dict[str, Any]], overrides: dict[str, Any]) -> dict[str, Setting]:
     """Defaults, then the merged run blocks (``compiled.run_settings``), then ``overrides``."""
+    from .world import combine_components
+
     settings = {key: Setting(value, SOURCE_DEFAULT) for key, value in DEFAULTS.items()}
     settings.update({key: Setting(entry["value"], entry["source"]) for key, entry in declared.items()})
     settings.update({key: Setting(value, SOURCE_COMMAND_LINE) for key, value in overrides.items()})
+    combine_components(settings, Setting)
     return settings
 
 

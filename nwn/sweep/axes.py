@@ -1,13 +1,16 @@
 """The axes of ``nwn sweep`` and the points they span.
 
-Four axes, each optional, spanned as a grid in this order (the last varies fastest):
+Five axes, each optional, spanned as a grid in this order (the last varies fastest):
 
 - ``--overlay-set A.yaml,B.yaml,none``: a hypothesis axis, one extra overlay per value
   (``none``: no extra overlay);
+- ``--scene flat,rough``: the world axis, one scene per value (a single name is not an axis
+  but the scene of every run);
 - ``--velocity 50,40,30``: the velocity command (a single value or a ``T:V,...`` schedule is
   not an axis but the fixed input of every run);
 - ``--param NAME=V1,...`` / ``NAME[FL,FR]=V1,...``: global or per-leg instance parameters
-  (several form a grid, or vary together with ``--zip``);
+  (several form a grid, or vary together with ``--zip``), or disturbances of the body
+  (``push.at=10,20``, ``push.force.y=0,40,80``, ``slip.friction=...``);
 - ``--seeds 0-7`` / ``1,5,9``: the ensemble axis (the run's seed, e.g. the random start posture).
 
 Each point gets a run-directory name from its index and values, e.g.
@@ -24,7 +27,7 @@ from pathlib import Path
 from nwn_dsl.errors import CircuitError, Location, suggest
 
 __all__ = ["Axes", "NO_OVERLAY", "Point", "SweepParam", "check_params", "grid", "parse_overlay_set",
-           "parse_param", "parse_seeds", "parse_velocities", "points"]
+           "parse_param", "parse_scenes", "parse_seeds", "parse_velocities", "points"]
 
 _HERE = Location("nwn sweep")
 _PARAM = re.compile(r"^\s*(?P<name>[A-Za-z_][\w.]*)\s*(?:\[(?P<legs>[^\]]*)\])?\s*=(?P<values>.*)$")
@@ -89,6 +92,22 @@ def parse_velocities(text: str | None) -> tuple[float, ...] | None:
     return _numbers(text, "--velocity")
 
 
+def parse_scenes(text: str | None) -> tuple[str, ...] | None:
+    """``flat,rough`` → the scene axis; None for no axis (absent or a single scene).
+
+    >>> parse_scenes("flat,rough"), parse_scenes("rough")
+    (('flat', 'rough'), None)
+    """
+    if text is None or "," not in text:
+        return None
+    names = [name.strip() for name in text.split(",")]
+    if any(not name for name in names):
+        raise CircuitError(f"--scene: empty name in '{text}'", _HERE)
+    if len(set(names)) != len(names):
+        raise CircuitError(f"--scene: repeated scene in '{text}'", _HERE)
+    return tuple(names)
+
+
 def parse_seeds(text: str | None) -> tuple[int, ...] | None:
     """``0-7``, ``1,5,9`` or a mix (``0-3,8``) → the seeds; None when absent."""
     if text is None:
@@ -138,12 +157,20 @@ def _overlay_label(path: Path | None) -> str:
 
 
 def check_params(params: list[SweepParam], compiled) -> None:
-    """Every swept name must exist (global, or instance parameter with known legs); all problems at once."""
+    """Every swept name must exist (global, or instance parameter with known legs, or a numeric
+    world setting); all problems at once."""
+    from nwn.run.world import is_world_setting, numeric_world_fields
+
     problems: list[str] = []
     instance_params = compiled.instance_params
     instances = list(instance_params)
     columns = set(next(iter(instance_params.values()), {}))
     for p in params:
+        if is_world_setting(p.name):
+            fields = numeric_world_fields()
+            if p.legs or p.name not in fields:
+                problems.append(f"--param: '{p.label}' is not a numeric world setting{suggest(p.name, fields)}")
+            continue
         if not p.legs and p.name not in compiled.params:
             hint = " (an instance parameter: give the legs, NAME[FL,FR]=...)" if p.name in columns else \
                 suggest(p.name, compiled.params)
@@ -179,15 +206,18 @@ class Axes:
     velocities: tuple[float, ...] | None = None
     seeds: tuple[int, ...] | None = None
     overlays: tuple[Path | None, ...] | None = None
+    scenes: tuple[str, ...] | None = None
 
     def __post_init__(self) -> None:
-        if not self.params and self.velocities is None and self.seeds is None and self.overlays is None:
-            raise CircuitError("nothing to sweep: give --param, --velocity V1,V2,..., --seeds or --overlay-set",
-                               _HERE)
+        if not self.params and all(axis is None for axis in (self.velocities, self.seeds, self.overlays,
+                                                              self.scenes)):
+            raise CircuitError("nothing to sweep: give --param, --velocity V1,V2,..., --seeds, --scene A,B or "
+                               "--overlay-set", _HERE)
 
     def columns(self) -> list[str]:
         """Column names of the axis values in the results table, in axis order."""
         cols = ["overlay"] if self.overlays is not None else []
+        cols += ["scene"] if self.scenes is not None else []
         cols += ["velocity"] if self.velocities is not None else []
         cols += [p.label for p in self.params]
         return cols + (["seed"] if self.seeds is not None else [])
@@ -203,12 +233,15 @@ class Point:
     velocity: float | None
     values: tuple[float, ...]
     seed: int | None
+    scene: str | None = None
 
     def row(self, axes: Axes) -> dict[str, object]:
         """The axis columns of this point's row in the results table."""
         row: dict[str, object] = {}
         if axes.overlays is not None:
             row["overlay"] = _overlay_label(self.overlay)
+        if axes.scenes is not None:
+            row["scene"] = self.scene
         if axes.velocities is not None:
             row["velocity"] = self.velocity
         row.update({p.label: v for p, v in zip(axes.params, self.values)})
@@ -220,16 +253,18 @@ class Point:
 def points(axes: Axes) -> list[Point]:
     """Every point of the grid, named ``NN_part_part...`` (index width grows with the count)."""
     overlays = axes.overlays if axes.overlays is not None else (None,)
+    scenes = axes.scenes if axes.scenes is not None else (None,)
     velocities = axes.velocities if axes.velocities is not None else (None,)
     values = grid(list(axes.params), axes.zipped) if axes.params else [()]
     seeds = axes.seeds if axes.seeds is not None else (None,)
-    combos = list(itertools.product(overlays, velocities, values, seeds))
+    combos = list(itertools.product(overlays, scenes, velocities, values, seeds))
     width = max(2, len(str(len(combos) - 1)))
     result = []
-    for i, (overlay, velocity, vals, seed) in enumerate(combos):
+    for i, (overlay, scene, velocity, vals, seed) in enumerate(combos):
         parts = [f"ov={_overlay_label(overlay)}"] if axes.overlays is not None else []
+        parts += [f"scene={scene}"] if scene is not None else []
         parts += [f"v={velocity:g}"] if velocity is not None else []
         parts += [f"{p.slug}={v:g}" for p, v in zip(axes.params, vals)]
         parts += [f"seed={seed}"] if seed is not None else []
-        result.append(Point(i, f"{i:0{width}d}_" + "_".join(parts), overlay, velocity, tuple(vals), seed))
+        result.append(Point(i, f"{i:0{width}d}_" + "_".join(parts), overlay, velocity, tuple(vals), seed, scene))
     return result

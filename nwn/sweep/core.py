@@ -36,6 +36,7 @@ from nwn.sweep.axes import (
     grid,
     parse_overlay_set,
     parse_param,
+    parse_scenes,
     parse_seeds,
     parse_velocities,
     points,
@@ -70,12 +71,13 @@ MAX_BATCH = 64
 def _axes(ns: argparse.Namespace) -> Axes:
     return Axes(params=tuple(parse_param(text) for text in ns.param), zipped=ns.zip,
                 velocities=parse_velocities(ns.velocity), seeds=parse_seeds(ns.seeds),
-                overlays=parse_overlay_set(ns.overlay_set))
+                overlays=parse_overlay_set(ns.overlay_set), scenes=parse_scenes(ns.scene))
 
 
 def _base_config(ns: argparse.Namespace, axes: Axes) -> ExperimentConfig:
     fields = {"physics_dt": None, "record": [], "gui": False, **vars(ns)}
     fields["velocity"] = None if axes.velocities is not None else ns.velocity
+    fields["scene"] = None if axes.scenes is not None else ns.scene
     try:
         return config_from_args(argparse.Namespace(**fields))
     except CircuitError as exc:

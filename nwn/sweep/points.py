@@ -64,11 +64,13 @@ def _digest_text(text: str) -> str:
 def point_hash(config: ExperimentConfig, settings, circuit_digests: list[str], generated: dict[str, str]) -> str:
     """SHA-256 of the run-determining configuration (see the module docstring)."""
     overlays = [_digest_text(generated[str(o)]) if str(o) in generated else file_digest(o) for o in config.overlays]
+    world = settings.world
     data = {
         "schema": SCHEMA, "circuit": circuit_digests, "overlays": overlays,
         "params": sorted(config.params.items()), "velocity": settings.velocity.to_json(),
         "duration": settings.duration, "seed": config.seed, "body": settings.body, "posture": settings.posture,
         "physics_dt": config.physics_dt, "record": list(config.record), "experiment": config.experiment,
+        "scene": world.scene.sha256, "world": world.to_json(), "amputation": sorted(world.amputation.items()),
     }
     return hashlib.sha256(json.dumps(data, sort_keys=True).encode()).hexdigest()
 
@@ -85,11 +87,16 @@ def prepare_points(base: ExperimentConfig, axes: Axes, pts: list[Point], compile
     ``resolve(config, overlays)`` gives a point's run settings: they depend on the ``run:`` blocks
     of its overlays (the generated instance overlays have none, so they are left out).
     """
+    from nwn.run.world import is_world_setting
+
     digests = [file_digest(f) for f in compiled.files]
     prepared = []
     for point in pts:
         params = dict(base.params)
-        params.update({p.name: float(v) for p, v in zip(axes.params, point.values) if not p.legs})
+        params.update({p.name: float(v) for p, v in zip(axes.params, point.values)
+                       if not p.legs and not is_world_setting(p.name)})
+        world = {**base.world, **{p.name: float(v) for p, v in zip(axes.params, point.values)
+                                  if is_world_setting(p.name)}}
         overlays = list(base.overlays) + ([point.overlay] if point.overlay is not None else [])
         generated: dict[str, str] = {}
         overlay = instance_overlay(axes, point, compiled)
@@ -97,9 +104,10 @@ def prepare_points(base: ExperimentConfig, axes: Axes, pts: list[Point], compile
             path = out / OVERLAY_DIR / f"{point.name}.yaml"
             generated[str(path)] = yaml.safe_dump(overlay, sort_keys=False)
             overlays.append(path)
-        config = replace(base, params=params, overlays=overlays,
+        config = replace(base, params=params, overlays=overlays, world=world,
                          velocity=Schedule.parse(point.velocity) if point.velocity is not None else base.velocity,
-                         seed=point.seed if point.seed is not None else base.seed)
+                         seed=point.seed if point.seed is not None else base.seed,
+                         scene=point.scene if point.scene is not None else base.scene)
         settings = resolve(config, tuple(o for o in overlays if str(o) not in generated))
         prepared.append(PreparedPoint(point, config, settings, generated,
                                       point_hash(config, settings, digests, generated)))

@@ -44,7 +44,7 @@ def _near(phase: float | None, target: float, tolerance: float) -> bool:
 
 def period_spread(deaff: dict[str, Any]) -> float | None:
     """(max − min) / mean of the legs' phase-channel burst periods (None if any leg has none)."""
-    channel = deaff.get("phase_channel", "depressor")
+    channel = deaff.get("phase_channel")
     periods = [_dig(leg, f"{channel}.period_mean") for leg in (deaff.get("legs") or {}).values()]
     if not periods or any(p is None for p in periods):
         return None
@@ -83,13 +83,20 @@ def _mean(values: list) -> float | None:
 
 
 def walking_row(summary: dict[str, Any]) -> dict[str, Any]:
-    """Gait class, mean step period and duty factor over the legs, net speed and fall of a walk."""
+    """Gait class, mean step period and duty factor over the legs, net speed and fall of a walk;
+    with the run's robustness: when it fell (whole run), distance made good, stumbles and slips."""
     gait = summary.get("gait") or {}
     body = summary.get("body") or {}
     legs = (gait.get("legs") or {}).values()
-    return {"gait": gait.get("gait_class"), "period": _mean([leg.get("period_mean") for leg in legs]),
-            "duty": _mean([leg.get("duty_factor") for leg in legs]), "net_speed": body.get("net_speed"),
-            "fell": body.get("fell")}
+    row = {"gait": gait.get("gait_class"), "period": _mean([leg.get("period_mean") for leg in legs]),
+           "duty": _mean([leg.get("duty_factor") for leg in legs]), "net_speed": body.get("net_speed"),
+           "fell": body.get("fell")}
+    robustness = summary.get("robustness")
+    if robustness:
+        row.update({"fall_t": robustness.get("fall_time"), "made_good": robustness.get("distance_made_good"),
+                    "stumbles": (robustness.get("stumbles") or {}).get("count"),
+                    "slips": (robustness.get("slips") or {}).get("count")})
+    return row
 
 
 def summary_row(summary: dict[str, Any], metrics: Sequence[str] = (),
@@ -102,7 +109,7 @@ def summary_row(summary: dict[str, Any], metrics: Sequence[str] = (),
         return {**walking_row(summary), **{path: _dig(summary, path) for path in metrics}}
     deaff = summary.get("deafferented") or {}
     legs = deaff.get("legs") or {}
-    channel = deaff.get("phase_channel", "depressor")
+    channel = deaff.get("phase_channel")
     row: dict[str, Any] = {}
     for name, leg in legs.items():
         row[f"T_{name}"] = _dig(leg, f"{channel}.period_mean")

@@ -217,7 +217,7 @@ class Scene:
 
     def to_json(self) -> dict[str, Any]:
         """Name, file and digest, and the scene's data as validated (for the manifest)."""
-        return {"name": self.name, "file": str(self.path), "sha256": self.sha256,
+        return {"name": self.name, "description": self.description, "file": str(self.path), "sha256": self.sha256,
                 "ground": self.ground.model_dump(),
                 "extent": self.extent.model_dump() if self.extent else None,
                 "incline": self.incline.model_dump() if self.incline else None}

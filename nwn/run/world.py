@@ -1,0 +1,148 @@
+"""The world of a run: its scene, the disturbances of its body and an amputation, from its settings.
+
+The ``run:`` blocks and the command line give them as settings like any other (``scene``,
+``push.at``, ``push.duration``, ``push.force``, ``slip.leg``, ..., ``amputation``), so the
+manifest records each with its source and ``--set push.force.y=60`` or a sweep's
+``--param push.at=10,20`` override single values. This module sorts the command line's
+assignments into circuit parameters and world settings, and turns the resolved settings into
+the scene, the disturbances and the amputation the body is built with.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from nwn_dsl.errors import CircuitError, Location, suggest
+
+__all__ = ["WORLD_BLOCKS", "World", "is_world_setting", "numeric_world_fields", "resolve_world", "split_assignments",
+           "world_fields"]
+
+_HERE = Location("nwn run")
+#: The disturbance blocks of a ``run:`` block, and their fields (settings ``BLOCK.FIELD``).
+WORLD_BLOCKS: dict[str, tuple[str, ...]] = {"push": ("at", "duration", "force"),
+                                            "slip": ("leg", "at", "duration", "friction")}
+#: Fields that hold a name, not a number.
+_NAMES = {"slip.leg"}
+#: Vector fields and their components (``push.force.y``).
+_VECTORS = {"push.force": ("x", "y", "z")}
+#: The setting of the scene's name.
+SCENE = "scene"
+AMPUTATION = "amputation"
+
+
+def world_fields() -> list[str]:
+    """Every world setting ``--set`` and ``--param`` accept (``push.force.x`` and its kin included)."""
+    fields = [f"{block}.{name}" for block, names in WORLD_BLOCKS.items() for name in names]
+    return fields + [f"{vector}.{c}" for vector, parts in _VECTORS.items() for c in parts]
+
+
+def numeric_world_fields() -> list[str]:
+    """The world settings that take one number (what a sweep's ``--param`` can vary)."""
+    return [name for name in world_fields() if name not in _NAMES and name not in _VECTORS]
+
+
+def is_world_setting(name: str) -> bool:
+    """Whether an assignment's name addresses the world (``push.``, ``slip.``) rather than the circuit."""
+    return name.partition(".")[0] in WORLD_BLOCKS
+
+
+def split_assignments(items: Sequence[str], option: str = "--set") -> tuple[dict[str, float], dict[str, Any]]:
+    """``NAME=VALUE`` items → (circuit parameters, world settings); CircuitError on bad input.
+
+    >>> split_assignments(["R3i=0.5", "push.at=20", "slip.leg=FL"])
+    ({'R3i': 0.5}, {'push.at': 20.0, 'slip.leg': 'FL'})
+    """
+    from .settings import parse_assignments
+
+    circuit, world = [], {}
+    for item in items:
+        name, sep, value = item.partition("=")
+        name = name.strip()
+        if not sep or not is_world_setting(name):
+            circuit.append(item)
+            continue
+        world[name] = _world_value(name, value, option)
+    return parse_assignments(circuit, option), world
+
+
+def _world_value(name: str, text: str, option: str) -> Any:
+    fields = world_fields()
+    if name not in fields:
+        raise CircuitError(f"{option} {name}: not a world setting{suggest(name, fields)}; world settings: "
+                           f"{', '.join(fields)}")
+    if name in _NAMES:
+        if not text.strip():
+            raise CircuitError(f"{option} {name}: empty name")
+        return text.strip()
+    try:
+        return float(text)
+    except ValueError:
+        raise CircuitError(f"{option} {name}: '{text}' is not a number") from None
+
+
+@dataclass(frozen=True)
+class World:
+    """What a run's body meets: a scene, disturbances and an amputation (records for the manifest)."""
+
+    scene: Any
+    disturbances: Any
+    amputation: dict[str, str]
+
+    def to_json(self) -> dict[str, Any]:
+        return {"push": self.disturbances.push.model_dump() if self.disturbances.push else None,
+                "slip": self.disturbances.slip.model_dump() if self.disturbances.slip else None}
+
+
+def combine_components(settings: dict, make_setting) -> None:
+    """Fold component settings (``push.force.y``) into their vector (``push.force``), in place."""
+    for vector, parts in _VECTORS.items():
+        given = [(k, f"{vector}.{c}") for k, c in enumerate(parts) if f"{vector}.{c}" in settings]
+        if not given:
+            continue
+        base = settings.get(vector)
+        values = list(base.value) if base is not None and isinstance(base.value, (list, tuple)) else [0.0] * len(parts)
+        sources = [base.source] if base is not None else []
+        for k, key in given:
+            values[k] = settings.pop(key).value
+        sources.append(f"{', '.join(key for _, key in given)} from the command line")
+        settings[vector] = make_setting(values, "; ".join(sources))
+
+
+def resolve_world(settings: Mapping[str, Any], roots: Sequence[Path]) -> World:
+    """The scene, disturbances and amputation the resolved ``settings`` (name → Setting) ask for.
+
+    Raises
+    ------
+    CircuitError
+        For an unknown scene (close match and the list), an incomplete or invalid push or slip,
+        naming where each of its values came from.
+    """
+    from pydantic import ValidationError
+
+    from simulate.world.disturbances import Disturbances, Push, Slip
+    from simulate.world.registry import resolve_scene
+
+    scene_setting = settings[SCENE]
+    try:
+        scene = resolve_scene(str(scene_setting.value), roots)
+    except ValueError as exc:
+        raise CircuitError(f"{exc} (scene from {scene_setting.source})", _HERE) from None
+    blocks: dict[str, Any] = {}
+    for block, model in (("push", Push), ("slip", Slip)):
+        given = {name: settings[f"{block}.{name}"] for name in WORLD_BLOCKS[block] if f"{block}.{name}" in settings}
+        if not given:
+            continue
+        missing = [name for name in WORLD_BLOCKS[block] if name not in given]
+        where = "; ".join(f"{block}.{k} from {s.source}" for k, s in given.items())
+        if missing:
+            raise CircuitError(f"{block}: missing {', '.join(missing)} ({where})", _HERE)
+        try:
+            blocks[block] = model(**{k: s.value for k, s in given.items()})
+        except ValidationError as exc:
+            problems = "; ".join(f"{block}.{'.'.join(map(str, e['loc']))}: {e['msg']}" for e in exc.errors())
+            raise CircuitError(f"{problems} ({where})", _HERE) from None
+    amputation = settings.get(AMPUTATION)
+    return World(scene, Disturbances(**blocks), dict(amputation.value) if amputation is not None else {})
