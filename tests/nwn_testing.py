@@ -221,15 +221,24 @@ def write_rich(directory: Path) -> Path:
     return Path(directory) / "c.yaml"
 
 
-def hexapod_topology():
+def hexapod_topology(amputated: dict[str, str] | None = None):
     """The topology of a run of the packaged hexapod on the packaged body (as the manifest records it)."""
-    from analysis.topology import Topology
+    from analysis.topology import BurstRoles, Topology
     from nwn_dsl.library import library_path
     from simulate.bodies.description import load_body_description
 
     body = load_body_description()
     recordings = yaml.safe_load(library_path("neurowalknet/hexapod.yaml").read_text(encoding="utf-8"))["recordings"]
     legs = tuple(body.legs)
+    channels = tuple(recordings["mn"])
     return Topology(legs, {leg: body.legs[leg].side for leg in legs}, {leg: body.legs[leg].segment for leg in legs},
-                    tuple(body.layout.sides), tuple(body.layout.segments), tuple(recordings["mn"]),
-                    tuple(body.layout.plot_order))
+                    tuple(body.layout.sides), tuple(body.layout.segments), channels,
+                    tuple(body.layout.plot_order), dict(amputated or {}),
+                    BurstRoles.from_json(recordings["bursts"], channels))
+
+
+def hexapod_body_record() -> dict:
+    """The manifest's ``body`` entry for synthetic runs: the packaged body's robustness criteria."""
+    from simulate.bodies.description import load_body_description
+
+    return {"robustness": load_body_description().robustness.model_dump()}

@@ -12,7 +12,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
-from nwn_testing import hexapod_topology
+from nwn_testing import hexapod_body_record, hexapod_topology
 
 from analysis import (
     GaitTolerances,
@@ -86,7 +86,8 @@ def write_run(path: Path, arrays: dict[str, np.ndarray], manifest: dict | None =
     path.mkdir(parents=True, exist_ok=True)
     np.savez(path / "trace.npz", **arrays)
     (path / "manifest.json").write_text(json.dumps(manifest or {"control_dt": DT, "seed": 1,
-                                                              "topology": TOPOLOGY.to_json()}))
+                                                              "topology": TOPOLOGY.to_json(),
+                                                              "body": hexapod_body_record()}))
     return path
 
 
@@ -270,11 +271,12 @@ def test_deafferented_bursts(tmp_path: Path) -> None:
         assert L["depressor"]["period_mean"] == pytest.approx(2.0, abs=0.011)
         assert L["depressor"]["duty"] == pytest.approx(0.6, abs=0.01)
         assert L["retractor"]["duty"] == pytest.approx(0.5, abs=0.01)
-        assert L["levator_depressor_ratio"] == pytest.approx(0.5, abs=0.02)
+        assert L["duty_ratio"] == pytest.approx(0.5, abs=0.02)
         assert circular_distance(L["phase"], phi) < 0.01
     for key in ("FR/FL", "MR/ML", "HR/HL"):
         assert d["contralateral_phase"][key] == pytest.approx(0.5, abs=0.01)
     assert d["all_in_phase"] is False and d["legs_without_bursts"] == []
+    assert d["phase_channel"] == "depressor" and d["duty_ratio_channels"] == ["levator", "depressor"]
 
 
 def test_deafferented_in_phase_and_silent_leg() -> None:

@@ -135,7 +135,7 @@ def test_cli_knebel_all(tmp_path: Path) -> None:
     for leg in deaff["legs"].values():
         assert leg["depressor"]["period_mean"] == pytest.approx(PUBLISHED["knebel_all"][0], abs=PERIOD_TOL)
         assert leg["retractor"]["period_mean"] == pytest.approx(PUBLISHED["knebel_all"][1], abs=PERIOD_TOL)
-        assert leg["levator_depressor_ratio"] == pytest.approx(LEV_DEP_RATIO, abs=LEV_DEP_TOL)
+        assert leg["duty_ratio"] == pytest.approx(LEV_DEP_RATIO, abs=LEV_DEP_TOL)
     assert (out / "motor_bursts.png").is_file()
 
 
@@ -148,7 +148,7 @@ def test_treated_ganglia_in_phase(experiment: str) -> None:
     for leg in report.legs.values():
         assert leg.channels["depressor"].period_mean == pytest.approx(dep, abs=PERIOD_TOL)
         assert leg.channels["retractor"].period_mean == pytest.approx(ret, abs=PERIOD_TOL)
-        assert leg.levator_depressor_ratio == pytest.approx(LEV_DEP_RATIO, abs=LEV_DEP_TOL)
+        assert leg.duty_ratio == pytest.approx(LEV_DEP_RATIO, abs=LEV_DEP_TOL)
         assert leg.phase.concentration > 0.99
 
 

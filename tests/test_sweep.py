@@ -47,7 +47,8 @@ def _summary(phases: dict[str, float], contra: dict[str, float], conc: float = 1
             for leg, ph in phases.items()}
     ipsi = {f"{post}/{ant}": (phases[post] - phases[ant]) % 1.0
             for ant, post in hexapod_topology().ipsilateral_pairs()}
-    return {"legs": legs, "contralateral_phase": contra, "ipsilateral_phase": ipsi, "legs_without_bursts": [],
+    return {"legs": legs, "phase_channel": "depressor", "contralateral_phase": contra, "ipsilateral_phase": ipsi,
+            "legs_without_bursts": [],
             "all_in_phase": False}
 
 

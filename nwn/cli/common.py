@@ -75,7 +75,8 @@ def config_from_args(ns: argparse.Namespace) -> ExperimentConfig:
     from simulate.runner import Schedule
 
     try:
-        params, world = split_assignments(ns.set_params)
+        circuit_items, world = split_assignments(ns.set_params)
+        params = parse_assignments(circuit_items)
     except CircuitError as exc:
         raise CircuitError("; ".join(p.message for p in exc.problems), _HERE) from None
     circuit = circuit_path(ns.circuit)

@@ -49,14 +49,14 @@ def is_world_setting(name: str) -> bool:
     return name.partition(".")[0] in WORLD_BLOCKS
 
 
-def split_assignments(items: Sequence[str], option: str = "--set") -> tuple[dict[str, float], dict[str, Any]]:
-    """``NAME=VALUE`` items → (circuit parameters, world settings); CircuitError on bad input.
+def split_assignments(items: Sequence[str], option: str = "--set") -> tuple[list[str], dict[str, Any]]:
+    """``NAME=VALUE`` items → (the circuit's items, as given; world settings, parsed).
+
+    Raises CircuitError for a bad world setting.
 
     >>> split_assignments(["R3i=0.5", "push.at=20", "slip.leg=FL"])
-    ({'R3i': 0.5}, {'push.at': 20.0, 'slip.leg': 'FL'})
+    (['R3i=0.5'], {'push.at': 20.0, 'slip.leg': 'FL'})
     """
-    from .settings import parse_assignments
-
     circuit, world = [], {}
     for item in items:
         name, sep, value = item.partition("=")
@@ -65,7 +65,7 @@ def split_assignments(items: Sequence[str], option: str = "--set") -> tuple[dict
             circuit.append(item)
             continue
         world[name] = _world_value(name, value, option)
-    return parse_assignments(circuit, option), world
+    return circuit, world
 
 
 def _world_value(name: str, text: str, option: str) -> Any:
@@ -92,8 +92,9 @@ class World:
     amputation: dict[str, str]
 
     def to_json(self) -> dict[str, Any]:
-        return {"push": self.disturbances.push.model_dump() if self.disturbances.push else None,
-                "slip": self.disturbances.slip.model_dump() if self.disturbances.slip else None}
+        push, slip = self.disturbances.push, self.disturbances.slip
+        return {"push": push.model_dump(mode="json") if push else None,
+                "slip": slip.model_dump(mode="json") if slip else None}
 
 
 def combine_components(settings: dict, make_setting) -> None:

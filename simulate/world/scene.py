@@ -3,8 +3,10 @@
 A scene names one ground (``flat``, ``rough``, ``steps``, ``blocks`` or ``gaps``), where its
 finite parts lie (``extent``), an optional incline and the ground's contact coefficients where
 they differ from the body's. Every number is in SI units (m, s) but the incline's angle (degrees).
-Files are read with the language's located YAML reader, so a bad scene is an error naming file,
-line and column, with the allowed range or a close match for a misspelt key or type.
+A bad scene is an error naming file, line and column, with the allowed range or a close match
+for a misspelt key or type: a file that validates is read with libyaml (a run's start-up loads
+no more of the language than it needs); one that does not is read again with the language's
+located reader to say where.
 
 Example::
 
@@ -22,13 +24,11 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Annotated, Any, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, StrictFloat, StrictInt, StrictStr, model_validator
+import yaml
+from pydantic import BaseModel, ConfigDict, Field, StrictFloat, StrictInt, StrictStr, ValidationError, model_validator
 
 from nwn_dsl.errors import CircuitError, Location, ProblemList, display_path, suggest
 from nwn_dsl.ranges import Range
-from nwn_dsl.raw import Item, Source
-from nwn_dsl.specs import validate_spec
-from nwn_dsl.yamlio import load_yaml
 
 __all__ = ["GROUND_TYPES", "Blocks", "Extent", "Flat", "Gaps", "Incline", "Rough", "Scene", "SceneError",
            "Steps", "load_scene"]
@@ -249,29 +249,56 @@ def load_scene(path: str | Path) -> Scene:
     return _load_version(path.resolve(), stat.st_mtime_ns, stat.st_size)
 
 
+#: libyaml's safe loader where PyYAML has it (the fast path; errors are located by the slow one).
+_YAML_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+
+
 @functools.lru_cache(maxsize=16)
 def _load_version(path: Path, mtime_ns: int, size: int) -> Scene:
     try:
-        doc = load_yaml(path)
-    except CircuitError as exc:
-        raise SceneError(exc.problems) from None
-    root = Source(doc, ())
-    problems = ProblemList()
-    if not isinstance(doc.data, dict):
-        raise SceneError("a scene file is a mapping with the keys " + ", ".join(_SceneDocument.model_fields),
-                         root.locate())
-    top = validate_spec(_SceneDocument, Item(doc.data, root), "scene", problems)
-    ground = _ground(doc.data.get("ground"), root.child("ground"), problems)
-    if top is not None and ground is not None:
-        _check_extent(ground, top.extent, root, problems)
-    if problems.problems:
-        raise SceneError(problems.problems)
-    digest = hashlib.sha256(path.read_bytes()).hexdigest()
+        content = path.read_bytes()
+    except OSError as exc:
+        raise SceneError(f"cannot read scene file: {exc}", Location(display_path(path))) from None
+    digest = hashlib.sha256(content).hexdigest()
+    try:
+        data = yaml.load(content, Loader=_YAML_LOADER)
+        top = _SceneDocument.model_validate(data)
+        ground = GROUND_TYPES[data["ground"]["type"]].model_validate(data["ground"])
+    except (yaml.YAMLError, ValidationError, KeyError, TypeError, AttributeError):
+        raise _located_problems(path) from None
+    if _extent_problems(ground, top.extent):
+        raise _located_problems(path)
     return Scene(top.scene, " ".join(top.description.split()), path, digest, ground, top.extent, top.incline)
 
 
-def _ground(data: Any, source: Source, problems: ProblemList) -> Ground | None:
+def _located_problems(path: Path) -> SceneError:
+    """Every problem of an invalid scene file, each at its file, line and column."""
+    from nwn_dsl.raw import Item, Source
+    from nwn_dsl.specs import validate_spec
+    from nwn_dsl.yamlio import load_yaml
+
+    try:
+        doc = load_yaml(path)
+    except CircuitError as exc:
+        return SceneError(exc.problems)
+    root = Source(doc, ())
+    if not isinstance(doc.data, dict):
+        return SceneError("a scene file is a mapping with the keys " + ", ".join(_SceneDocument.model_fields),
+                          root.locate())
+    problems = ProblemList()
+    top = validate_spec(_SceneDocument, Item(doc.data, root), "scene", problems)
+    ground = _ground(doc.data.get("ground"), root.child("ground"), problems)
+    if top is not None and ground is not None:
+        for field, message in _extent_problems(ground, top.extent):
+            problems.add(root.locate("ground", field), message)
+    return SceneError(problems.problems or "invalid scene file", Location(display_path(path)))
+
+
+def _ground(data: Any, source, problems: ProblemList) -> Ground | None:
     """The ground of a scene by its ``type``, with a close-match hint for an unknown type."""
+    from nwn_dsl.raw import Item
+    from nwn_dsl.specs import validate_spec
+
     if not isinstance(data, dict):
         return None  # the document's model reports a missing or non-mapping ground
     kind = data.get("type")
@@ -282,30 +309,27 @@ def _ground(data: Any, source: Source, problems: ProblemList) -> Ground | None:
     return validate_spec(GROUND_TYPES[kind], Item(data, source), f"ground '{kind}'", problems)
 
 
-def _check_extent(ground: Ground, extent: Extent | None, root: Source, problems: ProblemList) -> None:
-    """A ground with finite parts needs an extent that holds them."""
+def _extent_problems(ground: Ground, extent: Extent | None) -> list[tuple[str, str]]:
+    """(ground field, message) for a ground whose finite parts the extent does not hold."""
     if isinstance(ground, Flat):
-        return
-    where = root.child("ground")
+        return []
     if extent is None:
-        problems.add(where.locate("type"), f"ground '{ground.type}' needs an 'extent' "
-                                           "(x and y ranges in m where its parts lie)")
-        return
+        return [("type", f"ground '{ground.type}' needs an 'extent' (x and y ranges in m where its parts lie)")]
     low, high = extent.x
     if not low < ground.start < high:
-        problems.add(where.locate("start"), f"start {ground.start:g} m lies outside extent.x [{low:g}, {high:g}]")
-        return
+        return [("start", f"start {ground.start:g} m lies outside extent.x [{low:g}, {high:g}]")]
+    problems = []
     end = _last_x(ground)
     if end > high:
-        problems.add(where.locate("start"), f"the {ground.type} end at x = {end:g} m, beyond extent.x "
-                                            f"[{low:g}, {high:g}]")
+        problems.append(("start", f"the {ground.type} end at x = {end:g} m, beyond extent.x [{low:g}, {high:g}]"))
     if isinstance(ground, Blocks) and ground.width / 2 > min(-extent.y[0], extent.y[1]):
-        problems.add(where.locate("width"), f"width {ground.width:g} m does not fit into extent.y {list(extent.y)}")
+        problems.append(("width", f"width {ground.width:g} m does not fit into extent.y {list(extent.y)}"))
     if isinstance(ground, Rough):
         cells = ((high - low) / ground.cell + 1) * ((extent.y[1] - extent.y[0]) / ground.cell + 1)
         if cells > MAX_CELLS:
-            problems.add(where.locate("cell"), f"the extent needs {cells:,.0f} cells of {ground.cell:g} m, more than "
-                                               f"{MAX_CELLS:,}: use larger cells or a smaller extent")
+            problems.append(("cell", f"the extent needs {cells:,.0f} cells of {ground.cell:g} m, more than "
+                                     f"{MAX_CELLS:,}: use larger cells or a smaller extent"))
+    return problems
 
 
 def _last_x(ground: Ground) -> float:
