@@ -3,10 +3,12 @@
 ``nwn compare`` puts two runs (or two ensembles of runs) side by side.  Every run is reduced
 to scalar metrics over its analysis window (per-leg period, duty factor, swing and stance
 durations, contralateral and ipsilateral phases, the fractions of each ipsilateral swing
-order, the signed net speed, whether it fell) plus its gait class.  Ensembles are described
-by mean ± sd; the difference B − A gets a seeded percentile-bootstrap interval, so the same
-inputs always give the same numbers.  Phases are circular: their mean is the circular mean,
-their spread the circular standard deviation, their difference wrapped to [−0.5, 0.5).
+order, the signed net speed, whether it fell, and over the whole run when it fell, the
+distance made good, the lowest height, the largest tilt, stumbles and slips) plus its gait
+class.  Ensembles are described by mean ± sd; the difference B − A gets a seeded
+percentile-bootstrap interval, so the same inputs always give the same numbers.  Phases are
+circular: their mean is the circular mean, their spread the circular standard deviation,
+their difference wrapped to [−0.5, 0.5).
 """
 
 from __future__ import annotations
@@ -128,7 +130,7 @@ def run_metrics(run: Run, t_start: float | None = None) -> RunMetrics:
         for label, key, unit in _LEG_FIELDS:
             out.add(Metric(f"{leg} {label}", unit), (legs.get(leg) or {}).get(key))
     phases = {**(gait.get("contralateral_phase") or {}), **(gait.get("ipsilateral_phase") or {})}
-    topo = run.topology
+    topo = run.topology.stepping()
     pairs = [(b, a) for a, b in topo.contralateral_pairs()] + [(post, ant) for ant, post in topo.ipsilateral_pairs()]
     for leg, ref in pairs:
         out.add(Metric(f"phase {leg}/{ref}", circular=True), phases.get(f"{leg}/{ref}"))
@@ -147,7 +149,17 @@ def run_metrics(run: Run, t_start: float | None = None) -> RunMetrics:
         speed = signed_speed(run.t[win], pos[win], None if rpy is None else rpy[win])
     out.add(Metric("net speed", "m/s"), speed)
     body = summary.get("body")
-    out.add(Metric("fell"), None if body is None else float(bool(body.get("fell"))))
+    out.add(Metric("fell"), None if body is None or body.get("fell") is None else float(bool(body.get("fell"))))
+    robustness = summary.get("robustness") or {}
+    if robustness:
+        tilt = [abs(v) for key in ("roll", "pitch") for v in (robustness.get(key) or {}).values()]
+        out.add(Metric("fall time (whole run)", "s"), robustness.get("fall_time"))
+        out.add(Metric("distance made good", "m"), robustness.get("distance_made_good"))
+        out.add(Metric("lowest height", "m"), (robustness.get("height") or {}).get("min"))
+        out.add(Metric("largest tilt", "rad"), max(tilt) if tilt else None)
+        for key in ("stumbles", "slips"):
+            counted = robustness.get(key)
+            out.add(Metric(key), None if counted is None else float(counted["count"]))
     return out
 
 
