@@ -8,7 +8,7 @@ document uses.
 
 from __future__ import annotations
 
-from typing import Any
+from typing import Any, get_args
 
 from pydantic import BaseModel, ValidationError
 
@@ -74,6 +74,31 @@ def _merged(errors: list[dict], data: Any) -> list[tuple[tuple, list[str], dict]
     return result
 
 
+def _submodel(annotation: Any) -> type[BaseModel] | None:
+    """The pydantic model inside an annotation (``X | None``, ``Annotated[X, ...]``, ``list[X]``)."""
+    if isinstance(annotation, type) and issubclass(annotation, BaseModel):
+        return annotation
+    for arg in get_args(annotation):
+        found = _submodel(arg)
+        if found is not None:
+            return found
+    return None
+
+
+def _model_at(model: type[BaseModel], path: tuple) -> type[BaseModel]:
+    """The model that owns the keys at ``path`` of the data (``model`` itself where none is nested)."""
+    current = model
+    for key in path:
+        if isinstance(key, int):
+            continue
+        field = current.model_fields.get(key)
+        nested = _submodel(field.annotation) if field is not None else None
+        if nested is None:
+            return current
+        current = nested
+    return current
+
+
 def validate_spec(model: type[BaseModel], item: Item, kind: str, problems: ProblemList):
     """``model`` validated from ``item.data``, or ``None`` after adding every problem, located."""
     try:
@@ -84,7 +109,8 @@ def validate_spec(model: type[BaseModel], item: Item, kind: str, problems: Probl
         for path, rest, e in _merged(err.errors(), item.data):
             field_name = ".".join(str(p) for p in path + tuple(rest))
             if e["type"] == "extra_forbidden" and path:
-                allowed = list(model.model_fields) + [f.alias for f in model.model_fields.values() if f.alias]
+                owner = _model_at(model, path[:-1])
+                allowed = list(owner.model_fields) + [f.alias for f in owner.model_fields.values() if f.alias]
                 problems.add(item.locate(*path, "<key>"),
                              f"{what}: unknown key '{shorten(str(path[-1]), 60)}'{suggest(str(path[-1]), allowed)}")
             elif e["type"] == "missing":

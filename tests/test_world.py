@@ -229,6 +229,11 @@ def test_an_amputated_foot_never_touches_the_ground_and_gait_names_the_leg(tmp_p
     assert "ML" not in summary["robustness"]["stumbles"]["per_leg"]
     assert "ML (amputated)" in (path / "footfall.svg").read_text()
     assert summarize(run)["gait"]["amputated_legs"] == ["ML"]
+    from nwn.report.pages import write_report
+
+    page = write_report(path).read_text()
+    assert "ML below the femur" in page and "Robustness" in page and "distance made good" in page
+    assert "the level plane z = 0" in page  # the scene, from its file
 
 
 def test_amputations_are_checked_against_the_body() -> None:
@@ -269,3 +274,21 @@ def test_scene_on_the_command_line_and_as_a_sweep_axis(tmp_path) -> None:
     header = (tmp_path / "s" / "results.csv").read_text().splitlines()[0].split(",")
     assert header[:3] == ["run", "scene", "seed"] and {"made_good", "stumbles", "slips"} <= set(header)
     shutil.rmtree(tmp_path / "s")
+
+
+def test_world_settings_of_run_blocks_and_the_command_line_are_checked(tmp_path) -> None:
+    """Located errors with close matches: a push out of range, a misspelt key, an unknown scene."""
+    from nwn.run.orchestrate import resolve_run
+    from nwn.run.world import split_assignments
+
+    overlay = tmp_path / "o.yaml"
+    cases = [("  push: {at: -1, duration: 1, force: [0, 1, 0]}\n", r"o\.yaml:4:\d+: .*'push\.at': out of range"),
+             ("  push: {att: 1}\n", r"o\.yaml:4:\d+: .*unknown key 'att' \(did you mean 'at'\?\)"),
+             ("  scene: rogh\n", r"unknown scene 'rogh' \(did you mean 'rough'\?\).*scene from .*o\.yaml:4:")]
+    for line, message in cases:
+        overlay.write_text("nwn: 1\noverlay: o\nrun:\n" + line)
+        with pytest.raises(CircuitError, match=message):
+            resolve_run(ExperimentConfig(circuit=default_circuit(), overlays=[overlay]))
+    with pytest.raises(CircuitError, match=r"push\.forse\.y: not a world setting \(did you mean 'push\.force\.y'\?\)"):
+        split_assignments(["push.forse.y=3"])
+    assert split_assignments(["R3i=2", "slip.leg=HR"]) == (["R3i=2"], {"slip.leg": "HR"})
