@@ -116,7 +116,7 @@ def incline_gravity(gravity: tuple[float, float, float], incline: Incline | None
     angle = math.radians(incline.angle)
     uphill = np.asarray(_UPHILL[incline.direction])
     tilted = -size * (math.sin(angle) * uphill + math.cos(angle) * np.array([0.0, 0.0, 1.0]))
-    return tuple(float(v) for v in tilted)
+    return tuple(float(v) + 0.0 for v in tilted)  # + 0.0: no negative zeros
 
 
 def terrain(scene: Scene) -> Terrain:
