@@ -13,9 +13,13 @@ from __future__ import annotations
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from nwn_dsl.errors import CircuitError, Location, suggest
+
+if TYPE_CHECKING:
+    from simulate.world.disturbances import Disturbances
+    from simulate.world.scene import Scene
 
 __all__ = ["WORLD_BLOCKS", "World", "is_world_setting", "numeric_world_fields", "resolve_world", "split_assignments",
            "world_fields"]
@@ -30,6 +34,7 @@ _NAMES = {"slip.leg"}
 _VECTORS = {"push.force": ("x", "y", "z")}
 #: The setting of the scene's name.
 SCENE = "scene"
+#: The setting of the amputation (leg → the segment it is cut below).
 AMPUTATION = "amputation"
 
 
@@ -87,8 +92,8 @@ def _world_value(name: str, text: str, option: str) -> Any:
 class World:
     """What a run's body meets: a scene, disturbances and an amputation (records for the manifest)."""
 
-    scene: Any
-    disturbances: Any
+    scene: Scene
+    disturbances: Disturbances
     amputation: dict[str, str]
 
     def to_json(self) -> dict[str, Any]:
