@@ -9,8 +9,9 @@ posture, then placing the main body by its recorded pose, gives the foot in the 
 Example
 -------
 >>> import numpy as np
->>> chains = {"com": [0, 0, 0], "legs": {"L": {"foot": [1.0, 0, 0], "joints": [
-...     {"index": 0, "anchor": [0, 0, 0], "axis": [0, 0, 1], "sign": 1.0, "angle": 0.0}]}}}
+>>> from analysis.manifest import KinematicsRecord
+>>> chains = KinematicsRecord.model_validate({"com": [0, 0, 0], "legs": {"L": {"foot": [1.0, 0, 0], "joints": [
+...     {"index": 0, "anchor": [0, 0, 0], "axis": [0, 0, 1], "sign": 1.0, "angle": 0.0}]}}})
 >>> feet = foot_positions(chains, ["L"], np.array([[[np.pi / 2]]]), np.zeros((1, 3)), np.zeros((1, 3)))
 >>> np.round(feet[0, 0], 6).tolist()
 [0.0, 1.0, 0.0]
@@ -18,10 +19,11 @@ Example
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
-from typing import Any
+from collections.abc import Sequence
 
 import numpy as np
+
+from .manifest import KinematicsRecord
 
 __all__ = ["foot_positions", "rotation_from_rpy"]
 
@@ -47,7 +49,7 @@ def rotation_from_rpy(rpy: np.ndarray) -> np.ndarray:
     return out
 
 
-def foot_positions(chains: Mapping[str, Any], legs: Sequence[str], joint_pos: np.ndarray, body_pos: np.ndarray,
+def foot_positions(chains: KinematicsRecord, legs: Sequence[str], joint_pos: np.ndarray, body_pos: np.ndarray,
                    body_rpy: np.ndarray) -> np.ndarray:
     """World foot positions [T, legs, 3] (m); NaN for a leg without a chain (an amputated foot).
 
@@ -65,16 +67,16 @@ def foot_positions(chains: Mapping[str, Any], legs: Sequence[str], joint_pos: np
     joint_pos = np.asarray(joint_pos, dtype=float)
     n = joint_pos.shape[0]
     rotation = rotation_from_rpy(body_rpy)
-    origin = np.asarray(body_pos, dtype=float) - rotation @ np.asarray(chains["com"], dtype=float)
+    origin = np.asarray(body_pos, dtype=float) - rotation @ np.asarray(chains.com, dtype=float)
     out = np.full((n, len(legs), 3), np.nan)
     for li, leg in enumerate(legs):
-        chain = chains["legs"].get(leg)
+        chain = chains.legs.get(leg)
         if chain is None:
             continue
-        point = np.tile(np.asarray(chain["foot"], dtype=float), (n, 1))
-        for joint in reversed(chain["joints"]):
-            anchor = np.asarray(joint["anchor"], dtype=float)
-            turn = joint["sign"] * (joint_pos[:, li, joint["index"]] - joint["angle"])
-            point = anchor + _rotate(point - anchor, joint["axis"], turn)
+        point = np.tile(np.asarray(chain.foot, dtype=float), (n, 1))
+        for joint in reversed(chain.joints):
+            anchor = np.asarray(joint.anchor, dtype=float)
+            turn = joint.sign * (joint_pos[:, li, joint.index] - joint.angle)
+            point = anchor + _rotate(point - anchor, joint.axis, turn)
         out[:, li] = origin + np.einsum("tij,tj->ti", rotation, point)
     return out

@@ -12,6 +12,7 @@ from collections.abc import Collection, Sequence
 from pathlib import Path
 
 import numpy as np
+from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 
 from .atomic import atomic_write
@@ -19,11 +20,14 @@ from .deafferented import DEFAULT_THRESHOLD, activity
 from .events import all_intervals
 from .run_dir import Run
 
+__all__ = ["FORMATS", "bar_figure", "draw_bars", "footfall", "motor_bursts", "save_figure"]
+
 #: File formats written for every plot.
 FORMATS: tuple[str, ...] = ("png", "svg")
 
 
-def bar_figure(
+def draw_bars(
+    ax: Axes,
     t: np.ndarray,
     active: np.ndarray,
     legs: Sequence[str],
@@ -32,8 +36,8 @@ def bar_figure(
     t_mark: float | None = None,
     row_order: Sequence[str] | None = None,
     absent: Collection[str] = (),
-) -> Figure:
-    """Figure with one row of black bars per leg for ``active`` [T, n_legs].
+) -> Axes:
+    """Draw one row of black bars per leg for ``active`` [T, n_legs] on ``ax``; return ``ax``.
 
     ``row_order`` lists the legs from the top row down (default: ``legs``); ``t_mark`` draws a
     dashed grey line, e.g. where the analysis window starts. Legs in ``absent`` (amputated) get a
@@ -41,8 +45,6 @@ def bar_figure(
     """
     dt = float(np.median(np.diff(t))) if t.size > 1 else 1.0
     order = [list(legs).index(leg) for leg in (legs if row_order is None else row_order)]
-    fig = Figure(figsize=(10.0, 0.35 * len(order) + 1.0), dpi=120)
-    ax = fig.add_subplot()
     span = (float(t[0]), float(t[-1] + dt)) if t.size else (0.0, 1.0)
     for row, li in enumerate(order):
         if legs[li] in absent:
@@ -64,6 +66,23 @@ def bar_figure(
         ax.spines[side].set_visible(False)
     if title:
         ax.set_title(title)
+    return ax
+
+
+def bar_figure(
+    t: np.ndarray,
+    active: np.ndarray,
+    legs: Sequence[str],
+    title: str = "",
+    t_range: tuple[float, float] | None = None,
+    t_mark: float | None = None,
+    row_order: Sequence[str] | None = None,
+    absent: Collection[str] = (),
+) -> Figure:
+    """A figure of :func:`draw_bars` (one row of black bars per leg), sized to the legs."""
+    rows = len(legs if row_order is None else row_order)
+    fig = Figure(figsize=(10.0, 0.35 * rows + 1.0), dpi=120)
+    draw_bars(fig.add_subplot(), t, active, legs, title, t_range, t_mark, row_order, absent)
     fig.tight_layout()
     return fig
 

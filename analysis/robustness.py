@@ -20,76 +20,30 @@ Amputated legs are left out of stumbles and slips: they have no foot.
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
-from dataclasses import asdict, dataclass
+from collections.abc import Sequence
 from typing import Any
 
 import numpy as np
 
 from .events import all_intervals, complete_intervals
 from .kinematics import foot_positions
+from .manifest import (
+    FallCriteria,
+    KinematicsRecord,
+    Manifest,
+    PushRecord,
+    RobustnessCriteria,
+    SlipCriteria,
+    StumbleCriteria,
+)
 
 __all__ = ["FallCriteria", "RobustnessCriteria", "StumbleCriteria", "SlipCriteria", "criteria_from_manifest",
            "detect_fall", "robustness_metrics", "slips", "stumbles"]
 
 
-@dataclass(frozen=True)
-class FallCriteria:
-    """A fall: centre of mass below ``min_height`` (m) above the ground, or |roll|, |pitch| > ``max_tilt`` (rad)."""
-
-    min_height: float
-    max_tilt: float
-
-
-@dataclass(frozen=True)
-class StumbleCriteria:
-    """A missed step: no touch-down within ``touchdown_within`` s of a swing's end; a hit: a contact
-    beginning between the fractions ``swing_window`` of a swing."""
-
-    touchdown_within: float
-    swing_window: tuple[float, float]
-
-
-@dataclass(frozen=True)
-class SlipCriteria:
-    """A slip: a foot sliding more than ``distance`` (m) during one ground contact."""
-
-    distance: float
-
-
-@dataclass(frozen=True)
-class RobustnessCriteria:
-    """The body's criteria, as the manifest records them (any part may be missing)."""
-
-    fall: FallCriteria | None
-    stumble: StumbleCriteria | None
-    slip: SlipCriteria | None
-
-    def to_dict(self) -> dict[str, Any]:
-        return {k: (asdict(v) if v is not None else None) for k, v in
-                (("fall", self.fall), ("stumble", self.stumble), ("slip", self.slip))}
-
-
-def criteria_from_manifest(manifest: Mapping[str, Any]) -> RobustnessCriteria:
-    """The body's robustness criteria from ``manifest['body']['robustness']`` (``None`` parts if absent)."""
-    block = ((manifest.get("body") or {}).get("robustness")) or {}
-
-    def part(name: str, cls, convert):
-        data = block.get(name)
-        if not isinstance(data, Mapping):
-            return None
-        try:
-            return cls(**convert(data))
-        except (TypeError, ValueError):
-            return None
-
-    return RobustnessCriteria(
-        fall=part("fall", FallCriteria, lambda d: {"min_height": float(d["min_height"]),
-                                                   "max_tilt": float(d["max_tilt"])}),
-        stumble=part("stumble", StumbleCriteria, lambda d: {"touchdown_within": float(d["touchdown_within"]),
-                                                            "swing_window": tuple(map(float, d["swing_window"]))}),
-        slip=part("slip", SlipCriteria, lambda d: {"distance": float(d["distance"])}),
-    )
+def criteria_from_manifest(manifest: Manifest) -> RobustnessCriteria:
+    """The body's robustness criteria, as the run's manifest records them (parts may be ``None``)."""
+    return manifest.body.robustness
 
 
 def height_above_ground(body_pos: np.ndarray, ground_height: np.ndarray | None) -> np.ndarray:
@@ -177,12 +131,12 @@ def _counted(events: list[dict[str, Any]], legs: Sequence[str]) -> dict[str, int
 def robustness_metrics(t: np.ndarray, *, body_pos: np.ndarray, body_rpy: np.ndarray | None, legs: Sequence[str],
                        criteria: RobustnessCriteria, swing: np.ndarray | None = None,
                        contact: np.ndarray | None = None, joint_pos: np.ndarray | None = None,
-                       ground_height: np.ndarray | None = None, chains: Mapping[str, Any] | None = None,
-                       amputated: Sequence[str] = (), push: Mapping[str, Any] | None = None) -> dict[str, Any]:
+                       ground_height: np.ndarray | None = None, chains: KinematicsRecord | None = None,
+                       amputated: Sequence[str] = (), push: PushRecord | None = None) -> dict[str, Any]:
     """The robustness section of a run's summary (whole run; JSON-ready values, rad and m).
 
-    ``push`` (the manifest's push: ``at``, ``duration``) adds whether the body fell after it and
-    when. Metrics whose inputs or criteria are missing are ``None``.
+    ``push`` (the manifest's) adds whether the body fell after it and when. Metrics whose inputs
+    or criteria are missing are ``None``.
     """
     t = np.asarray(t, dtype=float)
     pos = np.asarray(body_pos, dtype=float)
@@ -191,7 +145,7 @@ def robustness_metrics(t: np.ndarray, *, body_pos: np.ndarray, body_rpy: np.ndar
     yaw0 = float(body_rpy[0, 2]) if body_rpy is not None else 0.0
     heading = np.array([np.cos(yaw0), np.sin(yaw0)])
     out: dict[str, Any] = {
-        "criteria": criteria.to_dict(),
+        "criteria": criteria.model_dump(exclude={"source"}),
         "fell": None if criteria.fall is None else fall_time is not None,
         "fall_time": fall_time,
         "height": {**_range(height), "mean": float(height.mean())},
@@ -214,12 +168,10 @@ def robustness_metrics(t: np.ndarray, *, body_pos: np.ndarray, body_rpy: np.ndar
         events, largest = slips(t, stance, feet, legs, criteria.slip)
         out["slips"] = {"count": len(events), "per_leg": _counted(events, feet_legs), "largest_slide": largest,
                         "events": events}
-    if push:
-        end = float(push["at"]) + float(push["duration"])
-        out["push"] = {"at": float(push["at"]), "duration": float(push["duration"]),
-                       "fell_before": fall_time is not None and fall_time < float(push["at"]),
-                       "fell_after": fall_time is not None and fall_time >= float(push["at"]),
-                       "fall_delay": (fall_time - float(push["at"])) if fall_time is not None
-                       and fall_time >= float(push["at"]) else None,
-                       "survived": fall_time is None and t[-1] >= end}
+    if push is not None:
+        after = fall_time is not None and fall_time >= push.at
+        out["push"] = {"at": push.at, "duration": push.duration,
+                       "fell_before": fall_time is not None and fall_time < push.at, "fell_after": after,
+                       "fall_delay": fall_time - push.at if after else None,
+                       "survived": fall_time is None and t[-1] >= push.at + push.duration}
     return out

@@ -16,11 +16,10 @@ run's manifest, never from here.
 from __future__ import annotations
 
 import sys
-from dataclasses import asdict
+import tempfile
 from pathlib import Path
 from typing import Any
 
-from .atomic import atomic_write
 from .body import body_metrics
 from .deafferented import (
     DEFAULT_IN_PHASE_TOLERANCE,
@@ -30,7 +29,7 @@ from .deafferented import (
 from .gait import DEFAULT_GAIT_TOLERANCES, GaitTolerances, gait_metrics, swing_onsets
 from .jsonable import jsonable
 from .robustness import FallCriteria, criteria_from_manifest, robustness_metrics
-from .run_dir import SUMMARY_NAME, Run, encode_json, load_run
+from .run_dir import SUMMARY_NAME, Run, encode_json, load_run, record_files
 from .sequence import ipsilateral_chains, ipsilateral_sequence
 from .tetrapod_version import tetrapod_pairings, version_report
 from .window import analysis_window
@@ -50,9 +49,8 @@ def _run_info(run: Run) -> dict[str, Any]:
         "duration": run.duration,
         "legs": list(run.legs),
     }
-    for key in ("seed", "circuit_hash", "hash"):
-        if key in run.manifest:
-            info[key] = run.manifest[key]
+    info["seed"] = run.manifest.seed
+    info["circuit_hash"] = run.manifest.circuit_hash
     return info
 
 
@@ -79,7 +77,7 @@ def summarize(
     walking = run.has_body_motion and pos is not None
     criteria = criteria_from_manifest(run.manifest)
     if fall_criteria is not None:
-        criteria = type(criteria)(fall_criteria, criteria.stumble, criteria.slip)
+        criteria = criteria.model_copy(update={"fall": fall_criteria})
     out: dict[str, Any] = {
         "schema": SCHEMA,
         "kind": "walking" if walking else ("deafferented" if mn is not None else "unknown"),
@@ -103,13 +101,12 @@ def summarize(
         ground = run.get("ground_height")
         body = body_metrics(t, pos[sl], None if rpy is None else rpy[sl], criteria.fall,
                             None if ground is None else ground[sl])
-        out["body"] = {**body.to_dict(), "fall_criteria": asdict(criteria.fall) if criteria.fall else None}
-        world = run.manifest.get("world") or {}
+        out["body"] = {**body.to_dict(), "fall_criteria": criteria.fall.model_dump() if criteria.fall else None}
         out["robustness"] = robustness_metrics(
             run.t, body_pos=pos, body_rpy=rpy, legs=run.legs, criteria=criteria, swing=swing,
             contact=run.get("contact"), joint_pos=run.get("joint_pos"), ground_height=ground,
-            chains=(run.manifest.get("body") or {}).get("kinematics"), amputated=tuple(run.topology.amputated),
-            push=world.get("push"))
+            chains=run.manifest.body.kinematics, amputated=tuple(run.topology.amputated),
+            push=run.manifest.world.push)
     if mn is not None:
         report = deafferented_metrics(mn[sl], t, run.topology, threshold=mn_threshold)
         out["deafferented"] = report.to_dict(in_phase_tolerance)
@@ -117,9 +114,10 @@ def summarize(
 
 
 def write_summary(summary: dict[str, Any], run_dir: str | Path) -> Path:
-    """Write ``summary.json`` atomically (strict JSON: no NaN tokens)."""
-    data = encode_json(summary)
-    return atomic_write(Path(run_dir) / SUMMARY_NAME, lambda fh: fh.write(data))
+    """Write ``summary.json`` of a complete run atomically (strict JSON: no NaN tokens) and record it
+    in the run's manifest."""
+    record_files(run_dir, {SUMMARY_NAME: encode_json(summary)})
+    return Path(run_dir) / SUMMARY_NAME
 
 
 def analyze_run(run: Run, folder: str | Path | None = None, *, t_start: float | None = None,
@@ -172,10 +170,12 @@ def analyze(
     """
     run = load_run(path)
     if t_start is None:
-        t_start = (run.manifest.get("analysis") or {}).get("t_start")
-    summary = analyze_run(run, run.path, t_start=t_start, plots=plots)
-    written = [run.path / name for name in summary["files"][:-1]]
-    written.append(write_summary(summary, run.path))
+        t_start = run.manifest.analysis.t_start
+    with tempfile.TemporaryDirectory(prefix=".nwn-analyze-", dir=run.path) as scratch:
+        summary = analyze_run(run, scratch, t_start=t_start, plots=plots)
+        files = {name: (Path(scratch) / name).read_bytes() for name in summary["files"] if name != SUMMARY_NAME}
+    record_files(run.path, {**files, SUMMARY_NAME: encode_json(summary)}, run.manifest)
+    written = [run.path / name for name in summary["files"]]
     if not quiet:
         print(f"analysis: wrote {', '.join(str(p) for p in written)}", file=sys.stderr)
     return summary

@@ -79,6 +79,7 @@ class Topology:
     sides : the side names in the order plots list them (top first).
     segments : segment names from front to back.
     mn_channels : names of the motor-neuron channels, axis 2 of ``mn``.
+    joint_names : names of the joints, axis 2 of ``joint_pos`` and ``motor_pos``.
     plot_order_legs : the legs top to bottom in footfall plots, as the body description lists them
         (empty: side by side, front to back).
     amputated : leg → the segment it was cut below (its foot never touches the ground).
@@ -92,6 +93,7 @@ class Topology:
     segments: tuple[str, ...]
     mn_channels: tuple[str, ...] = ()
     plot_order_legs: tuple[str, ...] = ()
+    joint_names: tuple[str, ...] = ()
     amputated: Mapping[str, str] = field(default_factory=dict)
     bursts: BurstRoles | None = None
 
@@ -108,8 +110,9 @@ class Topology:
             channels = tuple(str(c) for c in data.get("mn_channels") or ())
             topology = cls(legs, side, segment, tuple(map(str, data["sides"])), tuple(map(str, data["segments"])),
                            channels, tuple(str(leg) for leg in data.get("plot_order") or ()),
-                           {str(k): str(v) for k, v in (data.get("amputated") or {}).items()},
-                           BurstRoles.from_json(data.get("bursts"), channels))
+                           tuple(str(j) for j in data.get("joint_names") or ()),
+                           amputated={str(k): str(v) for k, v in (data.get("amputated") or {}).items()},
+                           bursts=BurstRoles.from_json(data.get("bursts"), channels))
         except (KeyError, TypeError, AttributeError) as exc:
             raise TopologyError(f"malformed manifest topology ({type(exc).__name__}: {exc})") from None
         topology.check()
@@ -132,15 +135,16 @@ class Topology:
         legs = tuple(leg for leg in self.legs if leg not in self.amputated)
         return Topology(legs, {leg: self.side[leg] for leg in legs}, {leg: self.segment[leg] for leg in legs},
                         self.sides, self.segments, self.mn_channels,
-                        tuple(leg for leg in self.plot_order_legs if leg in legs), {}, self.bursts)
+                        tuple(leg for leg in self.plot_order_legs if leg in legs), self.joint_names,
+                        bursts=self.bursts)
 
     def to_json(self) -> dict[str, Any]:
         """The facts plus the derived relations, for the manifest (readers need only the facts)."""
         return {
             "legs": list(self.legs), "side": dict(self.side), "segment": dict(self.segment),
             "sides": list(self.sides), "segments": list(self.segments), "mn_channels": list(self.mn_channels),
-            "plot_order": self.plot_order(), "amputated": dict(self.amputated),
-            "bursts": self.bursts.to_json() if self.bursts is not None else None,
+            "joint_names": list(self.joint_names), "plot_order": self.plot_order(),
+            "amputated": dict(self.amputated), "bursts": self.bursts.to_json() if self.bursts is not None else None,
             "relations": {
                 "ipsilateral": [list(p) for p in self.ipsilateral_pairs()],
                 "contralateral": [list(p) for p in self.contralateral_pairs()],

@@ -233,12 +233,37 @@ def hexapod_topology(amputated: dict[str, str] | None = None):
     channels = tuple(recordings["mn"])
     return Topology(legs, {leg: body.legs[leg].side for leg in legs}, {leg: body.legs[leg].segment for leg in legs},
                     tuple(body.layout.sides), tuple(body.layout.segments), channels,
-                    tuple(body.layout.plot_order), dict(amputated or {}),
-                    BurstRoles.from_json(recordings["bursts"], channels))
+                    tuple(body.layout.plot_order), tuple(body.legs[legs[0]].joints), amputated=dict(amputated or {}),
+                    bursts=BurstRoles.from_json(recordings["bursts"], channels))
 
 
-def hexapod_body_record() -> dict:
-    """The manifest's ``body`` entry for synthetic runs: the packaged body's robustness criteria."""
+def synthetic_manifest(topology, *, control_dt: float = 0.01, n_ticks: int = 100, seed: int | None = 1, **fields):
+    """A complete manifest record for a run directory of synthetic arrays (no circuit was run).
+
+    Its body has the packaged body's robustness criteria (what counts as a fall, ...).
+    """
+    from analysis.manifest import Manifest
     from simulate.bodies.description import load_body_description
 
-    return {"robustness": load_body_description().robustness.model_dump()}
+    data = {
+        "circuit": {"path": "synthetic.yaml", "name": "synthetic", "files": [], "hash": "0" * 64},
+        "params": {}, "instance_params": {}, "settings": {}, "inputs": {}, "duration": n_ticks * control_dt,
+        "n_ticks": n_ticks, "seed": seed,
+        "body": {"kind": "synthetic", "posture": "default", "control_dt": control_dt, "sensors": 0, "commands": 0,
+                 "robustness": load_body_description().robustness.model_dump()},
+        "topology": topology.to_json(), "neural": {"dt": control_dt, "steps_per_tick": 1}, "versions": {},
+        "started": "2026-01-01T00:00:00+00:00",
+        "timing": {"total_s": 0.0, "physics_s": 0.0, "neural_s": 0.0, "bookkeeping_s": 0.0,
+                   "real_time_factor": 0.0, "share": {}},
+    }
+    data.update(fields)
+    return Manifest.model_validate(data)
+
+
+def write_synthetic_run(path: Path, arrays: dict, topology, **manifest_fields) -> Path:
+    """Write a complete, verifiable run directory of ``arrays`` (the manifest records its files)."""
+    from analysis.run_dir import write_run_dir
+
+    n_ticks = len(arrays["t"]) if "t" in arrays else len(next(a for a in arrays.values() if a.ndim))
+    manifest = synthetic_manifest(topology, n_ticks=max(n_ticks, 1), **manifest_fields)
+    return write_run_dir(path, manifest, arrays, force=True)

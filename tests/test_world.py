@@ -16,16 +16,16 @@ import sys
 from pathlib import Path
 
 import numpy as np
-import pybullet as p
 import pytest
 
 from analysis import load_run, summarize
 from nwn.run.orchestrate import run_experiment
-from nwn.run.settings import ExperimentConfig, default_circuit
+from nwn.run.settings import default_circuit, make_spec
 from nwn_dsl.errors import CircuitError
 from nwn_dsl.library import library_path
 from simulate.bodies.amputation import AmputationError
 from simulate.bodies.hector import PyBulletHector
+from simulate.bodies.pybullet_module import pybullet as p
 from simulate.world.build import build_ground, ray_height
 from simulate.world.disturbances import Disturbances, Push, Slip
 from simulate.world.registry import resolve_scene, scene_names
@@ -163,9 +163,9 @@ def test_flat_is_bit_for_bit_the_world_without_a_scene() -> None:
 
 
 def _walk(tmp_path: Path, name: str, duration: float, **settings) -> tuple[dict, dict]:
-    config = ExperimentConfig(circuit=default_circuit(), velocity=30.0, duration=duration, **settings)
-    _, manifest, summary = run_experiment(config, tmp_path / name, quiet=True)
-    return manifest, summary
+    """A 30 mV walk through the Python API: (manifest as JSON, summary)."""
+    run = run_experiment(make_spec(velocity=30.0, duration=duration, **settings), tmp_path / name, quiet=True)
+    return run.manifest.to_json(), run.summary
 
 
 def test_a_small_push_is_survived_and_a_large_one_is_a_fall_with_its_time(tmp_path) -> None:
@@ -213,9 +213,8 @@ def test_an_incomplete_push_names_what_is_missing(tmp_path) -> None:
 def test_an_amputated_foot_never_touches_the_ground_and_gait_names_the_leg(tmp_path) -> None:
     """The experiment amputate_ML: ML has no foot, its controller keeps swinging, the analysis
     leaves it out of the gait and marks it in the footfall plot."""
-    overlay = EXPERIMENTS / "amputate_ML.yaml"
-    config = ExperimentConfig(circuit=default_circuit(), overlays=[overlay], duration=6.0, experiment="amputate_ML")
-    path, manifest, summary = run_experiment(config, tmp_path / "ml", quiet=True, plots=True)
+    result = run_experiment(make_spec(experiment="amputate_ML", duration=6.0), tmp_path / "ml", quiet=True, plots=True)
+    path, manifest, summary = result.path, result.manifest.to_json(), result.summary
     run = load_run(path)
     ml = run.leg_index("ML")
     assert manifest["body"]["amputation"] == {"ML": "femur"} and manifest["topology"]["amputated"] == {"ML": "femur"}
@@ -288,7 +287,7 @@ def test_world_settings_of_run_blocks_and_the_command_line_are_checked(tmp_path)
     for line, message in cases:
         overlay.write_text("nwn: 1\noverlay: o\nrun:\n" + line)
         with pytest.raises(CircuitError, match=message):
-            resolve_run(ExperimentConfig(circuit=default_circuit(), overlays=[overlay]))
+            resolve_run(make_spec(overlays=[overlay]))
     with pytest.raises(CircuitError, match=r"push\.forse\.y: not a world setting \(did you mean 'push\.force\.y'\?\)"):
         split_assignments(["push.forse.y=3"])
     assert split_assignments(["R3i=2", "slip.leg=HR"]) == (["R3i=2"], {"slip.leg": "HR"})

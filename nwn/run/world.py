@@ -15,14 +15,15 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from nwn_dsl.errors import CircuitError, Location, suggest
+from nwn.errors import UsageError
+from nwn_dsl.errors import Location, suggest
 
 if TYPE_CHECKING:
     from simulate.world.disturbances import Disturbances
     from simulate.world.scene import Scene
 
-__all__ = ["WORLD_BLOCKS", "World", "is_world_setting", "numeric_world_fields", "resolve_world", "split_assignments",
-           "world_fields"]
+__all__ = ["WORLD_BLOCKS", "World", "check_world", "combine_components", "is_world_setting", "numeric_world_fields",
+           "resolve_world", "split_assignments", "world_fields"]
 
 _HERE = Location("nwn run")
 #: The disturbance blocks of a ``run:`` block, and their fields (settings ``BLOCK.FIELD``).
@@ -57,7 +58,7 @@ def is_world_setting(name: str) -> bool:
 def split_assignments(items: Sequence[str], option: str = "--set") -> tuple[list[str], dict[str, Any]]:
     """``NAME=VALUE`` items → (the circuit's items, as given; world settings, parsed).
 
-    Raises CircuitError for a bad world setting.
+    Raises UsageError for a bad world setting.
 
     >>> split_assignments(["R3i=0.5", "push.at=20", "slip.leg=FL"])
     (['R3i=0.5'], {'push.at': 20.0, 'slip.leg': 'FL'})
@@ -73,19 +74,28 @@ def split_assignments(items: Sequence[str], option: str = "--set") -> tuple[list
     return circuit, world
 
 
-def _world_value(name: str, text: str, option: str) -> Any:
+def check_world(settings: Mapping[str, Any], option: str = "world") -> dict[str, Any]:
+    """World settings given by a caller (:func:`nwn.run`'s ``world=``), checked and converted.
+
+    >>> check_world({"push.at": 20, "slip.leg": "FL"})
+    {'push.at': 20.0, 'slip.leg': 'FL'}
+    """
+    return {str(name): _world_value(str(name), value, option) for name, value in settings.items()}
+
+
+def _world_value(name: str, value: Any, option: str) -> Any:
     fields = world_fields()
     if name not in fields:
-        raise CircuitError(f"{option} {name}: not a world setting{suggest(name, fields)}; world settings: "
-                           f"{', '.join(fields)}")
+        raise UsageError(f"{option} {name}: not a world setting{suggest(name, fields)}; world settings: "
+                         f"{', '.join(fields)}", _HERE)
     if name in _NAMES:
-        if not text.strip():
-            raise CircuitError(f"{option} {name}: empty name")
-        return text.strip()
+        if not str(value).strip():
+            raise UsageError(f"{option} {name}: empty name", _HERE)
+        return str(value).strip()
     try:
-        return float(text)
-    except ValueError:
-        raise CircuitError(f"{option} {name}: '{text}' is not a number") from None
+        return float(value)
+    except (TypeError, ValueError):
+        raise UsageError(f"{option} {name}: {str(value)!r} is not a number", _HERE) from None
 
 
 @dataclass(frozen=True)
@@ -122,7 +132,7 @@ def resolve_world(settings: Mapping[str, Any], roots: Sequence[Path]) -> World:
 
     Raises
     ------
-    CircuitError
+    UsageError
         For an unknown scene (close match and the list), an incomplete or invalid push or slip,
         naming where each of its values came from.
     """
@@ -135,7 +145,7 @@ def resolve_world(settings: Mapping[str, Any], roots: Sequence[Path]) -> World:
     try:
         scene = resolve_scene(str(scene_setting.value), roots)
     except ValueError as exc:
-        raise CircuitError(f"{exc} (scene from {scene_setting.source})", _HERE) from None
+        raise UsageError(f"{exc} (scene from {scene_setting.source})", _HERE) from None
     blocks: dict[str, Any] = {}
     for block, model in (("push", Push), ("slip", Slip)):
         given = {name: settings[f"{block}.{name}"] for name in WORLD_BLOCKS[block] if f"{block}.{name}" in settings}
@@ -144,11 +154,11 @@ def resolve_world(settings: Mapping[str, Any], roots: Sequence[Path]) -> World:
         missing = [name for name in WORLD_BLOCKS[block] if name not in given]
         where = "; ".join(f"{block}.{k} from {s.source}" for k, s in given.items())
         if missing:
-            raise CircuitError(f"{block}: missing {', '.join(missing)} ({where})", _HERE)
+            raise UsageError(f"{block}: missing {', '.join(missing)} ({where})", _HERE)
         try:
             blocks[block] = model(**{k: s.value for k, s in given.items()})
         except ValidationError as exc:
             problems = "; ".join(f"{block}.{'.'.join(map(str, e['loc']))}: {e['msg']}" for e in exc.errors())
-            raise CircuitError(f"{problems} ({where})", _HERE) from None
+            raise UsageError(f"{problems} ({where})", _HERE) from None
     amputation = settings.get(AMPUTATION)
     return World(scene, Disturbances(**blocks), dict(amputation.value) if amputation is not None else {})

@@ -16,7 +16,6 @@ from time import perf_counter
 from typing import TYPE_CHECKING
 
 import numpy as np
-import pybullet as p
 
 from nwn_dsl.errors import suggest
 from simulate.bodies.actuator import SeriesElasticDrives
@@ -25,6 +24,7 @@ from simulate.bodies.bus import Bus
 from simulate.bodies.description import DEFAULT_PATH, RANDOM_POSTURE, BodyDescription, load_body_description
 from simulate.bodies.posture import angles_by_leg, base_posture, posture_angles
 from simulate.bodies.protocol import BodyTimeSplit, ClosesOnExit, joint_channel_names
+from simulate.bodies.pybullet_module import pybullet as p
 from simulate.bodies.urdf import MISSING, BuiltBody, build_multibody
 from simulate.world.build import build_ground
 from simulate.world.disturbances import Disturbances

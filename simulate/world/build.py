@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import math
 
-import pybullet as p
+from simulate.bodies.pybullet_module import pybullet as p
 
 from .terrain import Box, Terrain
 
