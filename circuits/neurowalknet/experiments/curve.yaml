@@ -25,3 +25,8 @@ instances:
     curve_aepload: [38, 19.98, 32, 32, 20, 32]
 run:
   duration: 100       # Fig 6: the first 90 degree turn after about 30 s
+  # The authors' robot curved from the default posture (Hector.xml): from it the inner legs step
+  # as on their robot (after 20 s: FR 12 swings at 6.74 s, MR 7 at 11.29 s, HR 3; the ODE robot:
+  # FR 13-14 at 5.71 s, MR 7 at 11.49 s, HR 3), from `start` FR lags further (10 swings, 7.45 s).
+  # docs/body.md, "Curve walking".
+  posture: default
