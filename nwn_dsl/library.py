@@ -10,13 +10,15 @@ folders of those names beside it.
 from __future__ import annotations
 
 import shutil
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
 
 import yaml
 
-__all__ = ["LibraryCircuit", "PACKAGE", "copy_library", "find_root", "library_circuits", "library_root", "library_path"]
+__all__ = ["LibraryCircuit", "PACKAGE", "copy_library", "find_root", "library_circuits", "library_root", "library_path",
+           "named_documents"]
 
 #: Import name of the data package that holds the shipped circuits.
 PACKAGE = "nwn_circuits"
@@ -32,6 +34,19 @@ def library_root() -> Path:
 def library_path(relative: str) -> Path:
     """A file of the library by its path relative to the root, e.g. ``bodies/hector.yaml``."""
     return library_root() / relative
+
+
+def named_documents(folder: str, roots: Sequence[Path], name_of: Callable[[Path], str]) -> dict[str, Path]:
+    """Name → file of the YAML documents in ``ROOT/folder/`` of each root, then in the library's.
+
+    The first file of a name wins, so a library copied with ``nwn circuits --copy`` runs on its
+    own, editable, bodies and scenes; ``name_of`` reads a document's name (and validates it).
+    """
+    found: dict[str, Path] = {}
+    for place in [Path(r) / folder for r in roots] + [library_path(folder)]:
+        for path in sorted(place.glob("*.yaml")):
+            found.setdefault(name_of(path), path)
+    return found
 
 
 def find_root(path: Path) -> Path:

@@ -13,7 +13,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from nwn_dsl.errors import suggest
-from nwn_dsl.library import library_path
+from nwn_dsl.library import named_documents
 
 from .description import load_body_description
 
@@ -38,11 +38,7 @@ def _descriptions(roots: Sequence[Path] = ()) -> dict[str, Path]:
 
     A circuit copied out with ``nwn circuits --copy`` thus runs on its own, editable, bodies.
     """
-    found: dict[str, Path] = {}
-    for folder in [Path(r) / _BODIES_FOLDER for r in roots] + [library_path(_BODIES_FOLDER)]:
-        for path in sorted(folder.glob("*.yaml")):
-            found.setdefault(load_body_description(path).name, path)
-    return found
+    return named_documents(_BODIES_FOLDER, roots, lambda path: load_body_description(path).name)
 
 
 def body_names(roots: Sequence[Path] = ()) -> list[str]:

@@ -11,7 +11,7 @@ from collections.abc import Sequence
 from pathlib import Path
 
 from nwn_dsl.errors import suggest
-from nwn_dsl.library import library_path
+from nwn_dsl.library import named_documents
 
 from .scene import Scene, load_scene
 
@@ -24,11 +24,7 @@ _SCENES_FOLDER = "scenes"
 
 def scene_files(roots: Sequence[Path] = ()) -> dict[str, Path]:
     """Scene name → file: ``ROOT/scenes/*.yaml`` of each root, then the library's."""
-    found: dict[str, Path] = {}
-    for folder in [Path(r) / _SCENES_FOLDER for r in roots] + [library_path(_SCENES_FOLDER)]:
-        for path in sorted(folder.glob("*.yaml")):
-            found.setdefault(load_scene(path).name, path)
-    return found
+    return named_documents(_SCENES_FOLDER, roots, lambda path: load_scene(path).name)
 
 
 def scene_names(roots: Sequence[Path] = ()) -> list[str]:

@@ -61,6 +61,15 @@ class _Strict(BaseModel):
     model_config = ConfigDict(extra="forbid", frozen=True)
 
 
+def _check_ranges(record: BaseModel, names: tuple[str, ...], strict: bool, prefix: str = "") -> None:
+    """Each ``[low, high]`` field must increase (``strict``) or at least not decrease."""
+    for name in names:
+        low, high = getattr(record, name)
+        if low > high or (strict and low == high):
+            raise ValueError(f"{prefix}{name}: the range [{low:g}, {high:g}] must "
+                             f"{'increase' if strict else 'not decrease'}")
+
+
 class Extent(_Strict):
     """Where the finite parts of the ground lie: ``x`` and ``y`` ranges (m); beyond, the plane."""
 
@@ -69,10 +78,7 @@ class Extent(_Strict):
 
     @model_validator(mode="after")
     def _increasing(self) -> Extent:
-        for name in ("x", "y"):
-            low, high = getattr(self, name)
-            if not low < high:
-                raise ValueError(f"extent.{name}: the range [{low:g}, {high:g}] must increase")
+        _check_ranges(self, ("x", "y"), strict=True, prefix="extent.")
         return self
 
 
@@ -153,10 +159,7 @@ class Blocks(_Ground):
 
     @model_validator(mode="after")
     def _ranges(self) -> Blocks:
-        for name in ("size", "height"):
-            low, high = getattr(self, name)
-            if low > high:
-                raise ValueError(f"{name}: the range [{low:g}, {high:g}] must not decrease")
+        _check_ranges(self, ("size", "height"), strict=False)
         return self
 
 
