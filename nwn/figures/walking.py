@@ -58,7 +58,7 @@ def walk_metrics(run: Run, window: slice) -> dict[str, Any]:
     pos = run.get("body_pos")
     if pos is not None:
         rpy = run.get("body_rpy")
-        body = body_metrics(t, pos[window], None if rpy is None else rpy[window])
+        body = body_metrics(t, pos[window], None if rpy is None else rpy[window], run.manifest.body.robustness.fall)
         out["net_speed"] = body.net_speed
         out["fell"] = body.fell
     onsets = dict(zip(run.legs, swing_onsets(swing, t), strict=True))
