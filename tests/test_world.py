@@ -291,3 +291,20 @@ def test_world_settings_of_run_blocks_and_the_command_line_are_checked(tmp_path)
     with pytest.raises(CircuitError, match=r"push\.forse\.y: not a world setting \(did you mean 'push\.force\.y'\?\)"):
         split_assignments(["push.forse.y=3"])
     assert split_assignments(["R3i=2", "slip.leg=HR"]) == (["R3i=2"], {"slip.leg": "HR"})
+
+
+@pytest.mark.parametrize(("old", "new", "message"), [
+    ("swing_window: [0.2, 0.8]", "swing_window: [0.8, 0.2]", "fractions 0 <= low < high <= 1"),
+    ("slip: {distance: 0.05}", "slip: {distance: -0.05}", "greater than 0"),
+    ("foot: {segment: tibia,", "foot: {segment: tibi,", "foot: leg FL has no segment 'tibi'"),
+])
+def test_the_body_robustness_criteria_are_validated(tmp_path, old, new, message) -> None:
+    """What counts as a fall, a stumble, a slip is data of the body, checked on load."""
+    from simulate.bodies.description import DEFAULT_PATH, BodyDescriptionError, load_body_description
+
+    text = DEFAULT_PATH.read_text()
+    assert old in text
+    bad = tmp_path / "hector.yaml"
+    bad.write_text(text.replace(old, new, 1))
+    with pytest.raises(BodyDescriptionError, match=message):
+        load_body_description(bad)
