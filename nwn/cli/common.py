@@ -9,7 +9,7 @@ import argparse
 from pathlib import Path
 
 from nwn.errors import UsageError
-from nwn.run.settings import RunSpec, default_circuit, make_spec, parse_assignments
+from nwn.run.settings import RunSpec, check_input_file, default_circuit, make_spec, parse_assignments
 from nwn.run.world import split_assignments
 from nwn_dsl.errors import CircuitError, Location
 
@@ -26,8 +26,7 @@ def add_circuit_argument(p: argparse.ArgumentParser) -> None:
 def circuit_path(text: str | None) -> Path:
     """The circuit file named on the command line, or the default; a clear error if missing."""
     circuit = Path(text) if text else default_circuit()
-    if not circuit.is_file():
-        raise CircuitError("file not found (a circuit file does not exist here)", Location(str(circuit)))
+    check_input_file(circuit, "a circuit file")
     return circuit
 
 

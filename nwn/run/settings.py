@@ -29,8 +29,8 @@ from nwn.errors import NwnWarning, UsageError
 from nwn.run.world import World, check_world, combine_components, resolve_world
 from nwn_dsl.errors import CircuitError, Location
 
-__all__ = ["DEFAULTS", "DEFAULT_CIRCUIT", "RunSettings", "RunSpec", "Setting", "default_circuit", "library_roots",
-           "make_spec", "parse_assignments", "resolve_settings"]
+__all__ = ["DEFAULTS", "DEFAULT_CIRCUIT", "RunSettings", "RunSpec", "Setting", "check_input_file", "default_circuit",
+           "library_roots", "make_spec", "parse_assignments", "resolve_settings"]
 
 #: The circuit every command uses when none is given, relative to the packaged library.
 DEFAULT_CIRCUIT = "neurowalknet/hexapod.yaml"
@@ -127,8 +127,28 @@ def _schedule(velocity: Any):
         return velocity
     try:
         return Schedule.from_text(velocity) if isinstance(velocity, str) else Schedule.parse(velocity)
+    except CircuitError as exc:  # the schedule's own message names no option
+        message = "; ".join(p.message for p in exc.problems)
+        raise UsageError(message if message.startswith("--velocity") else f"--velocity {velocity}: {message}",
+                         _HERE) from None
     except (TypeError, ValueError) as exc:
-        raise UsageError(f"--velocity: {exc}", _HERE) from None
+        raise UsageError(f"--velocity {velocity}: {exc}", _HERE) from None
+
+
+def check_input_file(path: Path, what: str) -> None:
+    """A clear error unless ``path`` is a regular file nwn may read (a pipe or a device would block).
+
+    Raises
+    ------
+    CircuitError
+        Located at the file: missing, not a regular file, or larger than the input limit.
+    """
+    from nwn_dsl.inputs import input_file_problem
+
+    problem = input_file_problem(path)
+    if problem is not None:
+        raise CircuitError(f"file not found ({what} does not exist here)" if problem.missing else str(problem),
+                           Location(str(path)))
 
 
 def make_spec(circuit: str | Path | None = None, *, overlays: Iterable[str | Path] = (), experiment: str | None = None,
@@ -190,13 +210,11 @@ def make_spec(circuit: str | Path | None = None, *, overlays: Iterable[str | Pat
     from nwn.run.experiments import experiment_path
 
     path = Path(circuit) if circuit is not None else default_circuit()
-    if not path.is_file():
-        raise CircuitError("file not found (a circuit file does not exist here)", Location(str(path)))
+    check_input_file(path, "a circuit file")
     files = [experiment_path(path, experiment)] if experiment else []
     files += [Path(o) for o in overlays]
     for overlay in files:
-        if not overlay.is_file():
-            raise CircuitError("file not found (an overlay file does not exist here)", Location(str(overlay)))
+        check_input_file(overlay, "an overlay file")
     given = {}
     for name, value in dict(params or {}).items():
         try:

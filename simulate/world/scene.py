@@ -28,6 +28,7 @@ import yaml
 from pydantic import BaseModel, ConfigDict, Field, StrictFloat, StrictInt, StrictStr, ValidationError, model_validator
 
 from nwn_dsl.errors import CircuitError, Location, ProblemList, display_path, suggest
+from nwn_dsl.inputs import InputFileError, read_input_file
 from nwn_dsl.ranges import Range
 
 __all__ = ["GROUND_TYPES", "Blocks", "Extent", "Flat", "Gaps", "Incline", "Rough", "Scene", "SceneError",
@@ -259,9 +260,9 @@ _YAML_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
 @functools.lru_cache(maxsize=16)
 def _load_version(path: Path, mtime_ns: int, size: int) -> Scene:
     try:
-        content = path.read_bytes()
-    except OSError as exc:
-        raise SceneError(f"cannot read scene file: {exc}", Location(display_path(path))) from None
+        content = read_input_file(path)
+    except InputFileError as exc:
+        raise SceneError(f"cannot read the scene file: {exc}", Location(display_path(path))) from None
     digest = hashlib.sha256(content).hexdigest()
     try:
         data = yaml.load(content, Loader=_YAML_LOADER)
