@@ -19,9 +19,26 @@ __all__ = ["BodyMetrics", "FallCriteria", "body_metrics", "detect_fall"]
 
 @dataclass(frozen=True)
 class BodyMetrics:
-    """Body metrics of one window; NaN where the needed array is missing.
+    """Travel and posture of the body over one window; NaN where the needed array is missing.
 
-    ``fell`` is ``None`` when the run has no fall criteria.
+    Attributes
+    ----------
+    duration : float
+        Window length (s).
+    distance : float
+        Path length in the ground plane (m).
+    displacement : float
+        Straight-line ground distance from the first to the last sample (m).
+    mean_speed, net_speed : float
+        ``distance / duration`` and ``displacement / duration`` (m/s).
+    heading_change : float
+        Unwrapped yaw change (rad, positive counter-clockwise), so full turns are not lost.
+    mean_height : float
+        Mean height above the ground below the centre of mass (m).
+    fell : bool or None
+        Whether a sample violated the fall criteria (``None``: the run has no criteria).
+    fall_time : float or None
+        Time (s) of the first such sample.
     """
 
     duration: float
@@ -35,6 +52,7 @@ class BodyMetrics:
     fall_time: float | None
 
     def to_dict(self) -> dict[str, float | bool | None]:
+        """The metrics as a plain dict (for ``summary.json``)."""
         return asdict(self)
 
 
@@ -51,12 +69,32 @@ def body_metrics(
 ) -> BodyMetrics:
     """Travel and posture metrics over the given (already windowed) samples.
 
-    distance: path length in the ground plane; displacement: straight-line
-    ground distance first→last sample; mean_speed = distance / duration;
-    net_speed = displacement / duration; heading_change: unwrapped yaw change
-    (rad, positive = counter-clockwise), so full turns are not lost; mean_height:
-    above the ground below the centre of mass (``ground_height``, else z = 0).
+    Parameters
+    ----------
+    t : numpy.ndarray, shape (T,)
+        Sample times (s).
+    body_pos : numpy.ndarray, shape (T, 3)
+        Body position (m), x forward at the start, z up.
+    body_rpy : numpy.ndarray, shape (T, 3), optional
+        Roll, pitch, yaw (rad); without it the heading change and the tilt test are NaN / skipped.
+    criteria : FallCriteria, optional
+        What counts as a fall (the body's, from the run's manifest); ``None``: no fall test.
+    ground_height : numpy.ndarray, shape (T,), optional
+        Height of the ground below the centre of mass (m; default the plane z = 0).
 
+    Returns
+    -------
+    BodyMetrics
+
+    Notes
+    -----
+    Assumed, not checked: the samples are equally spaced and the body's frame at the start of the
+    window is the reference for "forward"; ``net_speed`` has no sign (backward walking is positive
+    too).
+
+    Examples
+    --------
+    >>> import numpy as np
     >>> m = body_metrics(np.array([0.0, 1.0, 2.0]), np.array([[0, 0, 0.2], [1, 0, 0.2], [2, 0, 0.05]]),
     ...                  criteria=FallCriteria(min_height=0.08, max_tilt=0.6))
     >>> (m.net_speed, m.fell, m.fall_time)

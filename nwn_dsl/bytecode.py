@@ -20,36 +20,46 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from . import expr as ex
+from . import opcodes
 
-# opcodes (kept in sync with simulate.kernels)
-LOAD_STEP, LOAD_TIME = 4, 5
-ADD, SUB, MUL, DIV, MIN, MAX, LT, LE, GT, GE, EQ, NE, AND, OR = range(10, 24)
-NEG, ABS, NOT, SIN, COS = range(30, 35)
-#: Only in lowered programs (simulate.lowering): copy an operand into a register.
-COPY = 35
-WHERE, CLIP = 40, 41
-STORE_V, STORE_IAPP, SCALE_W, STORE_W, ACC = 50, 51, 52, 53, 54
+__all__ = ["BINARY_OPS", "CALL_OPS", "CONST", "CURRENT", "LOAD_OPS", "MODE_NAMES", "N_COLUMNS", "OP_NAMES", "REG",
+           "STORE_OPS", "UNARY_OPS", "VALUE", "LaneCompiler", "Program", "disassemble", "shape_of"]
 
-BINARY_OPS = {"+": ADD, "-": SUB, "*": MUL, "/": DIV, "<": LT, "<=": LE, ">": GT, ">=": GE, "==": EQ, "!=": NE,
-              "and": AND, "or": OR}
-CALL_OPS = {"min": MIN, "max": MAX, "abs": ABS, "sin": SIN, "cos": COS, "where": WHERE, "clip": CLIP}
-UNARY_OPS = {"neg": NEG, "not": NOT}
-STORE_OPS = {"set": STORE_V, "iapp": STORE_IAPP, "scale": SCALE_W, "weight": STORE_W, "acc": ACC}
+# Opcodes and what they mean: nwn_dsl.opcodes (one table, read by every engine).
+BINARY_OPS = opcodes.by_spelling("infix")
+CALL_OPS = opcodes.by_spelling("call")
+UNARY_OPS = opcodes.by_spelling("prefix")
+LOAD_OPS = opcodes.by_spelling("name")
+STORE_OPS = opcodes.by_spelling("store")
 
 # operand modes
 REG, VALUE, CONST, CURRENT = 0, 1, 2, 3
 MODE_NAMES = {REG: "r", VALUE: "v", CONST: "c", CURRENT: "i"}
 N_COLUMNS = 10
 
-OP_NAMES = {v: k for k, v in globals().items() if k.isupper() and isinstance(v, int) and not k.endswith("OPS")
-            and k not in ("REG", "VALUE", "CONST", "CURRENT", "N_COLUMNS")}
+OP_NAMES = {code: operation.name for code, operation in opcodes.BY_CODE.items()}
 
 
 def shape_of(node: ex.Node, local: dict[str, str]) -> str:
     """A signature that is equal for lanes that can share instructions.
 
-    Numbers become ``#`` (they go to per-lane tables), unit names become their
-    instance-free local names from ``local`` (flat name -> local name).
+    Numbers become ``#`` (they go to per-lane tables), unit names their instance-free local names.
+
+    Parameters
+    ----------
+    node : Node
+    local : dict of str to str
+        Flat name → local name.
+
+    Returns
+    -------
+    str
+
+    Examples
+    --------
+    >>> from nwn_dsl.expr import parse
+    >>> shape_of(parse("2 * L.a + b"), {"L.a": "a"}) == shape_of(parse("3 * R.a + b"), {"R.a": "a"})
+    True
     """
     if isinstance(node, ex.Num):
         return "#"
@@ -64,7 +74,21 @@ def shape_of(node: ex.Node, local: dict[str, str]) -> str:
 
 @dataclass
 class Program:
-    """Instructions plus the per-lane operand tables they index."""
+    """Instructions plus the per-lane operand tables they index.
+
+    Attributes
+    ----------
+    code : list of list of int
+        One instruction per row (opcode, operands).
+    index : list of int
+        Unit indices per lane.
+    consts : list of float
+        Constants per lane.
+    max_lanes : int
+        Widest instruction (lanes).
+    max_registers : int
+        Registers the program needs.
+    """
 
     code: list[list[int]] = field(default_factory=list)
     index: list[int] = field(default_factory=list)  # per-lane integer operands (unit / weight / output index)
@@ -81,7 +105,19 @@ Operand = tuple[int, int]  # (mode, register number or table offset)
 
 
 class LaneCompiler:
-    """Emit the instructions of one statement for a list of lanes with equal shape."""
+    """Emit the instructions of one statement for a list of lanes with equal shape.
+
+    Parameters
+    ----------
+    program : Program
+        Instructions and operand tables are appended to it.
+    unit_index : dict of str to int
+        Flat unit name → index in the engine's state.
+
+    See Also
+    --------
+    shape_of : which lanes share instructions.
+    """
 
     def __init__(self, program: Program, unit_index: dict[str, int]):
         self.p = program
@@ -117,9 +153,9 @@ class LaneCompiler:
         if isinstance(first, ex.Num):
             return CONST, self._const_table([n.value for n in nodes])
         if isinstance(first, ex.Name):
-            if first.id in ("step", "t"):
+            if first.id in LOAD_OPS:
                 r = self._reg()
-                self._emit(LOAD_STEP if first.id == "step" else LOAD_TIME, r, lanes)
+                self._emit(LOAD_OPS[first.id], r, lanes)
                 return REG, r
             return VALUE, self._index_table([self.unit_index[n.id] for n in nodes])
         if isinstance(first, ex.Unary):
@@ -148,7 +184,7 @@ class LaneCompiler:
         if operand[0] == REG:
             return operand
         r = self._reg()
-        self._emit(NE, r, len(nodes), operand, (CONST, self._const_table([0.0] * len(nodes))))
+        self._emit(opcodes.NE, r, len(nodes), operand, (CONST, self._const_table([0.0] * len(nodes))))
         return REG, r
 
     def store(self, kind: str, value: Operand, targets: list[int], mask: Operand | None) -> None:
@@ -158,7 +194,16 @@ class LaneCompiler:
 
 
 def disassemble(program: Program) -> str:
-    """A readable listing of a program (for debugging)."""
+    """A readable listing of a program, one instruction per line (for debugging).
+
+    Parameters
+    ----------
+    program : Program
+
+    Returns
+    -------
+    str
+    """
     lines = []
     for op, dst, a, b, c, lanes, offset, ma, mb, mc in program.code:
         args = " ".join(f"{MODE_NAMES[m]}{x}" for m, x in ((ma, a), (mb, b), (mc, c)) if x >= 0)

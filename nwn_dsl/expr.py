@@ -19,11 +19,31 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from . import opcodes
 from .errors import shorten
+
+__all__ = ["COMPARISONS", "FUNCTIONS", "MAX_ARGUMENTS", "MAX_DEPTH", "Binary", "Call", "ExpressionError", "Name",
+           "Node", "Num", "Unary", "constant_value", "evaluate", "fold", "names", "names_in_context", "non_finite",
+           "parse", "scalar_binary", "scalar_call", "substitute", "to_text"]
 
 
 class ExpressionError(ValueError):
-    """A syntax or name error inside one expression; ``offset`` is the character position."""
+    """A syntax or name error inside one expression.
+
+    Parameters
+    ----------
+    message : str
+    offset : int, optional
+        Character position of the problem in the expression.
+
+    Examples
+    --------
+    >>> try:
+    ...     parse("a +")
+    ... except ExpressionError as exc:
+    ...     print(exc, "at", exc.offset)
+    the expression ends too early at 3
+    """
 
     def __init__(self, message: str, offset: int = 0):
         super().__init__(message)
@@ -35,18 +55,43 @@ class ExpressionError(ValueError):
 
 @dataclass(frozen=True)
 class Num:
+    """A number constant.
+
+    Attributes
+    ----------
+    pos : int
+        Character position of the node in the expression text (for messages).
+    value : float
+    """
     value: float
     pos: int = 0
 
 
 @dataclass(frozen=True)
 class Name:
+    """A name: a unit, parameter, alias or state flag.
+
+    Attributes
+    ----------
+    pos : int
+        Character position of the node in the expression text (for messages).
+    id : str
+    """
     id: str
     pos: int = 0
 
 
 @dataclass(frozen=True)
 class Unary:
+    """A unary operation (``neg``, ``not``).
+
+    Attributes
+    ----------
+    pos : int
+        Character position of the node in the expression text (for messages).
+    op : str
+    operand : Node
+    """
     op: str  # "neg" | "not"
     operand: Node
     pos: int = 0
@@ -54,6 +99,15 @@ class Unary:
 
 @dataclass(frozen=True)
 class Binary:
+    """A binary operation (arithmetic, comparison, ``and``, ``or``).
+
+    Attributes
+    ----------
+    pos : int
+        Character position of the node in the expression text (for messages).
+    op : str
+    left, right : Node
+    """
     op: str  # "+", "-", "*", "/", "<", "<=", ">", ">=", "==", "!=", "and", "or"
     left: Node
     right: Node
@@ -62,6 +116,15 @@ class Binary:
 
 @dataclass(frozen=True)
 class Call:
+    """A call of a built-in function (``where``, ``clip``, ``min``, ``max``, ``abs``, ``iapp``, ...).
+
+    Attributes
+    ----------
+    pos : int
+        Character position of the node in the expression text (for messages).
+    func : str
+    args : tuple of Node
+    """
     func: str
     args: tuple[Node, ...]
     pos: int = 0
@@ -69,17 +132,15 @@ class Call:
 
 Node = Num | Name | Unary | Binary | Call
 
-#: function name -> (minimum, maximum) number of arguments
+#: Arguments a variadic function (``min``, ``max``) accepts at most.
+MAX_ARGUMENTS = 64
+#: function name -> (minimum, maximum) number of arguments: the operations of the opcode table
+#: spelled as calls, and ``iapp(unit)``, a reference to a unit's applied current
 FUNCTIONS: dict[str, tuple[int, int]] = {
-    "min": (2, 64),
-    "max": (2, 64),
-    "abs": (1, 1),
-    "clip": (3, 3),
-    "sin": (1, 1),
-    "cos": (1, 1),
-    "where": (3, 3),
+    **{o.spelling: (o.arity, MAX_ARGUMENTS if o.variadic else o.arity) for o in opcodes.OPERATIONS if o.form == "call"},
     "iapp": (1, 1),
 }
+_BINARY, _CALL, _UNARY = opcodes.by_spelling("infix"), opcodes.by_spelling("call"), opcodes.by_spelling("prefix")
 
 COMPARISONS = ("<=", ">=", "==", "!=", "<", ">")
 
@@ -269,7 +330,28 @@ _CACHE: dict[str, Node] = {}
 
 
 def parse(text: str | float | int) -> Node:
-    """Parse an expression (a number is accepted as a constant)."""
+    """Parse an expression of the circuit language (docs/language.md, "Expressions"); nothing is evaluated.
+
+    Parameters
+    ----------
+    text : str or float or int
+        The expression; a number is accepted as a constant.
+
+    Returns
+    -------
+    Node
+
+    Raises
+    ------
+    ExpressionError
+        A syntax error, an unknown function, a number beyond the double range or a tree deeper than
+        :data:`MAX_DEPTH`; ``offset`` says where.
+
+    Examples
+    --------
+    >>> to_text(parse("where(swing, 2 * a, -b) + iapp(c)"))
+    '(where(swing, (2.0 * a), (-b)) + iapp(c))'
+    """
     if isinstance(text, bool):
         raise ExpressionError("booleans are not expressions; write 1 or 0", 0)
     if isinstance(text, (int, float)):
@@ -318,12 +400,40 @@ def _depth(node: Node) -> int:
 
 
 def names(node: Node) -> list[Name]:
-    """All name references in the expression (including ``iapp`` arguments), in order."""
+    """All name references of an expression (including ``iapp`` arguments), in order.
+
+    Parameters
+    ----------
+    node : Node
+
+    Returns
+    -------
+    list of Name
+
+    Examples
+    --------
+    >>> [n.id for n in names(parse("where(swing, 2 * a, -b) + iapp(c)"))]
+    ['swing', 'a', 'b', 'c']
+    """
     return [name for name, _ in names_in_context(node)]
 
 
 def non_finite(node: Node) -> Num | None:
-    """The first constant of the tree that is ``inf`` or ``nan`` (folding can make one), or ``None``."""
+    """The first constant of the tree that is ``inf`` or ``nan`` (folding can make one), or None.
+
+    Parameters
+    ----------
+    node : Node
+
+    Returns
+    -------
+    Num or None
+
+    Examples
+    --------
+    >>> non_finite(parse("a * 2")) is None
+    True
+    """
     stack = [node]
     while stack:
         n = stack.pop()
@@ -339,7 +449,23 @@ def non_finite(node: Node) -> Num | None:
 
 
 def names_in_context(node: Node, in_iapp: bool = False):
-    """Yield ``(name, inside_iapp)`` for every name reference, in order."""
+    """Yield ``(name, inside_iapp)`` for every name reference, in order.
+
+    Parameters
+    ----------
+    node : Node
+    in_iapp : bool, optional
+        Whether ``node`` is already inside an ``iapp(...)``.
+
+    Yields
+    ------
+    (Name, bool)
+
+    Examples
+    --------
+    >>> [(n.id, inside) for n, inside in names_in_context(parse("a + iapp(c)"))]
+    [('a', False), ('c', True)]
+    """
     if isinstance(node, Name):
         yield node, in_iapp
     elif isinstance(node, Unary):
@@ -353,7 +479,23 @@ def names_in_context(node: Node, in_iapp: bool = False):
 
 
 def substitute(node: Node, replace: Callable[[Name, bool], Node | None]) -> Node:
-    """Rebuild the tree, replacing names; ``replace(name, inside_iapp)`` returns a node or None."""
+    """Rebuild the tree, replacing names.
+
+    Parameters
+    ----------
+    node : Node
+    replace : callable
+        ``replace(name, inside_iapp)`` returns the replacement node, or None to keep the name.
+
+    Returns
+    -------
+    Node
+
+    Examples
+    --------
+    >>> to_text(substitute(parse("a + b"), lambda name, _: Num(1.0) if name.id == "a" else None))
+    '(1.0 + b)'
+    """
 
     def walk(n: Node, in_iapp: bool = False) -> Node:
         if isinstance(n, Name):
@@ -371,7 +513,21 @@ def substitute(node: Node, replace: Callable[[Name, bool], Node | None]) -> Node
 
 
 def to_text(node: Node) -> str:
-    """A fully parenthesised rendering (for diagrams, hashes and messages)."""
+    """A fully parenthesised rendering (for diagrams, hashes and messages).
+
+    Parameters
+    ----------
+    node : Node
+
+    Returns
+    -------
+    str
+
+    Examples
+    --------
+    >>> to_text(parse("1 + 2 * x"))
+    '(1.0 + (2.0 * x))'
+    """
     if isinstance(node, Num):
         return repr(node.value)
     if isinstance(node, Name):
@@ -390,63 +546,68 @@ def _truth(x: float) -> bool:
     return x != 0.0
 
 
-def scalar_binary(op: str, a: float, b: float) -> float:
-    """The scalar meaning of a binary operator (shared by folding and the engines)."""
-    if op == "+":
-        return a + b
-    if op == "-":
-        return a - b
-    if op == "*":
-        return a * b
-    if op == "/":
-        if b == 0.0:
-            raise ZeroDivisionError
-        return a / b
-    if op == "<":
-        return float(a < b)
-    if op == "<=":
-        return float(a <= b)
-    if op == ">":
-        return float(a > b)
-    if op == ">=":
-        return float(a >= b)
-    if op == "==":
-        return float(a == b)
-    if op == "!=":
-        return float(a != b)
-    if op == "and":
-        return float(_truth(a) and _truth(b))
-    if op == "or":
-        return float(_truth(a) or _truth(b))
-    raise ExpressionError(f"unknown operator {op}")
+def scalar_binary(operator: str, a: float, b: float) -> float:
+    """The value of a binary operator on two floats (the opcode table's; folding uses it).
+
+    Raises
+    ------
+    ZeroDivisionError
+        ``a / 0``.
+    ExpressionError
+        An unknown operator.
+
+    Examples
+    --------
+    >>> scalar_binary("and", 2.0, -0.0), scalar_binary("-", 1.0, 3.0)
+    (0.0, -2.0)
+    """
+    if operator not in _BINARY:
+        raise ExpressionError(f"unknown operator {operator}")
+    return opcodes.python_function(_BINARY[operator])(a, b)
 
 
 def scalar_call(func: str, args: list[float]) -> float:
-    if func == "min":
-        return args[1] if args[1] < args[0] else args[0]
-    if func == "max":
-        return args[1] if args[1] > args[0] else args[0]
-    if func == "abs":
-        return abs(args[0])
-    if func == "clip":
-        x = args[1] if args[1] > args[0] else args[0]
-        return args[2] if args[2] < x else x
-    if func in ("sin", "cos"):
-        # IEEE, as numpy and the kernels at run time: sin(±inf) is NaN (math.sin raises).
-        x = args[0]
-        if math.isinf(x):
-            return math.nan
-        return math.sin(x) if func == "sin" else math.cos(x)
-    if func == "where":
-        return args[1] if _truth(args[0]) else args[2]
-    raise ExpressionError(f"{func}() cannot be folded")
+    """The value of a function on floats (the opcode table's; folding uses it).
+
+    Raises
+    ------
+    ExpressionError
+        A function that cannot be folded (``iapp``) or is unknown.
+
+    Examples
+    --------
+    >>> scalar_call("clip", [5.0, 0.0, 2.0]), scalar_call("min", [float("nan"), 1.0])
+    (2.0, nan)
+    """
+    if func not in _CALL:
+        raise ExpressionError(f"{func}() cannot be folded")
+    return opcodes.python_function(_CALL[func])(*args)
 
 
 def fold(node: Node, lookup: Callable[[Name], float | None]) -> Node:
-    """Fold every sub-tree whose names all have constant values (``lookup`` returns a float).
+    """Fold every sub-tree whose names all have constant values.
 
-    ``iapp(...)`` is never folded. Division of a constant by a constant zero raises
-    :class:`ExpressionError`.
+    ``iapp(...)`` is never folded.
+
+    Parameters
+    ----------
+    node : Node
+    lookup : callable
+        ``lookup(name)`` returns the name's constant value, or None when it varies.
+
+    Returns
+    -------
+    Node
+
+    Raises
+    ------
+    ExpressionError
+        Division of a constant by a constant zero.
+
+    Examples
+    --------
+    >>> to_text(fold(parse("k * a + 2 * 3"), lambda name: 2.0 if name.id == "k" else None))
+    '((2.0 * a) + 6.0)'
     """
 
     def walk(n: Node) -> Node:
@@ -458,7 +619,7 @@ def fold(node: Node, lookup: Callable[[Name], float | None]) -> Node:
         if isinstance(n, Unary):
             x = walk(n.operand)
             if isinstance(x, Num):
-                return Num(-x.value if n.op == "neg" else float(not _truth(x.value)), n.pos)
+                return Num(opcodes.python_function(_UNARY[n.op])(x.value), n.pos)
             return Unary(n.op, x, n.pos)
         if isinstance(n, Binary):
             a, b = walk(n.left), walk(n.right)
@@ -492,7 +653,27 @@ def fold(node: Node, lookup: Callable[[Name], float | None]) -> Node:
 
 
 def constant_value(text: str | float | int, values: Mapping[str, float]) -> float:
-    """Evaluate an expression that may only use the given named constants."""
+    """Evaluate an expression that may only use the given named constants.
+
+    Parameters
+    ----------
+    text : str or float or int
+    values : mapping of str to float
+
+    Returns
+    -------
+    float
+
+    Raises
+    ------
+    ExpressionError
+        A syntax error, or a name without a value.
+
+    Examples
+    --------
+    >>> constant_value("2 * k + 1", {"k": 3})
+    7.0
+    """
     node = fold(parse(text), lambda n: values.get(n.id))
     if not isinstance(node, Num):
         missing = [n.id for n in names(node) if n.id not in values]
@@ -505,65 +686,50 @@ def constant_value(text: str | float | int, values: Mapping[str, float]) -> floa
 
 def evaluate(node: Node, value_of: Callable[[Name], np.ndarray | float],
              iapp_of: Callable[[Name], np.ndarray] | None = None):
-    """Evaluate with numpy arrays (element-wise, same semantics as the engine)."""
+    """Evaluate with numpy, element-wise, with the opcode table's meaning of every operation.
+
+    Parameters
+    ----------
+    node:
+        A parsed (and usually folded) expression.
+    value_of:
+        The value of a name: an array or a number.
+    iapp_of:
+        The applied current of the unit named in ``iapp(...)``; ``None`` where there is none.
+
+    Returns
+    -------
+    numpy.ndarray or numpy.float64
+        The value; a division by zero or an overflow gives ±inf or NaN, as in the engine, without
+        a warning.
+
+    Raises
+    ------
+    ExpressionError
+        ``iapp()`` without ``iapp_of``.
+
+    Examples
+    --------
+    >>> float(evaluate(parse("max(x, 1) / 0"), lambda n: 3.0))
+    inf
+    """
 
     def walk(n: Node):
         if isinstance(n, Num):
-            return n.value
+            return np.float64(n.value)
         if isinstance(n, Name):
-            return value_of(n)
+            return np.asarray(value_of(n), dtype=np.float64)
         if isinstance(n, Unary):
-            x = walk(n.operand)
-            return np.negative(x) if n.op == "neg" else np.where(np.asarray(x) != 0.0, 0.0, 1.0)
+            return opcodes.numpy_function(_UNARY[n.op])(walk(n.operand))
         if isinstance(n, Binary):
-            a, b = walk(n.left), walk(n.right)
-            return _NP_BINARY[n.op](a, b)
+            return opcodes.numpy_function(_BINARY[n.op])(walk(n.left), walk(n.right))
         if isinstance(n, Call):
             if n.func == "iapp":
                 if iapp_of is None:
                     raise ExpressionError("iapp() is not available here", n.pos)
-                return iapp_of(n.args[0])
-            args = [walk(a) for a in n.args]
-            return _NP_CALL[n.func](*args)
+                return np.asarray(iapp_of(n.args[0]), dtype=np.float64)
+            return opcodes.numpy_function(_CALL[n.func])(*[walk(a) for a in n.args])
         raise TypeError(n)
 
-    return walk(node)
-
-
-def _np_min(a, b):
-    return np.where(np.asarray(b) < np.asarray(a), b, a)
-
-
-def _np_max(a, b):
-    return np.where(np.asarray(b) > np.asarray(a), b, a)
-
-
-def _np_div(a, b):
-    with np.errstate(divide="ignore", invalid="ignore"):
-        return np.divide(a, b)
-
-
-_NP_BINARY = {
-    "+": np.add,
-    "-": np.subtract,
-    "*": np.multiply,
-    "/": _np_div,
-    "<": lambda a, b: np.less(a, b).astype(float),
-    "<=": lambda a, b: np.less_equal(a, b).astype(float),
-    ">": lambda a, b: np.greater(a, b).astype(float),
-    ">=": lambda a, b: np.greater_equal(a, b).astype(float),
-    "==": lambda a, b: np.equal(a, b).astype(float),
-    "!=": lambda a, b: np.not_equal(a, b).astype(float),
-    "and": lambda a, b: np.logical_and(np.asarray(a) != 0, np.asarray(b) != 0).astype(float),
-    "or": lambda a, b: np.logical_or(np.asarray(a) != 0, np.asarray(b) != 0).astype(float),
-}
-
-_NP_CALL = {
-    "min": _np_min,
-    "max": _np_max,
-    "abs": np.abs,
-    "clip": lambda x, lo, hi: _np_min(_np_max(x, lo), hi),
-    "sin": np.sin,
-    "cos": np.cos,
-    "where": lambda c, a, b: np.where(np.asarray(c) != 0.0, a, b),
-}
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):  # IEEE values, as the engine's
+        return walk(node)

@@ -30,8 +30,12 @@ _WHAT_TO_DO = "nwn reads only regular files: save the content to a file and give
 class InputFileError(ValueError):
     """An input file that cannot be read: missing, not a regular file, too large or unreadable.
 
-    ``str()`` is a one-line reason without the file name (the caller's location names it);
-    ``missing`` tells a file that does not exist from the other cases.
+    ``str()`` is a one-line reason without the file name (the caller's location names it).
+
+    Attributes
+    ----------
+    missing : bool
+        The file does not exist (as against the other cases).
     """
 
     def __init__(self, reason: str, missing: bool = False) -> None:

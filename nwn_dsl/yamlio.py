@@ -29,6 +29,8 @@ from .inputs import InputFileError, read_input_file
 
 __all__ = ["LocatedDocument", "load_yaml", "parse_yaml", "recorded_reads"]
 
+__all__ = ["LocatedDocument", "Path_", "load_yaml", "parse_yaml"]
+
 Path_ = tuple[Any, ...]
 
 _PLAIN_TAGS = {
@@ -43,7 +45,22 @@ _PLAIN_TAGS = {
 
 
 class LocatedDocument:
-    """Plain data of one YAML document and the location of every value in it."""
+    r"""The plain data of one YAML document and the location of every value in it.
+
+    Parameters
+    ----------
+    data : object
+        Dicts, lists and scalars.
+    index : dict of tuple to Location
+        Path of keys and indices → where the value was written.
+    file : str
+
+    Examples
+    --------
+    >>> doc = parse_yaml("units:\n  - {name: a, cm: 4}\n", "m.yaml")
+    >>> doc.data["units"][0]["cm"], str(doc.locate(("units", 0, "cm")))
+    (4, 'm.yaml:2:19')
+    """
 
     def __init__(self, data: Any, index: dict[Path_, Location], file: str):
         self.data = data
@@ -107,7 +124,24 @@ def _convert(node: yaml.Node, path: Path_, index: dict, file: str, constructor) 
 
 
 def load_yaml(path: str | Path) -> LocatedDocument:
-    """Read one YAML file safely; raise :class:`CircuitError` with a location on any problem."""
+    """Read one YAML file safely.
+
+    The safe loader additionally rejects every explicit tag, alias, merge key and duplicate key;
+    nothing in the file is executed. Documents are cached by file name and content.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+
+    Returns
+    -------
+    LocatedDocument
+
+    Raises
+    ------
+    CircuitError
+        The file cannot be read, is not UTF-8, or is not such a YAML document (located).
+    """
     path = Path(path)
     file = display_path(path)
     try:
@@ -145,9 +179,13 @@ _READ_LOGS: dict[int, dict[str, str | None]] = {}  # by id: blocks may hold equa
 def recorded_reads() -> Iterator[dict[str, str | None]]:
     """Note every file :func:`load_yaml` reads inside the block.
 
-    Yields a dict from the resolved path to the SHA-256 of the bytes that were parsed, or to
-    None when the file was read twice with different contents (it changed meanwhile). Blocks
-    may nest or run in several threads; each notes every read made while it is open.
+    Blocks may nest or run in several threads; each notes every read made while it is open.
+
+    Yields
+    ------
+    dict
+        The resolved path of each file read → the SHA-256 of the bytes that were parsed, or
+        None when the file was read twice with different contents (it changed meanwhile).
     """
     log: dict[str, str | None] = {}
     _READ_LOGS[id(log)] = log
@@ -191,7 +229,31 @@ def _position_location(text: str, position: int, file: str) -> Location:
 
 
 def parse_yaml(text: str, file: str = "<string>") -> LocatedDocument:
-    """Parse YAML text (one document) into a :class:`LocatedDocument`."""
+    r"""Parse YAML text (one document) into a :class:`LocatedDocument`.
+
+    Parameters
+    ----------
+    text : str
+    file : str, optional
+        For locations.
+
+    Returns
+    -------
+    LocatedDocument
+
+    Raises
+    ------
+    CircuitError
+        A syntax error, a tag, an alias, a merge key or a duplicate key, located.
+
+    Examples
+    --------
+    >>> try:
+    ...     parse_yaml("a: 1\na: 2\n", "x.yaml")
+    ... except CircuitError as exc:
+    ...     print(str(exc)[:40])
+    x.yaml:2:1: duplicate key 'a' (first def
+    """
     try:
         _reject_tags_and_aliases(text, file)
         loader = _SCAN_LOADER(text)

@@ -12,6 +12,8 @@ from nwn_dsl.errors import CircuitError, Location, printable
 
 from .common import add_circuit_argument, circuit_path, parse_assignments
 
+__all__ = ["register"]
+
 
 def _add_circuit_arguments(p: argparse.ArgumentParser) -> None:
     add_circuit_argument(p)
@@ -120,7 +122,13 @@ def cmd_circuits(ns: argparse.Namespace) -> int:
 
 
 def register(sub) -> None:
-    """Add the circuit commands to the ``nwn`` subcommands."""
+    """Add ``circuits``, ``validate``, ``info`` and ``diagram`` to the ``nwn`` subcommands.
+
+    Parameters
+    ----------
+    sub : argparse._SubParsersAction
+        The ``nwn`` parser's subcommands (:func:`nwn.cli.main.build_parser`).
+    """
     p = sub.add_parser("circuits", help="list the packaged circuits, experiments and hypotheses; --copy DIR")
     p.add_argument("--copy", metavar="DIR", help="copy the packaged circuits to DIR for editing (same layout)")
     p.add_argument("--json", action="store_true", help="machine-readable list")

@@ -16,6 +16,15 @@ Claim = make_dataclass("Claim", [("figure", str)] + [
     (f.name, f.type) if f.default is MISSING else (f.name, f.type, field(default=f.default))
     for f in fields(FigureClaim)], frozen=True)
 Claim.__module__ = __name__
+Claim.__doc__ = """One claim of the paper about a figure: what the paper says, what nwn measured, whether it holds.
+
+Attributes
+----------
+figure : str
+    The figure's id in the catalogue (``fig3``).
+claim, paper, measured, tolerance, holds, note, quick
+    As :class:`nwn.figures.base.Claim`.
+"""
 
 
 @dataclass(frozen=True, eq=False)

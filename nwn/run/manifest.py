@@ -30,7 +30,18 @@ MOTOR_SIGNAL = "mn"
 
 
 def versions() -> dict[str, str | None]:
-    """Python and package versions for the manifest (a fresh copy; looked up once per process)."""
+    """Python and package versions for the manifest (a fresh copy; looked up once per process).
+
+    Returns
+    -------
+    dict of str to str or None
+        None for a package that is not installed.
+
+    Examples
+    --------
+    >>> sorted(versions())[:3]
+    ['matplotlib', 'networkx', 'numba']
+    """
     return dict(_versions())
 
 
@@ -47,16 +58,45 @@ def _versions() -> dict[str, str | None]:
 
 
 def file_digest(path: str | Path) -> str:
+    """SHA-256 of a file's content.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+
+    Returns
+    -------
+    str
+        64 hex digits.
+    """
     return hashlib.sha256(Path(path).read_bytes()).hexdigest()
 
 
 def command_line() -> list[str]:
+    """The command that started this process, as recorded in manifests (``nwn run ...``).
+
+    Returns
+    -------
+    list of str
+    """
     return [Path(sys.argv[0]).name, *sys.argv[1:]]
 
 
 def run_topology(compiled, body) -> Topology:
-    """The legs of the run (the circuit's recorded instances) placed by the body description, with
-    the legs an amputation cut and how the burst analysis reads the motor channels."""
+    """The legs of the run (the circuit's recorded instances), placed by the body description.
+
+    Parameters
+    ----------
+    compiled : CompiledCircuit
+        Its recordings give the legs, the motor channels and how the burst analysis reads them.
+    body : Body
+        Its description gives each leg's side and segment, the layout and the joint names; its
+        amputation the legs that were cut.
+
+    Returns
+    -------
+    Topology
+    """
     recordings = compiled.recordings or {}
     legs = tuple(recordings.get("instances", []))
     signals = recordings.get("signals", {})
@@ -87,8 +127,25 @@ def _body_world(body) -> dict:
 
 
 def build_manifest(config, settings, compiled, body, result, started: str) -> Manifest:
-    """The manifest: what was run, with what, on which legs, and how fast (its ``files`` are
-    recorded when the run directory is written, :func:`analysis.run_dir.run_dir_files`)."""
+    """The manifest of a finished run: what was run, with what, on which legs, and how fast.
+
+    Its ``files`` are recorded when the run directory is written
+    (:func:`analysis.run_dir.run_dir_files`).
+
+    Parameters
+    ----------
+    config : RunSpec
+    settings : RunSettings
+    compiled : CompiledCircuit
+    body : Body
+    result : RunResult
+    started : str
+        ISO time the run started.
+
+    Returns
+    -------
+    Manifest
+    """
     description_path = getattr(body, "description_path", None)
     return Manifest(
         experiment=config.experiment,

@@ -27,7 +27,25 @@ _HERE = Location("nwn run")
 
 
 def make_body(settings: RunSettings, config: RunSpec):
-    """The body the settings name, at their posture, in their world."""
+    """The body the settings name, at their posture, in their world.
+
+    Parameters
+    ----------
+    settings : RunSettings
+        Body, posture and world (scene, disturbances, amputation).
+    config : RunSpec
+        Its physics step, seed and GUI flag.
+
+    Returns
+    -------
+    Body
+
+    Raises
+    ------
+    UsageError
+        An unknown body, posture, leg or segment (with the choices), or a world the body cannot
+        have.
+    """
     from simulate.bodies.registry import make_body as build
 
     world = settings.world
@@ -58,7 +76,23 @@ def _stopped(exc, config: RunSpec, settings: RunSettings, compiled, out, started
 
 
 def resolve_run(config: RunSpec):
-    """Compile the circuit and resolve its settings: ``(compiled, settings)``, before any simulation."""
+    """Compile the circuit and resolve its settings, before any simulation.
+
+    Parameters
+    ----------
+    config : RunSpec
+
+    Returns
+    -------
+    (CompiledCircuit, RunSettings)
+
+    Raises
+    ------
+    CircuitError
+        The circuit or an overlay is invalid.
+    UsageError
+        Settings that cannot be run.
+    """
     compiled = compile_cached(config.circuit, [str(o) for o in config.overlays], config.params or None)
     return compiled, RunSettings(compiled, config)
 

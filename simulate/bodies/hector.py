@@ -35,22 +35,49 @@ if TYPE_CHECKING:
 
 __all__ = ["PyBulletHector"]
 
+__all__ = ["PyBulletHector"]
+
 #: Fields of a ``getJointStates`` entry: joint position and joint speed.
 _POSITION, _SPEED = itemgetter(0), itemgetter(1)
 
 
 class PyBulletHector(ClosesOnExit):
-    """A :class:`~simulate.bodies.protocol.Body` simulated with PyBullet.
+    """The hexapod Hector as a :class:`~simulate.bodies.protocol.Body`, simulated with PyBullet.
 
-    Sensors, per leg and joint in description order: ``"{leg}.{joint}.motor_angle"``
-    (motor side, the controller's inputPosition), ``"{leg}.{joint}.joint_angle"`` (joint side
-    after the spring, outputPosition) and ``"{leg}.{joint}.speed"`` (joint speed, rad/s).
-    Commands: ``"{leg}.{joint}.velocity"``, motor velocity in rad/s, clipped to the drive's
-    command limit and held for one control tick.
+    Sensors, per leg and joint in description order: ``"{leg}.{joint}.motor_angle"`` (motor side,
+    the controller's inputPosition), ``"{leg}.{joint}.joint_angle"`` (joint side after the spring,
+    outputPosition) and ``"{leg}.{joint}.speed"`` (joint speed, rad/s). Commands:
+    ``"{leg}.{joint}.velocity"``, motor velocity in rad/s, clipped to the drive's command limit and
+    held for one control tick. docs/body.md lists every deviation from the authors' robot.
 
-    ``scene`` is the world (``None``: the plane z = 0, built as before scenes existed);
-    ``disturbances`` push the main body or let a foot slip; ``amputation`` maps a leg to the
-    segment it is cut below (its lower segments are not built, its controller keeps running).
+    Parameters
+    ----------
+    description_path : str or pathlib.Path, optional
+        Default: ``circuits/bodies/hector.yaml``.
+    posture : str, optional
+        ``"default"``, ``"start"`` or ``"random"``.
+    physics_dt : float, optional
+        The physics step (s); default: the description's.
+    gui : bool, optional
+        Open PyBullet's window.
+    seed : int, optional
+        Draws ``posture="random"``.
+    bus_encoding : bool, optional
+        Pass angles and commands through the robot's fixed-point bus (default: the description's).
+    scene : simulate.world.scene.Scene, optional
+        The world (``None``: the plane z = 0, built as before scenes existed).
+    disturbances : simulate.world.disturbances.Disturbances, optional
+        Push the main body or let a foot slip.
+    amputation : mapping of str to str, optional
+        Leg → the segment it is cut below (its lower segments are not built, its controller keeps
+        running).
+
+    Raises
+    ------
+    ValueError
+        An unknown posture, a ``physics_dt`` that does not divide the control tick, bus encoding
+        asked of a description without one, an amputation or a slip naming an unknown leg or
+        segment.
     """
 
     def __init__(

@@ -36,6 +36,10 @@ from simulate.bodies.pybullet_module import pybullet as p
 if TYPE_CHECKING:
     from scipy.spatial.transform import Rotation
 
+__all__ = [
+    "MISSING", "BuiltBody", "Removed", "build_multibody", "joint_name", "link_name", "urdf_and_orientation",
+    "urdf_string",
+]
 
 #: ``BuiltBody`` index of a joint or link an amputation removed.
 MISSING = -2
@@ -49,6 +53,17 @@ class BuiltBody:
     """Handles of a loaded multibody, in channel order (legs, then joints within a leg).
 
     Joints and distal links an amputation removed have the index :data:`MISSING`.
+
+    Attributes
+    ----------
+    body_id : int
+    joint_indices : tuple of int
+        PyBullet joint indices (:data:`MISSING` for a removed joint).
+    joint_names : tuple of str
+    angle_offsets : numpy.ndarray
+        Posture angle of every joint (URDF zero = the posture).
+    distal_links : tuple of int
+        Each leg's last link (its foot segment; :data:`MISSING` when an amputation removed it).
     """
 
     body_id: int
@@ -59,12 +74,40 @@ class BuiltBody:
 
 
 def link_name(leg_id: str, part: str) -> str:
-    """URDF link name of a leg segment (the main body keeps its own name)."""
+    """URDF link name of a leg segment (the main body keeps its own name).
+
+    Parameters
+    ----------
+    leg_id, part : str
+
+    Returns
+    -------
+    str
+
+    Examples
+    --------
+    >>> link_name("FL", "coxa")
+    'FL_coxa'
+    """
     return MAIN_BODY if part == MAIN_BODY else f"{leg_id}_{part}"
 
 
 def joint_name(leg_id: str, joint: str) -> str:
-    """URDF joint name of a leg joint."""
+    """URDF joint name of a leg joint.
+
+    Parameters
+    ----------
+    leg_id, joint : str
+
+    Returns
+    -------
+    str
+
+    Examples
+    --------
+    >>> joint_name("FL", "alpha")
+    'FL_alpha'
+    """
     return f"{leg_id}_{joint}"
 
 
@@ -124,9 +167,23 @@ def _relative(parent: Pose, child: Pose) -> tuple[np.ndarray, Rotation]:
 
 
 def urdf_string(description: BodyDescription, posture: str, removed: Removed | None = None) -> str:
-    """URDF text of the description in ``posture`` (zero joint positions = that posture).
+    """URDF text of a description in ``posture`` (zero joint positions = that posture).
 
-    ``removed`` leaves the named segments of each leg, and the joints that carry them, out.
+    Parameters
+    ----------
+    description : BodyDescription
+    posture : str
+    removed : dict of str to tuple of str, optional
+        Segments to leave out, per leg (an amputation), with the joints that carry them.
+
+    Returns
+    -------
+    str
+
+    Raises
+    ------
+    ValueError
+        An unknown posture.
     """
     if posture not in description.postures:
         raise ValueError(f"unknown posture {posture!r}; the description has {description.postures}")
@@ -174,6 +231,17 @@ def urdf_and_orientation(description: BodyDescription, posture: str,
     Both are kept in the cache folder (:func:`nwn_dsl.cache.cache_dir`), keyed by the
     description's content, the posture and this module's source, so that a run starts without
     generating them (which needs scipy's rotations): the same text and the same floats.
+
+    Parameters
+    ----------
+    description : BodyDescription
+    posture : str
+    removed : dict of str to tuple of str, optional
+        Segments an amputation leaves out, per leg.
+
+    Returns
+    -------
+    (str, list of float)
     """
     parts = [description.model_dump_json(), posture, _code_digest()]
     if removed:
@@ -207,6 +275,20 @@ def build_multibody(description: BodyDescription, posture: str, client: int,
     With ``ground`` bodies, the parts not listed in ``physics.ground_contact`` get no contact
     with them: Bullet then never tests those pairs. ``removed`` segments (an amputation) are
     not built; their joints and distal links are :data:`MISSING` in the result.
+
+    Parameters
+    ----------
+    description : BodyDescription
+    posture : str
+    client : int
+    ground : int or tuple of int, optional
+        The ground's static bodies (:func:`simulate.world.build.build_ground`).
+    removed : dict of str to tuple of str, optional
+        Segments an amputation removed, per leg.
+
+    Returns
+    -------
+    BuiltBody
     """
     removed = removed or {}
     text, orientation = urdf_and_orientation(description, posture, removed)
