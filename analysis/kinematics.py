@@ -39,7 +39,16 @@ def _rotate(points: np.ndarray, axis: np.ndarray, angle: np.ndarray) -> np.ndarr
 
 
 def rotation_from_rpy(rpy: np.ndarray) -> np.ndarray:
-    """Rotation matrices [T, 3, 3] of roll, pitch, yaw about the fixed x, y, z axes (PyBullet's Euler)."""
+    """Rotation matrices [T, 3, 3] of roll, pitch, yaw about the fixed x, y, z axes (PyBullet's Euler).
+
+    Parameters
+    ----------
+    rpy : numpy.ndarray, shape (T, 3)
+
+    Returns
+    -------
+    numpy.ndarray, shape (T, 3, 3)
+    """
     r, p, y = (np.asarray(rpy, dtype=float)[:, k] for k in range(3))
     cr, sr, cp, sp, cy, sy = np.cos(r), np.sin(r), np.cos(p), np.sin(p), np.cos(y), np.sin(y)
     out = np.empty((len(r), 3, 3))

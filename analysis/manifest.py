@@ -127,7 +127,13 @@ class AnalysisRecord(_Record):
 
 
 class FallCriteria(_Record):
-    """A fall: centre of mass below ``min_height`` (m) above the ground, or |roll|, |pitch| > ``max_tilt`` (rad)."""
+    """A fall: centre of mass below ``min_height`` (m) above the ground, or |roll|, |pitch| > ``max_tilt`` (rad).
+
+    Attributes
+    ----------
+    min_height : float
+    max_tilt : float
+    """
 
     min_height: float
     max_tilt: float
@@ -135,20 +141,39 @@ class FallCriteria(_Record):
 
 class StumbleCriteria(_Record):
     """A missed step: no touch-down within ``touchdown_within`` s of a swing's end; a hit: a contact
-    beginning between the fractions ``swing_window`` of a swing."""
+    beginning between the fractions ``swing_window`` of a swing.
+
+    Attributes
+    ----------
+    touchdown_within : float
+    swing_window : (float, float)
+    """
 
     touchdown_within: float = Field(gt=0)
     swing_window: tuple[float, float]
 
 
 class SlipCriteria(_Record):
-    """A slip: a foot sliding more than ``distance`` (m) during one stance contact."""
+    """A slip: a foot sliding more than ``distance`` (m) during one stance contact.
+
+    Attributes
+    ----------
+    distance : float
+    """
 
     distance: float = Field(gt=0)
 
 
 class RobustnessCriteria(_Record):
-    """What counts as a fall, a stumble and a slip of the body (its description's ``robustness``)."""
+    """What counts as a fall, a stumble and a slip of the body (its description's ``robustness``).
+
+    Attributes
+    ----------
+    source : str or None
+    fall : FallCriteria or None
+    stumble : StumbleCriteria or None
+    slip : SlipCriteria or None
+    """
 
     source: str | None = None
     fall: FallCriteria | None = None
@@ -174,7 +199,13 @@ class LegChainRecord(_Record):
 
 
 class KinematicsRecord(_Record):
-    """The main body's centre of mass (its own frame) and each leg's chain (:mod:`analysis.kinematics`)."""
+    """The main body's centre of mass (its own frame) and each leg's chain (:mod:`analysis.kinematics`).
+
+    Attributes
+    ----------
+    com : (float, float, float)
+    legs : dict of str to LegChainRecord
+    """
 
     com: tuple[float, float, float]
     legs: dict[str, LegChainRecord]
@@ -222,7 +253,15 @@ class BodyRecord(_Record):
 
 
 class SceneRecord(_Record):
-    """The scene the body walked in: its name, file and the SHA-256 of its bytes, its data as validated."""
+    """The scene the body walked in: its name, file and the SHA-256 of its bytes, its data as validated.
+
+    Attributes
+    ----------
+    name, description, file : str
+    sha256 : str
+    ground : dict
+    extent, incline : dict or None
+    """
 
     name: str
     description: str = ""
@@ -234,7 +273,13 @@ class SceneRecord(_Record):
 
 
 class PushRecord(_Record):
-    """A force (N) on the main body from ``at`` for ``duration`` s."""
+    """A force (N) on the main body from ``at`` for ``duration`` s.
+
+    Attributes
+    ----------
+    at, duration : float
+    force : (float, float, float)
+    """
 
     at: float
     duration: float
@@ -242,7 +287,13 @@ class PushRecord(_Record):
 
 
 class SlipRecord(_Record):
-    """One foot's friction coefficient from ``at`` for ``duration`` s."""
+    """One foot's friction coefficient from ``at`` for ``duration`` s.
+
+    Attributes
+    ----------
+    leg : str
+    at, duration, friction : float
+    """
 
     leg: str
     at: float
@@ -251,14 +302,27 @@ class SlipRecord(_Record):
 
 
 class WorldRecord(_Record):
-    """The disturbances of the run's body (``None``: none of that kind)."""
+    """The disturbances of the run's body (``None``: none of that kind).
+
+    Attributes
+    ----------
+    push : PushRecord or None
+    slip : SlipRecord or None
+    """
 
     push: PushRecord | None = None
     slip: SlipRecord | None = None
 
 
 class BurstsRecord(_Record):
-    """How the motor-burst analysis reads the motor channels (:class:`analysis.topology.BurstRoles`)."""
+    """How the motor-burst analysis reads the motor channels (:class:`analysis.topology.BurstRoles`).
+
+    Attributes
+    ----------
+    phase : str
+    channels : tuple of str
+    ratio : (str, str) or None
+    """
 
     phase: str
     channels: tuple[str, ...] = ()

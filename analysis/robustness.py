@@ -42,7 +42,16 @@ __all__ = ["FallCriteria", "RobustnessCriteria", "StumbleCriteria", "SlipCriteri
 
 
 def criteria_from_manifest(manifest: Manifest) -> RobustnessCriteria:
-    """The body's robustness criteria, as the run's manifest records them (parts may be ``None``)."""
+    """The body's robustness criteria, as the run's manifest records them (parts may be ``None``).
+
+    Parameters
+    ----------
+    manifest : Manifest
+
+    Returns
+    -------
+    RobustnessCriteria
+    """
     return manifest.body.robustness
 
 
@@ -54,7 +63,26 @@ def height_above_ground(body_pos: np.ndarray, ground_height: np.ndarray | None) 
 
 def detect_fall(t: np.ndarray, height: np.ndarray | None, body_rpy: np.ndarray | None,
                 criteria: FallCriteria | None) -> float | None:
-    """Time of the first sample that violates ``criteria`` (``None``: no fall, or no criteria)."""
+    """Time of the first sample that violates ``criteria`` (``None``: no fall, or no criteria).
+
+    Parameters
+    ----------
+    t : numpy.ndarray, shape (T,)
+    height : numpy.ndarray, shape (T,), optional
+        Above the ground (m).
+    body_rpy : numpy.ndarray, shape (T, 3), optional
+    criteria : FallCriteria or None
+
+    Returns
+    -------
+    float or None
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> detect_fall(np.array([0.0, 0.1]), np.array([0.2, 0.05]), None, FallCriteria(min_height=0.08, max_tilt=0.6))
+    0.1
+    """
     if criteria is None:
         return None
     bad = np.zeros(np.asarray(t).size, dtype=bool)
@@ -72,6 +100,19 @@ def stumbles(t: np.ndarray, swing: np.ndarray, contact: np.ndarray, legs: Sequen
 
     A swing is a complete swing interval; ``t`` is its end for a missed step and the contact's
     start for a hit. A swing still running at the end of the trace is not judged.
+
+    Parameters
+    ----------
+    t : numpy.ndarray, shape (T,)
+    swing, contact : numpy.ndarray of bool, shape (T, legs)
+    legs : sequence of str
+    criteria : StumbleCriteria
+    skip : sequence of str, optional
+        Legs not judged (amputated).
+
+    Returns
+    -------
+    list of dict
     """
     t = np.asarray(t, dtype=float)
     dt = float(np.median(np.diff(t))) if t.size > 1 else 0.0
@@ -102,6 +143,19 @@ def slips(t: np.ndarray, contact: np.ndarray, feet: np.ndarray, legs: Sequence[s
 
     ``contact`` [T, legs] is the contact to judge (the summary passes stance contact: in
     contact and not in swing).
+
+    Parameters
+    ----------
+    t : numpy.ndarray, shape (T,)
+    contact : numpy.ndarray of bool, shape (T, legs)
+    feet : numpy.ndarray, shape (T, legs, 3)
+        Foot positions (:func:`analysis.kinematics.foot_positions`).
+    legs : sequence of str
+    criteria : SlipCriteria
+
+    Returns
+    -------
+    (list of dict, dict of str to float)
     """
     events: list[dict[str, Any]] = []
     largest: dict[str, float] = {}
@@ -137,6 +191,23 @@ def robustness_metrics(t: np.ndarray, *, body_pos: np.ndarray, body_rpy: np.ndar
 
     ``push`` (the manifest's) adds whether the body fell after it and when. Metrics whose inputs
     or criteria are missing are ``None``.
+
+    Parameters
+    ----------
+    t : numpy.ndarray, shape (T,)
+    body_pos, body_rpy : numpy.ndarray, shape (T, 3)
+    legs : sequence of str
+    criteria : RobustnessCriteria
+    swing, contact : numpy.ndarray of bool, shape (T, legs), optional
+    joint_pos : numpy.ndarray, shape (T, legs, joints), optional
+    ground_height : numpy.ndarray, shape (T,), optional
+    chains : KinematicsRecord, optional
+    amputated : sequence of str, optional
+    push : PushRecord, optional
+
+    Returns
+    -------
+    dict
     """
     t = np.asarray(t, dtype=float)
     pos = np.asarray(body_pos, dtype=float)

@@ -32,6 +32,12 @@ class BurstRoles:
     phase : the channel whose burst onsets time a leg's rhythm and the phases between legs.
     channels : the channels with burst statistics (``phase`` first).
     ratio : (numerator, denominator) channels of the reported duty ratio, if any.
+
+    Attributes
+    ----------
+    phase : str
+    channels : tuple of str
+    ratio : (str, str) or None
     """
 
     phase: str

@@ -69,6 +69,19 @@ def named_documents(folder: str, roots: Sequence[Path], name_of: Callable[[Path]
 
     The first file of a name wins, so a library copied with ``nwn circuits --copy`` runs on its
     own, editable, bodies and scenes; ``name_of`` reads a document's name (and validates it).
+
+    Parameters
+    ----------
+    folder : str
+        The folder of each root (``bodies``, ``scenes``).
+    roots : sequence of pathlib.Path
+        Searched first, in order.
+    name_of : callable
+        Reads a document's name from its path.
+
+    Returns
+    -------
+    dict of str to pathlib.Path
     """
     found: dict[str, Path] = {}
     for place in [Path(r) / folder for r in roots] + [library_path(folder)]:

@@ -72,7 +72,15 @@ _Name = Annotated[StrictStr, Field(min_length=1, max_length=200)]
 
 
 class PushBlock(_Strict):
-    """A force (N: x, y, z) on the main body from ``at`` for ``duration`` s."""
+    """A force (N: x, y, z) on the main body from ``at`` for ``duration`` s.
+
+    Attributes
+    ----------
+    at, duration : float, optional
+        s.
+    force : (float, float, float), optional
+        N, in the scene's frame.
+    """
 
     at: Annotated[_Number, _TIME] | None = None
     duration: Annotated[_Number, _SPAN] | None = None
@@ -80,7 +88,16 @@ class PushBlock(_Strict):
 
 
 class SlipBlock(_Strict):
-    """Leg ``leg``'s foot has the friction coefficient ``friction`` from ``at`` for ``duration`` s."""
+    """Leg ``leg``'s foot has the friction coefficient ``friction`` from ``at`` for ``duration`` s.
+
+    Attributes
+    ----------
+    leg : str, optional
+    at, duration : float, optional
+        s.
+    friction : float, optional
+        The foot's friction coefficient for the time.
+    """
 
     leg: _Name | None = None
     at: Annotated[_Number, _TIME] | None = None

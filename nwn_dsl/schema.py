@@ -307,6 +307,13 @@ class BurstsSpec(_Strict):
     ``signal`` is a recorded mapping of channels; ``phase`` the channel whose burst onsets time a
     leg; ``channels`` the channels with burst statistics; ``ratio`` the (numerator, denominator)
     pair whose duty ratio is reported.
+
+    Attributes
+    ----------
+    signal : str
+    phase : str
+    channels : list of str
+    ratio : (str, str), optional
     """
 
     signal: StrictStr = Field(min_length=1, max_length=200)

@@ -49,6 +49,16 @@ def library_roots(circuit: Path) -> list[Path]:
 
     A library copied with ``nwn circuits --copy DIR`` keeps ``DIR/neurowalknet/`` beside
     ``DIR/bodies/`` and ``DIR/scenes/``, so the copy runs on its own (editable) bodies and scenes.
+
+    Parameters
+    ----------
+    circuit : pathlib.Path
+        A circuit file.
+
+    Returns
+    -------
+    list of pathlib.Path
+        The roots searched before the packaged library.
     """
     from nwn_dsl.library import find_root
 

@@ -40,18 +40,45 @@ AMPUTATION = "amputation"
 
 
 def world_fields() -> list[str]:
-    """Every world setting ``--set`` and ``--param`` accept (``push.force.x`` and its kin included)."""
+    """Every world setting ``--set`` and ``--param`` accept (``push.force.x`` and its kin included).
+
+    Returns
+    -------
+    list of str
+        ``push.at``, ..., ``slip.friction``, ``push.force.x``, ``push.force.y``, ``push.force.z``.
+    """
     fields = [f"{block}.{name}" for block, names in WORLD_BLOCKS.items() for name in names]
     return fields + [f"{vector}.{c}" for vector, parts in _VECTORS.items() for c in parts]
 
 
 def numeric_world_fields() -> list[str]:
-    """The world settings that take one number (what a sweep's ``--param`` can vary)."""
+    """The world settings that take one number (what a sweep's ``--param`` can vary).
+
+    Returns
+    -------
+    list of str
+        The world fields that are numbers (not ``slip.leg``, not the vector ``push.force``).
+    """
     return [name for name in world_fields() if name not in _NAMES and name not in _VECTORS]
 
 
 def is_world_setting(name: str) -> bool:
-    """Whether an assignment's name addresses the world (``push.``, ``slip.``) rather than the circuit."""
+    """Whether an assignment's name addresses the world (``push.``, ``slip.``) rather than the circuit.
+
+    Parameters
+    ----------
+    name : str
+        An assignment's name.
+
+    Returns
+    -------
+    bool
+
+    Examples
+    --------
+    >>> is_world_setting("push.at"), is_world_setting("R3i")
+    (True, False)
+    """
     return name.partition(".")[0] in WORLD_BLOCKS
 
 
@@ -62,6 +89,18 @@ def split_assignments(items: Sequence[str], option: str = "--set") -> tuple[list
 
     >>> split_assignments(["R3i=0.5", "push.at=20", "slip.leg=FL"])
     (['R3i=0.5'], {'push.at': 20.0, 'slip.leg': 'FL'})
+
+    Parameters
+    ----------
+    items : sequence of str
+        ``NAME=VALUE`` items (``--set``).
+    option : str, optional
+        The option, for messages.
+
+    Returns
+    -------
+    (list of str, dict)
+        The circuit's items as given, and the world settings by name.
     """
     circuit, world = [], {}
     for item in items:
@@ -79,6 +118,23 @@ def check_world(settings: Mapping[str, Any], option: str = "world") -> dict[str,
 
     >>> check_world({"push.at": 20, "slip.leg": "FL"})
     {'push.at': 20.0, 'slip.leg': 'FL'}
+
+    Parameters
+    ----------
+    settings : mapping of str to object
+        World setting name → value.
+    option : str, optional
+        For messages.
+
+    Returns
+    -------
+    dict
+        The settings with numbers as floats and names as text.
+
+    Raises
+    ------
+    UsageError
+        An unknown setting (with a close match) or a value of the wrong kind.
     """
     return {str(name): _world_value(str(name), value, option) for name, value in settings.items()}
 
@@ -100,7 +156,15 @@ def _world_value(name: str, value: Any, option: str) -> Any:
 
 @dataclass(frozen=True)
 class World:
-    """What a run's body meets: a scene, disturbances and an amputation (records for the manifest)."""
+    """What a run's body meets: a scene, disturbances and an amputation (records for the manifest).
+
+    Attributes
+    ----------
+    scene : simulate.world.scene.Scene
+    disturbances : simulate.world.disturbances.Disturbances
+    amputation : dict of str to str
+        Leg → the segment it is cut below.
+    """
 
     scene: Scene
     disturbances: Disturbances
@@ -113,7 +177,15 @@ class World:
 
 
 def combine_components(settings: dict, make_setting) -> None:
-    """Fold component settings (``push.force.y``) into their vector (``push.force``), in place."""
+    """Fold component settings (``push.force.y``) into their vector (``push.force``), in place.
+
+    Parameters
+    ----------
+    settings : dict of str to Setting
+        The resolved settings, changed in place.
+    make_setting : callable
+        Builds a setting from a value and a source.
+    """
     for vector, parts in _VECTORS.items():
         given = [(k, f"{vector}.{c}") for k, c in enumerate(parts) if f"{vector}.{c}" in settings]
         if not given:

@@ -183,6 +183,20 @@ def parse_scenes(text: str | None) -> tuple[str, ...] | None:
 
     >>> parse_scenes("flat,rough"), parse_scenes("rough")
     (('flat', 'rough'), None)
+
+    Parameters
+    ----------
+    text : str, optional
+        The ``--scene`` flag.
+
+    Returns
+    -------
+    tuple of str or None
+
+    Raises
+    ------
+    UsageError
+        An empty or repeated name.
     """
     if text is None or "," not in text:
         return None

@@ -138,8 +138,8 @@ def walking_row(summary: dict[str, Any]) -> dict[str, Any]:
     --------
     >>> import json
     >>> row = walking_row(json.load(open("tests/data/walk_small/summary.json")))
-    >>> sorted(row)[:5], row["fell"]
-    (['duty', 'fall_t', 'fell', 'gait', 'made_good'], False)
+    >>> row["gait"], row["fell"], "made_good" in row   # its stored summary predates robustness
+    ('other', False, False)
     """
     gait = summary.get("gait") or {}
     body = summary.get("body") or {}

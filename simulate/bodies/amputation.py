@@ -25,7 +25,12 @@ __all__ = ["AmputationError", "removed_joints", "removed_segments"]
 
 
 class AmputationError(ValueError):
-    """An amputation names an unknown leg or segment, or cuts nothing."""
+    """An amputation names an unknown leg or segment, or cuts nothing.
+
+    See Also
+    --------
+    removed_segments
+    """
 
 
 def _below(leg: Leg, segment: str) -> list[str]:
@@ -67,7 +72,18 @@ def removed_segments(description: BodyDescription, cuts: Mapping[str, str]) -> d
 
 
 def removed_joints(description: BodyDescription, removed: Mapping[str, tuple[str, ...]]) -> list[int]:
-    """Channel positions (legs, then joints within a leg) of the joints whose child is removed."""
+    """Channel positions (legs, then joints within a leg) of the joints whose child is removed.
+
+    Parameters
+    ----------
+    description : BodyDescription
+    removed : mapping of str to tuple of str
+        What :func:`removed_segments` returns.
+
+    Returns
+    -------
+    list of int
+    """
     positions, k = [], 0
     for leg_id, leg in description.legs.items():
         gone = set(removed.get(leg_id, ()))

@@ -367,7 +367,15 @@ class BusEncoding(_Strict):
 
 class FallCriteria(_Strict):
     """A fall: the main body's centre of mass lower than ``min_height`` (m) above the ground
-    below it, or its roll or pitch beyond ``max_tilt`` (rad) in either direction."""
+    below it, or its roll or pitch beyond ``max_tilt`` (rad) in either direction.
+
+    Attributes
+    ----------
+    min_height : float
+        m.
+    max_tilt : float
+        rad.
+    """
 
     min_height: float = Field(gt=0)
     max_tilt: float = Field(gt=0, le=3.15)
@@ -376,7 +384,15 @@ class FallCriteria(_Strict):
 class StumbleCriteria(_Strict):
     """A stumble: a swing after which the foot finds no ground within ``touchdown_within`` s of
     its end (a missed step), or a swing in which the foot meets something between the fractions
-    ``swing_window`` of its duration (an obstacle; contacts near lift-off and touch-down are normal)."""
+    ``swing_window`` of its duration (an obstacle; contacts near lift-off and touch-down are normal).
+
+    Attributes
+    ----------
+    touchdown_within : float
+        s.
+    swing_window : (float, float)
+        Fractions of a swing.
+    """
 
     touchdown_within: float = Field(gt=0)
     swing_window: tuple[float, float]
@@ -391,14 +407,28 @@ class StumbleCriteria(_Strict):
 
 class SlipCriteria(_Strict):
     """A slip: a foot that slides more than ``distance`` (m, in the ground plane) during one
-    uninterrupted ground contact."""
+    uninterrupted ground contact.
+
+    Attributes
+    ----------
+    distance : float
+        m.
+    """
 
     distance: float = Field(gt=0)
 
 
 class Robustness(_Strict):
     """What the analysis counts as a fall, a stumble and a slip of this body (the manifest
-    carries it; ``analysis.robustness`` reads it from there)."""
+    carries it; ``analysis.robustness`` reads it from there).
+
+    Attributes
+    ----------
+    source : str
+    fall : FallCriteria
+    stumble : StumbleCriteria
+    slip : SlipCriteria
+    """
 
     source: str
     fall: FallCriteria

@@ -67,7 +67,18 @@ def base_posture(description: BodyDescription, posture: str) -> str:
 
 
 def joint_chain(leg: Leg, segment: str) -> list[str]:
-    """Joint names from the main body down to ``segment``, proximal first."""
+    """Joint names from the main body down to ``segment``, proximal first.
+
+    Parameters
+    ----------
+    leg : Leg
+    segment : str
+
+    Returns
+    -------
+    list of str
+        Joint names, proximal first.
+    """
     by_child = {joint.child: name for name, joint in leg.joints.items()}
     chain: list[str] = []
     part = segment

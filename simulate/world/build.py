@@ -27,6 +27,19 @@ def build_ground(ground: Terrain, friction: float, restitution: float, client: i
 
     ``friction`` and ``restitution`` are used where the ground does not give its own (the body
     description's ``physics.ground``).
+
+    Parameters
+    ----------
+    ground : Terrain
+    friction, restitution : float
+        The body description's ``physics.ground``, where the ground gives none of its own.
+    client : int
+        PyBullet client.
+
+    Returns
+    -------
+    tuple of int
+        The static bodies' ids.
     """
     friction = friction if ground.friction is None else ground.friction
     restitution = restitution if ground.restitution is None else ground.restitution
@@ -83,7 +96,21 @@ def _height_field(ground: Terrain, client: int) -> int:
 
 
 def ray_height(bodies: tuple[int, ...], x: float, y: float, client: int, top: float = 100.0) -> float:
-    """Height of the highest of ``bodies`` at ``(x, y)`` by a vertical ray (tests use it)."""
+    """Height of the highest of ``bodies`` at ``(x, y)`` by a vertical ray (tests use it).
+
+    Parameters
+    ----------
+    bodies : tuple of int
+    x, y : float
+    client : int
+    top : float, optional
+        The ray runs from ``top`` down to ``-top`` (m).
+
+    Returns
+    -------
+    float
+        ``-inf`` where the ray meets none of ``bodies`` first.
+    """
     hits = p.rayTest([x, y, top], [x, y, -top], physicsClientId=client)
     best = -math.inf
     for hit in hits:

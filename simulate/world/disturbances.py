@@ -38,7 +38,15 @@ class _Strict(BaseModel):
 
 
 class Push(_Strict):
-    """A force ``force`` (N: x, y, z) on the main body from ``at`` for ``duration`` s."""
+    """A force ``force`` (N: x, y, z) on the main body from ``at`` for ``duration`` s.
+
+    Attributes
+    ----------
+    at, duration : float
+        s.
+    force : (float, float, float)
+        N.
+    """
 
     at: _TIME
     duration: _SPAN
@@ -51,7 +59,15 @@ class Push(_Strict):
 
 
 class Slip(_Strict):
-    """Leg ``leg``'s foot has the friction coefficient ``friction`` from ``at`` for ``duration`` s."""
+    """Leg ``leg``'s foot has the friction coefficient ``friction`` from ``at`` for ``duration`` s.
+
+    Attributes
+    ----------
+    leg : str
+    at, duration : float
+        s.
+    friction : float
+    """
 
     leg: StrictStr = Field(min_length=1, max_length=200)
     at: _TIME
@@ -60,7 +76,13 @@ class Slip(_Strict):
 
 
 class Disturbances(_Strict):
-    """The disturbances of one run (``None``: none of that kind)."""
+    """The disturbances of one run (``None``: none of that kind).
+
+    Attributes
+    ----------
+    push : Push or None
+    slip : Slip or None
+    """
 
     push: Push | None = None
     slip: Slip | None = None

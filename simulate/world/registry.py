@@ -23,12 +23,35 @@ _SCENES_FOLDER = "scenes"
 
 
 def scene_files(roots: Sequence[Path] = ()) -> dict[str, Path]:
-    """Scene name → file: ``ROOT/scenes/*.yaml`` of each root, then the library's."""
+    """Scene name → file: ``ROOT/scenes/*.yaml`` of each root, then the library's.
+
+    Parameters
+    ----------
+    roots : sequence of pathlib.Path, optional
+
+    Returns
+    -------
+    dict of str to pathlib.Path
+    """
     return named_documents(_SCENES_FOLDER, roots, lambda path: load_scene(path).name)
 
 
 def scene_names(roots: Sequence[Path] = ()) -> list[str]:
-    """The names :func:`resolve_scene` accepts, sorted."""
+    """The names :func:`resolve_scene` accepts, sorted.
+
+    Parameters
+    ----------
+    roots : sequence of pathlib.Path, optional
+
+    Returns
+    -------
+    list of str
+
+    Examples
+    --------
+    >>> "flat" in scene_names()
+    True
+    """
     return sorted(scene_files(roots))
 
 

@@ -55,7 +55,12 @@ Length = Annotated[_Number, _LENGTH]
 
 
 class SceneError(CircuitError):
-    """A scene file is missing, malformed or inconsistent (located, one problem per line)."""
+    """A scene file is missing, malformed or inconsistent (located, one problem per line).
+
+    See Also
+    --------
+    load_scene
+    """
 
 
 class _Strict(BaseModel):
@@ -72,7 +77,13 @@ def _check_ranges(record: BaseModel, names: tuple[str, ...], strict: bool, prefi
 
 
 class Extent(_Strict):
-    """Where the finite parts of the ground lie: ``x`` and ``y`` ranges (m); beyond, the plane."""
+    """Where the finite parts of the ground lie: ``x`` and ``y`` ranges (m); beyond, the plane.
+
+    Attributes
+    ----------
+    x, y : (float, float)
+        m.
+    """
 
     x: tuple[Coordinate, Coordinate]
     y: tuple[Coordinate, Coordinate]
@@ -85,7 +96,14 @@ class Extent(_Strict):
 
 class Incline(_Strict):
     """The whole ground tilted by ``angle`` degrees: ``up`` (rising along +x, the walking
-    direction), ``down`` (falling along +x) or ``across`` (rising towards +y, the left)."""
+    direction), ``down`` (falling along +x) or ``across`` (rising towards +y, the left).
+
+    Attributes
+    ----------
+    angle : float
+        Degrees.
+    direction : str
+    """
 
     angle: Annotated[_Number, _ANGLE]
     direction: Literal["up", "down", "across"]
@@ -99,7 +117,13 @@ class _Ground(_Strict):
 
 
 class Flat(_Ground):
-    """The plane z = 0."""
+    """The plane z = 0.
+
+    Attributes
+    ----------
+    type : "flat"
+    friction, restitution : float or None
+    """
 
     type: Literal["flat"]
 
@@ -108,7 +132,14 @@ class Rough(_Ground):
     """A height field: a Gaussian random field of standard deviation ``amplitude`` (m) whose
     heights are correlated as exp(-r²/2ℓ²) with ℓ = ``correlation_length`` (m), drawn from
     ``seed`` on a grid of ``cell`` (m). Flat for x < ``start``; the roughness grows to its full
-    size over one correlation length after it."""
+    size over one correlation length after it.
+
+    Attributes
+    ----------
+    amplitude, correlation_length, start, cell : float
+        m.
+    seed : int
+    """
 
     type: Literal["rough"]
     amplitude: Annotated[_Number, Range(lo=0, hi=10)]
@@ -127,7 +158,14 @@ class Rough(_Ground):
 
 class Steps(_Ground):
     """``count`` steps across the path, each changing the ground's height by ``height`` (m,
-    negative: down), the first at x = ``start``, the next ``spacing`` m further each."""
+    negative: down), the first at x = ``start``, the next ``spacing`` m further each.
+
+    Attributes
+    ----------
+    start, height, spacing : float
+        m.
+    count : int
+    """
 
     type: Literal["steps"]
     start: Coordinate
@@ -147,7 +185,16 @@ class Steps(_Ground):
 class Blocks(_Ground):
     """``count`` boxes on the plane, placed from ``seed`` uniformly in x ∈ [start, start + length]
     and |y| ≤ width / 2, each with an edge ``size`` and a ``height`` drawn uniformly in the given
-    [low, high] ranges (m) and a random turn about the vertical."""
+    [low, high] ranges (m) and a random turn about the vertical.
+
+    Attributes
+    ----------
+    start, length, width : float
+        m.
+    count, seed : int
+    size, height : (float, float)
+        m.
+    """
 
     type: Literal["blocks"]
     start: Coordinate
@@ -166,7 +213,14 @@ class Blocks(_Ground):
 
 class Gaps(_Ground):
     """``count`` ditches across the path, ``width`` m wide and ``depth`` m deep, the first
-    beginning at x = ``start``, the next ``spacing`` m further each."""
+    beginning at x = ``start``, the next ``spacing`` m further each.
+
+    Attributes
+    ----------
+    start, width, depth, spacing : float
+        m.
+    count : int
+    """
 
     type: Literal["gaps"]
     start: Coordinate
@@ -204,6 +258,15 @@ class Scene:
     """A validated scene: its name, file, ground, extent and incline.
 
     ``sha256`` is the digest of the file's bytes, for the manifest.
+
+    Attributes
+    ----------
+    name, description : str
+    path : pathlib.Path
+    sha256 : str
+    ground : Flat, Rough, Steps, Blocks or Gaps
+    extent : Extent or None
+    incline : Incline or None
     """
 
     name: str

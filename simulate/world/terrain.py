@@ -34,7 +34,15 @@ _UPHILL = {"up": (1.0, 0.0, 0.0), "down": (-1.0, 0.0, 0.0), "across": (0.0, 1.0,
 
 @dataclass(frozen=True)
 class Box:
-    """A static box: centre (m), half extents (m) and a turn about the vertical (rad)."""
+    """A static box: centre (m), half extents (m) and a turn about the vertical (rad).
+
+    Attributes
+    ----------
+    center, half_extents : (float, float, float)
+        m.
+    yaw : float
+        rad.
+    """
 
     center: tuple[float, float, float]
     half_extents: tuple[float, float, float]
@@ -47,7 +55,14 @@ class Box:
 
 @dataclass(frozen=True)
 class HeightField:
-    """Heights [ny, nx] (m) on a square grid of ``cell`` m whose sample [0, 0] sits at ``origin``."""
+    """Heights [ny, nx] (m) on a square grid of ``cell`` m whose sample [0, 0] sits at ``origin``.
+
+    Attributes
+    ----------
+    heights : numpy.ndarray, shape (ny, nx)
+    cell : float
+    origin : (float, float)
+    """
 
     heights: np.ndarray
     cell: float
@@ -74,7 +89,16 @@ class HeightField:
 
 @dataclass(frozen=True)
 class Terrain:
-    """The primitives of a ground and its contact coefficients (``None``: the body's)."""
+    """The primitives of a ground and its contact coefficients (``None``: the body's).
+
+    Attributes
+    ----------
+    plane : float or None
+        z of the infinite plane.
+    boxes : tuple of Box
+    field : HeightField or None
+    friction, restitution : float or None
+    """
 
     plane: float | None
     boxes: tuple[Box, ...]
@@ -109,6 +133,16 @@ def incline_gravity(gravity: tuple[float, float, float], incline: Incline | None
 
     >>> [round(g, 4) for g in incline_gravity((0.0, 0.0, -9.81), Incline(angle=30, direction="up"))]
     [-4.905, 0.0, -8.4957]
+
+    Parameters
+    ----------
+    gravity : (float, float, float)
+        m/s².
+    incline : Incline or None
+
+    Returns
+    -------
+    (float, float, float)
     """
     if incline is None:
         return tuple(gravity)
@@ -120,7 +154,16 @@ def incline_gravity(gravity: tuple[float, float, float], incline: Incline | None
 
 
 def terrain(scene: Scene) -> Terrain:
-    """The primitives of ``scene``'s ground (deterministic: seeds are part of the scene)."""
+    """The primitives of ``scene``'s ground (deterministic: seeds are part of the scene).
+
+    Parameters
+    ----------
+    scene : Scene
+
+    Returns
+    -------
+    Terrain
+    """
     ground = scene.ground
     contact = {"friction": ground.friction, "restitution": ground.restitution}
     if isinstance(ground, Flat):
