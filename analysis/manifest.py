@@ -21,6 +21,16 @@ from .topology import Topology
 
 __all__ = [
     "BodyRecord",
+    "BurstsRecord",
+    "FallCriteria",
+    "KinematicsRecord",
+    "PushRecord",
+    "RobustnessCriteria",
+    "SceneRecord",
+    "SlipCriteria",
+    "SlipRecord",
+    "StumbleCriteria",
+    "WorldRecord",
     "CircuitFile",
     "CircuitRecord",
     "FailureRecord",
@@ -116,6 +126,91 @@ class AnalysisRecord(_Record):
     t_start: float | None = None
 
 
+class FallCriteria(_Record):
+    """A fall: centre of mass below ``min_height`` (m) above the ground, or |roll|, |pitch| > ``max_tilt`` (rad).
+
+    Attributes
+    ----------
+    min_height : float
+    max_tilt : float
+    """
+
+    min_height: float
+    max_tilt: float
+
+
+class StumbleCriteria(_Record):
+    """A missed step: no touch-down within ``touchdown_within`` s of a swing's end; a hit: a contact
+    beginning between the fractions ``swing_window`` of a swing.
+
+    Attributes
+    ----------
+    touchdown_within : float
+    swing_window : (float, float)
+    """
+
+    touchdown_within: float = Field(gt=0)
+    swing_window: tuple[float, float]
+
+
+class SlipCriteria(_Record):
+    """A slip: a foot sliding more than ``distance`` (m) during one stance contact.
+
+    Attributes
+    ----------
+    distance : float
+    """
+
+    distance: float = Field(gt=0)
+
+
+class RobustnessCriteria(_Record):
+    """What counts as a fall, a stumble and a slip of the body (its description's ``robustness``).
+
+    Attributes
+    ----------
+    source : str or None
+    fall : FallCriteria or None
+    stumble : StumbleCriteria or None
+    slip : SlipCriteria or None
+    """
+
+    source: str | None = None
+    fall: FallCriteria | None = None
+    stumble: StumbleCriteria | None = None
+    slip: SlipCriteria | None = None
+
+
+class JointChainRecord(_Record):
+    """One revolute joint of a leg's chain, in the main body's frame at the built posture."""
+
+    index: int = Field(ge=0)
+    anchor: tuple[float, float, float]
+    axis: tuple[float, float, float]
+    sign: float
+    angle: float
+
+
+class LegChainRecord(_Record):
+    """A leg's joints from the main body outwards and its foot point (main body's frame)."""
+
+    joints: tuple[JointChainRecord, ...]
+    foot: tuple[float, float, float]
+
+
+class KinematicsRecord(_Record):
+    """The main body's centre of mass (its own frame) and each leg's chain (:mod:`analysis.kinematics`).
+
+    Attributes
+    ----------
+    com : (float, float, float)
+    legs : dict of str to LegChainRecord
+    """
+
+    com: tuple[float, float, float]
+    legs: dict[str, LegChainRecord]
+
+
 class BodyRecord(_Record):
     """The body the circuit drove.
 
@@ -135,6 +230,12 @@ class BodyRecord(_Record):
         The body description file; ``description_sha256`` its SHA-256.
     sensors, commands : int
         Numbers of sensor and command channels.
+    amputation : dict of str to str
+        Leg → the segment it was cut below (empty: every leg whole).
+    robustness : RobustnessCriteria
+        What counts as a fall, a stumble and a slip of this body (its description's).
+    kinematics : KinematicsRecord, optional
+        Each leg's joint chain, for placing the feet (:mod:`analysis.kinematics`).
     """
 
     kind: str
@@ -146,6 +247,86 @@ class BodyRecord(_Record):
     description_sha256: str | None = Field(default=None, pattern=_SHA256)
     sensors: int = Field(ge=0)
     commands: int = Field(ge=0)
+    amputation: dict[str, str] = Field(default_factory=dict)
+    robustness: RobustnessCriteria = RobustnessCriteria()
+    kinematics: KinematicsRecord | None = None
+
+
+class SceneRecord(_Record):
+    """The scene the body walked in: its name, file and the SHA-256 of its bytes, its data as validated.
+
+    Attributes
+    ----------
+    name, description, file : str
+    sha256 : str
+    ground : dict
+    extent, incline : dict or None
+    """
+
+    name: str
+    description: str = ""
+    file: str
+    sha256: str = Field(pattern=_SHA256)
+    ground: dict[str, Any]
+    extent: dict[str, Any] | None = None
+    incline: dict[str, Any] | None = None
+
+
+class PushRecord(_Record):
+    """A force (N) on the main body from ``at`` for ``duration`` s.
+
+    Attributes
+    ----------
+    at, duration : float
+    force : (float, float, float)
+    """
+
+    at: float
+    duration: float
+    force: tuple[float, float, float]
+
+
+class SlipRecord(_Record):
+    """One foot's friction coefficient from ``at`` for ``duration`` s.
+
+    Attributes
+    ----------
+    leg : str
+    at, duration, friction : float
+    """
+
+    leg: str
+    at: float
+    duration: float
+    friction: float
+
+
+class WorldRecord(_Record):
+    """The disturbances of the run's body (``None``: none of that kind).
+
+    Attributes
+    ----------
+    push : PushRecord or None
+    slip : SlipRecord or None
+    """
+
+    push: PushRecord | None = None
+    slip: SlipRecord | None = None
+
+
+class BurstsRecord(_Record):
+    """How the motor-burst analysis reads the motor channels (:class:`analysis.topology.BurstRoles`).
+
+    Attributes
+    ----------
+    phase : str
+    channels : tuple of str
+    ratio : (str, str) or None
+    """
+
+    phase: str
+    channels: tuple[str, ...] = ()
+    ratio: tuple[str, str] | None = None
 
 
 class TopologyRecord(_Record):
@@ -177,6 +358,8 @@ class TopologyRecord(_Record):
     mn_channels: tuple[str, ...] = ()
     joint_names: tuple[str, ...] = ()
     plot_order: tuple[str, ...] = ()
+    amputated: dict[str, str] = Field(default_factory=dict)
+    bursts: BurstsRecord | None = None
     relations: dict[str, Any] = Field(default_factory=dict)
 
     def to_topology(self) -> Topology:
@@ -267,7 +450,9 @@ class Manifest(_Record):
     param_overrides : the parameters set for this run (``--set``).
     settings : every resolved run setting with its source.
     inputs : the input schedules (``[[t, value], ...]`` per input).
-    body, topology, neural : what ran and on which legs.
+    body, topology, neural : what ran and on which legs (with the body's amputation, robustness
+        criteria and leg kinematics).
+    scene, world : the ground the body walked on (file and SHA-256), its push and slip.
     files : size and SHA-256 of every other file of the run directory, as written.
     """
 
@@ -293,6 +478,8 @@ class Manifest(_Record):
     started: str
     timing: TimingRecord
     video: str | None = None
+    scene: SceneRecord | None = None
+    world: WorldRecord = WorldRecord()
     sweep: SweepRecord | None = None
     files: dict[str, FileRecord] = Field(default_factory=dict)
 

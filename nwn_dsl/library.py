@@ -9,6 +9,7 @@ folders of those names beside it.
 
 from __future__ import annotations
 
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
@@ -18,7 +19,7 @@ import yaml
 from .inputs import InputFileError, read_input_file
 
 __all__ = ["LibraryCircuit", "PACKAGE", "find_root", "library_circuits", "library_files", "library_path",
-           "library_root"]
+           "library_root", "named_documents"]
 
 #: Import name of the data package that holds the shipped circuits.
 PACKAGE = "nwn_circuits"
@@ -60,6 +61,32 @@ def library_path(relative: str) -> Path:
     'figures.yaml'
     """
     return library_root() / relative
+
+
+def named_documents(folder: str, roots: Sequence[Path], name_of: Callable[[Path], str]) -> dict[str, Path]:
+    """Name → file of the YAML documents in ``ROOT/folder/`` of each root, then in the library's.
+
+    The first file of a name wins, so a library copied with ``nwn circuits --copy`` runs on its
+    own, editable, bodies and scenes; ``name_of`` reads a document's name (and validates it).
+
+    Parameters
+    ----------
+    folder : str
+        The folder of each root (``bodies``, ``scenes``).
+    roots : sequence of pathlib.Path
+        Searched first, in order.
+    name_of : callable
+        Reads a document's name from its path.
+
+    Returns
+    -------
+    dict of str to pathlib.Path
+    """
+    found: dict[str, Path] = {}
+    for place in [Path(r) / folder for r in roots] + [library_path(folder)]:
+        for path in sorted(place.glob("*.yaml")):
+            found.setdefault(name_of(path), path)
+    return found
 
 
 def find_root(path: Path) -> Path:

@@ -228,29 +228,36 @@ def write_rich(directory: Path) -> Path:
     return Path(directory) / "c.yaml"
 
 
-def hexapod_topology():
+def hexapod_topology(amputated: dict[str, str] | None = None):
     """The topology of a run of the packaged hexapod on the packaged body (as the manifest records it)."""
-    from analysis.topology import Topology
+    from analysis.topology import BurstRoles, Topology
     from nwn_dsl.library import library_path
     from simulate.bodies.description import load_body_description
 
     body = load_body_description()
     recordings = yaml.safe_load(library_path("neurowalknet/hexapod.yaml").read_text(encoding="utf-8"))["recordings"]
     legs = tuple(body.legs)
+    channels = tuple(recordings["mn"])
     return Topology(legs, {leg: body.legs[leg].side for leg in legs}, {leg: body.legs[leg].segment for leg in legs},
-                    tuple(body.layout.sides), tuple(body.layout.segments), tuple(recordings["mn"]),
-                    tuple(body.layout.plot_order), tuple(body.legs[legs[0]].joints))
+                    tuple(body.layout.sides), tuple(body.layout.segments), channels,
+                    tuple(body.layout.plot_order), tuple(body.legs[legs[0]].joints), amputated=dict(amputated or {}),
+                    bursts=BurstRoles.from_json(recordings["bursts"], channels))
 
 
 def synthetic_manifest(topology, *, control_dt: float = 0.01, n_ticks: int = 100, seed: int | None = 1, **fields):
-    """A complete manifest record for a run directory of synthetic arrays (no circuit was run)."""
+    """A complete manifest record for a run directory of synthetic arrays (no circuit was run).
+
+    Its body has the packaged body's robustness criteria (what counts as a fall, ...).
+    """
     from analysis.manifest import Manifest
+    from simulate.bodies.description import load_body_description
 
     data = {
         "circuit": {"path": "synthetic.yaml", "name": "synthetic", "files": [], "hash": "0" * 64},
         "params": {}, "instance_params": {}, "settings": {}, "inputs": {}, "duration": n_ticks * control_dt,
         "n_ticks": n_ticks, "seed": seed,
-        "body": {"kind": "synthetic", "posture": "default", "control_dt": control_dt, "sensors": 0, "commands": 0},
+        "body": {"kind": "synthetic", "posture": "default", "control_dt": control_dt, "sensors": 0, "commands": 0,
+                 "robustness": load_body_description().robustness.model_dump()},
         "topology": topology.to_json(), "neural": {"dt": control_dt, "steps_per_tick": 1}, "versions": {},
         "started": "2026-01-01T00:00:00+00:00",
         "timing": {"total_s": 0.0, "physics_s": 0.0, "neural_s": 0.0, "bookkeeping_s": 0.0,

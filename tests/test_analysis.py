@@ -267,11 +267,12 @@ def test_deafferented_bursts(tmp_path: Path) -> None:
         assert L["depressor"]["period_mean"] == pytest.approx(2.0, abs=0.011)
         assert L["depressor"]["duty"] == pytest.approx(0.6, abs=0.01)
         assert L["retractor"]["duty"] == pytest.approx(0.5, abs=0.01)
-        assert L["levator_depressor_ratio"] == pytest.approx(0.5, abs=0.02)
+        assert L["duty_ratio"] == pytest.approx(0.5, abs=0.02)
         assert circular_distance(L["phase"], phi) < 0.01
     for key in ("FR/FL", "MR/ML", "HR/HL"):
         assert d["contralateral_phase"][key] == pytest.approx(0.5, abs=0.01)
     assert d["all_in_phase"] is False and d["legs_without_bursts"] == []
+    assert d["phase_channel"] == "depressor" and d["duty_ratio_channels"] == ["levator", "depressor"]
 
 
 def test_deafferented_in_phase_and_silent_leg() -> None:

@@ -10,6 +10,7 @@ from pathlib import Path
 
 from nwn.errors import UsageError
 from nwn.run.settings import RunSpec, check_input_file, default_circuit, make_spec, parse_assignments
+from nwn.run.world import split_assignments
 from nwn_dsl.errors import CircuitError, Location
 
 __all__ = ["add_circuit_argument", "add_setting_arguments", "circuit_path", "config_from_args", "count",
@@ -96,7 +97,11 @@ def add_setting_arguments(p: argparse.ArgumentParser) -> None:
                    help="overlay file applied after the experiment's (repeatable)")
     p.add_argument("--experiment", metavar="NAME", help="apply <circuit dir>/experiments/NAME.yaml")
     p.add_argument("--set", action="append", default=[], metavar="NAME=VALUE", dest="set_params",
-                   help="override a global parameter (repeatable)")
+                   help="override a global parameter, or a disturbance of the body: push.at, push.duration, "
+                   "push.force.x|y|z (N), slip.leg, slip.at, slip.duration, slip.friction (repeatable)")
+    p.add_argument("--scene", default=None, metavar="NAME",
+                   help="the ground: a scene of circuits/scenes (flat, slope, rough, steps, ...; nwn circuits "
+                   "lists them; nwn sweep: A,B,... is an axis); default: the run: blocks, else flat")
     p.add_argument("--velocity", metavar="MV", help="velocity input: a value, or T:V,T:V,... steps "
                    "(e.g. 0:0,2:30,20:0); default: the run: blocks, else the circuit's initial value")
     p.add_argument("--duration", type=float, default=None, metavar="S",
@@ -130,7 +135,8 @@ def config_from_args(ns: argparse.Namespace) -> RunSpec:
         A bad ``--set``, ``--velocity`` or experiment name.
     """
     try:
-        params = parse_assignments(ns.set_params)
+        circuit_items, world = split_assignments(ns.set_params)
+        params = parse_assignments(circuit_items)
     except CircuitError as exc:
         raise UsageError("; ".join(p.message for p in exc.problems), _HERE) from None
     return make_spec(ns.circuit, overlays=ns.overlay, experiment=ns.experiment,
@@ -138,4 +144,4 @@ def config_from_args(ns: argparse.Namespace) -> RunSpec:
                      body=getattr(ns, "body", None), posture=getattr(ns, "posture", None), seed=ns.seed,
                      params=params, physics_dt=getattr(ns, "physics_dt", None), record=getattr(ns, "record", []),
                      t_start=getattr(ns, "t_start", None), gui=getattr(ns, "gui", False),
-                     video=getattr(ns, "video", None))
+                     video=getattr(ns, "video", None), scene=getattr(ns, "scene", None), world=world)

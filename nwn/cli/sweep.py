@@ -16,10 +16,11 @@ __all__ = ["register"]
 
 def add_sweep_arguments(p: argparse.ArgumentParser) -> None:
     add_setting_arguments(p)
-    axes = p.add_argument_group("axes (at least one; several form a grid): --velocity V1,V2,... is an axis too "
-                                "(a single value or T:V,... steps is the fixed input of every run)")
+    axes = p.add_argument_group("axes (at least one; several form a grid): --velocity V1,V2,... and --scene A,B,... "
+                                "are axes too (a single value or T:V,... steps is the fixed input of every run)")
     axes.add_argument("--param", action="append", default=[], metavar="NAME=V1,V2,...",
-                      help="swept parameter: global NAME=..., or instance NAME[FL,FR]=... (repeatable: a grid)")
+                      help="swept parameter: global NAME=..., instance NAME[FL,FR]=..., or a disturbance "
+                      "push.at=..., push.force.y=... (repeatable: a grid)")
     axes.add_argument("--zip", action="store_true", help="vary several --param together instead of as a grid")
     axes.add_argument("--seeds", metavar="N-M|N,M,...", help="ensemble axis: the runs' seeds (e.g. 0-7 or 1,5,9; "
                       "with --posture random, an ensemble of start postures)")
@@ -43,14 +44,15 @@ def add_sweep_arguments(p: argparse.ArgumentParser) -> None:
 
 def sweep_spec(ns: argparse.Namespace):
     """The sweep the flags ask for (:class:`nwn.sweep.core.SweepSpec`)."""
-    from nwn.sweep.axes import Axes, parse_overlay_set, parse_param, parse_seeds, parse_velocities
+    from nwn.sweep.axes import Axes, parse_overlay_set, parse_param, parse_scenes, parse_seeds, parse_velocities
     from nwn.sweep.core import SweepSpec
 
     axes = Axes(params=tuple(parse_param(text) for text in ns.param), zipped=ns.zip,
                 velocities=parse_velocities(ns.velocity), seeds=parse_seeds(ns.seeds),
-                overlays=parse_overlay_set(ns.overlay_set))
+                overlays=parse_overlay_set(ns.overlay_set), scenes=parse_scenes(ns.scene))
     fields = {"physics_dt": None, "record": [], "gui": False, **vars(ns)}
     fields["velocity"] = None if axes.velocities is not None else ns.velocity
+    fields["scene"] = None if axes.scenes is not None else ns.scene
     try:
         base = config_from_args(argparse.Namespace(**fields))
     except CircuitError as exc:

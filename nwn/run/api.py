@@ -17,7 +17,8 @@ def run(circuit: str | Path | None = None, *, overlays: Iterable[str | Path] = (
         velocity: Any = None, duration: float | None = None, body: str | None = None, posture: str | None = None,
         seed: int | None = None, params: Mapping[str, float] | None = None, out: str | Path | None = None,
         record: Iterable[str] = (), physics_dt: float | None = None, t_start: float | None = None,
-        plots: bool = False, force: bool = False, progress: bool = True) -> Run:
+        plots: bool = False, force: bool = False, progress: bool = True, scene: str | None = None,
+        world: Mapping[str, Any] | None = None) -> Run:
     """Run a circuit on its body and write a run directory, with the settings and precedence of ``nwn run``.
 
     Parameters
@@ -50,6 +51,11 @@ def run(circuit: str | Path | None = None, *, overlays: Iterable[str | Path] = (
         Replace an existing run directory at ``out``.
     progress
         Show a progress bar while the run is simulated.
+    scene
+        The ground (``"rough"``; ``nwn circuits`` lists the scenes); None: the run blocks, else ``flat``.
+    world
+        Disturbances of the body by setting name, e.g. ``{"push.at": 20, "push.duration": 0.3,
+        "push.force.y": 100}`` (``nwn run --set push.at=20 ...``).
 
     Returns
     -------
@@ -77,7 +83,7 @@ def run(circuit: str | Path | None = None, *, overlays: Iterable[str | Path] = (
 
     spec = make_spec(circuit, overlays=overlays, experiment=experiment, velocity=velocity, duration=duration,
                      body=body, posture=posture, seed=seed, params=params, physics_dt=physics_dt, record=record,
-                     t_start=t_start)
+                     t_start=t_start, scene=scene, world=world)
     folder = None
     if out is None:
         folder = tempfile.TemporaryDirectory(prefix="nwn-run-")

@@ -1,9 +1,11 @@
 """The manifest of a run: everything needed to reproduce it and to read its arrays.
 
 Besides what was run (circuit files and hashes, overlays, parameters, resolved settings with
-their sources, seed, versions), it records the run's topology (legs with side and segment, the
-motor-neuron channel and joint names), which the analysis reads instead of keeping tables of its
-own. The record type, :class:`analysis.manifest.Manifest`, belongs to the run-directory format.
+their sources, seed, versions, the scene with its file's SHA-256, the disturbances), it records
+what the analysis reads instead of keeping tables of its own: the run's topology (legs with side
+and segment, amputated legs, the motor-neuron channel and joint names and how the burst analysis
+reads the channels) and the body's robustness criteria and leg kinematics. The record type,
+:class:`analysis.manifest.Manifest`, belongs to the run-directory format.
 """
 
 from __future__ import annotations
@@ -15,7 +17,7 @@ from importlib import metadata
 from pathlib import Path
 
 from analysis.manifest import BodyRecord, CircuitFile, CircuitRecord, Manifest
-from analysis.topology import Topology
+from analysis.topology import BurstRoles, Topology
 
 __all__ = ["build_manifest", "command_line", "file_digest", "run_topology", "versions"]
 
@@ -93,22 +95,42 @@ def run_topology(compiled, body) -> Topology:
     Parameters
     ----------
     compiled : CompiledCircuit
+        Its recordings give the legs, the motor channels and how the burst analysis reads them.
     body : Body
-        Its description gives each leg's side and segment, the layout and the joint names.
+        Its description gives each leg's side and segment, the layout and the joint names; its
+        amputation the legs that were cut.
 
     Returns
     -------
     Topology
     """
-    legs = tuple((compiled.recordings or {}).get("instances", []))
-    signals = (compiled.recordings or {}).get("signals", {})
+    recordings = compiled.recordings or {}
+    legs = tuple(recordings.get("instances", []))
+    signals = recordings.get("signals", {})
     channels = tuple(signals.get(MOTOR_SIGNAL, {}).get("channels") or ())
+    bursts = recordings.get("bursts")
+    roles = BurstRoles.from_json(bursts if bursts and bursts.get("signal") == MOTOR_SIGNAL else None, channels)
     description = body.description
     placed = {leg: description.legs[leg] for leg in legs if leg in description.legs}
     layout = description.layout
     joints = next((tuple(d.joints) for d in placed.values()), ())
+    amputated = {leg: cut for leg, cut in (getattr(body, "amputation", None) or {}).items() if leg in legs}
     return Topology(legs, {leg: d.side for leg, d in placed.items()}, {leg: d.segment for leg, d in placed.items()},
-                    tuple(layout.sides), tuple(layout.segments), channels, tuple(layout.plot_order), joints)
+                    tuple(layout.sides), tuple(layout.segments), channels, tuple(layout.plot_order), joints,
+                    amputated=amputated, bursts=roles)
+
+
+def _body_world(body) -> dict:
+    """What the analysis needs of the body beyond its legs: its amputation, criteria and joint chains."""
+    from simulate.bodies.chains import kinematic_chains
+    from simulate.bodies.posture import base_posture
+
+    description = body.description
+    robustness = description.robustness
+    chains = kinematic_chains(description, base_posture(description, body.posture), getattr(body, "removed", None))
+    return {"amputation": dict(getattr(body, "amputation", None) or {}),
+            "robustness": robustness.model_dump() if robustness is not None else {},
+            "kinematics": chains}
 
 
 def build_manifest(config, settings, compiled, body, result, started: str) -> Manifest:
@@ -153,7 +175,9 @@ def build_manifest(config, settings, compiled, body, result, started: str) -> Ma
             physics_dt=getattr(body, "physics_dt", None), control_dt=body.control_dt,
             description=str(description_path) if description_path else None,
             description_sha256=file_digest(description_path) if description_path else None,
-            sensors=len(body.sensor_names), commands=len(body.command_names)),
+            sensors=len(body.sensor_names), commands=len(body.command_names), **_body_world(body)),
+        scene=settings.world.scene.to_json(),
+        world=settings.world.to_json(),
         topology=run_topology(compiled, body).to_json(),
         neural={"dt": compiled.dt, "steps_per_tick": compiled.steps_per_tick},
         recorded_units=tuple(config.record),

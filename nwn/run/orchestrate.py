@@ -28,11 +28,12 @@ _HERE = Location("nwn run")
 
 
 def make_body(settings: RunSettings, config: RunSpec):
-    """The body the settings name, at their posture.
+    """The body the settings name, at their posture, in their world.
 
     Parameters
     ----------
     settings : RunSettings
+        Body, posture and world (scene, disturbances, amputation).
     config : RunSpec
         Its physics step, seed and GUI flag.
 
@@ -43,16 +44,20 @@ def make_body(settings: RunSettings, config: RunSpec):
     Raises
     ------
     UsageError
-        An unknown body or posture (with the choices).
+        An unknown body, posture, leg or segment (with the choices), or a world the body cannot
+        have.
     """
     from simulate.bodies.registry import make_body as build
 
+    world = settings.world
     try:
         return build(settings.body, settings.posture, physics_dt=config.physics_dt, gui=config.gui, seed=config.seed,
-                     roots=library_roots(Path(config.circuit)))
+                     roots=library_roots(Path(config.circuit)), scene=world.scene,
+                     disturbances=world.disturbances, amputation=world.amputation)
     except ValueError as exc:
-        raise UsageError(f"{exc} (body from {settings.all['body'].source}, posture from "
-                           f"{settings.all['posture'].source})", _HERE) from None
+        sources = [f"{name} from {settings.all[name].source}" for name in ("body", "posture", "scene", "amputation",
+                                                                          "slip.leg") if name in settings.all]
+        raise UsageError(f"{exc} ({', '.join(sources)})", _HERE) from None
 
 
 def _stopped(exc, config: RunSpec, settings: RunSettings, compiled, out, started: str) -> CircuitError:

@@ -112,7 +112,8 @@ class Run:
         """One row per leg: side, segment and the per-leg metrics of the summary (pandas).
 
         A walking run gives the gait metrics (steps, period, swing, stance, duty factor, phase
-        relative to the reference leg); a frozen run the burst metrics of its motor neurons.
+        relative to the reference leg) and marks amputated legs (``amputated``: the segment they
+        were cut below); a frozen run gives the burst metrics of its motor neurons.
         """
         import pandas as pd
 
@@ -122,6 +123,8 @@ class Run:
         rows = []
         for leg in self.data.legs:
             row: dict[str, Any] = {"leg": leg, "side": topology.side[leg], "segment": topology.segment[leg]}
+            if topology.amputated:
+                row["amputated"] = topology.amputated.get(leg)
             if leg in (gait.get("legs") or {}):
                 row.update(gait["legs"][leg])
                 row["phase"] = (gait.get("phase") or {}).get(leg)
@@ -158,7 +161,8 @@ class Run:
         mark = (self.summary.get("window") or {}).get("t_start")
         swing = run.get("swing")
         if swing is not None and swing.any():
-            draw_bars(ax, run.t, swing, run.legs, "swing (black)", t_mark=mark, row_order=run.topology.plot_order())
+            draw_bars(ax, run.t, swing, run.legs, "swing (black)", t_mark=mark, row_order=run.topology.plot_order(),
+                      absent=run.topology.amputated)
         elif run.get("mn") is not None:
             channel = (self.summary.get("deafferented") or {}).get("phase_channel") or run.mn_channels[0]
             active = activity(run.get("mn"))[:, :, run.channel_index(channel)]

@@ -1,14 +1,15 @@
 """What a run is asked to do (:class:`RunSpec`), and where each of its settings came from.
 
-A run's settings (body, posture, velocity, duration, analysis window) are resolved in one
-order of precedence, lowest first:
+A run's settings (body, posture, velocity, duration, analysis window, and the world: scene,
+push, slip, amputation) are resolved in one order of precedence, lowest first:
 
 1. the application's generic defaults (:data:`DEFAULTS`; velocity: the circuit's own initial
    value of the input its ``run:`` block names as ``velocity_input``);
 2. the base circuit's ``run:`` block;
 3. each overlay's ``run:`` block, in the order the overlays are applied (the experiment first);
 4. the caller: command-line flags (``--body``, ``--posture``, ``--velocity``, ``--duration``,
-   ``--t-start``) or the keyword arguments of :func:`nwn.run`.
+   ``--t-start``, ``--scene``, ``--set push.at=...`` for the world's disturbances) or the keyword
+   arguments of :func:`nwn.run`.
 
 The manifest records every resolved setting with its source (``default``, ``file:line:col`` or
 ``command line``), so a run directory says why it ran the way it did.
@@ -26,6 +27,7 @@ from typing import Any
 
 from nwn.errors import NwnWarning, UsageError
 from nwn.limits import MAX_SEED, check_count, check_duration, check_physics_step
+from nwn.run.world import World, check_world, combine_components, resolve_world
 from nwn_dsl.errors import CircuitError, Location
 
 __all__ = ["DEFAULTS", "DEFAULT_CIRCUIT", "RunSettings", "RunSpec", "Setting", "check_input_file", "default_circuit",
@@ -33,13 +35,36 @@ __all__ = ["DEFAULTS", "DEFAULT_CIRCUIT", "RunSettings", "RunSpec", "Setting", "
 
 #: The circuit every command uses when none is given, relative to the packaged library.
 DEFAULT_CIRCUIT = "neurowalknet/hexapod.yaml"
-#: Generic defaults used when neither the circuit nor the command line says otherwise.
-DEFAULTS: dict[str, Any] = {"duration": 30.0, "posture": "default"}
+#: Generic defaults used when neither the circuit nor the command line says otherwise (the scene:
+#: the plane z = 0, ``circuits/scenes/flat.yaml``).
+DEFAULTS: dict[str, Any] = {"duration": 30.0, "posture": "default", "scene": "flat"}
 #: The ``run:`` block key naming the global input that the velocity setting drives.
 VELOCITY_INPUT_KEY = "velocity_input"
 SOURCE_DEFAULT = "default"
 SOURCE_COMMAND_LINE = "command line"
 _HERE = Location("nwn run")
+
+
+def library_roots(circuit: Path) -> list[Path]:
+    """Where a circuit's own bodies and scenes may be: its circuits root and the folder above it.
+
+    A library copied with ``nwn circuits --copy DIR`` keeps ``DIR/neurowalknet/`` beside
+    ``DIR/bodies/`` and ``DIR/scenes/``, so the copy runs on its own (editable) bodies and scenes.
+
+    Parameters
+    ----------
+    circuit : pathlib.Path
+        A circuit file.
+
+    Returns
+    -------
+    list of pathlib.Path
+        The roots searched before the packaged library.
+    """
+    from nwn_dsl.library import find_root
+
+    root = find_root(circuit)
+    return [root, root.parent]
 
 
 def default_circuit() -> Path:
@@ -126,11 +151,14 @@ class RunSpec:
     gui: bool = False
     t_start: float | None = None
     video: str | None = None
+    scene: str | None = None
+    #: World settings set by the caller (``--set push.at=20``): setting name → value.
+    world: dict[str, Any] = field(default_factory=dict)
 
     def overrides(self) -> dict[str, Any]:
         """The settings given on the command line (or by the caller), by run-block key."""
         given = {"body": self.body, "posture": self.posture, "velocity": self.velocity,
-                 "duration": self.duration, "analysis.t_start": self.t_start}
+                 "duration": self.duration, "analysis.t_start": self.t_start, "scene": self.scene, **self.world}
         return {key: value for key, value in given.items() if value is not None}
 
 
@@ -182,7 +210,8 @@ def make_spec(circuit: str | Path | None = None, *, overlays: Iterable[str | Pat
               velocity: Any = None, duration: float | None = None, body: str | None = None,
               posture: str | None = None, seed: int | None = None, params: Mapping[str, float] | None = None,
               physics_dt: float | None = None, record: Iterable[str] = (), t_start: float | None = None,
-              gui: bool = False, video: str | None = None) -> RunSpec:
+              gui: bool = False, video: str | None = None, scene: str | None = None,
+              world: Mapping[str, Any] | None = None) -> RunSpec:
     """A checked :class:`RunSpec` from plain values, as :func:`nwn.run` and ``nwn run`` take them.
 
     Parameters
@@ -207,6 +236,11 @@ def make_spec(circuit: str | Path | None = None, *, overlays: Iterable[str | Pat
         Flat unit names whose values are recorded as well (``FL.state.swing``).
     gui, video
         Open the PyBullet window; the video file the run renders (recorded in the manifest).
+    scene
+        The scene to walk in (``circuits/scenes/NAME.yaml``); None: the run blocks, else ``flat``.
+    world
+        Disturbance settings by name, ``{"push.at": 20, "push.force.y": 60, "slip.leg": "FL"}``
+        (``--set push.at=20``; :func:`nwn.run.world.world_fields` lists them).
 
     Returns
     -------
@@ -246,11 +280,13 @@ def make_spec(circuit: str | Path | None = None, *, overlays: Iterable[str | Pat
         raise UsageError(f"--t-start must be a time >= 0 in s, got {t_start}", _HERE)
     if gui and not os.environ.get("DISPLAY"):
         raise UsageError("--gui needs a display (DISPLAY is not set); without it use --video FILE.mp4", _HERE)
+    world = check_world(world or {})
     return RunSpec(circuit=path, overlays=files, params=given, velocity=_schedule(velocity),
                    duration=_positive("--duration", duration),
                    seed=0 if seed is None else check_count(seed, "--seed", MAX_SEED, low=0, where=_HERE), body=body,
                    posture=posture, physics_dt=_positive("--physics-dt", physics_dt), record=list(record),
-                   experiment=experiment, gui=gui, t_start=None if t_start is None else float(t_start), video=video)
+                   experiment=experiment, gui=gui, t_start=None if t_start is None else float(t_start), video=video,
+                   scene=scene, world=world)
 
 
 def parse_assignments(items: list[str], option: str = "--set") -> dict[str, float]:
@@ -311,6 +347,7 @@ def resolve_settings(declared: dict[str, dict[str, Any]], overrides: dict[str, A
     settings = {key: Setting(value, SOURCE_DEFAULT) for key, value in DEFAULTS.items()}
     settings.update({key: Setting(entry["value"], entry["source"]) for key, entry in declared.items()})
     settings.update({key: Setting(value, SOURCE_COMMAND_LINE) for key, value in overrides.items()})
+    combine_components(settings, Setting)
     return settings
 
 
@@ -397,6 +434,8 @@ class RunSettings:
             warnings.warn(f"{where}: the run is analysed with the default window", NwnWarning, stacklevel=2)
             self.t_start = None
             self.all["analysis.t_start"] = Setting(None, f"default (the run is shorter than {t_start.source})")
+        #: The scene, disturbances and amputation the body is built with.
+        self.world: World = resolve_world(self.all, library_roots(Path(config.circuit)))
 
     @property
     def inputs(self) -> dict[str, Any]:
@@ -430,28 +469,6 @@ class RunSettings:
         else:
             check_physics_step(physics.physics_dt, physics.control_dt, "physics_dt",
                                Location(str(spec.description_path)))
-
-
-def library_roots(circuit: Path) -> list[Path]:
-    """Where a circuit's own bodies may be: its circuits root and the folder above it.
-
-    A library copied with ``nwn circuits --copy DIR`` keeps ``DIR/neurowalknet/`` beside
-    ``DIR/bodies/``, so the copy runs on its own (editable) body descriptions.
-
-    Parameters
-    ----------
-    circuit : pathlib.Path
-        The circuit file.
-
-    Returns
-    -------
-    list of pathlib.Path
-        The folders whose ``bodies/`` hold the body descriptions of the circuit's library.
-    """
-    from nwn_dsl.library import find_root
-
-    root = find_root(circuit)
-    return [root, root.parent]
 
 
 def _value_range(compiled) -> tuple[float, float] | None:

@@ -29,7 +29,8 @@ def sweep(circuit: str | Path | None = None, *, out: str | Path, overlays: Itera
           body: str | None = None, posture: str | None = None, t_start: float | None = None,
           physics_dt: float | None = None, record: Iterable[str] = (), metrics: Iterable[str] = (),
           workers: int | None = None, scheduler: str | None = None, batch: bool = True, plots: bool = False,
-          force: bool = False, progress: bool = True) -> Sweep:
+          force: bool = False, progress: bool = True, scene: str | Sequence[str] | None = None,
+          world: Mapping[str, Any] | None = None) -> Sweep:
     """Run an experiment over a grid of velocities, parameters, seeds and overlays (``nwn sweep``).
 
     Parameters
@@ -43,8 +44,13 @@ def sweep(circuit: str | Path | None = None, *, out: str | Path, overlays: Itera
         Several values (``[50, 30, 15]``) are an axis; one value or steps ``"0:0,2:30"`` the
         fixed input of every run.
     params
-        Swept parameters: name → values, global (``{"R5chD": [0.1, 0.3]}``) or per leg
-        (``{"pep[FL,HR]": [6, 9]}``); several form a grid, or vary together with ``zip``.
+        Swept parameters: name → values, global (``{"R5chD": [0.1, 0.3]}``), per leg
+        (``{"pep[FL,HR]": [6, 9]}``) or disturbances of the body (``{"push.force.y": [0, 100]}``);
+        several form a grid, or vary together with ``zip``.
+    scene
+        A scene name for every run, or several (``["flat", "rough"]``): the world axis.
+    world
+        Disturbance settings of every run (``{"push.at": 20}``, as :func:`nwn.run` takes them).
     seeds
         The ensemble axis (``range(8)`` or ``"0-7"``); with ``posture="random"``, start postures.
     overlay_set
@@ -82,16 +88,20 @@ def sweep(circuit: str | Path | None = None, *, out: str | Path, overlays: Itera
     [10.0, 30.0]
     """
     from nwn.run.settings import make_spec
-    from nwn.sweep.axes import Axes, param_axis, parse_overlay_set, seed_axis
+    from nwn.sweep.axes import Axes, param_axis, parse_overlay_set, parse_scenes, seed_axis
     from nwn.sweep.core import SweepSpec, run_sweep
 
     velocities, fixed_velocity = _velocity_axis(velocity)
+    scenes = tuple(scene) if isinstance(scene, (list, tuple)) and len(scene) > 1 else None
+    fixed_scene = scene[0] if isinstance(scene, (list, tuple)) and len(scene) == 1 else \
+        (scene if isinstance(scene, str) else None)
     base = make_spec(circuit, overlays=overlays, experiment=experiment, velocity=fixed_velocity, duration=duration,
                      body=body, posture=posture, params=fixed, physics_dt=physics_dt, record=record,
-                     t_start=t_start)
+                     t_start=t_start, scene=fixed_scene, world=world)
     overlay_text = None if overlay_set is None else ",".join("none" if o is None else str(o) for o in overlay_set)
     axes = Axes(params=tuple(param_axis(label, values) for label, values in (params or {}).items()), zipped=zip,
-                velocities=velocities, seeds=seed_axis(seeds), overlays=parse_overlay_set(overlay_text))
+                velocities=velocities, seeds=seed_axis(seeds), overlays=parse_overlay_set(overlay_text),
+                scenes=parse_scenes(",".join(scenes)) if scenes else None)
     spec = SweepSpec(base=base, axes=axes, out=Path(out), workers=workers, scheduler=scheduler, batch=batch,
                      plots=plots, force=force, metrics=tuple(metrics), progress=progress)
     return run_sweep(spec)

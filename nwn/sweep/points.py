@@ -89,12 +89,14 @@ def point_hash(config: RunSpec, settings, circuit_digests: list[str], generated:
     str
     """
     overlays = [_digest_text(generated[str(o)]) if str(o) in generated else file_digest(o) for o in config.overlays]
+    world = settings.world
     data = {
         "schema": SCHEMA, "circuit": circuit_digests, "overlays": overlays,
         "params": sorted(config.params.items()),
         "velocity": None if settings.velocity is None else settings.velocity.to_json(),
         "duration": settings.duration, "seed": config.seed, "body": settings.body, "posture": settings.posture,
         "physics_dt": config.physics_dt, "record": list(config.record), "experiment": config.experiment,
+        "scene": world.scene.sha256, "world": world.to_json(), "amputation": sorted(world.amputation.items()),
     }
     return hashlib.sha256(json.dumps(data, sort_keys=True).encode()).hexdigest()
 
@@ -134,11 +136,16 @@ def prepare_points(base: RunSpec, axes: Axes, pts: list[Point], compiled, out: P
     -------
     list of PreparedPoint
     """
+    from nwn.run.world import is_world_setting
+
     digests = [file_digest(f) for f in compiled.files]
     prepared = []
     for point in pts:
         params = dict(base.params)
-        params.update({p.name: float(v) for p, v in zip(axes.params, point.values) if not p.legs})
+        params.update({p.name: float(v) for p, v in zip(axes.params, point.values)
+                       if not p.legs and not is_world_setting(p.name)})
+        world = {**base.world, **{p.name: float(v) for p, v in zip(axes.params, point.values)
+                                  if is_world_setting(p.name)}}
         overlays = list(base.overlays) + ([point.overlay] if point.overlay is not None else [])
         generated: dict[str, str] = {}
         overlay = instance_overlay(axes, point, compiled)
@@ -146,9 +153,10 @@ def prepare_points(base: RunSpec, axes: Axes, pts: list[Point], compiled, out: P
             path = out / OVERLAY_DIR / f"{point.name}.yaml"
             generated[str(path)] = yaml.safe_dump(overlay, sort_keys=False)
             overlays.append(path)
-        config = replace(base, params=params, overlays=overlays,
+        config = replace(base, params=params, overlays=overlays, world=world,
                          velocity=Schedule.parse(point.velocity) if point.velocity is not None else base.velocity,
-                         seed=point.seed if point.seed is not None else base.seed)
+                         seed=point.seed if point.seed is not None else base.seed,
+                         scene=point.scene if point.scene is not None else base.scene)
         settings = resolve(config, tuple(o for o in overlays if str(o) not in generated))
         prepared.append(PreparedPoint(point, config, settings, generated,
                                       point_hash(config, settings, digests, generated)))

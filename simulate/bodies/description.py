@@ -19,8 +19,9 @@ from nwn_dsl.library import library_path
 
 __all__ = [
     "Actuator", "BodyDescription", "BodyDescriptionError", "Box", "BusEncoding", "Capsule", "Cylinder", "DEFAULT_PATH",
-    "FootPoint", "GroundContact", "IDENTITY", "Joint", "Layout", "Leg", "MAIN_BODY", "MainBody", "Mat3", "PartContact",
-    "Physics", "Pose", "RANDOM_POSTURE", "RandomPosture", "Segment", "Shape", "Vec3", "load_body_description",
+    "FallCriteria", "FootPoint", "GroundContact", "IDENTITY", "Joint", "Layout", "Leg", "MAIN_BODY", "MainBody", "Mat3",
+    "PartContact", "Physics", "Pose", "RANDOM_POSTURE", "RandomPosture", "Robustness", "Segment", "Shape",
+    "SlipCriteria", "StumbleCriteria", "Vec3", "load_body_description",
 ]
 
 Vec3 = tuple[float, float, float]
@@ -311,7 +312,8 @@ class RandomPosture(_Strict):
     level : str
         The joint solved to keep the foot on the ground.
     level_range : float
-    foot : FootPoint
+    foot : FootPoint or None
+        Default: the description's ``foot``.
     settle : float
         s.
     """
@@ -321,7 +323,7 @@ class RandomPosture(_Strict):
     half_width: dict[str, float]
     level: str
     level_range: float = Field(gt=0)
-    foot: FootPoint
+    foot: FootPoint | None = None
     settle: float = Field(ge=0)
 
     @model_validator(mode="after")
@@ -361,6 +363,77 @@ class BusEncoding(_Strict):
         if self.client_range[0] >= self.client_range[1] or self.host_range[0] >= self.host_range[1]:
             raise ValueError("bus_encoding: client_range and host_range must be increasing pairs")
         return self
+
+
+class FallCriteria(_Strict):
+    """A fall: the main body's centre of mass lower than ``min_height`` (m) above the ground
+    below it, or its roll or pitch beyond ``max_tilt`` (rad) in either direction.
+
+    Attributes
+    ----------
+    min_height : float
+        m.
+    max_tilt : float
+        rad.
+    """
+
+    min_height: float = Field(gt=0)
+    max_tilt: float = Field(gt=0, le=3.15)
+
+
+class StumbleCriteria(_Strict):
+    """A stumble: a swing after which the foot finds no ground within ``touchdown_within`` s of
+    its end (a missed step), or a swing in which the foot meets something between the fractions
+    ``swing_window`` of its duration (an obstacle; contacts near lift-off and touch-down are normal).
+
+    Attributes
+    ----------
+    touchdown_within : float
+        s.
+    swing_window : (float, float)
+        Fractions of a swing.
+    """
+
+    touchdown_within: float = Field(gt=0)
+    swing_window: tuple[float, float]
+
+    @model_validator(mode="after")
+    def _window(self) -> StumbleCriteria:
+        low, high = self.swing_window
+        if not 0 <= low < high <= 1:
+            raise ValueError("robustness.stumble.swing_window: fractions 0 <= low < high <= 1 of a swing")
+        return self
+
+
+class SlipCriteria(_Strict):
+    """A slip: a foot that slides more than ``distance`` (m, in the ground plane) during one
+    uninterrupted ground contact.
+
+    Attributes
+    ----------
+    distance : float
+        m.
+    """
+
+    distance: float = Field(gt=0)
+
+
+class Robustness(_Strict):
+    """What the analysis counts as a fall, a stumble and a slip of this body (the manifest
+    carries it; ``analysis.robustness`` reads it from there).
+
+    Attributes
+    ----------
+    source : str
+    fall : FallCriteria
+    stumble : StumbleCriteria
+    slip : SlipCriteria
+    """
+
+    source: str
+    fall: FallCriteria
+    stumble: StumbleCriteria
+    slip: SlipCriteria
 
 
 class Layout(_Strict):
@@ -415,11 +488,19 @@ class BodyDescription(_Strict):
     bus_encoding: BusEncoding | None = None
     main_body: MainBody
     legs: dict[str, Leg] = Field(min_length=1)
+    #: The point of each leg that stands on the ground (random postures level it; slips are
+    #: measured there).
+    foot: FootPoint | None = None
     random_posture: RandomPosture | None = None
+    robustness: Robustness | None = None
 
     @model_validator(mode="after")
     def _check_consistency(self) -> BodyDescription:
         postures = set(self.postures)
+        if self.foot is not None:
+            for leg_id, leg in self.legs.items():
+                if self.foot.segment not in leg.segments:
+                    raise ValueError(f"foot: leg {leg_id} has no segment {self.foot.segment!r}")
         if RANDOM_POSTURE in postures:
             raise ValueError(f"postures: {RANDOM_POSTURE!r} is reserved for the random_posture block")
         if self.random_posture is not None:
@@ -470,6 +551,13 @@ class BodyDescription(_Strict):
         return self
 
     @property
+    def foot_point(self) -> FootPoint | None:
+        """The foot of every leg: the description's ``foot``, else the random posture's."""
+        if self.foot is not None:
+            return self.foot
+        return self.random_posture.foot if self.random_posture is not None else None
+
+    @property
     def total_mass(self) -> float:
         """Sum of all part masses."""
         legs = sum(seg.mass for leg in self.legs.values() for seg in leg.segments.values())
@@ -484,8 +572,10 @@ def _check_random_posture(description: BodyDescription) -> None:
         for joint in (*spec.half_width, spec.level):
             if joint not in leg.joints:
                 raise ValueError(f"random_posture: leg {leg_id} has no joint {joint!r}")
-        if spec.foot.segment not in leg.segments:
-            raise ValueError(f"random_posture.foot: leg {leg_id} has no segment {spec.foot.segment!r}")
+        if description.foot_point is None:
+            raise ValueError("random_posture needs a foot (the description's 'foot' or its own)")
+        if description.foot_point.segment not in leg.segments:
+            raise ValueError(f"random_posture.foot: leg {leg_id} has no segment {description.foot_point.segment!r}")
 
 
 def _require_postures(values: dict, postures: set[str], where: str) -> None:

@@ -8,12 +8,12 @@ close-match hint, as Gymnasium's ``make`` does.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
 from nwn_dsl.errors import suggest
-from nwn_dsl.library import library_path
+from nwn_dsl.library import named_documents
 
 from .description import load_body_description
 
@@ -46,11 +46,7 @@ def _descriptions(roots: Sequence[Path] = ()) -> dict[str, Path]:
 
     A circuit copied out with ``nwn circuits --copy`` thus runs on its own, editable, bodies.
     """
-    found: dict[str, Path] = {}
-    for folder in [Path(r) / _BODIES_FOLDER for r in roots] + [library_path(_BODIES_FOLDER)]:
-        for path in sorted(folder.glob("*.yaml")):
-            found.setdefault(load_body_description(path).name, path)
-    return found
+    return named_documents(_BODIES_FOLDER, roots, lambda path: load_body_description(path).name)
 
 
 def body_names(roots: Sequence[Path] = ()) -> list[str]:
@@ -109,8 +105,9 @@ def resolve_body(name: str, roots: Sequence[Path] = ()) -> BodySpec:
 
 
 def make_body(name: str, posture: str, *, physics_dt: float | None = None, gui: bool = False,
-              seed: int | None = None, roots: Sequence[Path] = ()):
-    """Build the body ``name`` at ``posture``.
+              seed: int | None = None, roots: Sequence[Path] = (), scene=None, disturbances=None,
+              amputation: Mapping[str, str] | None = None):
+    """Build the body ``name`` at ``posture`` in ``scene``, with ``disturbances`` and an ``amputation``.
 
     Parameters
     ----------
@@ -123,6 +120,12 @@ def make_body(name: str, posture: str, *, physics_dt: float | None = None, gui: 
     seed : int, optional
         Draws a random posture.
     roots : sequence of pathlib.Path, optional
+    scene : simulate.world.scene.Scene, optional
+        The ground (``None``: the plane z = 0).
+    disturbances : simulate.world.disturbances.Disturbances, optional
+        A push on the main body, a slip of one foot.
+    amputation : mapping of str to str, optional
+        Leg → the segment it is cut below.
 
     Returns
     -------
@@ -132,13 +135,22 @@ def make_body(name: str, posture: str, *, physics_dt: float | None = None, gui: 
     Raises
     ------
     ValueError
-        An unknown body or posture.
+        For an unknown body or posture, or a world a frozen body cannot have (its joints never
+        move: it stands on no ground, is pushed by nothing and has all its legs).
     """
     spec = resolve_body(name, roots)
     if spec.frozen:
         from .frozen import FrozenBody
 
+        worldly = [what for what, given in (("a scene other than the plane z = 0",
+                                             scene is not None and not scene.is_flat_plane),
+                                            ("disturbances", bool(disturbances)), ("an amputation", bool(amputation)))
+                   if given]
+        if worldly:
+            raise ValueError(f"body '{name}' holds its joints and touches nothing: it cannot have "
+                             f"{' or '.join(worldly)}")
         return FrozenBody(spec.description_path, posture=posture, seed=seed)
     from .hector import PyBulletHector
 
-    return PyBulletHector(spec.description_path, posture=posture, physics_dt=physics_dt, gui=gui, seed=seed)
+    return PyBulletHector(spec.description_path, posture=posture, physics_dt=physics_dt, gui=gui, seed=seed,
+                          scene=scene, disturbances=disturbances, amputation=amputation)
