@@ -39,7 +39,13 @@ def cmd_export(ns: argparse.Namespace) -> int:
 
 
 def register(sub) -> None:
-    """Add ``nwn export`` to the ``nwn`` subcommands."""
+    """Add ``nwn export`` to the ``nwn`` subcommands.
+
+    Parameters
+    ----------
+    sub : argparse._SubParsersAction
+        The ``nwn`` parser's subcommands (:func:`nwn.cli.main.build_parser`).
+    """
     p = sub.add_parser("export", help="write the circuit as NeuroML2/LEMS files (validate, cross-check in jNeuroML)",
                        description="Write the compiled circuit as a NeuroML2 network with LEMS ComponentTypes and a "
                                    "LEMS simulation file that runs nwn's step exactly (docs/interchange.md). The run "
