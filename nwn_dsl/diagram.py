@@ -18,7 +18,8 @@ import math
 import re
 import shutil
 import subprocess
-from collections.abc import Iterable
+import textwrap
+from collections.abc import Iterable, Mapping
 from pathlib import Path
 from typing import Any, NamedTuple
 
@@ -29,6 +30,8 @@ from .errors import suggest
 
 FORMATS = ("dot", "graphml", "svg", "png")
 RENDERERS = ("auto", "graphviz", "matplotlib")
+#: ``collapse`` of :func:`export`: nothing, or one node per group.
+COLLAPSE = (None, "groups")
 DOT_TIMEOUT = 300.0
 
 PALETTE = {
@@ -51,7 +54,7 @@ INJECTION_COLOUR = "#8b4513"
 DIFF_COLOURS = {"added": "#8e24aa", "removed": "#9e9e9e", "changed": "#ef6c00"}
 DIFF_ADDED_FILL = "#e8c8f0"
 SHAPES = {"leaky": "ellipse", "bandpass": "doublecircle", "input": "box", "population": "box",
-          "constant": "diamond"}
+          "constant": "diamond", "group": "box3d"}
 _HEX = re.compile(r"^#[0-9a-fA-F]{6}$")
 
 
@@ -174,7 +177,14 @@ def node_label(attrs: dict, name: str) -> str:
 
 
 def edge_label(attrs: dict) -> str:
-    """Weight to 4 significant digits, the expression of a modulated weight, or the injection gain."""
+    """Weight to 4 significant digits, the expression of a modulated weight, or the injection
+    gain; a summed edge of :func:`nwn_dsl.views.collapse_groups` reads ``Σ1.5 (3)`` (sum and
+    number of connections, plus how many have per-step weights)."""
+    if "count" in attrs:
+        total = attrs.get("gain") if attrs.get("kind") == "injection" else attrs.get("weight")
+        prefix = "Σ×" if attrs.get("kind") == "injection" else "Σ"
+        modulated = f" +{attrs['modulated']} modulated" if attrs.get("modulated") else ""
+        return f"{prefix}{_number(total)} ({attrs['count']}){modulated}"
     if attrs.get("kind") == "injection":
         return f"{attrs.get('rule', '')} ×{_number(attrs.get('gain'))}"
     if attrs.get("modulated"):
@@ -186,8 +196,9 @@ def _number(value: Any) -> str:
     return f"{value:.4g}" if isinstance(value, (int, float)) else ""
 
 
-def _group_title(instance: str, group: str) -> str:
-    return " · ".join(p for p in (instance or "global", group or "ungrouped") if p)
+def _group_title(instance: str, group: str, grouped: bool = True) -> str:
+    """``FL · alpha_pro``; only the instance when the nodes are groups themselves (``grouped`` false)."""
+    return " · ".join(p for p in (instance or "global", (group or "ungrouped") if grouped else "") if p)
 
 
 # ---------------------------------------------------------------- DOT
@@ -484,38 +495,117 @@ def node_positions(boxes: list[_Box]) -> dict[str, tuple[float, float]]:
     return pos
 
 
+#: Graphs up to this many units are drawn at a readable scale on a figure sized to them, with
+#: edge labels; larger ones fill a poster-sized figure.
+SMALL_GRAPH = 60
+#: Largest figure of a small graph (inches): 1,728 × 1,008 px in a browser, one screen.
+_SMALL_MAX = (18.0, 10.5)
+#: Edge labels are drawn on small graphs with up to this many edges (beyond, they overlap).
+LABELLED_EDGES = 45
+_INCH_PER_CELL = 0.8
+_COLUMN_GAP = 3.2  # layout units between the columns of a neighbourhood
+_ROW_GAP = 1.25
+
+
+def layered_positions(G: nx.MultiDiGraph) -> tuple[dict[str, tuple[float, float]], float, float]:
+    """Positions (y downwards) of a graph whose nodes have a ``column`` (see
+    :func:`nwn_dsl.views.neighbourhood`): one column per value, the focus in the middle; in
+    each column, units ordered by the mean row of their neighbours in the column next nearer
+    the focus (fewer crossings), then in declaration order."""
+    columns: dict[int, list[str]] = {}
+    for n, d in G.nodes(data=True):
+        columns.setdefault(int(d["column"]), []).append(n)
+    tallest = max((len(v) for v in columns.values()), default=1)
+    lo = min(columns, default=0)
+    row: dict[str, float] = {}
+    for c in sorted(columns, key=lambda c: (abs(c), c > 0)):
+        names = columns[c]
+        if c != 0:
+            inner = c + 1 if c < 0 else c - 1
+            def key(n: str, inner: int = inner) -> float:
+                near = [row[m] for m in nx.all_neighbors(G, n) if m in row and int(G.nodes[m]["column"]) == inner]
+                return sum(near) / len(near) if near else float("inf")
+            names = sorted(names, key=key)
+        offset = (tallest - len(names)) / 2
+        for i, n in enumerate(names):
+            row[n] = offset + i
+    pos = {n: (1.0 + (int(G.nodes[n]["column"]) - lo) * _COLUMN_GAP, 0.8 + row[n] * _ROW_GAP) for n in G}
+    width = 2.0 + (max(columns, default=0) - lo) * _COLUMN_GAP
+    return pos, width, 1.1 + (tallest - 1) * _ROW_GAP + 0.5
+
+
 def render_matplotlib(G: nx.MultiDiGraph, path: str | Path, fmt: str = "svg") -> None:
     """The Graphviz-free diagram: boxes per group, Fig. 2 colours, triangle/dot arrowheads.
 
-    A bare :class:`~matplotlib.figure.Figure` (no pyplot) leaves the caller's backend alone."""
+    A neighbourhood (nodes with ``column``) is drawn in columns, causes left and effects right;
+    a small graph (up to :data:`SMALL_GRAPH` units) on a figure sized to it with its edge
+    labels. A bare :class:`~matplotlib.figure.Figure` (no pyplot) leaves the caller's backend
+    alone."""
     from matplotlib.figure import Figure
 
+    small = G.number_of_nodes() <= SMALL_GRAPH
+    layered = small and G.number_of_nodes() > 0 and all("column" in d for _, d in G.nodes(data=True))
     scale = max(1.0, min(2.5, math.sqrt(G.number_of_nodes() / 300)))
-    fig_w, fig_h = 24 * scale, 18 * scale
-    boxes, width, height = layout_boxes(G, aspect=(fig_w * 0.98) / (fig_h * 0.95))
-    pos = {n: (x, height - y) for n, (x, y) in node_positions(boxes).items()}
-    fig = Figure(figsize=(fig_w, fig_h))
-    ax = fig.add_axes((0.01, 0.01, 0.98, 0.95))
+    if layered:
+        boxes: list[_Box] = []
+        raw, width, height = layered_positions(G)
+    else:
+        aspect = 16 / 9 if small else (24 * 0.98) / (18 * 0.95)
+        boxes, width, height = layout_boxes(G, aspect=aspect)
+        raw = node_positions(boxes)
+    pos = {n: (x, height - y) for n, (x, y) in raw.items()}
+    span_w, span_h = width + 2 * _GAP, height + 2 * _GAP
+    if small:
+        inch = min(_INCH_PER_CELL, _SMALL_MAX[0] / span_w, (_SMALL_MAX[1] - 1.6) / span_h)
+        axes_w, axes_h = span_w * inch, span_h * inch
+        fig_w, fig_h = max(axes_w, 7.0), axes_h + 1.6  # title band 0.6 in, legend band 1.0 in
+        fig = Figure(figsize=(fig_w, fig_h))
+        ax = fig.add_axes(((fig_w - axes_w) / 2 / fig_w, 1.0 / fig_h, axes_w / fig_w, axes_h / fig_h))
+        unit_pts = inch * 72
+        font = max(5.0, min(8.5, 0.16 * unit_pts))
+    else:
+        fig_w, fig_h = 24 * scale, 18 * scale
+        fig = Figure(figsize=(fig_w, fig_h))
+        ax = fig.add_axes((0.01, 0.01, 0.98, 0.95))
+        unit_pts = min(fig_w * 0.98 / span_w, fig_h * 0.95 / span_h) * 72
+        font = max(1.5, min(7.0, 0.075 * unit_pts))
     ax.set_xlim(-_GAP, width + _GAP)
     ax.set_ylim(-_GAP, height + _GAP)
     ax.set_aspect("equal", adjustable="box")
     ax.axis("off")
-    unit_pts = min(fig_w * 0.98 / (width + 2 * _GAP), fig_h * 0.95 / (height + 2 * _GAP)) * 72
-    font = max(1.5, min(7.0, 0.075 * unit_pts))
-    _draw_boxes(ax, boxes, height, font)
-    _draw_edges(ax, G, pos, radius=0.2, unit_pts=unit_pts)
-    _draw_nodes(ax, G, pos, unit_pts, font)
-    _draw_legend(fig, font)
+    _draw_boxes(ax, boxes, height, font, grouped=not any(d.get("kind") == "group" for _, d in G.nodes(data=True)))
+    _draw_edges(ax, G, pos, radius=0.2, unit_pts=unit_pts, bow=layered, line_width=0.8 if small else None)
+    if small and G.number_of_edges() <= LABELLED_EDGES:
+        _draw_edge_labels(ax, G, pos, font * 0.85, bow=layered)
+    _draw_nodes(ax, G, pos, unit_pts, font, names=small)
+    _draw_legend(fig, font if small else font * 1.8, bottom=small)
     title = G.graph.get("name") or "circuit"
     if G.graph.get("selection"):
         title += f" — {G.graph['selection']}"
     title += _diff_legend(G)
-    fig.suptitle(f"{title}  ({G.number_of_nodes()} units, {G.number_of_edges()} connections)",
-                 fontsize=font * 2, y=0.99)
-    fig.savefig(path, format=fmt, dpi=150 if scale == 1.0 else 100)
+    what = "groups" if any(d.get("kind") == "group" for _, d in G.nodes(data=True)) else "units"
+    title = f"{title}  ({G.number_of_nodes()} {what}, {G.number_of_edges()} connections)"
+    size = font * (1.3 if small else 2)
+    title = "\n".join(textwrap.wrap(title, max(20, int(fig_w * 72 / (size * 0.6))))) if small else title
+    fig.suptitle(title, fontsize=size, y=1 - 0.1 / fig_h if small else 0.99, va="top" if small else "center")
+    fig.savefig(path, format=fmt, dpi=110 if small else (150 if scale == 1.0 else 100))
 
 
-def _draw_boxes(ax, boxes: list[_Box], height: float, font: float) -> None:
+def _draw_edge_labels(ax, G: nx.MultiDiGraph, pos: dict, font: float, bow: bool = False) -> None:
+    """Each connection's weight (or gain) at the middle of its line, on a white patch."""
+    for u, v, d in G.edges(data=True):
+        if u == v:
+            continue
+        points = _edge_path(pos[u], pos[v], 0.0, bow)[0]
+        x, y = points[1] if len(points) == 3 else ((points[0][0] + points[1][0]) / 2, (points[0][1] + points[1][1]) / 2)
+        text = edge_label(d)
+        if text:
+            ax.text(x, y, text, ha="center", va="center", fontsize=font, zorder=5.5,
+                    color=INJECTION_COLOUR if d.get("kind") == "injection" else "#303030",
+                    bbox={"boxstyle": "round,pad=0.1", "facecolor": "white", "edgecolor": "none", "alpha": 0.85})
+
+
+def _draw_boxes(ax, boxes: list[_Box], height: float, font: float, grouped: bool = True) -> None:
     from matplotlib.patches import FancyBboxPatch
 
     for b in boxes:
@@ -523,7 +613,7 @@ def _draw_boxes(ax, boxes: list[_Box], height: float, font: float) -> None:
         top = height - b.y
         ax.add_patch(FancyBboxPatch((b.x + 0.1, top - h + 0.1), w - 0.2, h - 0.2, boxstyle="round,pad=0.05",
                                     facecolor="#f6f6f6", edgecolor="#9a9a9a", linewidth=0.6, zorder=0))
-        ax.text(b.x + w / 2, top - _TITLE * 0.5, _group_title(*b.key), ha="center", va="center",
+        ax.text(b.x + w / 2, top - _TITLE * 0.5, _group_title(*b.key, grouped), ha="center", va="center",
                 fontsize=font * 1.15, fontweight="bold", zorder=1)
 
 
@@ -539,7 +629,21 @@ def _edge_geometry(p: tuple[float, float], q: tuple[float, float], radius: float
     return start, end, (ux, uy)
 
 
-def _draw_edges(ax, G: nx.MultiDiGraph, pos: dict, radius: float, unit_pts: float) -> None:
+def _edge_path(p: tuple[float, float], q: tuple[float, float], radius: float, bow: bool):
+    """The points of an edge's line, its end and the direction it arrives in. With ``bow``, an
+    edge between two units of one column bends out to the side instead of crossing the units
+    between them."""
+    if not bow or abs(p[0] - q[0]) > 1e-9:
+        start, end, direction = _edge_geometry(p, q, radius)
+        return [start, end], end, direction
+    side = (p[0] + 0.9, (p[1] + q[1]) / 2)
+    start = _edge_geometry(p, side, radius)[0]
+    end, direction = _edge_geometry(side, q, radius)[1:]
+    return [start, side, end], end, direction
+
+
+def _draw_edges(ax, G: nx.MultiDiGraph, pos: dict, radius: float, unit_pts: float, bow: bool = False,
+                line_width: float | None = None) -> None:
     from matplotlib.collections import LineCollection, PolyCollection
 
     styles = {"excitatory": ([], "#303030", "solid"), "inhibitory": ([], "black", "solid"),
@@ -549,19 +653,19 @@ def _draw_edges(ax, G: nx.MultiDiGraph, pos: dict, radius: float, unit_pts: floa
         if u == v:
             loops.append(pos[u])
             continue
-        start, end, (ux, uy) = _edge_geometry(pos[u], pos[v], radius)
+        points, end, (ux, uy) = _edge_path(pos[u], pos[v], radius, bow)
         kind = "injection" if d.get("kind") == "injection" else ("inhibitory" if d.get("sign") == "inhibitory"
                                                                   else "excitatory")
-        styles[kind][0].append((start, end))
+        styles[kind][0].append(points)
         if kind == "inhibitory":
             dots.append(end)
         else:
             base = (end[0] - ux * 0.16, end[1] - uy * 0.16)
             px, py = -uy * 0.07, ux * 0.07
             triangles.append((end, (base[0] + px, base[1] + py), (base[0] - px, base[1] - py)))
-    line_width = max(0.15, min(0.6, unit_pts / 250))
+    line_width = line_width or max(0.15, min(0.6, unit_pts / 250))
     for mark, colour in DIFF_COLOURS.items():
-        marked = [_edge_geometry(pos[u], pos[v], radius)[:2] for u, v, d in G.edges(data=True)
+        marked = [_edge_path(pos[u], pos[v], radius, bow)[0] for u, v, d in G.edges(data=True)
                   if d.get("diff") == mark and u != v]
         if marked:
             styles[mark] = (marked, colour, "dashed" if mark == "removed" else "solid")
@@ -583,12 +687,13 @@ def _draw_edges(ax, G: nx.MultiDiGraph, pos: dict, radius: float, unit_pts: floa
 
 
 _MARKERS = {"leaky": ("o", 0.4), "bandpass": ("o", 0.4), "input": ("s", 0.36), "population": ("s", 0.22),
-            "constant": ("D", 0.3)}
+            "constant": ("D", 0.3), "group": ("s", 0.42)}
 
 
-def _draw_nodes(ax, G: nx.MultiDiGraph, pos: dict, unit_pts: float, font: float) -> None:
+def _draw_nodes(ax, G: nx.MultiDiGraph, pos: dict, unit_pts: float, font: float, names: bool = False) -> None:
     """Markers by kind (circle, double circle for band-pass, squares for inputs and population
-    elements, diamonds for constants), the ref number inside and the label below."""
+    elements, diamonds for constants), the ref number inside and the label below; with
+    ``names``, the flat name below the label in grey (what the circuit files call the unit)."""
     by_marker: dict[tuple[str, float], tuple[list, list, list]] = {}
     rings: list[tuple[float, float]] = []
     for name, d in G.nodes(data=True):
@@ -605,6 +710,9 @@ def _draw_nodes(ax, G: nx.MultiDiGraph, pos: dict, unit_pts: float, font: float)
             ax.text(x, y, str(ref), ha="center", va="center", fontsize=font * 0.9, zorder=6)
         label = str(d.get("label") or d.get("local") or name)
         ax.text(x, y - 0.27, label, ha="center", va="top", fontsize=font, zorder=6, clip_on=True)
+        if names and d.get("kind") != "group" and label != name:
+            ax.text(x, y - 0.27 - font / unit_pts * 1.25, name, ha="center", va="top", fontsize=font * 0.75,
+                    color="#5f6368", zorder=6, clip_on=True)
     if rings:
         xs, ys = zip(*rings)
         ax.scatter(xs, ys, s=(0.5 * unit_pts) ** 2, facecolors="none", edgecolors="black", linewidths=0.5, zorder=4)
@@ -626,7 +734,7 @@ def _draw_node_marks(ax, G: nx.MultiDiGraph, pos: dict, unit_pts: float) -> None
                    zorder=4.5)
 
 
-def _draw_legend(fig, font: float) -> None:
+def _draw_legend(fig, font: float, bottom: bool = False) -> None:
     from matplotlib.lines import Line2D
     from matplotlib.patches import Patch
 
@@ -637,26 +745,66 @@ def _draw_legend(fig, font: float) -> None:
     handles += [Line2D([], [], color="#303030", marker=">", markerfacecolor="white", label="excitatory"),
                 Line2D([], [], color="black", marker="o", markersize=3, label="inhibitory"),
                 Line2D([], [], color=INJECTION_COLOUR, linestyle="--", label="injection")]
-    fig.legend(handles=handles, loc="lower right", fontsize=font * 1.8, frameon=True, ncol=2)
+    if bottom:
+        fig.legend(handles=handles, loc="lower center", fontsize=font * 0.85, frameon=False, ncol=6)
+    else:
+        fig.legend(handles=handles, loc="lower right", fontsize=font, frameon=True, ncol=2)
 
 
 # ---------------------------------------------------------------- convenience
 
 
 def export(path_or_graph: str | Path | nx.MultiDiGraph, out: str | Path, fmt: str, module: str | None = None,
-           instance: str | None = None, overlays: Iterable[str | Path] = (), renderer: str = "auto") -> Exported:
-    """``nwn diagram``: load (or take) a circuit graph, select a part, write it in ``fmt``."""
+           instance: str | None = None, overlays: Iterable[str | Path] = (), renderer: str = "auto",
+           focus: str | None = None, hops: int = 1, collapse: str | None = None,
+           params: Mapping[str, float] | None = None) -> Exported:
+    """``nwn diagram``: load (or take) a circuit graph, select a part, write it in ``fmt``.
+
+    Parameters
+    ----------
+    path_or_graph
+        A circuit file (with ``overlays`` and ``params`` applied) or a graph of
+        :func:`nwn_dsl.circuit_graph`.
+    out, fmt
+        The file to write and its format, one of :data:`FORMATS`.
+    module, instance
+        Draw only one instance (or a module's first one), see :func:`select`.
+    focus, hops
+        Draw only the neighbourhood of a unit (or of a recorded signal ``INSTANCE.SIGNAL``):
+        ``hops`` connections upstream and downstream, see :func:`nwn_dsl.views.neighbourhood`.
+    collapse
+        ``"groups"``: one node per group, connections summed (:func:`nwn_dsl.views.collapse_groups`).
+    renderer
+        For svg and png: ``auto`` (Graphviz when installed), ``graphviz`` or ``matplotlib``.
+
+    Raises
+    ------
+    ValueError
+        For an unknown format, collapse mode, instance, module or unit (the message names it).
+    """
+    from . import views
+
     if fmt not in FORMATS:
         raise ValueError(f"unknown diagram format '{fmt}'{suggest(fmt, FORMATS)}; use {', '.join(FORMATS)}")
+    if collapse not in COLLAPSE:
+        raise ValueError(f"unknown collapse mode '{collapse}'{suggest(str(collapse), COLLAPSE[1:])}; "
+                         f"use {', '.join(str(c) for c in COLLAPSE[1:])}")
+    if focus is not None and (module is not None or instance is not None):
+        raise ValueError("a focus selects its own part of the circuit: give it without a module or instance")
     if isinstance(path_or_graph, nx.Graph):
-        if tuple(overlays):
-            raise ValueError("overlays apply to a circuit file, not to an already built graph")
+        if tuple(overlays) or params:
+            raise ValueError("overlays and parameters apply to a circuit file, not to an already built graph")
         G = path_or_graph
     else:
         from .api import circuit_graph
 
-        G = circuit_graph(path_or_graph, overlays)
-    G = select(G, module=module, instance=instance)
+        G = circuit_graph(path_or_graph, overlays, params)
+    if focus is not None:
+        G = views.neighbourhood(G, views.resolve_units(G, focus), hops, title=focus)
+    else:
+        G = select(G, module=module, instance=instance)
+    if collapse == "groups":
+        G = views.collapse_groups(G)
     out = Path(out)
     if fmt == "dot":
         out.write_text(to_dot(G), encoding="utf-8")

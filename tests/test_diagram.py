@@ -10,9 +10,11 @@ from pathlib import Path
 
 import networkx as nx
 import pytest
+from nwn_testing import write_rich
 
 from nwn_dsl import circuit_graph, expr
 from nwn_dsl import diagram as D
+from nwn_dsl import views as V
 
 ROOT = Path(__file__).resolve().parents[1]
 HEXAPOD = ROOT / "circuits" / "neurowalknet" / "hexapod.yaml"
@@ -338,3 +340,126 @@ def test_one_leg_of_neurowalknet_renders(tmp_path: Path) -> None:
     assert D.render(leg, tmp_path / "fl.png", "png", renderer="matplotlib") == "matplotlib"
     nodes, edges = parse_dot(D.to_dot(leg))
     assert len(nodes) == leg.number_of_nodes() and len(edges) == leg.number_of_edges()
+
+
+# ---------------------------------------------------------------- focused and collapsed views
+
+
+def test_neighbourhood_goes_upstream_left_and_downstream_right(graph: nx.MultiDiGraph) -> None:
+    sub = V.neighbourhood(graph, ["left.st"], hops=1)
+    columns = {n: d["column"] for n, d in sub.nodes(data=True)}
+    assert columns == {"left.sw": -1, "left.st": 0, "left.out": 1}
+    two = V.neighbourhood(graph, ["left.st"], hops=2)
+    assert {n: d["column"] for n, d in two.nodes(data=True)} == {**columns, "right.recv": 2}  # over the coupling
+    assert "velocity" not in two  # read by sw's current, not a connection
+    assert list(two) == [n for n in graph if n in two]
+    assert V.neighbourhood(graph, ["left.st"], hops=0).number_of_nodes() == 1
+
+
+def test_neighbourhood_bounds_hops_and_names_units(graph: nx.MultiDiGraph) -> None:
+    with pytest.raises(ValueError, match=f"between 0 and {V.MAX_HOPS}"):
+        V.neighbourhood(graph, ["left.st"], hops=10**12)
+    with pytest.raises(ValueError, match="did you mean 'left.st'"):
+        V.neighbourhood(graph, ["left.stt"], hops=1)
+
+
+def test_a_twin_comes_with_its_original_without_the_copied_inputs(graph: nx.MultiDiGraph) -> None:
+    units = V.resolve_units(graph, "left.st")
+    assert units == ["left.st", "left.st_inh"]
+    sub = V.neighbourhood(graph, units, hops=1)
+    assert "left.recv" in sub  # the twin's output
+    assert not any(d.get("twin_copy") for _, _, d in sub.edges(data=True))
+    assert sub.nodes["left.st_inh"]["column"] == 0
+
+
+def test_a_recorded_signal_stands_for_the_units_it_reads(tmp_path: Path) -> None:
+    graph = circuit_graph(write_rich(tmp_path))
+    assert V.resolve_units(graph, "B.swing") == ["B.x", "B.y"]  # swing: x > y
+    assert V.resolve_units(graph, "B.mn") == ["B.x", "B.y"]  # mn: [x, y]
+    with pytest.raises(ValueError, match="units named like it: A.extra.0, A.extra.1"):
+        V.resolve_units(graph, "A.extra")
+
+
+def test_collapse_sums_the_connections_between_groups(graph: nx.MultiDiGraph) -> None:
+    H = V.collapse_groups(graph)
+    assert set(H) == {V.group_key(d["instance"], d["group"]) for _, d in graph.nodes(data=True)}
+    assert H.nodes["left.alpha_stance"]["units"] == 2 and H.nodes["left.alpha_stance"]["kind"] == "group"
+    for (a, b, kind, sign), edges in _group_edges(graph).items():
+        data = H.edges[a, b, f"{kind}:{sign or ''}"]
+        assert data["count"] == len(edges)
+        if kind == "injection":
+            assert data["gain"] == pytest.approx(sum(d["gain"] for d in edges))
+        else:
+            assert data["weight"] == pytest.approx(sum(d["weight"] for d in edges if not d["modulated"]))
+            assert data["modulated"] == sum(1 for d in edges if d["modulated"])
+    assert H.number_of_edges() == len(_group_edges(graph))
+    copied = [(u, v) for u, v, d in graph.edges(data=True) if d.get("twin_copy")]
+    assert copied and H.edges["left.alpha_swing_sensor", "left.alpha_stance", "synapse:excitatory"]["count"] == 1
+    assert H.edges["left.alpha_mn", "right.srp_state", "injection:"]["gain"] == 2.0
+    assert D.edge_label(H.edges["left.alpha_swing_sensor", "left.rule5_gate", "synapse:excitatory"]) == \
+        "Σ0 (1) +1 modulated"
+
+
+def _group_edges(graph: nx.MultiDiGraph) -> dict[tuple, list[dict]]:
+    """The expected sums, grouped independently of the code under test."""
+    out: dict[tuple, list[dict]] = {}
+    key = {n: f"{d['instance']}.{d['group']}" if d["instance"] else d["group"] for n, d in graph.nodes(data=True)}
+    for u, v, d in graph.edges(data=True):
+        if key[u] != key[v] and not d.get("twin_copy"):
+            out.setdefault((key[u], key[v], d["kind"], d.get("sign") if d["kind"] == "synapse" else None),
+                           []).append(d)
+    return out
+
+
+def test_collapse_carries_the_marks_of_a_diff(circuit_file: Path, tmp_path: Path) -> None:
+    from nwn_dsl.diff import diff_graphs, highlight_graph
+
+    overlay = tmp_path / "o.yaml"
+    overlay.write_text("nwn: 1\noverlay: o\nmodules:\n  leg:\n    units:\n      add: [{name: new, group: alpha_mn}]\n"
+                       "    synapses:\n      override: {sw -> st: 2}\n      remove: [st_inh -| recv]\n"
+                       "      add: {new -> out: 1}\n")
+    a, b = circuit_graph(circuit_file), circuit_graph(circuit_file, [overlay])
+    H = V.collapse_groups(highlight_graph(a, b, diff_graphs(a, b), "left"))
+    assert H.edges["left.alpha_swing_sensor", "left.alpha_stance", "synapse:excitatory"]["diff"] == "changed"
+    assert H.edges["left.alpha_stance", "left.srp_state", "synapse:inhibitory"]["diff"] == "removed"
+    assert H.nodes["left.alpha_mn"]["diff"] == "changed" and H.nodes["left.alpha_mn"]["internal"] == 1
+    assert "diff" not in H.nodes["left.rule5_gate"]
+
+
+@pytest.mark.parametrize("fmt", D.FORMATS)
+def test_focus_and_collapse_in_every_format(circuit_file: Path, tmp_path: Path, fmt: str) -> None:
+    focus = D.export(circuit_file, tmp_path / f"f.{fmt}", fmt, focus="left.st", renderer="matplotlib")
+    groups = D.export(circuit_file, tmp_path / f"g.{fmt}", fmt, collapse="groups", renderer="matplotlib")
+    both = D.export(circuit_file, tmp_path / f"b.{fmt}", fmt, focus="left.st", collapse="groups",
+                    renderer="matplotlib")
+    for exported in (focus, groups, both):
+        assert exported.path.stat().st_size > 200
+    if fmt == "dot":
+        assert set(parse_dot(focus.path.read_text())[0]) == {"left.sw", "left.st", "left.st_inh", "left.out",
+                                                             "left.recv"}
+        assert set(parse_dot(both.path.read_text())[0]) == {"left.alpha_swing_sensor", "left.alpha_stance",
+                                                            "left.alpha_mn", "left.srp_state"}
+        nodes, edges = parse_dot(groups.path.read_text())
+        assert any(a["label"].startswith("Σ") for _, _, a in edges)
+        assert nodes["left.alpha_stance"]["shape"] == "box3d"
+    if fmt == "graphml":
+        back = nx.read_graphml(groups.path, force_multigraph=True)
+        assert back.nodes["left.alpha_stance"]["units"] == 2
+
+
+def test_export_refuses_a_focus_with_an_instance_and_bad_collapse(circuit_file: Path, tmp_path: Path) -> None:
+    with pytest.raises(ValueError, match="without a module or instance"):
+        D.export(circuit_file, tmp_path / "g.dot", "dot", focus="left.st", instance="left")
+    with pytest.raises(ValueError, match="did you mean 'groups'"):
+        D.export(circuit_file, tmp_path / "g.dot", "dot", collapse="group")
+
+
+@pytest.mark.parametrize("renderer", ["matplotlib", "graphviz"])
+def test_the_swing_neighbourhood_of_neurowalknet_fits_one_screen(tmp_path: Path, renderer: str) -> None:
+    if renderer == "graphviz" and not HAS_DOT:
+        pytest.skip(NO_DOT)
+    out = tmp_path / "f.svg"
+    D.export(HEXAPOD, out, "svg", focus="FL.swing", renderer=renderer)
+    head = out.read_text()[:2000]
+    width, height = (float(re.search(rf'{k}="([\d.]+)pt"', head).group(1)) * 4 / 3 for k in ("width", "height"))
+    assert 300 < width <= 1920 and 300 < height <= 1080, (width, height)

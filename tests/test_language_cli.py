@@ -77,6 +77,13 @@ def test_validate_rejects_python_tags_without_executing_them(tmp_path):
     (["validate", "c.yaml", "--set", "gain"], r"--set expects NAME=VALUE, got 'gain'"),
     (["info", "c.yaml", "--set", "gian=2"], r"--set gian: no global param 'gian' \(did you mean 'gain'\?\)"),
     (["info", "--json", "bad.yaml"], r"^bad\.yaml:4:1: unknown key 'synapses' in a circuit document"),
+    (["diagram", "c.yaml", "--hops", "2", "--format", "dot", "--out", "x.dot"], r"--hops needs --focus UNIT"),
+    (["diagram", "c.yaml", "--focus", "A.xx", "--format", "dot", "--out", "x.dot"], r"no unit 'A\.xx'"),
+    (["diagram", "c.yaml", "--focus", "A.x", "--hops", "-1", "--format", "dot", "--out", "x.dot"],
+     r"hops must be between 0 and 50, got -1"),
+    (["diagram", "c.yaml", "--focus", "A.x", "--instance", "A", "--format", "dot", "--out", "x.dot"],
+     r"not allowed with argument"),
+    (["diagram", "c.yaml", "--set", "gian=1", "--format", "dot", "--out", "x.dot"], r"no global param 'gian'"),
 ])
 def test_bad_command_lines_exit_2_with_a_message(tmp_path, args, message):
     write_rich(tmp_path)
@@ -115,3 +122,17 @@ def test_validate_and_info_of_the_hexapod():
     info = json.loads(r.stdout)
     assert info["instances"] == ["FL", "FR", "ML", "MR", "HL", "HR"]
     assert info["units"] == compile_circuit(HEXAPOD).n_units
+
+
+def test_diagram_focus_and_collapse_on_the_command_line(tmp_path):
+    write_rich(tmp_path)
+    r = nwn("diagram", "c.yaml", "--focus", "B.swing", "--hops", "2", "--set", "gain=5", "--format", "dot",
+            "--out", "f.dot", cwd=tmp_path)
+    assert r.returncode == 0 and "wrote f.dot (dot, text)" in r.stdout, r.stderr
+    text = (tmp_path / "f.dot").read_text()
+    assert '"B.x"' in text and '"B.y"' in text and "B.swing and 2 connections" in text
+    assert '"A.x"' not in text
+    assert '"B.out" -> "C.recv" [label="c1 ×5"' in text  # --set reaches the diagram
+    r = nwn("diagram", "c.yaml", "--collapse", "groups", "--format", "dot", "--out", "g.dot", cwd=tmp_path)
+    assert r.returncode == 0, r.stderr
+    assert 'label="ungrouped\\n' in (tmp_path / "g.dot").read_text()

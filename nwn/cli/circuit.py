@@ -9,8 +9,11 @@ from pathlib import Path
 
 from nwn.config import DEFAULT_CIRCUIT
 from nwn_dsl.errors import CircuitError, Location
+from nwn_dsl.views import MAX_HOPS
 
 from .common import add_circuit_argument, circuit_path, parse_assignments
+
+_DIAGRAM = Location("nwn diagram")
 
 
 def _add_circuit_arguments(p: argparse.ArgumentParser) -> None:
@@ -68,11 +71,15 @@ def cmd_info(ns: argparse.Namespace) -> int:
 def cmd_diagram(ns: argparse.Namespace) -> int:
     from nwn_dsl import diagram
 
+    if ns.hops is not None and ns.focus is None:
+        raise CircuitError("--hops needs --focus UNIT (the unit whose neighbourhood is drawn)", _DIAGRAM)
     try:
         path, renderer = diagram.export(str(circuit_path(ns.circuit)), ns.out, ns.format, module=ns.module,
-                                        instance=ns.instance, overlays=ns.overlay)
+                                        instance=ns.instance, overlays=ns.overlay, focus=ns.focus,
+                                        hops=1 if ns.hops is None else ns.hops, collapse=ns.collapse,
+                                        params=parse_assignments(ns.set_params) or None)
     except ValueError as exc:
-        raise CircuitError(str(exc)) from None
+        raise CircuitError(str(exc), _DIAGRAM) from None
     print(f"wrote {path} ({ns.format}, {renderer})")
     return 0
 
@@ -127,6 +134,12 @@ def register(sub) -> None:
     group = p.add_mutually_exclusive_group()
     group.add_argument("--module", help="only one module (its first instance)")
     group.add_argument("--instance", help="only one instance, e.g. FL")
+    group.add_argument("--focus", metavar="UNIT", help="only the neighbourhood of one unit (a flat name such as "
+                       "FL.state.swing, or a recorded signal INSTANCE.SIGNAL such as FL.swing)")
+    p.add_argument("--hops", type=int, default=None, metavar="N",
+                   help=f"with --focus: connections upstream and downstream (default 1, at most {MAX_HOPS})")
+    p.add_argument("--collapse", choices=["groups"], default=None,
+                   help="groups: one node per group, the connections between groups summed")
     p.add_argument("--format", choices=["dot", "graphml", "svg", "png"], required=True)
     p.add_argument("--out", required=True, help="output file")
     p.set_defaults(func=cmd_diagram)
