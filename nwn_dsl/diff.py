@@ -368,15 +368,20 @@ def _scalar_changes(category: str, a: Mapping, b: Mapping, instance: str) -> lis
 # ---------------------------------------------------------------- the diagram of one instance
 
 
-def highlight_graph(a: nx.MultiDiGraph, b: nx.MultiDiGraph, diff: CircuitDiff, instance: str) -> nx.MultiDiGraph:
-    """The graph of ``instance`` in ``b`` plus the parts of it that ``a`` had and ``b`` lost,
-    each node and edge marked with ``diff`` = added / removed / changed (or no mark).
+def highlight_graph(a: nx.MultiDiGraph, b: nx.MultiDiGraph, diff: CircuitDiff,
+                    instance: str | None) -> nx.MultiDiGraph:
+    """The graph of ``instance`` in ``b`` (the whole of ``b`` for None) plus the parts of it that
+    ``a`` had and ``b`` lost, each node and edge marked with ``diff`` = added / removed /
+    changed (or no mark).
 
     Global units wired to the instance come along as in :func:`nwn_dsl.diagram.select`."""
     from .diagram import select
 
-    H = select(b, instance=instance) if instance in b.graph.get("instances", {}) else nx.MultiDiGraph(b.graph)
-    old = select(a, instance=instance) if instance in a.graph.get("instances", {}) else nx.MultiDiGraph()
+    if instance is None:
+        H, old = b, a
+    else:
+        H = select(b, instance=instance) if instance in b.graph.get("instances", {}) else nx.MultiDiGraph(b.graph)
+        old = select(a, instance=instance) if instance in a.graph.get("instances", {}) else nx.MultiDiGraph()
     H = nx.MultiDiGraph(H)
     H.graph = dict(b.graph)
     marks_nodes: dict[str, str] = {}
@@ -402,7 +407,7 @@ def highlight_graph(a: nx.MultiDiGraph, b: nx.MultiDiGraph, diff: CircuitDiff, i
     for u, v, k in H.edges(keys=True):
         if (u, v, k) in marks_edges:
             H.edges[u, v, k]["diff"] = marks_edges[(u, v, k)]
-    H.graph["selection"] = f"changes in instance {instance}"
+    H.graph["selection"] = f"changes in instance {instance}" if instance is not None else "changes"
     return H
 
 
