@@ -3,9 +3,10 @@
 A run page has the run's provenance (experiment, circuit hash, overlays and what they change,
 velocity schedule, duration, seed, body, real-time factor, versions), the footfall plot (motor
 neuron bursts for a frozen body), the gait per leg and per time window, phases over time, the
-body's path and attitude, one leg's joint angles and motor neurons, that leg's circuit
-diagram and the run's video. A sweep page has the results table and a small footfall per
-run. Pages are written with :mod:`nwn.html`: no network, figures inline.
+body's path and attitude, one leg's joint angles and motor neurons, that leg's groups with a
+link to the circuit's explorer page (written beside the report) and the run's video. A sweep
+page has the results table and a small footfall per run. Pages are written with
+:mod:`nwn.html`: no network, figures inline.
 """
 
 from __future__ import annotations
@@ -209,7 +210,7 @@ def run_page(run_dir: str | Path, page: str | Path | None = None, leg: str | Non
     from analysis.run_dir import SUMMARY_NAME
     from analysis.timeline import gait_windows
 
-    from .report_circuit import circuit_context, diagram_fragment, overlay_fragment
+    from .report_circuit import circuit_context, diagram_fragment, explorer_fragment, overlay_fragment
 
     run_dir = Path(run_dir)
     page = Path(page) if page else run_dir / DEFAULT_NAME
@@ -269,7 +270,8 @@ def run_page(run_dir: str | Path, page: str | Path | None = None, leg: str | Non
                             swing[:, li] if swing is not None and swing[:, li].any() else None, t_range)
     sections.append(html.section(f"Leg {leg}", html.figure(
         fig, fmt="png", caption=f"Joint angles and motor-neuron outputs of {leg} (choose another leg with --leg).")))
-    sections.append(html.section(f"Circuit of {leg}", diagram_fragment(ctx, leg)))
+    sections.append(html.section(f"Circuit of {leg}", explorer_fragment(ctx, run_dir, page),
+                                 diagram_fragment(ctx, leg)))
     sections.append(_video_fragment(run_dir, page, manifest, video, embed_video))
     gait = (summary.get("gait") or {}).get("gait_class")
     subtitle = " · ".join(p for p in (manifest.get("experiment") or "base circuit",

@@ -1,4 +1,5 @@
-"""The circuit part of a run report: what the run's overlays change, and one leg's diagram.
+"""The circuit part of a run report: what the run's overlays change, one leg's groups, and the
+link to the circuit's explorer page (written beside the report, with the run's traces).
 
 Both need the circuit files the manifest names. They are read again from disk, so a report
 says when a file is missing or differs from the one that ran (its SHA-256 in the manifest).
@@ -15,7 +16,7 @@ from nwn_dsl.errors import CircuitError
 from . import html
 from .manifest import file_digest
 
-__all__ = ["CircuitContext", "circuit_context", "diagram_fragment", "overlay_fragment"]
+__all__ = ["CircuitContext", "circuit_context", "diagram_fragment", "explorer_fragment", "overlay_fragment"]
 
 
 class CircuitContext:
@@ -99,10 +100,30 @@ def overlay_fragment(ctx: CircuitContext | None, manifest: dict[str, Any]) -> st
     return "".join(parts)
 
 
+def explorer_fragment(ctx: CircuitContext | None, run_dir: Path, page: Path) -> str:
+    """Write the explorer of the run's circuit beside ``page`` (with the run's traces) and return
+    the paragraph that links it; a note instead when it cannot be written."""
+    from nwn.explore import explorer_path, write_explorer_of_graphs
+
+    if ctx is None:
+        return html.note("The circuit explorer needs the circuit files (see the warnings above).")
+    target = explorer_path(page)
+    try:
+        write_explorer_of_graphs(target, ctx.base, ctx.graph, circuit=ctx.path, overlays=ctx.overlays,
+                                 params=ctx.params, run=run_dir)
+    except CircuitError as exc:
+        return html.note(f"The circuit explorer was not written: {exc.problems[0]}")
+    text = ("Every unit of the circuit, its inputs and outputs with weights, where each is declared and the "
+            "traces this run recorded: ")
+    return f"<p>{html.escape(text)}{html.link(target.name, 'open the circuit explorer')}.</p>\n"
+
+
 def diagram_fragment(ctx: CircuitContext | None, instance: str) -> str:
-    """The SVG diagram of one instance; with overlays, the parts they change are marked."""
+    """The groups of one instance (one box per group, connections summed) and, with overlays,
+    the parts they change and their neighbours."""
     from nwn_dsl import diagram
     from nwn_dsl.diff import focus, highlight_graph
+    from nwn_dsl.views import collapse_groups
 
     if ctx is None:
         return html.note("The circuit diagram needs the circuit files (see the warnings above).")
@@ -114,10 +135,12 @@ def diagram_fragment(ctx: CircuitContext | None, instance: str) -> str:
         if any(c.instance == instance for c in ctx.diff.changes):
             figures.append((focus(graph), f"What the overlays change in {instance}: the changed parts and their "
                             "neighbours (nwn diff --focus; added purple, removed dashed grey, changed orange)."))
-        figures.append((graph, f"The whole circuit of instance {instance} as run, changes marked."))
+        figures.append((collapse_groups(graph), f"The groups of instance {instance} as run, the connections "
+                        "between two groups summed, changes marked (nwn diagram --collapse groups)."))
     else:
-        figures.append((diagram.select(ctx.graph, instance=instance),
-                        f"Circuit of instance {instance} (nwn diagram --instance {instance})."))
+        figures.append((collapse_groups(diagram.select(ctx.graph, instance=instance)),
+                        f"The groups of instance {instance}: the connections between two groups summed "
+                        f"(nwn diagram --instance {instance} --collapse groups)."))
     import matplotlib
 
     parts = []

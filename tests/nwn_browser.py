@@ -17,6 +17,7 @@ import os
 import queue
 import shutil
 import subprocess
+import sys
 import threading
 import time
 from pathlib import Path
@@ -36,6 +37,14 @@ def browser_executable() -> str:
         if found:
             return found
     pytest.skip("no headless browser: install Chromium (apt-get install chromium) to run the page tests")
+
+
+#: Runs in the child: put the two pipe ends on descriptors 3 and 4 (via copies above 9, so that
+#: neither move overwrites the other) and become the browser.
+_LAUNCH = ("import fcntl, os, sys\n"
+           "high = [fcntl.fcntl(int(fd), fcntl.F_DUPFD, 10) for fd in sys.argv[1:3]]\n"
+           "os.dup2(high[0], 3); os.dup2(high[1], 4)\n"
+           "os.execv(sys.argv[3], sys.argv[3:])\n")
 
 
 class BrowserError(AssertionError):
@@ -63,7 +72,7 @@ class Browser:
         args = ["--headless", "--no-sandbox", "--disable-gpu", "--no-first-run", "--hide-scrollbars",
                 "--remote-debugging-pipe", f"--user-data-dir={profile}", f"--window-size={width},{height}",
                 "about:blank"]
-        self.process = subprocess.Popen(["/bin/sh", "-c", f'exec "$0" "$@" 3<&{to_child} 4>&{from_child}', exe, *args],
+        self.process = subprocess.Popen([sys.executable, "-c", _LAUNCH, str(to_child), str(from_child), exe, *args],
                                         pass_fds=(to_child, from_child), stdout=subprocess.DEVNULL,
                                         stderr=subprocess.DEVNULL)
         os.close(to_child)

@@ -68,6 +68,10 @@ def test_run_report_flag_writes_a_walking_page(runs):
         assert f">{heading}</h2>" in text, heading
     assert "Motor-neuron bursts" not in text
     assert text.count("<svg") >= 3 and "data:image/png;base64," in text
+    explorer = runs["walk"] / "report.circuit.html"
+    assert '<a href="report.circuit.html">open the circuit explorer</a>' in text
+    page = explorer.read_text(encoding="utf-8")
+    assert '<meta name="generator" content="nwn explore">' in page and '"trace":{' in page
 
 
 def test_report_of_another_leg_to_another_file(runs, tmp_path):
