@@ -7,7 +7,7 @@ import json
 import textwrap
 from pathlib import Path
 
-from nwn.config import DEFAULT_CIRCUIT
+from nwn.run.settings import DEFAULT_CIRCUIT
 from nwn_dsl.errors import CircuitError, Location
 from nwn_dsl.views import MAX_HOPS
 

@@ -122,7 +122,7 @@ def write_explorer_of_graphs(out: str | Path, base: nx.MultiDiGraph, graph: nx.M
         When ``out`` is a file nwn did not write, or ``run`` is not a readable run directory.
     """
     from analysis import RunDirectoryError
-    from nwn import html
+    from nwn.report import html
     from nwn_dsl.diff import diff_graphs
 
     from .document import explorer_document
@@ -156,7 +156,7 @@ def write_explorer_of_graphs(out: str | Path, base: nx.MultiDiGraph, graph: nx.M
 def _run_circuit(run: Path) -> tuple[Path, list[Path], dict[str, float], list[str]]:
     """The circuit file, overlays and ``--set`` parameters a run recorded, with file warnings."""
     from analysis import RunDirectoryError, load_run
-    from nwn.manifest import file_digest
+    from nwn.run.manifest import file_digest
 
     try:
         manifest = load_run(run).manifest
@@ -210,7 +210,7 @@ def write_explorer(out: str | Path, circuit: str | Path | None = None, overlays:
     >>> page.changes > 0
     True
     """
-    from nwn.config import default_circuit
+    from nwn.run.settings import default_circuit
     from nwn_dsl import circuit_graph
 
     warnings: list[str] = []

@@ -17,7 +17,7 @@ import json
 from importlib import resources
 from typing import Any
 
-from nwn import html
+from nwn.report import html
 
 __all__ = ["GENERATOR", "csp", "explorer_html", "json_for_script"]
 
