@@ -1,10 +1,9 @@
 """Diagrams of the flattened circuit graph: DOT, GraphML, SVG and PNG.
 
 Everything here reads the graph of :func:`nwn_dsl.circuit_graph` (see :mod:`nwn_dsl.graph`),
-so a diagram always shows exactly what the compiler runs. Colours follow Fig. 2 of the
-neuroWalknet paper: swing/sensory green, stance blue, output red, rules brown, rule 5 ochre,
-motivation grey, central units white, rule P light yellow, SRP pink. A unit's own ``colour``
-wins; otherwise the colour is inferred from its ``group`` name.
+so a diagram always shows exactly what the compiler runs; :mod:`nwn_dsl.views` selects the
+readable parts (a unit's neighbourhood, one node per group). Colours follow Fig. 2 of the
+neuroWalknet paper (:mod:`nwn_dsl.colours`).
 
 SVG/PNG use Graphviz ``dot`` when it is installed and a built-in matplotlib layout (units
 boxed by group, boxes shelf-packed in declaration order) when it is not, so diagrams work on
@@ -15,7 +14,6 @@ from __future__ import annotations
 
 import json
 import math
-import re
 import shutil
 import subprocess
 import textwrap
@@ -26,7 +24,14 @@ from typing import Any, NamedTuple
 import networkx as nx
 
 from . import expr as ex
+from .colours import PALETTE, group_colour, node_colour
 from .errors import suggest
+from .views import ordered_subgraph
+
+__all__ = ["COLLAPSE", "DIFF_ADDED_FILL", "DIFF_COLOURS", "Exported", "FORMATS", "INJECTION_COLOUR", "LABELLED_EDGES",
+           "PALETTE", "RENDERERS", "SHAPES", "SMALL_GRAPH", "dot_quote", "edge_label", "export", "graphml_graph",
+           "group_colour", "layered_positions", "layout_boxes", "node_colour", "node_label", "node_positions", "render",
+           "render_graphviz", "render_matplotlib", "select", "to_dot", "to_graphml"]
 
 FORMATS = ("dot", "graphml", "svg", "png")
 RENDERERS = ("auto", "graphviz", "matplotlib")
@@ -34,20 +39,6 @@ RENDERERS = ("auto", "graphviz", "matplotlib")
 COLLAPSE = (None, "groups")
 DOT_TIMEOUT = 300.0
 
-PALETTE = {
-    "green": "#7ccf7c",
-    "blue": "#7fb2e5",
-    "red": "#e57373",
-    "brown": "#b5835a",
-    "ochre": "#d8a531",
-    "grey": "#b0b0b0",
-    "gray": "#b0b0b0",
-    "white": "#ffffff",
-    "lightyellow": "#fff5b0",
-    "yellow": "#fff5b0",
-    "pink": "#f4b6c8",
-    "black": "#404040",
-}
 INJECTION_COLOUR = "#8b4513"
 #: Marks of a diff diagram (``diff`` attribute of nodes and edges, see :mod:`nwn_dsl.diff`):
 #: added parts in purple, removed parts dashed grey, changed parts outlined in orange.
@@ -55,7 +46,6 @@ DIFF_COLOURS = {"added": "#8e24aa", "removed": "#9e9e9e", "changed": "#ef6c00"}
 DIFF_ADDED_FILL = "#e8c8f0"
 SHAPES = {"leaky": "ellipse", "bandpass": "doublecircle", "input": "box", "population": "box",
           "constant": "diamond", "group": "box3d"}
-_HEX = re.compile(r"^#[0-9a-fA-F]{6}$")
 
 
 class Exported(NamedTuple):
@@ -82,18 +72,8 @@ def select(G: nx.MultiDiGraph, module: str | None = None, instance: str | None =
         raise ValueError(f"no instance '{instance}'{suggest(instance, instances)}; "
                          f"instances: {', '.join(instances) or '(none)'}")
     own = {n for n, d in G.nodes(data=True) if d.get("instance") == instance}
-    sub = _ordered_subgraph(G, own | _globals_used_by(G, instance, own))
+    sub = ordered_subgraph(G, own | _globals_used_by(G, instance, own))
     sub.graph["selection"] = f"instance {instance} (module {instances[instance]})"
-    return sub
-
-
-def _ordered_subgraph(G: nx.MultiDiGraph, keep: set[str]) -> nx.MultiDiGraph:
-    """An induced subgraph in the declaration order of ``G`` (``G.subgraph`` of a set iterates in
-    set order, which changes with the hash seed and makes diagrams differ from run to run)."""
-    sub = nx.MultiDiGraph()
-    sub.graph.update(G.graph)
-    sub.add_nodes_from((n, dict(d)) for n, d in G.nodes(data=True) if n in keep)
-    sub.add_edges_from((u, v, k, dict(d)) for u, v, k, d in G.edges(keys=True, data=True) if u in keep and v in keep)
     return sub
 
 
@@ -123,50 +103,6 @@ def _first_instance(G: nx.MultiDiGraph, module: str) -> str:
 
 
 # ---------------------------------------------------------------- colours and labels
-
-
-def node_colour(attrs: dict) -> str:
-    """The fill colour ("#rrggbb") of a unit: its ``colour`` attribute, else a guess from its group."""
-    colour = _resolve_colour(attrs.get("colour") or "")
-    return colour or group_colour(attrs.get("group") or "")
-
-
-def group_colour(group: str) -> str:
-    """Fig. 2 colour for a functional group name, white (a central unit) when nothing matches."""
-    low = group.lower()
-    tokens = [t for t in re.split(r"[^a-z0-9]+", low) if t]
-    joined = "".join(tokens)
-    if "rule5" in joined:
-        return PALETTE["ochre"]
-    if "rulep" in joined:
-        return PALETTE["lightyellow"]
-    if any(t.startswith("srp") for t in tokens):
-        return PALETTE["pink"]
-    if any(t.startswith("rule") for t in tokens):
-        return PALETTE["brown"]
-    if "swing" in joined or any(t.startswith("sens") for t in tokens):
-        return PALETTE["green"]
-    if "stance" in joined:
-        return PALETTE["blue"]
-    if any(t in ("mn", "mns", "output", "outputs", "motoneuron", "motoneurons") for t in tokens):
-        return PALETTE["red"]
-    if any(t.startswith("motiv") for t in tokens):
-        return PALETTE["grey"]
-    return PALETTE["white"]
-
-
-def _resolve_colour(colour: str) -> str:
-    """A "#rrggbb" for a colour name or hex string, "" when it is not a colour (then we guess)."""
-    key = colour.strip().lower().replace(" ", "").replace("_", "")
-    if not key:
-        return ""
-    if key in PALETTE:
-        return PALETTE[key]
-    if _HEX.match(key):
-        return key
-    from matplotlib import colors
-
-    return colors.to_hex(key) if colors.is_color_like(key) else ""
 
 
 def node_label(attrs: dict, name: str) -> str:

@@ -414,7 +414,7 @@ def highlight_graph(a: nx.MultiDiGraph, b: nx.MultiDiGraph, diff: CircuitDiff,
 def focus(H: nx.MultiDiGraph, hops: int = 1) -> nx.MultiDiGraph:
     """Only the marked parts of a :func:`highlight_graph` and the units within ``hops``
     connections of them: a readable picture of a few changes in a large module."""
-    from .diagram import _ordered_subgraph
+    from .views import ordered_subgraph
 
     keep = {n for n, d in H.nodes(data=True) if d.get("diff")}
     keep |= {n for u, v, d in H.edges(data=True) if d.get("diff") for n in (u, v)}
@@ -422,7 +422,7 @@ def focus(H: nx.MultiDiGraph, hops: int = 1) -> nx.MultiDiGraph:
     for _ in range(max(0, hops)):
         frontier = {m for n in frontier for m in nx.all_neighbors(H, n)} - keep
         keep |= frontier
-    sub = _ordered_subgraph(H, keep)
+    sub = ordered_subgraph(H, keep)
     sub.graph["selection"] = f"{H.graph.get('selection', '')} (changed parts and {hops}-step neighbours)".strip()
     return sub
 

@@ -20,10 +20,11 @@ from collections.abc import Iterable
 import networkx as nx
 
 from . import expr as ex
+from .colours import node_colour
 from .errors import suggest
 
 __all__ = ["MAX_HOPS", "UNGROUPED", "collapse_groups", "group_key", "group_members", "neighbourhood",
-           "resolve_units"]
+           "ordered_subgraph", "resolve_units"]
 
 #: The largest ``hops`` a neighbourhood accepts (a bound for what a flag can ask for; the
 #: search also stops as soon as no new unit is reached).
@@ -33,6 +34,16 @@ UNGROUPED = "ungrouped"
 
 
 # ---------------------------------------------------------------- names
+
+
+def ordered_subgraph(G: nx.MultiDiGraph, keep: set[str]) -> nx.MultiDiGraph:
+    """An induced subgraph in the declaration order of ``G`` (``G.subgraph`` of a set iterates in
+    set order, which changes with the hash seed and makes diagrams differ from run to run)."""
+    sub = nx.MultiDiGraph()
+    sub.graph.update(G.graph)
+    sub.add_nodes_from((n, dict(d)) for n, d in G.nodes(data=True) if n in keep)
+    sub.add_edges_from((u, v, k, dict(d)) for u, v, k, d in G.edges(keys=True, data=True) if u in keep and v in keep)
+    return sub
 
 
 def group_key(instance: str, group: str) -> str:
@@ -123,8 +134,6 @@ def neighbourhood(G: nx.MultiDiGraph, units: Iterable[str], hops: int = 1, title
     ValueError
         When ``hops`` is outside 0 … :data:`MAX_HOPS` or a unit is not in the graph.
     """
-    from .diagram import _ordered_subgraph
-
     focus = list(dict.fromkeys(units))
     if not 0 <= hops <= MAX_HOPS:
         raise ValueError(f"hops must be between 0 and {MAX_HOPS}, got {hops}")
@@ -134,7 +143,7 @@ def neighbourhood(G: nx.MultiDiGraph, units: Iterable[str], hops: int = 1, title
     upstream = _distances(G, focus, hops, G.predecessors)
     downstream = _distances(G, focus, hops, G.successors)
     keep = set(upstream) | set(downstream)
-    sub = _ordered_subgraph(G, keep)
+    sub = ordered_subgraph(G, keep)
     for u, v, k, d in list(sub.edges(keys=True, data=True)):
         if d.get("twin_copy") and sub.nodes[v].get("twin_of") in sub:
             sub.remove_edge(u, v, k)
@@ -198,8 +207,6 @@ def collapse_groups(G: nx.MultiDiGraph) -> nx.MultiDiGraph:
     >>> [(u, v, d["weight"], d["count"]) for u, v, d in H.edges(data=True)]
     [('x', 'y', 3.5, 2)]
     """
-    from .diagram import node_colour
-
     members = group_members(G)
     owner = {n: key for key, names in members.items() for n in names}
     H = nx.MultiDiGraph()
