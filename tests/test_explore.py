@@ -201,6 +201,16 @@ def browser(chromium):
     return chromium
 
 
+def test_the_browser_sees_messages_errors_and_requests(tmp_path, browser):
+    page = tmp_path / "noisy.html"
+    page.write_text("<!DOCTYPE html><html><body><img src='http://127.0.0.1:9/x.png'><script>"
+                    "console.log('hello'); document.documentElement.dataset.nwnRendered = '1';"
+                    " throw new Error('boom');</script></body></html>")
+    browser.open(page)
+    assert any("hello" in m for m in browser.console) and any("boom" in m for m in browser.console)
+    assert "http://127.0.0.1:9/x.png" in browser.requests
+
+
 def test_the_hexapod_page_opens_clean(pages, browser):
     browser.open(pages["x"])
     assert browser.console == []

@@ -8,7 +8,6 @@ from __future__ import annotations
 
 import os
 import re
-import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -16,11 +15,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 from matplotlib.figure import Figure
+from nwn_browser import browser_executable
 
 from nwn.report import html
 
 MAX_PAGE_BYTES = 3 * 1024 * 1024
-BROWSERS = ("chromium", "chromium-browser", "google-chrome")
 #: Attributes that would make a page fetch something (matplotlib's xmlns URLs are names, not fetches).
 FETCHING = re.compile(r"""(?:src|href)\s*=\s*["']?\s*(?:https?:)?//|<link\b|@import|url\(\s*["']?https?:""", re.I)
 
@@ -150,19 +149,11 @@ def test_inline_svgs_of_one_page_have_distinct_ids():
 # ----------------------------------------------------------------------------- headless Chromium
 
 
-def browser() -> str:
-    for name in BROWSERS:
-        found = shutil.which(name)
-        if found:
-            return found
-    pytest.skip("no headless browser: install Chromium (apt-get install chromium) to run the page tests")
-
-
 def load(page: Path, out: Path, height: int = 3000) -> tuple[np.ndarray, list[str], str]:
     """Screenshot (as an RGB array), the console messages and the rendered DOM of ``page``."""
     from matplotlib.image import imread
 
-    exe = browser()
+    exe = browser_executable()
     common = [exe, "--headless", "--no-sandbox", "--disable-gpu", "--hide-scrollbars", "--no-first-run",
               f"--user-data-dir={out.parent / 'chromium-profile'}"]
     shot = subprocess.run([*common, "--enable-logging=stderr", "--v=0", f"--screenshot={out}",
