@@ -262,7 +262,9 @@ def test_the_papers_number_finds_a_unit(pages, graphs, browser):
     ref = graphs["base"].nodes["FL.state.swing"]["ref"]
     browser.type_into("#search", str(ref))
     hits = browser.evaluate("[...document.querySelectorAll('#hits [data-hit]')].map(e => e.dataset.hit)")
-    assert hits == [n for n, d in graphs["base"].nodes(data=True) if d["ref"] == ref]
+    assert "FL.state.swing" in hits
+    assert hits == [n for n, d in graphs["base"].nodes(data=True)
+                    if d["ref"] == ref or str(ref) in n or str(ref) in str(d["label"])]
 
 
 def test_clicking_a_unit_lists_its_inputs_with_weights_and_file_lines(pages, graphs, browser):

@@ -9,7 +9,6 @@ from pathlib import Path
 
 from nwn.run.settings import DEFAULT_CIRCUIT
 from nwn_dsl.errors import CircuitError, Location
-from nwn_dsl.views import MAX_HOPS
 
 from .common import add_circuit_argument, circuit_path, parse_assignments
 
@@ -137,7 +136,7 @@ def register(sub) -> None:
     group.add_argument("--focus", metavar="UNIT", help="only the neighbourhood of one unit (a flat name such as "
                        "FL.state.swing, or a recorded signal INSTANCE.SIGNAL such as FL.swing)")
     p.add_argument("--hops", type=int, default=None, metavar="N",
-                   help=f"with --focus: connections upstream and downstream (default 1, at most {MAX_HOPS})")
+                   help="with --focus: connections upstream and downstream (default 1)")
     p.add_argument("--collapse", choices=["groups"], default=None,
                    help="groups: one node per group, the connections between groups summed")
     p.add_argument("--format", choices=["dot", "graphml", "svg", "png"], required=True)
