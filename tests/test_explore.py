@@ -18,6 +18,7 @@ from pathlib import Path
 
 import pytest
 from nwn_browser import Browser, browser_executable
+from nwn_testing import write_rich
 
 from nwn.explore import explorer_path, write_explorer
 from nwn.explore.document import display_loc
@@ -358,4 +359,24 @@ def test_a_runs_traces_are_in_the_unit_panels(tmp_path, browser):
     assert browser.evaluate("document.querySelectorAll('#details svg.trace polyline').length") == 1
     browser.click('#hits [data-hit="FL.state.swing_gate"] button')
     assert "not recorded" in browser.evaluate("document.querySelector('#details').textContent")
+    assert browser.console == []
+
+
+def test_every_construct_of_the_language_renders(tmp_path, browser):
+    circuit = write_rich(tmp_path)
+    page = write_explorer(tmp_path / "rich.html", circuit, [tmp_path / "o.yaml"], {"gain": 4.0}).path
+    data = page_data(page)
+    removed = [u["name"] for u in data["units"] if u["mark"] == "removed"]
+    assert removed  # the overlay removes a unit; the page still shows it, marked
+    browser.open(page)
+    browser.click("#expand-all")
+    shown = browser.evaluate("[...document.querySelectorAll('svg [data-unit]')].map(e => [e.dataset.unit, "
+                             "e.dataset.mark || null])")
+    assert sorted(n for n, _ in shown) == sorted(u["name"] for u in data["units"])
+    assert all([n, "removed"] in shown for n in removed)
+    for name in ("B.out", "velocity", removed[0]):
+        browser.evaluate(f"(() => {{ const s = document.querySelector('#search'); s.value = {json.dumps(name)};"
+                         " s.dispatchEvent(new Event('input')); })()")
+        browser.click(f'#hits [data-hit="{name}"] button')
+        assert browser.evaluate("document.querySelector('#details').dataset.unitDetails") == name
     assert browser.console == []

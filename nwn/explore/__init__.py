@@ -206,9 +206,9 @@ def write_explorer(out: str | Path, circuit: str | Path | None = None, overlays:
 
     Examples
     --------
-    >>> page = write_explorer(tmp / "x.html", overlays=[backward])  # doctest: +SKIP
-    >>> page.changes > 0
-    True
+    >>> page = write_explorer("x.html", overlays=["experiments/backward.yaml"])  # doctest: +SKIP
+    >>> page.changes, page.layout  # doctest: +SKIP
+    (137, 'grid')
     """
     from nwn.run.settings import default_circuit
     from nwn_dsl import circuit_graph

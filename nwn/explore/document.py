@@ -172,7 +172,7 @@ def explorer_document(base: nx.MultiDiGraph, graph: nx.MultiDiGraph, diff: Circu
     document = {
         "schema": SCHEMA,
         "circuit": {"name": H.graph.get("name") or "", "description": H.graph.get("description") or "",
-                    "file": circuit.name, "folder": str(root), "overlays": [Path(o).name for o in overlays],
+                    "file": circuit.name, "overlays": [Path(o).name for o in overlays],
                     "params": {k: _text(v) for k, v in params.items()}, "layout": lay.renderer},
         "sizes": {"unit": list(UNIT_SIZE), "group": list(GROUP_SIZE)},
         "colours": dict(DIFF_COLOURS),
