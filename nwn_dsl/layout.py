@@ -47,7 +47,7 @@ def grid_positions(nodes: Sequence[str], cell: tuple[float, float]) -> Layout:
         return Layout({}, 0.0, 0.0)
     cols, rows = _box_shape(len(nodes))
     pos = {n: ((i % cols + 0.5) * cell[0], (i // cols + 0.5) * cell[1]) for i, n in enumerate(nodes)}
-    return Layout(pos, cols * cell[0], rows * cell[1])
+    return Layout(pos, float(cols * cell[0]), float(rows * cell[1]))
 
 
 def _dot_text(G: nx.MultiDiGraph, index: dict[str, str], size: tuple[float, float]) -> str:

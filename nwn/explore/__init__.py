@@ -28,6 +28,7 @@ from pathlib import Path
 
 import networkx as nx
 
+from nwn.errors import UsageError
 from nwn_dsl.errors import CircuitError, Location
 
 __all__ = ["ExplorerPage", "explorer_path", "write_explorer", "write_explorer_of_graphs"]
@@ -85,7 +86,7 @@ def _check_target(out: Path) -> None:
     from .page import GENERATOR
 
     if out.is_dir():
-        raise CircuitError(f"--out {out}: is a folder; give the name of the page to write", _HERE)
+        raise UsageError(f"--out {out}: is a folder; give the name of the page to write", _HERE)
     if out.exists() or out.is_symlink():
         try:
             with open(out, "rb") as f:
@@ -93,8 +94,8 @@ def _check_target(out: Path) -> None:
         except OSError:
             head = ""
         if not out.is_file() or f'<meta name="generator" content="{GENERATOR}">' not in head:
-            raise CircuitError(f"--out {out}: exists and is not a page of nwn explore; choose another file name "
-                               "or remove it first", _HERE)
+            raise UsageError(f"--out {out}: exists and is not a page of nwn explore; choose another file name "
+                             "or remove it first", _HERE)
 
 
 def write_explorer_of_graphs(out: str | Path, base: nx.MultiDiGraph, graph: nx.MultiDiGraph, *, circuit: Path,
@@ -139,7 +140,7 @@ def write_explorer_of_graphs(out: str | Path, base: nx.MultiDiGraph, graph: nx.M
         try:
             traces = unit_traces(run, graph)
         except RunDirectoryError as exc:
-            raise CircuitError(str(exc), _HERE) from None
+            raise UsageError(f"--run {run}: {exc}", _HERE) from None
     document, lay = explorer_document(base, graph, diff, circuit=Path(circuit), overlays=overlays, params=params,
                                       traces=traces, layout=layout)
     name = document["circuit"]["name"] or Path(circuit).stem
@@ -156,24 +157,19 @@ def write_explorer_of_graphs(out: str | Path, base: nx.MultiDiGraph, graph: nx.M
 def _run_circuit(run: Path) -> tuple[Path, list[Path], dict[str, float], list[str]]:
     """The circuit file, overlays and ``--set`` parameters a run recorded, with file warnings."""
     from analysis import RunDirectoryError, load_run
-    from nwn.run.manifest import file_digest
+    from nwn.run.manifest import changed_files
 
     try:
         manifest = load_run(run).manifest
     except RunDirectoryError as exc:
-        raise CircuitError(str(exc), _HERE) from None
-    circuit = manifest.get("circuit") or {}
-    path = Path(circuit.get("path") or "")
-    overlays = [Path(o.get("path") or "") for o in circuit.get("overlays") or []]
+        raise UsageError(f"--run {run}: {exc}", _HERE) from None
+    path = Path(manifest.circuit.path)
+    overlays = [Path(o.path) for o in manifest.circuit.overlays]
     for p in [path, *overlays]:
         if not p.is_file():
-            raise CircuitError(f"--run {run}: the run's circuit file {p} is missing; give the circuit and "
-                               "overlays on the command line", _HERE)
-    warnings = [f"{entry['path']} changed since the run" for entry in (circuit.get("files") or []) +
-                (circuit.get("overlays") or [])
-                if entry.get("sha256") and Path(entry.get("path", "")).is_file()
-                and file_digest(Path(entry["path"])) != entry["sha256"]]
-    return path, overlays, dict(manifest.get("param_overrides") or {}), warnings
+            raise UsageError(f"--run {run}: the run's circuit file {p} is missing; give the circuit and "
+                             "overlays on the command line", _HERE)
+    return path, overlays, dict(manifest.param_overrides), changed_files(manifest)
 
 
 def write_explorer(out: str | Path, circuit: str | Path | None = None, overlays: Iterable[str | Path] = (),

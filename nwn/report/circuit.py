@@ -12,7 +12,7 @@ from pathlib import Path
 
 from analysis.manifest import Manifest
 from nwn.report import html
-from nwn.run.manifest import file_digest
+from nwn.run.manifest import changed_files
 from nwn_dsl.errors import CircuitError
 
 __all__ = ["CircuitContext", "circuit_context", "diagram_fragment", "explorer_fragment", "overlay_fragment"]
@@ -34,21 +34,9 @@ class CircuitContext:
         self.steps = [diff_graphs(a, b) for a, b in zip(graphs[:-1], graphs[1:], strict=True)]
 
 
-def _changed_files(manifest: Manifest) -> list[str]:
-    """Files of the run that are missing now or whose content differs from the recorded digest."""
-    out = []
-    for entry in (*manifest.circuit.files, *manifest.circuit.overlays):
-        path = Path(entry.path)
-        if not path.is_file():
-            out.append(f"{path} (missing)")
-        elif file_digest(path) != entry.sha256:
-            out.append(f"{path} (changed since the run)")
-    return out
-
-
 def circuit_context(manifest: Manifest) -> tuple[CircuitContext | None, list[str]]:
     """The context, or None with the reasons it could not be built (and file warnings)."""
-    warnings = _changed_files(manifest)
+    warnings = changed_files(manifest)
     path = Path(manifest.circuit.path)
     overlays = [Path(o.path) for o in manifest.circuit.overlays]
     if not path.is_file() or any(not o.is_file() for o in overlays):

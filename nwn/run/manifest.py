@@ -18,7 +18,7 @@ from pathlib import Path
 from analysis.manifest import BodyRecord, CircuitFile, CircuitRecord, Manifest
 from analysis.topology import Topology
 
-__all__ = ["build_manifest", "command_line", "file_digest", "run_topology", "versions"]
+__all__ = ["build_manifest", "changed_files", "command_line", "file_digest", "run_topology", "versions"]
 
 #: Manifest key → distribution name of every package whose version the manifest records.
 _VERSIONED = {"numpy": "numpy", "scipy": "scipy", "numba": "numba", "pybullet": "pybullet", "nwn": "nwn-toolkit",
@@ -46,6 +46,19 @@ def _versions() -> dict[str, str | None]:
 
 def file_digest(path: str | Path) -> str:
     return hashlib.sha256(Path(path).read_bytes()).hexdigest()
+
+
+def changed_files(manifest: Manifest) -> list[str]:
+    """Circuit and overlay files of a run that are missing now or whose content differs from the
+    recorded digest (what a page built from the files again must say)."""
+    out = []
+    for entry in (*manifest.circuit.files, *manifest.circuit.overlays):
+        path = Path(entry.path)
+        if not path.is_file():
+            out.append(f"{path} (missing)")
+        elif file_digest(path) != entry.sha256:
+            out.append(f"{path} (changed since the run)")
+    return out
 
 
 def command_line() -> list[str]:
