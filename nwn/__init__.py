@@ -9,6 +9,7 @@ The same operations as the command line, for notebooks and scripts::
     ens = nwn.sweep(velocity=[30, 15], seeds=range(4), posture="random", duration=30, out="runs/ens")
     ens.to_dataframe()                                          # one row per point: axes and metrics
     nwn.compare("runs/a", "runs/b").to_dataframe()              # differences with bootstrap intervals
+    nwn.explore(out="circuit.html", run=walk)                   # the circuit as a page, with the run's traces
 
 Bad input raises :class:`UsageError` (arguments) or :class:`CircuitError` (circuit files, with
 ``file:line:col``); the command line prints either in one line and exits 2. See docs/api.md.
@@ -24,6 +25,7 @@ from nwn._version import __version__
 from nwn.circuits import copy_circuits, diff
 from nwn.compare.api import compare
 from nwn.errors import MissingDependency, NwnWarning, UsageError
+from nwn.explore.api import explore
 from nwn.figures.api import figures
 from nwn.report.api import report
 from nwn.run.api import load_run, run
@@ -35,6 +37,7 @@ __all__ = [
     "CircuitError",
     "Claim",
     "Comparison",
+    "ExplorerPage",
     "FigureSet",
     "Manifest",
     "MissingDependency",
@@ -47,6 +50,7 @@ __all__ = [
     "compare",
     "copy_circuits",
     "diff",
+    "explore",
     "figures",
     "load_run",
     "load_sweep",
@@ -57,6 +61,7 @@ __all__ = [
 
 #: Record types, imported on first use (they bring numpy and pydantic).
 _LAZY = {"CircuitDiff": "nwn_dsl.diff", "Claim": "nwn.figures.record", "Comparison": "nwn.compare.record",
+         "ExplorerPage": "nwn.explore",
          "FigureSet": "nwn.figures.record", "Manifest": "analysis.manifest", "Run": "nwn.run.record",
          "RunSpec": "nwn.run.settings", "Sweep": "nwn.sweep.record"}
 

@@ -171,6 +171,15 @@ def test_a_file_nwn_did_not_write_is_not_replaced(tmp_path, hostile):
     assert write_explorer(hostile, tmp_path / "c.yaml").path == hostile  # its own page is replaced
 
 
+def test_the_python_api_writes_the_same_page(tmp_path, hostile):
+    import nwn
+
+    page = nwn.explore(tmp_path / "c.yaml", out=tmp_path / "api.html", overlays=[tmp_path / HOSTILE_OVERLAY_NAME])
+    assert isinstance(page, nwn.ExplorerPage) and page.path.is_file() and page.bytes == page.path.stat().st_size
+    assert (page.units, page.connections, page.changes, page.traces) == (2, 1, 1, 0)
+    assert page_data(page.path) == page_data(hostile)
+
+
 @pytest.mark.parametrize("args, message", [
     (["--run", "/no/such/run"], "not a run directory|no such|does not exist"),
     (["--set", "nope=1"], "no global param 'nope'"),

@@ -11,9 +11,11 @@ installed), so the page opens fast.
 
 Typical use::
 
-    from nwn.explore import write_explorer
-    page = write_explorer("circuit.html", overlays=["circuits/neurowalknet/experiments/backward.yaml"])
+    import nwn
+    page = nwn.explore(out="circuit.html", overlays=["circuits/neurowalknet/experiments/backward.yaml"])
     page.path, page.bytes, page.changes
+
+(``nwn.explore`` is :func:`nwn.explore.api.explore`, a keyword form of :func:`write_explorer`.)
 
 Modules: :mod:`.document` (graph → the page's JSON), :mod:`.layout` (positions),
 :mod:`.traces` (a run's unit traces), :mod:`.page` (the HTML, its CSP), ``explorer.js`` and
@@ -25,11 +27,13 @@ from __future__ import annotations
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
 from pathlib import Path
-
-import networkx as nx
+from typing import TYPE_CHECKING
 
 from nwn.errors import UsageError
 from nwn_dsl.errors import CircuitError, Location
+
+if TYPE_CHECKING:  # networkx is imported when a page is built, not with ``import nwn``
+    import networkx as nx
 
 __all__ = ["ExplorerPage", "explorer_path", "write_explorer", "write_explorer_of_graphs"]
 
