@@ -118,7 +118,7 @@ def test_the_page_holds_every_unit_and_connection_of_the_graph(pages, graphs):
     unit = data["units"][list(G).index("FL.state.swing")]
     assert unit["loc"] == display_loc(G.nodes["FL.state.swing"]["loc"], HEXAPOD.parent)
     assert re.fullmatch(r"[\w/]+\.yaml:\d+:\d+", unit["loc"])
-    assert any(data["statements"][i]["kind"] == "condition" for i, _ in unit["statements"])
+    assert any(data["statements"][i]["kind"] == "condition" for i, _ in unit.get("statements", []))
 
 
 def test_the_overlay_changes_are_those_of_nwn_diff(pages, graphs):
@@ -126,10 +126,11 @@ def test_the_overlay_changes_are_those_of_nwn_diff(pages, graphs):
     diff = graphs["diff"]
     assert data["changes"]["summary"] == diff.summary()
     assert [c["text"] for c in data["changes"]["items"]] == [c.text() for c in diff.changes]
-    marked = {(data["units"][e["from"]]["name"], data["units"][e["to"]]["name"]) for e in data["edges"] if e["mark"]}
+    names = [u["name"] for u in data["units"]]
+    marked = {(names[e["from"]], names[e["to"]]) for e in data["edges"] if e.get("mark")}
     assert {c.edge[:2] for c in diff.of("couplings", "added")} <= marked
     H = highlight_graph(graphs["base"], graphs["inverted"], diff, None)
-    assert {u["name"] for u in data["units"] if u["changed"]} == set(focus(H, 0))
+    assert {u["name"] for u in data["units"] if u.get("changed")} == set(focus(H, 0))
 
 
 def test_the_page_is_below_5_mb_and_fetches_nothing(pages):
@@ -375,7 +376,7 @@ def test_every_construct_of_the_language_renders(tmp_path, browser):
     circuit = write_rich(tmp_path)
     page = write_explorer(tmp_path / "rich.html", circuit, [tmp_path / "o.yaml"], {"gain": 4.0}).path
     data = page_data(page)
-    removed = [u["name"] for u in data["units"] if u["mark"] == "removed"]
+    removed = [u["name"] for u in data["units"] if u.get("mark") == "removed"]
     assert removed  # the overlay removes a unit; the page still shows it, marked
     browser.open(page)
     browser.click("#expand-all")

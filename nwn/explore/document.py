@@ -11,8 +11,9 @@ Document (``schema`` :data:`SCHEMA`): ``circuit`` (name, files, overlays, parame
 expanded size ``w``/``h``, diff ``mark``), ``units`` (name, label, ref, kind, group index,
 offset ``x``/``y`` in the group's box, ``fields`` to show, declaration ``loc``, ``mark``,
 ``changes``, ``changed``, ``statements`` touching it), ``edges`` (``from``/``to`` unit
-indices, kind, sign, ``weight`` (the constant weight or gain, else null), ``text``, ``loc``,
-``mark``, ``change``, ``twin``), ``statements`` and ``changes``.
+indices, kind, sign, ``weight`` (the constant weight or gain; absent for a per-step weight),
+``text``, ``rule``, ``loc``, ``mark``, ``change``, ``twin``), ``statements`` and ``changes``.
+Empty entries are left out of unit and edge records.
 """
 
 from __future__ import annotations
@@ -33,8 +34,19 @@ __all__ = ["SCHEMA", "explorer_document"]
 
 SCHEMA = "nwn.explore/1"
 #: Unit attributes listed in the unit's panel, in this order (empty ones are left out).
-_FIELDS = ("kind", "instance", "module", "group", "sign", "init", "cm", "max", "rise", "fall", "twin_of", "sensor",
-           "pop_index", "doc")
+#: (kind, instance, module and group come from the unit's own keys and its group's.)
+_FIELDS = ("sign", "init", "cm", "max", "rise", "fall", "twin_of", "sensor", "pop_index", "doc")
+
+
+def _lean(record: dict) -> dict:
+    """The record without its empty entries (None, False, empty lists and texts): the page reads
+    a missing key as empty, and the hexapod's document is a third smaller.
+
+    >>> _lean({"a": None, "b": False, "c": [], "d": 0.0, "e": 0, "f": "x"})
+    {'d': 0.0, 'e': 0, 'f': 'x'}
+    """
+    return {k: v for k, v in record.items()
+            if not (v is None or v is False or (isinstance(v, (list, str, dict)) and not v))}
 
 
 def _text(value: Any) -> str:
@@ -157,16 +169,16 @@ def explorer_document(base: nx.MultiDiGraph, graph: nx.MultiDiGraph, diff: Circu
                   "statements": touches.get(n, [])}
         if n in series:
             record["trace"] = series[n]
-        units.append(record)
+        units.append(_lean(record))
     edges = []
     for u, v, k, d in H.edges(keys=True, data=True):
         kind = d.get("kind", "synapse")
         weight = d.get("gain") if kind == "injection" else (None if d.get("modulated") else d.get("weight"))
-        edges.append({"from": index[u], "to": index[v], "kind": kind,
-                      "sign": d.get("sign") if kind == "synapse" else None,
-                      "weight": weight, "modulated": bool(d.get("modulated")), "text": edge_label(d),
-                      "name": d.get("synapse") or d.get("rule") or k, "loc": display_loc(str(d.get("loc") or ""), root),
-                      "mark": d.get("diff"), "change": edge_changes.get((u, v, k)), "twin": bool(d.get("twin_copy"))})
+        edges.append(_lean({"from": index[u], "to": index[v], "kind": kind,
+                            "sign": d.get("sign") if kind == "synapse" else None, "weight": weight,
+                            "text": edge_label(d), "rule": d.get("rule") if kind == "injection" else None,
+                            "loc": display_loc(str(d.get("loc") or ""), root), "mark": d.get("diff"),
+                            "change": edge_changes.get((u, v, k)), "twin": bool(d.get("twin_copy"))}))
     instances = [{"name": "", "module": ""}] if any(g["instance"] == "" for g in groups) else []
     instances += [{"name": i, "module": m} for i, m in (H.graph.get("instances") or {}).items()]
     document = {

@@ -19,6 +19,7 @@
   var outputs = units.map(function () { return []; });
   edges.forEach(function (e, i) { outputs[e.from].push(i); inputs[e.to].push(i); });
   var hasChanges = data.changes.items.length > 0;
+  var moduleOf = new Map(data.instances.map(function (inst) { return [inst.name, inst.module]; }));
 
   var state = { expanded: new Set(), auto: new Set(), selected: null, selectedGroup: null, hits: [],
                 hitSet: new Set(), changedOnly: false };
@@ -148,7 +149,7 @@
         drawn.set(key, c);
       }
       c.members.push(i);
-      if (e.weight !== null) c.weight += e.weight; else c.modulated += 1;
+      if (typeof e.weight === "number") c.weight += e.weight; else c.modulated += 1;
     });
     drawn.forEach(function (c) {
       var marks = c.members.map(function (i) { return edges[i].mark; });
@@ -174,13 +175,15 @@
 
   function defs() {
     var d = svgEl("defs", {}, svg);
-    var m = svgEl("marker", { id: "m-exc", viewBox: "0 0 10 10", refX: 9, refY: 5, markerWidth: 7, markerHeight: 7,
-                              orient: "auto-start-reverse" }, d);
+    // markers in page units, so that a thick (marked) line keeps a normal arrowhead
+    var m = svgEl("marker", { id: "m-exc", viewBox: "0 0 10 10", refX: 9, refY: 5, markerWidth: 8, markerHeight: 8,
+                              markerUnits: "userSpaceOnUse", orient: "auto-start-reverse" }, d);
     svgEl("path", { d: "M0,0 L10,5 L0,10 z", "class": "marker-exc" }, m);
-    m = svgEl("marker", { id: "m-inh", viewBox: "0 0 10 10", refX: 5, refY: 5, markerWidth: 6, markerHeight: 6 }, d);
+    m = svgEl("marker", { id: "m-inh", viewBox: "0 0 10 10", refX: 5, refY: 5, markerWidth: 6, markerHeight: 6,
+                          markerUnits: "userSpaceOnUse" }, d);
     svgEl("circle", { cx: 5, cy: 5, r: 4, "class": "marker-inh" }, m);
-    m = svgEl("marker", { id: "m-inj", viewBox: "0 0 10 10", refX: 9, refY: 5, markerWidth: 7, markerHeight: 7,
-                          orient: "auto-start-reverse" }, d);
+    m = svgEl("marker", { id: "m-inj", viewBox: "0 0 10 10", refX: 9, refY: 5, markerWidth: 8, markerHeight: 8,
+                          markerUnits: "userSpaceOnUse", orient: "auto-start-reverse" }, d);
     svgEl("path", { d: "M0,0 L10,5 L0,10 L3,5 z", "class": "marker-inj" }, m);
   }
 
@@ -393,7 +396,7 @@
       unitButton(other === "from" ? e.from : e.to, cell);
       htmlEl("div", cell, unitTitle(units[other === "from" ? e.from : e.to]), "kind-note");
       htmlEl("td", row, e.text, "num");
-      htmlEl("td", row, e.kind === "injection" ? "injection " + e.name : (e.sign || "") + (e.twin ? " (twin copy)" : ""));
+      htmlEl("td", row, e.kind === "injection" ? "injection " + e.rule : (e.sign || "") + (e.twin ? " (twin copy)" : ""));
       var loc = htmlEl("td", row, e.loc, "mono");
       if (e.mark) htmlEl("div", loc, e.mark + (e.change ? ": " + e.change : ""), e.mark === "changed" ? "change" : e.mark);
     });
@@ -426,18 +429,22 @@
     htmlEl("h2", box, unitTitle(u));
     htmlEl("p", box, u.name, "mono");
     if (u.mark) htmlEl("p", box, u.mark + " by the overlays", u.mark === "changed" ? "change" : u.mark);
-    u.changes.forEach(function (c) { htmlEl("pre", box, c); });
+    (u.changes || []).forEach(function (c) { htmlEl("pre", box, c); });
     var dl = htmlEl("dl", box, null, "kv");
-    u.fields.concat([["declared at", u.loc]]).forEach(function (f) {
+    var g = groups[u.group];
+    var own = [["kind", u.kind], ["instance", g.instance || "global"], ["module", moduleOf.get(g.instance) || ""],
+               ["group", g.name || "ungrouped"]].filter(function (f) { return f[1]; });
+    own.concat(u.fields || [], [["declared at", u.loc]]).forEach(function (f) {
       htmlEl("dt", dl, f[0]);
       htmlEl("dd", dl, f[1], f[0] === "declared at" ? "mono" : null);
     });
     connectionTable(inputs[i], "from", "Inputs", box);
     connectionTable(outputs[i], "to", "Outputs", box);
-    htmlEl("h3", box, "Conditions, currents and outputs (" + u.statements.length + ")");
-    if (!u.statements.length) htmlEl("p", box, "none", "note");
+    var touching = u.statements || [];
+    htmlEl("h3", box, "Conditions, currents and outputs (" + touching.length + ")");
+    if (!touching.length) htmlEl("p", box, "none", "note");
     var list = htmlEl("ol", box);
-    u.statements.forEach(function (pair) {
+    touching.forEach(function (pair) {
       var st = statements[pair[0]], li = htmlEl("li", list);
       htmlEl("strong", li, st.label);
       htmlEl("span", li, " " + st.kind + ", phase " + st.phase + ", " + pair[1] + " it — ", "kind-note");
