@@ -25,7 +25,7 @@ from nwn.explore.document import display_loc
 from nwn_dsl import circuit_graph
 from nwn_dsl import diagram as D
 from nwn_dsl.diff import diff_graphs, focus, highlight_graph
-from nwn_dsl.views import collapse_groups, group_key
+from nwn_dsl.views import collapse_groups, group_key, resolve_units
 
 ROOT = Path(__file__).resolve().parents[1]
 HEXAPOD = ROOT / "circuits" / "neurowalknet" / "hexapod.yaml"
@@ -266,6 +266,15 @@ def test_search_lists_the_swing_units_of_all_six_legs(pages, graphs, browser):
     unit = "document.querySelector('svg [data-unit=\"FL.state.swing\"]')"
     assert "hit" in browser.evaluate(f"{unit}.getAttribute('class')")
     assert browser.console == []
+
+
+def test_a_recorded_signal_finds_the_units_it_reads(pages, graphs, browser):
+    browser.open(pages["x"])
+    browser.type_into("#search", "FL.swing")
+    hits = browser.evaluate("[...document.querySelectorAll('#hits [data-hit]')].map(e => e.dataset.hit)")
+    assert hits == resolve_units(graphs["base"], "FL.swing")  # what nwn diagram --focus FL.swing draws
+    browser.click('#hits [data-hit="FL.state.swing"] button')
+    assert browser.evaluate("document.querySelector('#details').dataset.unitDetails") == "FL.state.swing"
 
 
 def test_the_papers_number_finds_a_unit(pages, graphs, browser):

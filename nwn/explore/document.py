@@ -12,7 +12,8 @@ expanded size ``w``/``h``, diff ``mark``), ``units`` (name, label, ref, kind, gr
 offset ``x``/``y`` in the group's box, ``fields`` to show, declaration ``loc``, ``mark``,
 ``changes``, ``changed``, ``statements`` touching it), ``edges`` (``from``/``to`` unit
 indices, kind, sign, ``weight`` (the constant weight or gain; absent for a per-step weight),
-``text``, ``rule``, ``loc``, ``mark``, ``change``, ``twin``), ``statements`` and ``changes``.
+``text``, ``rule``, ``loc``, ``mark``, ``change``, ``twin``), ``statements``, ``signals``
+(``INSTANCE.SIGNAL`` of the recordings → the units it stands for) and ``changes``.
 Empty entries are left out of unit and edge records.
 """
 
@@ -26,7 +27,7 @@ import networkx as nx
 from nwn_dsl import expr as ex
 from nwn_dsl.diagram import DIFF_COLOURS, edge_label, node_colour
 from nwn_dsl.diff import CircuitDiff, focus, highlight_graph
-from nwn_dsl.views import collapse_groups, group_key, group_members
+from nwn_dsl.views import collapse_groups, group_key, group_members, resolve_units
 
 from .layout import GROUP_SIZE, UNIT_SIZE, ExplorerLayout, explorer_layout
 
@@ -97,6 +98,21 @@ def _touches(G: nx.MultiDiGraph) -> dict[str, list[tuple[int, str]]]:
             out.setdefault(unit, []).append((i, "writes"))
         for unit in sorted(read):
             out.setdefault(unit, []).append((i, "reads"))
+    return out
+
+
+def _signals(G: nx.MultiDiGraph, index: dict[str, int]) -> dict[str, list[int]]:
+    """``INSTANCE.SIGNAL`` of every recorded signal → the units it stands for (as ``--focus``)."""
+    recordings = G.graph.get("recordings") or {}
+    out = {}
+    for instance in recordings.get("instances") or []:
+        for signal in recordings.get("signals") or {}:
+            name = f"{instance}.{signal}"
+            if name not in G:
+                try:
+                    out[name] = [index[u] for u in resolve_units(G, name)]
+                except ValueError:
+                    continue
     return out
 
 
@@ -193,6 +209,7 @@ def explorer_document(base: nx.MultiDiGraph, graph: nx.MultiDiGraph, diff: Circu
         "units": units,
         "edges": edges,
         "statements": [_statement_record(st, root) for st in H.graph.get("statements", [])],
+        "signals": _signals(H, index),
         "changes": {"summary": diff.summary() if diff else "",
                     "items": [{"category": c.category, "action": c.action, "text": c.text(),
                                "units": [n for n in c.nodes if n in index]} for c in diff.changes]},

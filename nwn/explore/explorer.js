@@ -489,6 +489,11 @@
         if (u.name.toLowerCase().indexOf(q) >= 0 || u.label.toLowerCase().indexOf(q) >= 0 ||
             (isNumber && String(u.ref) === q)) state.hits.push(i);
       });
+      // a recorded signal (FL.swing) stands for the units it records or reads, as for --focus
+      Object.keys(data.signals || {}).forEach(function (name) {
+        if (name.toLowerCase() === q) state.hits = data.signals[name].concat(state.hits);
+      });
+      state.hits = state.hits.filter(function (i, k, all) { return all.indexOf(i) === k; });
     }
     state.hitSet = new Set(state.hits);
     var hitGroups = new Set(state.hits.map(function (i) { return units[i].group; }));
