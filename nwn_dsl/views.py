@@ -28,7 +28,7 @@ __all__ = ["MAX_HOPS", "UNGROUPED", "collapse_groups", "group_key", "group_membe
 
 #: The largest ``hops`` a neighbourhood accepts (a bound for what a flag can ask for; the
 #: search also stops as soon as no new unit is reached).
-MAX_HOPS = 50
+MAX_HOPS = 1000
 #: The group name of units declared without a ``group``.
 UNGROUPED = "ungrouped"
 

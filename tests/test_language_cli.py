@@ -80,7 +80,7 @@ def test_validate_rejects_python_tags_without_executing_them(tmp_path):
     (["diagram", "c.yaml", "--hops", "2", "--format", "dot", "--out", "x.dot"], r"--hops needs --focus UNIT"),
     (["diagram", "c.yaml", "--focus", "A.xx", "--format", "dot", "--out", "x.dot"], r"no unit 'A\.xx'"),
     (["diagram", "c.yaml", "--focus", "A.x", "--hops", "-1", "--format", "dot", "--out", "x.dot"],
-     r"hops must be between 0 and 50, got -1"),
+     r"hops must be between 0 and 1000, got -1"),
     (["diagram", "c.yaml", "--focus", "A.x", "--instance", "A", "--format", "dot", "--out", "x.dot"],
      r"not allowed with argument"),
     (["diagram", "c.yaml", "--set", "gian=1", "--format", "dot", "--out", "x.dot"], r"no global param 'gian'"),
