@@ -5,6 +5,8 @@ from __future__ import annotations
 import argparse
 import sys
 
+from nwn_dsl.errors import printable
+
 from .common import add_circuit_argument, circuit_path, parse_assignments
 
 
@@ -15,11 +17,11 @@ def cmd_explore(ns: argparse.Namespace) -> int:
     page = write_explorer(ns.out, circuit, ns.overlay, parse_assignments(ns.set_params) or None, run=ns.run,
                           layout=ns.layout)
     for warning in page.warnings:
-        print(f"nwn explore: warning: {warning}", file=sys.stderr)
+        print(printable(f"nwn explore: warning: {warning}"), file=sys.stderr)
     changes = f", {page.changes} changes marked" if page.changes else ""
     traces = f", {page.traces} traces" if ns.run else ""
-    print(f"wrote {page.path} ({page.bytes / 1024:.0f} KB): {page.units} units in {page.groups} groups, "
-          f"{page.connections} connections{changes}{traces}; layout {page.layout}")
+    print(printable(f"wrote {page.path} ({page.bytes / 1024:.0f} KB): {page.units} units in {page.groups} groups, "
+                    f"{page.connections} connections{changes}{traces}; layout {page.layout}"))
     return 0
 
 
