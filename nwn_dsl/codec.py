@@ -87,7 +87,18 @@ def dumps(value: Any) -> bytes:
 
 
 def loads(data: bytes | str) -> Any:
-    """The value :func:`dumps` wrote; ``ValueError`` on anything else it could not have written."""
+    """The value :func:`dumps` wrote.
+
+    Raises
+    ------
+    ValueError
+        ``data`` is anything :func:`dumps` could not have written (an unknown tag, a bad shape).
+
+    Examples
+    --------
+    >>> loads(dumps((1, 2.5, "a")))
+    (1, 2.5, 'a')
+    """
     try:
         return json.loads(data, object_hook=_object)
     except (TypeError, KeyError, RecursionError) as exc:
@@ -129,7 +140,23 @@ def _edge_order(g: nx.MultiDiGraph) -> list[tuple[Any, Any]]:
 
 
 def graph_to_json(g: nx.MultiDiGraph) -> bytes:
-    """A flattened circuit graph as JSON: attributes, nodes and edges in a rebuildable order."""
+    """A flattened circuit graph as JSON: attributes, nodes and edges in a rebuildable order.
+
+    Raises
+    ------
+    TypeError
+        ``g`` is not a ``networkx.MultiDiGraph``.
+
+    Examples
+    --------
+    >>> import networkx as nx
+    >>> g = nx.MultiDiGraph(name="c")
+    >>> g.add_edge("a", "b", weight=2.0)
+    0
+    >>> back = graph_from_json(graph_to_json(g))
+    >>> list(back.edges(data=True)), back.graph
+    ([('a', 'b', {'weight': 2.0})], {'name': 'c'})
+    """
     if type(g).__name__ != "MultiDiGraph":
         raise TypeError(f"graph_to_json stores a MultiDiGraph, not a {type(g).__name__}")
     edges = [[u, v, key, data] for u, v in _edge_order(g) for key, data in g.succ[u][v].items()]
@@ -163,12 +190,32 @@ def graph_from_json(data: bytes | str) -> nx.MultiDiGraph:
 
 
 def pack_graph(g: nx.MultiDiGraph) -> bytes:
-    """:func:`graph_to_json`, deflated (JSON of a graph shrinks about tenfold)."""
+    """:func:`graph_to_json`, deflated (JSON of a graph shrinks about tenfold).
+
+    Returns
+    -------
+    bytes
+        What :func:`unpack_graph` reads.
+    """
     return zlib.compress(graph_to_json(g), 6)
 
 
 def unpack_graph(data: bytes, limit: int = MAX_GRAPH_BYTES) -> nx.MultiDiGraph:
-    """The graph :func:`pack_graph` wrote; ValueError if it is malformed or inflates beyond ``limit`` bytes."""
+    """The graph :func:`pack_graph` wrote.
+
+    Raises
+    ------
+    ValueError
+        ``data`` is malformed, or inflates beyond ``limit`` bytes.
+
+    Examples
+    --------
+    >>> import networkx as nx
+    >>> g = nx.MultiDiGraph()
+    >>> g.add_node("u", kind="leaky")
+    >>> unpack_graph(pack_graph(g)).nodes["u"]
+    {'kind': 'leaky'}
+    """
     inflate = zlib.decompressobj()
     try:
         text = inflate.decompress(data, limit)

@@ -29,13 +29,39 @@ _HEX = re.compile(r"^#[0-9a-fA-F]{6}$")
 
 
 def node_colour(attrs: dict) -> str:
-    """The fill colour ("#rrggbb") of a unit: its ``colour`` attribute, else a guess from its group."""
+    """The fill colour of a unit: its ``colour`` attribute, else one from its group name.
+
+    Parameters
+    ----------
+    attrs : dict
+        The node's attributes.
+
+    Returns
+    -------
+    str
+        ``"#rrggbb"``.
+
+    Examples
+    --------
+    >>> node_colour({"colour": "green", "group": "alpha_mn"}), node_colour({"group": "alpha_mn"})
+    ('#7ccf7c', '#e57373')
+    """
     colour = _resolve_colour(attrs.get("colour") or "")
     return colour or group_colour(attrs.get("group") or "")
 
 
 def group_colour(group: str) -> str:
-    """Fig. 2 colour for a functional group name, white (a central unit) when nothing matches."""
+    """The Fig 2 colour for a functional group name; white (a central unit) when nothing matches.
+
+    Parameters
+    ----------
+    group : str
+
+    Returns
+    -------
+    str
+        ``"#rrggbb"``.
+    """
     low = group.lower()
     tokens = [t for t in re.split(r"[^a-z0-9]+", low) if t]
     joined = "".join(tokens)

@@ -15,15 +15,20 @@ from dataclasses import dataclass
 import numpy as np
 
 from nwn_dsl import bytecode as bc
+from nwn_dsl import opcodes
 from nwn_dsl.compiler import CompiledCircuit
 from nwn_dsl.kinds import PROGRAM_PHASES
 
 from .kernels import WIDTHS, Layout, Program, Stages, Synapses, Units
 from .simd import width_token
 
-#: Lowered opcode of each bytecode store: unit values and currents are both plain stores.
-_STORE_OP = {bc.STORE_V: bc.STORE_V, bc.STORE_IAPP: bc.STORE_V, bc.SCALE_W: bc.SCALE_W,
-             bc.STORE_W: bc.STORE_W, bc.ACC: bc.ACC}
+__all__ = ["ALIGN", "Lowered", "aligned_zeros", "exact_inverse", "jagged", "lower", "lower_program", "padded_batch",
+           "program_constants", "tile_width"]
+
+#: The memory region each store writes (a store of a unit value and of a current lower to one
+#: opcode: the slot address tells them apart).
+_STORE_REGION = {opcodes.STORE_V: "v", opcodes.STORE_IAPP: "i", opcodes.SCALE_W: "ws", opcodes.STORE_W: "wd",
+                 opcodes.ACC: "acc"}
 
 
 #: Alignment in bytes of the kernels' arrays: a tile's item of ``W`` floats then starts on a
@@ -32,7 +37,22 @@ ALIGN = 64
 
 
 def aligned_zeros(shape: int | tuple[int, ...]) -> np.ndarray:
-    """Zeros of float64 starting on an :data:`ALIGN`-byte boundary (NumPy only guarantees 16)."""
+    """Zeros of float64 starting on an :data:`ALIGN`-byte boundary (NumPy only guarantees 16).
+
+    Parameters
+    ----------
+    shape : int or tuple of int
+
+    Returns
+    -------
+    numpy.ndarray
+
+    Examples
+    --------
+    >>> a = aligned_zeros(10)
+    >>> a.ctypes.data % ALIGN, a.shape
+    (0, (10,))
+    """
     size = int(np.prod(shape))
     raw = np.zeros(size + ALIGN // 8)
     first = (-raw.ctypes.data % ALIGN) // 8
@@ -45,9 +65,25 @@ _TILE_COST = {4: 5, 8: 6, 16: 10}
 
 
 def tile_width(batch: int) -> int:
-    """Copies per tile: 1 for one copy, else the width of :data:`~simulate.kernels.WIDTHS` (at
-    most :data:`~simulate.kernels.TILE`) whose tiles cost least for the batch
-    (:data:`_TILE_COST`; on a tie, the wider)."""
+    """Copies per tile for a batch.
+
+    1 for one copy, else the width of :data:`~simulate.kernels.WIDTHS` (at most
+    :data:`~simulate.kernels.TILE`) whose tiles cost least for the batch (:data:`_TILE_COST`; on a
+    tie, the wider).
+
+    Parameters
+    ----------
+    batch : int
+
+    Returns
+    -------
+    int
+
+    Examples
+    --------
+    >>> tile_width(1), tile_width(16)
+    (1, 16)
+    """
     if batch == 1:
         return 1
     return min(WIDTHS, key=lambda w: (-(-batch // w) * _TILE_COST[w], -w))
@@ -63,34 +99,54 @@ def _aligned(values: np.ndarray) -> np.ndarray:
 def padded_batch(batch: int) -> int:
     """Slots per item: the batch rounded up to whole tiles, and to an odd number of tiles.
 
-    A tile reads ``W`` slots of every item, one item stride apart. A stride of an even
-    number of tiles (64 copies: 512 bytes) maps a tile's lines to a fraction of the cache's
-    sets, so its working set no longer fits; an odd number spreads them over all sets. The
-    slots of the extra tile are never computed.
+    A tile reads ``W`` slots of every item, one item stride apart. A stride of an even number of
+    tiles (64 copies: 512 bytes) maps a tile's lines to a fraction of the cache's sets, so its
+    working set no longer fits; an odd number spreads them over all sets. The slots of the extra
+    tile are never computed.
+
+    Parameters
+    ----------
+    batch : int
+
+    Returns
+    -------
+    int
+
+    Examples
+    --------
+    >>> padded_batch(1), padded_batch(16)
+    (1, 16)
     """
     width = tile_width(batch)
     return (-(-batch // width) | 1) * width
 
 
 def exact_inverse(c: float) -> float:
-    """``1 / c`` rounded, where :func:`simulate.kernels._quotient` divides by ``c`` exactly (``c``
-    in ``[2**-60, 2**60]`` with at most 50 significant bits); else 0 (divide)."""
+    """``1 / c`` where the kernels may multiply by it instead of dividing by ``c`` without changing a bit; else 0.
+
+    That holds for ``c`` in ``[2**-60, 2**60]`` with at most 50 significant bits (the kernels'
+    :func:`simulate.kernels._quotient` then divides exactly).
+
+    Parameters
+    ----------
+    c : float
+
+    Returns
+    -------
+    float
+        0.0 means "divide".
+
+    Examples
+    --------
+    >>> exact_inverse(4.5) == 1 / 4.5, exact_inverse(1 / 3)
+    (True, 0.0)
+    """
     if not (math.isfinite(c) and 2.0 ** -60 <= c <= 2.0 ** 60):
         return 0.0
     significand = int(math.frexp(c)[0] * 2 ** 53)
     while significand % 2 == 0:
         significand //= 2
     return 1.0 / c if significand.bit_length() <= 50 else 0.0
-
-
-def _n_operands(op: int) -> int:
-    if op in (bc.LOAD_STEP, bc.LOAD_TIME):
-        return 0
-    if op < 30:
-        return 2
-    if op < 40:
-        return 1
-    return 3
 
 
 def _reads_a_write(dest: list[int], value: list[int]) -> bool:
@@ -103,7 +159,20 @@ def _reads_a_write(dest: list[int], value: list[int]) -> bool:
 
 @dataclass
 class Lowered:
-    """Everything :func:`simulate.kernels.run_ticks` needs about one circuit at one batch size."""
+    """Everything :func:`simulate.kernels.run_ticks` needs about one circuit at one batch size.
+
+    Attributes
+    ----------
+    layout : Layout
+    units : Units
+    synapses : Synapses
+    stages : Stages
+    program : Program
+    mem_size : int
+        Slots of ``mem``.
+    const_slots : (int, numpy.ndarray)
+        Where the program constants start in ``mem``, and their values.
+    """
 
     layout: Layout
     units: Units
@@ -137,8 +206,19 @@ class _Emitter:
 
 
 def lower_program(circuit: CompiledCircuit, pb: int) -> tuple[Program, int, np.ndarray, dict]:
-    """Lower the phase programs for ``pb`` slots per item; returns the program, the total memory
-    size, the constants and the region starts."""
+    """Lower the phase programs for ``pb`` slots per item.
+
+    Parameters
+    ----------
+    circuit : CompiledCircuit
+    pb : int
+        Slots per item (:func:`padded_batch`).
+
+    Returns
+    -------
+    (Program, int, numpy.ndarray, dict)
+        The program, the total memory size, the constants and the region starts.
+    """
     n, n_w, n_out = circuit.n_units, len(circuit.dyn_post), len(circuit.output_names)
     progs = [circuit.programs[phase] for phase in PROGRAM_PHASES]
     n_const = sum(len(p.consts) for p in progs)
@@ -171,23 +251,22 @@ def lower_program(circuit: CompiledCircuit, pb: int) -> tuple[Program, int, np.n
             return [region + int(idx[ref + lane]) * pb for lane in range(lanes)]
 
         for op, dst, a, b, c, lanes, offset, ma, mb, mc in code.tolist():
-            if op < bc.STORE_V:
-                refs = [(ma, a), (mb, b), (mc, c)][:_n_operands(op)]
+            if not opcodes.BY_CODE[op].is_store:
+                refs = [(ma, a), (mb, b), (mc, c)][:opcodes.BY_CODE[op].arity]
                 slots = [reg(dst, lanes)] + [operand(m, r, lanes) for m, r in refs]
-                out.emit(op, slots + [[]] * (4 - len(slots)))
+                out.emit(opcodes.LOWERED[op], slots + [[]] * (4 - len(slots)))
                 continue
             value = operand(ma, a, lanes)
             targets = [int(t) for t in idx[offset:offset + lanes]]
-            region = {bc.STORE_V: "v", bc.STORE_IAPP: "i", bc.SCALE_W: "ws", bc.STORE_W: "wd", bc.ACC: "acc"}[op]
-            dest = [base[region] + t * pb for t in targets]
+            dest = [base[_STORE_REGION[op]] + t * pb for t in targets]
             if _reads_a_write(dest, value):  # every lane reads before any lane writes
-                out.emit(bc.COPY, [reg(spare, lanes), value, [], []])
+                out.emit(opcodes.COPY, [reg(spare, lanes), value, [], []])
                 value = reg(spare, lanes)
             mask = reg(b, lanes) if b >= 0 else []
-            scale = [base["ws"] + t * pb for t in targets] if op == bc.STORE_W else []
-            out.emit(_STORE_OP[op], [dest, value, mask, scale])
+            scale = [base["ws"] + t * pb for t in targets] if op == opcodes.STORE_W else []
+            out.emit(opcodes.LOWERED[op], [dest, value, mask, scale])
         bounds.append(len(out))
-    slot_type = np.int32 if size < 2 ** 31 else np.int64  # small tables: one copy's stay in L1
+    slot_type = np.int32 if size <= np.iinfo(np.int32).max else np.int64  # small tables: one copy's stay in L1
     program = Program(np.asarray(out.ops, dtype=np.int64), np.asarray(out.lanes, dtype=np.int64),
                       np.asarray(out.tab, dtype=np.int64), np.asarray(out.addr, dtype=slot_type),
                       np.asarray(bounds, dtype=np.int64))
@@ -195,7 +274,16 @@ def lower_program(circuit: CompiledCircuit, pb: int) -> tuple[Program, int, np.n
 
 
 def program_constants(circuit: CompiledCircuit) -> np.ndarray:
-    """The constants of the phase programs in the order :func:`lower_program` gives them slots."""
+    """The constants of the phase programs, in the order :func:`lower_program` gives them slots.
+
+    Parameters
+    ----------
+    circuit : CompiledCircuit
+
+    Returns
+    -------
+    numpy.ndarray
+    """
     parts = [circuit.programs[phase].arrays()[2] for phase in PROGRAM_PHASES]
     return np.concatenate(parts).astype(np.float64) if parts else np.zeros(0)
 
@@ -214,10 +302,25 @@ def _split_dynamic(circuit: CompiledCircuit, excitatory: bool) -> tuple[np.ndarr
 def jagged(matrix) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """A CSR matrix in jagged-diagonal form: ``(rows, empty, ptr, idx, val)``.
 
-    ``rows`` are the non-empty rows by decreasing length (stable), ``empty`` the others; pass ``k`` holds the
-    ``k``-th stored entry of each row that has more than ``k``, at ``ptr[k]:ptr[k + 1]`` in
-    ``rows`` order. Summing pass by pass adds every row's entries in their stored order. Unit
+    ``rows`` are the non-empty rows by decreasing length (stable), ``empty`` the others; pass ``k``
+    holds the ``k``-th stored entry of each row that has more than ``k``, at ``ptr[k]:ptr[k + 1]``
+    in ``rows`` order. Summing pass by pass adds every row's entries in their stored order. Unit
     numbers are unsigned: the kernels index with them without wrap-around checks.
+
+    Parameters
+    ----------
+    matrix : scipy.sparse.csr_matrix
+
+    Returns
+    -------
+    tuple of numpy.ndarray
+
+    Examples
+    --------
+    >>> import scipy.sparse as sp
+    >>> rows, empty, ptr, idx, val = jagged(sp.csr_matrix([[0, 1.0, 2.0], [0, 0, 0], [3.0, 0, 0]]))
+    >>> rows.tolist(), empty.tolist(), ptr.tolist(), idx.tolist(), val.tolist()
+    ([0, 2], [1], [0, 2, 3], [1, 0, 2], [1.0, 3.0, 2.0])
     """
     lengths = np.diff(matrix.indptr)
     rows = np.argsort(-lengths, kind="stable")
@@ -240,7 +343,17 @@ def _concat(parts: list[np.ndarray], dtype) -> np.ndarray:
 
 
 def lower(circuit: CompiledCircuit, batch: int) -> Lowered:
-    """Specialise ``circuit`` for ``batch`` copies."""
+    """Specialise a compiled circuit for ``batch`` copies: memory layout, kernels' constants, lowered program.
+
+    Parameters
+    ----------
+    circuit : CompiledCircuit
+    batch : int
+
+    Returns
+    -------
+    Lowered
+    """
     pb = padded_batch(batch)
     n = circuit.n_units
     dyn = circuit.dynamics
@@ -295,6 +408,3 @@ def lower(circuit: CompiledCircuit, batch: int) -> Lowered:
                     token=width_token(tile_width(batch)))
     return Lowered(layout, units, synapses, stages, program, size, (base["c"], consts))
 
-
-__all__ = ["ALIGN", "Lowered", "aligned_zeros", "exact_inverse", "jagged", "lower", "lower_program", "padded_batch",
-           "program_constants", "tile_width"]

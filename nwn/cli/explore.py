@@ -9,6 +9,8 @@ from nwn_dsl.errors import printable
 
 from .common import add_circuit_argument, circuit_path, parse_assignments
 
+__all__ = ["register"]
+
 
 def cmd_explore(ns: argparse.Namespace) -> int:
     from nwn.explore import write_explorer
