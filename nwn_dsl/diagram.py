@@ -592,7 +592,18 @@ def layered_positions(G: nx.MultiDiGraph) -> tuple[dict[str, tuple[float, float]
     """Positions (y downwards) of a graph whose nodes have a ``column`` (see
     :func:`nwn_dsl.views.neighbourhood`): one column per value, the focus in the middle; in
     each column, units ordered by the mean row of their neighbours in the column next nearer
-    the focus (fewer crossings), then in declaration order."""
+    the focus (fewer crossings), then in declaration order.
+
+    Parameters
+    ----------
+    G : networkx.MultiDiGraph
+        A neighbourhood of :func:`nwn_dsl.views.neighbourhood`.
+
+    Returns
+    -------
+    (dict, float, float)
+        Node → (x, y), and the width and height in layout units (one unit cell).
+    """
     columns: dict[int, list[str]] = {}
     for n, d in G.nodes(data=True):
         columns.setdefault(int(d["column"]), []).append(n)

@@ -28,7 +28,15 @@ _PLAIN_GRAPH = re.compile(r"^graph (\S+) (\S+) (\S+)")
 
 
 class Layout(NamedTuple):
-    """Positions of one graph: node → (x, y) centre, and the width and height it covers."""
+    """Positions of one graph.
+
+    Attributes
+    ----------
+    pos : dict
+        Node → (x, y) of its centre.
+    width, height : float
+        What the layout covers.
+    """
 
     pos: dict[str, tuple[float, float]]
     width: float
@@ -38,6 +46,18 @@ class Layout(NamedTuple):
 def grid_positions(nodes: Sequence[str], cell: tuple[float, float]) -> Layout:
     """Nodes row by row in a grid about 1.6 times as wide as high (the diagrams' fallback).
 
+    Parameters
+    ----------
+    nodes : sequence of str
+    cell : (float, float)
+        Width and height of a cell.
+
+    Returns
+    -------
+    Layout
+
+    Examples
+    --------
     >>> grid_positions(["a", "b", "c"], (10, 5))
     Layout(pos={'a': (5.0, 2.5), 'b': (15.0, 2.5), 'c': (25.0, 2.5)}, width=30.0, height=5.0)
     """

@@ -38,7 +38,19 @@ UNGROUPED = "ungrouped"
 
 def ordered_subgraph(G: nx.MultiDiGraph, keep: set[str]) -> nx.MultiDiGraph:
     """An induced subgraph in the declaration order of ``G`` (``G.subgraph`` of a set iterates in
-    set order, which changes with the hash seed and makes diagrams differ from run to run)."""
+    set order, which changes with the hash seed and makes diagrams differ from run to run).
+
+    Parameters
+    ----------
+    G : networkx.MultiDiGraph
+    keep : set of str
+        The nodes to keep.
+
+    Returns
+    -------
+    networkx.MultiDiGraph
+        A copy, with the graph data of ``G``.
+    """
     sub = nx.MultiDiGraph()
     sub.graph.update(G.graph)
     sub.add_nodes_from((n, dict(d)) for n, d in G.nodes(data=True) if n in keep)
@@ -50,6 +62,17 @@ def group_key(instance: str, group: str) -> str:
     """The name of a group node: ``INSTANCE.GROUP`` (global groups keep their bare name), like
     the flat names of units.
 
+    Parameters
+    ----------
+    instance, group : str
+        ``""`` for global units and for units without a group.
+
+    Returns
+    -------
+    str
+
+    Examples
+    --------
     >>> group_key("FL", "alpha_pro"), group_key("", "velocity"), group_key("FL", "")
     ('FL.alpha_pro', 'velocity', 'FL.ungrouped')
     """
@@ -58,7 +81,16 @@ def group_key(instance: str, group: str) -> str:
 
 
 def group_members(G: nx.MultiDiGraph) -> dict[str, list[str]]:
-    """Group key → its units, in declaration order (groups in the order of their first unit)."""
+    """Group key → its units, in declaration order (groups in the order of their first unit).
+
+    Parameters
+    ----------
+    G : networkx.MultiDiGraph
+
+    Returns
+    -------
+    dict of str to list of str
+    """
     members: dict[str, list[str]] = {}
     for name, d in G.nodes(data=True):
         members.setdefault(group_key(d.get("instance") or "", d.get("group") or ""), []).append(name)

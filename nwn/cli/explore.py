@@ -28,7 +28,13 @@ def cmd_explore(ns: argparse.Namespace) -> int:
 
 
 def register(sub) -> None:
-    """Add ``explore`` to the ``nwn`` subcommands."""
+    """Add ``explore`` to the ``nwn`` subcommands.
+
+    Parameters
+    ----------
+    sub : argparse._SubParsersAction
+        The subcommands of the ``nwn`` parser.
+    """
     p = sub.add_parser("explore", help="write an interactive page of a circuit: groups to open, search, unit panels",
                        description="One self-contained HTML page: the circuit as instances, groups and units; "
                        "search by name, label or number; each unit's inputs, outputs, conditions and where "

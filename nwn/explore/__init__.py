@@ -78,6 +78,17 @@ class ExplorerPage:
 def explorer_path(page: str | Path) -> Path:
     """Where a report page's explorer lives: beside it, ``NAME.circuit.html``.
 
+    Parameters
+    ----------
+    page : str or pathlib.Path
+        The report page.
+
+    Returns
+    -------
+    pathlib.Path
+
+    Examples
+    --------
     >>> explorer_path("runs/walk/report.html").as_posix()
     'runs/walk/report.circuit.html'
     """

@@ -40,9 +40,17 @@ _INSTANCE_GAP = 40.0
 class ExplorerLayout:
     """Positions in points, y downwards.
 
-    ``group_centre`` is a collapsed group's centre in page coordinates; ``group_size`` the
-    size of its expanded box; ``unit_offset`` a unit's centre relative to the top-left corner
-    of its group's expanded box; ``renderer`` what computed the positions."""
+    Attributes
+    ----------
+    group_centre : dict
+        Group key → a collapsed group's centre in page coordinates.
+    group_size : dict
+        Group key → the size of its expanded box.
+    unit_offset : dict
+        Unit → its centre relative to the top-left corner of its group's expanded box.
+    renderer : str
+        What computed the positions: ``graphviz`` or ``grid``.
+    """
 
     group_centre: dict[str, tuple[float, float]]
     group_size: dict[str, tuple[float, float]]
@@ -87,6 +95,17 @@ def instance_rows(G: nx.MultiDiGraph) -> list[list[str]]:
     """Rows of module instances: the pairs of the first relation that pairs every instance
     exactly once, else rows of a grid about as wide as high; instances in declaration order.
 
+    Parameters
+    ----------
+    G : networkx.MultiDiGraph
+        A circuit graph (its ``instances`` and ``relations``).
+
+    Returns
+    -------
+    list of list of str
+
+    Examples
+    --------
     >>> g = nx.MultiDiGraph(instances={"a": "m", "b": "m", "c": "m", "d": "m"},
     ...                     relations={"side": {"roles": ["l", "r"], "pairs": [["a", "b"], ["c", "d"]]}})
     >>> instance_rows(g)
@@ -112,10 +131,14 @@ def explorer_layout(G: nx.MultiDiGraph, renderer: str = "auto") -> ExplorerLayou
 
     Parameters
     ----------
-    G
+    G : networkx.MultiDiGraph
         A circuit graph (with ``diff`` marks or not).
-    renderer
+    renderer : str, optional
         ``auto`` (Graphviz when installed), ``graphviz`` or ``grid``.
+
+    Returns
+    -------
+    ExplorerLayout
     """
     members = group_members(G)
     local = {n: str(d.get("local") or n) for n, d in G.nodes(data=True)}

@@ -58,6 +58,17 @@ def json_for_script(data: Any) -> str:
     """JSON that cannot end its ``<script>`` element or start markup: ``<``, ``>``, ``&`` (and the
     two JavaScript line separators) as ``\\u`` escapes.
 
+    Parameters
+    ----------
+    data
+        Anything :func:`json.dumps` takes (no NaN).
+
+    Returns
+    -------
+    str
+
+    Examples
+    --------
     >>> json_for_script({"name": "</script><b>&"})
     '{"name":"\\\\u003c/script\\\\u003e\\\\u003cb\\\\u003e\\\\u0026"}'
     """
@@ -69,13 +80,37 @@ def json_for_script(data: Any) -> str:
 
 
 def csp(script: str, style: str) -> str:
-    """The page's Content-Security-Policy: only these inline script and style texts, no fetches."""
+    """The page's Content-Security-Policy: only these inline script and style texts, no fetches.
+
+    Parameters
+    ----------
+    script, style : str
+        The page's one inline script and one style sheet, as written into the page.
+
+    Returns
+    -------
+    str
+        The policy (``default-src 'none'``, the two hashes, data images only).
+    """
     return (f"default-src 'none'; script-src '{_sha256(script)}'; style-src '{_sha256(style)}'; img-src data:; "
             "base-uri 'none'; form-action 'none'")
 
 
 def explorer_html(document: dict, title: str, subtitle: str) -> str:
-    """The whole page for a document of :func:`nwn.explore.document.explorer_document`."""
+    """The whole page for a document of :func:`nwn.explore.document.explorer_document`.
+
+    Parameters
+    ----------
+    document : dict
+        The page's data.
+    title, subtitle : str
+        Text of the header (escaped).
+
+    Returns
+    -------
+    str
+        The HTML document.
+    """
     script = _asset("explorer.js")
     colours = "".join(f"--{mark}: {colour}; " for mark, colour in document.get("colours", {}).items())
     style = html.STYLE + _asset("explorer.css") + f":root {{ {colours}}}\n"

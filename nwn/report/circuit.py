@@ -123,7 +123,21 @@ def overlay_fragment(ctx: CircuitContext | None, manifest: Manifest) -> str:
 
 def explorer_fragment(ctx: CircuitContext | None, run_dir: Path, page: Path) -> str:
     """Write the explorer of the run's circuit beside ``page`` (with the run's traces) and return
-    the paragraph that links it; a note instead when it cannot be written."""
+    the paragraph that links it; a note instead when it cannot be written.
+
+    Parameters
+    ----------
+    ctx : CircuitContext or None
+    run_dir : pathlib.Path
+        The run whose recorded traces go into the explorer.
+    page : pathlib.Path
+        Where the report page is written (the explorer goes beside it).
+
+    Returns
+    -------
+    str
+        An HTML fragment (every value escaped).
+    """
     from nwn.explore import explorer_path, write_explorer_of_graphs
 
     if ctx is None:

@@ -72,7 +72,17 @@ def file_digest(path: str | Path) -> str:
 
 def changed_files(manifest: Manifest) -> list[str]:
     """Circuit and overlay files of a run that are missing now or whose content differs from the
-    recorded digest (what a page built from the files again must say)."""
+    recorded digest (what a page built from the files again must say).
+
+    Parameters
+    ----------
+    manifest : Manifest
+
+    Returns
+    -------
+    list of str
+        ``PATH (missing)`` or ``PATH (changed since the run)`` per such file.
+    """
     out = []
     for entry in (*manifest.circuit.files, *manifest.circuit.overlays):
         path = Path(entry.path)
