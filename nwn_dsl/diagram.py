@@ -1,10 +1,9 @@
 """Diagrams of the flattened circuit graph: DOT, GraphML, SVG and PNG.
 
 Everything here reads the graph of :func:`nwn_dsl.circuit_graph` (see :mod:`nwn_dsl.graph`),
-so a diagram always shows exactly what the compiler runs. Colours follow Fig. 2 of the
-neuroWalknet paper: swing/sensory green, stance blue, output red, rules brown, rule 5 ochre,
-motivation grey, central units white, rule P light yellow, SRP pink. A unit's own ``colour``
-wins; otherwise the colour is inferred from its ``group`` name.
+so a diagram always shows exactly what the compiler runs; :mod:`nwn_dsl.views` selects the
+readable parts (a unit's neighbourhood, one node per group). Colours follow Fig. 2 of the
+neuroWalknet paper (:mod:`nwn_dsl.colours`).
 
 SVG/PNG use Graphviz ``dot`` when it is installed and a built-in matplotlib layout (units
 boxed by group, boxes shelf-packed in declaration order) when it is not, so diagrams work on
@@ -15,50 +14,40 @@ from __future__ import annotations
 
 import json
 import math
-import re
 import shutil
 import subprocess
-from collections.abc import Iterable
+import textwrap
+from collections.abc import Iterable, Mapping
 from pathlib import Path
 from typing import Any, NamedTuple
 
 import networkx as nx
 
 from . import expr as ex
+from .colours import PALETTE, group_colour, node_colour
 from .errors import suggest
+from .views import ordered_subgraph
 
 __all__ = [
-    "DIFF_ADDED_FILL", "DIFF_COLOURS", "DOT_TIMEOUT", "Exported", "FORMATS", "INJECTION_COLOUR", "PALETTE", "RENDERERS",
-    "SHAPES", "dot_quote", "edge_label", "export", "graphml_graph", "group_colour", "layout_boxes", "node_colour",
-    "node_label", "node_positions", "render", "render_graphviz", "render_matplotlib", "select", "to_dot", "to_graphml",
+    "COLLAPSE", "DIFF_ADDED_FILL", "DIFF_COLOURS", "DOT_TIMEOUT", "Exported", "FORMATS", "INJECTION_COLOUR",
+    "LABELLED_EDGES", "PALETTE", "RENDERERS", "SHAPES", "SMALL_GRAPH", "dot_quote", "edge_label", "export",
+    "graphml_graph", "group_colour", "layered_positions", "layout_boxes", "node_colour", "node_label",
+    "node_positions", "render", "render_graphviz", "render_matplotlib", "select", "to_dot", "to_graphml",
 ]
 
 FORMATS = ("dot", "graphml", "svg", "png")
 RENDERERS = ("auto", "graphviz", "matplotlib")
+#: ``collapse`` of :func:`export`: nothing, or one node per group.
+COLLAPSE = (None, "groups")
 DOT_TIMEOUT = 300.0
 
-PALETTE = {
-    "green": "#7ccf7c",
-    "blue": "#7fb2e5",
-    "red": "#e57373",
-    "brown": "#b5835a",
-    "ochre": "#d8a531",
-    "grey": "#b0b0b0",
-    "gray": "#b0b0b0",
-    "white": "#ffffff",
-    "lightyellow": "#fff5b0",
-    "yellow": "#fff5b0",
-    "pink": "#f4b6c8",
-    "black": "#404040",
-}
 INJECTION_COLOUR = "#8b4513"
 #: Marks of a diff diagram (``diff`` attribute of nodes and edges, see :mod:`nwn_dsl.diff`):
 #: added parts in purple, removed parts dashed grey, changed parts outlined in orange.
 DIFF_COLOURS = {"added": "#8e24aa", "removed": "#9e9e9e", "changed": "#ef6c00"}
 DIFF_ADDED_FILL = "#e8c8f0"
 SHAPES = {"leaky": "ellipse", "bandpass": "doublecircle", "input": "box", "population": "box",
-          "constant": "diamond"}
-_HEX = re.compile(r"^#[0-9a-fA-F]{6}$")
+          "constant": "diamond", "group": "box3d"}
 
 
 class Exported(NamedTuple):
@@ -110,18 +99,8 @@ def select(G: nx.MultiDiGraph, module: str | None = None, instance: str | None =
         raise ValueError(f"no instance '{instance}'{suggest(instance, instances)}; "
                          f"instances: {', '.join(instances) or '(none)'}")
     own = {n for n, d in G.nodes(data=True) if d.get("instance") == instance}
-    sub = _ordered_subgraph(G, own | _globals_used_by(G, instance, own))
+    sub = ordered_subgraph(G, own | _globals_used_by(G, instance, own))
     sub.graph["selection"] = f"instance {instance} (module {instances[instance]})"
-    return sub
-
-
-def _ordered_subgraph(G: nx.MultiDiGraph, keep: set[str]) -> nx.MultiDiGraph:
-    """An induced subgraph in the declaration order of ``G`` (``G.subgraph`` of a set iterates in
-    set order, which changes with the hash seed and makes diagrams differ from run to run)."""
-    sub = nx.MultiDiGraph()
-    sub.graph.update(G.graph)
-    sub.add_nodes_from((n, dict(d)) for n, d in G.nodes(data=True) if n in keep)
-    sub.add_edges_from((u, v, k, dict(d)) for u, v, k, d in G.edges(keys=True, data=True) if u in keep and v in keep)
     return sub
 
 
@@ -153,71 +132,6 @@ def _first_instance(G: nx.MultiDiGraph, module: str) -> str:
 # ---------------------------------------------------------------- colours and labels
 
 
-def node_colour(attrs: dict) -> str:
-    """The fill colour of a unit: its ``colour`` attribute, else one from its group name.
-
-    Parameters
-    ----------
-    attrs : dict
-        The node's attributes.
-
-    Returns
-    -------
-    str
-        ``"#rrggbb"``.
-    """
-    colour = _resolve_colour(attrs.get("colour") or "")
-    return colour or group_colour(attrs.get("group") or "")
-
-
-def group_colour(group: str) -> str:
-    """The Fig 2 colour for a functional group name; white (a central unit) when nothing matches.
-
-    Parameters
-    ----------
-    group : str
-
-    Returns
-    -------
-    str
-        ``"#rrggbb"``.
-    """
-    low = group.lower()
-    tokens = [t for t in re.split(r"[^a-z0-9]+", low) if t]
-    joined = "".join(tokens)
-    if "rule5" in joined:
-        return PALETTE["ochre"]
-    if "rulep" in joined:
-        return PALETTE["lightyellow"]
-    if any(t.startswith("srp") for t in tokens):
-        return PALETTE["pink"]
-    if any(t.startswith("rule") for t in tokens):
-        return PALETTE["brown"]
-    if "swing" in joined or any(t.startswith("sens") for t in tokens):
-        return PALETTE["green"]
-    if "stance" in joined:
-        return PALETTE["blue"]
-    if any(t in ("mn", "mns", "output", "outputs", "motoneuron", "motoneurons") for t in tokens):
-        return PALETTE["red"]
-    if any(t.startswith("motiv") for t in tokens):
-        return PALETTE["grey"]
-    return PALETTE["white"]
-
-
-def _resolve_colour(colour: str) -> str:
-    """A "#rrggbb" for a colour name or hex string, "" when it is not a colour (then we guess)."""
-    key = colour.strip().lower().replace(" ", "").replace("_", "")
-    if not key:
-        return ""
-    if key in PALETTE:
-        return PALETTE[key]
-    if _HEX.match(key):
-        return key
-    from matplotlib import colors
-
-    return colors.to_hex(key) if colors.is_color_like(key) else ""
-
-
 def node_label(attrs: dict, name: str) -> str:
     """A unit's label, with its reference number (the paper's numbering) below when it has one.
 
@@ -239,6 +153,9 @@ def node_label(attrs: dict, name: str) -> str:
 def edge_label(attrs: dict) -> str:
     """An edge's label: its weight to 4 significant digits, a modulated weight's expression, or an injection's gain.
 
+    A summed edge of :func:`nwn_dsl.views.collapse_groups` reads ``Σ1.5 (3)``: the sum and the
+    number of connections, plus how many have per-step weights (not in the sum).
+
     Parameters
     ----------
     attrs : dict
@@ -247,6 +164,11 @@ def edge_label(attrs: dict) -> str:
     -------
     str
     """
+    if "count" in attrs:
+        total = attrs.get("gain") if attrs.get("kind") == "injection" else attrs.get("weight")
+        prefix = "Σ×" if attrs.get("kind") == "injection" else "Σ"
+        modulated = f" +{attrs['modulated']} modulated" if attrs.get("modulated") else ""
+        return f"{prefix}{_number(total)} ({attrs['count']}){modulated}"
     if attrs.get("kind") == "injection":
         return f"{attrs.get('rule', '')} ×{_number(attrs.get('gain'))}"
     if attrs.get("modulated"):
@@ -258,8 +180,9 @@ def _number(value: Any) -> str:
     return f"{value:.4g}" if isinstance(value, (int, float)) else ""
 
 
-def _group_title(instance: str, group: str) -> str:
-    return " · ".join(p for p in (instance or "global", group or "ungrouped") if p)
+def _group_title(instance: str, group: str, grouped: bool = True) -> str:
+    """``FL · alpha_pro``; only the instance when the nodes are groups themselves (``grouped`` false)."""
+    return " · ".join(p for p in (instance or "global", (group or "ungrouped") if grouped else "") if p)
 
 
 # ---------------------------------------------------------------- DOT
@@ -653,10 +576,63 @@ def node_positions(boxes: list[_Box]) -> dict[str, tuple[float, float]]:
     return pos
 
 
+#: Graphs up to this many units are drawn at a readable scale on a figure sized to them, with
+#: edge labels; larger ones fill a poster-sized figure.
+SMALL_GRAPH = 60
+#: Largest figure of a small graph (inches): 1,728 × 1,008 px in a browser, one screen.
+_SMALL_MAX = (18.0, 10.5)
+#: Edge labels are drawn on small graphs with up to this many edges (beyond, they overlap).
+LABELLED_EDGES = 45
+_INCH_PER_CELL = 0.8
+_COLUMN_GAP = 3.2  # layout units between the columns of a neighbourhood
+_ROW_GAP = 1.25
+
+
+def layered_positions(G: nx.MultiDiGraph) -> tuple[dict[str, tuple[float, float]], float, float]:
+    """Positions (y downwards) of a graph whose nodes have a ``column`` (see
+    :func:`nwn_dsl.views.neighbourhood`): one column per value, the focus in the middle; in
+    each column, units ordered by the mean row of their neighbours in the column next nearer
+    the focus (fewer crossings), then in declaration order.
+
+    Parameters
+    ----------
+    G : networkx.MultiDiGraph
+        A neighbourhood of :func:`nwn_dsl.views.neighbourhood`.
+
+    Returns
+    -------
+    (dict, float, float)
+        Node → (x, y), and the width and height in layout units (one unit cell).
+    """
+    columns: dict[int, list[str]] = {}
+    for n, d in G.nodes(data=True):
+        columns.setdefault(int(d["column"]), []).append(n)
+    tallest = max((len(v) for v in columns.values()), default=1)
+    lo = min(columns, default=0)
+    row: dict[str, float] = {}
+    for c in sorted(columns, key=lambda c: (abs(c), c > 0)):
+        names = columns[c]
+        if c != 0:
+            inner = c + 1 if c < 0 else c - 1
+            def key(n: str, inner: int = inner) -> float:
+                near = [row[m] for m in nx.all_neighbors(G, n) if m in row and int(G.nodes[m]["column"]) == inner]
+                return sum(near) / len(near) if near else float("inf")
+            names = sorted(names, key=key)
+        offset = (tallest - len(names)) / 2
+        for i, n in enumerate(names):
+            row[n] = offset + i
+    pos = {n: (1.0 + (int(G.nodes[n]["column"]) - lo) * _COLUMN_GAP, 0.8 + row[n] * _ROW_GAP) for n in G}
+    width = 2.0 + (max(columns, default=0) - lo) * _COLUMN_GAP
+    return pos, width, 1.1 + (tallest - 1) * _ROW_GAP + 0.5
+
+
 def render_matplotlib(G: nx.MultiDiGraph, path: str | Path, fmt: str = "svg") -> None:
     """The Graphviz-free diagram: boxes per group, Fig 2 colours, triangle and dot arrowheads.
 
-    A bare :class:`~matplotlib.figure.Figure` (no pyplot) leaves the caller's backend alone.
+    A neighbourhood (nodes with ``column``) is drawn in columns, causes left and effects right;
+    a small graph (up to :data:`SMALL_GRAPH` units) on a figure sized to it with its edge
+    labels. A bare :class:`~matplotlib.figure.Figure` (no pyplot) leaves the caller's backend
+    alone.
 
     Parameters
     ----------
@@ -666,32 +642,69 @@ def render_matplotlib(G: nx.MultiDiGraph, path: str | Path, fmt: str = "svg") ->
     """
     from matplotlib.figure import Figure
 
+    small = G.number_of_nodes() <= SMALL_GRAPH
+    layered = small and G.number_of_nodes() > 0 and all("column" in d for _, d in G.nodes(data=True))
     scale = max(1.0, min(2.5, math.sqrt(G.number_of_nodes() / 300)))
-    fig_w, fig_h = 24 * scale, 18 * scale
-    boxes, width, height = layout_boxes(G, aspect=(fig_w * 0.98) / (fig_h * 0.95))
-    pos = {n: (x, height - y) for n, (x, y) in node_positions(boxes).items()}
-    fig = Figure(figsize=(fig_w, fig_h))
-    ax = fig.add_axes((0.01, 0.01, 0.98, 0.95))
+    if layered:
+        boxes: list[_Box] = []
+        raw, width, height = layered_positions(G)
+    else:
+        aspect = 16 / 9 if small else (24 * 0.98) / (18 * 0.95)
+        boxes, width, height = layout_boxes(G, aspect=aspect)
+        raw = node_positions(boxes)
+    pos = {n: (x, height - y) for n, (x, y) in raw.items()}
+    span_w, span_h = width + 2 * _GAP, height + 2 * _GAP
+    if small:
+        inch = min(_INCH_PER_CELL, _SMALL_MAX[0] / span_w, (_SMALL_MAX[1] - 1.6) / span_h)
+        axes_w, axes_h = span_w * inch, span_h * inch
+        fig_w, fig_h = max(axes_w, 7.0), axes_h + 1.6  # title band 0.6 in, legend band 1.0 in
+        fig = Figure(figsize=(fig_w, fig_h))
+        ax = fig.add_axes(((fig_w - axes_w) / 2 / fig_w, 1.0 / fig_h, axes_w / fig_w, axes_h / fig_h))
+        unit_pts = inch * 72
+        font = max(5.0, min(8.5, 0.16 * unit_pts))
+    else:
+        fig_w, fig_h = 24 * scale, 18 * scale
+        fig = Figure(figsize=(fig_w, fig_h))
+        ax = fig.add_axes((0.01, 0.01, 0.98, 0.95))
+        unit_pts = min(fig_w * 0.98 / span_w, fig_h * 0.95 / span_h) * 72
+        font = max(1.5, min(7.0, 0.075 * unit_pts))
     ax.set_xlim(-_GAP, width + _GAP)
     ax.set_ylim(-_GAP, height + _GAP)
     ax.set_aspect("equal", adjustable="box")
     ax.axis("off")
-    unit_pts = min(fig_w * 0.98 / (width + 2 * _GAP), fig_h * 0.95 / (height + 2 * _GAP)) * 72
-    font = max(1.5, min(7.0, 0.075 * unit_pts))
-    _draw_boxes(ax, boxes, height, font)
-    _draw_edges(ax, G, pos, radius=0.2, unit_pts=unit_pts)
-    _draw_nodes(ax, G, pos, unit_pts, font)
-    _draw_legend(fig, font)
+    _draw_boxes(ax, boxes, height, font, grouped=not any(d.get("kind") == "group" for _, d in G.nodes(data=True)))
+    _draw_edges(ax, G, pos, radius=0.2, unit_pts=unit_pts, bow=layered, line_width=0.8 if small else None)
+    if small and G.number_of_edges() <= LABELLED_EDGES:
+        _draw_edge_labels(ax, G, pos, font * 0.85, bow=layered)
+    _draw_nodes(ax, G, pos, unit_pts, font, names=small)
+    _draw_legend(fig, font if small else font * 1.8, bottom=small)
     title = G.graph.get("name") or "circuit"
     if G.graph.get("selection"):
         title += f" — {G.graph['selection']}"
     title += _diff_legend(G)
-    fig.suptitle(f"{title}  ({G.number_of_nodes()} units, {G.number_of_edges()} connections)",
-                 fontsize=font * 2, y=0.99)
-    fig.savefig(path, format=fmt, dpi=150 if scale == 1.0 else 100)
+    what = "groups" if any(d.get("kind") == "group" for _, d in G.nodes(data=True)) else "units"
+    title = f"{title}  ({G.number_of_nodes()} {what}, {G.number_of_edges()} connections)"
+    size = font * (1.3 if small else 2)
+    title = "\n".join(textwrap.wrap(title, max(20, int(fig_w * 72 / (size * 0.6))))) if small else title
+    fig.suptitle(title, fontsize=size, y=1 - 0.1 / fig_h if small else 0.99, va="top" if small else "center")
+    fig.savefig(path, format=fmt, dpi=110 if small else (150 if scale == 1.0 else 100))
 
 
-def _draw_boxes(ax, boxes: list[_Box], height: float, font: float) -> None:
+def _draw_edge_labels(ax, G: nx.MultiDiGraph, pos: dict, font: float, bow: bool = False) -> None:
+    """Each connection's weight (or gain) at the middle of its line, on a white patch."""
+    for u, v, d in G.edges(data=True):
+        if u == v:
+            continue
+        points = _edge_path(pos[u], pos[v], 0.0, bow)[0]
+        x, y = points[1] if len(points) == 3 else ((points[0][0] + points[1][0]) / 2, (points[0][1] + points[1][1]) / 2)
+        text = edge_label(d)
+        if text:
+            ax.text(x, y, text, ha="center", va="center", fontsize=font, zorder=5.5,
+                    color=INJECTION_COLOUR if d.get("kind") == "injection" else "#303030",
+                    bbox={"boxstyle": "round,pad=0.1", "facecolor": "white", "edgecolor": "none", "alpha": 0.85})
+
+
+def _draw_boxes(ax, boxes: list[_Box], height: float, font: float, grouped: bool = True) -> None:
     from matplotlib.patches import FancyBboxPatch
 
     for b in boxes:
@@ -699,7 +712,7 @@ def _draw_boxes(ax, boxes: list[_Box], height: float, font: float) -> None:
         top = height - b.y
         ax.add_patch(FancyBboxPatch((b.x + 0.1, top - h + 0.1), w - 0.2, h - 0.2, boxstyle="round,pad=0.05",
                                     facecolor="#f6f6f6", edgecolor="#9a9a9a", linewidth=0.6, zorder=0))
-        ax.text(b.x + w / 2, top - _TITLE * 0.5, _group_title(*b.key), ha="center", va="center",
+        ax.text(b.x + w / 2, top - _TITLE * 0.5, _group_title(*b.key, grouped), ha="center", va="center",
                 fontsize=font * 1.15, fontweight="bold", zorder=1)
 
 
@@ -715,7 +728,21 @@ def _edge_geometry(p: tuple[float, float], q: tuple[float, float], radius: float
     return start, end, (ux, uy)
 
 
-def _draw_edges(ax, G: nx.MultiDiGraph, pos: dict, radius: float, unit_pts: float) -> None:
+def _edge_path(p: tuple[float, float], q: tuple[float, float], radius: float, bow: bool):
+    """The points of an edge's line, its end and the direction it arrives in. With ``bow``, an
+    edge between two units of one column bends out to the side instead of crossing the units
+    between them."""
+    if not bow or abs(p[0] - q[0]) > 1e-9:
+        start, end, direction = _edge_geometry(p, q, radius)
+        return [start, end], end, direction
+    side = (p[0] + 0.9, (p[1] + q[1]) / 2)
+    start = _edge_geometry(p, side, radius)[0]
+    end, direction = _edge_geometry(side, q, radius)[1:]
+    return [start, side, end], end, direction
+
+
+def _draw_edges(ax, G: nx.MultiDiGraph, pos: dict, radius: float, unit_pts: float, bow: bool = False,
+                line_width: float | None = None) -> None:
     from matplotlib.collections import LineCollection, PolyCollection
 
     styles = {"excitatory": ([], "#303030", "solid"), "inhibitory": ([], "black", "solid"),
@@ -725,19 +752,19 @@ def _draw_edges(ax, G: nx.MultiDiGraph, pos: dict, radius: float, unit_pts: floa
         if u == v:
             loops.append(pos[u])
             continue
-        start, end, (ux, uy) = _edge_geometry(pos[u], pos[v], radius)
+        points, end, (ux, uy) = _edge_path(pos[u], pos[v], radius, bow)
         kind = "injection" if d.get("kind") == "injection" else ("inhibitory" if d.get("sign") == "inhibitory"
                                                                   else "excitatory")
-        styles[kind][0].append((start, end))
+        styles[kind][0].append(points)
         if kind == "inhibitory":
             dots.append(end)
         else:
             base = (end[0] - ux * 0.16, end[1] - uy * 0.16)
             px, py = -uy * 0.07, ux * 0.07
             triangles.append((end, (base[0] + px, base[1] + py), (base[0] - px, base[1] - py)))
-    line_width = max(0.15, min(0.6, unit_pts / 250))
+    line_width = line_width or max(0.15, min(0.6, unit_pts / 250))
     for mark, colour in DIFF_COLOURS.items():
-        marked = [_edge_geometry(pos[u], pos[v], radius)[:2] for u, v, d in G.edges(data=True)
+        marked = [_edge_path(pos[u], pos[v], radius, bow)[0] for u, v, d in G.edges(data=True)
                   if d.get("diff") == mark and u != v]
         if marked:
             styles[mark] = (marked, colour, "dashed" if mark == "removed" else "solid")
@@ -759,12 +786,13 @@ def _draw_edges(ax, G: nx.MultiDiGraph, pos: dict, radius: float, unit_pts: floa
 
 
 _MARKERS = {"leaky": ("o", 0.4), "bandpass": ("o", 0.4), "input": ("s", 0.36), "population": ("s", 0.22),
-            "constant": ("D", 0.3)}
+            "constant": ("D", 0.3), "group": ("s", 0.42)}
 
 
-def _draw_nodes(ax, G: nx.MultiDiGraph, pos: dict, unit_pts: float, font: float) -> None:
+def _draw_nodes(ax, G: nx.MultiDiGraph, pos: dict, unit_pts: float, font: float, names: bool = False) -> None:
     """Markers by kind (circle, double circle for band-pass, squares for inputs and population
-    elements, diamonds for constants), the ref number inside and the label below."""
+    elements, diamonds for constants), the ref number inside and the label below; with
+    ``names``, the flat name below the label in grey (what the circuit files call the unit)."""
     by_marker: dict[tuple[str, float], tuple[list, list, list]] = {}
     rings: list[tuple[float, float]] = []
     for name, d in G.nodes(data=True):
@@ -781,6 +809,9 @@ def _draw_nodes(ax, G: nx.MultiDiGraph, pos: dict, unit_pts: float, font: float)
             ax.text(x, y, str(ref), ha="center", va="center", fontsize=font * 0.9, zorder=6)
         label = str(d.get("label") or d.get("local") or name)
         ax.text(x, y - 0.27, label, ha="center", va="top", fontsize=font, zorder=6, clip_on=True)
+        if names and d.get("kind") != "group" and label != name:
+            ax.text(x, y - 0.27 - font / unit_pts * 1.25, name, ha="center", va="top", fontsize=font * 0.75,
+                    color="#5f6368", zorder=6, clip_on=True)
     if rings:
         xs, ys = zip(*rings)
         ax.scatter(xs, ys, s=(0.5 * unit_pts) ** 2, facecolors="none", edgecolors="black", linewidths=0.5, zorder=4)
@@ -802,7 +833,7 @@ def _draw_node_marks(ax, G: nx.MultiDiGraph, pos: dict, unit_pts: float) -> None
                    zorder=4.5)
 
 
-def _draw_legend(fig, font: float) -> None:
+def _draw_legend(fig, font: float, bottom: bool = False) -> None:
     from matplotlib.lines import Line2D
     from matplotlib.patches import Patch
 
@@ -813,20 +844,25 @@ def _draw_legend(fig, font: float) -> None:
     handles += [Line2D([], [], color="#303030", marker=">", markerfacecolor="white", label="excitatory"),
                 Line2D([], [], color="black", marker="o", markersize=3, label="inhibitory"),
                 Line2D([], [], color=INJECTION_COLOUR, linestyle="--", label="injection")]
-    fig.legend(handles=handles, loc="lower right", fontsize=font * 1.8, frameon=True, ncol=2)
+    if bottom:
+        fig.legend(handles=handles, loc="lower center", fontsize=font * 0.85, frameon=False, ncol=6)
+    else:
+        fig.legend(handles=handles, loc="lower right", fontsize=font, frameon=True, ncol=2)
 
 
 # ---------------------------------------------------------------- convenience
 
 
 def export(path_or_graph: str | Path | nx.MultiDiGraph, out: str | Path, fmt: str, module: str | None = None,
-           instance: str | None = None, overlays: Iterable[str | Path] = (), renderer: str = "auto") -> Exported:
+           instance: str | None = None, overlays: Iterable[str | Path] = (), renderer: str = "auto",
+           focus: str | None = None, hops: int = 1, collapse: str | None = None,
+           params: Mapping[str, float] | None = None) -> Exported:
     """``nwn diagram``: load (or take) a circuit graph, select a part, write it in ``fmt``.
 
     Parameters
     ----------
     path_or_graph : str or pathlib.Path or networkx.MultiDiGraph
-        A circuit file, or a graph.
+        A circuit file (with ``overlays`` and ``params`` applied), or a graph.
     out : str or pathlib.Path
     fmt : str
         ``"dot"``, ``"graphml"``, ``"svg"`` or ``"png"``.
@@ -834,6 +870,15 @@ def export(path_or_graph: str | Path | nx.MultiDiGraph, out: str | Path, fmt: st
         What to draw (:func:`select`).
     overlays : iterable of str or pathlib.Path, optional
     renderer : str, optional
+        For svg and png: ``auto`` (Graphviz when installed), ``graphviz`` or ``matplotlib``.
+    focus : str, optional
+        Draw only the neighbourhood of a unit (or of a recorded signal ``INSTANCE.SIGNAL``).
+    hops : int, optional
+        Connections upstream and downstream of the focus (:func:`nwn_dsl.views.neighbourhood`).
+    collapse : str, optional
+        ``"groups"``: one node per group, connections summed (:func:`nwn_dsl.views.collapse_groups`).
+    params : mapping of str to float, optional
+        Global parameters to set (``--set``).
 
     Returns
     -------
@@ -842,7 +887,7 @@ def export(path_or_graph: str | Path | nx.MultiDiGraph, out: str | Path, fmt: st
     Raises
     ------
     ValueError
-        An unknown format, module or instance.
+        An unknown format, collapse mode, module, instance or unit (the message names it).
     CircuitError
         The circuit is invalid.
 
@@ -855,18 +900,32 @@ def export(path_or_graph: str | Path | nx.MultiDiGraph, out: str | Path, fmt: st
     'text'
     >>> out.read_text().startswith("digraph")
     True
+    >>> export(library_path("neurowalknet/hexapod.yaml"), out, "dot", focus="FL.swing").path == out
+    True
     """
+    from . import views
+
     if fmt not in FORMATS:
         raise ValueError(f"unknown diagram format '{fmt}'{suggest(fmt, FORMATS)}; use {', '.join(FORMATS)}")
+    if collapse not in COLLAPSE:
+        raise ValueError(f"unknown collapse mode '{collapse}'{suggest(str(collapse), COLLAPSE[1:])}; "
+                         f"use {', '.join(str(c) for c in COLLAPSE[1:])}")
+    if focus is not None and (module is not None or instance is not None):
+        raise ValueError("a focus selects its own part of the circuit: give it without a module or instance")
     if isinstance(path_or_graph, nx.Graph):
-        if tuple(overlays):
-            raise ValueError("overlays apply to a circuit file, not to an already built graph")
+        if tuple(overlays) or params:
+            raise ValueError("overlays and parameters apply to a circuit file, not to an already built graph")
         G = path_or_graph
     else:
         from .api import circuit_graph
 
-        G = circuit_graph(path_or_graph, overlays)
-    G = select(G, module=module, instance=instance)
+        G = circuit_graph(path_or_graph, overlays, params)
+    if focus is not None:
+        G = views.neighbourhood(G, views.resolve_units(G, focus), hops, title=focus)
+    else:
+        G = select(G, module=module, instance=instance)
+    if collapse == "groups":
+        G = views.collapse_groups(G)
     out = Path(out)
     if fmt == "dot":
         out.write_text(to_dot(G), encoding="utf-8")

@@ -29,6 +29,7 @@ import networkx as nx
 
 from . import expr as ex
 from .errors import printable
+from .views import MAX_HOPS
 
 __all__ = ["CATEGORIES", "MAX_FOCUS_HOPS", "Change", "CircuitDiff", "diff_files", "diff_graphs", "focus",
            "highlight_graph"]
@@ -37,9 +38,10 @@ __all__ = ["CATEGORIES", "MAX_FOCUS_HOPS", "Change", "CircuitDiff", "diff_files"
 CATEGORIES = ("params", "dynamics", "units", "synapses", "conditions", "outputs", "injections", "couplings",
               "relations")
 ACTIONS = ("added", "removed", "changed", "reweighted")
-#: The most connections :func:`focus` follows from the changed parts (``nwn diff --focus HOPS``);
-#: a few hops already reach most of a module.
-MAX_FOCUS_HOPS = 1000
+#: The most connections :func:`focus` follows from the changed parts (``nwn diff --focus HOPS``):
+#: the same bound as a unit's neighbourhood (``nwn diagram --hops``); a few hops already reach
+#: most of a module.
+MAX_FOCUS_HOPS = MAX_HOPS
 
 #: Node attributes that describe where a unit was declared, not what it does.
 _IGNORED_UNIT_FIELDS = frozenset({"loc"})
@@ -441,8 +443,10 @@ def _scalar_changes(category: str, a: Mapping, b: Mapping, instance: str) -> lis
 # ---------------------------------------------------------------- the diagram of one instance
 
 
-def highlight_graph(a: nx.MultiDiGraph, b: nx.MultiDiGraph, diff: CircuitDiff, instance: str) -> nx.MultiDiGraph:
-    """The graph of ``instance`` in ``b`` plus the parts of it that ``a`` had and ``b`` lost, marked.
+def highlight_graph(a: nx.MultiDiGraph, b: nx.MultiDiGraph, diff: CircuitDiff,
+                    instance: str | None) -> nx.MultiDiGraph:
+    """The graph of ``instance`` in ``b`` (the whole of ``b`` for None) plus the parts of it that
+    ``a`` had and ``b`` lost, marked.
 
     Each node and edge gets ``diff`` = ``added`` / ``removed`` / ``changed`` (or no mark). Global
     units wired to the instance come along as in :func:`nwn_dsl.diagram.select`.
@@ -451,7 +455,8 @@ def highlight_graph(a: nx.MultiDiGraph, b: nx.MultiDiGraph, diff: CircuitDiff, i
     ----------
     a, b : networkx.MultiDiGraph
     diff : CircuitDiff
-    instance : str
+    instance : str or None
+        None: the whole circuit.
 
     Returns
     -------
@@ -459,8 +464,11 @@ def highlight_graph(a: nx.MultiDiGraph, b: nx.MultiDiGraph, diff: CircuitDiff, i
     """
     from .diagram import select
 
-    H = select(b, instance=instance) if instance in b.graph.get("instances", {}) else nx.MultiDiGraph(b.graph)
-    old = select(a, instance=instance) if instance in a.graph.get("instances", {}) else nx.MultiDiGraph()
+    if instance is None:
+        H, old = b, a
+    else:
+        H = select(b, instance=instance) if instance in b.graph.get("instances", {}) else nx.MultiDiGraph(b.graph)
+        old = select(a, instance=instance) if instance in a.graph.get("instances", {}) else nx.MultiDiGraph()
     H = nx.MultiDiGraph(H)
     H.graph = dict(b.graph)
     marks_nodes: dict[str, str] = {}
@@ -486,7 +494,7 @@ def highlight_graph(a: nx.MultiDiGraph, b: nx.MultiDiGraph, diff: CircuitDiff, i
     for u, v, k in H.edges(keys=True):
         if (u, v, k) in marks_edges:
             H.edges[u, v, k]["diff"] = marks_edges[(u, v, k)]
-    H.graph["selection"] = f"changes in instance {instance}"
+    H.graph["selection"] = f"changes in instance {instance}" if instance is not None else "changes"
     return H
 
 
@@ -499,7 +507,7 @@ def focus(H: nx.MultiDiGraph, hops: int = 1) -> nx.MultiDiGraph:
     ValueError
         ``hops`` is outside [0, :data:`MAX_FOCUS_HOPS`].
     """
-    from .diagram import _ordered_subgraph
+    from .views import ordered_subgraph
 
     if not 0 <= hops <= MAX_FOCUS_HOPS:
         raise ValueError(f"focus: hops must be in [0, {MAX_FOCUS_HOPS}], got {hops}")
@@ -511,7 +519,7 @@ def focus(H: nx.MultiDiGraph, hops: int = 1) -> nx.MultiDiGraph:
         if not frontier:
             break
         keep |= frontier
-    sub = _ordered_subgraph(H, keep)
+    sub = ordered_subgraph(H, keep)
     sub.graph["selection"] = f"{H.graph.get('selection', '')} (changed parts and {hops}-step neighbours)".strip()
     return sub
 

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import re
-import shutil
 import subprocess
 import sys
 import textwrap
@@ -16,6 +15,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 import yaml
+from nwn_browser import browser_executable
 
 from nwn_dsl import CircuitError, compile_circuit
 from simulate import Engine
@@ -281,7 +281,6 @@ def write_synthetic_run(path: Path, arrays: dict, topology, **manifest_fields) -
 REPO = Path(__file__).resolve().parents[1]
 #: Every probe of the hostile-input tests ends within this many seconds.
 PROBE_TIMEOUT = 30
-BROWSERS = ("chromium", "chromium-browser", "google-chrome")
 
 
 def nwn(*args, cwd: Path | None = None, timeout: float = PROBE_TIMEOUT) -> subprocess.CompletedProcess:
@@ -301,16 +300,8 @@ def error_line(proc: subprocess.CompletedProcess, *fragments: str) -> str:
     return lines[0]
 
 
-def browser() -> str:
-    for name in BROWSERS:
-        found = shutil.which(name)
-        if found:
-            return found
-    pytest.skip("no headless browser: install Chromium (apt-get install chromium) to run the page tests")
-
-
 def _chromium(out: Path) -> list[str]:
-    return [browser(), "--headless", "--no-sandbox", "--disable-gpu", "--hide-scrollbars", "--no-first-run",
+    return [browser_executable(), "--headless", "--no-sandbox", "--disable-gpu", "--hide-scrollbars", "--no-first-run",
             f"--user-data-dir={out.parent / 'chromium-profile'}"]
 
 

@@ -180,6 +180,11 @@ COVERAGE: dict[str, Entry] = {
     "run:velocity_input": _e("which input unit the velocity value or schedule is written into"),
     "run:duration": _e("the Simulation length (override with --duration)"),
     "run:analysis": Entry(NOT_EXPORTED, "the analysis window of nwn's run directories"),
+    "run:scene": Entry(NOT_EXPORTED, "the world the body walks in: the export has no physics"),
+    "run:push": Entry(NOT_EXPORTED, "a force on the body: the export has no physics"),
+    "run:slip": Entry(NOT_EXPORTED, "a foot's friction: the export has no physics"),
+    "run:amputation": Entry(NOT_EXPORTED, "a body with legs cut short: the export has no physics, and the "
+                                          "network is exported whole"),
     # ---- semantics of the step ----
     "semantics:synchronous": _e("K micro-steps per step; no unit reads a value in a micro-step that writes it, so "
                                 "jLEMS's order of updates does not matter (docs/interchange.md)"),

@@ -1,4 +1,5 @@
-"""The circuit part of a run report: what the run's overlays change, and one leg's diagram.
+"""The circuit part of a run report: what the run's overlays change, one leg's groups, and the
+link to the circuit's explorer page (written beside the report, with the run's traces).
 
 Both need the circuit files the manifest names. They are read again from disk, so a report
 says when a file is missing or differs from the one that ran (its SHA-256 in the manifest).
@@ -12,10 +13,10 @@ from pathlib import Path
 from analysis.bounded import JsonFileError, read_text
 from analysis.manifest import Manifest
 from nwn.report import html
-from nwn.run.manifest import file_digest
+from nwn.run.manifest import changed_files
 from nwn_dsl.errors import CircuitError
 
-__all__ = ["CircuitContext", "circuit_context", "diagram_fragment", "overlay_fragment"]
+__all__ = ["CircuitContext", "circuit_context", "diagram_fragment", "explorer_fragment", "overlay_fragment"]
 
 
 class CircuitContext:
@@ -48,23 +49,6 @@ class CircuitContext:
         self.steps = [diff_graphs(a, b) for a, b in zip(graphs[:-1], graphs[1:], strict=True)]
 
 
-def _changed_files(manifest: Manifest) -> list[str]:
-    """Files of the run that are missing now or whose content differs from the recorded digest."""
-    out = []
-    for entry in (*manifest.circuit.files, *manifest.circuit.overlays):
-        path = Path(entry.path)
-        if not path.is_file():
-            out.append(f"{path} (missing)")
-            continue
-        try:
-            changed = file_digest(path) != entry.sha256
-        except (OSError, JsonFileError):  # not a regular file (a FIFO, a device): not the one that ran
-            changed = True
-        if changed:
-            out.append(f"{path} (changed since the run)")
-    return out
-
-
 def circuit_context(manifest: Manifest) -> tuple[CircuitContext | None, list[str]]:
     """The circuit context of a run, or None with the reasons it could not be built.
 
@@ -77,7 +61,7 @@ def circuit_context(manifest: Manifest) -> tuple[CircuitContext | None, list[str
     (CircuitContext or None, list of str)
         The context, and warnings (circuit files changed or missing since the run).
     """
-    warnings = _changed_files(manifest)
+    warnings = changed_files(manifest)
     path = Path(manifest.circuit.path)
     overlays = [Path(o.path) for o in manifest.circuit.overlays]
     if not path.is_file() or any(not o.is_file() for o in overlays):
@@ -142,8 +126,41 @@ def overlay_fragment(ctx: CircuitContext | None, manifest: Manifest) -> str:
     return html.join(parts)
 
 
+def explorer_fragment(ctx: CircuitContext | None, run_dir: Path, page: Path) -> str:
+    """Write the explorer of the run's circuit beside ``page`` (with the run's traces) and return
+    the paragraph that links it; a note instead when it cannot be written.
+
+    Parameters
+    ----------
+    ctx : CircuitContext or None
+    run_dir : pathlib.Path
+        The run whose recorded traces go into the explorer.
+    page : pathlib.Path
+        Where the report page is written (the explorer goes beside it).
+
+    Returns
+    -------
+    str
+        An HTML fragment (every value escaped).
+    """
+    from nwn.explore import explorer_path, write_explorer_of_graphs
+
+    if ctx is None:
+        return html.note("The circuit explorer needs the circuit files (see the warnings above).")
+    target = explorer_path(page)
+    try:
+        write_explorer_of_graphs(target, ctx.base, ctx.graph, circuit=ctx.path, overlays=ctx.overlays,
+                                 params=ctx.params, run=run_dir)
+    except CircuitError as exc:
+        return html.note(f"The circuit explorer was not written: {exc.problems[0]}")
+    text = ("Every unit of the circuit, its inputs and outputs with weights, where each is declared and the "
+            "traces this run recorded: ")
+    return f"<p>{html.escape(text)}{html.link(target.name, 'open the circuit explorer')}.</p>\n"
+
+
 def diagram_fragment(ctx: CircuitContext | None, instance: str) -> str:
-    """The SVG diagram of one instance; with overlays, the parts they change are marked.
+    """The groups of one instance (one box per group, connections summed) and, with overlays,
+    the parts they change and their neighbours.
 
     Parameters
     ----------
@@ -157,6 +174,7 @@ def diagram_fragment(ctx: CircuitContext | None, instance: str) -> str:
     """
     from nwn_dsl import diagram
     from nwn_dsl.diff import focus, highlight_graph
+    from nwn_dsl.views import collapse_groups
 
     if ctx is None:
         return html.note("The circuit diagram needs the circuit files (see the warnings above).")
@@ -168,10 +186,12 @@ def diagram_fragment(ctx: CircuitContext | None, instance: str) -> str:
         if any(c.instance == instance for c in ctx.diff.changes):
             figures.append((focus(graph), f"What the overlays change in {instance}: the changed parts and their "
                             "neighbours (nwn diff --focus; added purple, removed dashed grey, changed orange)."))
-        figures.append((graph, f"The whole circuit of instance {instance} as run, changes marked."))
+        figures.append((collapse_groups(graph), f"The groups of instance {instance} as run, the connections "
+                        "between two groups summed, changes marked (nwn diagram --collapse groups)."))
     else:
-        figures.append((diagram.select(ctx.graph, instance=instance),
-                        f"Circuit of instance {instance} (nwn diagram --instance {instance})."))
+        figures.append((collapse_groups(diagram.select(ctx.graph, instance=instance)),
+                        f"The groups of instance {instance}: the connections between two groups summed "
+                        f"(nwn diagram --instance {instance} --collapse groups)."))
     import matplotlib
 
     parts = []

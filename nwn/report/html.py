@@ -137,13 +137,13 @@ MAX_EMBED_BYTES = 256 * 1024 * 1024
 _svg_counter = itertools.count()
 
 #: Elements :func:`element` may write (no script, style, iframe, object, embed, form, base, meta).
-_ELEMENTS = frozenset("""a abbr b blockquote br caption code dd details div dl dt em figcaption figure footer h1 h2 h3
-h4 h5 h6 header hr i kbd label li main nav ol p pre q s samp section small span strong sub summary sup table tbody td
-tfoot th thead tr u ul var button input select option output progress meter canvas""".split())
+_ELEMENTS = frozenset("""a abbr aside b blockquote br caption code dd details div dl dt em figcaption figure footer
+h1 h2 h3 h4 h5 h6 header hr i kbd label li main nav ol p pre q s samp section small span strong sub summary sup table tbody td
+tfoot th thead tr u ul var button input select option output progress meter canvas svg""".split())
 _VOID = frozenset({"br", "hr", "input"})
 #: Attribute names :func:`element` accepts (``data-*`` and ``aria-*`` too); never ``on*`` or ``style``.
 _ATTRIBUTES = frozenset("""id class title lang dir role colspan rowspan scope headers open value min max step type name
-checked disabled selected multiple placeholder for hidden tabindex width height href""".split())
+checked disabled selected multiple placeholder for hidden tabindex width height href autocomplete""".split())
 _ATTRIBUTE_NAME = re.compile(r"^(?:data|aria)-[a-z0-9][a-z0-9-]*$")
 _JSON_ID = re.compile(r"^[A-Za-z][A-Za-z0-9_-]*$")
 
@@ -896,7 +896,7 @@ class Script:
 _MARKER = Script(_MARKER_SCRIPT)
 
 
-def content_security_policy(scripts: Sequence[Script], styles: Sequence[str]) -> str:
+def content_security_policy(scripts: Sequence[Script], styles: Sequence[str], style_attributes: bool = True) -> str:
     """The page's policy: nothing but these inline scripts and style sheets (by hash), style
     attributes (the SVGs' fills), images as ``data:`` URIs and the run's video.
 
@@ -905,6 +905,9 @@ def content_security_policy(scripts: Sequence[Script], styles: Sequence[str]) ->
     scripts : sequence of Script
     styles : sequence of str
         The text of each inline style sheet.
+    style_attributes : bool, optional
+        Allow ``style`` attributes (inline SVG figures carry them); a page whose script draws
+        its figures needs none.
 
     Returns
     -------
@@ -920,7 +923,7 @@ def content_security_policy(scripts: Sequence[Script], styles: Sequence[str]) ->
         "default-src 'none'",
         "script-src " + (" ".join(s.source for s in scripts) or "'none'"),
         "style-src " + (" ".join(_digest(s) for s in styles) or "'none'"),
-        "style-src-attr 'unsafe-inline'",
+        *(["style-src-attr 'unsafe-inline'"] if style_attributes else []),
         "img-src data:",
         "media-src 'self' data:",
         "base-uri 'none'",
@@ -966,7 +969,8 @@ def json_block(ident: str, data: Any) -> Markup:
 
 
 def page(title: Any, body: Any, subtitle: Any = None, *, toc: bool = False, scripts: Sequence[Script] = (),
-         data: Mapping[str, Any] | None = None, extra_css: str = "") -> Markup:
+         data: Mapping[str, Any] | None = None, extra_css: str = "", body_class: str | None = None,
+         style_attributes: bool = True) -> Markup:
     """The whole document.
 
     Parameters
@@ -983,6 +987,10 @@ def page(title: Any, body: Any, subtitle: Any = None, *, toc: bool = False, scri
         JSON blocks by id (:func:`json_block`), for the scripts to read.
     extra_css
         More of nwn's own style rules, after :data:`STYLE`.
+    body_class
+        The ``class`` of the ``<body>`` (for ``extra_css``).
+    style_attributes
+        Whether the policy allows ``style`` attributes (:func:`content_security_policy`).
 
     Returns
     -------
@@ -1003,7 +1011,7 @@ def page(title: Any, body: Any, subtitle: Any = None, *, toc: bool = False, scri
             inner = Markup('<nav class="contents">{}</nav>\n').format(element("ol", *entries)) + inner
     style = STYLE + extra_css
     all_scripts = [*scripts, _MARKER]
-    policy = content_security_policy(all_scripts, [style])
+    policy = content_security_policy(all_scripts, [style], style_attributes)
     blocks = Markup("").join(json_block(k, v) for k, v in (data or {}).items())
     code_blocks = Markup("").join(Markup("<script>{}</script>\n").format(_trusted(s.code)) for s in all_scripts)
     header = Markup('<header class="page"><h1>{}</h1>{}</header>\n').format(
@@ -1013,9 +1021,10 @@ def page(title: Any, body: Any, subtitle: Any = None, *, toc: bool = False, scri
         '<meta http-equiv="Content-Security-Policy" content="{policy}">\n'
         '<meta name="generator" content="{generator}">\n'
         '<meta name="viewport" content="width=device-width, initial-scale=1">\n'
-        "<title>{title}</title>\n<style>{style}</style>\n</head>\n<body>\n{header}<main>\n{inner}</main>\n"
+        "<title>{title}</title>\n<style>{style}</style>\n</head>\n{body}\n{header}<main>\n{inner}</main>\n"
         "{blocks}{scripts}</body>\n</html>\n"
     ).format(policy=policy, generator=GENERATOR, title=title, style=_trusted(style), header=header, inner=inner,
+             body=Markup("<body>") if body_class is None else Markup('<body class="{}">').format(body_class),
              blocks=blocks, scripts=code_blocks)
 
 

@@ -16,10 +16,11 @@ from functools import lru_cache
 from importlib import metadata
 from pathlib import Path
 
+from analysis.bounded import JsonFileError
 from analysis.manifest import BodyRecord, CircuitFile, CircuitRecord, Manifest
 from analysis.topology import BurstRoles, Topology
 
-__all__ = ["build_manifest", "command_line", "file_digest", "run_topology", "versions"]
+__all__ = ["build_manifest", "changed_files", "command_line", "file_digest", "run_topology", "versions"]
 
 #: Manifest key → distribution name of every package whose version the manifest records.
 _VERSIONED = {"numpy": "numpy", "scipy": "scipy", "numba": "numba", "pybullet": "pybullet", "nwn": "nwn-toolkit",
@@ -77,6 +78,34 @@ def file_digest(path: str | Path) -> str:
     from analysis.bounded import sha256_file
 
     return sha256_file(path)
+
+
+def changed_files(manifest: Manifest) -> list[str]:
+    """Circuit and overlay files of a run that are missing now or whose content differs from the
+    recorded digest (what a page built from the files again must say).
+
+    Parameters
+    ----------
+    manifest : Manifest
+
+    Returns
+    -------
+    list of str
+        ``PATH (missing)`` or ``PATH (changed since the run)`` per such file.
+    """
+    out = []
+    for entry in (*manifest.circuit.files, *manifest.circuit.overlays):
+        path = Path(entry.path)
+        if not path.is_file():
+            out.append(f"{path} (missing)")
+            continue
+        try:
+            changed = file_digest(path) != entry.sha256
+        except (OSError, JsonFileError):  # not a regular file (a FIFO, a device): not the one that ran
+            changed = True
+        if changed:
+            out.append(f"{path} (changed since the run)")
+    return out
 
 
 def command_line() -> list[str]:
