@@ -138,8 +138,8 @@ _svg_counter = itertools.count()
 
 #: Elements :func:`element` may write (no script, style, iframe, object, embed, form, base, meta).
 _ELEMENTS = frozenset("""a abbr aside b blockquote br caption code dd details div dl dt em figcaption figure footer
-h1 h2 h3 h4 h5 h6 header hr i kbd label li main nav ol p pre q s samp section small span strong sub summary sup table tbody
-td tfoot th thead tr u ul var button input select option output progress meter canvas svg""".split())
+h1 h2 h3 h4 h5 h6 header hr i kbd label li main nav ol p pre q s samp section small span strong sub summary sup
+table tbody td tfoot th thead tr u ul var button input select option output progress meter canvas svg""".split())
 _VOID = frozenset({"br", "hr", "input"})
 #: Attribute names :func:`element` accepts (``data-*`` and ``aria-*`` too); never ``on*`` or ``style``.
 _ATTRIBUTES = frozenset("""id class title lang dir role colspan rowspan scope headers open value min max step type name
