@@ -13,7 +13,7 @@ from nwn.run.settings import RunSpec, default_circuit, make_spec, parse_assignme
 from nwn_dsl.errors import CircuitError, Location
 
 __all__ = ["add_circuit_argument", "add_setting_arguments", "circuit_path", "config_from_args", "default_circuit",
-           "parse_assignments"]
+           "overlay_path", "parse_assignments"]
 
 _HERE = Location("nwn run")
 def add_circuit_argument(p: argparse.ArgumentParser) -> None:
@@ -28,6 +28,14 @@ def circuit_path(text: str | None) -> Path:
     if not circuit.is_file():
         raise CircuitError("file not found (a circuit file does not exist here)", Location(str(circuit)))
     return circuit
+
+
+def overlay_path(text: str) -> Path:
+    """An overlay file named on the command line; a clear error if it does not exist."""
+    path = Path(text)
+    if not path.is_file():
+        raise CircuitError("file not found (an overlay file does not exist here)", Location(str(path)))
+    return path
 
 
 def add_setting_arguments(p: argparse.ArgumentParser) -> None:

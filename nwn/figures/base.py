@@ -7,7 +7,7 @@ files it drew, the numbers it measured and its claims, each compared with the pa
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any
@@ -103,7 +103,12 @@ def claim_value(claims: dict[str, Any], key: str, fig_id: str) -> Any:
 
 @dataclass
 class FigureContext:
-    """The figure being built: its id, entry, output folder, quick flag and runs."""
+    """The figure being built: its id, entry, output folder, quick flag and runs.
+
+    ``locate(owner, run)`` says where a run directory is (default: ``out/runs/<owner>/<run>``;
+    a replicate from a random start lives elsewhere); with ``draw`` False the family only
+    measures and checks (the plots of replicates are not drawn).
+    """
 
     fig_id: str
     entry: FigureEntry
@@ -111,6 +116,8 @@ class FigureContext:
     out: Path
     quick: bool
     outcomes: dict[str, RunOutcome]
+    locate: Callable[[str, str], Path] | None = None
+    draw: bool = True
 
     def runs(self) -> list[FigureRun]:
         """The figure's runs in catalogue order (shared runs loaded from their owner's folder)."""
@@ -122,11 +129,18 @@ class FigureContext:
             if outcome is not None and outcome.status in ("missing", "failed"):
                 found.append(FigureRun(ref, entry, key, None, f"{outcome.status}: {outcome.message}"))
                 continue
+            path = self.locate(owner, entry.name) if self.locate else run_dir(self.out, owner, entry.name)
             try:
-                found.append(FigureRun(ref, entry, key, load_run(run_dir(self.out, owner, entry.name))))
+                found.append(FigureRun(ref, entry, key, load_run(path)))
             except RunDirectoryError as exc:
                 found.append(FigureRun(ref, entry, key, None, str(exc)))
         return found
+
+    def save(self, fig: Any) -> list[str]:
+        """Write ``fig`` as ``DIR/<id>.png`` and ``.svg``; the file names (none when not drawing)."""
+        from analysis.plots import save_figure
+
+        return [p.name for p in save_figure(fig, self.out / self.fig_id)] if self.draw else []
 
     def by_name(self) -> dict[str, FigureRun]:
         return {r.entry.name: r for r in self.runs()}

@@ -9,7 +9,6 @@ import numpy as np
 from analysis.coordination import fit_circle, heading_crossing_time
 from analysis.figure_plots import BarPanel, curve_figure
 from analysis.gait import leg_steps
-from analysis.plots import save_figure
 from analysis.run_dir import Run
 from simulate.bodies.kinematics import FootKinematics
 
@@ -64,11 +63,11 @@ def build(ctx: FigureContext) -> FigureResult:
         bases = kin.leg_bases()
     # the inner legs sit on the side the body turns to (body frame: y to the left; heading > 0 turns left)
     inner = [leg for leg in run.legs if np.sign(bases[leg][1]) == np.sign(heading)]
-    fig = curve_figure(pos[:, :2], curve_feet, straight_feet, bases,
-                       BarPanel(curve.label, t, run.get("swing"), ctx.shown(run)), run.legs,
-                       run.topology.plot_order(),
-                       (circle.cx, circle.cy, circle.radius), ctx.entry.title)
-    result.files = [p.name for p in save_figure(fig, ctx.out / ctx.fig_id)]
+    if ctx.draw:
+        result.files = ctx.save(curve_figure(pos[:, :2], curve_feet, straight_feet, bases,
+                                             BarPanel(curve.label, t, run.get("swing"), ctx.shown(run)), run.legs,
+                                             run.topology.plot_order(),
+                                             (circle.cx, circle.cy, circle.radius), ctx.entry.title))
     periods = {leg: s.period_mean for leg, s in steps.items()}
     result.measured = {
         "turn_time_s": turn, "heading_change_deg": float(np.rad2deg(heading)),

@@ -6,7 +6,6 @@ import numpy as np
 
 from analysis.coordination import spearman
 from analysis.figure_plots import lag_period_figure
-from analysis.plots import save_figure
 
 from .base import FigureContext, FigureResult
 from .walking import walk_metrics
@@ -25,10 +24,9 @@ def build(ctx: FigureContext) -> FigureResult:
         points.append((float(r.source.velocity), m["period_mean"], m["lag_3L1"]))
     points.sort(key=lambda p: p[1] if np.isfinite(p[1]) else np.inf)
     result = FigureResult(measured={f"{v:g} mV": {"period": p, "lag_3L1": lag} for v, p, lag in points})
-    if points:
+    if points and ctx.draw:
         velocity, period, lag = zip(*points, strict=True)
-        fig = lag_period_figure(velocity, period, lag, ctx.entry.title)
-        result.files = [p.name for p in save_figure(fig, ctx.out / ctx.fig_id)]
+        result.files = ctx.save(lag_period_figure(velocity, period, lag, ctx.entry.title))
     text = "3L1 grows with the period (Spearman rank correlation)"
     if len(points) < len(runs):
         result.claims.append(ctx.missing_claim(text, "grows", runs))

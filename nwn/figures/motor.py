@@ -19,7 +19,6 @@ from analysis.coordination import LockStat, bursts_per_cycle, lock_to_reference,
 from analysis.deafferented import activity, deafferented_metrics
 from analysis.events import circular_distance, relative_phase, rising_edges
 from analysis.figure_plots import BarPanel, bar_panels
-from analysis.plots import save_figure
 from analysis.run_dir import Run
 
 from .base import FigureContext, FigureResult, FigureRun
@@ -37,6 +36,8 @@ def _active(ctx: FigureContext, run: Run, merge_gap: float = 0.0) -> np.ndarray:
 
 def draw_activity(ctx: FigureContext, runs: Sequence[FigureRun]) -> list[str]:
     """Panels of the figure's motor-neuron channel, black above the threshold."""
+    if not ctx.draw:
+        return []
     panels, legs, order = [], (), ()
     for r in runs:
         if r.run is None or r.run.get("mn") is None:
@@ -47,7 +48,7 @@ def draw_activity(ctx: FigureContext, runs: Sequence[FigureRun]) -> list[str]:
         return []
     title = f"{ctx.entry.title} ({ctx.param('channel')} > {float(ctx.param('threshold')):g} mV)"
     fig = bar_panels(panels, legs, order, title)
-    return [p.name for p in save_figure(fig, ctx.out / ctx.fig_id)]
+    return ctx.save(fig)
 
 
 def _onsets(ctx: FigureContext, run: Run, window: slice) -> dict[str, np.ndarray]:

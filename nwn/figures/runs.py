@@ -1,21 +1,25 @@
-"""The runs behind the figures: configuration, reuse of matching run directories, parallel execution.
+"""The runs behind the figures: configuration, reuse of matching run directories, execution.
 
-Every run goes through :func:`nwn.run.orchestrate.run_experiment`, so its directory is an ordinary
-run directory (manifest, trace, summary). A directory is reused when its manifest records the
-same circuit hash, overlay files, parameter overrides, resolved settings (body, posture,
-velocity, duration, analysis window) and seed as the run would now have, and its body
-description file is unchanged; otherwise it is simulated again.
-Runs execute in worker processes.
+Every run is an ordinary run directory (manifest, trace, summary) made by the sweep executor
+(:mod:`nwn.sweep.execution`: worker processes or a Dask cluster; frozen-body runs of one circuit
+share an engine batch), which streams its files back to this process. A directory is reused
+when its manifest records the same circuit hash, overlay files, parameter overrides, resolved
+settings (body, posture, velocity, duration, analysis window) and seed as the run would now
+have, and its body description file is unchanged; otherwise it is simulated again.
+
+With extra overlays (a hypothesis, ``nwn figures -o HYP.yaml``) each run keeps the settings it
+has without them: they are resolved for the figure's own run and pinned, so a hypothesis
+changes the circuit, never the conditions it is measured under. Replicates (``seeds``) are the
+walking runs again from random start postures, one per seed.
 """
 
 from __future__ import annotations
 
-import os
+import json
 import sys
 import time
-from collections.abc import Callable, Sequence
-from concurrent.futures import ProcessPoolExecutor, as_completed
-from dataclasses import dataclass
+from collections.abc import Callable, Iterable, Sequence
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
@@ -27,24 +31,44 @@ from nwn_dsl.errors import CircuitError, Location, display_path
 
 from .catalog import Catalog, RunEntry
 
-__all__ = ["RunOutcome", "RunPlan", "describe", "execute", "matches", "plan_runs", "run_dir"]
+__all__ = ["RANDOM_POSTURE", "RunJob", "RunOutcome", "RunPlan", "describe", "execute", "jobs_for", "matches",
+           "plan_runs", "replicate_dir", "replicate_plans", "run_dir"]
 
 _HERE = Location("nwn figures")
 RUNS_DIR = "runs"
+#: Folder of the replicate runs (``--seeds``) beside ``runs/``.
+SEEDS_DIR = "seeds"
+#: The posture a replicate starts from (drawn from its seed by the body description).
+RANDOM_POSTURE = "random"
 
 
 @dataclass(frozen=True)
 class RunPlan:
-    """One run to have on disk: its owner figure, name, configuration and whether it can run."""
+    """One run to have on disk: its owner figure, name, configuration and whether it can run.
+
+    ``replicate`` is the seed of a replicate from a random start posture (None: the figure's run).
+    """
 
     figure: str
     name: str
     config: RunSpec | None
     missing: str | None = None
+    replicate: int | None = None
 
     @property
     def key(self) -> str:
-        return f"{self.figure}/{self.name}"
+        """``fig7/b50``, or ``fig7/b50#seed=2`` for a replicate."""
+        base = f"{self.figure}/{self.name}"
+        return base if self.replicate is None else f"{base}#seed={self.replicate}"
+
+
+@dataclass(frozen=True)
+class RunJob:
+    """A plan and the run directory it is written to; ``key`` names it among all jobs of one call."""
+
+    plan: RunPlan
+    target: Path
+    key: str
 
 
 @dataclass(frozen=True)
@@ -62,6 +86,11 @@ def run_dir(out: Path, figure: str, name: str) -> Path:
     return out / RUNS_DIR / figure / name
 
 
+def replicate_dir(out: Path, figure: str, name: str, seed: int) -> Path:
+    """``DIR/seeds/<figure>/<run>/seed-<k>``: a replicate of a figure's run from a random start."""
+    return out / SEEDS_DIR / figure / name / f"seed-{seed}"
+
+
 def _config(circuit: Path, entry: RunEntry, duration: float) -> tuple[RunSpec | None, str | None]:
     from simulate.runner import Schedule
 
@@ -74,12 +103,26 @@ def _config(circuit: Path, entry: RunEntry, duration: float) -> tuple[RunSpec | 
     overlays += [circuit.parent / o for o in entry.overlays]
     velocity = None if entry.velocity is None else Schedule.from_text(str(entry.velocity))
     return RunSpec(circuit=circuit, overlays=overlays, params=dict(entry.set), velocity=velocity,
-                            duration=duration, seed=0, body=entry.body, posture=entry.posture,
-                            experiment=entry.experiment), None
+                   duration=duration, seed=0, body=entry.body, posture=entry.posture,
+                   experiment=entry.experiment), None
 
 
-def plan_runs(catalog: Catalog, circuit: Path, figures: Sequence[str], quick: bool) -> list[RunPlan]:
-    """The distinct runs the chosen figures need (shared runs once, under their owner)."""
+def _pinned(config: RunSpec, overlays: Sequence[Path]) -> RunSpec:
+    """``config`` with ``overlays`` applied last and every setting it resolves to without them pinned."""
+    from nwn.run.orchestrate import resolve_run
+
+    _, settings = resolve_run(config)
+    return replace(config, overlays=[*config.overlays, *overlays], body=settings.body, posture=settings.posture,
+                   velocity=settings.velocity, duration=settings.duration,
+                   t_start=settings.t_start if settings.t_start is not None else config.t_start)
+
+
+def plan_runs(catalog: Catalog, circuit: Path, figures: Sequence[str], quick: bool,
+              overlays: Sequence[Path] = ()) -> list[RunPlan]:
+    """The distinct runs the chosen figures need (shared runs once, under their owner).
+
+    ``overlays`` (a hypothesis) are applied after each run's own, with its settings pinned.
+    """
     plans: dict[str, RunPlan] = {}
     for fig_id in figures:
         for ref in catalog.figures[fig_id].runs:
@@ -89,16 +132,42 @@ def plan_runs(catalog: Catalog, circuit: Path, figures: Sequence[str], quick: bo
             assert entry.duration is not None  # the catalogue guarantees it for non-ref runs
             duration = min(entry.duration, entry.quick_duration or catalog.quick_duration) if quick else entry.duration
             config, missing = _config(circuit, entry, duration)
+            if config is not None and overlays:
+                config = _pinned(config, overlays)
             plan = RunPlan(owner, entry.name, config, missing)
             plans[plan.key] = plan
     return list(plans.values())
 
 
-def _expected(config: RunSpec) -> dict[str, Any]:
-    """What the manifest of this configuration would record now (compiles the circuit)."""
+def walking(config: RunSpec) -> bool:
+    """True when the run's body walks (is not open loop): its start posture changes the walk."""
     from nwn.run.orchestrate import resolve_run
+    from nwn.sweep.core import open_loop
 
-    compiled, settings = resolve_run(config)
+    _, settings = resolve_run(config)
+    return not open_loop(settings.body)
+
+
+def replicate_plans(plans: Sequence[RunPlan], seeds: Iterable[int]) -> list[RunPlan]:
+    """Every walking plan again from a random start posture, once per seed (frozen runs have none)."""
+    seeds = list(seeds)
+    out = []
+    for plan in plans:
+        if plan.config is None or not seeds or not walking(plan.config):
+            continue
+        out += [replace(plan, config=replace(plan.config, posture=RANDOM_POSTURE, seed=k), replicate=k)
+                for k in seeds]
+    return out
+
+
+def jobs_for(plans: Sequence[RunPlan], out: Path, prefix: str = "") -> list[RunJob]:
+    """The jobs of ``plans`` in the figures folder ``out`` (keys prefixed, to tell several folders apart)."""
+    return [RunJob(p, run_dir(out, p.figure, p.name) if p.replicate is None else
+                   replicate_dir(out, p.figure, p.name, p.replicate), prefix + p.key) for p in plans]
+
+
+def _expected(config: RunSpec, compiled, settings) -> dict[str, Any]:
+    """What the manifest of this configuration would record now."""
     return {
         "circuit_hash": compiled.content_hash(),
         "overlays": [file_digest(o) for o in config.overlays],
@@ -126,8 +195,7 @@ def _body_unchanged(manifest: Manifest) -> bool:
     return Path(path).is_file() and file_digest(path) == digest
 
 
-def matches(path: Path, config: RunSpec) -> bool:
-    """True when ``path`` is a complete, verified run directory of exactly this configuration."""
+def _matches(path: Path, config: RunSpec, compiled, settings) -> bool:
     from analysis.run_dir import SUMMARY_NAME, RunDirectoryError, read_manifest
 
     try:
@@ -136,48 +204,125 @@ def matches(path: Path, config: RunSpec) -> bool:
         return False
     if not isinstance(manifest, Manifest) or SUMMARY_NAME not in manifest.files or not _body_unchanged(manifest):
         return False
-    return _recorded(manifest) == _expected(config)
+    return _recorded(manifest) == _expected(config, compiled, settings)
 
 
-def _run_one(plan: RunPlan, out: Path) -> RunOutcome:
-    """Worker: reuse or simulate one run (raises nothing; failures become an outcome)."""
-    from nwn.run.orchestrate import run_experiment
+def matches(path: Path, config: RunSpec) -> bool:
+    """True when ``path`` is a complete, verified run directory of exactly this configuration."""
+    from nwn.run.orchestrate import resolve_run
 
-    start = time.perf_counter()
-    target = run_dir(out, plan.figure, plan.name)
-    if plan.config is None:
-        return RunOutcome(plan.key, "missing", 0.0, plan.missing or "")
-    try:
-        if matches(target, plan.config):
-            return RunOutcome(plan.key, "reused", time.perf_counter() - start)
-        run_experiment(plan.config, target, force=True, quiet=True)
-    except (CircuitError, FloatingPointError, OSError) as exc:
-        return RunOutcome(plan.key, "failed", time.perf_counter() - start, str(exc).splitlines()[0])
-    return RunOutcome(plan.key, "ran", time.perf_counter() - start)
+    compiled, settings = resolve_run(config)
+    return _matches(path, config, compiled, settings)
 
 
 def default_workers() -> int:
-    return os.cpu_count() or 1
+    from nwn.sweep.execution import available_cores
+
+    return available_cores()
 
 
-def execute(plans: Sequence[RunPlan], out: Path, workers: int | None = None, quiet: bool = False,
-            report: Callable[[RunOutcome], None] | None = None) -> dict[str, RunOutcome]:
-    """Run (or reuse) every plan, ``workers`` at a time; longest first, so the pool stays busy."""
+@dataclass(frozen=True)
+class _Pending:
+    job: RunJob
+    settings: Any
+
+
+def _triage(jobs: Sequence[RunJob]) -> tuple[list[RunOutcome], list[_Pending]]:
+    """Outcomes of the jobs that need no simulation (missing, reused, unresolvable) and the rest."""
+    from nwn.run.orchestrate import resolve_run
+
+    done, todo = [], []
+    for job in jobs:
+        start = time.perf_counter()
+        if job.plan.config is None:
+            done.append(RunOutcome(job.key, "missing", 0.0, job.plan.missing or ""))
+            continue
+        try:
+            compiled, settings = resolve_run(job.plan.config)
+        except CircuitError as exc:
+            done.append(RunOutcome(job.key, "failed", 0.0, str(exc).splitlines()[0]))
+            continue
+        if _matches(job.target, job.plan.config, compiled, settings):
+            done.append(RunOutcome(job.key, "reused", time.perf_counter() - start))
+        else:
+            todo.append(_Pending(job, settings))
+    return done, todo
+
+
+def _tasks(todo: Sequence[_Pending], workers: int, batch: bool) -> list:
+    from nwn.run.manifest import command_line
+    from nwn.sweep.core import batch_key, group_tasks
+    from nwn.sweep.worker import PointTask, Task
+
+    cmd = command_line()
+
+    def make(items: list[_Pending], batched: bool) -> Task:
+        return Task([PointTask(p.job.key, p.job.plan.config, None, str(p.job.target)) for p in items], batched,
+                    False, cmd)
+
+    def key(p: _Pending) -> tuple | None:
+        return batch_key(p.job.plan.config, p.settings) if batch else None
+
+    return group_tasks(todo, key, workers, make)
+
+
+def _seconds(files: dict[str, bytes]) -> float:
+    from analysis.run_dir import MANIFEST_NAME
+
+    try:
+        return float(json.loads(files[MANIFEST_NAME])["timing"]["total_s"])
+    except (KeyError, TypeError, ValueError):
+        return 0.0
+
+
+def execute(jobs: Sequence[RunJob], workers: int | None = None, quiet: bool = False,
+            report: Callable[[RunOutcome], None] | None = None, scheduler: str | None = None,
+            batch: bool = True) -> dict[str, RunOutcome]:
+    """Reuse or simulate every job, ``workers`` processes at a time (or on the Dask cluster ``scheduler``).
+
+    Longest runs first, so the pool stays busy; frozen-body runs of one circuit run as one
+    engine batch unless ``batch`` is False. Each run directory is written here, atomically, as
+    its files arrive.
+
+    Returns
+    -------
+    dict
+        Job key → :class:`RunOutcome`.
+
+    Raises
+    ------
+    UsageError
+        Fewer than one worker, or a scheduler address that is not one.
+    """
+    from nwn.sweep.execution import dask_workers, run_tasks
+    from nwn.sweep.store import clean_stale, write_run_files
+
     if workers is not None and workers < 1:
         raise UsageError(f"--workers must be at least 1, got {workers}", _HERE)
-    n = workers or default_workers()
-    order = sorted(plans, key=lambda p: -(p.config.duration if p.config else 0.0))
+    n = dask_workers(scheduler) if scheduler is not None else (workers or default_workers())
     outcomes: dict[str, RunOutcome] = {}
-    bar = None if quiet else _bar(len(order))
+    bar = None if quiet else _bar(len(jobs))
     try:
-        if n == 1:
-            for plan in order:
-                _done(_run_one(plan, out), outcomes, bar, report)
-        else:
-            with ProcessPoolExecutor(max_workers=n) as pool:
-                futures = [pool.submit(_run_one, plan, out) for plan in order]
-                for future in as_completed(futures):
-                    _done(future.result(), outcomes, bar, report)
+        done, todo = _triage(jobs)
+        for outcome in done:
+            _done(outcome, outcomes, bar, report)
+        todo.sort(key=lambda p: -(p.job.plan.config.duration or 0.0))
+        for p in todo:
+            clean_stale(p.job.target.parent, [p.job.target.name])
+        targets = {p.job.key: p.job.target for p in todo}
+        results = run_tasks(_tasks(todo, n, batch), n, scheduler)
+        try:
+            for result in results:
+                for key, files in result.runs.items():
+                    write_run_files(targets[key], files)
+                    _done(RunOutcome(key, "ran", _seconds(files)), outcomes, bar, report)
+                for key, message in result.errors.items():
+                    _done(RunOutcome(key, "failed", 0.0, message.splitlines()[0]), outcomes, bar, report)
+        except KeyboardInterrupt:
+            close = getattr(results, "close", None)
+            if close is not None:
+                close()
+            raise
     finally:
         if bar is not None:
             bar.close()
@@ -202,4 +347,6 @@ def _done(outcome: RunOutcome, outcomes: dict[str, RunOutcome], bar, report) -> 
 def _bar(total: int):
     from tqdm import tqdm
 
+    tqdm.monitor_interval = 0  # no monitor thread: the process pool forks this process
     return tqdm(total=total, unit="run", desc="figure runs", file=sys.stderr, leave=False)
+

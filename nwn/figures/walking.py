@@ -17,7 +17,6 @@ from analysis.body import body_metrics
 from analysis.coordination import increasing, sequence_span
 from analysis.figure_plots import BarPanel, bar_panels
 from analysis.gait import classify_gait, gait_metrics, swing_onsets
-from analysis.plots import save_figure
 from analysis.run_dir import Run
 from analysis.topology import Topology
 
@@ -94,6 +93,8 @@ def settle_time(run: Run, final: str, width: float = SETTLE_WIDTH, step: float =
 
 def draw_footfall(ctx: FigureContext, runs: Sequence[FigureRun]) -> list[str]:
     """The figure's footfall panels (black = swing), the shown span of each run."""
+    if not ctx.draw:
+        return []
     panels = []
     legs: Sequence[str] = ()
     order: Sequence[str] = ()
@@ -105,7 +106,7 @@ def draw_footfall(ctx: FigureContext, runs: Sequence[FigureRun]) -> list[str]:
     if not panels:
         return []
     fig = bar_panels(panels, legs, order, ctx.entry.title)
-    return [p.name for p in save_figure(fig, ctx.out / ctx.fig_id)]
+    return ctx.save(fig)
 
 
 def build(ctx: FigureContext) -> FigureResult:

@@ -20,10 +20,10 @@ import json
 import shlex
 import sys
 import time
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import Any, TypeVar
 
 from analysis.run_dir import SUMMARY_NAME, read_manifest
 from nwn.errors import UsageError
@@ -48,7 +48,8 @@ from nwn.sweep.table import markdown, summary_row, write_csv
 from nwn.sweep.worker import PointTask, Task, TaskResult, analyse_run, remember
 from nwn_dsl.errors import Location
 
-__all__ = ["RESULTS_CSV", "RESULTS_MD", "SweepPlan", "SweepSpec", "make_tasks", "plan_sweep", "run_sweep"]
+__all__ = ["RESULTS_CSV", "RESULTS_MD", "SweepPlan", "SweepSpec", "batch_key", "group_tasks", "make_tasks", "open_loop",
+           "plan_sweep", "run_sweep"]
 
 _HERE = Location("nwn sweep")
 RESULTS_MD = "results.md"
@@ -59,6 +60,7 @@ _COLUMNS = {False: "Gait class, mean step period (s) and duty factor over the le
                   "the depressor bursts (MN > 0)."}
 #: Most copies in one engine batch.
 MAX_BATCH = 64
+T = TypeVar("T")
 
 
 @dataclass(frozen=True)
@@ -147,26 +149,29 @@ def _settings_resolver(base: RunSpec, compiled) -> Callable[[RunSpec, tuple], Ru
     return resolve
 
 
-def _open_loop(body: str) -> bool:
+def open_loop(body: str) -> bool:
     """Frozen bodies ignore their commands: their points can share an engine batch."""
     from simulate.bodies.registry import FROZEN
 
     return body.partition(":")[0] == FROZEN
 
 
-def _batch_key(p: PreparedPoint) -> tuple | None:
-    """Points with equal keys may share an engine batch (None: never batched).
+def batch_key(config: RunSpec, settings: RunSettings, generated: Mapping[str, str] | None = None) -> tuple | None:
+    """Runs with equal keys may share an engine batch (None: never batched).
 
-    Swept parameters (global, or per leg through a generated overlay) are left out: they
-    usually change only numbers the engine keeps per copy. The worker compiles the points and
-    batches those whose circuits agree (:func:`simulate.batch_runner.batch_groups`).
+    Parameters set per run (global, or per leg through a generated overlay, ``generated``) are
+    left out: they usually change only numbers the engine keeps per copy. The worker compiles
+    the runs and batches those whose circuits agree (:func:`simulate.batch_runner.batch_groups`).
     """
-    s = p.settings
-    if not _open_loop(s.body):
+    if not open_loop(settings.body):
         return None
-    overlays = tuple(str(o) for o in p.config.overlays if str(o) not in p.generated)
-    return (str(p.config.circuit), overlays, s.duration, s.body, s.posture, p.config.physics_dt,
-            tuple(p.config.record))
+    overlays = tuple(str(o) for o in config.overlays if str(o) not in (generated or {}))
+    return (str(config.circuit), overlays, settings.duration, settings.body, settings.posture, config.physics_dt,
+            tuple(config.record))
+
+
+def _batch_key(p: PreparedPoint) -> tuple | None:
+    return batch_key(p.config, p.settings, p.generated)
 
 
 def _chunks(items: list, parts: int) -> list[list]:
@@ -174,26 +179,33 @@ def _chunks(items: list, parts: int) -> list[list]:
     return [items[a:b] for a, b in zip(bounds, bounds[1:]) if b > a]
 
 
-def make_tasks(todo: Sequence[PreparedPoint], batch: bool, workers: int,
-               make: Callable[[list[PreparedPoint], bool], Task]) -> list[Task]:
-    """Group the points into tasks: batches of frozen points sharing a circuit, or single points.
+def group_tasks(todo: Sequence[T], key: Callable[[T], tuple | None], workers: int,
+                make: Callable[[list[T], bool], Task]) -> list[Task]:
+    """Group runs into tasks: batches of runs with one ``key`` (not None), or single runs, in ``todo`` order.
 
     A batch group is split into as many tasks as there are workers (so all of them work), and
-    into pieces of at most :data:`MAX_BATCH` copies. ``make(points, batch)`` builds one task.
+    into pieces of at most :data:`MAX_BATCH` copies. ``make(runs, batch)`` builds one task.
     """
-    groups: dict[Any, list[PreparedPoint]] = {}
+    groups: dict[Any, list[tuple[int, T]]] = {}
     tasks: list[tuple[int, Task]] = []
-    for p in todo:
-        key = _batch_key(p) if batch else None
-        if key is None:
-            tasks.append((p.point.index, make([p], False)))
+    for index, item in enumerate(todo):
+        found = key(item)
+        if found is None:
+            tasks.append((index, make([item], False)))
         else:
-            groups.setdefault(key, []).append(p)
+            groups.setdefault(found, []).append((index, item))
     for group in groups.values():
         parts = max(min(workers, len(group)), -(-len(group) // MAX_BATCH))
         for chunk in _chunks(group, parts):
-            tasks.append((chunk[0].point.index, make(chunk, len(chunk) > 1)))
+            tasks.append((chunk[0][0], make([item for _, item in chunk], len(chunk) > 1)))
     return [task for _, task in sorted(tasks, key=lambda t: t[0])]
+
+
+def make_tasks(todo: Sequence[PreparedPoint], batch: bool, workers: int,
+               make: Callable[[list[PreparedPoint], bool], Task]) -> list[Task]:
+    """Group the points into tasks: batches of frozen points sharing a circuit, or single points
+    (:func:`group_tasks`; ``batch`` False: every point alone)."""
+    return group_tasks(todo, _batch_key if batch else (lambda p: None), workers, make)
 
 
 def _task_factory(spec: SweepSpec, cmd: list[str]):
@@ -374,5 +386,5 @@ def _write_results(rows: list[dict[str, Any]], out: Path, base: RunSpec, setting
               f"Command: `{shlex.join(command_line())}`\n\n"
               f"Circuit {base.circuit}; overlays: {', '.join(str(o) for o in base.overlays) or 'none'}; "
               f"{settings.duration:g} s per run, body {settings.body}. "
-              f"{_COLUMNS[_open_loop(settings.body)]}\n\n")
+              f"{_COLUMNS[open_loop(settings.body)]}\n\n")
     (out / RESULTS_MD).write_text(header + markdown(rows), encoding="utf-8")

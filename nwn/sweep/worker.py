@@ -42,11 +42,12 @@ _compiled_cache: dict[tuple, Any] = {}
 
 @dataclass
 class PointTask:
-    """One point to simulate: its run name, configuration and the manifest's ``sweep`` block."""
+    """One point to simulate: its run name, configuration and the manifest's ``sweep`` block
+    (None for a run that is not a sweep point, e.g. a figure's run)."""
 
     name: str
     config: RunSpec
-    sweep: dict[str, Any]
+    sweep: dict[str, Any] | None
     target: str
 
 
@@ -118,8 +119,10 @@ def _files(point: PointTask, task: Task, runner: Runner, settings: RunSettings, 
     from analysis.summary import analyze_run
 
     manifest = build_manifest(point.config, settings, runner.compiled, runner.body, result, started)
-    manifest = manifest.model_copy(update={"command_line": tuple(task.command_line),
-                                           "sweep": SweepRecord(**point.sweep)})
+    update: dict[str, Any] = {"command_line": tuple(task.command_line)}
+    if point.sweep is not None:
+        update["sweep"] = SweepRecord(**point.sweep)
+    manifest = manifest.model_copy(update=update)
 
     def analyze(run, folder: Path) -> dict[str, Any]:
         return analyze_run(run, folder, t_start=settings.t_start, plots=task.plots)

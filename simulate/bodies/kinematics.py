@@ -29,12 +29,15 @@ class FootKinematics:
     """Forward kinematics of a body description: joint angles → foot points in the body frame."""
 
     def __init__(self, posture: str, description_path=None) -> None:
-        from simulate.bodies.description import load_body_description
+        from simulate.bodies.description import RANDOM_POSTURE, load_body_description
         from simulate.bodies.pybullet_module import pybullet as p
         from simulate.bodies.urdf import build_multibody
 
         self._p = p
         self.description = load_body_description(description_path)
+        if posture == RANDOM_POSTURE and self.description.random_posture is not None:
+            # every sample is posed from its recorded angles: the posture the draws are around will do
+            posture = self.description.random_posture.around
         self._client = p.connect(p.DIRECT)
         self._body = build_multibody(self.description, posture, self._client)
         self.legs = tuple(self.description.legs)
