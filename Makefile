@@ -17,7 +17,7 @@ $(STAMP): $(PY) pyproject.toml
 	touch $(STAMP)
 
 $(TEST_STAMP): $(STAMP)
-	$(PIP) install --quiet -e '.[test,video,dask]'
+	$(PIP) install --quiet -e '.[test,video,dask,study]'
 	touch $(TEST_STAMP)
 
 venv: $(STAMP)

@@ -16,7 +16,7 @@ from .events import all_intervals
 from .plots import save_figure
 from .run_dir import Run
 
-__all__ = ["compare_figure", "write_compare_figure"]
+__all__ = ["compare_figure", "difference_panel", "write_compare_figure"]
 
 #: Panels of the difference plot: (title, units that go there).
 _PANELS: tuple[tuple[str, tuple[str, ...]], ...] = (
@@ -35,7 +35,8 @@ def _footfall_rows(ax, run: Run, legs: list[str], offset: int, colour: str) -> N
         ax.broken_barh(bars, (offset + row - 0.4, 0.8), facecolors=colour, edgecolors="none")
 
 
-def _difference_panel(ax, title: str, rows: list[dict]) -> None:
+def difference_panel(ax, title: str, rows: list[dict]) -> None:
+    """Differences as points with their intervals, one row each (``name``, ``difference: {value, ci}``)."""
     names = [r["name"] for r in rows]
     y = np.arange(len(rows))
     values = np.array([np.nan if r["difference"]["value"] is None else r["difference"]["value"] for r in rows],
@@ -87,7 +88,7 @@ def compare_figure(run_a: Run, run_b: Run, label_a: str, label_b: str, metrics: 
         rows = [m for m in metrics if m["unit"] in units and not m.get("categorical")]
         ax = fig.add_subplot(grid[1, col])
         if rows:
-            _difference_panel(ax, title, rows)
+            difference_panel(ax, title, rows)
         else:
             ax.set_axis_off()
     fig.tight_layout()

@@ -25,8 +25,11 @@ from nwn.circuits import copy_circuits, diff
 from nwn.compare.api import compare
 from nwn.errors import MissingDependency, NwnWarning, UsageError
 from nwn.figures.api import figures
+from nwn.hypothesis.api import hypothesis
 from nwn.report.api import report
 from nwn.run.api import load_run, run
+from nwn.search.api import search
+from nwn.sensitivity.api import sensitivity
 from nwn.sweep.api import load_sweep, sweep
 from nwn_dsl.errors import CircuitError
 
@@ -36,11 +39,14 @@ __all__ = [
     "Claim",
     "Comparison",
     "FigureSet",
+    "HypothesisReport",
     "Manifest",
     "MissingDependency",
     "NwnWarning",
     "Run",
     "RunSpec",
+    "SearchResult",
+    "SensitivityAnalysis",
     "Sweep",
     "UsageError",
     "__version__",
@@ -48,17 +54,22 @@ __all__ = [
     "copy_circuits",
     "diff",
     "figures",
+    "hypothesis",
     "load_run",
     "load_sweep",
     "report",
     "run",
+    "search",
+    "sensitivity",
     "sweep",
 ]
 
 #: Record types, imported on first use (they bring numpy and pydantic).
 _LAZY = {"CircuitDiff": "nwn_dsl.diff", "Claim": "nwn.figures.record", "Comparison": "nwn.compare.record",
-         "FigureSet": "nwn.figures.record", "Manifest": "analysis.manifest", "Run": "nwn.run.record",
-         "RunSpec": "nwn.run.settings", "Sweep": "nwn.sweep.record"}
+         "FigureSet": "nwn.figures.record", "HypothesisReport": "nwn.hypothesis.record",
+         "Manifest": "analysis.manifest", "Run": "nwn.run.record", "RunSpec": "nwn.run.settings",
+         "SearchResult": "nwn.search.record", "SensitivityAnalysis": "nwn.sensitivity.record",
+         "Sweep": "nwn.sweep.record"}
 
 
 def __getattr__(name: str):

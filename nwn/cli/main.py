@@ -20,7 +20,8 @@ EXIT_INTERNAL = 3
 EXIT_INTERRUPTED = 130
 
 #: Modules of :mod:`nwn.cli` that each add their commands with ``register(subparsers)``.
-COMMAND_GROUPS = ("circuit", "run", "analyze", "compare", "sweep", "bench", "diff", "report", "figures")
+COMMAND_GROUPS = ("circuit", "run", "analyze", "compare", "sweep", "bench", "diff", "report", "figures",
+                  "hypothesis", "study")
 
 
 def build_parser() -> argparse.ArgumentParser:

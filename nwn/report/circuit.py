@@ -14,7 +14,7 @@ from nwn.report import html
 from nwn.run.manifest import file_digest
 from nwn_dsl.errors import CircuitError
 
-__all__ = ["CircuitContext", "circuit_context", "diagram_fragment", "overlay_fragment"]
+__all__ = ["CircuitContext", "circuit_context", "diagram_fragment", "overlay_description", "overlay_fragment"]
 
 
 class CircuitContext:
@@ -59,7 +59,8 @@ def circuit_context(manifest: Manifest) -> tuple[CircuitContext | None, list[str
         return None, warnings + [f"the circuit no longer loads: {exc.problems[0]}"]
 
 
-def _description(path: Path) -> str:
+def overlay_description(path: Path) -> str:
+    """The ``description`` of an overlay file on one line (empty when it has none or cannot be read)."""
     import yaml
 
     try:
@@ -79,7 +80,7 @@ def overlay_fragment(ctx: CircuitContext | None, manifest: Manifest) -> str:
         return html.note("No overlays: the base circuit as it is.")
     parts = []
     if ctx is not None and overlays:
-        rows = [{"overlay": Path(p).name, "description": _description(Path(p)), "changes": d.summary()}
+        rows = [{"overlay": Path(p).name, "description": overlay_description(Path(p)), "changes": d.summary()}
                 for p, d in zip(overlays, ctx.steps, strict=True)]
         parts.append(html.table(rows, caption="Overlays in the order applied; changes are relative to the "
                                 "circuit before each overlay (nwn diff)"))

@@ -204,13 +204,19 @@ def grid(params: list[SweepParam], zipped: bool) -> list[tuple[float, ...]]:
 
 @dataclass(frozen=True)
 class Axes:
-    """What a sweep varies; an axis that is None (or no params) is not varied."""
+    """What a sweep varies; an axis that is None (or no params) is not varied.
+
+    ``short_names`` leaves the parameter values out of the run names (``0042_v=30``): for
+    samples of many parameters (a sensitivity design, a search batch) whose values would make
+    names too long; the values are in the manifest and the results table all the same.
+    """
 
     params: tuple[SweepParam, ...] = ()
     zipped: bool = False
     velocities: tuple[float, ...] | None = None
     seeds: tuple[int, ...] | None = None
     overlays: tuple[Path | None, ...] | None = None
+    short_names: bool = False
 
     def __post_init__(self) -> None:
         if not self.params and self.velocities is None and self.seeds is None and self.overlays is None:
@@ -260,7 +266,8 @@ def points(axes: Axes) -> list[Point]:
     for i, (overlay, velocity, vals, seed) in enumerate(combos):
         parts = [f"ov={_overlay_label(overlay)}"] if axes.overlays is not None else []
         parts += [f"v={velocity:g}"] if velocity is not None else []
-        parts += [f"{p.slug}={v:g}" for p, v in zip(axes.params, vals)]
+        parts += [] if axes.short_names else [f"{p.slug}={v:g}" for p, v in zip(axes.params, vals)]
         parts += [f"seed={seed}"] if seed is not None else []
-        result.append(Point(i, f"{i:0{width}d}_" + "_".join(parts), overlay, velocity, tuple(vals), seed))
+        name = "_".join([f"{i:0{width}d}", *parts])
+        result.append(Point(i, name, overlay, velocity, tuple(vals), seed))
     return result

@@ -1,0 +1,3 @@
+"""What ``nwn sensitivity`` and ``nwn search`` share: the study file (:mod:`.document`), the
+evaluation of parameter samples on the sweep executor (:mod:`.evaluate`) and the search
+objective (:mod:`.objective`)."""
