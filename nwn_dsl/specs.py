@@ -8,7 +8,8 @@ document uses.
 
 from __future__ import annotations
 
-from typing import Any
+from types import UnionType
+from typing import Any, Union, get_args, get_origin
 
 from pydantic import BaseModel, ValidationError
 
@@ -74,6 +75,32 @@ def _merged(errors: list[dict], data: Any) -> list[tuple[tuple, list[str], dict]
     return result
 
 
+def _models_in(annotation: Any) -> list[type[BaseModel]]:
+    """The pydantic models an annotation holds (``Model``, ``Model | None``, ``list[Model]``, ``dict[str, Model]``)."""
+    if isinstance(annotation, type) and issubclass(annotation, BaseModel):
+        return [annotation]
+    return [m for arg in get_args(annotation) for m in _models_in(arg)]
+
+
+def _model_at(model: type[BaseModel], path: tuple) -> type[BaseModel]:
+    """The nested model whose keys the value at ``path`` has (``model`` itself where none is found),
+    so that an unknown key is compared with the keys allowed where it stands."""
+    current = model
+    pending: list[type[BaseModel]] = []
+    for key in path:
+        field = current.model_fields.get(key) if isinstance(key, str) and not pending else None
+        if field is not None:
+            pending = _models_in(field.annotation)
+            if len(pending) == 1 and get_origin(field.annotation) in (None, Union, UnionType):
+                current, pending = pending[0], []
+            continue
+        if pending:  # a key or index into a dict or list of models
+            current, pending = pending[0], []
+            continue
+        return model
+    return current
+
+
 def validate_spec(model: type[BaseModel], item: Item, kind: str, problems: ProblemList):
     """``model`` validated from ``item.data``, or ``None`` after adding every problem, located."""
     try:
@@ -84,7 +111,8 @@ def validate_spec(model: type[BaseModel], item: Item, kind: str, problems: Probl
         for path, rest, e in _merged(err.errors(), item.data):
             field_name = ".".join(str(p) for p in path + tuple(rest))
             if e["type"] == "extra_forbidden" and path:
-                allowed = list(model.model_fields) + [f.alias for f in model.model_fields.values() if f.alias]
+                owner = _model_at(model, path[:-1])
+                allowed = list(owner.model_fields) + [f.alias for f in owner.model_fields.values() if f.alias]
                 problems.add(item.locate(*path, "<key>"),
                              f"{what}: unknown key '{shorten(str(path[-1]), 60)}'{suggest(str(path[-1]), allowed)}")
             elif e["type"] == "missing":

@@ -31,7 +31,7 @@ from typing import Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
 
-from nwn_dsl.errors import CircuitError, Problem, ProblemList
+from nwn_dsl.errors import Problem, ProblemList
 
 __all__ = ["Metric", "ParameterRange", "RunCondition", "SearchSettings", "SensitivityMethod", "StudyDocument",
            "Term", "load_study", "parameter_label"]
@@ -229,13 +229,6 @@ class StudyDocument(_Strict):
     sensitivity: SensitivityMethod | None = None
     search: SearchSettings | None = None
 
-    @field_validator("parameters")
-    @classmethod
-    def _labels(cls, value: dict[str, ParameterRange]) -> dict[str, ParameterRange]:
-        for label in value:
-            parameter_label(label)
-        return value
-
     def outputs(self, metric: str) -> list[tuple[str, float | None]]:
         """The output names of a metric and their velocities: ``[("period@30", 30.0), ...]``, or
         ``[("period", None)]`` when its run has one velocity."""
@@ -251,6 +244,11 @@ class StudyDocument(_Strict):
 def _references(study: StudyDocument, doc) -> list[Problem]:
     """Cross-references: metrics name runs, terms name metrics or figure runs' claims."""
     problems = []
+    for label in study.parameters:
+        try:
+            parameter_label(label)
+        except ValueError as exc:
+            problems.append(Problem(doc.locate(("parameters", label, "<key>")), f"parameter {label}: {exc}"))
     runs = list(study.runs)
     for name, metric in study.metrics.items():
         if metric.run not in study.runs:
@@ -321,5 +319,4 @@ def check_parameters(study: StudyDocument, compiled_by_run: dict[str, Any], path
                         f"not an instance parameter{suggest(name, columns)}"
                     problems.add(where, f"parameter {label}: {what} in run {run}'s circuit")
                     break
-    if problems:
-        raise CircuitError(list(problems))
+    problems.raise_if_any()
