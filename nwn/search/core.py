@@ -318,7 +318,7 @@ def run_search(spec: SearchSpec) -> dict[str, Any]:
         "objective": [{"term": t.label, "weight": t.weight} for t in study.search.objective],
         "sampler": study.search.sampler, "budget": budget, "batch": study.search.batch,
         "complete": len(complete), "failed": sum(t["state"] == "FAIL" for t in trials),
-        "running": sum(t["state"] == "RUNNING" for t in trials), "told_by_this_call": told,
+        "unfinished": sum(t["state"] == "RUNNING" for t in trials), "told_by_this_call": told,
         "trials": trials, "best": _trial_record(best) if best is not None else None, "files": files,
     }
     if best is not None:

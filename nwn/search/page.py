@@ -54,7 +54,7 @@ def search_page(data: Mapping[str, Any], out: Path) -> str:
     header = html.key_values({
         "study": data["study"], "file": data["file"], "circuit": data["circuit"],
         "objective (minimised)": " + ".join(f"{t['weight']:g} × [{t['term']}]" for t in data["objective"]),
-        "trials": f"{data['complete']} complete, {data['failed']} failed, {data['running']} running, budget "
+        "trials": f"{data['complete']} complete, {data['failed']} failed, {data['unfinished']} running, budget "
                   f"{data['budget']}", "sampler": data["sampler"], "generated": data["generated"],
         "wall time of this call (s)": data["wall_s"]["total"],
     })

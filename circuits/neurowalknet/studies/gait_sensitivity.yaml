@@ -2,9 +2,9 @@
 #
 # Which of the coordination-rule gains (rules 1-3) and the anterior/posterior extreme positions
 # (AEP/PEP, all six legs together) govern the step period and the contralateral phase of the
-# forward walk, at 30 mV (tetrapod) and 15 mV (slow tetrapod). Morris screening: 4 trajectories of
-# 12 points on a 4-level grid, each point walked at both velocities (96 walks of 60 s on Hector,
-# analysed from 20 s). Gains range from half to one and a half times the reference value.
+# forward walk, at 30 mV (tetrapod) and 15 mV (slow tetrapod). Morris screening: 3 trajectories of
+# 12 points on a 4-level grid, each point walked at both velocities (72 walks of 50 s on Hector,
+# analysed from 15 s). Gains range from half to one and a half times the reference value.
 nwn_study: 1
 study: gait_sensitivity
 description: >-
@@ -13,7 +13,7 @@ description: >-
   30 and 15 mV, from the paper's start posture.
 circuit: ../hexapod.yaml
 runs:
-  walk: {velocity: [30, 15], duration: 60, t_start: 20}
+  walk: {velocity: [30, 15], duration: 50, t_start: 15}
 parameters:
   R1a: {low: 0.5, high: 1.5}
   R1b: {low: 0.5, high: 1.5}
@@ -31,4 +31,4 @@ metrics:
   contra_front: {run: walk, path: gait.contralateral_phase.FR/FL, circular: true}
   contra_hind: {run: walk, path: gait.contralateral_phase.HR/HL, circular: true}
   tetrapod: {run: walk, path: gait.gait_class, equals: tetrapod}
-sensitivity: {method: morris, trajectories: 4, levels: 4, seed: 0}
+sensitivity: {method: morris, trajectories: 3, levels: 4, seed: 0}
