@@ -150,6 +150,11 @@ def test_hypothesis_json_reports_the_changed_claim_and_intervals(small):
     assert data["diff"]["counts"]["params"]["changed"] >= 1
     gait = claims["30 mV: tetrapod gait"]
     assert gait["base"]["n"] == 3 and len(gait["replicates"]) == 2
+    report = nwn.HypothesisReport(small["out"], data)
+    assert [c["claim"] for c in report.changed] == [c["claim"] for c in data["claims"] if c["changed"]]
+    frame = report.to_dataframe()
+    assert frame.loc[frame["claim"] == "kn: all six hemiganglia burst in phase", "changed"].item()
+    assert len(report.metrics_dataframe()) == len(data["metrics"])
 
 
 def test_base_runs_are_shared_with_nwn_figures_and_nothing_runs_twice(small):

@@ -101,6 +101,8 @@ def test_morris_ranks_the_driver_first_and_the_unconnected_parameter_at_zero(mor
     assert driver["mu_star"] - driver["mu_star_conf"] > 0  # its interval excludes zero
     assert abs(null["mu_star"]) <= null["mu_star_conf"] + 1e-12  # zero within its interval
     assert result.dominant() == {"period": ["R5iD"]}
+    frame = result.to_dataframe()
+    assert list(frame["parameter"]) == ["R5iD", "prolong1_by"] and bool(frame["dominant"].iloc[0])
     assert len(result.samples()) == 12 and (result.path / "sensitivity.png").is_file()
 
 
@@ -144,6 +146,7 @@ def test_a_search_recovers_the_value_that_produced_its_target(root, target):
     assert result.data["complete"] == 16
     assert abs(result.best["params"]["R5iD"] - TRUE_R5ID) <= TOLERANCE, result.best
     assert result.best["value"] <= 0.05
+    assert len(result.to_dataframe()) == 16 and set(result.to_dataframe()["state"]) == {"COMPLETE"}
     compiled = compile_circuit(CIRCUIT, [KNEBEL_ALL, result.overlay])  # the overlay nwn run -o takes
     assert compiled.params["R5iD"] == pytest.approx(result.best["params"]["R5iD"])
     again = nwn.search(study, out=root / "search", workers=1)  # the budget is spent: nothing more runs
