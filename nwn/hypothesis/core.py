@@ -15,7 +15,6 @@ plots, figures.json, index.html; replicates under ``seeds/``), ``OUT/<figure>_ef
 from __future__ import annotations
 
 import datetime as dt
-import json
 import sys
 import time
 from collections.abc import Sequence
@@ -36,6 +35,7 @@ from nwn.figures.build import (
 )
 from nwn.figures.catalog import Catalog
 from nwn.figures.runs import RunOutcome, execute, jobs_for, plan_runs, replicate_dir, replicate_plans, run_dir
+from nwn.sweep.store import write_json_atomic
 from nwn_dsl.errors import CircuitError, Location
 
 from .effects import SIDES, claim_effects, metric_effects
@@ -278,7 +278,7 @@ def run_hypothesis(spec: HypothesisSpec) -> dict[str, Any]:
     })
     data["files"] = _effect_plots(spec, ids, metrics)
     data["wall_s"] = {"runs": round(runs_wall, 1), "total": round(time.perf_counter() - wall0, 1)}
-    (spec.out / HYPOTHESIS_JSON).write_text(json.dumps(data, indent=2, allow_nan=False) + "\n", encoding="utf-8")
+    write_json_atomic(spec.out / HYPOTHESIS_JSON, data)
     write_page(spec.out / PAGE_NAME, data, {side: spec.folder(side) for side in SIDES}, catalog)
     _say(spec, f"wrote {spec.out / HYPOTHESIS_JSON} and {spec.out / PAGE_NAME} in {data['wall_s']['total']:.0f} s")
     return data

@@ -22,10 +22,9 @@ from __future__ import annotations
 import datetime as dt
 import json
 import math
-import sys
 import time
 import uuid
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -34,9 +33,11 @@ import yaml
 
 from analysis.jsonable import jsonable
 from nwn.errors import UsageError, require
-from nwn.study.document import StudyDocument, load_study, parameter_label
-from nwn.study.evaluate import StudyContext, evaluate, study_context
+from nwn.study.document import StudyDocument, parameter_label
+from nwn.study.evaluate import StudyContext, evaluate
 from nwn.study.objective import objective
+from nwn.study.spec import StudySpec, open_study
+from nwn.sweep.store import write_json_atomic
 from nwn_dsl.errors import Location
 
 from .owner import alive, owner_token
@@ -59,31 +60,17 @@ _HERE = Location("nwn search")
 
 
 @dataclass(frozen=True)
-class SearchSpec:
-    """What ``nwn search`` is asked to do: the study file, the output folder and how to run.
+class SearchSpec(StudySpec):
+    """What ``nwn search`` is asked to do (:class:`~nwn.study.spec.StudySpec`; the study file needs a
+    ``search:`` block; the output folder holds the study database).
 
     Attributes
     ----------
-    study : Path
-        The study file (it needs a ``search:`` block).
-    out : Path
-        The output folder, holding the study database; calling again resumes.
-    circuit : Path or None
-        Overrides the study's circuit.
     trials : int or None
         The trial budget (default: the study's).
-    workers, scheduler, batch, progress
-        As :class:`nwn.sweep.core.SweepSpec` takes them.
     """
 
-    study: Path
-    out: Path
-    circuit: Path | None = None
     trials: int | None = None
-    workers: int | None = None
-    scheduler: str | None = None
-    batch: bool = True
-    progress: bool = True
 
 
 def _setup(study: StudyDocument) -> dict[str, Any]:
@@ -263,12 +250,6 @@ def _apply_hint(ctx: StudyContext, overlay: Path) -> str:
     return f"nwn run -o {overlay}"
 
 
-def _write_json(path: Path, data: Any) -> None:
-    tmp = path.with_name(f".{path.name}.tmp-{uuid.uuid4().hex[:8]}")
-    tmp.write_text(json.dumps(data, indent=2, allow_nan=False) + "\n", encoding="utf-8")
-    tmp.replace(path)
-
-
 def _write_text(path: Path, text: str) -> None:
     tmp = path.with_name(f".{path.name}.tmp-{uuid.uuid4().hex[:8]}")
     tmp.write_text(text, encoding="utf-8")
@@ -294,16 +275,11 @@ def run_search(spec: SearchSpec) -> dict[str, Any]:
 
     require("optuna", "study", "nwn search")
     wall0 = time.perf_counter()
-    study = load_study(spec.study, require="search")
-    ctx = study_context(study, Path(spec.study), spec.circuit)
+    if spec.trials is not None and spec.trials < 1:
+        raise UsageError(f"--trials must be at least 1, got {spec.trials}", _HERE)
+    study, ctx, log = open_study(spec, "search", _HERE)
     budget = spec.trials if spec.trials is not None else study.search.trials
-    if budget < 1:
-        raise UsageError(f"--trials must be at least 1, got {budget}", _HERE)
-    if spec.workers is not None and spec.workers < 1:
-        raise UsageError(f"--workers must be at least 1, got {spec.workers}", _HERE)
-    spec.out.mkdir(parents=True, exist_ok=True)
     handle = _open(spec, study)
-    log: Callable[[str], None] | None = (lambda line: print(line, file=sys.stderr)) if spec.progress else None
     if log:
         log(f"nwn search: {study.study}, budget {budget} trials ({len(handle.trials)} in {spec.out / DB_NAME})")
     told = _search(handle, ctx, spec, budget, log)
@@ -332,7 +308,7 @@ def run_search(spec: SearchSpec) -> dict[str, Any]:
     files["plots"] = [p.name for p in _plot(spec.out, data)]
     data["wall_s"] = {"total": round(time.perf_counter() - wall0, 1)}
     data = jsonable(data)
-    _write_json(spec.out / SEARCH_JSON, data)
+    write_json_atomic(spec.out / SEARCH_JSON, data)
     write_page(spec.out / PAGE_NAME, data, spec.out)
     if log:
         log(f"wrote {spec.out / SEARCH_JSON} and {spec.out / PAGE_NAME} in {data['wall_s']['total']:.0f} s")

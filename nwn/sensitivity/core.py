@@ -23,9 +23,7 @@ from __future__ import annotations
 
 import csv
 import datetime as dt
-import json
 import math
-import sys
 import time
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -35,9 +33,11 @@ from typing import Any
 import numpy as np
 
 from analysis.jsonable import jsonable
-from nwn.errors import UsageError, require
-from nwn.study.document import StudyDocument, load_study
-from nwn.study.evaluate import evaluate, study_context
+from nwn.errors import require
+from nwn.study.document import StudyDocument
+from nwn.study.evaluate import evaluate
+from nwn.study.spec import StudySpec, open_study
+from nwn.sweep.store import write_json_atomic
 from nwn_dsl.errors import Location
 
 __all__ = ["DOMINANCE", "SCHEMA", "SENSITIVITY_JSON", "SensitivitySpec", "design", "dominant", "run_sensitivity"]
@@ -54,28 +54,9 @@ _HERE = Location("nwn sensitivity")
 
 
 @dataclass(frozen=True)
-class SensitivitySpec:
-    """What ``nwn sensitivity`` is asked to do: the study file, the output folder and how to run.
-
-    Attributes
-    ----------
-    study : Path
-        The study file (it needs a ``sensitivity:`` block and metrics).
-    out : Path
-        The output folder; calling again resumes (complete runs are kept).
-    circuit : Path or None
-        Overrides the study's circuit.
-    workers, scheduler, batch, progress
-        As :class:`nwn.sweep.core.SweepSpec` takes them.
-    """
-
-    study: Path
-    out: Path
-    circuit: Path | None = None
-    workers: int | None = None
-    scheduler: str | None = None
-    batch: bool = True
-    progress: bool = True
+class SensitivitySpec(StudySpec):
+    """What ``nwn sensitivity`` is asked to do (:class:`~nwn.study.spec.StudySpec`; the study file
+    needs a ``sensitivity:`` block and metrics)."""
 
 
 def _problem(study: StudyDocument) -> dict[str, Any]:
@@ -218,17 +199,12 @@ def run_sensitivity(spec: SensitivitySpec) -> dict[str, Any]:
 
     require("SALib", "study", "nwn sensitivity")
     wall0 = time.perf_counter()
-    study = load_study(spec.study, require="sensitivity")
-    ctx = study_context(study, Path(spec.study), spec.circuit)
-    if spec.workers is not None and spec.workers < 1:
-        raise UsageError(f"--workers must be at least 1, got {spec.workers}", _HERE)
+    study, ctx, log = open_study(spec, "sensitivity", _HERE)
     unit, values = design(study)
     method = study.sensitivity
-    log = (lambda line: print(line, file=sys.stderr)) if spec.progress else None
     if log:
         log(f"nwn sensitivity: {study.study}, {method.method}, {len(values)} samples of {len(ctx.names)} parameters "
             f"x {len(study.runs)} run(s) -> {spec.out}")
-    spec.out.mkdir(parents=True, exist_ok=True)
     runs0 = time.perf_counter()
     evaluations = evaluate(ctx, values, spec.out / RUNS_DIR, workers=spec.workers, scheduler=spec.scheduler,
                            batch=spec.batch, progress=spec.progress, log=log)
@@ -247,7 +223,7 @@ def run_sensitivity(spec: SensitivitySpec) -> dict[str, Any]:
     })
     data["files"]["plots"] = [p.name for p in _plot(spec.out, data)]
     data["wall_s"] = {"runs": round(runs_wall, 1), "total": round(time.perf_counter() - wall0, 1)}
-    (spec.out / SENSITIVITY_JSON).write_text(json.dumps(data, indent=2, allow_nan=False) + "\n", encoding="utf-8")
+    write_json_atomic(spec.out / SENSITIVITY_JSON, data)
     write_page(spec.out / PAGE_NAME, data, spec.out)
     if log:
         log(f"wrote {spec.out / SENSITIVITY_JSON} and {spec.out / PAGE_NAME} in {data['wall_s']['total']:.0f} s")

@@ -1,0 +1,55 @@
+"""What ``nwn sensitivity`` and ``nwn search`` are both asked to do, and the start they share."""
+
+from __future__ import annotations
+
+import sys
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+
+from nwn.errors import UsageError
+from nwn_dsl.errors import Location
+
+from .document import StudyDocument, load_study
+from .evaluate import StudyContext, study_context
+
+__all__ = ["StudySpec", "open_study"]
+
+
+@dataclass(frozen=True)
+class StudySpec:
+    """A study file, the output folder and how to run its points.
+
+    Attributes
+    ----------
+    study : Path
+        The study file.
+    out : Path
+        The output folder; calling again resumes (complete runs are kept).
+    circuit : Path or None
+        Overrides the study's circuit.
+    workers, scheduler, batch, progress
+        As :class:`nwn.sweep.core.SweepSpec` takes them.
+    """
+
+    study: Path
+    out: Path
+    circuit: Path | None = None
+    workers: int | None = None
+    scheduler: str | None = None
+    batch: bool = True
+    progress: bool = True
+
+
+def open_study(spec: StudySpec, require: str,
+               where: Location) -> tuple[StudyDocument, StudyContext, Callable[[str], None] | None]:
+    """Load and resolve the study (it needs the ``require`` block), check the workers, make the folder.
+
+    Returns the study, its context and the progress log (None when quiet).
+    """
+    study = load_study(spec.study, require=require)
+    ctx = study_context(study, Path(spec.study), spec.circuit)
+    if spec.workers is not None and spec.workers < 1:
+        raise UsageError(f"--workers must be at least 1, got {spec.workers}", where)
+    spec.out.mkdir(parents=True, exist_ok=True)
+    return study, ctx, (lambda line: print(line, file=sys.stderr)) if spec.progress else None
