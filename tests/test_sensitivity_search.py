@@ -130,6 +130,15 @@ def test_sensitivity_resumes_after_a_kill(root, morris):
     assert again["outputs"] == complete.data["outputs"]  # bit-identical runs, identical indices
 
 
+def test_the_points_run_on_a_dask_cluster_with_the_same_result(root, morris):
+    distributed = pytest.importorskip("distributed", reason="the dask extra is not installed (pip install '.[dask]')")
+    study, local = morris
+    with distributed.LocalCluster(n_workers=1, threads_per_worker=2, processes=True, host="127.0.0.1",
+                                  dashboard_address=None) as cluster:
+        remote = nwn.sensitivity(study, out=root / "morris_dask", scheduler=cluster.scheduler_address)
+    assert remote.outputs == local.outputs
+
+
 # ----------------------------------------------------------------------------- search
 
 
