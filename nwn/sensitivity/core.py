@@ -7,7 +7,8 @@ frozen-body points in engine batches, and rerunning the command after an interru
 every complete run. Each metric output (a metric at each velocity of its run) then gets its
 indices with confidence intervals:
 
-* **Morris** (r trajectories of k + 1 points on a grid of ``levels``): μ* (the mean absolute
+* **Morris** (r trajectories of k + 1 points on a grid of ``levels``; ``n_valid`` counts the
+  trajectories used): μ* (the mean absolute
   elementary effect, per unit of the parameter's range, in the output's own unit), its
   bootstrap interval, μ and σ (spread of the effects: interactions or non-linearity).
   Trajectories with an output that cannot be measured (NaN) are left out of that output.

@@ -18,10 +18,11 @@ DIGITS = 3
 
 
 def _dominant_rows(data: Mapping[str, Any]) -> list[dict[str, Any]]:
+    valid = "trajectories used" if data["method"]["method"] == "morris" else "points measured"
     rows = []
     for o in data["outputs"]:
         rows.append({"output": o["name"], "dominant parameters": ", ".join(o["dominant"]) or "none",
-                     "ranking": ", ".join(o["ranking"]) or "—", "valid points": o["n_valid"],
+                     "ranking": ", ".join(o["ranking"]) or "—", valid: o["n_valid"],
                      "mean": o.get("mean"), "sd": o.get("sd"), "note": o.get("note", "")})
     return rows
 
