@@ -52,7 +52,8 @@ figures:
     runs:
       - {name: kn, experiment: knebel_all, body: frozen, duration: 30}
     claims: {channel: depressor, threshold: 0, in_phase: [kn], antiphase: kn, phase_tolerance: 0.1, period: 5,
-             period_tolerance: 1, lev_dep: 0.5, lev_dep_tolerance: 0.15}
+             period_tolerance: 1, lev_dep: 0.5, lev_dep_tolerance: 0.15, lock_concentration: 0.9,
+             lock_period_spread: 0.01}
 """
 
 SILENCING = """nwn: 1

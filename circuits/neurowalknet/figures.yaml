@@ -147,6 +147,10 @@ figures:
       in_phase: [knebel_all, knebel_pro, knebel_meso]
       antiphase: knebel_meta
       phase_tolerance: 0.1
+      # phase-locked: every leg's phase concentration to FL at least this, and the legs' burst
+      # periods within this fraction of each other (a drifting pair's mean phase means nothing)
+      lock_concentration: 0.9
+      lock_period_spread: 0.001
       period: 5
       period_tolerance: 1
       lev_dep: 0.5

@@ -85,8 +85,9 @@ def build_deafferented(ctx: FigureContext) -> FigureResult:
             result.claims.append(ctx.missing_claim(text, "in phase", [by_name[name]]))
             continue
         phases = {leg: lb.phase.mean for leg, lb in reports[name].legs.items()}
-        result.claims.append(ctx.claim(text, "in phase", phases, f"every leg within {tol:g} cycle of FL",
-                                       reports[name].all_in_phase(tol)))
+        locked, why = _locked(ctx, reports[name])
+        result.claims.append(ctx.claim(text, "in phase", phases, f"every leg within {tol:g} cycle of FL, locked",
+                                       reports[name].all_in_phase(tol) and locked, why))
     result.claims.append(_antiphase_claim(ctx, by_name[str(ctx.param("antiphase"))], reports, tol))
     result.claims += _period_claims(ctx, runs, reports)
     return result
@@ -97,9 +98,31 @@ def _knebel_numbers(report, ctx: FigureContext) -> dict[str, Any]:
     return {
         "period": {leg: lb.channels[channel].period_mean for leg, lb in report.legs.items()},
         "phase": {leg: lb.phase.mean for leg, lb in report.legs.items()},
+        "phase_concentration": {leg: lb.phase.concentration for leg, lb in report.legs.items()},
+        "period_spread": _spread([lb.channels[channel].period_mean for lb in report.legs.values()]),
         "contralateral_phase": {k: v.mean for k, v in report.contralateral_phase.items()},
         "lev_dep": {leg: lb.levator_depressor_ratio for leg, lb in report.legs.items()},
     }
+
+
+def _spread(periods: Sequence[float]) -> float:
+    """(max − min) / mean of the legs' burst periods (NaN when a leg has none)."""
+    arr = np.asarray(periods, dtype=float)
+    return float((arr.max() - arr.min()) / arr.mean()) if arr.size and np.all(np.isfinite(arr)) else float("nan")
+
+
+def _locked(ctx: FigureContext, report) -> tuple[bool, str]:
+    """Every leg phase-locked to the reference: its phase concentration at least ``lock_concentration``
+    and the legs' periods within ``lock_period_spread`` of each other (a drifting pair passes
+    through every phase, so its mean phase, even one of 0.5, means nothing); and why not."""
+    channel = str(ctx.param("channel"))
+    minimum, largest = float(ctx.param("lock_concentration")), float(ctx.param("lock_period_spread"))
+    concentration = min((lb.phase.concentration for lb in report.legs.values()), default=float("nan"))
+    spread = _spread([lb.channels[channel].period_mean for lb in report.legs.values()])
+    if np.isfinite(concentration) and concentration >= minimum and np.isfinite(spread) and spread <= largest:
+        return True, ""
+    return False, (f"not phase-locked: lowest phase concentration {concentration:.2f} (needs {minimum:g}), "
+                   f"period spread {spread:.4f} (at most {largest:g})")
 
 
 def _antiphase_claim(ctx: FigureContext, r: FigureRun, reports: dict, tol: float):
@@ -112,11 +135,13 @@ def _antiphase_claim(ctx: FigureContext, r: FigureRun, reports: dict, tol: float
     ipsi = {f"{post}/{ant}": relative_phase(onsets[ant], onsets[post]).mean
             for ant, post in r.run.topology.ipsilateral_pairs()}
     contra = {k: v.mean for k, v in rep.contralateral_phase.items()}
-    ok = all(np.isfinite(v) and circular_distance(v, 0.0) <= tol for v in ipsi.values()) and \
+    phases_ok = all(np.isfinite(v) and circular_distance(v, 0.0) <= tol for v in ipsi.values()) and \
         all(np.isfinite(v) and abs(v - 0.5) <= tol for v in contra.values())
-    note = "" if ok else (ctx.entry.notes or "")
+    locked, why = _locked(ctx, rep)
+    ok = phases_ok and locked
+    note = "" if ok else why if phases_ok else (ctx.entry.notes or "")
     return ctx.claim(text, {"ipsilateral": 0.0, "contralateral": 0.5}, {"ipsilateral": ipsi, "contralateral": contra},
-                     tol, ok, note)
+                     f"{tol:g}, locked", ok, note)
 
 
 def _period_claims(ctx: FigureContext, runs: Sequence[FigureRun], reports: dict) -> list:
