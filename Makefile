@@ -17,7 +17,7 @@ $(STAMP): $(PY) pyproject.toml
 	touch $(STAMP)
 
 $(TEST_STAMP): $(STAMP)
-	$(PIP) install --quiet -e '.[test,video,dask,neuroml]'
+	$(PIP) install --quiet -e '.[test,video,dask,neuroml,study]'
 	touch $(TEST_STAMP)
 
 venv: $(STAMP)

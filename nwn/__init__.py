@@ -27,8 +27,11 @@ from nwn.compare.api import compare
 from nwn.errors import MissingDependency, NwnWarning, UsageError
 from nwn.explore.api import explore
 from nwn.figures.api import figures
+from nwn.hypothesis.api import hypothesis
 from nwn.report.api import report
 from nwn.run.api import load_run, run
+from nwn.search.api import search
+from nwn.sensitivity.api import sensitivity
 from nwn.sweep.api import load_sweep, sweep
 from nwn_dsl.errors import CircuitError
 
@@ -39,11 +42,14 @@ __all__ = [
     "Comparison",
     "ExplorerPage",
     "FigureSet",
+    "HypothesisReport",
     "Manifest",
     "MissingDependency",
     "NwnWarning",
     "Run",
     "RunSpec",
+    "SearchResult",
+    "SensitivityAnalysis",
     "Sweep",
     "UsageError",
     "__version__",
@@ -52,18 +58,23 @@ __all__ = [
     "diff",
     "explore",
     "figures",
+    "hypothesis",
     "load_run",
     "load_sweep",
     "report",
     "run",
+    "search",
+    "sensitivity",
     "sweep",
 ]
 
 #: Record types, imported on first use (they bring numpy and pydantic).
 _LAZY = {"CircuitDiff": "nwn_dsl.diff", "Claim": "nwn.figures.record", "Comparison": "nwn.compare.record",
          "ExplorerPage": "nwn.explore",
-         "FigureSet": "nwn.figures.record", "Manifest": "analysis.manifest", "Run": "nwn.run.record",
-         "RunSpec": "nwn.run.settings", "Sweep": "nwn.sweep.record"}
+         "FigureSet": "nwn.figures.record", "HypothesisReport": "nwn.hypothesis.record",
+         "Manifest": "analysis.manifest", "Run": "nwn.run.record", "RunSpec": "nwn.run.settings",
+         "SearchResult": "nwn.search.record", "SensitivityAnalysis": "nwn.sensitivity.record",
+         "Sweep": "nwn.sweep.record"}
 
 
 def __getattr__(name: str):

@@ -8,7 +8,8 @@ document uses.
 
 from __future__ import annotations
 
-from typing import Any, get_args
+from types import UnionType
+from typing import Any, Union, get_args, get_origin
 
 from pydantic import BaseModel, ValidationError
 
@@ -74,28 +75,29 @@ def _merged(errors: list[dict], data: Any) -> list[tuple[tuple, list[str], dict]
     return result
 
 
-def _submodel(annotation: Any) -> type[BaseModel] | None:
-    """The pydantic model inside an annotation (``X | None``, ``Annotated[X, ...]``, ``list[X]``)."""
+def _models_in(annotation: Any) -> list[type[BaseModel]]:
+    """The pydantic models an annotation holds (``Model``, ``Model | None``, ``list[Model]``, ``dict[str, Model]``)."""
     if isinstance(annotation, type) and issubclass(annotation, BaseModel):
-        return annotation
-    for arg in get_args(annotation):
-        found = _submodel(arg)
-        if found is not None:
-            return found
-    return None
+        return [annotation]
+    return [m for arg in get_args(annotation) for m in _models_in(arg)]
 
 
 def _model_at(model: type[BaseModel], path: tuple) -> type[BaseModel]:
-    """The model that owns the keys at ``path`` of the data (``model`` itself where none is nested)."""
+    """The nested model whose keys the value at ``path`` has (``model`` itself where none is found),
+    so that an unknown key is compared with the keys allowed where it stands."""
     current = model
+    pending: list[type[BaseModel]] = []
     for key in path:
-        if isinstance(key, int):
+        field = current.model_fields.get(key) if isinstance(key, str) and not pending else None
+        if field is not None:
+            pending = _models_in(field.annotation)
+            if len(pending) == 1 and get_origin(field.annotation) in (None, Union, UnionType):
+                current, pending = pending[0], []
             continue
-        field = current.model_fields.get(key)
-        nested = _submodel(field.annotation) if field is not None else None
-        if nested is None:
-            return current
-        current = nested
+        if pending:  # a key or index into a dict or list of models
+            current, pending = pending[0], []
+            continue
+        return model
     return current
 
 

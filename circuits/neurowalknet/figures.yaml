@@ -166,6 +166,10 @@ figures:
       antiphase: knebel_meta
       antiphase_phases: {ipsilateral: 0.0, contralateral: 0.5}
       phase_tolerance: 0.1
+      # phase-locked: every leg's phase concentration to FL at least this, and the legs' burst
+      # periods within this fraction of each other (a drifting pair's mean phase means nothing)
+      lock_concentration: 0.9
+      lock_period_spread: 0.001
       period: 5
       period_tolerance: 1
       lev_dep: 0.5
@@ -174,9 +178,10 @@ figures:
       in_phase:
         claim: "{run}: all six hemiganglia burst in phase"
         paper: in phase
-        tolerance: "every leg within {phase_tolerance} cycle of {reference}"
+        tolerance: "every leg within {phase_tolerance} cycle of {reference}, phase-locked"
       antiphase:
         claim: "{run}: ipsilateral legs in phase, contralateral legs in anti-phase (Fig 8D)"
+        tolerance: "{phase_tolerance}, phase-locked"
       period:
         claim: "{channel} burst period about {period} s"
         note: "documented in docs/experiments.md: 6.5-6.8 s"

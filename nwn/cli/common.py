@@ -14,8 +14,7 @@ from nwn.run.world import split_assignments
 from nwn_dsl.errors import CircuitError, Location
 
 __all__ = ["add_circuit_argument", "add_setting_arguments", "circuit_path", "config_from_args", "count",
-           "default_circuit",
-           "parse_assignments"]
+           "default_circuit", "overlay_path", "parse_assignments"]
 
 _HERE = Location("nwn run")
 def count(text: str) -> int:
@@ -83,6 +82,14 @@ def circuit_path(text: str | None) -> Path:
     circuit = Path(text) if text else default_circuit()
     check_input_file(circuit, "a circuit file")
     return circuit
+
+
+def overlay_path(text: str) -> Path:
+    """An overlay file named on the command line; a clear error if it does not exist."""
+    path = Path(text)
+    if not path.is_file():
+        raise CircuitError("file not found (an overlay file does not exist here)", Location(str(path)))
+    return path
 
 
 def add_setting_arguments(p: argparse.ArgumentParser) -> None:

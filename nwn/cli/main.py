@@ -25,7 +25,7 @@ EXIT_INTERRUPTED = 130
 
 #: Modules of :mod:`nwn.cli` that each add their commands with ``register(subparsers)``.
 COMMAND_GROUPS = ("circuit", "run", "analyze", "compare", "sweep", "bench", "diff", "report", "figures", "export",
-                  "explore")
+                  "explore", "hypothesis", "study")
 
 
 def build_parser() -> argparse.ArgumentParser:

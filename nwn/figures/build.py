@@ -28,9 +28,10 @@ from . import curve, lag, mirror, motor, walking
 from .base import FigureContext, FigureResult
 from .catalog import Catalog, catalog_path, load_catalog
 from .gallery import write_gallery
-from .runs import RUNS_DIR, RunOutcome, RunPlan, execute, plan_runs, run_dir
+from .runs import RunJob, RunOutcome, execute, jobs_for, plan_runs, run_dir
 
-__all__ = ["FAMILIES", "FIGURES_JSON", "build_figures", "select_figures"]
+__all__ = ["FAMILIES", "FIGURES_JSON", "build_figure", "build_figures", "command_text", "load_checked_catalog",
+           "publish_figures", "select_figures"]
 
 FIGURES_JSON = "figures.json"
 SCHEMA = "nwn.figures/1"
@@ -123,16 +124,16 @@ class _KeptFigure(BaseModel):
     notes: str | None = None
 
 
-def _previous(path: Path, quick: bool) -> dict[str, Any]:
-    """The figure entries of an earlier ``figures.json`` of the same mode that have the expected
-    shape (the file is read with the run-directory limits; an entry of another shape is dropped
-    with a warning, so the gallery is built only from well-formed entries)."""
+def _previous(path: Path, quick: bool, overlays: Sequence[str]) -> dict[str, Any]:
+    """The figure entries of an earlier ``figures.json`` of the same mode and overlays that have
+    the expected shape (the file is read with the run-directory limits; an entry of another
+    shape is dropped with a warning, so the gallery is built only from well-formed entries)."""
     try:
         data = read_json(path)
     except (OSError, JsonFileError):
         return {}
     if not isinstance(data, dict) or data.get("schema") != SCHEMA or bool(data.get("quick")) != quick \
-            or not isinstance(data.get("figures"), dict):
+            or not isinstance(data.get("figures"), dict) or list(data.get("overlays") or []) != list(overlays):
         return {}
     kept = {}
     for fig_id, entry in data["figures"].items():
@@ -146,71 +147,128 @@ def _previous(path: Path, quick: bool) -> dict[str, Any]:
     return kept
 
 
-def _check_runs(out: Path, plans: Sequence[RunPlan]) -> None:
-    """Every run directory the plans write is a real folder below ``out`` and not a user's (OutputError)."""
-    for plan in plans:
-        target = child(out, RUNS_DIR, plan.figure, plan.name, create=False)
-        if os.path.lexists(target):
-            check_target(target, RUN, force=True)
-
-
-def build_figures(out: Path, only: Sequence[str] | None = None, workers: int | None = None, quick: bool = False,
-                  circuit: Path | None = None, quiet: bool = False) -> dict[str, Any]:
-    """Run (or reuse) the chosen figures' runs, draw them, check their claims, write figures.json and the gallery.
+def check_runs(out: Path, jobs: Sequence[RunJob]) -> None:
+    """Every run directory the jobs write is a real folder below ``out`` and not a user's.
 
     Parameters
     ----------
     out : pathlib.Path
-    only : sequence of str, optional
-    workers : int, optional
-    quick : bool, optional
-        Runs of at most ``quick_duration`` s; every claim marked quick.
-    circuit : pathlib.Path, optional
-        Its folder holds ``figures.yaml`` (default: the packaged hexapod).
+        The figures folder.
+    jobs : sequence of RunJob
+
+    Raises
+    ------
+    analysis.outputs.OutputError
+        A link on the way, or a folder at a run's place that nwn did not write.
+    """
+    for job in jobs:
+        target = child(out, *job.target.relative_to(out).parts, create=False)
+        if os.path.lexists(target):
+            check_target(target, RUN, force=True)
+
+
+def build_figure(ctx: FigureContext) -> FigureResult:
+    """Draw (unless ``ctx.draw`` is off), measure and check one figure with its family's code.
+
+    Parameters
+    ----------
+    ctx : FigureContext
+
+    Returns
+    -------
+    FigureResult
+    """
+    return FAMILIES[ctx.entry.family](ctx)
+
+
+def load_checked_catalog(circuit: Path) -> Catalog:
+    """The circuit's figure catalogue, every figure's family known.
+
+    Parameters
+    ----------
+    circuit : pathlib.Path
+        Its folder holds ``figures.yaml``.
+
+    Returns
+    -------
+    Catalog
+
+    Raises
+    ------
+    UsageError
+        A figure of an unknown family.
+    CircuitError
+        An invalid catalogue.
+    """
+    catalog = load_catalog(catalog_path(circuit))
+    for fig_id, entry in catalog.figures.items():
+        if entry.family not in FAMILIES:
+            raise UsageError(f"figure {fig_id}: unknown family '{entry.family}'; families: "
+                             f"{', '.join(FAMILIES)}", _HERE)
+    return catalog
+
+
+def command_text(ids: Sequence[str], only: bool, quick: bool, overlays: Sequence[Path]) -> str:
+    """The ``nwn figures`` command that builds these figures.
+
+    Parameters
+    ----------
+    ids : sequence of str
+    only : bool
+        Whether the figures were chosen (``--only``).
+    quick : bool
+    overlays : sequence of pathlib.Path
+
+    Returns
+    -------
+    str
+
+    Examples
+    --------
+    >>> command_text(["fig7"], True, False, [Path("hyp.yaml")])
+    'nwn figures -o hyp.yaml --only fig7'
+    """
+    return ("nwn figures" + "".join(f" -o {o}" for o in overlays) + (f" --only {','.join(ids)}" if only else "")
+            + (" --quick" if quick else ""))
+
+
+def publish_figures(out: Path, catalog: Catalog, ids: Sequence[str], outcomes: dict[str, RunOutcome], *,
+                    quick: bool, circuit: Path, command: str, overlays: Sequence[Path] = (),
+                    runs_wall: float = 0.0, started: float | None = None, quiet: bool = False) -> dict[str, Any]:
+    """Draw and check the figures ``ids`` from the runs in ``out``; write figures.json and the gallery.
+
+    Parameters
+    ----------
+    out : pathlib.Path
+        The figures folder (the caller holds its lock).
+    catalog : Catalog
+    ids : sequence of str
+    outcomes : dict of str to RunOutcome
+        Keyed by ``<owner figure>/<run>``.
+    quick : bool
+    circuit : pathlib.Path
+    command : str
+        The command recorded in figures.json.
+    overlays : sequence of pathlib.Path, optional
+        The hypothesis's overlays (recorded; earlier entries of other overlays are not kept).
+    runs_wall : float, optional
+        The time the runs took (s).
+    started : float, optional
+        The ``time.perf_counter()`` of the start (for the total).
     quiet : bool, optional
 
     Returns
     -------
     dict
         The figures.json content.
-
-    Raises
-    ------
-    UsageError
-        Unknown figure ids.
-    CircuitError
-        An invalid catalogue.
     """
-    from nwn.run.settings import default_circuit
-
-    wall0 = time.perf_counter()
-    circuit = circuit or default_circuit()
-    catalog = load_catalog(catalog_path(circuit))
-    for fig_id, entry in catalog.figures.items():
-        if entry.family not in FAMILIES:
-            raise UsageError(f"figure {fig_id}: unknown family '{entry.family}'; families: "
-                               f"{', '.join(FAMILIES)}", _HERE)
-    ids = select_figures(catalog, only)
-    with lock(out):
-        check_target(out, FIGURES)
-        plans = plan_runs(catalog, circuit, ids, quick)
-        _check_runs(out, plans)
-        claim(out, FIGURES)
-        return _build(out, catalog, circuit, ids, plans, only, workers, quick, quiet, wall0)
-
-
-def _build(out: Path, catalog: Catalog, circuit: Path, ids: list[str], plans: list[RunPlan],
-           only: Sequence[str] | None, workers: int | None, quick: bool, quiet: bool, wall0: float) -> dict[str, Any]:
-    """Run the plans, draw and check the figures, write figures.json and the gallery (holding the lock)."""
-    _say(quiet, f"nwn figures: {len(ids)} figure(s), {len(plans)} run(s){' (quick)' if quick else ''} -> {out}")
-    runs_wall0 = time.perf_counter()
-    outcomes = execute(plans, out, workers, quiet)
-    runs_wall = time.perf_counter() - runs_wall0
-    figures = _previous(out / FIGURES_JSON, quick)
+    t0 = time.perf_counter()
+    overlay_names = [str(o) for o in overlays]
+    figures = _previous(out / FIGURES_JSON, quick, overlay_names)
     for fig_id in ids:
         entry = catalog.figures[fig_id]
         ctx = FigureContext(fig_id, entry, catalog, out, quick, outcomes)
-        result = FAMILIES[entry.family](ctx)
+        result = build_figure(ctx)
         held = sum(c.holds for c in result.claims)
         _say(quiet, f"{fig_id}: {', '.join(result.files) or 'no plot'}; claims {held}/{len(result.claims)} hold")
         figures[fig_id] = {
@@ -225,13 +283,73 @@ def _build(out: Path, catalog: Catalog, circuit: Path, ids: list[str], plans: li
         "quick": quick,
         "generated": dt.datetime.now(dt.UTC).isoformat(timespec="seconds"),
         "circuit": str(circuit),
-        "command": "nwn figures" + (f" --only {','.join(ids)}" if only else "") + (" --quick" if quick else ""),
-        "wall_s": {"runs": round(runs_wall, 1), "total": round(time.perf_counter() - wall0, 1)},
+        "overlays": overlay_names,
+        "command": command,
+        "wall_s": {"runs": round(runs_wall, 1),
+                   "total": round(time.perf_counter() - (started if started is not None else t0), 1)},
         "run_status": {k: o.status for k, o in sorted(outcomes.items())},
         "figures": ordered,
     }
     atomic_write_text(out / FIGURES_JSON, json.dumps(data, indent=2, allow_nan=False) + "\n")
     write_gallery(out, data)
+    return data
+
+
+def build_figures(out: Path, only: Sequence[str] | None = None, workers: int | None = None, quick: bool = False,
+                  circuit: Path | None = None, quiet: bool = False, overlays: Sequence[Path] = (),
+                  scheduler: str | None = None) -> dict[str, Any]:
+    """Run (or reuse) the chosen figures' runs, draw them, check their claims, write figures.json and the gallery.
+
+    Parameters
+    ----------
+    out : pathlib.Path
+    only : sequence of str, optional
+    workers : int, optional
+    quick : bool, optional
+        Runs of at most ``quick_duration`` s; every claim marked quick.
+    circuit : pathlib.Path, optional
+        Its folder holds ``figures.yaml`` (default: the packaged hexapod).
+    quiet : bool, optional
+    overlays : sequence of pathlib.Path, optional
+        Applied on top of every figure's experiment (each run keeps its figure's settings).
+    scheduler : str, optional
+        A Dask scheduler address: the runs run on its cluster instead of ``workers`` processes.
+
+    Returns
+    -------
+    dict
+        The figures.json content.
+
+    Raises
+    ------
+    UsageError
+        Unknown figure ids.
+    CircuitError
+        An invalid catalogue.
+    analysis.outputs.OutputError
+        ``out`` is not a figures folder, or a run's place holds what nwn did not write.
+    """
+    from nwn.run.settings import default_circuit
+
+    wall0 = time.perf_counter()
+    circuit = circuit or default_circuit()
+    catalog = load_checked_catalog(circuit)
+    ids = select_figures(catalog, only)
+    with lock(out):
+        check_target(out, FIGURES)
+        plans = plan_runs(catalog, circuit, ids, quick, overlays)
+        jobs = jobs_for(plans, out)
+        check_runs(out, jobs)
+        claim(out, FIGURES)
+        on = f" with {', '.join(Path(o).name for o in overlays)}" if overlays else ""
+        _say(quiet, f"nwn figures: {len(ids)} figure(s), {len(plans)} run(s){on}{' (quick)' if quick else ''} "
+                    f"-> {out}")
+        runs_wall0 = time.perf_counter()
+        outcomes = execute(jobs, workers, quiet, scheduler=scheduler)
+        runs_wall = time.perf_counter() - runs_wall0
+        data = publish_figures(out, catalog, ids, outcomes, quick=quick, circuit=circuit,
+                               command=command_text(ids, bool(only), quick, overlays), overlays=overlays,
+                               runs_wall=runs_wall, started=wall0, quiet=quiet)
     _say(quiet, f"wrote {out / FIGURES_JSON} and {out / 'index.html'} in {data['wall_s']['total']:.0f} s")
     return data
 

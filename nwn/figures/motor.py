@@ -22,7 +22,6 @@ from analysis.coordination import LockStat, bursts_per_cycle, lock_to_reference,
 from analysis.deafferented import activity, deafferented_metrics
 from analysis.events import circular_distance, relative_phase, rising_edges
 from analysis.figure_plots import BarPanel, bar_panels
-from analysis.plots import save_figure
 from analysis.run_dir import Run
 
 from .base import FigureContext, FigureResult, FigureRun
@@ -50,8 +49,10 @@ def draw_activity(ctx: FigureContext, runs: Sequence[FigureRun]) -> list[str]:
     -------
     list of str
         File names written in the output folder (``<id>.png``, ``<id>.svg``); empty when no run
-        has the data.
+        has the data (or the figure is not drawn: ``ctx.draw`` False).
     """
+    if not ctx.draw:
+        return []
     panels, legs, order = [], (), ()
     for r in runs:
         if r.run is None or r.run.get("mn") is None:
@@ -62,7 +63,7 @@ def draw_activity(ctx: FigureContext, runs: Sequence[FigureRun]) -> list[str]:
         return []
     title = f"{ctx.entry.title} ({ctx.param('channel')} > {float(ctx.param('threshold')):g} mV)"
     fig = bar_panels(panels, legs, order, title)
-    return [p.name for p in save_figure(fig, ctx.out / ctx.fig_id)]
+    return ctx.save(fig)
 
 
 def _onsets(ctx: FigureContext, run: Run, window: slice) -> dict[str, np.ndarray]:
@@ -111,8 +112,9 @@ def build_deafferented(ctx: FigureContext) -> FigureResult:
             continue
         words = ctx.wording("in_phase", run=name, reference=reports[name].reference)
         phases = {leg: lb.phase.mean for leg, lb in reports[name].legs.items()}
+        locked, why = _locked(ctx, reports[name])
         result.claims.append(ctx.claim(words.claim, words.paper, phases, words.tolerance,
-                                       reports[name].all_in_phase(tol)))
+                                       reports[name].all_in_phase(tol) and locked, why))
     result.claims.append(_antiphase_claim(ctx, by_name[str(ctx.param("antiphase"))], reports, tol))
     result.claims += _period_claims(ctx, runs, reports)
     return result
@@ -123,13 +125,36 @@ def _burst_numbers(report, ctx: FigureContext) -> dict[str, Any]:
     return {
         "period": {leg: lb.channels[channel].period_mean for leg, lb in report.legs.items()},
         "phase": {leg: lb.phase.mean for leg, lb in report.legs.items()},
+        "phase_concentration": {leg: lb.phase.concentration for leg, lb in report.legs.items()},
+        "period_spread": _spread([lb.channels[channel].period_mean for lb in report.legs.values()]),
         "contralateral_phase": {k: v.mean for k, v in report.contralateral_phase.items()},
         "lev_dep": {leg: lb.duty_ratio for leg, lb in report.legs.items()},
     }
 
 
+def _spread(periods: Sequence[float]) -> float:
+    """(max − min) / mean of the legs' burst periods (NaN when a leg has none)."""
+    arr = np.asarray(periods, dtype=float)
+    return float((arr.max() - arr.min()) / arr.mean()) if arr.size and np.all(np.isfinite(arr)) else float("nan")
+
+
+def _locked(ctx: FigureContext, report) -> tuple[bool, str]:
+    """Every leg phase-locked to the reference: its phase concentration at least ``lock_concentration``
+    and the legs' periods within ``lock_period_spread`` of each other (a drifting pair passes
+    through every phase, so its mean phase, even one of 0.5, means nothing); and why not."""
+    channel = str(ctx.param("channel"))
+    minimum, largest = float(ctx.param("lock_concentration")), float(ctx.param("lock_period_spread"))
+    concentration = min((lb.phase.concentration for lb in report.legs.values()), default=float("nan"))
+    spread = _spread([lb.channels[channel].period_mean for lb in report.legs.values()])
+    if np.isfinite(concentration) and concentration >= minimum and np.isfinite(spread) and spread <= largest:
+        return True, ""
+    return False, (f"not phase-locked: lowest phase concentration {concentration:.2f} (needs {minimum:g}), "
+                   f"period spread {spread:.4f} (at most {largest:g})")
+
+
 def _antiphase_claim(ctx: FigureContext, r: FigureRun, reports: dict, tol: float):
-    text = ctx.wording("antiphase", run=r.entry.name).claim
+    words = ctx.wording("antiphase", run=r.entry.name)
+    text = words.claim
     expected = {side: float(ctx.param("antiphase_phases")[side]) for side in ("ipsilateral", "contralateral")}
     if r.entry.name not in reports:
         return ctx.missing_claim(text, expected, [r])
@@ -139,10 +164,12 @@ def _antiphase_claim(ctx: FigureContext, r: FigureRun, reports: dict, tol: float
     ipsi = {f"{post}/{ant}": relative_phase(onsets[ant], onsets[post]).mean
             for ant, post in r.run.topology.ipsilateral_pairs()}
     contra = {k: v.mean for k, v in rep.contralateral_phase.items()}
-    ok = all(np.isfinite(v) and circular_distance(v, expected["ipsilateral"]) <= tol for v in ipsi.values()) and \
-        all(np.isfinite(v) and abs(v - expected["contralateral"]) <= tol for v in contra.values())
-    note = "" if ok else (ctx.entry.notes or "")
-    return ctx.claim(text, expected, {"ipsilateral": ipsi, "contralateral": contra}, tol, ok, note)
+    phases_ok = all(np.isfinite(v) and circular_distance(v, expected["ipsilateral"]) <= tol for v in ipsi.values()) \
+        and all(np.isfinite(v) and abs(v - expected["contralateral"]) <= tol for v in contra.values())
+    locked, why = _locked(ctx, rep)
+    ok = phases_ok and locked
+    note = "" if ok else why if phases_ok else (ctx.entry.notes or "")
+    return ctx.claim(text, expected, {"ipsilateral": ipsi, "contralateral": contra}, words.tolerance or tol, ok, note)
 
 
 def _period_claims(ctx: FigureContext, runs: Sequence[FigureRun], reports: dict) -> list:

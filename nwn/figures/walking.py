@@ -17,7 +17,6 @@ from analysis.body import body_metrics
 from analysis.coordination import increasing, sequence_span
 from analysis.figure_plots import BarPanel, bar_panels
 from analysis.gait import classify_gait, gait_metrics, swing_onsets
-from analysis.plots import save_figure
 from analysis.run_dir import Run
 from analysis.topology import Topology
 
@@ -133,8 +132,10 @@ def draw_footfall(ctx: FigureContext, runs: Sequence[FigureRun]) -> list[str]:
     -------
     list of str
         File names written in the output folder (``<id>.png``, ``<id>.svg``); empty when no run
-        has the data.
+        has the data (or the figure is not drawn: ``ctx.draw`` False).
     """
+    if not ctx.draw:
+        return []
     panels = []
     legs: Sequence[str] = ()
     order: Sequence[str] = ()
@@ -146,7 +147,7 @@ def draw_footfall(ctx: FigureContext, runs: Sequence[FigureRun]) -> list[str]:
     if not panels:
         return []
     fig = bar_panels(panels, legs, order, ctx.entry.title)
-    return [p.name for p in save_figure(fig, ctx.out / ctx.fig_id)]
+    return ctx.save(fig)
 
 
 def build(ctx: FigureContext) -> FigureResult:

@@ -16,7 +16,8 @@ from nwn.report import html
 from nwn.run.manifest import changed_files
 from nwn_dsl.errors import CircuitError
 
-__all__ = ["CircuitContext", "circuit_context", "diagram_fragment", "explorer_fragment", "overlay_fragment"]
+__all__ = ["CircuitContext", "circuit_context", "diagram_fragment", "explorer_fragment", "overlay_description",
+           "overlay_fragment"]
 
 
 class CircuitContext:
@@ -77,7 +78,8 @@ def circuit_context(manifest: Manifest) -> tuple[CircuitContext | None, list[str
 MAX_OVERLAY_BYTES = 16 * 1024 * 1024
 
 
-def _description(path: Path) -> str:
+def overlay_description(path: Path) -> str:
+    """The ``description`` of an overlay file on one line (empty when it has none or cannot be read)."""
     import yaml
 
     try:
@@ -109,7 +111,7 @@ def overlay_fragment(ctx: CircuitContext | None, manifest: Manifest) -> str:
         return html.note("No overlays: the base circuit as it is.")
     parts = []
     if ctx is not None and overlays:
-        rows = [{"overlay": Path(p).name, "description": _description(Path(p)), "changes": d.summary()}
+        rows = [{"overlay": Path(p).name, "description": overlay_description(Path(p)), "changes": d.summary()}
                 for p, d in zip(overlays, ctx.steps, strict=True)]
         parts.append(html.table(rows, caption="Overlays in the order applied; changes are relative to the "
                                 "circuit before each overlay (nwn diff)"))

@@ -386,6 +386,11 @@ class Axes:
     seeds : tuple of int or None
     overlays : tuple of pathlib.Path or None, or None
 
+    short_names : bool
+        Leave the parameter values out of the run names (``0042_v=30``): for samples of many
+        parameters (a sensitivity design, a search batch) whose values would make names too
+        long; the values are in the manifest and the results table all the same.
+
     Raises
     ------
     UsageError
@@ -398,6 +403,7 @@ class Axes:
     seeds: tuple[int, ...] | None = None
     overlays: tuple[Path | None, ...] | None = None
     scenes: tuple[str, ...] | None = None
+    short_names: bool = False
 
     def __post_init__(self) -> None:
         if not self.params and all(axis is None for axis in (self.velocities, self.seeds, self.overlays,
@@ -514,7 +520,8 @@ def points(axes: Axes) -> list[Point]:
         parts = [f"ov={_overlay_label(overlay)}"] if axes.overlays is not None else []
         parts += [f"scene={scene}"] if scene is not None else []
         parts += [f"v={velocity:g}"] if velocity is not None else []
-        parts += [f"{p.slug}={v:g}" for p, v in zip(axes.params, vals)]
+        parts += [] if axes.short_names else [f"{p.slug}={v:g}" for p, v in zip(axes.params, vals)]
         parts += [f"seed={seed}"] if seed is not None else []
-        result.append(Point(i, f"{i:0{width}d}_" + "_".join(parts), overlay, velocity, tuple(vals), seed, scene))
+        name = "_".join([f"{i:0{width}d}", *parts])
+        result.append(Point(i, name, overlay, velocity, tuple(vals), seed, scene))
     return result
