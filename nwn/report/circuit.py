@@ -157,7 +157,7 @@ def explorer_fragment(ctx: CircuitContext | None, run_dir: Path, page: Path) -> 
         return html.note(f"The circuit explorer was not written: {exc.problems[0]}")
     text = ("Every unit of the circuit, its inputs and outputs with weights, where each is declared and the "
             "traces this run recorded: ")
-    return f"<p>{html.escape(text)}{html.link(target.name, 'open the circuit explorer')}.</p>\n"
+    return html.paragraph(text, html.link(target.name, "open the circuit explorer"), ".")
 
 
 def diagram_fragment(ctx: CircuitContext | None, instance: str) -> str:
