@@ -160,7 +160,8 @@ def test_the_policy_allows_only_the_pages_own_script_and_style(hostile):
     assert len(script) == 2 and len(style) == 1
     for body, directive in ((script[0], "script-src"), (script[1], "script-src"), (style[0], "style-src")):
         digest = base64.b64encode(hashlib.sha256(body.encode()).digest()).decode()
-        assert f"{directive} 'sha256-{digest}'" in policy
+        sources = next(part for part in policy.split(";") if part.strip().startswith(directive + " "))
+        assert f"'sha256-{digest}'" in sources.split()
 
 
 def test_a_file_nwn_did_not_write_is_not_replaced(tmp_path, hostile):

@@ -84,7 +84,9 @@ def test_run_force_keeps_a_run_directory_that_holds_a_users_file(a_run, tmp_path
 
 def test_two_runs_into_one_folder_one_succeeds_the_other_fails_at_once(tmp_path):
     out = tmp_path / "run"
-    first = subprocess.Popen([sys.executable, "-m", "nwn", "run", *FROZEN, "--duration", "40", "--out", str(out)],
+    # long enough (about 10 s of wall time on a loaded 2-core machine) that the second process,
+    # with its own start-up, meets the first one still writing
+    first = subprocess.Popen([sys.executable, "-m", "nwn", "run", *FROZEN, "--duration", "300", "--out", str(out)],
                              cwd=REPO, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     lock_file = tmp_path / ".run.nwn-lock"
     deadline = time.monotonic() + PROBE_TIMEOUT

@@ -624,9 +624,11 @@ def load_body_description(path: str | Path | None = None) -> BodyDescription:
 
 @functools.lru_cache(maxsize=8)
 def _load_version(path: Path, mtime_ns: int, size: int) -> BodyDescription:
+    from nwn_dsl.inputs import InputFileError, read_input_file
+
     try:
-        raw = yaml.load(path.read_text(), Loader=_YAML_LOADER)
-    except OSError as exc:
+        raw = yaml.load(read_input_file(path), Loader=_YAML_LOADER)
+    except InputFileError as exc:
         raise BodyDescriptionError(f"cannot read body description {path}: {exc}") from exc
     except yaml.YAMLError as exc:
         raise BodyDescriptionError(f"{path} is not valid YAML: {exc}") from exc
