@@ -36,7 +36,25 @@ def _footfall_rows(ax, run: Run, legs: list[str], offset: int, colour: str) -> N
 
 
 def difference_panel(ax, title: str, rows: list[dict]) -> None:
-    """Differences as points with their intervals, one row each (``name``, ``difference: {value, ci}``)."""
+    """Differences as points with their intervals, one row each (``name``, ``difference: {value, ci}``).
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes
+        Drawn into: a zero line, a point per row (NaN when the value is None), the interval as
+        error bars where ``ci`` is given, the names as y tick labels, first row on top.
+    title : str
+    rows : list of dict
+        ``{"name": str, "difference": {"value": float or None, "ci": [lo, hi] or None}}``.
+
+    Examples
+    --------
+    >>> ax = Figure().add_subplot()
+    >>> difference_panel(ax, "d", [{"name": "T", "difference": {"value": 0.2, "ci": [0.1, 0.3]}},
+    ...                            {"name": "v", "difference": {"value": None, "ci": None}}])
+    >>> [t.get_text() for t in ax.get_yticklabels()]
+    ['T', 'v']
+    """
     names = [r["name"] for r in rows]
     y = np.arange(len(rows))
     values = np.array([np.nan if r["difference"]["value"] is None else r["difference"]["value"] for r in rows],

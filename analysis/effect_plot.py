@@ -62,7 +62,28 @@ def effect_rows(rows: Sequence[dict[str, Any]]) -> tuple[list[dict], list[dict]]
 
 
 def effect_figure(rows: Sequence[dict[str, Any]], title: str) -> Figure:
-    """Two panels: phase differences (cycles) and relative differences of the other numbers."""
+    """Two panels: phase differences (cycles) and relative differences of the other numbers.
+
+    Parameters
+    ----------
+    rows : sequence of dict
+        As :func:`effect_rows` takes them.
+    title : str
+        The figure's title.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Left the phases, right the other numbers (each at most :data:`MAX_ROWS`, largest first);
+        an empty panel says "nothing measured".
+
+    Examples
+    --------
+    >>> fig = effect_figure([{"metric": "T", "circular": False, "base": {"mean": 2.0}, "value": 0.5, "ci": None}],
+    ...                     "effects")
+    >>> fig.axes[0].texts[0].get_text(), fig.axes[1].get_title()
+    ('phases, B − A (cycles): nothing measured', 'other numbers, (B − A) / |A|')
+    """
     phases, relative = effect_rows(rows)
     height = 0.18 * max(len(phases), len(relative), 3) + 1.4
     fig = Figure(figsize=(11.0, height), dpi=110)
@@ -81,5 +102,19 @@ def effect_figure(rows: Sequence[dict[str, Any]], title: str) -> Figure:
 
 
 def write_effect_figure(rows: Sequence[dict[str, Any]], title: str, path_stem: str | Path) -> list[Path]:
-    """Write ``<stem>.png`` and ``<stem>.svg``; return the paths."""
+    """Write ``<stem>.png`` and ``<stem>.svg``; return the paths.
+
+    Parameters
+    ----------
+    rows : sequence of dict
+        As :func:`effect_rows` takes them.
+    title : str
+    path_stem : str or pathlib.Path
+        Output path without suffix.
+
+    Returns
+    -------
+    list of pathlib.Path
+        The files written.
+    """
     return save_figure(effect_figure(rows, title), path_stem)

@@ -25,7 +25,32 @@ def _complete(trials: Sequence[Mapping[str, Any]]) -> list[Mapping[str, Any]]:
 
 
 def history_figure(trials: Sequence[Mapping[str, Any]], parameters: Sequence[str], title: str) -> Figure:
-    """Objective per trial (dots) and the best so far (line); below, the objective against each parameter."""
+    """Objective per trial (dots) and the best so far (line); below, the objective against each parameter.
+
+    Parameters
+    ----------
+    trials : sequence of mapping
+        Trial records (module docstring); only complete ones with a finite value are drawn,
+        failed ones as crosses in the history.
+    parameters : sequence of str
+        The parameters, one panel each.
+    title : str
+        The figure's title (the study).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The history panel, then one per parameter, three per row; the best trial in red.
+
+    Examples
+    --------
+    >>> trials = [{"number": 0, "state": "COMPLETE", "value": 2.0, "params": {"a": 0.1}},
+    ...           {"number": 1, "state": "FAIL", "value": None, "params": {"a": 0.9}},
+    ...           {"number": 2, "state": "COMPLETE", "value": 0.5, "params": {"a": 0.4}}]
+    >>> fig = history_figure(trials, ["a"], "s")
+    >>> [ax.get_xlabel() for ax in fig.axes], fig.get_suptitle()
+    (['trial', 'a'], 's: 2 complete trial(s)')
+    """
     done = sorted(_complete(trials), key=lambda t: t["number"])
     panels = 1 + len(parameters)
     rows = -(-panels // _COLUMNS)

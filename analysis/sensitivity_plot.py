@@ -62,6 +62,29 @@ def sensitivity_figure(method: str, outputs: Sequence[Mapping[str, Any]], title:
     """The indices of every output, one panel each (``method``: ``morris`` or ``sobol``).
 
     ``outputs`` are the entries of ``sensitivity.json`` (``name``, ``indices`` or None, ``dominant``).
+
+    Parameters
+    ----------
+    method : {"morris", "sobol"}
+    outputs : sequence of mapping
+        Per output ``name``, ``indices`` (parameter → ``mu_star``, ``mu_star_conf``, ``sigma``;
+        or ``S1``, ``S1_conf``, ``ST``, ``ST_conf``) or None, ``dominant`` and an optional ``note``.
+    title : str
+        The figure's title (the study).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        One panel per output, two per row; an output without indices says why.
+
+    Examples
+    --------
+    >>> fig = sensitivity_figure("morris", [{"name": "period", "dominant": ["a"], "indices": {
+    ...     "a": {"mu_star": 1.0, "mu_star_conf": 0.2, "sigma": 0.1},
+    ...     "b": {"mu_star": 0.1, "mu_star_conf": 0.2, "sigma": 0.05}}},
+    ...     {"name": "speed", "indices": None, "note": "fewer than two trajectories"}], "s")
+    >>> [ax.get_title() for ax in fig.axes]
+    ['period', 'speed']
     """
     n = max(len(outputs), 1)
     rows = -(-n // _COLUMNS)

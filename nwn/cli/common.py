@@ -85,7 +85,22 @@ def circuit_path(text: str | None) -> Path:
 
 
 def overlay_path(text: str) -> Path:
-    """An overlay file named on the command line; a clear error if it does not exist."""
+    """An overlay file named on the command line; a clear error if it does not exist.
+
+    Parameters
+    ----------
+    text : str
+        The path as given.
+
+    Returns
+    -------
+    pathlib.Path
+
+    Raises
+    ------
+    CircuitError
+        There is no file at that path (one line, exit 2).
+    """
     path = Path(text)
     if not path.is_file():
         raise CircuitError("file not found (an overlay file does not exist here)", Location(str(path)))

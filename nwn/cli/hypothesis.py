@@ -8,6 +8,8 @@ from pathlib import Path
 from .common import circuit_path, overlay_path
 from .figures import ids_argument
 
+__all__ = ["register"]
+
 
 def cmd_hypothesis(ns: argparse.Namespace) -> int:
     from analysis.compare import Bootstrap
@@ -30,7 +32,13 @@ def cmd_hypothesis(ns: argparse.Namespace) -> int:
 
 
 def register(sub) -> None:
-    """Add ``hypothesis`` to the ``nwn`` subcommands."""
+    """Add ``hypothesis`` to the ``nwn`` subcommands.
+
+    Parameters
+    ----------
+    sub : argparse._SubParsersAction
+        The ``nwn`` parser's subcommands (:func:`nwn.cli.main.build_parser`).
+    """
     p = sub.add_parser("hypothesis", help="what a hypothesis changes across every figure's claims, with intervals")
     p.add_argument("hypothesis", metavar="HYP.yaml", help="the hypothesis: an overlay applied on top of each "
                    "figure run's experiment (each run keeps its figure's settings)")

@@ -8,6 +8,8 @@ from pathlib import Path
 
 from nwn_dsl.errors import CircuitError, Location
 
+__all__ = ["register"]
+
 
 def _study_file(text: str) -> Path:
     path = Path(text)
@@ -62,7 +64,13 @@ def cmd_search(ns: argparse.Namespace) -> int:
 
 
 def register(sub) -> None:
-    """Add ``sensitivity`` and ``search`` to the ``nwn`` subcommands."""
+    """Add ``sensitivity`` and ``search`` to the ``nwn`` subcommands.
+
+    Parameters
+    ----------
+    sub : argparse._SubParsersAction
+        The ``nwn`` parser's subcommands (:func:`nwn.cli.main.build_parser`).
+    """
     p = sub.add_parser("sensitivity", help="which parameters govern each metric of a study (SALib: Morris or Sobol)")
     _common(p)
     p.set_defaults(func=cmd_sensitivity)

@@ -48,6 +48,24 @@ class RunPlan:
     """One run to have on disk: its owner figure, name, configuration and whether it can run.
 
     ``replicate`` is the seed of a replicate from a random start posture (None: the figure's run).
+
+    Attributes
+    ----------
+    figure : str
+        The figure that owns the run (a run shared by ``ref`` is planned under its owner).
+    name : str
+        The run's name in the catalogue.
+    config : RunSpec or None
+        What to run; None when it cannot be run.
+    missing : str or None
+        Why it cannot be run (e.g. its experiment file is absent).
+    replicate : int or None
+        The seed of a replicate, or None.
+
+    Examples
+    --------
+    >>> RunPlan("fig7", "b50", None).key, RunPlan("fig7", "b50", None, replicate=2).key
+    ('fig7/b50', 'fig7/b50#seed=2')
     """
 
     figure: str
@@ -65,7 +83,16 @@ class RunPlan:
 
 @dataclass(frozen=True)
 class RunJob:
-    """A plan and the run directory it is written to; ``key`` names it among all jobs of one call."""
+    """A plan and the run directory it is written to; ``key`` names it among all jobs of one call.
+
+    Attributes
+    ----------
+    plan : RunPlan
+    target : pathlib.Path
+        The run directory.
+    key : str
+        The plan's key, prefixed to tell several figures folders apart (:func:`jobs_for`).
+    """
 
     plan: RunPlan
     target: Path
@@ -74,7 +101,19 @@ class RunJob:
 
 @dataclass(frozen=True)
 class RunOutcome:
-    """What happened to a run: ``ran``, ``reused``, ``missing`` (cannot be run) or ``failed``."""
+    """What happened to a run: ``ran``, ``reused``, ``missing`` (cannot be run) or ``failed``.
+
+    Attributes
+    ----------
+    key : str
+        The job's key.
+    status : str
+        ``"ran"``, ``"reused"``, ``"missing"`` or ``"failed"``.
+    seconds : float
+        The run's recorded total time when it ran; the time to verify it when reused; else 0.
+    message : str
+        Why it is missing or failed (one line); empty otherwise.
+    """
 
     key: str
     status: str
@@ -83,12 +122,48 @@ class RunOutcome:
 
 
 def run_dir(out: Path, figure: str, name: str) -> Path:
-    """``DIR/runs/<figure>/<run>``."""
+    """``DIR/runs/<figure>/<run>``.
+
+    Parameters
+    ----------
+    out : pathlib.Path
+        The figures folder.
+    figure, name : str
+        The owner figure and the run's name.
+
+    Returns
+    -------
+    pathlib.Path
+
+    Examples
+    --------
+    >>> run_dir(Path("figs"), "fig7", "b50").as_posix()
+    'figs/runs/fig7/b50'
+    """
     return out / RUNS_DIR / figure / name
 
 
 def replicate_dir(out: Path, figure: str, name: str, seed: int) -> Path:
-    """``DIR/seeds/<figure>/<run>/seed-<k>``: a replicate of a figure's run from a random start."""
+    """``DIR/seeds/<figure>/<run>/seed-<k>``: a replicate of a figure's run from a random start.
+
+    Parameters
+    ----------
+    out : pathlib.Path
+        The figures folder.
+    figure, name : str
+        The owner figure and the run's name.
+    seed : int
+        The replicate's seed.
+
+    Returns
+    -------
+    pathlib.Path
+
+    Examples
+    --------
+    >>> replicate_dir(Path("figs"), "fig7", "b50", 2).as_posix()
+    'figs/seeds/fig7/b50/seed-2'
+    """
     return out / SEEDS_DIR / figure / name / f"seed-{seed}"
 
 
@@ -123,6 +198,32 @@ def plan_runs(catalog: Catalog, circuit: Path, figures: Sequence[str], quick: bo
     """The distinct runs the chosen figures need (shared runs once, under their owner).
 
     ``overlays`` (a hypothesis) are applied after each run's own, with its settings pinned.
+
+    Parameters
+    ----------
+    catalog : Catalog
+        The figure catalogue.
+    circuit : pathlib.Path
+        The circuit file; experiments and overlays are looked up beside it.
+    figures : sequence of str
+        The figure ids (of the catalogue).
+    quick : bool
+        Shorten each run to its ``quick_duration`` (else the catalogue's).
+    overlays : sequence of pathlib.Path, optional
+        Extra overlays applied last to every run that can run.
+
+    Returns
+    -------
+    list of RunPlan
+        In the order first needed; a plan whose experiment file is absent has no ``config``.
+
+    Raises
+    ------
+    CircuitError
+        A run's ``ref`` is unknown or points at another ref, or (with ``overlays``) the circuit
+        with them does not compile.
+    UsageError
+        With ``overlays``, settings that cannot be run.
     """
     plans: dict[str, RunPlan] = {}
     for fig_id in figures:
@@ -150,7 +251,24 @@ def walking(config: RunSpec) -> bool:
 
 
 def replicate_plans(plans: Sequence[RunPlan], seeds: Iterable[int]) -> list[RunPlan]:
-    """Every walking plan again from a random start posture, once per seed (frozen runs have none)."""
+    """Every walking plan again from a random start posture, once per seed (frozen runs have none).
+
+    Parameters
+    ----------
+    plans : sequence of RunPlan
+        The figures' runs; plans without a ``config`` are skipped.
+    seeds : iterable of int
+
+    Returns
+    -------
+    list of RunPlan
+        Copies with ``posture="random"``, the seed in ``config.seed`` and ``replicate``.
+
+    Raises
+    ------
+    CircuitError, UsageError
+        A plan's configuration cannot be resolved (to tell whether its body walks).
+    """
     seeds = list(seeds)
     out = []
     for plan in plans:
@@ -162,7 +280,25 @@ def replicate_plans(plans: Sequence[RunPlan], seeds: Iterable[int]) -> list[RunP
 
 
 def jobs_for(plans: Sequence[RunPlan], out: Path, prefix: str = "") -> list[RunJob]:
-    """The jobs of ``plans`` in the figures folder ``out`` (keys prefixed, to tell several folders apart)."""
+    """The jobs of ``plans`` in the figures folder ``out`` (keys prefixed, to tell several folders apart).
+
+    Parameters
+    ----------
+    plans : sequence of RunPlan
+    out : pathlib.Path
+        The figures folder: figure runs go to :func:`run_dir`, replicates to :func:`replicate_dir`.
+    prefix : str, optional
+        Put before each plan's key.
+
+    Returns
+    -------
+    list of RunJob
+
+    Examples
+    --------
+    >>> [(j.target.as_posix(), j.key) for j in jobs_for([RunPlan("fig7", "b50", None)], Path("h"), "hyp:")]
+    [('h/runs/fig7/b50', 'hyp:fig7/b50')]
+    """
     return [RunJob(p, run_dir(out, p.figure, p.name) if p.replicate is None else
                    replicate_dir(out, p.figure, p.name, p.replicate), prefix + p.key) for p in plans]
 
@@ -212,7 +348,27 @@ def _matches(path: Path, config: RunSpec, compiled, settings) -> bool:
 
 
 def matches(path: Path, config: RunSpec) -> bool:
-    """True when ``path`` is a complete, verified run directory of exactly this configuration."""
+    """True when ``path`` is a complete, verified run directory of exactly this configuration.
+
+    Complete: its manifest lists a summary. Verified: the manifest records the circuit hash,
+    overlay digests, parameter overrides, resolved settings and seed ``config`` has now, and the
+    body description file it names is unchanged.
+
+    Parameters
+    ----------
+    path : pathlib.Path
+        A run directory (or a path that is not one: False).
+    config : RunSpec
+
+    Returns
+    -------
+    bool
+
+    Raises
+    ------
+    CircuitError, UsageError
+        ``config`` itself cannot be resolved.
+    """
     from nwn.run.orchestrate import resolve_run
 
     compiled, settings = resolve_run(config)
@@ -334,7 +490,24 @@ def execute(jobs: Sequence[RunJob], workers: int | None = None, quiet: bool = Fa
 
 
 def describe(outcome: RunOutcome) -> str:
-    """One progress line: ``fig3/v50: ran (41.2 s)``."""
+    """One progress line: ``fig3/v50: ran (41.2 s)``.
+
+    Parameters
+    ----------
+    outcome : RunOutcome
+
+    Returns
+    -------
+    str
+        The key, status and seconds, then the message when there is one.
+
+    Examples
+    --------
+    >>> describe(RunOutcome("fig3/v50", "ran", 41.23))
+    'fig3/v50: ran (41.2 s)'
+    >>> describe(RunOutcome("fig3/b0", "missing", message="experiment 'x' does not exist"))
+    "fig3/b0: missing (0.0 s): experiment 'x' does not exist"
+    """
     text = f"{outcome.key}: {outcome.status} ({outcome.seconds:.1f} s)"
     return f"{text}: {outcome.message}" if outcome.message else text
 

@@ -4,3 +4,5 @@
 intervals, :mod:`.page` writes ``index.html``, :mod:`.record` is the result record and
 :mod:`.api` the function ``nwn.hypothesis``.
 """
+
+__all__: list[str] = []

@@ -135,7 +135,30 @@ def _figure_section(fig_id: str, data: Mapping[str, Any], published: Mapping[str
 
 
 def hypothesis_page(data: Mapping[str, Any], folders: Mapping[str, Path], out: Path, catalog: Catalog) -> str:
-    """The page for a hypothesis.json document written in ``out``."""
+    """The page for a hypothesis.json document written in ``out``.
+
+    Parameters
+    ----------
+    data : mapping
+        The content of ``hypothesis.json`` (:func:`nwn.hypothesis.core.run_hypothesis`).
+    folders : mapping of str to pathlib.Path
+        ``"base"`` and ``"hypothesis"`` → the side's ``nwn figures`` folder (its ``figures.json``
+        is read, its plots embedded).
+    out : pathlib.Path
+        The folder the page is written in (the effects plots named in ``data["files"]`` are there).
+    catalog : Catalog
+        The figure catalogue (the figures' titles).
+
+    Returns
+    -------
+    Markup
+        The whole HTML document.
+
+    Raises
+    ------
+    OSError, json.JSONDecodeError
+        A side's ``figures.json`` is missing or not JSON.
+    """
     import json
 
     published = {side: json.loads((folders[side] / "figures.json").read_text(encoding="utf-8"))
@@ -161,5 +184,24 @@ def hypothesis_page(data: Mapping[str, Any], folders: Mapping[str, Path], out: P
 
 
 def write_page(path: Path, data: Mapping[str, Any], folders: Mapping[str, Path], catalog: Catalog) -> Path:
-    """Write the page; return its path."""
+    """Write the page; return its path.
+
+    Parameters
+    ----------
+    path : pathlib.Path
+        ``OUT/index.html``; its folder is the ``out`` of :func:`hypothesis_page`.
+    data, folders, catalog
+        As :func:`hypothesis_page`.
+
+    Returns
+    -------
+    pathlib.Path
+
+    Raises
+    ------
+    analysis.outputs.OutputError
+        ``path`` is a folder or a file that is not an nwn page (:func:`nwn.report.html.write_page`).
+    OSError, json.JSONDecodeError
+        As :func:`hypothesis_page`.
+    """
     return html.write_page(path, hypothesis_page(data, folders, path.parent, catalog))

@@ -79,7 +79,24 @@ MAX_OVERLAY_BYTES = 16 * 1024 * 1024
 
 
 def overlay_description(path: Path) -> str:
-    """The ``description`` of an overlay file on one line (empty when it has none or cannot be read)."""
+    """The ``description`` of an overlay file on one line (empty when it has none or cannot be read).
+
+    Parameters
+    ----------
+    path : pathlib.Path
+        The overlay file (YAML); read up to :data:`MAX_OVERLAY_BYTES`.
+
+    Returns
+    -------
+    str
+        The description with its whitespace runs collapsed to single spaces; ``""`` when the file
+        is missing, too large, not UTF-8, not YAML, not a mapping or has no description.
+
+    Examples
+    --------
+    >>> overlay_description(Path("no-such-overlay.yaml"))
+    ''
+    """
     import yaml
 
     try:

@@ -3,3 +3,5 @@
 :mod:`.owner` tells whose running trials are stale, :mod:`.page` writes ``index.html``,
 :mod:`.record` is the result record and :mod:`.api` the function ``nwn.search``.
 """
+
+__all__: list[str] = []

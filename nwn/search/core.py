@@ -214,6 +214,27 @@ def best_overlay(ctx: StudyContext, params: dict[str, float], note: str) -> dict
 
     An instance column lists every leg: the searched legs take the found values, the others the
     values of the study's first run's circuit (with its experiment), as the trials ran them.
+
+    Parameters
+    ----------
+    ctx : StudyContext
+        The study (its first run's circuit gives the instance table).
+    params : dict of str to float
+        Parameter label (``NAME`` or ``NAME[LEG,...]``) → value.
+    note : str
+        The overlay's ``description``.
+
+    Returns
+    -------
+    dict
+        The overlay document: ``nwn``, ``overlay`` (``<study>_best``), ``description``, then
+        ``params`` (globals) and ``instances.params`` (columns, in the circuit's leg order) when
+        there are any.
+
+    Raises
+    ------
+    CircuitError, UsageError
+        The first run's configuration no longer resolves.
     """
     from nwn.run.orchestrate import resolve_run
 

@@ -44,7 +44,24 @@ def owner_token(pid: int | None = None) -> str:
 
 
 def alive(token: str) -> bool | None:
-    """Whether the owning process still runs: True, False, or None (another host: unknown)."""
+    """Whether the owning process still runs: True, False, or None (another host: unknown).
+
+    Parameters
+    ----------
+    token : str
+        An :func:`owner_token`.
+
+    Returns
+    -------
+    bool or None
+        False when no process has the id, it is a zombie, or its start time differs from the
+        token's (the id was recycled); None for another host or a token without a process id.
+
+    Examples
+    --------
+    >>> alive(owner_token()), alive("no-such-host.invalid:1234:5678")
+    (True, None)
+    """
     host, _, rest = token.partition(":")
     pid_text, _, start = rest.partition(":")
     if host != socket.gethostname() or not pid_text.isdigit():

@@ -50,7 +50,21 @@ def _trial_rows(data: Mapping[str, Any]) -> list[dict[str, Any]]:
 
 
 def search_page(data: Mapping[str, Any], out: Path) -> str:
-    """The page for a search.json document written in ``out``."""
+    """The page for a search.json document written in ``out``.
+
+    Parameters
+    ----------
+    data : mapping
+        The content of ``search.json`` (:func:`nwn.search.core.run_search`).
+    out : pathlib.Path
+        The folder the page is written in; the PNG plot named in ``data["files"]["plots"]`` is
+        embedded from there when it exists.
+
+    Returns
+    -------
+    Markup
+        The whole HTML document.
+    """
     header = html.key_values({
         "study": data["study"], "file": data["file"], "circuit": data["circuit"],
         "objective (minimised)": " + ".join(f"{t['weight']:g} × [{t['term']}]" for t in data["objective"]),
@@ -73,5 +87,22 @@ def search_page(data: Mapping[str, Any], out: Path) -> str:
 
 
 def write_page(path: Path, data: Mapping[str, Any], out: Path) -> Path:
-    """Write the page; return its path."""
+    """Write the page; return its path.
+
+    Parameters
+    ----------
+    path : pathlib.Path
+        Where the page goes (``DIR/index.html``).
+    data, out
+        As :func:`search_page`.
+
+    Returns
+    -------
+    pathlib.Path
+
+    Raises
+    ------
+    analysis.outputs.OutputError
+        ``path`` is a folder or a file that is not an nwn page (:func:`nwn.report.html.write_page`).
+    """
     return html.write_page(path, search_page(data, out))

@@ -3,3 +3,5 @@
 :mod:`.page` writes ``index.html``, :mod:`.record` is the result record and :mod:`.api` the
 function ``nwn.sensitivity``.
 """
+
+__all__: list[str] = []

@@ -57,7 +57,13 @@ _HERE = Location("nwn sensitivity")
 @dataclass(frozen=True)
 class SensitivitySpec(StudySpec):
     """What ``nwn sensitivity`` is asked to do (:class:`~nwn.study.spec.StudySpec`; the study file
-    needs a ``sensitivity:`` block and metrics)."""
+    needs a ``sensitivity:`` block and metrics).
+
+    Attributes
+    ----------
+    study, out, circuit, workers, scheduler, batch, progress
+        As :class:`~nwn.study.spec.StudySpec` (no fields of its own).
+    """
 
 
 def _problem(study: StudyDocument) -> dict[str, Any]:

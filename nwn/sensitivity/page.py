@@ -42,7 +42,21 @@ def _index_rows(data: Mapping[str, Any], output: Mapping[str, Any]) -> list[dict
 
 
 def sensitivity_page(data: Mapping[str, Any], out: Path) -> str:
-    """The page for a sensitivity.json document written in ``out``."""
+    """The page for a sensitivity.json document written in ``out``.
+
+    Parameters
+    ----------
+    data : mapping
+        The content of ``sensitivity.json`` (:func:`nwn.sensitivity.core.run_sensitivity`).
+    out : pathlib.Path
+        The folder the page is written in; the PNG plot named in ``data["files"]["plots"]`` is
+        embedded from there when it exists.
+
+    Returns
+    -------
+    Markup
+        The whole HTML document.
+    """
     method = data["method"]
     level = round(100 * method["level"])
     design = (f"Morris, {method['trajectories']} trajectories on {method['levels']} levels" if method["method"] ==
@@ -81,5 +95,22 @@ def sensitivity_page(data: Mapping[str, Any], out: Path) -> str:
 
 
 def write_page(path: Path, data: Mapping[str, Any], out: Path) -> Path:
-    """Write the page; return its path."""
+    """Write the page; return its path.
+
+    Parameters
+    ----------
+    path : pathlib.Path
+        Where the page goes (``DIR/index.html``).
+    data, out
+        As :func:`sensitivity_page`.
+
+    Returns
+    -------
+    pathlib.Path
+
+    Raises
+    ------
+    analysis.outputs.OutputError
+        ``path`` is a folder or a file that is not an nwn page (:func:`nwn.report.html.write_page`).
+    """
     return html.write_page(path, sensitivity_page(data, out))

@@ -61,7 +61,25 @@ def parameter_label(label: str) -> tuple[str, tuple[str, ...]]:
 
 
 class ParameterRange(_Strict):
-    """A parameter's range: ``{low, high}`` (``log: true`` samples it on a log scale)."""
+    """A parameter's range: ``{low, high}`` (``log: true`` samples it on a log scale).
+
+    Attributes
+    ----------
+    low, high : float
+        The bounds; ``low < high``.
+    log : bool
+        Sample on a log scale (then ``low > 0``).
+
+    Raises
+    ------
+    pydantic.ValidationError
+        Bounds out of order, or a log range that reaches 0.
+
+    Examples
+    --------
+    >>> ParameterRange(low=0.5, high=2)
+    ParameterRange(low=0.5, high=2.0, log=False)
+    """
 
     low: float
     high: float
@@ -77,7 +95,36 @@ class ParameterRange(_Strict):
 
 
 class RunCondition(_Strict):
-    """What every sample runs: an experiment (or the base circuit) with its settings, or a figure's runs."""
+    """What every sample runs: an experiment (or the base circuit) with its settings, or a figure's runs.
+
+    Attributes
+    ----------
+    figure : str or None
+        A figure of ``figures.yaml``: its runs, with their own settings (then only ``overlays``
+        may be given besides).
+    experiment : str or None
+        ``<circuit dir>/experiments/NAME.yaml``.
+    overlays : list of str
+        Overlay files (relative to the study file), applied after the experiment.
+    velocity : float, str, list of float or None
+        A value, a ``T:V,...`` step schedule, or several values (an axis: each is run).
+    duration, t_start : float or None
+        Simulated seconds and the analysis window start (default: the run blocks).
+    body, posture : str or None
+    seed : int
+    set : dict of str to float
+        Global parameters set for every sample.
+
+    Raises
+    ------
+    pydantic.ValidationError
+        Settings beside ``figure``, an empty or repeating velocity list.
+
+    Examples
+    --------
+    >>> RunCondition(velocity=[30, 15]).velocities, RunCondition(velocity=[30]).fixed_velocity
+    ((30.0, 15.0), 30.0)
+    """
 
     figure: str | None = None
     experiment: str | None = None
@@ -125,6 +172,22 @@ class Metric(_Strict):
 
     ``circular`` wraps a phase into ``[center − 0.5, center + 0.5)``; ``equals`` makes an
     indicator (1 when the value equals it, else 0), e.g. a gait class.
+
+    Attributes
+    ----------
+    run : str
+        The study's run it is measured on.
+    path : str or list of str or int
+        Dotted keys (``gait.legs.FL.period_mean``), or the keys as a list.
+    circular : bool
+    center : float
+        The centre of the circular range.
+    equals : str, float, bool or None
+
+    Examples
+    --------
+    >>> Metric(run="walk", path="gait.legs.FL.period_mean").keys
+    ['gait', 'legs', 'FL', 'period_mean']
     """
 
     run: str
@@ -147,7 +210,29 @@ class Metric(_Strict):
 
 
 class SensitivityMethod(_Strict):
-    """The sensitivity design: ``morris`` (r ``trajectories`` on a grid of ``levels``) or ``sobol`` (N ``samples``)."""
+    """The sensitivity design: ``morris`` (r ``trajectories`` on a grid of ``levels``) or ``sobol`` (N ``samples``).
+
+    Attributes
+    ----------
+    method : {"morris", "sobol"}
+    trajectories : int
+        Morris: the number of trajectories r (at least 2).
+    levels : int
+        Morris: the grid levels (even, at least 2).
+    samples : int
+        Sobol: the base sample size N (at least 2).
+    seed : int
+        Seed of the design and of the bootstrap.
+    resamples : int
+        Bootstrap resamples of the confidence intervals (at least 100).
+    level : float
+        Confidence level of the intervals, in (0, 1).
+
+    Raises
+    ------
+    pydantic.ValidationError
+        An odd number of Morris levels, or a value out of its range.
+    """
 
     method: Literal["morris", "sobol"]
     trajectories: int = Field(default=4, ge=2)
@@ -171,6 +256,34 @@ class Term(_Strict):
     the excess beyond the bound; ``below`` the amount by which the metric fails to stay under
     every listed metric by ``margin``; ``claim`` (a text of one of the ``run`` figure's claims,
     or part of several) the share of those claims that fail. Each is multiplied by ``weight``.
+
+    Attributes
+    ----------
+    metric : str or None
+        A metric output (``NAME`` or ``NAME@V``).
+    claim : str or None
+        Text contained in claims of the figure run ``run``.
+    run : str or None
+        The figure run of a claim term.
+    target, at_most, at_least : float or None
+        The metric's target or bound (exactly one of them, or ``below``, for a metric term).
+    below : list of str
+        Metric outputs the metric must stay under.
+    margin : float
+        How far under them (≥ 0).
+    weight : float
+        Multiplies the cost (> 0).
+
+    Raises
+    ------
+    pydantic.ValidationError
+        Neither or both of metric and claim, not exactly one bound for a metric term, a claim
+        term without ``run`` or with a bound.
+
+    Examples
+    --------
+    >>> Term(metric="period", target=5).label, Term(claim="in phase", run="fig8").label
+    ('period target 5', 'claim fig8: in phase')
     """
 
     metric: str | None = None
@@ -206,7 +319,22 @@ class Term(_Strict):
 
 
 class SearchSettings(_Strict):
-    """The search: a trial budget, trials per batch, the sampler and the objective's terms."""
+    """The search: a trial budget, trials per batch, the sampler and the objective's terms.
+
+    Attributes
+    ----------
+    trials : int
+        The trial budget (every trial of the study counts).
+    batch : int
+        Trials asked for, and evaluated, at once.
+    seed : int
+        The sampler's seed.
+    sampler : {"tpe", "random"}
+    missing : float
+        The cost of a term whose metric cannot be measured.
+    objective : list of Term
+        At least one; the objective is the weighted sum of their costs.
+    """
 
     trials: int = Field(ge=1)
     batch: int = Field(default=4, ge=1)
@@ -217,7 +345,32 @@ class SearchSettings(_Strict):
 
 
 class StudyDocument(_Strict):
-    """A whole study file (see the module docstring)."""
+    """A whole study file (see the module docstring).
+
+    Attributes
+    ----------
+    nwn_study : 1
+        The format version.
+    study : str
+        The study's name (letters, digits, ``_``, ``.``, ``-``).
+    description : str
+    circuit : str or None
+        The circuit file, relative to the study file (default: the packaged circuit).
+    runs : dict of str to RunCondition
+    parameters : dict of str to ParameterRange
+        By label: ``NAME`` (global) or ``NAME[LEG,...]`` (an instance column on those legs).
+    metrics : dict of str to Metric
+    sensitivity : SensitivityMethod or None
+    search : SearchSettings or None
+
+    Examples
+    --------
+    >>> study = StudyDocument(nwn_study=1, study="s", description="", runs={"walk": RunCondition(velocity=[30, 15])},
+    ...                       parameters={"a": ParameterRange(low=0, high=1)},
+    ...                       metrics={"period": Metric(run="walk", path="gait.legs.FL.period_mean")})
+    >>> study.outputs("period")
+    [('period@30', 30.0), ('period@15', 15.0)]
+    """
 
     nwn_study: Literal[1]
     study: str = Field(pattern=r"^[A-Za-z0-9_][\w.-]*$")

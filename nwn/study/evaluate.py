@@ -34,7 +34,19 @@ _HERE = Location("nwn study")
 
 @dataclass
 class Evaluation:
-    """One sample evaluated: its metric outputs (NaN where not measurable), its figure runs' claims, errors."""
+    """One sample evaluated: its metric outputs (NaN where not measurable), its figure runs' claims, errors.
+
+    Attributes
+    ----------
+    outputs : dict of str to float
+        Metric output (``NAME`` or ``NAME@V``) → value.
+    claims : dict of str to list of dict
+        Figure run → its claims, checked on this sample (``Claim.to_dict()``).
+    errors : list of str
+        Runs that failed or left no summary: ``"<run>/<point or figure run>: <message>"``.
+    absent : dict
+        Metric → where its path stopped and the keys found there (see :func:`metric_value`).
+    """
 
     outputs: dict[str, float] = field(default_factory=dict)
     claims: dict[str, list[dict[str, Any]]] = field(default_factory=dict)
@@ -44,7 +56,22 @@ class Evaluation:
 
 @dataclass(frozen=True)
 class StudyContext:
-    """A study with what it runs resolved: the circuit, each run's base spec (or the figure's plans)."""
+    """A study with what it runs resolved: the circuit, each run's base spec (or the figure's plans).
+
+    Attributes
+    ----------
+    study : StudyDocument
+    path : pathlib.Path
+        The study file.
+    circuit : pathlib.Path
+        The circuit every run uses.
+    specs : dict of str to RunSpec
+        Each plain run's base configuration (a sweep's base).
+    figures : dict of str to (Catalog, list of RunPlan)
+        Each figure run's catalogue and planned runs (with the run's overlays, settings pinned).
+    names : list of str
+        The parameter labels, in the study's order (the order of a sample's values).
+    """
 
     study: StudyDocument
     path: Path

@@ -74,7 +74,40 @@ def term_cost(term: Term, study: StudyDocument, outputs: Mapping[str, float],
 
 def objective(study: StudyDocument, outputs: Mapping[str, float],
               claims: Mapping[str, Sequence[Mapping[str, Any]]]) -> tuple[float, list[dict[str, Any]]]:
-    """The objective (the weighted sum of the terms' costs) and each term's cost."""
+    """The objective (the weighted sum of the terms' costs) and each term's cost.
+
+    Parameters
+    ----------
+    study : StudyDocument
+        A study with a ``search:`` block.
+    outputs : mapping of str to float
+        A sample's metric outputs (NaN or absent: not measured).
+    claims : mapping of str to sequence of mapping
+        Figure run → its checked claims (each with ``claim`` and ``holds``).
+
+    Returns
+    -------
+    (float, list of dict)
+        The objective, and per term its ``term`` label, ``weight`` and ``cost``.
+
+    Raises
+    ------
+    UsageError
+        A claim term whose text is in none of its run's claims.
+
+    Examples
+    --------
+    >>> from nwn.study.document import Metric, ParameterRange, RunCondition, SearchSettings, StudyDocument, Term
+    >>> study = StudyDocument(nwn_study=1, study="s", description="", runs={"r": RunCondition()},
+    ...                       parameters={"a": ParameterRange(low=0, high=1)},
+    ...                       metrics={"p": Metric(run="r", path="x"), "q": Metric(run="r", path="y")},
+    ...                       search=SearchSettings(trials=8, objective=[Term(metric="p", target=5),
+    ...                                                                  Term(metric="q", at_most=1, weight=2)]))
+    >>> objective(study, {"p": 5.5, "q": 1.25}, {})[0]
+    1.0
+    >>> objective(study, {"p": 5.0}, {})[0]  # q not measured: it costs ``missing``
+    2.0
+    """
     assert study.search is not None
     parts = []
     for term in study.search.objective:

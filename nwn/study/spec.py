@@ -45,7 +45,26 @@ def open_study(spec: StudySpec, require: str,
                where: Location) -> tuple[StudyDocument, StudyContext, Callable[[str], None] | None]:
     """Load and resolve the study (it needs the ``require`` block), check the workers, make the folder.
 
-    Returns the study, its context and the progress log (None when quiet).
+    Parameters
+    ----------
+    spec : StudySpec
+    require : {"sensitivity", "search"}
+        The block the study file must have.
+    where : Location
+        The command, for the workers error.
+
+    Returns
+    -------
+    (StudyDocument, StudyContext, callable or None)
+        The study, its context and the progress log (lines to stderr; None when quiet).
+
+    Raises
+    ------
+    CircuitError
+        The study file (located), its circuit, a figure catalogue or an overlay is invalid or
+        missing, or a parameter is unknown to a run's circuit.
+    UsageError
+        Fewer than one worker, a figure run whose experiment is absent, settings that cannot be run.
     """
     study = load_study(spec.study, require=require)
     ctx = study_context(study, Path(spec.study), spec.circuit)

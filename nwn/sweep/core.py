@@ -166,7 +166,23 @@ def _settings_resolver(base: RunSpec, compiled) -> Callable[[RunSpec, tuple], Ru
 
 
 def open_loop(body: str) -> bool:
-    """Frozen bodies ignore their commands: their points can share an engine batch."""
+    """Frozen bodies ignore their commands: their points can share an engine batch.
+
+    Parameters
+    ----------
+    body : str
+        A resolved body name: ``frozen``, ``frozen:<description>`` or a walking body.
+
+    Returns
+    -------
+    bool
+        True for a frozen body.
+
+    Examples
+    --------
+    >>> open_loop("frozen"), open_loop("frozen:hector"), open_loop("hector")
+    (True, True, False)
+    """
     from simulate.bodies.registry import FROZEN
 
     return body.partition(":")[0] == FROZEN
@@ -178,6 +194,21 @@ def batch_key(config: RunSpec, settings: RunSettings, generated: Mapping[str, st
     Parameters set per run (global, or per leg through a generated overlay, ``generated``) are
     left out: they usually change only numbers the engine keeps per copy. The worker compiles
     the runs and batches those whose circuits agree (:func:`simulate.batch_runner.batch_groups`).
+
+    Parameters
+    ----------
+    config : RunSpec
+        The run.
+    settings : RunSettings
+        Its resolved settings (body, posture, duration).
+    generated : mapping of str to str, optional
+        The generated overlays (path → content) of per-leg parameters, left out of the key.
+
+    Returns
+    -------
+    tuple or None
+        Circuit file, other overlays, duration, body, posture, physics step and recorded units;
+        None for a body that is not frozen.
     """
     if not open_loop(settings.body):
         return None
@@ -204,17 +235,23 @@ def group_tasks(todo: Sequence[T], key: Callable[[T], tuple | None], workers: in
 
     Parameters
     ----------
-    todo : sequence of PreparedPoint
-    batch : bool
-        Whether to batch at all (``--no-batch``: False).
+    todo : sequence
+        The runs (prepared points, or the figure runs of :mod:`nwn.figures.runs`).
+    key : callable
+        ``key(run)``: its batch key (:func:`batch_key`), or None to run it alone.
     workers : int
     make : callable
-        ``make(points, batch)`` builds one task.
+        ``make(runs, batched)`` builds one task.
 
     Returns
     -------
     list of Task
-        In the order of their first point.
+        In the order of their first run.
+
+    Examples
+    --------
+    >>> group_tasks(["a1", "b", "a2", "a3"], lambda s: "a" if s[0] == "a" else None, 2, lambda runs, b: (runs, b))
+    [(['a1', 'a2'], True), (['b'], False), (['a3'], False)]
     """
     groups: dict[Any, list[tuple[int, T]]] = {}
     tasks: list[tuple[int, Task]] = []
@@ -234,7 +271,23 @@ def group_tasks(todo: Sequence[T], key: Callable[[T], tuple | None], workers: in
 def make_tasks(todo: Sequence[PreparedPoint], batch: bool, workers: int,
                make: Callable[[list[PreparedPoint], bool], Task]) -> list[Task]:
     """Group the points into tasks: batches of frozen points sharing a circuit, or single points
-    (:func:`group_tasks`; ``batch`` False: every point alone)."""
+    (:func:`group_tasks`; ``batch`` False: every point alone).
+
+    Parameters
+    ----------
+    todo : sequence of PreparedPoint
+        The points to run.
+    batch : bool
+        Whether to batch at all (``--no-batch``: False).
+    workers : int
+    make : callable
+        ``make(points, batched)`` builds one task.
+
+    Returns
+    -------
+    list of Task
+        In the order of their first point.
+    """
     return group_tasks(todo, _batch_key if batch else (lambda p: None), workers, make)
 
 
