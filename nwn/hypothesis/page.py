@@ -93,12 +93,13 @@ def _circuit_section(data: Mapping[str, Any]) -> str:
         anchor="circuit")
 
 
-def _plots(fig_id: str, fig: Mapping[str, Any], folders: Mapping[str, Path]) -> str:
+def _plots(fig_id: str, published: Mapping[str, Any], folders: Mapping[str, Path]) -> html.Markup:
+    """Each side's plot of the figure, from that side's own ``figures.json`` entry."""
     items = []
     for side, label in (("base", "base circuit"), ("hypothesis", "under the hypothesis")):
-        png = next((f for f in fig.get("files") or [] if f.endswith(".png")), None)
-        path = folders[side] / png if png else None
-        items.append(html.embed_file(path, caption=label, alt=f"{fig_id}, {label}") if path and path.is_file()
+        fig = (published[side].get("figures") or {}).get(fig_id) or {}
+        png = next((f for f in fig.get("files") or [] if isinstance(f, str) and f.endswith(".png")), None)
+        items.append(html.embed_file(folders[side], png, caption=label, alt=f"{fig_id}, {label}") if png
                      else html.note(f"{label}: no plot (the figure's runs are missing)"))
     return html.grid(items, columns=2)
 
@@ -121,9 +122,9 @@ def _figure_section(fig_id: str, data: Mapping[str, Any], published: Mapping[str
               f"(seeds {', '.join(map(str, seeds))})" if seeds else
               "Each side: the figure's own runs only (no random starts: the runs are deterministic or --seeds is 0)")
     return html.section(
-        entry.title, _plots(fig_id, published["base"]["figures"].get(fig_id, {}), folders),
+        entry.title, _plots(fig_id, published, folders),
         html.note(builds + "; intervals are seeded 95 % bootstrap intervals of the difference of the means."),
-        html.embed_file(out / effects, caption="Differences, hypothesis − base, with their intervals (largest "
+        html.embed_file(out, effects, caption="Differences, hypothesis − base, with their intervals (largest "
                         "first): phases in cycles, the other numbers relative to the base value")
         if effects and (out / effects).is_file() else "",
         html.claims_table(_claim_rows(claims, False), columns=("claim", "base", "hypothesis", "base measured",
@@ -156,13 +157,12 @@ def hypothesis_page(data: Mapping[str, Any], folders: Mapping[str, Path], out: P
 
     Raises
     ------
-    OSError, json.JSONDecodeError
-        A side's ``figures.json`` is missing or not JSON.
+    OSError, analysis.bounded.JsonFileError
+        A side's ``figures.json`` is missing, not JSON or beyond the run-directory limits.
     """
-    import json
+    from analysis.bounded import read_json
 
-    published = {side: json.loads((folders[side] / "figures.json").read_text(encoding="utf-8"))
-                 for side in ("base", "hypothesis")}
+    published = {side: read_json(folders[side] / "figures.json") for side in ("base", "hypothesis")}
     summary = data["summary"]
     names = ", ".join(Path(p).name for p in data["overlays"])
     header = html.key_values({

@@ -67,6 +67,8 @@ def alive(token: str) -> bool | None:
     if host != socket.gethostname() or not pid_text.isdigit():
         return None
     pid = int(pid_text)
+    if pid <= 0:  # no process has it (os.kill(0, ...) would signal our own process group)
+        return False
     try:
         os.kill(pid, 0)
     except ProcessLookupError:

@@ -75,7 +75,7 @@ def search_page(data: Mapping[str, Any], out: Path) -> str:
     body = header + html.paragraph(data["description"]) + _best_section(data)
     png = next((f for f in data["files"]["plots"] if f.endswith(".png")), None)
     if png and (out / png).is_file():
-        body += html.section("History", html.embed_file(out / png, caption="Objective per trial with the best so "
+        body += html.section("History", html.embed_file(out, png, caption="Objective per trial with the best so "
                              "far (red: the best trial), and the objective against each parameter"), anchor="history")
     rows = _trial_rows(data)
     body += html.section("Best trials", html.table(rows, digits=DIGITS, caption=f"The {len(rows)} best complete "

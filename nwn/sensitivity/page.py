@@ -75,7 +75,7 @@ def sensitivity_page(data: Mapping[str, Any], out: Path) -> str:
                          anchor="dominant")
     png = next((f for f in data["files"]["plots"] if f.endswith(".png")), None)
     if png and (out / png).is_file():
-        body += html.section("Indices", html.embed_file(out / png, caption=(
+        body += html.section("Indices", html.embed_file(out, png, caption=(
             "μ* (x) against σ (y) per parameter, the μ* interval as a bar; red: dominant" if method["method"] ==
             "morris" else "S1 (grey) and ST (black) per parameter with their intervals")), anchor="plot")
     parts = [html.table(_index_rows(data, o), digits=DIGITS, caption=f"{o['name']} ({level} % intervals)")

@@ -13,7 +13,6 @@ The folder holds one sweep folder per run (``<folder>/<run>/``, for a figure run
 
 from __future__ import annotations
 
-import json
 import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
@@ -151,9 +150,11 @@ def _sweep(base: RunSpec, axes, out: Path, options: dict[str, Any]):
 def _summary(folder: Path, row: dict[str, Any]) -> dict[str, Any] | None:
     if "error" in row:
         return None
+    from analysis.bounded import JsonFileError, read_json
+
     try:
-        return json.loads((folder / row["run"] / SUMMARY_NAME).read_text(encoding="utf-8"))
-    except (OSError, ValueError):
+        return read_json(folder / row["run"] / SUMMARY_NAME)
+    except (OSError, JsonFileError):
         return None
 
 
