@@ -152,6 +152,12 @@ DEMO = OutputKind("demo", "demo folder")
 CIRCUITS = OutputKind("circuits", "copy of the circuit library")
 #: A comparison (``nwn compare --out``): compare.json and its figure.
 COMPARE = OutputKind("compare", "comparison folder", signature=("compare.json", "nwn.compare"))
+#: A hypothesis report (``nwn hypothesis``): updated in place (its figures folders' runs are reused).
+HYPOTHESIS = OutputKind("hypothesis", "hypothesis folder", signature=("hypothesis.json", "nwn.hypothesis/"))
+#: A sensitivity analysis (``nwn sensitivity``): updated in place (complete runs are kept).
+SENSITIVITY = OutputKind("sensitivity", "sensitivity folder", signature=("sensitivity.json", "nwn.sensitivity/"))
+#: A parameter search (``nwn search``): its study database, shared by every process that runs it.
+SEARCH = OutputKind("search", "search folder", signature=("search.json", "nwn.search/"))
 
 
 def _read_json(path: Path) -> object:

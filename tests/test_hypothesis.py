@@ -17,6 +17,7 @@ import sys
 from pathlib import Path
 
 import pytest
+from nwn_testing import error_line
 from test_report import assert_self_contained, load
 
 import nwn
@@ -189,3 +190,19 @@ def test_bad_hypothesis_input_is_one_line(tmp_path):
         nwn.hypothesis(INVERTED, only=["fig99"], out=tmp_path / "x")
     with pytest.raises(nwn.UsageError, match="--seeds must be 0 or more"):
         nwn.hypothesis(INVERTED, seeds=-1, out=tmp_path / "x")
+
+
+def test_a_users_folder_is_refused_before_anything_runs(tmp_path):
+    mine = tmp_path / "mine"
+    mine.mkdir()
+    (mine / "notes.txt").write_text("keep")
+    proc = _nwn("hypothesis", INVERTED, "--only", "fig7", "--out", mine, cwd=tmp_path)
+    line = error_line(proc, "is not a hypothesis folder", "notes.txt")
+    assert "mine" in line
+    assert sorted(p.name for p in mine.iterdir()) == ["notes.txt"]
+    (tmp_path / "base").mkdir()
+    (tmp_path / "base" / "data.csv").write_text("1,2\n")
+    proc = _nwn("hypothesis", INVERTED, "--only", "fig7", "--base", tmp_path / "base", "--out", tmp_path / "h",
+                cwd=tmp_path)
+    error_line(proc, "is not a figures folder", "data.csv")
+    assert not (tmp_path / "h").exists() and sorted(p.name for p in (tmp_path / "base").iterdir()) == ["data.csv"]

@@ -25,6 +25,7 @@ import pytest
 pytest.importorskip("SALib", reason="the study extra is not installed: pip install 'nwn-toolkit[study]'")
 pytest.importorskip("optuna", reason="the study extra is not installed: pip install 'nwn-toolkit[study]'")
 
+from nwn_testing import error_line  # noqa: E402
 from test_report import assert_self_contained, load  # noqa: E402
 
 import nwn  # noqa: E402
@@ -206,3 +207,15 @@ def test_a_study_without_a_search_block_is_one_located_line(root):
     proc = subprocess.run(_command("search", study, "--out", root / "x"), capture_output=True, text=True, timeout=300)
     assert proc.returncode == 2 and f"{study}:1:1" in proc.stderr and "no 'search:' block" in proc.stderr
     assert len(proc.stderr.strip().splitlines()) == 1
+
+
+def test_a_users_folder_is_refused_and_kept(root, tmp_path):
+    study = _write(root, "refused.yaml", SENSITIVITY % "morris")
+    mine = tmp_path / "mine"
+    mine.mkdir()
+    (mine / "notes.txt").write_text("keep")
+    for command in ("sensitivity", "search"):
+        proc = subprocess.run(_command(command, study, "--out", mine), capture_output=True, text=True, timeout=300)
+        line = error_line(proc, "is not a")
+        assert "mine" in line and "notes.txt" in line
+    assert sorted(p.name for p in mine.iterdir()) == ["notes.txt"] and (mine / "notes.txt").read_text() == "keep"

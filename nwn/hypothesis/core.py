@@ -14,6 +14,7 @@ plots, figures.json, index.html; replicates under ``seeds/``), ``OUT/<figure>_ef
 
 from __future__ import annotations
 
+import contextlib
 import datetime as dt
 import sys
 import time
@@ -24,10 +25,12 @@ from typing import Any
 
 from analysis.compare import Bootstrap
 from analysis.jsonable import jsonable
+from analysis.outputs import FIGURES, HYPOTHESIS, check_target, claim, lock
 from nwn.errors import UsageError
 from nwn.figures.base import FigureContext, rounded
 from nwn.figures.build import (
     build_figure,
+    check_runs,
     command_text,
     load_checked_catalog,
     publish_figures,
@@ -220,14 +223,28 @@ def run_hypothesis(spec: HypothesisSpec) -> dict[str, Any]:
         An unknown figure id, negative seeds, fewer than one worker.
     CircuitError
         The circuit, the hypothesis or the catalogue is invalid.
+    analysis.outputs.OutputError
+        The output folder, or the base folder, is not one nwn may write.
     """
+    _check(spec)
+    wall0 = time.perf_counter()
+    with contextlib.ExitStack() as held:
+        held.enter_context(lock(spec.out))
+        check_target(spec.out, HYPOTHESIS)
+        for side in SIDES:
+            if spec.folder(side).resolve().parent != spec.out.resolve():
+                held.enter_context(lock(spec.folder(side)))
+            check_target(spec.folder(side), FIGURES)
+        return _run_hypothesis(spec, wall0)
+
+
+def _run_hypothesis(spec: HypothesisSpec, wall0: float) -> dict[str, Any]:
+    """:func:`run_hypothesis` holding the locks of its folders."""
     from nwn.circuits import diff
     from nwn.run.settings import default_circuit
 
     from .page import write_page
 
-    _check(spec)
-    wall0 = time.perf_counter()
     circuit = spec.circuit or default_circuit()
     overlays = [Path(o) for o in spec.overlays]
     changes = diff(circuit, overlays)
@@ -237,9 +254,12 @@ def run_hypothesis(spec: HypothesisSpec) -> dict[str, Any]:
     plans = {"base": plan_runs(catalog, circuit, ids, spec.quick),
              "hypothesis": plan_runs(catalog, circuit, ids, spec.quick, overlays)}
     jobs = []
+    claim(spec.out, HYPOTHESIS)
     for side in SIDES:
-        spec.folder(side).mkdir(parents=True, exist_ok=True)
-        jobs += jobs_for(plans[side] + replicate_plans(plans[side], seeds), spec.folder(side), f"{side}:")
+        side_jobs = jobs_for(plans[side] + replicate_plans(plans[side], seeds), spec.folder(side), f"{side}:")
+        check_runs(spec.folder(side), side_jobs)
+        claim(spec.folder(side), FIGURES)
+        jobs += side_jobs
     _say(spec, f"nwn hypothesis: {len(ids)} figure(s), {len(jobs)} run(s) ({len(seeds)} random starts per walking "
                f"run and side) -> {spec.out}")
     runs0 = time.perf_counter()

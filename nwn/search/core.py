@@ -23,7 +23,6 @@ import datetime as dt
 import json
 import math
 import time
-import uuid
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -32,6 +31,7 @@ from typing import Any
 import yaml
 
 from analysis.jsonable import jsonable
+from analysis.outputs import SEARCH, atomic_write_text
 from nwn.errors import UsageError, require
 from nwn.study.document import StudyDocument, parameter_label
 from nwn.study.evaluate import StudyContext, evaluate
@@ -271,12 +271,6 @@ def _apply_hint(ctx: StudyContext, overlay: Path) -> str:
     return f"nwn run -o {overlay}"
 
 
-def _write_text(path: Path, text: str) -> None:
-    tmp = path.with_name(f".{path.name}.tmp-{uuid.uuid4().hex[:8]}")
-    tmp.write_text(text, encoding="utf-8")
-    tmp.replace(path)
-
-
 def run_search(spec: SearchSpec) -> dict[str, Any]:
     """Run (or resume) the search and write its outputs; return the content of ``search.json``.
 
@@ -298,7 +292,7 @@ def run_search(spec: SearchSpec) -> dict[str, Any]:
     wall0 = time.perf_counter()
     if spec.trials is not None and spec.trials < 1:
         raise UsageError(f"--trials must be at least 1, got {spec.trials}", _HERE)
-    study, ctx, log = open_study(spec, "search", _HERE)
+    study, ctx, log = open_study(spec, "search", _HERE, SEARCH)
     budget = spec.trials if spec.trials is not None else study.search.trials
     handle = _open(spec, study)
     if log:
@@ -323,7 +317,7 @@ def run_search(spec: SearchSpec) -> dict[str, Any]:
                 f"of {len(trials)}, objective {best.value:.6g} ({'; '.join(t.label for t in study.search.objective)})."
                 " Apply after the study's experiment.")
         overlay = best_overlay(ctx, dict(best.params), note)
-        _write_text(spec.out / OVERLAY_NAME, yaml.safe_dump(overlay, sort_keys=False, allow_unicode=True))
+        atomic_write_text(spec.out / OVERLAY_NAME, yaml.safe_dump(overlay, sort_keys=False, allow_unicode=True))
         files["overlay"] = OVERLAY_NAME
         data["apply"] = _apply_hint(ctx, spec.out / OVERLAY_NAME)
     files["plots"] = [p.name for p in _plot(spec.out, data)]

@@ -34,6 +34,7 @@ from typing import Any
 import numpy as np
 
 from analysis.jsonable import jsonable
+from analysis.outputs import SENSITIVITY, lock
 from nwn.errors import require
 from nwn.study.document import StudyDocument
 from nwn.study.evaluate import evaluate
@@ -202,11 +203,17 @@ def run_sensitivity(spec: SensitivitySpec) -> dict[str, Any]:
     MissingDependency
         SALib is not installed (``pip install 'nwn-toolkit[study]'``).
     """
-    from nwn.sensitivity.page import write_page
-
     require("SALib", "study", "nwn sensitivity")
     wall0 = time.perf_counter()
-    study, ctx, log = open_study(spec, "sensitivity", _HERE)
+    with lock(spec.out):
+        return _run_sensitivity(spec, wall0)
+
+
+def _run_sensitivity(spec: SensitivitySpec, wall0: float) -> dict[str, Any]:
+    """:func:`run_sensitivity` holding the output folder's lock."""
+    from nwn.sensitivity.page import write_page
+
+    study, ctx, log = open_study(spec, "sensitivity", _HERE, SENSITIVITY)
     unit, values = design(study)
     method = study.sensitivity
     if log:

@@ -7,6 +7,7 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
+from analysis.outputs import OutputKind, check_target, claim
 from nwn.errors import UsageError
 from nwn_dsl.errors import Location
 
@@ -41,9 +42,9 @@ class StudySpec:
     progress: bool = True
 
 
-def open_study(spec: StudySpec, require: str,
-               where: Location) -> tuple[StudyDocument, StudyContext, Callable[[str], None] | None]:
-    """Load and resolve the study (it needs the ``require`` block), check the workers, make the folder.
+def open_study(spec: StudySpec, require: str, where: Location,
+               kind: OutputKind) -> tuple[StudyDocument, StudyContext, Callable[[str], None] | None]:
+    """Load and resolve the study (it needs the ``require`` block), check the workers, claim the folder.
 
     Parameters
     ----------
@@ -52,6 +53,9 @@ def open_study(spec: StudySpec, require: str,
         The block the study file must have.
     where : Location
         The command, for the workers error.
+    kind : analysis.outputs.OutputKind
+        The kind of output folder the command writes (an existing folder of another kind is
+        refused; the marker is written).
 
     Returns
     -------
@@ -65,10 +69,13 @@ def open_study(spec: StudySpec, require: str,
         missing, or a parameter is unknown to a run's circuit.
     UsageError
         Fewer than one worker, a figure run whose experiment is absent, settings that cannot be run.
+    analysis.outputs.OutputError
+        The output folder is not one nwn may write.
     """
-    study = load_study(spec.study, require=require)
-    ctx = study_context(study, Path(spec.study), spec.circuit)
     if spec.workers is not None and spec.workers < 1:
         raise UsageError(f"--workers must be at least 1, got {spec.workers}", where)
-    spec.out.mkdir(parents=True, exist_ok=True)
+    check_target(spec.out, kind)
+    study = load_study(spec.study, require=require)
+    ctx = study_context(study, Path(spec.study), spec.circuit)
+    claim(spec.out, kind)
     return study, ctx, (lambda line: print(line, file=sys.stderr)) if spec.progress else None
