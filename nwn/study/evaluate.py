@@ -13,7 +13,6 @@ The folder holds one sweep folder per run (``<folder>/<run>/``, for a figure run
 
 from __future__ import annotations
 
-import json
 import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
@@ -34,7 +33,19 @@ _HERE = Location("nwn study")
 
 @dataclass
 class Evaluation:
-    """One sample evaluated: its metric outputs (NaN where not measurable), its figure runs' claims, errors."""
+    """One sample evaluated: its metric outputs (NaN where not measurable), its figure runs' claims, errors.
+
+    Attributes
+    ----------
+    outputs : dict of str to float
+        Metric output (``NAME`` or ``NAME@V``) → value.
+    claims : dict of str to list of dict
+        Figure run → its claims, checked on this sample (``Claim.to_dict()``).
+    errors : list of str
+        Runs that failed or left no summary: ``"<run>/<point or figure run>: <message>"``.
+    absent : dict
+        Metric → where its path stopped and the keys found there (see :func:`metric_value`).
+    """
 
     outputs: dict[str, float] = field(default_factory=dict)
     claims: dict[str, list[dict[str, Any]]] = field(default_factory=dict)
@@ -44,7 +55,22 @@ class Evaluation:
 
 @dataclass(frozen=True)
 class StudyContext:
-    """A study with what it runs resolved: the circuit, each run's base spec (or the figure's plans)."""
+    """A study with what it runs resolved: the circuit, each run's base spec (or the figure's plans).
+
+    Attributes
+    ----------
+    study : StudyDocument
+    path : pathlib.Path
+        The study file.
+    circuit : pathlib.Path
+        The circuit every run uses.
+    specs : dict of str to RunSpec
+        Each plain run's base configuration (a sweep's base).
+    figures : dict of str to (Catalog, list of RunPlan)
+        Each figure run's catalogue and planned runs (with the run's overlays, settings pinned).
+    names : list of str
+        The parameter labels, in the study's order (the order of a sample's values).
+    """
 
     study: StudyDocument
     path: Path
@@ -124,9 +150,11 @@ def _sweep(base: RunSpec, axes, out: Path, options: dict[str, Any]):
 def _summary(folder: Path, row: dict[str, Any]) -> dict[str, Any] | None:
     if "error" in row:
         return None
+    from analysis.bounded import JsonFileError, read_json
+
     try:
-        return json.loads((folder / row["run"] / SUMMARY_NAME).read_text(encoding="utf-8"))
-    except (OSError, ValueError):
+        return read_json(folder / row["run"] / SUMMARY_NAME)
+    except (OSError, JsonFileError):
         return None
 
 
