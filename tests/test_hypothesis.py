@@ -53,8 +53,16 @@ figures:
     runs:
       - {name: kn, experiment: knebel_all, body: frozen, duration: 30}
     claims: {channel: depressor, threshold: 0, in_phase: [kn], antiphase: kn, phase_tolerance: 0.1, period: 5,
+             antiphase_phases: {ipsilateral: 0.0, contralateral: 0.5},
              period_tolerance: 1, lev_dep: 0.5, lev_dep_tolerance: 0.15, lock_concentration: 0.9,
              lock_period_spread: 0.01}
+    wording:
+      in_phase: {claim: "{run}: all six hemiganglia burst in phase", paper: in phase,
+                 tolerance: "every leg within {phase_tolerance} cycle of {reference}, phase-locked"}
+      antiphase: {claim: "{run}: ipsilateral legs in phase, contralateral legs in anti-phase",
+                  tolerance: "{phase_tolerance}, phase-locked"}
+      period: {claim: "{channel} burst period about {period} s"}
+      lev_dep: {claim: "levator : depressor duration about 1 : 2"}
 """
 
 SILENCING = """nwn: 1

@@ -70,7 +70,7 @@ def test_run_report_flag_writes_a_walking_page(runs):
     explorer = runs["walk"] / "report.circuit.html"
     assert '<a href="report.circuit.html">open the circuit explorer</a>' in text
     page = explorer.read_text(encoding="utf-8")
-    assert '<meta name="generator" content="nwn explore">' in page and '"trace":{' in page
+    assert 'id="nwn-explorer-data"' in page and '"trace":{' in page
 
 
 def test_report_of_another_leg_to_another_file(runs, tmp_path):

@@ -80,8 +80,11 @@ def walk_metrics(run: Run, window: slice) -> dict[str, Any]:
         out["net_speed"] = body.net_speed
         out["fell"] = body.fell
     onsets = dict(zip(run.legs, swing_onsets(swing, t), strict=True))
-    out["sequence_span"] = {"-".join(c): sequence_span([onsets[leg] for leg in c])
-                            for c in chains(run.topology) if len(c) > 1}
+    links = [c for c in chains(run.topology) if len(c) > 1]
+    out["sequence_span"] = {"-".join(c): sequence_span([onsets[leg] for leg in c]) for c in links}
+    # the same chains front to back: a span <= 1 here reads as a front → middle → hind wave
+    out["reverse_sequence_span"] = {"-".join(reversed(c)): sequence_span([onsets[leg] for leg in reversed(c)])
+                                    for c in links}
     return out
 
 

@@ -56,7 +56,7 @@ def _claim_rows(claims: Sequence[Mapping[str, Any]], with_figure: bool) -> list[
     return rows
 
 
-def _changed_section(data: Mapping[str, Any]) -> str:
+def _changed_section(data: Mapping[str, Any]) -> html.Section:
     changed = [c for c in data["claims"] if c["changed"]]
     if not changed:
         return html.section("Claims that change", html.paragraph(
@@ -82,7 +82,7 @@ def _change_rows(data: Mapping[str, Any]) -> list[dict[str, Any]]:
             for (c, a, n), inst in groups.items()]
 
 
-def _circuit_section(data: Mapping[str, Any]) -> str:
+def _circuit_section(data: Mapping[str, Any]) -> html.Section:
     overlays = [{"overlay": Path(p).name, "description": overlay_description(Path(p))} for p in data["overlays"]]
     rows = _change_rows(data)
     return html.section(
@@ -112,7 +112,7 @@ def _metric_rows(metrics: Sequence[Mapping[str, Any]]) -> list[dict[str, Any]]:
 
 
 def _figure_section(fig_id: str, data: Mapping[str, Any], published: Mapping[str, Any], out: Path,
-                    folders: Mapping[str, Path], catalog: Catalog) -> str:
+                    folders: Mapping[str, Path], catalog: Catalog) -> html.Section:
     entry = catalog.figures[fig_id]
     claims = [c for c in data["claims"] if c["figure"] == fig_id]
     metrics = [m for m in data["metrics"] if m["figure"] == fig_id]
@@ -174,11 +174,11 @@ def hypothesis_page(data: Mapping[str, Any], folders: Mapping[str, Path], out: P
         "folders": f"base: {data['folders']['base']}, hypothesis: {data['folders']['hypothesis']}",
     })
     quick = html.note("Quick runs (smoke test): the claims are not the paper comparison.") if data["quick"] else ""
-    body = header + quick + html.note(
+    body = [header, quick, html.note(
         "Each run keeps the settings of its figure (body, posture, velocity, duration, analysis window): the "
-        "hypothesis changes the circuit only; its own run: block is not used.")
-    body += _changed_section(data) + _circuit_section(data)
-    body += "".join(_figure_section(fig_id, data, published, out, folders, catalog) for fig_id in data["figures"])
+        "hypothesis changes the circuit only; its own run: block is not used."),
+        _changed_section(data), _circuit_section(data)]
+    body += [_figure_section(fig_id, data, published, out, folders, catalog) for fig_id in data["figures"]]
     return html.page(f"Hypothesis: {names}", body, subtitle="what it changes across the figures' claims "
                      "(nwn hypothesis)", toc=True)
 
