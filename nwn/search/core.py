@@ -264,7 +264,9 @@ def _apply_hint(ctx: StudyContext, overlay: Path) -> str:
     """How to run the best setting, for the note and the page."""
     for name, run in ctx.study.runs.items():
         if run.figure is not None:
-            return f"nwn figures -o {overlay} --only {run.figure}"
+            # the run's own overlays come first, as in the study
+            extra = "".join(f" -o {(ctx.path.parent / o).resolve()}" for o in run.overlays)
+            return f"nwn figures{extra} -o {overlay} --only {run.figure}"
         experiment = f" --experiment {run.experiment}" if run.experiment else ""
         extra = "".join(f" -o {o}" for o in ctx.specs[name].overlays[1 if run.experiment else 0:])
         return f"nwn run{experiment}{extra} -o {overlay}"
