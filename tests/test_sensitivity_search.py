@@ -77,7 +77,10 @@ def _killed_when(args: list[str], ready, timeout: float = 600) -> None:
 
 
 def _complete_runs(folder: Path) -> int:
-    return sum(1 for p in folder.glob("*/manifest.json")) if folder.is_dir() else 0
+    """Published run directories (a run is written in a hidden folder and renamed when complete)."""
+    if not folder.is_dir():
+        return 0
+    return sum(1 for p in folder.glob("*/manifest.json") if not p.parent.name.startswith("."))
 
 
 @pytest.fixture(scope="module")
