@@ -19,7 +19,7 @@ DIGITS = 4
 SHOWN_TRIALS = 20
 
 
-def _best_section(data: Mapping[str, Any]) -> str:
+def _best_section(data: Mapping[str, Any]) -> html.Section:
     best = data.get("best")
     if best is None:
         return html.section("Best setting", html.paragraph("No trial has completed yet."), anchor="best")
@@ -72,16 +72,18 @@ def search_page(data: Mapping[str, Any], out: Path) -> str:
                   f"{data['budget']}", "sampler": data["sampler"], "generated": data["generated"],
         "wall time of this call (s)": data["wall_s"]["total"],
     })
-    body = header + html.paragraph(data["description"]) + _best_section(data)
+    body = [header, html.paragraph(data["description"]), _best_section(data)]
     png = next((f for f in data["files"]["plots"] if f.endswith(".png")), None)
     if png and (out / png).is_file():
-        body += html.section("History", html.embed_file(out, png, caption="Objective per trial with the best so "
-                             "far (red: the best trial), and the objective against each parameter"), anchor="history")
+        body.append(html.section("History", html.embed_file(
+            out, png, caption="Objective per trial with the best so far (red: the best trial), and the objective "
+            "against each parameter"), anchor="history"))
     rows = _trial_rows(data)
-    body += html.section("Best trials", html.table(rows, digits=DIGITS, caption=f"The {len(rows)} best complete "
-                         "trials") if rows else html.note("No complete trial."), anchor="trials")
-    body += html.note(f"Study database: {data['files']['database']} (rerunning the command resumes it); trial runs: "
-                      f"{data['files']['trials']}/")
+    best = html.table(rows, digits=DIGITS, caption=f"The {len(rows)} best complete trials") if rows else \
+        html.note("No complete trial.")
+    body.append(html.section("Best trials", best, anchor="trials"))
+    body.append(html.note(f"Study database: {data['files']['database']} (rerunning the command resumes it); "
+                          f"trial runs: {data['files']['trials']}/"))
     return html.page(f"Search: {data['study']}", body, subtitle="a setting inside the ranges that meets the "
                      "objective (nwn search)", toc=True)
 

@@ -68,28 +68,30 @@ def sensitivity_page(data: Mapping[str, Any], out: Path) -> str:
     })
     rule = (f"A parameter dominates an output when its index ({'μ*' if method['method'] == 'morris' else 'ST'}) is "
             f"at least {data['dominance']:g} of the largest and its {level} % interval excludes zero.")
-    body = header + html.paragraph(data["description"])
-    body += html.section("Dominant parameters", html.note(rule),
-                         html.table(_dominant_rows(data), digits=DIGITS, caption="Per output (a metric at one "
-                                    "velocity): the parameters that dominate it, and all of them by their index"),
-                         anchor="dominant")
+    body = [header, html.paragraph(data["description"])]
+    body.append(html.section(
+        "Dominant parameters", html.note(rule),
+        html.table(_dominant_rows(data), digits=DIGITS, caption="Per output (a metric at one velocity): the "
+                   "parameters that dominate it, and all of them by their index"),
+        anchor="dominant"))
     png = next((f for f in data["files"]["plots"] if f.endswith(".png")), None)
     if png and (out / png).is_file():
-        body += html.section("Indices", html.embed_file(out, png, caption=(
+        body.append(html.section("Indices", html.embed_file(out, png, caption=(
             "μ* (x) against σ (y) per parameter, the μ* interval as a bar; red: dominant" if method["method"] ==
-            "morris" else "S1 (grey) and ST (black) per parameter with their intervals")), anchor="plot")
+            "morris" else "S1 (grey) and ST (black) per parameter with their intervals")), anchor="plot"))
     parts = [html.table(_index_rows(data, o), digits=DIGITS, caption=f"{o['name']} ({level} % intervals)")
              if o["indices"] else html.note(f"{o['name']}: no indices ({o.get('note', '')})") for o in data["outputs"]]
-    body += html.section("Every index", *parts, anchor="indices")
+    body.append(html.section("Every index", *parts, anchor="indices"))
     params = [{"parameter": p["name"], "low": p["low"], "high": p["high"], "scale": "log" if p["log"] else "linear"}
               for p in data["parameters"]]
     runs = [{"run": k, **{key: html.format_value(v) for key, v in r.items()}} for k, r in data["runs"].items()]
-    body += html.section("The study", html.table(params, caption="Parameters and their ranges"),
-                         html.table(runs, caption="What every sample runs"),
-                         html.note(f"Runs: {data['files']['runs']}/ (one sweep folder per run); samples and outputs: "
-                                   f"{data['files']['samples']}"),
-                         html.note("Errors: " + "; ".join(data["errors"])) if data["errors"] else "",
-                         anchor="study")
+    body.append(html.section(
+        "The study", html.table(params, caption="Parameters and their ranges"),
+        html.table(runs, caption="What every sample runs"),
+        html.note(f"Runs: {data['files']['runs']}/ (one sweep folder per run); samples and outputs: "
+                  f"{data['files']['samples']}"),
+        html.note("Errors: " + "; ".join(data["errors"])) if data["errors"] else "",
+        anchor="study"))
     return html.page(f"Sensitivity: {data['study']}", body, subtitle="which parameters govern each metric "
                      "(nwn sensitivity)", toc=True)
 
