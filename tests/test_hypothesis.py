@@ -189,6 +189,12 @@ def test_the_hypothesis_page_renders_in_headless_chromium(small, tmp_path):
     assert console == [], console
     assert 'data-nwn-rendered="1"' in dom
     assert pixels.std() > 0.05
+    assert '<a href="circuit.html">open the circuit explorer</a>' in text
+    explorer = small["out"] / "circuit.html"
+    source = explorer.read_text(encoding="utf-8")
+    assert 'id="nwn-explorer-data"' in source and "silence.yaml" in source
+    _, console, dom = load(explorer, tmp_path / "explorer.png")
+    assert console == [], console
 
 
 def test_bad_hypothesis_input_is_one_line(tmp_path):

@@ -48,6 +48,8 @@ __all__ = ["HYPOTHESIS_JSON", "SCHEMA", "HypothesisSpec", "run_hypothesis"]
 SCHEMA = "nwn.hypothesis/1"
 HYPOTHESIS_JSON = "hypothesis.json"
 PAGE_NAME = "index.html"
+#: The circuit explorer of the base circuit with the hypothesis applied (its changes marked).
+EXPLORER_NAME = "circuit.html"
 #: Sub-folders of OUT for the two sides (each an ``nwn figures`` folder).
 SIDE_DIRS = {"base": "base", "hypothesis": "hypothesis"}
 _HERE = Location("nwn hypothesis")
@@ -297,11 +299,24 @@ def _run_hypothesis(spec: HypothesisSpec, wall0: float) -> dict[str, Any]:
         "run_status": {k: o.status for k, o in sorted(outcomes.items())},
     })
     data["files"] = _effect_plots(spec, ids, metrics)
+    data["explorer"] = _explorer(spec, circuit, overlays)
     data["wall_s"] = {"runs": round(runs_wall, 1), "total": round(time.perf_counter() - wall0, 1)}
     write_json_atomic(spec.out / HYPOTHESIS_JSON, data)
     write_page(spec.out / PAGE_NAME, data, {side: spec.folder(side) for side in SIDES}, catalog)
     _say(spec, f"wrote {spec.out / HYPOTHESIS_JSON} and {spec.out / PAGE_NAME} in {data['wall_s']['total']:.0f} s")
     return data
+
+
+def _explorer(spec: HypothesisSpec, circuit: Path, overlays: Sequence[Path]) -> str | None:
+    """Write the circuit explorer with the hypothesis marked; its file name, or None when it cannot be."""
+    from nwn.explore import write_explorer
+
+    try:
+        write_explorer(spec.out / EXPLORER_NAME, circuit, overlays)
+    except CircuitError as exc:
+        _say(spec, f"the circuit explorer was not written: {exc.problems[0]}")
+        return None
+    return EXPLORER_NAME
 
 
 def _relative(path: Path, root: Path) -> str:

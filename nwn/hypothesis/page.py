@@ -89,6 +89,9 @@ def _circuit_section(data: Mapping[str, Any]) -> html.Section:
         "What the hypothesis changes in the circuit",
         html.table(overlays, caption="The hypothesis, in the order applied (on top of each figure run's experiment)"),
         html.paragraph(f"Against the base circuit (nwn diff): {data['diff']['summary']}."),
+        html.paragraph("Every unit with its inputs and outputs, where each is declared, and what the hypothesis "
+                       "changes marked: ", html.link(data["explorer"], "open the circuit explorer"), ".")
+        if data.get("explorer") else "",
         html.table(rows, caption="Each change, with the instances it touches") if rows else "",
         anchor="circuit")
 
