@@ -25,8 +25,9 @@ venv: $(STAMP)
 demo: $(STAMP)
 	$(VENV)/bin/nwn demo --out demo_out
 
+# One pytest process per core; the tests of one file stay together, in their order.
 test: $(TEST_STAMP)
-	$(PY) -m pytest -q
+	$(PY) -m pytest -q -n auto --dist loadfile
 
 # Property tests with fresh random examples (the suite itself is derandomized).
 fuzz: $(TEST_STAMP)
