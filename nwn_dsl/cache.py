@@ -13,7 +13,7 @@ travel between machines, so an entry is never trusted:
   Python, NumPy and SciPy versions) and carries a *key*: the SHA-256 of that request, of the
   path and content hash of every file the compilation read, and of every stored byte. Before
   use the key is computed again from the present request, the present content of those files
-  and the bytes read; an entry copied from another request (``--set R1a=0`` given the base
+  and the bytes read; an entry copied from another request (a ``--set NAME=VALUE`` run given the base
   circuit's entry), an edited include, a changed compiler or a flipped byte gives another key.
 * **A bad entry costs one compilation.** A missing, truncated, foreign, oversized or
   mismatching entry (or one that is a pipe or a folder) is compiled afresh and replaced
