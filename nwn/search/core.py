@@ -288,7 +288,8 @@ def run_search(spec: SearchSpec) -> dict[str, Any]:
     """
     from optuna.trial import TrialState
 
-    from nwn.search.page import write_page
+    from nwn.report import html
+    from nwn.search.page import search_page
 
     require("optuna", "study", "nwn search")
     wall0 = time.perf_counter()
@@ -326,7 +327,7 @@ def run_search(spec: SearchSpec) -> dict[str, Any]:
     data["wall_s"] = {"total": round(time.perf_counter() - wall0, 1)}
     data = jsonable(data)
     write_json_atomic(spec.out / SEARCH_JSON, data)
-    write_page(spec.out / PAGE_NAME, data, spec.out)
+    html.write_page(spec.out / PAGE_NAME, search_page(data, spec.out))
     if log:
         log(f"wrote {spec.out / SEARCH_JSON} and {spec.out / PAGE_NAME} in {data['wall_s']['total']:.0f} s")
     return data

@@ -12,7 +12,7 @@ from typing import Any
 
 from nwn.report import html
 
-__all__ = ["search_page", "write_page"]
+__all__ = ["search_page"]
 
 DIGITS = 4
 #: Trials listed in the table of the best ones.
@@ -87,24 +87,3 @@ def search_page(data: Mapping[str, Any], out: Path) -> str:
     return html.page(f"Search: {data['study']}", body, subtitle="a setting inside the ranges that meets the "
                      "objective (nwn search)", toc=True)
 
-
-def write_page(path: Path, data: Mapping[str, Any], out: Path) -> Path:
-    """Write the page; return its path.
-
-    Parameters
-    ----------
-    path : pathlib.Path
-        Where the page goes (``DIR/index.html``).
-    data, out
-        As :func:`search_page`.
-
-    Returns
-    -------
-    pathlib.Path
-
-    Raises
-    ------
-    analysis.outputs.OutputError
-        ``path`` is a folder or a file that is not an nwn page (:func:`nwn.report.html.write_page`).
-    """
-    return html.write_page(path, search_page(data, out))

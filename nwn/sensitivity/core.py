@@ -211,7 +211,8 @@ def run_sensitivity(spec: SensitivitySpec) -> dict[str, Any]:
 
 def _run_sensitivity(spec: SensitivitySpec, wall0: float) -> dict[str, Any]:
     """:func:`run_sensitivity` holding the output folder's lock."""
-    from nwn.sensitivity.page import write_page
+    from nwn.report import html
+    from nwn.sensitivity.page import sensitivity_page
 
     study, ctx, log = open_study(spec, "sensitivity", _HERE, SENSITIVITY)
     unit, values = design(study)
@@ -238,7 +239,7 @@ def _run_sensitivity(spec: SensitivitySpec, wall0: float) -> dict[str, Any]:
     data["files"]["plots"] = [p.name for p in _plot(spec.out, data)]
     data["wall_s"] = {"runs": round(runs_wall, 1), "total": round(time.perf_counter() - wall0, 1)}
     write_json_atomic(spec.out / SENSITIVITY_JSON, data)
-    write_page(spec.out / PAGE_NAME, data, spec.out)
+    html.write_page(spec.out / PAGE_NAME, sensitivity_page(data, spec.out))
     if log:
         log(f"wrote {spec.out / SENSITIVITY_JSON} and {spec.out / PAGE_NAME} in {data['wall_s']['total']:.0f} s")
     return data

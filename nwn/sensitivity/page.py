@@ -12,7 +12,7 @@ from typing import Any
 
 from nwn.report import html
 
-__all__ = ["sensitivity_page", "write_page"]
+__all__ = ["sensitivity_page"]
 
 DIGITS = 3
 
@@ -95,24 +95,3 @@ def sensitivity_page(data: Mapping[str, Any], out: Path) -> str:
     return html.page(f"Sensitivity: {data['study']}", body, subtitle="which parameters govern each metric "
                      "(nwn sensitivity)", toc=True)
 
-
-def write_page(path: Path, data: Mapping[str, Any], out: Path) -> Path:
-    """Write the page; return its path.
-
-    Parameters
-    ----------
-    path : pathlib.Path
-        Where the page goes (``DIR/index.html``).
-    data, out
-        As :func:`sensitivity_page`.
-
-    Returns
-    -------
-    pathlib.Path
-
-    Raises
-    ------
-    analysis.outputs.OutputError
-        ``path`` is a folder or a file that is not an nwn page (:func:`nwn.report.html.write_page`).
-    """
-    return html.write_page(path, sensitivity_page(data, out))
