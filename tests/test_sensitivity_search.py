@@ -169,7 +169,8 @@ def test_a_search_recovers_the_value_that_produced_its_target(root, target):
 def test_a_killed_search_resumes_and_finishes_its_running_trials(root, target):
     import optuna
 
-    study = _write(root, "resume.yaml", SEARCH % (8, 4, target))
+    # runs six times longer than the other tests', so the second batch stays in flight for seconds
+    study = _write(root, "resume.yaml", SEARCH.replace("duration: 20", "duration: 120") % (8, 4, target))
     out = root / "search_killed"
     storage = f"sqlite:///{out / 'study.db'}"
 
@@ -180,9 +181,10 @@ def test_a_killed_search_resumes_and_finishes_its_running_trials(root, target):
             return []
 
     def second_batch_started() -> bool:
+        if _complete_runs(out / "trials" / "00004" / "kn") < 1:  # the cheap test first
+            return False
         found = states()
-        return found.count("COMPLETE") == 4 and found.count("RUNNING") == 4 and \
-            _complete_runs(out / "trials" / "00004" / "kn") >= 1
+        return found.count("COMPLETE") == 4 and found.count("RUNNING") == 4
 
     args = _command("search", study, "--out", out, "--workers", "1", "--no-batch")
     _killed_when(args, second_batch_started)
