@@ -24,8 +24,8 @@ __all__ = ["LibraryCircuit", "PACKAGE", "find_root", "library_circuits", "librar
 #: Import name of the data package that holds the shipped circuits.
 PACKAGE = "nwn_circuits"
 _OVERLAY_FOLDERS = ("experiments", "hypotheses")
-# a study file (nwn sensitivity, nwn search) names its circuit under ``circuit:`` too
-_STUDY_MARKER = "nwn_study"
+#: The version key of every document of the language (the loader requires it).
+_LANGUAGE_KEY = "nwn"
 _DATA_SUFFIXES = {".yaml", ".yml", ".md", ".png", ".svg", ".txt"}
 
 
@@ -150,8 +150,9 @@ def _top_level(path: Path) -> dict:
 def library_circuits(root: Path | None = None) -> list[LibraryCircuit]:
     """Every top-level circuit under ``root``, sorted by path.
 
-    A document with a ``circuit:`` key that another document includes is a part, not a circuit;
-    a study file (``nwn_study:``) names the circuit it studies and is not one either.
+    A circuit is a document of the language (``nwn:``) with a ``circuit:`` key that no other
+    document includes (an included one is a part). Other data files that name a circuit under
+    ``circuit:``, such as study files (``nwn_study:``), are not circuits.
 
     Parameters
     ----------
@@ -175,7 +176,7 @@ def library_circuits(root: Path | None = None) -> list[LibraryCircuit]:
                 for name in (data.get("include") or []) if isinstance(data.get("include"), list)}
     found: list[LibraryCircuit] = []
     for path, data in documents.items():
-        if "circuit" not in data or _STUDY_MARKER in data or path.resolve() in included:
+        if "circuit" not in data or _LANGUAGE_KEY not in data or path.resolve() in included:
             continue
         overlays = {folder: tuple(sorted(p.stem for p in (path.parent / folder).glob("*.yaml")))
                     for folder in _OVERLAY_FOLDERS}
