@@ -21,7 +21,7 @@ import time
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from analysis.compare import Bootstrap
 from analysis.jsonable import jsonable
@@ -42,6 +42,9 @@ from nwn.sweep.store import write_json_atomic
 from nwn_dsl.errors import CircuitError, Location
 
 from .effects import SIDES, claim_effects, metric_effects
+
+if TYPE_CHECKING:
+    import networkx as nx
 
 __all__ = ["HYPOTHESIS_JSON", "SCHEMA", "HypothesisSpec", "run_hypothesis"]
 
@@ -242,14 +245,14 @@ def run_hypothesis(spec: HypothesisSpec) -> dict[str, Any]:
 
 def _run_hypothesis(spec: HypothesisSpec, wall0: float) -> dict[str, Any]:
     """:func:`run_hypothesis` holding the locks of its folders."""
-    from nwn.circuits import diff
     from nwn.run.settings import default_circuit
+    from nwn_dsl.diff import diff_files
 
     from .page import write_page
 
     circuit = spec.circuit or default_circuit()
     overlays = [Path(o) for o in spec.overlays]
-    changes = diff(circuit, overlays)
+    base_graph, graph, changes = diff_files(circuit, overlays)  # the diff and the explorer share the graphs
     catalog = load_checked_catalog(circuit)
     ids = select_figures(catalog, list(spec.only) if spec.only else None)
     seeds = list(range(spec.seeds))
@@ -299,7 +302,7 @@ def _run_hypothesis(spec: HypothesisSpec, wall0: float) -> dict[str, Any]:
         "run_status": {k: o.status for k, o in sorted(outcomes.items())},
     })
     data["files"] = _effect_plots(spec, ids, metrics)
-    data["explorer"] = _explorer(spec, circuit, overlays)
+    data["explorer"] = _explorer(spec, base_graph, graph, circuit, overlays)
     data["wall_s"] = {"runs": round(runs_wall, 1), "total": round(time.perf_counter() - wall0, 1)}
     write_json_atomic(spec.out / HYPOTHESIS_JSON, data)
     write_page(spec.out / PAGE_NAME, data, {side: spec.folder(side) for side in SIDES}, catalog)
@@ -307,12 +310,13 @@ def _run_hypothesis(spec: HypothesisSpec, wall0: float) -> dict[str, Any]:
     return data
 
 
-def _explorer(spec: HypothesisSpec, circuit: Path, overlays: Sequence[Path]) -> str | None:
+def _explorer(spec: HypothesisSpec, base_graph: nx.MultiDiGraph, graph: nx.MultiDiGraph, circuit: Path,
+              overlays: Sequence[Path]) -> str | None:
     """Write the circuit explorer with the hypothesis marked; its file name, or None when it cannot be."""
-    from nwn.explore import write_explorer
+    from nwn.explore import write_explorer_of_graphs
 
     try:
-        write_explorer(spec.out / EXPLORER_NAME, circuit, overlays)
+        write_explorer_of_graphs(spec.out / EXPLORER_NAME, base_graph, graph, circuit=circuit, overlays=overlays)
     except CircuitError as exc:
         _say(spec, f"the circuit explorer was not written: {exc.problems[0]}")
         return None
