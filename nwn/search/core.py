@@ -265,7 +265,7 @@ def _apply_hint(ctx: StudyContext, overlay: Path) -> str:
     for name, run in ctx.study.runs.items():
         if run.figure is not None:
             # the run's own overlays come first, as in the study
-            extra = "".join(f" -o {(ctx.path.parent / o).resolve()}" for o in run.overlays)
+            extra = "".join(f" -o {o.resolve()}" for o in ctx.overlays(name))
             return f"nwn figures{extra} -o {overlay} --only {run.figure}"
         experiment = f" --experiment {run.experiment}" if run.experiment else ""
         extra = "".join(f" -o {o}" for o in ctx.specs[name].overlays[1 if run.experiment else 0:])

@@ -82,6 +82,10 @@ class StudyContext:
     def names(self) -> list[str]:
         return list(self.study.parameters)
 
+    def overlays(self, run: str) -> list[Path]:
+        """The ``overlays`` of one of the study's runs, resolved against the study file's folder."""
+        return [_resolve(self.path.parent, o) for o in self.study.runs[run].overlays]
+
 
 def _resolve(base: Path, text: str) -> Path:
     path = Path(text)
